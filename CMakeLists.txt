@@ -1,0 +1,26 @@
+# radmesh — hierarchical radiosity meshing with pluggable refinement oracles.
+cmake_minimum_required(VERSION 3.25)
+project(radmesh VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RADMESH_BUILD_TESTS "Build the unit and end-to-end tests" ON)
+option(RADMESH_BUILD_BENCHMARKS "Build the Google Benchmark suite under test/bench" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RadmeshDependencies)
+include(RadmeshHelpers)
+
+# Where the built-in scenes live; the command line also looks next to the executable.
+set(RADMESH_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+add_subdirectory(src)
+add_subdirectory(tools)
+
+if(RADMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

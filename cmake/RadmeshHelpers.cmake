@@ -1,0 +1,30 @@
+# Helpers: one static library per module with a namespaced alias, one test binary per module.
+
+# Warnings for our own code only; never applied to dependencies.
+function(radmesh_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+endfunction()
+
+# radmesh_add_library(NAME SOURCES a.cpp ... DEPS target ...)
+# Creates radmesh_NAME with alias radmesh::NAME; include paths are rooted at src/,
+# so code includes "core/rgb.h", "scene/scene.h", ...
+function(radmesh_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(radmesh_${name} STATIC ${ARG_SOURCES})
+  add_library(radmesh::${name} ALIAS radmesh_${name})
+  target_include_directories(radmesh_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(radmesh_${name} PUBLIC ${ARG_DEPS})
+  target_compile_features(radmesh_${name} PUBLIC cxx_std_20)
+  radmesh_set_warnings(radmesh_${name})
+endfunction()
+
+# radmesh_add_test(NAME SOURCES a_test.cpp ... DEPS target ...)
+function(radmesh_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(test_${name} ${ARG_SOURCES})
+  target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  target_compile_definitions(test_${name} PRIVATE
+    RADMESH_DATA_DIR="${RADMESH_DATA_DIR}" RADMESH_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
+  radmesh_set_warnings(test_${name})
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,7 @@
+# Modules, dependencies pointing one way:
+# core <- scene <- {formfactor, oracle} <- mesh <- visibility <- solver <- io
+foreach(module core scene formfactor oracle mesh visibility solver io)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,42 @@
+// Mesh writers: binary PLY with uchar colours (MeshLab) and linear floats; OBJ with vertex
+// colours. Every file is written atomically (temporary file, then rename).
+#pragma once
+
+#include <filesystem>
+
+#include "io/display.h"
+#include "io/export_mesh.h"
+
+namespace radmesh {
+
+/// Binary little-endian PLY: vertex x y z (float), red green blue (uchar, sRGB),
+/// radiosity_r/g/b (float, linear); face vertex_indices (uchar count, int indices),
+/// red green blue (uchar), radiosity_r/g/b (float). Throws std::runtime_error on I/O failure
+/// and leaves no file behind.
+/// Also throws std::runtime_error, before creating any file, if the mesh is inconsistent
+/// (radiosity counts, face offsets, out-of-range indices, faces with < 3 or > 255 vertices —
+/// PLY's uchar list count cannot say more — or more than 2^31−1 vertices for `int` indices).
+/// Colours come from display.toSrgb8. Cost O(vertices + face corners), written in 1 MiB
+/// chunks.
+void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display);
+
+/// OBJ with `v x y z r g b` vertex colours in [0,1] (sRGB-encoded, as viewers expect).
+/// Positions are printed with 9 significant digits of their float value (round-trips float);
+/// colours with 6 decimals; `f` lines use 1-based indices. Locale-independent. Same error
+/// behaviour as writePly.
+void writeObj(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display);
+
+/// Triangle-only copy of a polygon mesh that keeps every vertex, including T-vertices (a
+/// polygon's collinear vertices where a neighbour was split), so the result stays crack-free.
+/// Triangles are copied. A polygon with n > 3 vertices gets one new vertex at its area
+/// centroid and is fanned into n triangles (centre, v_i, v_{i+1}); for a convex polygon the
+/// centre is strictly inside, so no triangle is degenerate even with collinear vertices (a
+/// fan from a corner would be). All triangles keep the polygon's face radiosity; the centre's
+/// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading
+/// inside the polygon stays a blend of its own vertex colours instead of showing a star
+/// around a centre set to the (differently averaged) face value.
+/// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
+/// throws std::runtime_error otherwise. Cost O(vertices + face corners).
+ExportMesh triangulated(const ExportMesh& mesh);
+
+}  // namespace radmesh

@@ -1,0 +1,73 @@
+// Refinement oracles: pure values that estimate the error of one receiver–source interaction
+// from a prepared query (paper eq. 1, 2, 15; DESIGN.md). No mesh, no Embree.
+#pragma once
+
+#include <span>
+#include <string_view>
+#include <variant>
+
+namespace radmesh {
+
+/// What an oracle needs to know about one interaction. Scalars are the max RGB component.
+struct OracleQuery {
+  double receiverArea = 0;         ///< A_i
+  double sourceArea = 0;           ///< A_j
+  double receiverReflectance = 0;  ///< ρ_i (scalar)
+  double sourceRadiosity = 0;      ///< B_j (scalar) being propagated
+  double unoccludedFormFactor = 0; ///< F̃_ij, used by the power oracle only
+  std::span<const double> kernel;  ///< G_k = G(x_k, y_k)·V for k < N (empty for power)
+};
+
+/// Power-based oracle (paper eq. 1): e = ρ_i · A_i · F̃_ij · B_j. Needs no kernel samples.
+struct PowerOracle {
+  static constexpr bool needsKernelSamples = false;
+  static constexpr std::string_view name = "power";
+  double error(const OracleQuery& q) const;
+};
+
+/// Classic kernel-smoothness oracle (paper eq. 2), as a power:
+///   e = A_i · ρ_i · max(Gmax − Ḡ, Ḡ − Gmin) · A_j · B_j.
+struct SmoothOracle {
+  static constexpr bool needsKernelSamples = true;
+  static constexpr std::string_view name = "smooth";
+  double error(const OracleQuery& q) const;
+};
+
+/// Mutual-information oracle (paper eq. 15):
+///   e = A_i · ρ_i · A_j · B_j · [ (1/N) Σ G_k log2 G_k − Ḡ log2 Ḡ ],  0·log 0 = 0.
+struct MiOracle {
+  static constexpr bool needsKernelSamples = true;
+  static constexpr std::string_view name = "mi";
+  double error(const OracleQuery& q) const;
+};
+
+/// The kernel-based oracles return 0 for an empty kernel (nothing to judge) and treat a
+/// negative or non-finite sample as 0, like jensenGapLog2. error() never allocates.
+
+/// One of the oracles; the solver dispatches once, outside its hot loop (std::visit).
+using Oracle = std::variant<PowerOracle, SmoothOracle, MiOracle>;
+
+/// Parses "power" | "smooth" | "mi"; throws std::invalid_argument otherwise.
+Oracle oracleFromName(std::string_view name);
+std::string_view oracleName(const Oracle& oracle);
+
+/// Jensen gap of t·log2 t over the samples: (1/N) Σ G_k log2 G_k − Ḡ log2 Ḡ  (≥ 0).
+/// Precondition G_k ≥ 0 and finite; a sample violating it counts as G_k = 0 (occluded).
+/// Exactly 0 for an empty, all-zero or constant kernel. Cost: two passes, no allocation.
+double jensenGapLog2(std::span<const double> kernel);
+
+/// What to do with one interaction.
+enum class Refinement { Accept, SplitReceiver, SplitSource };
+
+/// Limits that hold for every oracle (the solver's, not the oracle's).
+struct SplitLimits {
+  bool receiverSplittable = true;  ///< above the minimum area and below the maximum depth
+  bool sourceSplittable = true;
+};
+
+/// Decision rule: refine when error > threshold (ε · Φ_max); then split the larger element
+/// (by area) if it may be split, else the other one, else accept.
+Refinement decideRefinement(double error, double threshold, double receiverArea,
+                            double sourceArea, const SplitLimits& limits);
+
+}  // namespace radmesh

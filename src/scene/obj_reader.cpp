@@ -1,0 +1,655 @@
+// Wavefront OBJ + MTL reader: parses text line by line, validates it, and turns polygons into
+// planar patches (splitting non-planar / concave / many-sided ones) with per-surface vertex sharing.
+#include "scene/obj_reader.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+
+namespace radmesh {
+namespace {
+
+// Tolerances, all relative to the polygon's own diameter d so they do not depend on units.
+constexpr double kPlanarityTolerance = 1e-4;  // max distance from best-fit plane, × d
+constexpr double kDegenerateArea = 1e-12;     // min area, × d²
+constexpr double kSharingCosine = 0.999;      // normals closer than ~2.6° are one smooth surface
+
+// --- text helpers --------------------------------------------------------------------------
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+  while (!s.empty() && isSpace(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> splitWords(std::string_view s) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && isSpace(s[i])) ++i;
+    std::size_t start = i;
+    while (i < s.size() && !isSpace(s[i])) ++i;
+    if (i > start) words.push_back(s.substr(start, i - start));
+  }
+  return words;
+}
+
+// Text after the keyword, trimmed: material names may contain spaces.
+std::string_view restAfterKeyword(std::string_view line, std::string_view keyword) {
+  line = trim(line);
+  return trim(line.substr(keyword.size()));
+}
+
+// Built by append: GCC 12 gives a false -Wrestrict on "'" + std::string(s) + "'".
+std::string inQuotes(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('\'');
+  out.append(s);
+  out.push_back('\'');
+  return out;
+}
+
+// Reads one physical line; strips the CR of CRLF files. Returns false at end of input.
+bool readLine(std::istream& in, std::string& line) {
+  if (!std::getline(in, line)) return false;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
+// A position in one input file, used to build error messages and warnings.
+struct Where {
+  const std::string* file;
+  std::size_t line;
+  [[noreturn]] void fail(const std::string& message) const { throw InputError(*file, line, message); }
+  std::string str() const { return *file + ":" + std::to_string(line); }
+};
+
+// Parses a decimal floating-point number; `what` names the value in error messages.
+// from_chars is locale-independent (strtod is not) and rejects trailing garbage.
+double parseNumber(std::string_view token, const Where& where, const std::string& what) {
+  std::string_view digits = token;
+  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+') digits.remove_prefix(1);
+  double value = 0;
+  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value,
+                                   std::chars_format::general);
+  if (ec == std::errc::invalid_argument || end != digits.data() + digits.size()) {
+    where.fail("cannot read " + inQuotes(token) + " as a number (" + what +
+               "); expected a decimal number such as 0.5, -2 or 1e-3");
+  }
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars reports both overflow and underflow; underflow to ~0 is harmless, overflow is not.
+    std::string copy(digits);
+    errno = 0;
+    double v = std::strtod(copy.c_str(), nullptr);
+    if (std::isinf(v) || std::fabs(v) > 1e300) {
+      where.fail(what + " " + inQuotes(token) + " overflows a double; numbers must be finite");
+    }
+    value = v;
+  }
+  if (!std::isfinite(value)) {
+    where.fail(what + " " + inQuotes(token) + " is not finite; numbers must be finite (no nan or inf)");
+  }
+  return value;
+}
+
+// --- MTL -----------------------------------------------------------------------------------
+
+struct MtlEntry {
+  Material material;
+  std::string file;
+  std::size_t line = 0;
+};
+
+// Kd / Ke take one grey value or an r g b triple.
+Rgb parseColour(const std::vector<std::string_view>& words, const Where& where, const std::string& key,
+                const std::string& meaning) {
+  std::size_t n = words.size() - 1;
+  if (n >= 1 && (words[1] == "spectral" || words[1] == "xyz")) {
+    where.fail(key + " " + std::string(words[1]) + " is not supported; give " + key + " as r g b numbers");
+  }
+  if (n != 1 && n != 3) {
+    where.fail(key + " (" + meaning + ") needs 1 or 3 numbers (grey, or r g b); got " + std::to_string(n));
+  }
+  double c[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    c[i] = parseNumber(words[n == 1 ? 1 : 1 + i], where, key + " " + meaning);
+  }
+  return {c[0], c[1], c[2]};
+}
+
+void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string, MtlEntry>& materials) {
+  static const char* kChannel[3] = {"r", "g", "b"};
+  std::string text;
+  Where where{&mtlName, 0};
+  MtlEntry* current = nullptr;
+  while (readLine(in, text)) {
+    ++where.line;
+    std::string_view line = text;
+    if (auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    auto words = splitWords(line);
+    if (words.empty()) continue;
+    std::string_view key = words[0];
+    if (key == "newmtl") {
+      std::string name(restAfterKeyword(line, key));
+      if (name.empty()) where.fail("newmtl needs a material name");
+      if (auto it = materials.find(name); it != materials.end()) {
+        where.fail("material " + inQuotes(name) + " is defined twice (first at " + it->second.file + ":" +
+                   std::to_string(it->second.line) + "); material names must be unique");
+      }
+      MtlEntry& entry = materials[name];
+      entry.material.name = name;
+      entry.file = mtlName;
+      entry.line = where.line;
+      current = &entry;
+    } else if (key == "Kd" || key == "Ke") {
+      if (!current) where.fail(std::string(key) + " before any newmtl; start each material with newmtl <name>");
+      if (key == "Kd") {
+        Rgb rho = parseColour(words, where, "Kd", "diffuse reflectance");
+        const double c[3] = {rho.r, rho.g, rho.b};
+        for (int i = 0; i < 3; ++i) {
+          if (!(c[i] >= 0 && c[i] < 1)) {
+            std::ostringstream msg;
+            msg << "Kd (diffuse reflectance) channel " << kChannel[i] << " = " << c[i]
+                << " is outside [0, 1); reflectance must be >= 0 and below 1 so light is absorbed";
+            where.fail(msg.str());
+          }
+        }
+        current->material.reflectance = rho;
+      } else {
+        Rgb le = parseColour(words, where, "Ke", "emitted radiance");
+        const double c[3] = {le.r, le.g, le.b};
+        for (int i = 0; i < 3; ++i) {
+          if (c[i] < 0) {
+            std::ostringstream msg;
+            msg << "Ke (emitted radiance) channel " << kChannel[i] << " = " << c[i]
+                << " is negative; emission must be >= 0";
+            where.fail(msg.str());
+          }
+        }
+        // A Lambertian surface of radiance Le has exitance (radiosity) π·Le.
+        current->material.emission = std::numbers::pi * le;
+      }
+    }
+    // All other MTL keys (Ka, Ks, Ns, Ni, d, Tr, illum, map_*, ...) do not affect diffuse radiosity.
+  }
+  if (in.bad()) throw InputError(mtlName, 0, "read error while reading the material library");
+}
+
+// --- geometry ------------------------------------------------------------------------------
+
+// Newell's method: for a planar polygon, |N|/2 is its area and N/|N| its right-hand normal;
+// for a non-planar one it is the normal of the best-fit plane (Sutherland et al. 1974).
+Vec3 newellVector(const std::vector<Vec3>& p) {
+  Vec3 n = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) n += p[i].cross(p[(i + 1) % p.size()]);
+  return n;
+}
+
+double diameter(const std::vector<Vec3>& p) {
+  double d2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) d2 = std::max(d2, (p[i] - p[j]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross2(b - a, c - a); }
+
+// Ear clipping (Meisters 1975) of a simple polygon given counter-clockwise in 2D.
+// Returns corner-index triples; empty when no ear exists (self-intersecting input).
+std::vector<std::array<int, 3>> earClip(const std::vector<Vec2>& q, double areaEps) {
+  std::vector<int> ring(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) ring[i] = static_cast<int>(i);
+  std::vector<std::array<int, 3>> tris;
+  while (ring.size() > 3) {
+    bool clipped = false;
+    for (std::size_t k = 0; k < ring.size() && !clipped; ++k) {
+      int a = ring[(k + ring.size() - 1) % ring.size()], b = ring[k], c = ring[(k + 1) % ring.size()];
+      if (orient(q[a], q[b], q[c]) <= areaEps) continue;  // reflex or flat corner: not an ear
+      bool empty = true;
+      for (int p : ring) {
+        if (p == a || p == b || p == c) continue;
+        // Inclusive test: a corner lying on the diagonal a-c also blocks the ear.
+        if (orient(q[a], q[b], q[p]) >= 0 && orient(q[b], q[c], q[p]) >= 0 && orient(q[c], q[a], q[p]) >= 0) {
+          empty = false;
+          break;
+        }
+      }
+      if (!empty) continue;
+      tris.push_back({a, b, c});
+      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(k));
+      clipped = true;
+    }
+    if (!clipped) return {};
+  }
+  tris.push_back({ring[0], ring[1], ring[2]});
+  return tris;
+}
+
+// --- aggregated warnings -------------------------------------------------------------------
+
+struct Aggregate {
+  std::size_t count = 0;
+  std::string first;
+  void add(const Where& w) {
+    if (count++ == 0) first = w.str();
+  }
+};
+
+// --- the OBJ parser ------------------------------------------------------------------------
+
+class ObjParser {
+ public:
+  ObjParser(const std::string& objName, const MtlOpener& openMtl) : objName_(objName), openMtl_(openMtl) {
+    where_ = {&objName_, 0};
+  }
+
+  Scene parse(std::istream& in) {
+    std::string text;
+    while (readLine(in, text)) {
+      ++where_.line;
+      statement(text);
+    }
+    if (in.bad()) throw InputError(objName_, 0, "read error while reading the scene file");
+    return finish();
+  }
+
+ private:
+  // One OBJ corner use: which scene position it became, for which material and normal.
+  struct CornerUse {
+    std::uint32_t material;
+    Vec3 normal;
+    std::uint32_t index;
+  };
+
+  void statement(const std::string& text) {
+    std::string_view line = text;
+    std::size_t hash = line.find('#');
+    if (hash != std::string_view::npos) {
+      comment(line.substr(hash + 1));
+      line = line.substr(0, hash);
+    }
+    auto words = splitWords(line);
+    if (words.empty()) return;
+    std::string_view key = words[0];
+    if (key == "v") {
+      vertex(words);
+    } else if (key == "vt") {
+      numbers(words, 1, 3, "texture coordinate (vt u [v [w]])");
+      ++texCoordCount_;
+    } else if (key == "vn") {
+      numbers(words, 3, 3, "normal (vn x y z)");
+      ++normalCount_;
+    } else if (key == "f") {
+      face(words);
+    } else if (key == "usemtl") {
+      useMaterial(restAfterKeyword(line, key));
+    } else if (key == "mtllib") {
+      if (words.size() < 2) where_.fail("mtllib needs at least one material library file name");
+      for (std::size_t i = 1; i < words.size(); ++i) loadLibrary(words[i]);
+    } else if (key == "o" || key == "g" || key == "s") {
+      // Object/group names and smoothing groups do not change diffuse radiosity geometry.
+    } else {
+      auto& agg = unknown_[std::string(key)];
+      agg.add(where_);
+    }
+  }
+
+  void comment(std::string_view body) {
+    auto words = splitWords(body);
+    if (words.size() < 2 || words[0] != "radmesh" || words[1] != "camera") return;
+    if (words.size() != 12) {
+      where_.fail("radmesh camera needs 10 numbers: px py pz dx dy dz ux uy uz vfov_degrees; got " +
+                  std::to_string(words.size() - 2));
+    }
+    double v[10];
+    for (int i = 0; i < 10; ++i) v[i] = parseNumber(words[2 + i], where_, "camera value");
+    Camera cam;
+    cam.position = {v[0], v[1], v[2]};
+    Vec3 dir(v[3], v[4], v[5]), up(v[6], v[7], v[8]);
+    if (dir.norm() == 0) where_.fail("camera direction is zero; give a non-zero view direction");
+    if (up.norm() == 0) where_.fail("camera up vector is zero; give a non-zero up vector");
+    cam.direction = dir.normalized();
+    cam.up = up.normalized();
+    if (std::fabs(cam.direction.dot(cam.up)) > 0.9999) {
+      where_.fail("camera up vector is parallel to the view direction; it must not be");
+    }
+    if (!(v[9] > 0 && v[9] < 180)) {
+      where_.fail("camera vertical field of view must be in (0, 180) degrees; got " + std::string(words[11]));
+    }
+    cam.verticalFovDegrees = v[9];
+    cameras_.push_back(cam);
+  }
+
+  void numbers(const std::vector<std::string_view>& words, std::size_t minCount, std::size_t maxCount,
+               const std::string& what) {
+    std::size_t n = words.size() - 1;
+    if (n < minCount || n > maxCount) {
+      std::string allowed = minCount == maxCount ? std::to_string(minCount)
+                                                 : std::to_string(minCount) + " to " + std::to_string(maxCount);
+      where_.fail(what + " needs " + allowed + " numbers; got " + std::to_string(n));
+    }
+    for (std::size_t i = 1; i < words.size(); ++i) parseNumber(words[i], where_, what);
+  }
+
+  void vertex(const std::vector<std::string_view>& words) {
+    std::size_t n = words.size() - 1;
+    if (n != 3 && n != 6) {
+      where_.fail("vertex needs 3 coordinates (v x y z), optionally followed by an r g b colour; got " +
+                  std::to_string(n) + " numbers");
+    }
+    Vec3 p;
+    for (int i = 0; i < 3; ++i) p[i] = parseNumber(words[1 + i], where_, "vertex coordinate");
+    for (std::size_t i = 4; i < words.size(); ++i) parseNumber(words[i], where_, "vertex colour");
+    objPositions_.push_back(p);
+    cornerUses_.emplace_back();
+  }
+
+  // Resolves a 1-based or negative (relative) OBJ index to a 0-based one.
+  std::size_t resolveIndex(std::string_view token, std::size_t count, const char* kind, const char* statement) {
+    long long i = 0;
+    auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), i);
+    if (ec != std::errc() || end != token.data() + token.size()) {
+      where_.fail("cannot read " + inQuotes(token) + " as a " + kind + " index; indices are whole numbers");
+    }
+    if (i == 0) {
+      where_.fail(std::string(kind) + " index 0 is not allowed: OBJ indices start at 1 (or are negative, "
+                  "counting back from the last " + statement + ")");
+    }
+    long long n = static_cast<long long>(count);
+    if (i > n || i < -n) {
+      where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: " + std::to_string(n) +
+                  " " + statement + " statements so far, so indices must be 1.." + std::to_string(n) +
+                  " or -1..-" + std::to_string(n));
+    }
+    return static_cast<std::size_t>(i > 0 ? i - 1 : n + i);
+  }
+
+  void face(const std::vector<std::string_view>& words) {
+    if (objPositions_.empty()) {
+      where_.fail("face before any vertex: 'f' may only refer to 'v' lines that come before it");
+    }
+    if (words.size() - 1 < 3) {
+      where_.fail("face has " + std::to_string(words.size() - 1) + " vertices; a face needs at least 3");
+    }
+    if (!material_) where_.fail("face has no material; add 'usemtl <name>' before it");
+    std::vector<std::size_t> idx;
+    idx.reserve(words.size() - 1);
+    for (std::size_t k = 1; k < words.size(); ++k) {
+      std::string_view ref = words[k];
+      std::string_view parts[3];
+      int partCount = 0;
+      std::size_t start = 0;
+      bool tooMany = false;
+      for (std::size_t i = 0; i <= ref.size(); ++i) {
+        if (i == ref.size() || ref[i] == '/') {
+          if (partCount == 3) {
+            tooMany = true;
+            break;
+          }
+          parts[partCount++] = ref.substr(start, i - start);
+          start = i + 1;
+        }
+      }
+      // Allowed: v, v/vt, v//vn, v/vt/vn.
+      bool ok = !tooMany && !parts[0].empty() && (partCount != 2 || !parts[1].empty()) &&
+                (partCount != 3 || !parts[2].empty());
+      if (!ok) {
+        where_.fail("bad face vertex " + inQuotes(ref) + "; allowed forms are v, v/vt, v//vn and v/vt/vn");
+      }
+      idx.push_back(resolveIndex(parts[0], objPositions_.size(), "vertex", "v"));
+      if (partCount >= 2 && !parts[1].empty()) resolveIndex(parts[1], texCoordCount_, "texture coordinate", "vt");
+      if (partCount == 3) resolveIndex(parts[2], normalCount_, "normal", "vn");
+    }
+    polygon(idx);
+  }
+
+  void polygon(const std::vector<std::size_t>& idx) {
+    std::vector<Vec3> p;
+    p.reserve(idx.size());
+    for (std::size_t i : idx) p.push_back(objPositions_[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j)
+        if (p[i] == p[j]) {
+          degenerate_.add(where_);
+          return;
+        }
+    const double d = diameter(p);
+    const Vec3 newell = newellVector(p);
+    const double area = 0.5 * newell.norm();
+    if (!(area > kDegenerateArea * d * d)) {
+      degenerate_.add(where_);
+      return;
+    }
+    const Vec3 n = newell / newell.norm();
+    if (p.size() == 3) {
+      emit(idx, {0, 1, 2}, 3, n, area);
+      return;
+    }
+    Vec3 centroid = Vec3::Zero();
+    for (const Vec3& q : p) centroid += q;
+    centroid /= static_cast<double>(p.size());
+    double offPlane = 0;
+    for (const Vec3& q : p) offPlane = std::max(offPlane, std::fabs((q - centroid).dot(n)));
+    const bool planar = offPlane <= kPlanarityTolerance * d;
+
+    // Project onto the best-fit plane with a right-handed basis (u, v, n): the polygon is then
+    // counter-clockwise in 2D, so convex corners have positive turn.
+    Vec3 u = (std::fabs(n.x()) < 0.9 ? n.cross(Vec3::UnitX()) : n.cross(Vec3::UnitY())).normalized();
+    Vec3 v = n.cross(u);
+    std::vector<Vec2> q;
+    q.reserve(p.size());
+    for (const Vec3& x : p) q.emplace_back((x - centroid).dot(u), (x - centroid).dot(v));
+    const double areaEps = kDegenerateArea * d * d;
+    bool convex = true;
+    double turning = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      Vec2 e0 = q[(i + 1) % q.size()] - q[i], e1 = q[(i + 2) % q.size()] - q[(i + 1) % q.size()];
+      double c = cross2(e0, e1);
+      if (c <= areaEps) convex = false;
+      turning += std::atan2(c, e0.dot(e1));
+    }
+    // A star polygon turns every corner the same way but winds twice: not convex.
+    if (std::fabs(turning - 2 * std::numbers::pi) > 1e-6) convex = false;
+
+    if (planar && convex && p.size() == 4) {
+      emit(idx, {0, 1, 2, 3}, 4, n, area);
+      return;
+    }
+
+    std::vector<std::array<int, 3>> tris;
+    if (convex && p.size() == 4) {
+      // Non-planar but convex in projection: cut along the shorter diagonal (flatter triangles).
+      if ((p[0] - p[2]).squaredNorm() <= (p[1] - p[3]).squaredNorm()) tris = {{0, 1, 2}, {0, 2, 3}};
+      else tris = {{0, 1, 3}, {1, 2, 3}};
+    } else if (convex) {
+      for (int i = 1; i + 1 < static_cast<int>(p.size()); ++i) tris.push_back({0, i, i + 1});
+    } else {
+      tris = earClip(q, areaEps);
+      if (tris.empty()) {
+        untriangulated_.add(where_);
+        return;
+      }
+    }
+    split_.add(where_);
+    for (const auto& t : tris) {
+      Vec3 c = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+      double a = 0.5 * c.norm();
+      if (!(a > areaEps)) continue;  // a sliver from collinear corners carries no area
+      emit(idx, {t[0], t[1], t[2], 0}, 3, c / c.norm(), a);
+    }
+  }
+
+  // Adds one patch; corners are OBJ vertex ids picked from idx by `which`.
+  void emit(const std::vector<std::size_t>& idx, std::array<int, 4> which, int count, const Vec3& normal,
+            double area) {
+    Patch patch;
+    patch.cornerCount = static_cast<std::uint8_t>(count);
+    patch.material = *material_;
+    patch.normal = normal;
+    patch.area = area;
+    patch.sourceLine = static_cast<std::uint32_t>(where_.line);
+    for (int k = 0; k < count; ++k) patch.corners[k] = sceneIndex(idx[which[k]], *material_, normal);
+    patches_.push_back(patch);
+  }
+
+  // Shares a position only within one smooth surface of one material (see obj_reader.h).
+  std::uint32_t sceneIndex(std::size_t objVertex, std::uint32_t material, const Vec3& normal) {
+    auto& uses = cornerUses_[objVertex];
+    for (const CornerUse& use : uses) {
+      if (use.material == material && use.normal.dot(normal) > kSharingCosine) return use.index;
+    }
+    auto index = static_cast<std::uint32_t>(positions_.size());
+    positions_.push_back(objPositions_[objVertex]);
+    uses.push_back({material, normal, index});
+    return index;
+  }
+
+  void useMaterial(std::string_view nameView) {
+    std::string name(nameView);
+    if (name.empty()) where_.fail("usemtl needs a material name");
+    auto used = usedMaterial_.find(name);
+    if (used != usedMaterial_.end()) {
+      material_ = used->second;
+      return;
+    }
+    auto it = library_.find(name);
+    if (it == library_.end()) {
+      std::string known;
+      for (const auto& [k, entry] : library_) known += (known.empty() ? "" : ", ") + k;
+      where_.fail("unknown material " + inQuotes(name) + " in usemtl; " +
+                  (known.empty() ? std::string("no material library has been loaded (mtllib must come first)")
+                                 : "materials defined by earlier mtllib files: " + known));
+    }
+    auto index = static_cast<std::uint32_t>(materials_.size());
+    materials_.push_back(it->second.material);
+    usedMaterial_[name] = index;
+    material_ = index;
+  }
+
+  void loadLibrary(std::string_view name) {
+    std::string lib(name);
+    if (!loadedLibraries_.insert(lib).second) return;  // the same library named twice
+    std::filesystem::path shown = std::filesystem::path(objName_).parent_path() / lib;
+    std::unique_ptr<std::istream> in = openMtl_ ? openMtl_(lib) : nullptr;
+    if (!in || !*in) {
+      where_.fail("cannot open material library " + inQuotes(lib) + " (looked for " + shown.string() +
+                  "); mtllib names are relative to the OBJ file's folder");
+    }
+    parseMtl(*in, shown.string(), library_);
+  }
+
+  Scene finish() {
+    std::vector<std::string> warnings;
+    if (split_.count) {
+      warnings.push_back(std::to_string(split_.count) +
+                         " polygon(s) split into triangles (non-planar, non-convex or more than 4 sides), "
+                         "first at " + split_.first);
+    }
+    if (degenerate_.count) {
+      warnings.push_back(std::to_string(degenerate_.count) +
+                         " degenerate face(s) skipped (repeated vertices, collinear or zero area), first at " +
+                         degenerate_.first);
+    }
+    if (untriangulated_.count) {
+      warnings.push_back(std::to_string(untriangulated_.count) +
+                         " polygon(s) skipped because they could not be triangulated (self-intersecting?), "
+                         "first at " + untriangulated_.first);
+    }
+    if (!unknown_.empty()) {
+      std::string s = "ignored unsupported statements:";
+      bool firstItem = true;
+      for (const auto& [key, agg] : unknown_) {
+        s += (firstItem ? " " : ", ") + key + " x" + std::to_string(agg.count) + " (first at " + agg.first + ")";
+        firstItem = false;
+      }
+      warnings.push_back(s);
+    }
+    if (patches_.empty()) {
+      std::string why = degenerate_.count || untriangulated_.count ? " (every face was degenerate and skipped)" : "";
+      throw InputError(objName_, 0, "scene has no faces" + why + "; it needs 'f' statements with 3 or more vertices");
+    }
+    bool lit = std::any_of(patches_.begin(), patches_.end(),
+                           [&](const Patch& p) { return materials_[p.material].isEmitter(); });
+    if (!lit) {
+      throw InputError(objName_, 0,
+                       "scene has no emitter: no face uses a material with positive Ke (emitted radiance); "
+                       "add 'Ke r g b' to a material used by some faces");
+    }
+    Scene scene;
+    scene.name = std::filesystem::path(objName_).stem().string();
+    scene.positions = std::move(positions_);
+    scene.patches = std::move(patches_);
+    scene.materials = std::move(materials_);
+    scene.cameras = std::move(cameras_);
+    scene.warnings = std::move(warnings);
+    return scene;
+  }
+
+  std::string objName_;
+  const MtlOpener& openMtl_;
+  Where where_{};
+
+  std::vector<Vec3> objPositions_;
+  std::vector<std::vector<CornerUse>> cornerUses_;  // per OBJ vertex
+  std::size_t texCoordCount_ = 0, normalCount_ = 0;
+
+  std::map<std::string, MtlEntry> library_;
+  std::set<std::string> loadedLibraries_;
+  std::map<std::string, std::uint32_t> usedMaterial_;
+  std::optional<std::uint32_t> material_;
+
+  std::vector<Vec3> positions_;
+  std::vector<Patch> patches_;
+  std::vector<Material> materials_;
+  std::vector<Camera> cameras_;
+
+  Aggregate split_, degenerate_, untriangulated_;
+  std::map<std::string, Aggregate> unknown_;
+};
+
+}  // namespace
+
+Scene parseObj(std::istream& obj, const std::string& objName, const MtlOpener& openMtl) {
+  ObjParser parser(objName, openMtl);
+  return parser.parse(obj);
+}
+
+Scene readObj(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw InputError(path.string(), 0, "cannot open scene file: no such file");
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path.string(), 0, "cannot open scene file: not a regular file (a Wavefront .obj is expected)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, "cannot open scene file: it exists but cannot be read");
+  const std::filesystem::path folder = path.parent_path();
+  MtlOpener opener = [folder](const std::string& name) -> std::unique_ptr<std::istream> {
+    std::filesystem::path p = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;
+    std::error_code e;
+    if (!std::filesystem::is_regular_file(p, e)) return nullptr;
+    auto file = std::make_unique<std::ifstream>(p, std::ios::binary);
+    if (!*file) return nullptr;
+    return file;
+  };
+  return parseObj(in, path.string(), opener);
+}
+
+}  // namespace radmesh

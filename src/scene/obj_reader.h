@@ -1,0 +1,46 @@
+// Wavefront OBJ + MTL reader: turns polygons into planar patches, with file:line errors.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <istream>
+#include <memory>
+#include <string>
+
+#include "scene/scene.h"
+
+namespace radmesh {
+
+/// Opens a material library named by `mtllib`; returns nullptr when it cannot be opened.
+using MtlOpener = std::function<std::unique_ptr<std::istream>(const std::string& name)>;
+
+/// Supported OBJ: `v x y z` (optionally followed by an r g b vertex colour, ignored), `vt`, `vn`
+/// (checked and ignored), `f` with any number of corners in the forms v, v/vt, v//vn, v/vt/vn,
+/// positive or negative (relative) indices, `usemtl`, `mtllib` (one or more files), `o`, `g`,
+/// `s` (ignored), `#` comments, CRLF line endings. Other statements are ignored with one
+/// aggregated warning. A comment `# radmesh camera px py pz dx dy dz ux uy uz vfov_degrees`
+/// adds a Camera (direction and up normalised).
+///
+/// Supported MTL: `newmtl`, `Kd` (diffuse reflectance ρ, 1 or 3 numbers, each in [0, 1)),
+/// `Ke` (EMITTED RADIANCE Le, 1 or 3 numbers, each >= 0). Material::emission is the emitted
+/// radiosity E = π · Ke (a Lambertian emitter of radiance Le has exitance π·Le). A material
+/// without Kd has ρ = 0; without Ke it does not emit. Other MTL keys are ignored.
+/// Scene::materials holds only the materials that faces use, in order of first use.
+///
+/// Every kept polygon becomes one patch (a triangle, or a planar convex quad); a polygon that is
+/// non-planar (a corner further than 1e-4 × its diameter from the best-fit plane), non-convex
+/// or has more than 4 corners is split into triangles. Corners are shared between patches only
+/// when they come from the same OBJ vertex, have the same material and normals with
+/// dot > 0.999; otherwise the position is duplicated, so Scene::positions is not the OBJ `v`
+/// list. A scene without faces or without any face using an emitting material is an error.
+///
+/// Parses OBJ text. objName is used in error messages; mtllib names are resolved by openMtl.
+/// Throws InputError (file:line, what is wrong and what is allowed) on bad input; degenerate
+/// faces are skipped, non-planar or >4-sided polygons are split into triangles, each with one
+/// aggregated warning in Scene::warnings.
+Scene parseObj(std::istream& obj, const std::string& objName, const MtlOpener& openMtl);
+
+/// Reads an OBJ file from disk; material libraries are looked up next to it.
+Scene readObj(const std::filesystem::path& path);
+
+}  // namespace radmesh

@@ -1,0 +1,23 @@
+// Scene-wide quantities: total area and the strongest emitter's power (the scale for ε).
+#include "scene/scene.h"
+
+#include <algorithm>
+
+namespace radmesh {
+
+double Scene::totalArea() const {
+  double sum = 0;
+  for (const Patch& p : patches) sum += p.area;
+  return sum;
+}
+
+double Scene::strongestEmitterPower() const {
+  double best = 0;
+  for (const Patch& p : patches) {
+    const Material& m = materials[p.material];
+    if (m.isEmitter()) best = std::max(best, (m.emission * p.area).maxComponent());
+  }
+  return best;
+}
+
+}  // namespace radmesh

@@ -1,0 +1,63 @@
+// Scene: the input to radmesh — planar patches (triangles and quads), materials, a camera.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rgb.h"
+#include "core/vec.h"
+
+namespace radmesh {
+
+/// A diffuse material. Both values are per RGB channel.
+struct Material {
+  std::string name;
+  /// Diffuse reflectance ρ, each channel in [0, 1).  (MTL `Kd`.)
+  Rgb reflectance;
+  /// Emitted radiosity E = π · Le, where Le is the MTL `Ke` emitted radiance.
+  Rgb emission;
+  bool isEmitter() const { return emission.maxComponent() > 0; }
+};
+
+/// One input patch: a planar triangle or convex planar quad, corners counter-clockwise seen
+/// from the side the normal points to (the lit side). Corner indices point into
+/// Scene::positions; two patches share a vertex exactly when they share an index (the reader
+/// shares vertices only within one smooth surface of one material, never across a crease).
+struct Patch {
+  std::array<std::uint32_t, 4> corners{};
+  std::uint8_t cornerCount = 0;  ///< 3 or 4
+  std::uint32_t material = 0;    ///< index into Scene::materials
+  Vec3 normal = Vec3::Zero();    ///< unit normal (right-hand rule over the corners)
+  double area = 0;               ///< world units²
+  std::uint32_t sourceLine = 0;  ///< line of the `f` statement it came from (0 if generated)
+};
+
+/// Pinhole camera for renders.
+struct Camera {
+  Vec3 position = Vec3::Zero();
+  Vec3 direction = Vec3::UnitZ();  ///< unit view direction
+  Vec3 up = Vec3::UnitY();
+  double verticalFovDegrees = 40;
+};
+
+/// A whole scene, ready for meshing.
+struct Scene {
+  std::string name;                  ///< file stem or built-in name
+  std::vector<Vec3> positions;
+  std::vector<Patch> patches;
+  std::vector<Material> materials;
+  std::vector<Camera> cameras;       ///< from `# radmesh camera` lines; may be empty
+  std::vector<std::string> warnings; ///< aggregated reader warnings (one line each)
+
+  /// Sum of the patch areas, world units². Cost O(patches).
+  double totalArea() const;
+  /// Power (max RGB channel of E·A) of the strongest emitting patch: Φ_max for ε.
+  double strongestEmitterPower() const;
+  /// Corner position k of patch p.
+  const Vec3& corner(const Patch& p, int k) const { return positions[p.corners[k]]; }
+};
+
+}  // namespace radmesh

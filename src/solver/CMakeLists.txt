@@ -1,0 +1,2 @@
+radmesh_add_library(solver SOURCES hierarchical_mc.cpp
+  DEPS radmesh::mesh radmesh::visibility radmesh::oracle radmesh::formfactor TBB::tbb)

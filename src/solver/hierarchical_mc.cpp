@@ -1,0 +1,394 @@
+// Hierarchical Monte Carlo radiosity: rays are traced in parallel, then refined in rounds
+// (parallel descent, then the oracle evaluations and splits it asked for, in a fixed order),
+// so the result is the same for any number of threads.
+#include "solver/hierarchical_mc.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/random.h"
+#include "formfactor/formfactor.h"
+
+namespace radmesh {
+
+void validate(const SolverOptions& o) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (!(o.epsilon > 0) || !std::isfinite(o.epsilon))
+    fail("--eps must be a positive number (got " + std::to_string(o.epsilon) + "); try 5e-4");
+  if (o.kernelSamples < 2 || o.kernelSamples > 1024)
+    fail("--samples must be between 2 and 1024 (got " + std::to_string(o.kernelSamples) + ")");
+  if (o.rays < 1 || o.rays > 10'000'000'000ull)
+    fail("--rays must be between 1 and 1e10 (got " + std::to_string(o.rays) + ")");
+  if (o.iterations < 1 || o.iterations > 1000)
+    fail("--iterations must be between 1 and 1000 (got " + std::to_string(o.iterations) + ")");
+  if (o.averagingIterations < 0 || o.averagingIterations > 1000)
+    fail("--average must be between 0 and 1000 (got " + std::to_string(o.averagingIterations) + ")");
+  // A minimum area bounds the element count: at most 1/minArea leaves (each ≥ minArea of the
+  // total), so 1e-8 means at most 1e8 leaves (≈ 20 GB): refuse anything smaller.
+  if (!(o.minArea >= 1e-8) || !(o.minArea <= 1))
+    fail("--min-area must be between 1e-8 and 1 (relative to the total scene area; got " + std::to_string(o.minArea) + ")");
+  if (o.maxDepth < 0 || o.maxDepth > 24)
+    fail("--max-depth must be between 0 and 24 (got " + std::to_string(o.maxDepth) + ")");
+  if (o.threads < 0 || o.threads > 1024) fail("--threads must be between 0 (all cores) and 1024");
+  if (!(o.unshotFraction > 0 && o.unshotFraction < 1)) fail("unshot fraction must be in (0, 1)");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Orthonormal basis around a unit normal (Duff et al. 2017, branchless).
+void basisAround(const Vec3& n, Vec3& t, Vec3& b) {
+  const double sign = std::copysign(1.0, n.z());
+  const double a = -1.0 / (sign + n.z());
+  const double c = n.x() * n.y() * a;
+  t = Vec3(1.0 + sign * n.x() * n.x() * a, sign * c, -sign * n.x());
+  b = Vec3(c, sign + n.y() * n.y() * a, -n.y());
+}
+
+/// One radiosity ray on its way down the two hierarchies.
+struct RayState {
+  ElementId receiver = kNoElement;  ///< current receiver element (kNoElement: ray lost)
+  ElementId source = kNoElement;    ///< current source element
+  Vec3 origin, hit;                 ///< ray ends, on the source and on the receiver
+  Rgb power;                        ///< the power the ray carries
+  enum : std::uint8_t { Lost, Descending, NeedsOracle, NeedsSplit, Accepted } state = Lost;
+  ElementId splitRequest = kNoElement;
+};
+
+std::uint64_t pairKey(ElementId receiver, ElementId source) {
+  return (static_cast<std::uint64_t>(receiver) << 32) | source;
+}
+
+class Solver {
+ public:
+  Solver(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
+      : mesh_(mesh), visibility_(visibility), options_(options),
+        arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic) {
+    const Scene& scene = mesh.scene();
+    minArea_ = options.minArea * scene.totalArea();
+    stats_.threshold = options.epsilon * scene.strongestEmitterPower();
+    std::visit([&](const auto& o) { needsKernel_ = o.needsKernelSamples; }, options.oracle);
+    const std::size_t n = mesh.elementCount();
+    radiosity_.resize(n);
+    shooting_.resize(n);
+    received_.resize(n);
+    for (ElementId e = 0; e < n; ++e) radiosity_[e] = mesh.material(e).emission;
+    for (ElementId e = 0; e < n; ++e) stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
+  }
+
+  Solution run(const ProgressCallback& progress) {
+    const auto start = Clock::now();
+    arena_.execute([&] { runIterations(progress); });
+    stats_.secondsTotal = secondsSince(start);
+    stats_.leaves = mesh_.leafCount();
+    mesh_.storeRadiosity(radiosity_);
+    return {std::move(radiosity_), stats_};
+  }
+
+ private:
+  void runIterations(const ProgressCallback& progress) {
+    // Incremental phase: shoot the unshot radiosity until little is left.
+    std::vector<Rgb> unshot = radiosity_;
+    const int planned = options_.iterations + options_.averagingIterations;
+    for (int it = 0; it < options_.iterations; ++it) {
+      const double unshotPower = power(unshot);
+      if (unshotPower <= options_.unshotFraction * stats_.emittedPower || unshotPower <= 0) break;
+      const auto rays = static_cast<std::uint64_t>(std::ceil(static_cast<double>(options_.rays) * unshotPower / stats_.emittedPower));
+      shooting_ = unshot;
+      shoot(std::max<std::uint64_t>(rays, 1));
+      // ΔB = ρ · H on the leaves; B += ΔB; the next iteration shoots ΔB.
+      std::vector<Rgb> gathered = pushReceived();
+      unshot.assign(mesh_.elementCount(), Rgb{});
+      for (ElementId e = 0; e < mesh_.elementCount(); ++e) {
+        if (!mesh_.isLeaf(e)) continue;
+        unshot[e] = mesh_.material(e).reflectance * gathered[e];
+        radiosity_[e] += unshot[e];
+      }
+      pull(radiosity_);
+      pull(unshot);
+      ++stats_.iterations;
+      if (progress) progress(stats_.iterations, planned, mesh_.leafCount());
+    }
+    stats_.unshotPowerLeft = power(unshot);
+
+    // Averaging phase: regular Jacobi steps B' = E + ρ·T(B) from the running average,
+    // averaged in; each is an independent estimate, so the noise falls as 1/sqrt(count).
+    int estimates = 1;
+    for (int it = 0; it < options_.averagingIterations; ++it) {
+      shooting_ = radiosity_;
+      shoot(options_.rays);
+      std::vector<Rgb> gathered = pushReceived();
+      ++estimates;
+      for (ElementId e = 0; e < mesh_.elementCount(); ++e) {
+        if (!mesh_.isLeaf(e)) continue;
+        const Rgb estimate = mesh_.material(e).emission + mesh_.material(e).reflectance * gathered[e];
+        radiosity_[e] += (estimate - radiosity_[e]) * (1.0 / estimates);
+      }
+      pull(radiosity_);
+      ++stats_.iterations;
+      if (progress) progress(stats_.iterations, planned, mesh_.leafCount());
+    }
+  }
+
+  double power(const std::vector<Rgb>& b) const {
+    double sum = 0;
+    for (ElementId e = 0; e < mesh_.elementCount(); ++e)
+      if (mesh_.isLeaf(e)) sum += (b[e] * mesh_.area(e)).maxComponent();
+    return sum;
+  }
+
+  /// Irradiance H per leaf: the sum of what was deposited on it and on all its ancestors.
+  /// Parents have smaller ids than their children, so one pass in id order pushes down.
+  std::vector<Rgb> pushReceived() {
+    std::vector<Rgb> pushed(mesh_.elementCount());
+    for (ElementId e = 0; e < mesh_.elementCount(); ++e) {
+      const ElementId p = mesh_.parent(e);
+      pushed[e] = received_[e] + (p == kNoElement ? Rgb{} : pushed[p]);
+    }
+    std::fill(received_.begin(), received_.end(), Rgb{});
+    return pushed;
+  }
+
+  /// Interior values become area-weighted averages of their children (reverse id order).
+  void pull(std::vector<Rgb>& b) const {
+    for (ElementId e = static_cast<ElementId>(mesh_.elementCount()); e-- > 0;) {
+      if (mesh_.isLeaf(e)) continue;
+      Rgb sum;
+      const ElementId c = mesh_.firstChild(e);
+      for (int k = 0; k < 4; ++k) sum += b[c + k] * mesh_.area(c + k);
+      b[e] = sum * (1.0 / mesh_.area(e));
+    }
+  }
+
+  /// Shoots `rays` rays from the leaves in proportion to their shooting power A·B (max
+  /// channel), stratified over the cumulative distribution; deposits on accepted receivers.
+  void shoot(std::uint64_t rays) {
+    const std::vector<ElementId> leaves = mesh_.leaves();
+    std::vector<double> cdf(leaves.size() + 1, 0.0);
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+      cdf[i + 1] = cdf[i] + (shooting_[leaves[i]] * mesh_.area(leaves[i])).maxComponent();
+    const double total = cdf.back();
+    if (!(total > 0)) return;
+    cache_.clear();
+    ++iterationSalt_;
+    constexpr std::uint64_t kBatch = 1 << 16;
+    std::vector<RayState> batch;
+    for (std::uint64_t first = 0; first < rays; first += kBatch) {
+      const std::uint64_t count = std::min(kBatch, rays - first);
+      batch.assign(count, RayState{});
+      auto t0 = Clock::now();
+      tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, count, 256), [&](const auto& range) {
+        for (std::uint64_t k = range.begin(); k != range.end(); ++k)
+          traceRay(first + k, rays, leaves, cdf, batch[k]);
+      });
+      stats_.secondsTrace += secondsSince(t0);
+      stats_.radiosityRays += count;
+      refineBatch(batch);
+      t0 = Clock::now();
+      for (const RayState& ray : batch)
+        if (ray.state == RayState::Accepted) received_[ray.receiver] += ray.power * (1.0 / mesh_.area(ray.receiver));
+      stats_.secondsRefine += secondsSince(t0);
+    }
+  }
+
+  void traceRay(std::uint64_t index, std::uint64_t rays, const std::vector<ElementId>& leaves,
+                const std::vector<double>& cdf, RayState& ray) const {
+    RandomStream rng(options_.seed, iterationSalt_, index);
+    // Stratified choice of the source leaf: ray `index` samples the index-th slice of the CDF.
+    const double total = cdf.back();
+    const double target = (static_cast<double>(index) + rng.uniform()) / static_cast<double>(rays) * total;
+    const std::size_t i = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(cdf.begin() + 1, cdf.end(), target) - cdf.begin() - 1), leaves.size() - 1);
+    const ElementId leaf = leaves[i];
+    const double weight = cdf[i + 1] - cdf[i];
+    if (!(weight > 0)) return;
+    const Vec3 origin = mesh_.samplePoint(leaf, rng.uniform(), rng.uniform());
+    const Vec3& n = mesh_.normal(leaf);
+    Vec3 t, b;
+    basisAround(n, t, b);
+    const double u1 = rng.uniform(), phi = 2.0 * std::numbers::pi * rng.uniform();
+    const double sinTheta = std::sqrt(u1), cosTheta = std::sqrt(1.0 - u1);
+    const Vec3 direction = (t * (sinTheta * std::cos(phi)) + b * (sinTheta * std::sin(phi)) + n * cosTheta).normalized();
+    const SurfaceHit hit = visibility_.closestHit(origin, n, direction);
+    if (!hit.valid() || !hit.frontFacing) return;  // escaped or hit a back side: absorbed
+    // Power of the leaf A·B divided by its probability weight/total and the ray count.
+    ray.power = shooting_[leaf] * (mesh_.area(leaf) * total / (weight * static_cast<double>(rays)));
+    ray.origin = origin;
+    ray.hit = hit.point;
+    ray.receiver = mesh_.topElement(hit.patch);
+    ray.source = mesh_.topElement(mesh_.patch(leaf));
+    ray.state = RayState::Descending;
+  }
+
+  bool splittable(ElementId e) const {
+    return mesh_.depth(e) < options_.maxDepth && mesh_.area(e) * 0.25 >= minArea_;
+  }
+
+  /// Error of the interaction, for oracles that need no kernel samples (inline, cheap).
+  Refinement decideWithoutSamples(ElementId receiver, ElementId source) const {
+    const OracleQuery q = baseQuery(receiver, source);
+    const double error = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
+    return decideRefinement(error, stats_.threshold, q.receiverArea, q.sourceArea,
+                            {splittable(receiver), splittable(source)});
+  }
+
+  OracleQuery baseQuery(ElementId receiver, ElementId source) const {
+    OracleQuery q;
+    q.receiverArea = mesh_.area(receiver);
+    q.sourceArea = mesh_.area(source);
+    q.receiverReflectance = mesh_.material(receiver).reflectance.maxComponent();
+    q.sourceRadiosity = shooting_[source].maxComponent();
+    if (!needsKernel_)
+      q.unoccludedFormFactor = discFormFactorEstimate(mesh_.centroid(receiver), mesh_.normal(receiver), mesh_.centroid(source),
+                                                      mesh_.normal(source), q.sourceArea);
+    return q;
+  }
+
+  /// Oracle evaluation with N kernel samples: stratified point pairs, one shadow ray each.
+  Refinement decideWithSamples(ElementId receiver, ElementId source, std::vector<Segment>& segments,
+                               std::vector<std::uint8_t>& visible, std::vector<double>& kernel) const {
+    const int n = options_.kernelSamples;
+    RandomStream rng(options_.seed ^ 0x6F7261636C65ull, iterationSalt_, pairKey(receiver, source));
+    segments.resize(n);
+    visible.resize(n);
+    kernel.resize(n);
+    const Vec3& nr = mesh_.normal(receiver);
+    const Vec3& ns = mesh_.normal(source);
+    for (int k = 0; k < n; ++k) {
+      // Stratify the first coordinate on both sides; pair the strata in reverse order.
+      const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
+      const Vec3 y = mesh_.samplePoint(source, (n - 1 - k + rng.uniform()) / n, rng.uniform());
+      segments[k] = {x, nr, y, ns};
+    }
+    visibility_.visible(segments, visible);
+    for (int k = 0; k < n; ++k)
+      kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
+    OracleQuery q = baseQuery(receiver, source);
+    q.kernel = kernel;
+    const double error = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
+    return decideRefinement(error, stats_.threshold, q.receiverArea, q.sourceArea,
+                            {splittable(receiver), splittable(source)});
+  }
+
+  /// Moves a ray down both hierarchies as far as known decisions and existing children allow.
+  void advance(RayState& ray) const {
+    for (;;) {
+      Refinement decision;
+      if (needsKernel_) {
+        const auto it = cache_.find(pairKey(ray.receiver, ray.source));
+        if (it == cache_.end()) {
+          ray.state = RayState::NeedsOracle;
+          return;
+        }
+        decision = it->second;
+      } else {
+        decision = decideWithoutSamples(ray.receiver, ray.source);
+      }
+      if (decision == Refinement::Accept) {
+        ray.state = RayState::Accepted;
+        return;
+      }
+      ElementId& side = decision == Refinement::SplitReceiver ? ray.receiver : ray.source;
+      const Vec3& point = decision == Refinement::SplitReceiver ? ray.hit : ray.origin;
+      if (mesh_.isLeaf(side)) {
+        ray.state = RayState::NeedsSplit;
+        ray.splitRequest = side;
+        return;
+      }
+      side = mesh_.childContaining(side, point);
+    }
+  }
+
+  /// Rounds of: parallel descent; oracle evaluations asked for (parallel, unique, sorted);
+  /// splits asked for (serial, in id order). Every round's outcome is independent of threads.
+  void refineBatch(std::vector<RayState>& batch) {
+    std::vector<std::uint64_t> pairs;
+    std::vector<ElementId> splits;
+    std::vector<Refinement> decisions;
+    for (;;) {
+      auto t0 = Clock::now();
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 256), [&](const auto& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+          RayState& ray = batch[k];
+          if (ray.state == RayState::Descending || ray.state == RayState::NeedsOracle || ray.state == RayState::NeedsSplit) advance(ray);
+        }
+      });
+      pairs.clear();
+      splits.clear();
+      for (const RayState& ray : batch) {
+        if (ray.state == RayState::NeedsOracle) pairs.push_back(pairKey(ray.receiver, ray.source));
+        if (ray.state == RayState::NeedsSplit) splits.push_back(ray.splitRequest);
+      }
+      stats_.secondsRefine += secondsSince(t0);
+      if (pairs.empty() && splits.empty()) return;
+
+      t0 = Clock::now();
+      std::sort(pairs.begin(), pairs.end());
+      pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+      decisions.resize(pairs.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 16), [&](const auto& range) {
+        std::vector<Segment> segments;
+        std::vector<std::uint8_t> visible;
+        std::vector<double> kernel;
+        for (std::size_t k = range.begin(); k != range.end(); ++k)
+          decisions[k] = decideWithSamples(static_cast<ElementId>(pairs[k] >> 32), static_cast<ElementId>(pairs[k] & 0xFFFFFFFFu),
+                                           segments, visible, kernel);
+      });
+      for (std::size_t k = 0; k < pairs.size(); ++k) cache_.emplace(pairs[k], decisions[k]);
+      stats_.oracleEvaluations += pairs.size();
+      stats_.oracleShadowRays += pairs.size() * static_cast<std::uint64_t>(options_.kernelSamples);
+      stats_.secondsOracle += secondsSince(t0);
+
+      t0 = Clock::now();
+      std::sort(splits.begin(), splits.end());
+      splits.erase(std::unique(splits.begin(), splits.end()), splits.end());
+      for (ElementId e : splits) {
+        const ElementId first = mesh_.split(e);
+        for (int k = 0; k < 4; ++k) {
+          // Children start with their parent's values: the push-down of a uniform element.
+          radiosity_.push_back(radiosity_[e]);
+          shooting_.push_back(shooting_[e]);
+          received_.push_back(Rgb{});
+        }
+        (void)first;
+        ++stats_.splits;
+      }
+      stats_.secondsRefine += secondsSince(t0);
+    }
+  }
+
+  RadiosityMesh& mesh_;
+  const Visibility& visibility_;
+  const SolverOptions& options_;
+  tbb::task_arena arena_;
+  double minArea_ = 0;
+  bool needsKernel_ = false;
+  std::uint64_t iterationSalt_ = 0;
+  SolverStats stats_;
+  std::vector<Rgb> radiosity_;  ///< B per element (leaves authoritative, interiors pulled)
+  std::vector<Rgb> shooting_;   ///< radiosity propagated in the current iteration
+  std::vector<Rgb> received_;   ///< irradiance deposited per element in this iteration
+  std::unordered_map<std::uint64_t, Refinement> cache_;  ///< oracle decisions this iteration
+};
+
+}  // namespace
+
+Solution solveHierarchicalMonteCarlo(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
+                                     const ProgressCallback& progress) {
+  validate(options);
+  Solver solver(mesh, visibility, options);
+  return solver.run(progress);
+}
+
+}  // namespace radmesh

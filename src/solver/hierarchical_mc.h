@@ -1,0 +1,80 @@
+// Hierarchical Monte Carlo radiosity (Bekaert et al. 1998): stochastic Jacobi shooting with
+// per-ray hierarchical refinement driven by a pluggable oracle, and push-pull.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/rgb.h"
+#include "mesh/radiosity_mesh.h"
+#include "oracle/oracle.h"
+#include "visibility/visibility.h"
+
+namespace radmesh {
+
+/// Settings of one solve. Defaults are the command line's defaults.
+struct SolverOptions {
+  Oracle oracle = MiOracle{};
+  /// ε: refine when an interaction's error exceeds ε · Φ_max (Φ_max: power of the strongest
+  /// emitting input patch, max RGB channel). Dimensionless. RenderPark's default is 5e-4.
+  double epsilon = 5e-4;
+  /// N: kernel samples (one shadow ray each) per oracle evaluation (smooth and mi).
+  int kernelSamples = 10;
+  /// Radiosity rays of the first iteration (shooting the emitted power). Each later
+  /// incremental iteration shoots rays in proportion to the unshot power that remains.
+  std::uint64_t rays = 200000;
+  /// Maximum incremental (unshot-power) iterations; they stop earlier once the unshot power
+  /// is below unshotFraction of the emitted power.
+  int iterations = 30;
+  double unshotFraction = 1e-3;
+  /// Regular Jacobi iterations after the incremental phase: each re-propagates the total
+  /// radiosity with `rays` rays; their results are averaged in, which lowers the noise.
+  int averagingIterations = 2;
+  /// Minimum element area relative to the total scene area: an element is split only if its
+  /// children are at least this large.
+  double minArea = 1e-5;
+  /// Maximum depth of the quadtree below an input patch.
+  int maxDepth = 12;
+  std::uint64_t seed = 1;
+  /// Worker threads (0: all cores). Results do not depend on it.
+  int threads = 0;
+};
+
+/// Counters and timings of a solve, for the summary and the JSON report.
+struct SolverStats {
+  std::uint64_t radiosityRays = 0;
+  std::uint64_t oracleEvaluations = 0;
+  std::uint64_t oracleShadowRays = 0;
+  std::uint64_t splits = 0;
+  std::uint64_t leaves = 0;
+  int iterations = 0;
+  double threshold = 0;       ///< ε · Φ_max, a power
+  double secondsTrace = 0;    ///< radiosity rays (Embree closest hits)
+  double secondsOracle = 0;   ///< oracle evaluations (kernel samples, shadow rays)
+  double secondsRefine = 0;   ///< descent, splits, deposits, push-pull
+  double secondsTotal = 0;
+  double emittedPower = 0;    ///< Σ A·E (max channel)
+  double unshotPowerLeft = 0; ///< unshot power left at the end of the incremental phase
+};
+
+/// Progress report: (iteration done, iterations planned at most, leaves so far).
+using ProgressCallback = std::function<void(int iteration, int maxIterations, std::size_t leaves)>;
+
+/// The solution: per-element radiosity B (linear, all levels, leaves are what is displayed).
+struct Solution {
+  std::vector<Rgb> radiosity;
+  SolverStats stats;
+};
+
+/// Solves the radiosity of mesh's scene, refining mesh in place. Deterministic: the same
+/// options (seed included) give the same mesh and radiosity for any thread count.
+/// Throws std::invalid_argument for settings out of range.
+Solution solveHierarchicalMonteCarlo(RadiosityMesh& mesh, const Visibility& visibility,
+                                     const SolverOptions& options, const ProgressCallback& progress = {});
+
+/// Checks options and throws std::invalid_argument with a message naming the bad setting.
+void validate(const SolverOptions& options);
+
+}  // namespace radmesh

@@ -1,0 +1,15 @@
+// Subcommand registration for the radmesh command line (one file per subcommand).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace radmesh::cli {
+
+/// A registered subcommand: run() returns the process exit code (0 ok, 1 input/runtime error).
+using CommandRunner = std::function<int()>;
+
+/// Adds `refine` to app; the returned runner executes it after parsing.
+CommandRunner addRefineCommand(CLI::App& app);
+
+}  // namespace radmesh::cli
