@@ -55,7 +55,7 @@ double SmoothOracle::error(const OracleQuery& q) const {
   // shortcut keeps it exactly 0 despite the rounding of the mean.
   if (g.max == g.min) return 0;
   const double spread = std::max(g.max - g.mean, g.mean - g.min);
-  return q.receiverArea * q.receiverReflectance * spread * q.sourceArea * q.sourceRadiosity;
+  return q.receiverReflectance * spread * q.sourceArea * q.sourceRadiosity;
 }
 
 double MiOracle::error(const OracleQuery& q) const {

@@ -21,14 +21,19 @@ struct OracleQuery {
 /// Power-based oracle (paper eq. 1): e = ρ_i · A_i · F̃_ij · B_j. Needs no kernel samples.
 struct PowerOracle {
   static constexpr bool needsKernelSamples = false;
+  static constexpr bool errorIsRadiosity = false;  ///< a power, compared with ε · Φ_max
   static constexpr std::string_view name = "power";
   double error(const OracleQuery& q) const;
 };
 
-/// Classic kernel-smoothness oracle (paper eq. 2), as a power:
-///   e = A_i · ρ_i · max(Gmax − Ḡ, Ḡ − Gmin) · A_j · B_j.
+/// Classic kernel-smoothness oracle (paper eq. 2), a RADIOSITY error as in the paper:
+///   e = ρ_i · max(Gmax − Ḡ, Ḡ − Gmin) · A_j · B_j.
+/// The solver compares it with ε · E_max (the strongest emitter's radiosity), not with a
+/// power. Along a shared edge G ∝ 1/s² and A_j ∝ s², so e does not shrink as elements shrink:
+/// the over-refinement the paper's MI oracle (which carries A_i) avoids.
 struct SmoothOracle {
   static constexpr bool needsKernelSamples = true;
+  static constexpr bool errorIsRadiosity = true;
   static constexpr std::string_view name = "smooth";
   double error(const OracleQuery& q) const;
 };
@@ -37,6 +42,7 @@ struct SmoothOracle {
 ///   e = A_i · ρ_i · A_j · B_j · [ (1/N) Σ G_k log2 G_k − Ḡ log2 Ḡ ],  0·log 0 = 0.
 struct MiOracle {
   static constexpr bool needsKernelSamples = true;
+  static constexpr bool errorIsRadiosity = false;  ///< a power, compared with ε · Φ_max
   static constexpr std::string_view name = "mi";
   double error(const OracleQuery& q) const;
 };
@@ -48,7 +54,9 @@ struct MiOracle {
 using Oracle = std::variant<PowerOracle, SmoothOracle, MiOracle>;
 
 /// Parses "power" | "smooth" | "mi"; throws std::invalid_argument otherwise.
+/// The message names the rejected value and lists the allowed names. Case-sensitive.
 Oracle oracleFromName(std::string_view name);
+/// The name oracleFromName accepts for this oracle ("power", "smooth" or "mi").
 std::string_view oracleName(const Oracle& oracle);
 
 /// Jensen gap of t·log2 t over the samples: (1/N) Σ G_k log2 G_k − Ḡ log2 Ḡ  (≥ 0).
@@ -66,7 +74,8 @@ struct SplitLimits {
 };
 
 /// Decision rule: refine when error > threshold (ε · Φ_max); then split the larger element
-/// (by area) if it may be split, else the other one, else accept.
+/// (by area) if it may be split, else the other one, else accept. Equal areas count the
+/// receiver as the larger; a NaN error is accepted (never refines forever).
 Refinement decideRefinement(double error, double threshold, double receiverArea,
                             double sourceArea, const SplitLimits& limits);
 

@@ -372,6 +372,10 @@ class ObjParser {
                   "counting back from the last " + statement + ")");
     }
     long long n = static_cast<long long>(count);
+    if (n == 0) {
+      where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: there are no " +
+                  statement + " statements before this face");
+    }
     if (i > n || i < -n) {
       where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: " + std::to_string(n) +
                   " " + statement + " statements so far, so indices must be 1.." + std::to_string(n) +

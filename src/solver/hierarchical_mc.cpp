@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unordered_map>
 
 #include <tbb/blocked_range.h>
@@ -56,6 +57,13 @@ void basisAround(const Vec3& n, Vec3& t, Vec3& b) {
   b = Vec3(c, sign + n.y() * n.y() * a, -n.y());
 }
 
+/// Threads actually used: the request, bounded by the cores (more would only add overhead;
+/// the result is the same either way). 0 means all cores.
+int workerThreads(int requested) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return requested <= 0 ? cores : std::min(requested, cores);
+}
+
 /// One radiosity ray on its way down the two hierarchies.
 struct RayState {
   ElementId receiver = kNoElement;  ///< current receiver element (kNoElement: ray lost)
@@ -66,6 +74,19 @@ struct RayState {
   ElementId splitRequest = kNoElement;
 };
 
+/// Max-channel emitted radiosity of the patch with the largest emitted power.
+double strongestEmitterRadiosity(const Scene& scene) {
+  double bestPower = 0, radiosity = 0;
+  for (const Patch& p : scene.patches) {
+    const Rgb& e = scene.materials[p.material].emission;
+    if ((e * p.area).maxComponent() > bestPower) {
+      bestPower = (e * p.area).maxComponent();
+      radiosity = e.maxComponent();
+    }
+  }
+  return radiosity;
+}
+
 std::uint64_t pairKey(ElementId receiver, ElementId source) {
   return (static_cast<std::uint64_t>(receiver) << 32) | source;
 }
@@ -74,11 +95,15 @@ class Solver {
  public:
   Solver(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
       : mesh_(mesh), visibility_(visibility), options_(options),
-        arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic) {
+        arena_(workerThreads(options.threads)) {
     const Scene& scene = mesh.scene();
     minArea_ = options.minArea * scene.totalArea();
-    stats_.threshold = options.epsilon * scene.strongestEmitterPower();
-    std::visit([&](const auto& o) { needsKernel_ = o.needsKernelSamples; }, options.oracle);
+    // Powers (power, mi) are compared with ε·Φ_max; the classic oracle's radiosity error with
+    // ε·E_max, the radiosity of that same strongest emitter.
+    bool errorIsRadiosity = false;
+    std::visit([&](const auto& o) { needsKernel_ = o.needsKernelSamples; errorIsRadiosity = o.errorIsRadiosity; }, options.oracle);
+    stats_.threads = workerThreads(options.threads);
+    stats_.threshold = options.epsilon * (errorIsRadiosity ? strongestEmitterRadiosity(scene) : scene.strongestEmitterPower());
     const std::size_t n = mesh.elementCount();
     radiosity_.resize(n);
     shooting_.resize(n);

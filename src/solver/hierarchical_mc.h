@@ -38,7 +38,8 @@ struct SolverOptions {
   /// Maximum depth of the quadtree below an input patch.
   int maxDepth = 12;
   std::uint64_t seed = 1;
-  /// Worker threads (0: all cores). Results do not depend on it.
+  /// Worker threads (0: all cores; more than the cores are bounded to the cores).
+  /// Results do not depend on it.
   int threads = 0;
 };
 
@@ -50,7 +51,8 @@ struct SolverStats {
   std::uint64_t splits = 0;
   std::uint64_t leaves = 0;
   int iterations = 0;
-  double threshold = 0;       ///< ε · Φ_max, a power
+  double threshold = 0;       ///< ε · Φ_max (a power), or ε · E_max for the radiosity-valued smooth oracle
+  int threads = 0;            ///< worker threads used
   double secondsTrace = 0;    ///< radiosity rays (Embree closest hits)
   double secondsOracle = 0;   ///< oracle evaluations (kernel samples, shadow rays)
   double secondsRefine = 0;   ///< descent, splits, deposits, push-pull

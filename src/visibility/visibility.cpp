@@ -31,6 +31,9 @@ namespace {
 constexpr double kRelativeEpsilon = 1e-5;
 constexpr double kFloatUlpsOfMagnitude = 256.0 * 0x1.0p-24;
 
+// Unit-direction cosines this close to 0 are tangent (double rounding is ~1e-16).
+constexpr double kTangent = 1e-9;
+
 constexpr unsigned kAllRays = 0xFFFFFFFFu;  // ray mask: our geometry uses the default mask
 
 }  // namespace
@@ -113,7 +116,9 @@ Visibility::Visibility(const Scene& scene) : impl_(std::make_unique<Impl>()) {
 
   im.scene = rtcNewScene(im.device);
   im.check("rtcNewScene");
-  // ROBUST: no traversal shortcuts that let rays slip between neighbouring triangles.
+  // ROBUST: no traversal shortcuts that let rays slip between neighbouring triangles. It costs
+  // ~25% of shadow-ray throughput, but without it the shared-edge and closed-cube tests leak
+  // (tens of rays per 4000 aimed at edges and corners).
   rtcSetSceneFlags(im.scene, RTC_SCENE_FLAG_ROBUST);
   // Built once, queried by millions of rays: the slower SAH + spatial-split build pays off.
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
@@ -186,8 +191,11 @@ std::size_t Visibility::triangleCount() const { return impl_->patchOfTriangle.si
 SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal,
                                   const Vec3& direction) const {
   // Lift the origin to the side of its surface the ray leaves into, so that even a grazing ray
-  // runs at height ε above its own patch and cannot hit it.
-  const double side = direction.dot(originNormal) >= 0 ? 1.0 : -1.0;
+  // runs at height ε above its own patch and cannot hit it. A direction within kTangent of the
+  // plane (rounding of a direction meant to be tangent, e.g. toward a point on the same
+  // patch) counts as leaving into the lit side; lifted there, it needs eps/kTangent = 1e4
+  // scene diagonals to sink back to its plane, so it cannot re-hit its own patch either.
+  const double side = direction.dot(originNormal) >= -kTangent ? 1.0 : -1.0;
   const Vec3 start = origin + (side * epsilon_) * originNormal;
 
   RTCRayHit rh;

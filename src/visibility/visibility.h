@@ -40,7 +40,9 @@ class Visibility {
   Visibility& operator=(const Visibility&) = delete;
 
   /// Closest hit from origin (on the surface with unit normal originNormal) along unit
-  /// direction. Thread-safe.
+  /// direction. The origin is lifted by epsilon() to the side the ray leaves into; a direction
+  /// within 1e-9 of tangent counts as leaving into the lit side. distance is |point − origin|.
+  /// Thread-safe.
   SurfaceHit closestHit(const Vec3& origin, const Vec3& originNormal, const Vec3& direction) const;
 
   /// Visibility of each segment: out[k] = 1 when nothing blocks segments[k], else 0.

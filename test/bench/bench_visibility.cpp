@@ -102,8 +102,8 @@ struct Workload {
     for (std::size_t i = 0; i < kSegments; ++i) {
       const Segment& s = segments[i];
       const Vec3 d = s.to - s.from;
-      const Vec3 from = s.from + (d.dot(s.fromNormal) >= 0 ? eps : -eps) * s.fromNormal;
-      const Vec3 to = s.to + (d.dot(s.toNormal) <= 0 ? eps : -eps) * s.toNormal;
+      const Vec3 from = s.from + (d.dot(s.fromNormal) >= -eps ? eps : -eps) * s.fromNormal;
+      const Vec3 to = s.to + (d.dot(s.toNormal) <= eps ? eps : -eps) * s.toNormal;
       const double length = (to - from).norm();
       const Vec3 dir = (to - from) / length;
       RTCRay r{};

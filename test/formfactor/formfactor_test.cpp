@@ -265,15 +265,15 @@ TEST(PointToPolygon, AreaIntegralReproducesParallelClosedForm) {
 TEST(PointToPolygon, AreaIntegralReproducesPerpendicularClosedForm) {
   // Receiver w×l in the plane y = 0 facing +y (x from 0 to l, z from 0 to w), source h×l on
   // the floor z = 0 facing +z, sharing the edge along x. F(x → j) is bounded (→ ½ at the
-  // shared edge) but its derivative is logarithmically singular there, so the midpoint rule
-  // converges more slowly than h²; we only require the fine result to be within the
-  // coarse-to-fine difference (the error decreases monotonically with m here).
+  // shared edge) with a derivative that is only logarithmically singular there; that touches
+  // one row of cells, so the midpoint rule keeps its h² order and the same Richardson
+  // estimate of the fine error, with 1.5× slack, bounds it.
   const double w = 1, h = 2, l = 1;
   const std::vector<Vec3> floor = {{0, 0, 0}, {l, 0, 0}, {l, h, 0}, {0, h, 0}};
   const double exact = perpendicularRectanglesFormFactor(w, h, l);
   const double f32 = areaIntegral(w, l, {0, 1, 0}, floor, 32, true);
   const double f64 = areaIntegral(w, l, {0, 1, 0}, floor, 64, true);
-  EXPECT_NEAR(f64, exact, std::abs(f32 - f64) + 1e-12);
+  EXPECT_NEAR(f64, exact, 1.5 * std::abs(f32 - f64) / 3 + 1e-12);
   EXPECT_LT(std::abs(f64 - exact), std::abs(f32 - exact));
 }
 

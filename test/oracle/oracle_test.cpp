@@ -244,15 +244,16 @@ TEST(JensenGap, SmallSampleBiasMatchesTheory) {
 // ---------------------------------------------------------------------------- smooth, power
 
 TEST(SmoothOracle, HandComputedValues) {
-  // {1, 2, 6}: Ḡ = 3, max − Ḡ = 3, Ḡ − min = 2 → 3; × A_i ρ A_j B = 2·0.5·3·4 = 12 → 36.
+  // Eq. 2 is a radiosity: no A_i. {1, 2, 6}: Ḡ = 3, max − Ḡ = 3, Ḡ − min = 2 → 3;
+  // × ρ A_j B = 0.5·3·4 = 6 → 18.
   const std::array<double, 3> a{1, 2, 6};
-  EXPECT_NEAR(SmoothOracle{}.error(makeQuery(a)), 36.0, 64 * kEps);
-  // {1, 5, 6}: Ḡ = 4, max − Ḡ = 2, Ḡ − min = 3 → 3 (the other branch of the max) → 36.
+  EXPECT_NEAR(SmoothOracle{}.error(makeQuery(a)), 18.0, 64 * kEps);
+  // {1, 5, 6}: Ḡ = 4, max − Ḡ = 2, Ḡ − min = 3 → 3 (the other branch of the max) → 18.
   const std::array<double, 3> b{1, 5, 6};
-  EXPECT_NEAR(SmoothOracle{}.error(makeQuery(b)), 36.0, 64 * kEps);
-  // {0, 0, 0, 8}: Ḡ = 2, max − Ḡ = 6 → 6·12 = 72.
+  EXPECT_NEAR(SmoothOracle{}.error(makeQuery(b)), 18.0, 64 * kEps);
+  // {0, 0, 0, 8}: Ḡ = 2, max − Ḡ = 6 → 6·6 = 36.
   const std::array<double, 4> c{0, 0, 0, 8};
-  EXPECT_NEAR(SmoothOracle{}.error(makeQuery(c)), 72.0, 64 * kEps);
+  EXPECT_NEAR(SmoothOracle{}.error(makeQuery(c)), 36.0, 64 * kEps);
 }
 
 TEST(SmoothOracle, ZeroForConstantOrEmptyKernel) {
@@ -378,14 +379,13 @@ TEST(Behaviour, SharedEdgeMiFallsFourfoldPerLevelClassicRadiosityDoesNot) {
   // bands ([3, 5] for MI, < 2.5 for classic) are asserted, plus the exact values.
   const int n = 10;
   const double reflectance = 0.5, radiosity = 1;
-  double previousMi = 0, previousClassic = 0, previousSmoothPower = 0;
+  double previousMi = 0, previousClassic = 0;
   for (int level = 0; level < 3; ++level) {
     const double s = std::ldexp(1.0, -level);
     const std::vector<double> kernel = sharedEdgeKernel(s, n);
     const OracleQuery q = makeQuery(kernel, s * s, s * s, reflectance, radiosity);
     const double mi = MiOracle{}.error(q);
-    const double smoothPower = SmoothOracle{}.error(q);  // eq. 2 × A_i, as oracle.h defines it
-    const double classicRadiosity = smoothPower / q.receiverArea;  // eq. 2 as in the paper
+    const double classicRadiosity = SmoothOracle{}.error(q);  // eq. 2, a radiosity
     ASSERT_GT(mi, 0);
     ASSERT_GT(classicRadiosity, 0);
     if (level > 0) {
@@ -396,14 +396,9 @@ TEST(Behaviour, SharedEdgeMiFallsFourfoldPerLevelClassicRadiosityDoesNot) {
       EXPECT_LT(classicRatio, 2.5);
       EXPECT_NEAR(miRatio, 4.0, 1e-13);
       EXPECT_NEAR(classicRatio, 1.0, 1e-13);
-      // Finding: SmoothOracle::error multiplies eq. 2 by A_i (oracle.h), and then it falls 4×
-      // per level exactly like MI — the over-refinement DESIGN.md predicts for the classic
-      // oracle only appears when eq. 2 is compared as a radiosity.
-      EXPECT_NEAR(previousSmoothPower / smoothPower, 4.0, 1e-13);
     }
     previousMi = mi;
     previousClassic = classicRadiosity;
-    previousSmoothPower = smoothPower;
   }
 }
 

@@ -1,0 +1,625 @@
+// Tests for the OBJ/MTL reader: every error path, index forms, sharing rule, splits and warnings.
+#include "scene/obj_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/random.h"
+
+namespace radmesh {
+namespace {
+
+using Files = std::map<std::string, std::string>;
+
+// A light-grey and an emitting material, enough for most tests.
+const char* kMtl =
+    "# test materials\n"
+    "newmtl white\n"
+    "Kd 0.5 0.5 0.5\n"
+    "newmtl light\n"
+    "Kd 0 0 0\n"
+    "Ke 1 2 3\n";
+
+MtlOpener openerFor(Files files) {
+  return [files](const std::string& name) -> std::unique_ptr<std::istream> {
+    auto it = files.find(name);
+    if (it == files.end()) return nullptr;
+    return std::make_unique<std::istringstream>(it->second);
+  };
+}
+
+Scene parse(const std::string& obj, Files mtl = {{"m.mtl", kMtl}}) {
+  std::istringstream in(obj);
+  return parseObj(in, "m.obj", openerFor(std::move(mtl)));
+}
+
+// Returns the InputError message (and line), failing the test if parsing succeeds.
+struct Failure {
+  std::string message;
+  std::size_t line = 0;
+};
+Failure failure(const std::string& obj, Files mtl = {{"m.mtl", kMtl}}) {
+  try {
+    parse(obj, std::move(mtl));
+  } catch (const InputError& e) {
+    return {e.what(), e.line()};
+  }
+  ADD_FAILURE() << "expected an InputError for:\n" << obj;
+  return {};
+}
+
+// Header shared by the small scenes below: library on line 1, a lit unit square on lines 2-7.
+const std::string kLitSquare =
+    "mtllib m.mtl\n"          // 1
+    "v 0 0 0\n"               // 2
+    "v 1 0 0\n"               // 3
+    "v 1 1 0\n"               // 4
+    "v 0 1 0\n"               // 5
+    "usemtl light\n"          // 6
+    "f 1 2 3 4\n";            // 7
+
+#define EXPECT_HAS(haystack, needle) EXPECT_NE((haystack).find(needle), std::string::npos) << (haystack)
+
+// --- basic geometry ------------------------------------------------------------------------
+
+TEST(ObjReader, TriangleAreaAndNormalFollowRightHandRule) {
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 0 3 0\nusemtl light\nf 1 2 3\nf 1 3 2\n");
+  ASSERT_EQ(s.patches.size(), 2u);
+  EXPECT_EQ(s.patches[0].cornerCount, 3);
+  EXPECT_DOUBLE_EQ(s.patches[0].area, 3.0);  // ½ · 2 · 3
+  EXPECT_NEAR((s.patches[0].normal - Vec3(0, 0, 1)).norm(), 0, 1e-15);
+  EXPECT_NEAR((s.patches[1].normal - Vec3(0, 0, -1)).norm(), 0, 1e-15);
+  EXPECT_EQ(s.patches[0].sourceLine, 6u);
+  EXPECT_EQ(s.patches[1].sourceLine, 7u);
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(ObjReader, PlanarConvexQuadStaysOnePatch) {
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 0 -1\nv 0 0 -1\nusemtl light\nf 1 2 3 4\n");
+  ASSERT_EQ(s.patches.size(), 1u);
+  const Patch& p = s.patches[0];
+  EXPECT_EQ(p.cornerCount, 4);
+  EXPECT_DOUBLE_EQ(p.area, 2.0);
+  // (2,0,0) × (0,0,-1) points along +y.
+  EXPECT_NEAR((p.normal - Vec3(0, 1, 0)).norm(), 0, 1e-15);
+  EXPECT_EQ(s.corner(p, 2), Vec3(2, 0, -1));
+  EXPECT_DOUBLE_EQ(s.totalArea(), 2.0);
+}
+
+TEST(ObjReader, MaterialsHoldReflectanceAndPiTimesKe) {
+  Scene s = parse(kLitSquare + "usemtl white\nf 4 3 2 1\n");
+  ASSERT_EQ(s.materials.size(), 2u);  // only used materials, in order of first use
+  EXPECT_EQ(s.materials[0].name, "light");
+  EXPECT_EQ(s.materials[1].name, "white");
+  EXPECT_DOUBLE_EQ(s.materials[0].emission.r, std::numbers::pi * 1);
+  EXPECT_DOUBLE_EQ(s.materials[0].emission.g, std::numbers::pi * 2);
+  EXPECT_DOUBLE_EQ(s.materials[0].emission.b, std::numbers::pi * 3);
+  EXPECT_EQ(s.materials[1].reflectance, Rgb::grey(0.5));
+  EXPECT_FALSE(s.materials[1].isEmitter());
+  EXPECT_EQ(s.patches[1].material, 1u);
+  // Strongest emitter: the unit-area light's blue channel, π·3·1.
+  EXPECT_DOUBLE_EQ(s.strongestEmitterPower(), 3 * std::numbers::pi);
+  EXPECT_EQ(s.name, "m");
+}
+
+TEST(ObjReader, StrongestEmitterPowerIsMaxOverPatchesOfMaxChannel) {
+  // A 2×1 patch of Ke (1,2,3) → max channel 3π·2; a unit patch of Ke 5 grey → 5π.
+  Files mtl{{"m.mtl", std::string(kMtl) + "newmtl bright\nKe 5\n"}};
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                  "usemtl light\nf 1 2 3 4\nusemtl bright\nf 5 6 7 8\n",
+                  mtl);
+  EXPECT_DOUBLE_EQ(s.strongestEmitterPower(), 6 * std::numbers::pi);
+  EXPECT_EQ(s.materials[1].emission, Rgb::grey(5 * std::numbers::pi));
+  EXPECT_EQ(s.materials[1].reflectance, Rgb());  // no Kd: black
+  EXPECT_DOUBLE_EQ(s.totalArea(), 3.0);
+}
+
+// --- syntax --------------------------------------------------------------------------------
+
+TEST(ObjReader, AllFaceIndexFormsGiveTheSamePatch) {
+  const std::string head =
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1 0\nvn 0 0 1\nusemtl light\n";
+  for (const char* f : {"f 1 2 3", "f 1/1 2/2 3/3", "f 1//1 2//1 3//1", "f 1/1/1 2/2/1 3/3/1", "f 1 2/2 3//1"}) {
+    Scene s = parse(head + f + "\n");
+    ASSERT_EQ(s.patches.size(), 1u) << f;
+    EXPECT_DOUBLE_EQ(s.patches[0].area, 0.5) << f;
+    EXPECT_EQ(s.corner(s.patches[0], 1), Vec3(1, 0, 0)) << f;
+  }
+}
+
+TEST(ObjReader, NegativeIndicesCountBackFromTheLastVertex) {
+  // -1 is the most recent vertex at the point of the face, not at the end of the file.
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl light\nf -4 -3 -2 -1\n"
+      "v 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 -2 -1\n");
+  ASSERT_EQ(s.patches.size(), 2u);
+  EXPECT_EQ(s.corner(s.patches[0], 0), Vec3(0, 0, 0));
+  EXPECT_EQ(s.corner(s.patches[0], 3), Vec3(0, 1, 0));
+  EXPECT_EQ(s.corner(s.patches[1], 0), Vec3(5, 5, 5));
+  EXPECT_EQ(s.corner(s.patches[1], 2), Vec3(5, 6, 5));
+}
+
+TEST(ObjReader, CrlfBlankLinesTabsCommentsAndIgnoredStatements) {
+  Scene s = parse(
+      "# a comment\r\n"
+      "mtllib m.mtl   \r\n"
+      "\r\n"
+      "o thing\r\n"
+      "g group1 group2\r\n"
+      "s 1\r\n"
+      "v\t0 0 0  \r\n"
+      "v +1 0 0 # trailing comment\r\n"
+      "v 1 1.0e0 0\r\n"
+      "v 0 1 0 0.5 0.5 0.5\r\n"  // vertex colour, ignored
+      "s off\r\n"
+      "usemtl light\t\r\n"
+      "f 1 2 3 4\r\n");
+  ASSERT_EQ(s.patches.size(), 1u);
+  EXPECT_EQ(s.patches[0].cornerCount, 4);
+  EXPECT_DOUBLE_EQ(s.patches[0].area, 1.0);
+  EXPECT_EQ(s.patches[0].sourceLine, 13u);
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(ObjReader, UnknownStatementsGiveOneAggregatedWarning) {
+  Scene s = parse(kLitSquare + "l 1 2\nvp 0.5\nl 2 3\ncstype bezier\n");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  const std::string& w = s.warnings[0];
+  EXPECT_HAS(w, "l x2 (first at m.obj:8)");
+  EXPECT_HAS(w, "vp x1 (first at m.obj:9)");
+  EXPECT_HAS(w, "cstype x1");
+}
+
+TEST(ObjReader, SeveralLibrariesInOneMtllib) {
+  Files mtl{{"a.mtl", "newmtl a\nKd 0.1 0.2 0.3\n"}, {"b.mtl", "newmtl b\nKe 1\n"}};
+  Scene s = parse("mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl b\nf 1 2 3\nusemtl a\nf 1 3 2\n", mtl);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[1].reflectance, Rgb(0.1, 0.2, 0.3));
+}
+
+TEST(ObjReader, MtlToleratesOtherKeysCrlfAndGreyKd) {
+  Files mtl{{"m.mtl", "newmtl light\r\nKa 1 1 1\r\nKs 0.9 0.9 0.9\r\nNs 10\r\nillum 2\r\nmap_Kd tex.png\r\n"
+                      "Kd 0.25\r\nKe 0 0 1\r\n"}};
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 3\n", mtl);
+  EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.25));
+  EXPECT_EQ(s.materials[0].emission, Rgb(0, 0, std::numbers::pi));
+}
+
+TEST(ObjReader, CameraComment) {
+  Scene s = parse("# radmesh camera 1 2 3 0 0 2 0 1 0 45\n" + kLitSquare);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  EXPECT_EQ(s.cameras[0].position, Vec3(1, 2, 3));
+  EXPECT_EQ(s.cameras[0].direction, Vec3(0, 0, 1));  // normalised from (0,0,2)
+  EXPECT_EQ(s.cameras[0].up, Vec3(0, 1, 0));
+  EXPECT_DOUBLE_EQ(s.cameras[0].verticalFovDegrees, 45);
+  EXPECT_TRUE(parse(kLitSquare).cameras.empty());
+  // Other radmesh-free comments are just comments.
+  EXPECT_TRUE(parse("# camera 1 2\n# radmesh note\n" + kLitSquare).cameras.empty());
+}
+
+TEST(ObjReader, UnderflowingNumberIsAcceptedAsTiny) {
+  Scene s = parse("mtllib m.mtl\nv 1e-999 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 3\n");
+  EXPECT_LT(std::fabs(s.corner(s.patches[0], 0).x()), 1e-300);
+}
+
+// --- errors --------------------------------------------------------------------------------
+
+TEST(ObjReaderErrors, UnreadableNumber) {
+  Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1 abc 0\n");
+  EXPECT_EQ(f.line, 3u);
+  EXPECT_HAS(f.message, "m.obj:3:");
+  EXPECT_HAS(f.message, "'abc'");
+  EXPECT_HAS(f.message, "number");
+  EXPECT_HAS(failure("v 1 2 3x\n").message, "'3x'");
+  EXPECT_HAS(failure("vn 0 0 one\n").message, "m.obj:1:");
+}
+
+TEST(ObjReaderErrors, WrongNumberOfComponents) {
+  Failure f = failure("v 1 2\n");
+  EXPECT_HAS(f.message, "m.obj:1:");
+  EXPECT_HAS(f.message, "3 coordinates");
+  EXPECT_HAS(f.message, "got 2");
+  EXPECT_HAS(failure("v 1 2 3 4\n").message, "got 4");
+  EXPECT_HAS(failure("vn 1 2\n").message, "needs 3 numbers");
+  EXPECT_HAS(failure("vt 1 2 3 4\n").message, "needs 1 to 3 numbers");
+}
+
+TEST(ObjReaderErrors, NonFiniteCoordinates) {
+  EXPECT_HAS(failure("v nan 0 0\n").message, "not finite");
+  EXPECT_HAS(failure("v 0 inf 0\n").message, "not finite");
+  EXPECT_HAS(failure("v 0 0 -infinity\n").message, "not finite");
+  Failure f = failure("\nv 0 0 1e999\n");
+  EXPECT_HAS(f.message, "m.obj:2:");
+  EXPECT_HAS(f.message, "overflows");
+}
+
+TEST(ObjReaderErrors, IndexOutOfRangeOrZero) {
+  Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 4\n");
+  EXPECT_HAS(f.message, "m.obj:6:");
+  EXPECT_HAS(f.message, "out of range");
+  EXPECT_HAS(f.message, "1..3");
+  EXPECT_HAS(failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 -4\n").message, "out of range");
+  Failure z = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 0 1 2\n");
+  EXPECT_HAS(z.message, "m.obj:6:");
+  EXPECT_HAS(z.message, "index 0 is not allowed");
+  // Texture-coordinate and normal indices are checked too.
+  EXPECT_HAS(failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1/1 2/1 3/1\n").message,
+             "texture coordinate index 1 is out of range");
+  EXPECT_HAS(failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1//2 2//1 3//1\n").message,
+             "normal index 2 is out of range");
+  EXPECT_HAS(failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 x\n").message, "'x'");
+}
+
+TEST(ObjReaderErrors, BadFaceVertexForm) {
+  const std::string head = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nusemtl light\n";
+  for (const char* f : {"f 1/1/1/1 2 3", "f 1/ 2 3", "f /1 2 3", "f 1// 2 3", "f 1.5 2 3"}) {
+    Failure e = failure(head + f + "\n");
+    EXPECT_HAS(e.message, "m.obj:8:");
+  }
+  EXPECT_HAS(failure(head + "f 1/1/1/1 2 3\n").message, "allowed forms are v, v/vt, v//vn and v/vt/vn");
+}
+
+TEST(ObjReaderErrors, FaceBeforeVerticesAndTooFewCorners) {
+  Failure f = failure("mtllib m.mtl\nusemtl light\nf 1 2 3\n");
+  EXPECT_HAS(f.message, "m.obj:3:");
+  EXPECT_HAS(f.message, "before any vertex");
+  Failure g = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nusemtl light\nf 1 2\n");
+  EXPECT_HAS(g.message, "m.obj:5:");
+  EXPECT_HAS(g.message, "at least 3");
+}
+
+TEST(ObjReaderErrors, FaceWithoutMaterial) {
+  Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_HAS(f.message, "m.obj:5:");
+  EXPECT_HAS(f.message, "face has no material; add 'usemtl");
+}
+
+TEST(ObjReaderErrors, UnknownMaterial) {
+  Failure f = failure("mtllib m.mtl\nusemtl nope\n");
+  EXPECT_HAS(f.message, "m.obj:2:");
+  EXPECT_HAS(f.message, "unknown material 'nope'");
+  EXPECT_HAS(f.message, "light, white");
+  EXPECT_HAS(failure("usemtl white\n").message, "no material library");
+  EXPECT_HAS(failure("usemtl\n").message, "needs a material name");
+}
+
+TEST(ObjReaderErrors, MissingMaterialLibrary) {
+  Failure f = failure("mtllib m.mtl other.mtl\n");
+  EXPECT_HAS(f.message, "m.obj:1:");
+  EXPECT_HAS(f.message, "cannot open material library 'other.mtl'");
+  EXPECT_HAS(failure("mtllib\n").message, "at least one");
+}
+
+TEST(ObjReaderErrors, ReflectanceOutsideUnitInterval) {
+  Failure f = failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.5 1 0.5\n"}});
+  EXPECT_HAS(f.message, "m.mtl:2:");  // the MTL file and line, not the OBJ's
+  EXPECT_HAS(f.message, "channel g = 1");
+  EXPECT_HAS(f.message, "[0, 1)");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd -0.1\n"}}).message, "channel r = -0.1");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.1 0.2\n"}}).message, "1 or 3 numbers");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.1 x 0.2\n"}}).message, "m.mtl:2:");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd nan 0 0\n"}}).message, "not finite");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd spectral x.spd\n"}}).message, "not supported");
+}
+
+TEST(ObjReaderErrors, NegativeEmission) {
+  Failure f = failure("mtllib m.mtl\n", {{"m.mtl", "\nnewmtl a\nKe 1 -2 1\n"}});
+  EXPECT_HAS(f.message, "m.mtl:3:");
+  EXPECT_HAS(f.message, "negative");
+  EXPECT_HAS(f.message, "Ke");
+}
+
+TEST(ObjReaderErrors, MtlStructure) {
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "Kd 0.5\n"}}).message, "m.mtl:1: Kd before any newmtl");
+  Failure d = failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nnewmtl a\n"}});
+  EXPECT_HAS(d.message, "m.mtl:2:");
+  EXPECT_HAS(d.message, "defined twice (first at m.mtl:1)");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl\n"}}).message, "needs a material name");
+}
+
+TEST(ObjReaderErrors, SceneWithoutEmitter) {
+  Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n");
+  EXPECT_EQ(f.line, 0u);
+  EXPECT_EQ(f.message.rfind("m.obj: ", 0), 0u) << f.message;
+  EXPECT_HAS(f.message, "no emitter");
+  // An emitting material that is defined but unused does not light the scene.
+  EXPECT_HAS(failure("mtllib m.mtl\nusemtl light\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n").message,
+             "no emitter");
+}
+
+TEST(ObjReaderErrors, SceneWithoutFaces) {
+  Failure f = failure("mtllib m.mtl\nv 0 0 0\n");
+  EXPECT_EQ(f.line, 0u);
+  EXPECT_HAS(f.message, "no faces");
+  Failure g = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 2 0 0\nusemtl light\nf 1 2 3\n");
+  EXPECT_HAS(g.message, "no faces");
+  EXPECT_HAS(g.message, "degenerate");
+  EXPECT_HAS(failure("").message, "no faces");
+}
+
+TEST(ObjReaderErrors, MalformedCamera) {
+  Failure f = failure("# radmesh camera 1 2 3\n" + kLitSquare);
+  EXPECT_HAS(f.message, "m.obj:1:");
+  EXPECT_HAS(f.message, "10 numbers");
+  EXPECT_HAS(failure("# radmesh camera 0 0 0 0 0 0 0 1 0 40\n").message, "direction is zero");
+  EXPECT_HAS(failure("# radmesh camera 0 0 0 0 1 0 0 1 0 40\n").message, "parallel");
+  EXPECT_HAS(failure("# radmesh camera 0 0 0 0 0 1 0 1 0 180\n").message, "(0, 180)");
+}
+
+TEST(ObjReaderErrors, ReadObjNamesMissingFile) {
+  auto missing = std::filesystem::temp_directory_path() / "radmesh_scene_test_does_not_exist.obj";
+  try {
+    readObj(missing);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), missing.string());
+    EXPECT_HAS(std::string(e.what()), "no such file");
+  }
+  try {
+    readObj(std::filesystem::temp_directory_path());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "not a regular file");
+  }
+}
+
+// --- reading from disk -----------------------------------------------------------------------
+
+// A fresh folder per test so parallel test runs do not collide.
+class ObjReaderDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("radmesh_scene_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_ / "sub");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+  std::filesystem::path dir_;
+};
+
+TEST_F(ObjReaderDisk, MtllibIsResolvedNextToTheObj) {
+  write(dir_ / "sub" / "room.obj", "mtllib mats.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl lamp\nf 1 2 3\n");
+  write(dir_ / "sub" / "mats.mtl", "newmtl lamp\nKe 2 2 2\n");
+  Scene s = readObj(dir_ / "sub" / "room.obj");
+  EXPECT_EQ(s.name, "room");
+  EXPECT_EQ(s.materials[0].emission, Rgb::grey(2 * std::numbers::pi));
+}
+
+TEST_F(ObjReaderDisk, MissingMtlNamesItsPath) {
+  write(dir_ / "sub" / "room.obj", "mtllib nowhere.mtl\n");
+  try {
+    readObj(dir_ / "sub" / "room.obj");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), (dir_ / "sub" / "room.obj").string() + ":1:");
+    EXPECT_HAS(std::string(e.what()), (dir_ / "sub" / "nowhere.mtl").string());
+  }
+}
+
+TEST_F(ObjReaderDisk, MtlErrorsNameTheMtlPath) {
+  write(dir_ / "sub" / "room.obj", "mtllib mats.mtl\n");
+  write(dir_ / "sub" / "mats.mtl", "newmtl lamp\nKd 2\n");
+  try {
+    readObj(dir_ / "sub" / "room.obj");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), (dir_ / "sub" / "mats.mtl").string() + ":2:");
+  }
+}
+
+// --- vertex sharing rule -------------------------------------------------------------------
+
+std::set<std::uint32_t> cornerSet(const Scene& s, const Patch& p) {
+  return {p.corners.begin(), p.corners.begin() + p.cornerCount};
+}
+std::size_t sharedCorners(const Scene& s, const Patch& a, const Patch& b) {
+  auto x = cornerSet(s, a), y = cornerSet(s, b);
+  std::size_t n = 0;
+  for (auto i : x) n += y.count(i);
+  return n;
+}
+
+TEST(ObjReaderSharing, SameSurfaceSameMaterialShares) {
+  // Two coplanar quads sharing the OBJ edge 2-3.
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                  "usemtl light\nf 1 2 3 4\nf 2 5 6 3\n");
+  ASSERT_EQ(s.patches.size(), 2u);
+  EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 2u);
+  EXPECT_EQ(s.positions.size(), 6u);
+}
+
+TEST(ObjReaderSharing, DifferentMaterialsDoNotShare) {
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                  "usemtl light\nf 1 2 3 4\nusemtl white\nf 2 5 6 3\n");
+  EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 0u);
+  EXPECT_EQ(s.positions.size(), 8u);
+  EXPECT_EQ(s.corner(s.patches[1], 0), Vec3(1, 0, 0));  // duplicated position, new index
+}
+
+TEST(ObjReaderSharing, CreaseDoesNotShareButGentleBendDoes) {
+  // Second quad hinged on the edge x = 1, bent by angle a; normals then have dot cos a.
+  // Threshold 0.999 ≈ cos 2.56°: 1° shares, 5° and 90° do not.
+  auto bent = [](double degrees) {
+    double a = degrees * std::numbers::pi / 180;
+    std::ostringstream obj;
+    obj.precision(17);
+    obj << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+        << "v " << 1 + std::cos(a) << " 0 " << std::sin(a) << "\n"
+        << "v " << 1 + std::cos(a) << " 1 " << std::sin(a) << "\n"
+        << "usemtl light\nf 1 2 3 4\nf 2 5 6 3\n";
+    Scene s = parse(obj.str());
+    return sharedCorners(s, s.patches[0], s.patches[1]);
+  };
+  EXPECT_EQ(bent(1), 2u);
+  EXPECT_EQ(bent(5), 0u);
+  EXPECT_EQ(bent(90), 0u);
+}
+
+TEST(ObjReaderSharing, DistinctObjVerticesAtOnePositionAreNotMerged) {
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\n"
+                  "usemtl light\nf 1 2 3 4\nf 5 6 7 8\n");
+  EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 0u);
+}
+
+TEST(ObjReaderSharing, ClosedCubeWithEightVerticesGetsTwentyFourCorners) {
+  // Every cube corner is used by three faces with mutually perpendicular normals.
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nv 0 1 0\nv 0 1 1\nv 1 1 1\nv 1 1 0\n"
+                  "usemtl light\nf 1 2 3 4\nf 1 5 6 2\nf 4 3 7 8\nf 1 4 8 5\nf 2 6 7 3\nf 5 8 7 6\n");
+  EXPECT_EQ(s.patches.size(), 6u);
+  EXPECT_EQ(s.positions.size(), 24u);
+}
+
+// --- splits and degenerate faces -----------------------------------------------------------
+
+double triangleArea(const Scene& s, const Patch& p) {
+  return 0.5 * (s.corner(p, 1) - s.corner(p, 0)).cross(s.corner(p, 2) - s.corner(p, 0)).norm();
+}
+
+TEST(ObjReaderSplit, NonPlanarQuadsBecomeTrianglesWithOneWarning) {
+  // Unit square with one corner lifted by 0.01: its corners are ~0.0025 from the best-fit
+  // plane, far above 1e-4 × diameter (√2·1e-4 ≈ 1.4e-4), so both quads are split.
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0.01\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1.01\nv 0 1 1\n"
+                  "usemtl light\nf 1 2 3 4\nf 5 6 7 8\n");
+  ASSERT_EQ(s.patches.size(), 4u);
+  for (const Patch& p : s.patches) {
+    EXPECT_EQ(p.cornerCount, 3);
+    EXPECT_NEAR(p.area, triangleArea(s, p), 1e-15);
+    EXPECT_GT(p.normal.z(), 0.99);  // same side as the quad
+  }
+  // The two triangles of one quad share the diagonal: normals differ by ~0.8°, one surface.
+  EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 2u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "2 polygon(s) split into triangles");
+  EXPECT_HAS(s.warnings[0], "first at m.obj:11");
+}
+
+TEST(ObjReaderSplit, MeasuredCornellRedWallQuadIsSplit) {
+  // FACTS.md: the measured red wall is non-planar by 3.2 mm over a ~780 mm diagonal, i.e. its
+  // corners are ~0.8 mm ≈ 1e-3 × diameter from the best-fit plane, ten times the tolerance.
+  Scene s = parse("mtllib m.mtl\nv 552.8 0 0\nv 549.6 0 559.2\nv 556 548.8 559.2\nv 556 548.8 0\n"
+                  "usemtl light\nf 1 2 3 4\n");
+  EXPECT_EQ(s.patches.size(), 2u);
+  EXPECT_EQ(s.warnings.size(), 1u);
+  // Cut along the shorter diagonal 1-3 (3.2 mm of x offset against 6.4 mm for 2-4).
+  EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 2u);
+  EXPECT_EQ(s.corner(s.patches[0], 0), Vec3(552.8, 0, 0));
+  EXPECT_EQ(s.corner(s.patches[0], 2), Vec3(556, 548.8, 559.2));
+}
+
+TEST(ObjReaderSplit, QuadWithinPlanarityToleranceStaysAQuad) {
+  // Lift 1e-6 ≪ 1e-4 × √2: planar for radmesh.
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 1e-6\nv 0 1 0\nusemtl light\nf 1 2 3 4\n");
+  ASSERT_EQ(s.patches.size(), 1u);
+  EXPECT_EQ(s.patches[0].cornerCount, 4);
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(ObjReaderSplit, ConvexPentagonIsFanned) {
+  // Unit square with a roof apex at (0.5, 1.5): area 1 + 0.25.
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0.5 1.5 0\nv 0 1 0\nusemtl light\nf 1 2 3 4 5\n");
+  ASSERT_EQ(s.patches.size(), 3u);
+  EXPECT_NEAR(s.totalArea(), 1.25, 1e-15);
+  for (const Patch& p : s.patches) EXPECT_NEAR((p.normal - Vec3(0, 0, 1)).norm(), 0, 1e-15);
+  EXPECT_EQ(s.warnings.size(), 1u);
+}
+
+TEST(ObjReaderSplit, ConcaveLShapeIsEarClipped) {
+  // L of three unit squares: (0,0) (2,0) (2,1) (1,1) (1,2) (0,2); area 3, reflex corner (1,1).
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nusemtl light\n"
+                  "f 1 2 3 4 5 6\n");
+  ASSERT_EQ(s.patches.size(), 4u);  // n − 2 triangles
+  EXPECT_NEAR(s.totalArea(), 3.0, 1e-14);
+  for (const Patch& p : s.patches) {
+    EXPECT_NEAR((p.normal - Vec3(0, 0, 1)).norm(), 0, 1e-15);  // no flipped ear
+    // Every triangle lies inside the L: its centroid is not in the missing square (1,2)×(1,2).
+    Vec3 c = (s.corner(p, 0) + s.corner(p, 1) + s.corner(p, 2)) / 3;
+    EXPECT_FALSE(c.x() > 1 && c.y() > 1) << c.transpose();
+  }
+}
+
+TEST(ObjReaderSplit, ConcaveQuadIsCutThroughItsReflexCorner) {
+  // Arrowhead (0,0) (2,1) (0,2) (0.5,1): reflex at (0.5,1); area = 2·½·|(2,1)×(0.5,1)| = 1.5.
+  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 1 0\nv 0 2 0\nv 0.5 1 0\nusemtl light\nf 1 2 3 4\n");
+  ASSERT_EQ(s.patches.size(), 2u);
+  EXPECT_NEAR(s.totalArea(), 1.5, 1e-15);
+  for (const Patch& p : s.patches) EXPECT_GT(p.normal.z(), 0);
+}
+
+TEST(ObjReaderSplit, DegenerateFacesAreSkippedWithOneWarning) {
+  Scene s = parse(kLitSquare +
+                  "v 2 0 0\n"         // 8 (index 5), collinear with 1 and 2
+                  "f 1 2 2 3\n"       // 9: repeated vertex
+                  "f 1 2 5\n"         // 10: collinear
+                  "v 1 0 1e-9\n"      // 11 (index 6)
+                  "f 1 2 6\n");       // 12: thin but real, kept
+  // Face 12 has area ½·1·1e-9 = 5e-10 ≫ 1e-12 · diameter² = 1e-12, so it is not degenerate.
+  ASSERT_EQ(s.patches.size(), 2u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "2 degenerate face(s) skipped");
+  EXPECT_HAS(s.warnings[0], "first at m.obj:9");
+}
+
+TEST(ObjReaderSplit, NearlyCollinearBelowRelativeAreaIsDegenerate) {
+  // Area ½ · 1 · 1e-13 = 5e-14 < 1e-12 · diameter² (diameter 1): skipped.
+  Scene s = parse(kLitSquare + "v 0.5 1e-13 0\nf 1 2 5\n");
+  EXPECT_EQ(s.patches.size(), 1u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "1 degenerate face(s)");
+}
+
+// --- robustness ----------------------------------------------------------------------------
+
+TEST(ObjReaderRobustness, MutatedInputEitherParsesOrThrowsInputError) {
+  // Deterministic fuzzing: overwrite, insert or delete a few characters of a valid scene (and
+  // of its MTL) and check that parsing never fails in any other way than InputError.
+  const std::string obj = "# radmesh camera 0 0 -3 0 0 1 0 1 0 40\n" + kLitSquare +
+                          "vt 0 0\nvn 0 0 1\nv 2 0 0\nv 2 1 0.5\nv 3 2 0\nusemtl white\n"
+                          "f 2/1/1 5/1/1 6/1/1 3/1/1\nf -3 -2 -1 -4 -5\n";
+  const std::string alphabet = "0123456789 -+./\n\r#eEfvnaxl";
+  int parsed = 0, rejected = 0;
+  for (std::uint64_t trial = 0; trial < 3000; ++trial) {
+    RandomStream rng(7, trial);
+    std::string o = obj, m = kMtl;
+    std::string& target = trial % 4 == 0 ? m : o;
+    int edits = 1 + static_cast<int>(rng.uniform() * 3);
+    for (int e = 0; e < edits && !target.empty(); ++e) {
+      auto at = static_cast<std::size_t>(rng.uniform() * static_cast<double>(target.size()));
+      char c = alphabet[static_cast<std::size_t>(rng.uniform() * static_cast<double>(alphabet.size()))];
+      double kind = rng.uniform();
+      if (kind < 0.4) target[at] = c;
+      else if (kind < 0.7) target.insert(target.begin() + static_cast<std::ptrdiff_t>(at), c);
+      else target.erase(at, 1);
+    }
+    try {
+      Scene s = parse(o, {{"m.mtl", m}});
+      ++parsed;
+      for (const Patch& p : s.patches) {
+        ASSERT_TRUE(p.cornerCount == 3 || p.cornerCount == 4);
+        for (int k = 0; k < p.cornerCount; ++k) ASSERT_LT(p.corners[k], s.positions.size());
+        ASSERT_LT(p.material, s.materials.size());
+        ASSERT_GT(p.area, 0);
+        ASSERT_NEAR(p.normal.norm(), 1, 1e-12);
+      }
+    } catch (const InputError&) {
+      ++rejected;
+    }
+  }
+  // Both outcomes must occur, or the mutations are not exercising the parser.
+  EXPECT_GT(parsed, 100);
+  EXPECT_GT(rejected, 100);
+}
+
+}  // namespace
+}  // namespace radmesh

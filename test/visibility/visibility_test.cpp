@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <thread>
@@ -104,14 +103,19 @@ Vec3 randomDirection(RandomStream& rng) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-std::vector<Segment> randomSegments(const Scene& s, std::size_t n, std::uint64_t seed) {
+// Segments between uniform points on uniformly chosen patches; targetPatch (if given)
+// receives the patch each segment ends on.
+std::vector<Segment> randomSegments(const Scene& s, std::size_t n, std::uint64_t seed,
+                                    std::vector<std::uint32_t>* targetPatch = nullptr) {
   std::vector<Segment> out;
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     RandomStream rng(seed, i);
     const Patch& a = s.patches[rng.nextBits() % s.patches.size()];
-    const Patch& b = s.patches[rng.nextBits() % s.patches.size()];
+    const auto target = static_cast<std::uint32_t>(rng.nextBits() % s.patches.size());
+    const Patch& b = s.patches[target];
     out.push_back({randomPointOn(s, a, rng), a.normal, randomPointOn(s, b, rng), b.normal});
+    if (targetPatch) targetPatch->push_back(target);
   }
   return out;
 }
@@ -404,11 +408,43 @@ TEST(Visibility, ClosedCubeHasNoLeaks) {
   EXPECT_EQ(offSurface, 0);
 }
 
+TEST(Visibility, RayTowardPointOnSamePatchStaysInside) {
+  // Directions between two points of one face are tangent only up to rounding (d·n ≈ ±1e-16);
+  // a ray lifted to the wrong side would leave the room. A rotated box makes every face
+  // oblique, so the rounding happens.
+  SceneBuilder b;
+  b.box({0.1, -0.3, 0.05}, {0.7, 1.9, 2.2}, /*inward=*/true);
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.9, Vec3(2, -1, 3).normalized()).toRotationMatrix();
+  for (Vec3& x : b.scene.positions) x = rot * x;
+  for (Patch& p : b.scene.patches) p.normal = rot * p.normal;
+  const Scene& s = b.scene;
+  const Visibility vis(s);
+  int escaped = 0, selfHits = 0;
+  std::vector<Segment> segs;
+  for (std::uint64_t i = 0; i < 6000; ++i) {
+    RandomStream rng(41, i);
+    const std::uint32_t face = static_cast<std::uint32_t>(i % 6);
+    const Patch& p = s.patches[face];
+    const Vec3 from = randomPointOn(s, p, rng), to = randomPointOn(s, p, rng);
+    const SurfaceHit hit = vis.closestHit(from, p.normal, (to - from).normalized());
+    escaped += !hit.valid();
+    selfHits += hit.patch == face;
+    segs.push_back({from, p.normal, to, p.normal});
+  }
+  EXPECT_EQ(escaped, 0);
+  EXPECT_EQ(selfHits, 0);
+  std::vector<std::uint8_t> out(segs.size(), 7);
+  vis.visible(segs, out);  // nothing inside the room: every same-face segment is clear
+  EXPECT_EQ(std::count(out.begin(), out.end(), 1), static_cast<long>(segs.size()));
+}
+
 // A room with a block and a tilted panel inside: enough occlusion to make shadow rays matter.
 Scene furnishedRoom() {
   SceneBuilder b;
   b.box({0, 0, 0}, {4, 3, 5}, /*inward=*/true);
-  b.box({0.8, 0, 1.0}, {2.0, 1.2, 2.2}, /*inward=*/false);
+  // Floating block: a bottom face lying on the floor would make coincident, opposite-facing
+  // patches, where "which side is the end on" has no answer.
+  b.box({0.8, 0.3, 1.0}, {2.0, 1.2, 2.2}, /*inward=*/false);
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.6, Vec3(1, 1, 0).normalized()).toRotationMatrix();
   const Vec3 c(2.6, 1.8, 3.2);
   b.quad(c + rot * Vec3(-0.7, -0.6, 0), c + rot * Vec3(0.7, -0.6, 0), c + rot * Vec3(0.7, 0.6, 0),
@@ -420,7 +456,8 @@ TEST(Visibility, VisibleAgreesWithClosestHit) {
   const Scene s = furnishedRoom();
   const Visibility vis(s);
   const double eps = vis.epsilon();
-  const auto segs = randomSegments(s, 20000, 21);
+  std::vector<std::uint32_t> target;
+  const auto segs = randomSegments(s, 20000, 21, &target);
   std::vector<std::uint8_t> out(segs.size(), 7);
   vis.visible(segs, out);
   int blocked = 0, unexplained = 0;
@@ -429,21 +466,16 @@ TEST(Visibility, VisibleAgreesWithClosestHit) {
     const double length = (g.to - g.from).norm();
     if (length < 10 * eps) continue;  // too short for a meaningful direction
     const SurfaceHit hit = vis.closestHit(g.from, g.fromNormal, (g.to - g.from) / length);
-    // Unblocked means the first hit is the end point's own surface, at distance L up to the
-    // ε offsets (≤ 2ε): anything nearer than L − 3ε blocks.
-    const std::uint8_t byHit = (!hit.valid() || hit.distance > length - 3 * eps) ? 1 : 0;
+    // Unblocked means the first hit is the end point's own patch, or nothing before the end.
+    // (The hit distance alone is not enough: the lifted ray meets a target plane seen at
+    // grazing angle θ up to ε/cosθ away from the end point.)
+    const std::uint8_t byHit =
+        (!hit.valid() || hit.patch == target[k] || hit.distance >= length) ? 1 : 0;
     blocked += out[k] == 0;
     if (byHit == out[k]) continue;
     // The two queries differ by the end lift (≤ ε), so they may disagree only for segments
     // that graze a patch edge within a few ε; anything else is a bug.
-    if (distanceToNearestEdge(s, g.from, g.to) > 10 * eps) {
-      ++unexplained;
-      if (unexplained < 15) {
-        std::size_t pf = 99, pt = 99;
-        for (std::size_t q = 0; q < s.patches.size(); ++q) { if (s.patches[q].normal == g.fromNormal) pf = q; if (s.patches[q].normal == g.toNormal) pt = q; }
-        std::printf("k=%zu out=%d hit=%d patch=%u dist=%.9g L=%.9g nf=%zu nt=%zu dn=%.3g front=%d\n", k, out[k], byHit, hit.patch, hit.distance, length, pf, pt, (g.to-g.from).dot(g.fromNormal), hit.frontFacing);
-      }
-    }
+    if (distanceToNearestEdge(s, g.from, g.to) > 10 * eps) ++unexplained;
   }
   EXPECT_EQ(unexplained, 0);
   // Sanity: the scene really occludes a fair share of segments, but not all.

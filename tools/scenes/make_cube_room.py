@@ -10,6 +10,7 @@ bottoms on the floor, backrest bottoms on the seat) are left out.
 import os
 import sys
 
+sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import objkit  # noqa: E402
 

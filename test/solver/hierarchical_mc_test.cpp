@@ -1,0 +1,170 @@
+// Tests of the hierarchical Monte Carlo solver: furnace, energy balance, closed-form form
+// factors, determinism across thread counts, option validation.
+#include "solver/hierarchical_mc.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene/obj_reader.h"
+
+namespace radmesh {
+namespace {
+
+Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+
+struct Solved {
+  Scene scene;
+  std::unique_ptr<RadiosityMesh> mesh;
+  Solution solution;
+};
+
+Solved solve(const std::string& name, const SolverOptions& options) {
+  Solved s{loadScene(name), nullptr, {}};
+  s.mesh = std::make_unique<RadiosityMesh>(s.scene);
+  const Visibility visibility(s.scene);
+  s.solution = solveHierarchicalMonteCarlo(*s.mesh, visibility, options);
+  return s;
+}
+
+/// Area-weighted mean radiosity (red channel) over the leaves of one input patch.
+double patchMean(const Solved& s, std::uint32_t patch) {
+  double sum = 0, area = 0;
+  for (ElementId e : s.mesh->leaves())
+    if (s.mesh->patch(e) == patch) {
+      sum += s.solution.radiosity[e].r * s.mesh->area(e);
+      area += s.mesh->area(e);
+    }
+  return sum / area;
+}
+
+TEST(HierarchicalMonteCarlo, FurnaceGivesEOverOneMinusRhoOnEveryPatch) {
+  // Closed unit cube, ρ = 0.5, E = 1 on every face: B = E/(1−ρ) = 2 everywhere.
+  SolverOptions o;
+  o.oracle = PowerOracle{};
+  o.maxDepth = 0;  // six patches, no refinement: each patch's noise is easy to bound
+  o.averagingIterations = 0;
+  o.rays = 200000;
+  const Solved s = solve("furnace_cube", o);
+  ASSERT_EQ(s.mesh->leafCount(), 6u);
+  // Noise: iteration k shoots R·ρ^k rays, of which a face receives n_k ≈ R·ρ^k/6; its share
+  // of ρ^k·E has relative standard deviation at most 1/sqrt(n_k) (binomial; stratifying the
+  // sources only lowers it). Var(B) ≤ Σ_k (ρ^k E)² · 6/(R ρ^k) = 6E²/(R(1−ρ)), so
+  // σ(B)/B ≤ sqrt(6(1−ρ)/R) = 0.0039 for R = 2e5. Truncation: the incremental phase stops
+  // with at most 1e-3 of the emitted power unshot, a bias below 1e-3·ρ/(1−ρ)·... < 0.1 %.
+  const double sigma = std::sqrt(6.0 * 0.5 / static_cast<double>(o.rays));
+  for (std::uint32_t p = 0; p < 6; ++p) EXPECT_NEAR(patchMean(s, p) / 2.0, 1.0, 5 * sigma + 1e-3) << "patch " << p;
+}
+
+TEST(HierarchicalMonteCarlo, ClosedSceneConservesPowerExactly) {
+  // Closed cube, grey ρ = 0.5, only the ceiling emits. Every ray hits a front face and a grey
+  // scene gives every ray of an iteration the same power, so the power bookkeeping is exact:
+  // emitted = absorbed + reflected-but-unshot, i.e. Φ_E = Σ A (B − E)(1 − ρ)/ρ + U, up to
+  // double rounding (≈ 1e-12 relative for ~1e6 additions). A leak or a lost ray breaks it.
+  SolverOptions o;
+  o.oracle = MiOracle{};
+  o.averagingIterations = 0;
+  o.rays = 100000;
+  const Solved s = solve("closed_cube_lit", o);
+  EXPECT_GT(s.mesh->leafCount(), 6u);  // the MI oracle refined something
+  double absorbed = 0, total = 0;
+  for (ElementId e : s.mesh->leaves()) {
+    const double rho = s.mesh->material(e).reflectance.r;
+    const double excess = s.solution.radiosity[e].r - s.mesh->material(e).emission.r;
+    absorbed += s.mesh->area(e) * excess * (1 - rho) / rho;
+    total += s.mesh->area(e) * s.solution.radiosity[e].r;
+  }
+  const double emitted = s.solution.stats.emittedPower;
+  EXPECT_NEAR(emitted, 1.0, 1e-12);
+  EXPECT_NEAR(absorbed + s.solution.stats.unshotPowerLeft, emitted, 1e-9);
+  // Σ A B = Φ_E/(1−ρ) = 2, short by the unshot remainder's future: ≤ U ρ/(1−ρ) ≤ 1e-3.
+  EXPECT_NEAR(total, 2.0, 1e-3 * emitted * 0.5 / 0.5 + 1e-9);
+}
+
+TEST(HierarchicalMonteCarlo, ParallelSquaresReceiveRhoTimesFormFactor) {
+  // Black emitter E = 1 above a ρ = 0.5 receiver at distance 1: B = ρ·F·E with
+  // F = 0.199825 (FACTS.md). Hits on the receiver n ~ Binomial(R, F) at most, so the relative
+  // standard deviation is ≤ sqrt((1 − F)/(R F)) = 0.0045 for R = 2e5; accept 5σ.
+  SolverOptions o;
+  o.oracle = PowerOracle{};
+  o.maxDepth = 0;
+  o.averagingIterations = 0;
+  const Solved s = solve("parallel_squares", o);
+  std::uint32_t receiver = s.scene.materials[s.scene.patches[0].material].isEmitter() ? 1 : 0;
+  const double f = 0.199825, sigma = std::sqrt((1 - f) / (static_cast<double>(o.rays) * f));
+  EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
+}
+
+TEST(HierarchicalMonteCarlo, PerpendicularSquaresReceiveRhoTimesFormFactor) {
+  // Same with a shared edge: F(floor ← wall) = 0.200044; the edge must not leak power.
+  SolverOptions o;
+  o.oracle = PowerOracle{};
+  o.maxDepth = 0;
+  o.averagingIterations = 0;
+  const Solved s = solve("perpendicular_squares", o);
+  std::uint32_t receiver = s.scene.materials[s.scene.patches[0].material].isEmitter() ? 1 : 0;
+  const double f = 0.200044, sigma = std::sqrt((1 - f) / (static_cast<double>(o.rays) * f));
+  EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
+}
+
+TEST(HierarchicalMonteCarlo, SameSeedSameResultForAnyThreadCount) {
+  for (const Oracle& oracle : {Oracle{MiOracle{}}, Oracle{PowerOracle{}}}) {
+    SolverOptions o;
+    o.oracle = oracle;
+    o.rays = 50000;
+    o.threads = 1;
+    const Solved one = solve("cornell_box", o);
+    o.threads = 2;
+    const Solved two = solve("cornell_box", o);
+    o.threads = 7;  // more threads than cores
+    const Solved seven = solve("cornell_box", o);  // bounded to the cores, same result
+    ASSERT_EQ(one.mesh->elementCount(), two.mesh->elementCount());
+    ASSERT_EQ(one.mesh->elementCount(), seven.mesh->elementCount());
+    for (ElementId e = 0; e < one.mesh->elementCount(); ++e) {
+      ASSERT_EQ(one.solution.radiosity[e], two.solution.radiosity[e]) << "element " << e;
+      ASSERT_EQ(one.solution.radiosity[e], seven.solution.radiosity[e]) << "element " << e;
+    }
+    EXPECT_EQ(one.solution.stats.oracleEvaluations, two.solution.stats.oracleEvaluations);
+    o.seed = 2;
+    const Solved other = solve("cornell_box", o);
+    EXPECT_NE(other.solution.radiosity[0], one.solution.radiosity[0]);
+  }
+}
+
+TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
+  SolverOptions o;
+  o.oracle = PowerOracle{};
+  o.epsilon = 1e-9;  // asks for refinement everywhere
+  o.rays = 20000;
+  o.maxDepth = 2;
+  const Solved s = solve("cornell_box", o);
+  for (ElementId e = 0; e < s.mesh->elementCount(); ++e) EXPECT_LE(s.mesh->depth(e), 2);
+  o.maxDepth = 24;
+  o.minArea = 1e-3;
+  const Solved t = solve("cornell_box", o);
+  const double minArea = 1e-3 * t.scene.totalArea();
+  for (ElementId e : t.mesh->leaves()) {
+    if (t.mesh->depth(e) > 0) EXPECT_GE(t.mesh->area(e), minArea * (1 - 1e-12));
+  }
+  EXPECT_LE(t.mesh->leafCount(), static_cast<std::size_t>(1.0 / 1e-3) + t.scene.patches.size());
+}
+
+TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRange) {
+  const auto bad = [](auto change) {
+    SolverOptions o;
+    change(o);
+    EXPECT_THROW(validate(o), std::invalid_argument);
+  };
+  bad([](SolverOptions& o) { o.epsilon = 0; });
+  bad([](SolverOptions& o) { o.epsilon = std::nan(""); });
+  bad([](SolverOptions& o) { o.kernelSamples = 1; });
+  bad([](SolverOptions& o) { o.rays = 0; });
+  bad([](SolverOptions& o) { o.minArea = 0; });
+  bad([](SolverOptions& o) { o.maxDepth = 1000; });
+  bad([](SolverOptions& o) { o.threads = -1; });
+  SolverOptions ok;
+  EXPECT_NO_THROW(validate(ok));
+}
+
+}  // namespace
+}  // namespace radmesh

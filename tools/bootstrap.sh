@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian 12 machine for radmesh and runs it: installs the missing Debian
+# packages (as root, or through sudo), configures and builds Release, then
+#   bootstrap.sh demo  -> refines the built-in Cornell box, writes out/cornell_box.{ply,obj,json}
+#   bootstrap.sh test  -> runs the whole test suite (ctest)
+set -euo pipefail
+
+mode="${1:-demo}"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libopenmesh-dev libembree-dev libeigen3-dev libopenexr-dev libimath-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "bootstrap: installing ${missing[*]}" >&2
+  sudo=()
+  [[ $(id -u) -eq 0 ]] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+cmake --preset release >/dev/null
+cmake --build --preset release
+
+case "$mode" in
+  demo)
+    mkdir -p out
+    ./build/release/tools/radmesh/radmesh refine cornell-box \
+      -o out/cornell_box.ply -o out/cornell_box.obj --report out/cornell_box.json
+    ;;
+  test)
+    ctest --preset release -j2
+    ;;
+  *)
+    echo "usage: tools/bootstrap.sh [demo|test]" >&2
+    exit 2
+    ;;
+esac
