@@ -110,11 +110,12 @@ double discFormFactorEstimate(const Vec3& x, const Vec3& nx, const Vec3& y, cons
   const Vec3 d = y - x;
   const double r2 = d.squaredNorm();
   if (!(r2 > 0) || !(sourceArea > 0)) return 0;
-  const double r = std::sqrt(r2);
-  const double cosX = nx.dot(d) / r;
-  const double cosY = -ny.dot(d) / r;
-  if (cosX <= 0 || cosY <= 0) return 0;
-  const double estimate = sourceArea / (std::numbers::pi * r2 + sourceArea) * cosX * cosY;
+  // cosθx·cosθy = (nx·d)(−ny·d)/r²: no square root on this hot path (the power oracle calls it
+  // at every level of every ray's descent).
+  const double projX = nx.dot(d);
+  const double projY = -ny.dot(d);
+  if (projX <= 0 || projY <= 0) return 0;
+  const double estimate = sourceArea * projX * projY / ((std::numbers::pi * r2 + sourceArea) * r2);
   return std::clamp(estimate, 0.0, 1.0);
 }
 

@@ -60,6 +60,7 @@ ElementId RadiosityMesh::addElement(std::uint32_t patch, ElementId parent, int d
   corners_.push_back({corners[0].idx(), corners[1].idx(), corners[2].idx(), cornerCount == 4 ? corners[3].idx() : -1});
   depth_.push_back(static_cast<std::uint8_t>(depth));
   area_.push_back(elementArea(corners, cornerCount, scene_->patches[patch].normal));
+  centroid_.push_back(computeCentroid(id).cast<float>());
   return id;
 }
 
@@ -73,7 +74,7 @@ double RadiosityMesh::elementArea(const std::array<VertexHandle, 4>& corners, in
 
 Vec3 RadiosityMesh::corner(ElementId e, int k) const { return point(VertexHandle(corners_[e][k])); }
 
-Vec3 RadiosityMesh::centroid(ElementId e) const {
+Vec3 RadiosityMesh::computeCentroid(ElementId e) const {
   const int n = cornerCount(e);
   if (n == 3) return (corner(e, 0) + corner(e, 1) + corner(e, 2)) / 3.0;
   // Area centroid of a planar quad: area-weighted centroids of its two triangles.
@@ -271,7 +272,7 @@ ExportMesh RadiosityMesh::toExportMesh() const {
 double RadiosityMesh::bytesPerLeaf() const {
   const double hierarchy = static_cast<double>(elementCount()) *
                            (sizeof(std::uint32_t) + 2 * sizeof(ElementId) + sizeof(int) + sizeof(std::array<int, 4>) +
-                            sizeof(std::uint8_t) + sizeof(double));
+                            sizeof(std::uint8_t) + sizeof(double) + sizeof(Eigen::Vector3f));
   // OpenMesh ArrayKernel: a vertex holds its point and one halfedge handle, a halfedge its
   // next/prev/vertex/face handles, an edge two halfedges, a face one halfedge, plus status.
   const double openmesh = static_cast<double>(mesh_.n_vertices()) * (sizeof(SurfaceMesh::Point) + 4 + 4) +

@@ -58,7 +58,8 @@ class RadiosityMesh {
   int cornerCount(ElementId e) const { return scene_->patches[patch_[e]].cornerCount; }
   /// Corner k (counter-clockwise) of element e.
   Vec3 corner(ElementId e, int k) const;
-  Vec3 centroid(ElementId e) const;
+  /// Area centroid, cached at creation (single precision: it only feeds oracle estimates).
+  Vec3 centroid(ElementId e) const { return centroid_[e].cast<double>(); }
   /// Unit normal (the patch's).
   const Vec3& normal(ElementId e) const { return scene_->patches[patch_[e]].normal; }
   /// Reflectance and emission of the element's material.
@@ -110,6 +111,7 @@ class RadiosityMesh {
   HalfedgeHandle halfedgeOutOf(FaceHandle f, VertexHandle v) const;
   /// Inserts the edge a–b across face f; both must be on f's boundary.
   void cutFace(FaceHandle f, VertexHandle a, VertexHandle b);
+  Vec3 computeCentroid(ElementId e) const;
   double elementArea(const std::array<VertexHandle, 4>& corners, int cornerCount, const Vec3& normal) const;
   Vec3 point(VertexHandle v) const {
     const auto& p = mesh_.point(v);
@@ -129,6 +131,7 @@ class RadiosityMesh {
   std::vector<std::array<int, 4>> corners_;  ///< OpenMesh vertex indices
   std::vector<std::uint8_t> depth_;
   std::vector<double> area_;
+  std::vector<Eigen::Vector3f> centroid_;
   std::size_t leafCount_ = 0;
 };
 

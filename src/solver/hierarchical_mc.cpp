@@ -117,6 +117,10 @@ class Solver {
     arena_.execute([&] { runIterations(progress); });
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
+    // Memory per leaf: the mesh's own arrays plus the solver's per-element radiosity arrays
+    // (B, shooting, received), counted over all elements (interior ones included).
+    stats_.bytesPerLeaf = mesh_.bytesPerLeaf() + static_cast<double>(3 * sizeof(Rgb) * mesh_.elementCount()) /
+                                                     static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
     mesh_.storeRadiosity(radiosity_);
     return {std::move(radiosity_), stats_};
   }

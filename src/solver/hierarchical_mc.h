@@ -50,6 +50,7 @@ struct SolverStats {
   std::uint64_t oracleShadowRays = 0;
   std::uint64_t splits = 0;
   std::uint64_t leaves = 0;
+  double bytesPerLeaf = 0;    ///< mesh + solver arrays per leaf element (excludes transient buffers)
   int iterations = 0;
   double threshold = 0;       ///< ε · Φ_max (a power), or ε · E_max for the radiosity-valued smooth oracle
   int threads = 0;            ///< worker threads used

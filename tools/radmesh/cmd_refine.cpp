@@ -88,20 +88,15 @@ int runRefine(const RefineArguments& args) {
 
   t0 = std::chrono::steady_clock::now();
   ExportMesh exported = mesh.toExportMesh();
+  // Exposure from the leaf faces (emitters excluded), before any triangulation; the export's
+  // faces come in the mesh's face order.
+  std::unique_ptr<bool[]> emitter(new bool[exported.faceCount()]);
+  std::size_t faceIndex = 0;
+  for (auto fh : mesh.surface().faces()) emitter[faceIndex++] = mesh.material(mesh.elementOfFace(fh)).isEmitter();
+  const DisplayMapping display =
+      args.exposure > 0 ? DisplayMapping{args.exposure}
+                        : DisplayMapping::automatic(exported.faceRadiosity, std::span<const bool>(emitter.get(), exported.faceCount()));
   if (args.triangulate) exported = triangulated(exported);
-  std::vector<bool> emitterFlags;
-  for (std::size_t f = 0; f < exported.faceCount(); ++f) emitterFlags.push_back(false);
-  {
-    std::size_t f = 0;
-    for (auto fh : mesh.surface().faces()) {
-      if (f < emitterFlags.size() && !args.triangulate) emitterFlags[f] = mesh.material(mesh.elementOfFace(fh)).isEmitter();
-      ++f;
-    }
-  }
-  std::unique_ptr<bool[]> flags(new bool[emitterFlags.size()]);
-  for (std::size_t i = 0; i < emitterFlags.size(); ++i) flags[i] = emitterFlags[i];
-  const DisplayMapping display = args.exposure > 0 ? DisplayMapping{args.exposure}
-                                                   : DisplayMapping::automatic(exported.faceRadiosity, std::span<const bool>(flags.get(), emitterFlags.size()));
   for (const auto& out : args.outputs) {
     const fs::path path(out);
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
@@ -119,7 +114,7 @@ int runRefine(const RefineArguments& args) {
       {"counts",
        {{"patches", scene.patches.size()}, {"radiosity_rays", s.radiosityRays}, {"oracle_evaluations", s.oracleEvaluations},
         {"oracle_shadow_rays", s.oracleShadowRays}, {"splits", s.splits}, {"leaves", s.leaves}, {"iterations", s.iterations},
-        {"faces_written", exported.faceCount()}, {"bytes_per_leaf", mesh.bytesPerLeaf()}}},
+        {"faces_written", exported.faceCount()}, {"bytes_per_leaf", s.bytesPerLeaf}}},
       {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
       {"seconds",
        {{"read", secondsRead}, {"build", secondsBuild}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},
@@ -143,7 +138,7 @@ int runRefine(const RefineArguments& args) {
     std::printf("  time: read %.3f s, build %.3f s, solve %.3f s (trace %.3f, oracle %.3f, refine %.3f), write %.3f s\n",
                 secondsRead, secondsBuild, s.secondsTotal, s.secondsTrace, s.secondsOracle, s.secondsRefine, secondsWrite);
     std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
-                s.secondsTotal > 0 ? static_cast<double>(s.radiosityRays) / s.secondsTotal * 1e-6 : 0.0, mesh.bytesPerLeaf());
+                s.secondsTotal > 0 ? static_cast<double>(s.radiosityRays) / s.secondsTotal * 1e-6 : 0.0, s.bytesPerLeaf);
     for (const auto& out : args.outputs) std::printf("  wrote %s\n", out.c_str());
   }
   return 0;
