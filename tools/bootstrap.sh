@@ -6,6 +6,10 @@
 set -euo pipefail
 
 mode="${1:-demo}"
+if [[ "$mode" != demo && "$mode" != test ]]; then
+  echo "usage: tools/bootstrap.sh [demo|test]" >&2
+  exit 2
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
@@ -29,15 +33,16 @@ if ((${#missing[@]})); then
 fi
 
 cmake --preset release >/dev/null
-cmake --build --preset release
 
 case "$mode" in
   demo)
+    cmake --build --preset release --target radmesh
     mkdir -p out
     ./build/release/tools/radmesh/radmesh refine cornell-box \
       -o out/cornell_box.ply -o out/cornell_box.obj --report out/cornell_box.json
     ;;
   test)
+    cmake --build --preset release
     ctest --preset release -j2
     ;;
   *)

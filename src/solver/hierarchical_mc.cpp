@@ -10,14 +10,15 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
-#include <unordered_map>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "core/random.h"
 #include "formfactor/formfactor.h"
+#include "solver/decision_table.h"
 
 namespace radmesh {
 
@@ -209,7 +210,7 @@ class Solver {
       cdf[i + 1] = cdf[i] + (shooting_[leaves[i]] * mesh_.area(leaves[i])).maxComponent();
     const double total = cdf.back();
     if (!(total > 0)) return;
-    cache_.clear();
+    table_.clear();
     ++iterationSalt_;
     constexpr std::uint64_t kBatch = 1 << 16;
     std::vector<RayState> batch;
@@ -315,12 +316,12 @@ class Solver {
     for (;;) {
       Refinement decision;
       if (needsKernel_) {
-        const auto it = cache_.find(pairKey(ray.receiver, ray.source));
-        if (it == cache_.end()) {
+        const std::uint8_t known = table_.find(pairKey(ray.receiver, ray.source));
+        if (known == DecisionTable::kAbsent || known == DecisionTable::kPending) {
           ray.state = RayState::NeedsOracle;
           return;
         }
-        decision = it->second;
+        decision = static_cast<Refinement>(known);
       } else {
         decision = decideWithoutSamples(ray.receiver, ray.source);
       }
@@ -339,63 +340,74 @@ class Solver {
     }
   }
 
-  /// Rounds of: parallel descent; oracle evaluations asked for (parallel, unique, sorted);
-  /// splits asked for (serial, in id order). Every round's outcome is independent of threads.
+  /// Rounds of: parallel descent of the rays still on their way; then, serially in ray order,
+  /// the oracle evaluations and splits they asked for (evaluations in parallel, splits in id
+  /// order). Every round's outcome is independent of the thread count.
   void refineBatch(std::vector<RayState>& batch) {
-    std::vector<std::uint64_t> pairs;
-    std::vector<ElementId> splits;
-    std::vector<Refinement> decisions;
-    for (;;) {
+    active_.clear();
+    for (std::uint32_t k = 0; k < batch.size(); ++k)
+      if (batch[k].state == RayState::Descending) active_.push_back(k);
+    while (!active_.empty()) {
       auto t0 = Clock::now();
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 256), [&](const auto& range) {
-        for (std::size_t k = range.begin(); k != range.end(); ++k) {
-          RayState& ray = batch[k];
-          if (ray.state == RayState::Descending || ray.state == RayState::NeedsOracle || ray.state == RayState::NeedsSplit) advance(ray);
-        }
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_.size(), 512), [&](const auto& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k) advance(batch[active_[k]]);
       });
-      pairs.clear();
-      splits.clear();
-      for (const RayState& ray : batch) {
-        if (ray.state == RayState::NeedsOracle) pairs.push_back(pairKey(ray.receiver, ray.source));
-        if (ray.state == RayState::NeedsSplit) splits.push_back(ray.splitRequest);
+      pairs_.clear();
+      splits_.clear();
+      splitRequested_.resize(mesh_.elementCount(), 0);
+      std::size_t kept = 0;
+      for (const std::uint32_t k : active_) {
+        const RayState& ray = batch[k];
+        if (ray.state == RayState::Accepted) continue;
+        if (ray.state == RayState::NeedsOracle) {
+          const std::uint64_t key = pairKey(ray.receiver, ray.source);
+          if (table_.insertPending(key)) pairs_.push_back(key);
+        } else if (!splitRequested_[ray.splitRequest]) {
+          splitRequested_[ray.splitRequest] = 1;
+          splits_.push_back(ray.splitRequest);
+        }
+        active_[kept++] = k;
       }
+      active_.resize(kept);
       stats_.secondsRefine += secondsSince(t0);
-      if (pairs.empty() && splits.empty()) return;
+      if (kept == 0) return;
 
       t0 = Clock::now();
-      std::sort(pairs.begin(), pairs.end());
-      pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-      decisions.resize(pairs.size());
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 16), [&](const auto& range) {
-        std::vector<Segment> segments;
-        std::vector<std::uint8_t> visible;
-        std::vector<double> kernel;
+      decisions_.resize(pairs_.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs_.size(), 8), [&](const auto& range) {
+        Scratch& scratch = scratch_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k)
-          decisions[k] = decideWithSamples(static_cast<ElementId>(pairs[k] >> 32), static_cast<ElementId>(pairs[k] & 0xFFFFFFFFu),
-                                           segments, visible, kernel);
+          decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32), static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu),
+                                            scratch.segments, scratch.visible, scratch.kernel);
       });
-      for (std::size_t k = 0; k < pairs.size(); ++k) cache_.emplace(pairs[k], decisions[k]);
-      stats_.oracleEvaluations += pairs.size();
-      stats_.oracleShadowRays += pairs.size() * static_cast<std::uint64_t>(options_.kernelSamples);
+      for (std::size_t k = 0; k < pairs_.size(); ++k) table_.assign(pairs_[k], decisions_[k]);
+      stats_.oracleEvaluations += pairs_.size();
+      stats_.oracleShadowRays += pairs_.size() * static_cast<std::uint64_t>(options_.kernelSamples);
       stats_.secondsOracle += secondsSince(t0);
 
       t0 = Clock::now();
-      std::sort(splits.begin(), splits.end());
-      splits.erase(std::unique(splits.begin(), splits.end()), splits.end());
-      for (ElementId e : splits) {
-        const ElementId first = mesh_.split(e);
+      std::sort(splits_.begin(), splits_.end());
+      for (const ElementId e : splits_) {
+        splitRequested_[e] = 0;
+        mesh_.split(e);
         for (int k = 0; k < 4; ++k) {
           // Children start with their parent's values: the push-down of a uniform element.
           radiosity_.push_back(radiosity_[e]);
           shooting_.push_back(shooting_[e]);
           received_.push_back(Rgb{});
         }
-        (void)first;
         ++stats_.splits;
       }
       stats_.secondsRefine += secondsSince(t0);
     }
   }
+
+  /// Per-thread buffers of an oracle evaluation (no allocation once warmed up).
+  struct Scratch {
+    std::vector<Segment> segments;
+    std::vector<std::uint8_t> visible;
+    std::vector<double> kernel;
+  };
 
   RadiosityMesh& mesh_;
   const Visibility& visibility_;
@@ -408,7 +420,13 @@ class Solver {
   std::vector<Rgb> radiosity_;  ///< B per element (leaves authoritative, interiors pulled)
   std::vector<Rgb> shooting_;   ///< radiosity propagated in the current iteration
   std::vector<Rgb> received_;   ///< irradiance deposited per element in this iteration
-  std::unordered_map<std::uint64_t, Refinement> cache_;  ///< oracle decisions this iteration
+  DecisionTable table_;                    ///< oracle decisions of this iteration
+  std::vector<std::uint32_t> active_;      ///< rays of the batch still descending
+  std::vector<std::uint64_t> pairs_;       ///< pairs to evaluate this round
+  std::vector<Refinement> decisions_;
+  std::vector<ElementId> splits_;          ///< elements to split this round
+  std::vector<std::uint8_t> splitRequested_;
+  tbb::enumerable_thread_specific<Scratch> scratch_;
 };
 
 }  // namespace

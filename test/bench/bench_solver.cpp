@@ -4,10 +4,12 @@
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -16,7 +18,9 @@
 #include <vector>
 
 #include "core/random.h"
+#include "formfactor/formfactor.h"
 #include "mesh/radiosity_mesh.h"
+#include "oracle/oracle.h"
 #include "scene/obj_reader.h"
 #include "scene/scene.h"
 #include "solver/hierarchical_mc.h"
@@ -203,14 +207,79 @@ void BM_VisibilityVisibleCornell(benchmark::State& state) {
 }
 BENCHMARK(BM_VisibilityVisibleCornell)->ArgName("batch")->Arg(10)->Arg(1 << 16)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The body of one mi-oracle evaluation, as the solver does it (N stratified point pairs on two
+// top elements, one Visibility::visible call, N point kernels, MiOracle::error), one thread,
+// over random element pairs. Its rate is what the solver's oracle phase would reach with no
+// per-round overhead; the solver's "oracle rays/s in oracle" below it is that overhead.
+void BM_OracleBodyCornell(benchmark::State& state) {
+  const CornellWorkload& w = cornell();
+  const RadiosityMesh mesh(w.scene);
+  const int n = static_cast<int>(state.range(0));
+  const auto patches = static_cast<std::uint32_t>(w.scene.patches.size());
+  std::vector<Segment> segments(n);
+  std::vector<std::uint8_t> visible(n);
+  std::vector<double> kernel(n);
+  constexpr std::uint64_t kPairs = 1 << 14;  // evaluations per benchmark iteration
+  double errors = 0;
+  std::uint64_t salt = 0;
+  for (auto _ : state) {
+    ++salt;
+    for (std::uint64_t i = 0; i < kPairs; ++i) {
+      RandomStream rng(7, salt, i);
+      const ElementId receiver = mesh.topElement(std::uint32_t(rng.nextBits() % patches));
+      const ElementId source = mesh.topElement(std::uint32_t(rng.nextBits() % patches));
+      const Vec3& nr = mesh.normal(receiver);
+      const Vec3& ns = mesh.normal(source);
+      for (int k = 0; k < n; ++k)
+        segments[k] = {mesh.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform()), nr,
+                       mesh.samplePoint(source, (n - 1 - k + rng.uniform()) / n, rng.uniform()), ns};
+      w.visibility.visible(segments, visible);
+      for (int k = 0; k < n; ++k)
+        kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
+      OracleQuery q;
+      q.receiverArea = mesh.area(receiver), q.sourceArea = mesh.area(source);
+      q.receiverReflectance = mesh.material(receiver).reflectance.maxComponent();
+      q.sourceRadiosity = 1.0;
+      q.kernel = kernel;
+      errors += MiOracle{}.error(q);
+    }
+    benchmark::DoNotOptimize(errors);
+  }
+  const double evaluations = double(state.iterations()) * double(kPairs);
+  state.SetItemsProcessed(static_cast<std::int64_t>(evaluations));  // items_per_second = evaluations/s
+  state.counters["shadow_rays_per_s"] = benchmark::Counter(evaluations * n, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OracleBodyCornell)->ArgName("samples")->Arg(10)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The serial step in front of every oracle round of the solver: sort + unique of the
+// (receiver, source) keys of the rays that asked for an oracle. The first batch of each
+// solver iteration (its cache starts empty) asks with every one of its 65536 rays, drawn here
+// from all pairs of the Cornell box's patches.
+void BM_SortOracleRequests(benchmark::State& state) {
+  const auto patches = static_cast<std::uint64_t>(cornell().scene.patches.size());
+  std::vector<std::uint64_t> keys(1 << 16);
+  RandomStream rng(11, 0);
+  for (std::uint64_t& k : keys) k = ((rng.nextBits() % patches) << 32) | (rng.nextBits() % patches);
+  std::vector<std::uint64_t> work;
+  for (auto _ : state) {
+    work = keys;
+    std::sort(work.begin(), work.end());
+    work.erase(std::unique(work.begin(), work.end()), work.end());
+    benchmark::DoNotOptimize(work.data());
+  }
+  state.counters["unique_pairs"] = double(work.size());
+}
+BENCHMARK(BM_SortOracleRequests)->Unit(benchmark::kMillisecond);
+
 // Sums of the solver's stats over the iterations of one benchmark run.
 struct StatsSum {
-  double iterations = 0, radiosityRays = 0, oracleEvaluations = 0, oracleShadowRays = 0;
+  double iterations = 0, solverIterations = 0, radiosityRays = 0, oracleEvaluations = 0, oracleShadowRays = 0;
   double splits = 0, leaves = 0, bytesPerLeaf = 0;
   double trace = 0, oracle = 0, refine = 0, total = 0, cpu = 0;
   void add(const SolverStats& s, const RadiosityMesh& mesh, double cpuSeconds) {
     cpu += cpuSeconds;
     iterations += 1;
+    solverIterations += s.iterations;
     radiosityRays += double(s.radiosityRays);
     oracleEvaluations += double(s.oracleEvaluations);
     oracleShadowRays += double(s.oracleShadowRays);
@@ -228,6 +297,7 @@ void reportSolver(benchmark::State& state, const StatsSum& s, bool withOracle) {
   state.counters["radiosity_rays_per_s"] = s.radiosityRays / s.total;
   state.counters["radiosity_rays"] = s.radiosityRays / n;
   state.counters["leaves"] = s.leaves / n;
+  state.counters["solver_iterations"] = s.solverIterations / n;
   state.counters["splits"] = s.splits / n;
   state.counters["bytes_per_leaf"] = s.bytesPerLeaf / n;
   state.counters["s_total"] = s.total / n;
@@ -270,7 +340,7 @@ void BM_SolverPower(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(0));
   reportSolver(state, runSolves(state, o), false);
 }
-BENCHMARK(BM_SolverPower)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolverPower)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 void BM_SolverMi(benchmark::State& state) {
   SolverOptions o;
@@ -283,13 +353,21 @@ void BM_SolverMi(benchmark::State& state) {
   reportSolver(state, runSolves(state, o), true);
 }
 BENCHMARK(BM_SolverMi)->ArgNames({"samples", "threads"})->ArgsProduct({{10, 4}, {1, 2}})
-    ->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+    ->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // Peak resident set size of the process so far (Linux ru_maxrss is in KiB), in bytes.
 double peakRssBytes() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return double(usage.ru_maxrss) * 1024.0;
+}
+
+// Resident set size now (VmRSS from /proc/self/statm), in bytes; 0 if unreadable.
+double currentRssBytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pagesTotal = 0, pagesResident = 0;
+  if (!(statm >> pagesTotal >> pagesResident)) return 0;
+  return pagesResident * double(sysconf(_SC_PAGESIZE));
 }
 
 // Memory after a big run (ε = 2e-6 gives ≈ 15k leaves on the Cornell box). Registered last so the peak RSS before
@@ -301,14 +379,25 @@ void BM_SolverMemory(benchmark::State& state) {
   o.rays = 200000;
   o.averagingIterations = 2;
   o.threads = 2;
-  cornell();  // load the scene first, so "before" includes it
+  const CornellWorkload& w = cornell();  // load the scene first, so "before" includes it
   const double before = peakRssBytes();
   const StatsSum s = runSolves(state, o);
   reportSolver(state, s, false);
+  // Peak RSS is process-wide (earlier benchmarks may have set it), so also the growth of the
+  // current RSS across one more solve whose mesh is still alive when measured. The allocator
+  // may reuse memory freed by earlier benchmarks, so this delta is a lower bound.
+  const double rss0 = currentRssBytes();
+  {
+    RadiosityMesh mesh(w.scene);
+    const Solution solution = solveHierarchicalMonteCarlo(mesh, w.visibility, o);
+    state.counters["rss_delta_MiB_mesh_alive"] = (currentRssBytes() - rss0) / (1024.0 * 1024.0);
+    state.counters["mesh_MiB_bytesPerLeaf"] = mesh.bytesPerLeaf() * double(mesh.leafCount()) / (1024.0 * 1024.0);
+    benchmark::DoNotOptimize(solution.radiosity.data());
+  }
   state.counters["peak_rss_MiB_before"] = before / (1024.0 * 1024.0);
   state.counters["peak_rss_MiB"] = peakRssBytes() / (1024.0 * 1024.0);
 }
-BENCHMARK(BM_SolverMemory)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolverMemory)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace radmesh

@@ -107,17 +107,19 @@ TEST(HierarchicalMonteCarlo, PerpendicularSquaresReceiveRhoTimesFormFactor) {
   EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
 }
 
-TEST(HierarchicalMonteCarlo, SameSeedSameResultForAnyThreadCount) {
-  for (const Oracle& oracle : {Oracle{MiOracle{}}, Oracle{PowerOracle{}}}) {
+class SameSeed : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SameSeed, SameResultForAnyThreadCount) {
+  for (const Oracle& oracle : {Oracle{MiOracle{}}, Oracle{PowerOracle{}}, Oracle{SmoothOracle{}}}) {
     SolverOptions o;
     o.oracle = oracle;
     o.rays = 50000;
     o.threads = 1;
-    const Solved one = solve("cornell_box", o);
+    const Solved one = solve(GetParam(), o);
     o.threads = 2;
-    const Solved two = solve("cornell_box", o);
-    o.threads = 7;  // more threads than cores
-    const Solved seven = solve("cornell_box", o);  // bounded to the cores, same result
+    const Solved two = solve(GetParam(), o);
+    o.threads = 7;  // more threads than cores: bounded to the cores, same result
+    const Solved seven = solve(GetParam(), o);
     ASSERT_EQ(one.mesh->elementCount(), two.mesh->elementCount());
     ASSERT_EQ(one.mesh->elementCount(), seven.mesh->elementCount());
     for (ElementId e = 0; e < one.mesh->elementCount(); ++e) {
@@ -125,11 +127,16 @@ TEST(HierarchicalMonteCarlo, SameSeedSameResultForAnyThreadCount) {
       ASSERT_EQ(one.solution.radiosity[e], seven.solution.radiosity[e]) << "element " << e;
     }
     EXPECT_EQ(one.solution.stats.oracleEvaluations, two.solution.stats.oracleEvaluations);
+    EXPECT_EQ(one.solution.stats.splits, seven.solution.stats.splits);
     o.seed = 2;
-    const Solved other = solve("cornell_box", o);
-    EXPECT_NE(other.solution.radiosity[0], one.solution.radiosity[0]);
+    const Solved other = solve(GetParam(), o);
+    bool differs = other.mesh->elementCount() != one.mesh->elementCount();
+    for (ElementId e = 0; !differs && e < one.mesh->elementCount(); ++e) differs = other.solution.radiosity[e] != one.solution.radiosity[e];
+    EXPECT_TRUE(differs) << "another seed must give other random numbers";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(BuiltinScenes, SameSeed, ::testing::Values("cornell_box", "cube_room"));
 
 TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   SolverOptions o;

@@ -1,0 +1,730 @@
+// End-to-end tests of the radmesh command line: runs the built executable in a fresh scratch
+// directory per test and checks exit codes, messages, stdout/stderr separation and the files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// Scratch directories and running the executable
+
+/// A fresh <tmp>/radmesh-cli-<pid>-<suite>-<test>/ with in/ (inputs), out/ (outputs) and
+/// capture/ (stdout, stderr), removed afterwards. Outputs go to out/ so that "nothing was left
+/// behind" is simply "out/ is empty", hidden temporaries included.
+class Scratch {
+ public:
+  Scratch() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "-" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');  // parameterised test names contain '/'
+    root_ = fs::temp_directory_path() / ("radmesh-cli-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "in");
+    fs::create_directories(root_ / "out");
+    fs::create_directories(root_ / "capture");
+  }
+  ~Scratch() {
+    std::error_code ignored;
+    fs::remove_all(root_, ignored);
+  }
+  const fs::path& root() const { return root_; }
+  fs::path in() const { return root_ / "in"; }
+  fs::path out() const { return root_ / "out"; }
+  fs::path capture() const { return root_ / "capture"; }
+
+ private:
+  fs::path root_;
+};
+
+/// Names of all entries of dir (hidden ones included), sorted; empty if dir does not exist.
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeFile(const fs::path& path, const std::string& bytes) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+  ASSERT_TRUE(out.good()) << "cannot write test input " << path;
+}
+
+/// POSIX shell single-quoting: 'it'\''s' — safe for spaces, non-ASCII and quotes.
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct RunResult {
+  int exitCode = -1;  ///< the process's exit status; 128 + signal if it was killed (a crash)
+  std::string out, err;
+  std::string command;
+};
+
+/// Runs radmesh with args in the scratch root (so relative paths like out/a.ply work), with
+/// stdout and stderr captured separately. RADMESH_DATA_DIR is removed from the environment so
+/// built-in scenes come from the source tree whatever the caller's environment holds.
+RunResult run(const Scratch& scratch, const std::vector<std::string>& args) {
+  RunResult r;
+  r.command = "cd " + quote(scratch.root().string()) + " && env -u RADMESH_DATA_DIR " + quote(RADMESH_EXE);
+  for (const auto& a : args) r.command += " " + quote(a);
+  const fs::path outFile = scratch.capture() / "stdout", errFile = scratch.capture() / "stderr";
+  const std::string full = r.command + " >" + quote(outFile.string()) + " 2>" + quote(errFile.string()) + " </dev/null";
+  const int status = std::system(full.c_str());
+  if (status == -1) throw std::runtime_error("std::system failed for: " + full);
+  if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) r.exitCode = 128 + WTERMSIG(status);
+  r.out = readFile(outFile);
+  r.err = readFile(errFile);
+  return r;
+}
+
+/// Everything a failed expectation needs to be reproduced by hand.
+std::string describe(const RunResult& r) {
+  return "command: " + r.command + "\nexit code: " + std::to_string(r.exitCode) + "\n--- stdout ---\n" + r.out +
+         "\n--- stderr ---\n" + r.err;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+/// True when text has no control bytes other than newline and tab (bytes >= 0x80 are allowed:
+/// UTF-8 file names). A message with raw NULs or escape codes is unreadable on a terminal.
+bool isPrintable(const std::string& text) {
+  return std::none_of(text.begin(), text.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u < 0x20 && u != '\n' && u != '\t') || u == 0x7f;
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Independent minimal readers for the outputs (not the writers' code)
+
+struct PlyProperty {
+  std::string type;       ///< scalar type, or the index type of a list
+  std::string countType;  ///< list count type; empty for scalars
+  std::string name;
+};
+struct PlyElement {
+  std::string name;
+  std::size_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+struct Ply {
+  std::vector<PlyElement> elements;
+  std::vector<std::array<double, 3>> vertexRadiosity;
+  std::vector<std::array<int, 3>> vertexColour;
+  std::vector<std::vector<long long>> faces;
+  const PlyElement* element(const std::string& name) const {
+    for (const auto& e : elements)
+      if (e.name == name) return &e;
+    return nullptr;
+  }
+  bool hasProperty(const std::string& elementName, const std::string& type, const std::string& name) const {
+    const PlyElement* e = element(elementName);
+    if (!e) return false;
+    return std::any_of(e->properties.begin(), e->properties.end(),
+                       [&](const PlyProperty& p) { return p.name == name && p.type == type && p.countType.empty(); });
+  }
+};
+
+std::size_t plySize(const std::string& type) {
+  static const std::map<std::string, std::size_t> sizes = {
+      {"char", 1},  {"uchar", 1}, {"int8", 1},   {"uint8", 1},  {"short", 2},  {"ushort", 2}, {"int16", 2},
+      {"uint16", 2}, {"int", 4},  {"uint", 4},   {"int32", 4},  {"uint32", 4}, {"float", 4},  {"float32", 4},
+      {"double", 8}, {"float64", 8}};
+  const auto it = sizes.find(type);
+  if (it == sizes.end()) throw std::runtime_error("PLY: unknown type " + type);
+  return it->second;
+}
+
+/// Reads one little-endian value of a PLY type as a double (the test machine is little-endian,
+/// checked in parsePly by reading a known header).
+double plyValue(const std::string& bytes, std::size_t& at, const std::string& type) {
+  const std::size_t n = plySize(type);
+  if (at + n > bytes.size()) throw std::runtime_error("PLY: body ends early");
+  const char* p = bytes.data() + at;
+  at += n;
+  auto load = [p](auto v) { std::memcpy(&v, p, sizeof v); return v; };
+  if (type == "char" || type == "int8") return load(std::int8_t{});
+  if (type == "uchar" || type == "uint8") return load(std::uint8_t{});
+  if (type == "short" || type == "int16") return load(std::int16_t{});
+  if (type == "ushort" || type == "uint16") return load(std::uint16_t{});
+  if (type == "int" || type == "int32") return load(std::int32_t{});
+  if (type == "uint" || type == "uint32") return load(std::uint32_t{});
+  if (type == "float" || type == "float32") return load(float{});
+  return load(double{});
+}
+
+/// Parses a binary_little_endian PLY with any vertex/face layout; throws on malformed files.
+Ply parsePly(const std::string& bytes) {
+  const std::uint16_t probe = 1;
+  std::uint8_t first;
+  std::memcpy(&first, &probe, 1);
+  if (first != 1) throw std::runtime_error("test reader assumes a little-endian machine");
+
+  const std::string endHeader = "end_header\n";
+  const std::size_t headerEnd = bytes.find(endHeader);
+  if (bytes.rfind("ply\n", 0) != 0 || headerEnd == std::string::npos) throw std::runtime_error("PLY: no ply/end_header");
+  std::istringstream header(bytes.substr(0, headerEnd));
+  Ply ply;
+  std::string line;
+  bool sawFormat = false;
+  while (std::getline(header, line)) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      std::string format;
+      words >> format;
+      if (format != "binary_little_endian") throw std::runtime_error("PLY: format " + format);
+      sawFormat = true;
+    } else if (keyword == "element") {
+      PlyElement e;
+      words >> e.name >> e.count;
+      ply.elements.push_back(e);
+    } else if (keyword == "property") {
+      if (ply.elements.empty()) throw std::runtime_error("PLY: property before element");
+      PlyProperty p;
+      words >> p.type;
+      if (p.type == "list") words >> p.countType >> p.type;
+      words >> p.name;
+      ply.elements.back().properties.push_back(p);
+    }
+  }
+  if (!sawFormat) throw std::runtime_error("PLY: no format line");
+
+  std::size_t at = headerEnd + endHeader.size();
+  for (const auto& e : ply.elements) {
+    for (std::size_t i = 0; i < e.count; ++i) {
+      std::array<double, 3> radiosity{};
+      std::array<int, 3> colour{};
+      std::vector<long long> indices;
+      for (const auto& p : e.properties) {
+        if (!p.countType.empty()) {
+          const auto n = static_cast<std::size_t>(plyValue(bytes, at, p.countType));
+          for (std::size_t k = 0; k < n; ++k) indices.push_back(static_cast<long long>(plyValue(bytes, at, p.type)));
+          continue;
+        }
+        const double v = plyValue(bytes, at, p.type);
+        if (p.name == "radiosity_r") radiosity[0] = v;
+        if (p.name == "radiosity_g") radiosity[1] = v;
+        if (p.name == "radiosity_b") radiosity[2] = v;
+        if (p.name == "red") colour[0] = static_cast<int>(v);
+        if (p.name == "green") colour[1] = static_cast<int>(v);
+        if (p.name == "blue") colour[2] = static_cast<int>(v);
+      }
+      if (e.name == "vertex") {
+        ply.vertexRadiosity.push_back(radiosity);
+        ply.vertexColour.push_back(colour);
+      }
+      if (e.name == "face") ply.faces.push_back(indices);
+    }
+  }
+  if (at != bytes.size()) throw std::runtime_error("PLY: " + std::to_string(bytes.size() - at) + " bytes after the last element");
+  return ply;
+}
+
+struct Obj {
+  std::size_t vertices = 0;  ///< `v` lines, each with exactly x y z r g b
+  std::size_t faces = 0;
+  bool coloursInUnitRange = true;
+  bool indicesInRange = true;
+  bool everyVertexHasColour = true;
+};
+
+Obj parseObj(const std::string& text) {
+  Obj obj;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::vector<long long>> faces;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "v") {
+      std::vector<double> values;
+      double v;
+      while (words >> v) values.push_back(v);
+      ++obj.vertices;
+      if (values.size() != 6 || !words.eof()) {
+        obj.everyVertexHasColour = false;
+        continue;
+      }
+      for (int c = 3; c < 6; ++c) obj.coloursInUnitRange &= values[c] >= 0 && values[c] <= 1;
+    } else if (keyword == "f") {
+      std::vector<long long> face;
+      std::string corner;
+      while (words >> corner) face.push_back(std::stoll(corner.substr(0, corner.find('/'))));
+      faces.push_back(face);
+    }
+  }
+  obj.faces = faces.size();
+  for (const auto& f : faces)
+    for (long long i : f) obj.indicesInRange &= i >= 1 && i <= static_cast<long long>(obj.vertices);
+  return obj;
+}
+
+nlohmann::json readJson(const fs::path& path) { return nlohmann::json::parse(readFile(path)); }
+
+// ---------------------------------------------------------------------------------------------
+// Small scenes written by the tests
+
+/// Two opposed unit squares: the top one emits (Ke = 1), the bottom one reflects (Kd = 0.5).
+/// Line numbers matter to the error tests: `v 1 0 1` is line 4, `f 1 2 3 4` line 11,
+/// `usemtl white` line 10, `mtllib` line 1.
+std::string twoSquaresObj(const std::string& mtl = "squares.mtl") {
+  return "mtllib " + mtl +
+         "\n"
+         "v 0 0 0\n"
+         "v 0 0 1\n"
+         "v 1 0 1\n"
+         "v 1 0 0\n"
+         "v 0 1 0\n"
+         "v 1 1 0\n"
+         "v 1 1 1\n"
+         "v 0 1 1\n"
+         "usemtl white\n"
+         "f 1 2 3 4\n"
+         "usemtl light\n"
+         "f 5 6 7 8\n";
+}
+const char* const kSquaresMtl =
+    "newmtl white\n"
+    "Kd 0.5 0.5 0.5\n"
+    "newmtl light\n"
+    "Kd 0 0 0\n"
+    "Ke 1 1 1\n";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("test bug: '" + from + "' not in scene text");
+  return text.replace(at, from.size(), to);
+}
+
+// Small settings keep every run well under a second: 20000 first-iteration rays on the
+// Cornell box take ~0.05 s on one core.
+const std::vector<std::string> kFast = {"--rays", "20000"};
+
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Help, version, usage errors
+
+// Every option `refine` accepts; --help must document each.
+const std::vector<std::string> kRefineOptions = {"-o",         "--output",      "--oracle",  "--eps",     "--samples",
+                                                 "--rays",     "--iterations",  "--average", "--min-area", "--max-depth",
+                                                 "--seed",     "--threads",     "--exposure", "--triangulate", "--report",
+                                                 "-q",         "--quiet",       "SCENE"};
+
+TEST(Help, TopLevelHelpExitsZeroAndNamesTheSubcommandAndExitCodes) {
+  Scratch s;
+  const RunResult r = run(s, {"--help"});
+  EXPECT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_TRUE(contains(r.out, "refine")) << describe(r);
+  EXPECT_TRUE(contains(r.out, "--version")) << describe(r);
+  EXPECT_TRUE(contains(r.out, "Exit codes")) << describe(r);
+  EXPECT_EQ(r.err, "") << describe(r);
+}
+
+TEST(Help, RefineHelpExitsZeroAndMentionsEveryOption) {
+  Scratch s;
+  const RunResult r = run(s, {"refine", "--help"});
+  EXPECT_EQ(r.exitCode, 0) << describe(r);
+  for (const auto& option : kRefineOptions) EXPECT_TRUE(contains(r.out, option)) << option << " missing\n" << describe(r);
+  // The oracle names are the allowed values of --oracle; the user has to be able to find them.
+  for (const char* oracle : {"power", "smooth", "mi"}) EXPECT_TRUE(contains(r.out, oracle)) << describe(r);
+  EXPECT_EQ(r.err, "") << describe(r);
+  EXPECT_TRUE(entries(s.out()).empty());
+}
+
+TEST(Help, VersionPrintsTheProjectVersion) {
+  Scratch s;
+  const RunResult r = run(s, {"--version"});
+  EXPECT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_TRUE(contains(r.out, RADMESH_EXPECTED_VERSION)) << describe(r);
+}
+
+struct UsageCase {
+  std::string name;
+  std::vector<std::string> args;  ///< the whole command line after the executable
+  std::string mentions;           ///< the message must name this (the option at fault)
+};
+
+class UsageError : public ::testing::TestWithParam<UsageCase> {};
+
+// A usage error exits 2 before any work, says which option is wrong on stderr (nothing on
+// stdout) and writes neither the mesh nor the report.
+TEST_P(UsageError, ExitsTwoNamingTheOptionAndWritesNothing) {
+  Scratch s;
+  const RunResult r = run(s, GetParam().args);
+  EXPECT_EQ(r.exitCode, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, GetParam().mentions)) << "message should name " << GetParam().mentions << "\n" << describe(r);
+  EXPECT_EQ(r.out, "") << describe(r);
+  EXPECT_FALSE(contains(r.err, "iteration")) << "work started before the usage error\n" << describe(r);
+  EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n"
+                                        << describe(r);
+}
+
+std::vector<std::string> refineWith(const std::vector<std::string>& extra) {
+  return concat({"refine", "cornell-box", "-o", "out/a.ply", "--report", "out/r.json"}, extra);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, UsageError,
+    ::testing::Values(
+        UsageCase{"NoSubcommand", {}, "subcommand"},
+        UsageCase{"UnknownSubcommand", {"frobnicate"}, "frobnicate"},
+        UsageCase{"UnknownOption", refineWith({"--bogus"}), "--bogus"},
+        UsageCase{"MissingOutput", {"refine", "cornell-box"}, "--output"},
+        UsageCase{"MissingScene", {"refine", "-o", "out/a.ply"}, "SCENE"},
+        UsageCase{"UnknownOracle", refineWith({"--oracle", "foo"}), "--oracle"},
+        UsageCase{"EpsNotANumber", refineWith({"--eps", "abc"}), "--eps"},
+        UsageCase{"EpsZero", refineWith({"--eps", "0"}), "--eps"},
+        UsageCase{"EpsNaN", refineWith({"--eps", "nan"}), "--eps"},
+        UsageCase{"SamplesOne", refineWith({"--samples", "1"}), "--samples"},
+        UsageCase{"SamplesNotInteger", refineWith({"--samples", "2.5"}), "--samples"},
+        UsageCase{"MinAreaZero", refineWith({"--min-area", "0"}), "--min-area"},
+        UsageCase{"RaysZero", refineWith({"--rays", "0"}), "--rays"},
+        UsageCase{"RaysNegative", refineWith({"--rays", "-5"}), "--rays"},
+        UsageCase{"IterationsZero", refineWith({"--iterations", "0"}), "--iterations"},
+        UsageCase{"AverageNegative", refineWith({"--average", "-1"}), "--average"},
+        UsageCase{"MaxDepthTooDeep", refineWith({"--max-depth", "25"}), "--max-depth"},
+        UsageCase{"ThreadsNegative", refineWith({"--threads", "-1"}), "--threads"},
+        // A negative seed must not silently wrap to 2^64 - 1 (the help says UINT).
+        UsageCase{"SeedNegative", refineWith({"--seed", "-1"}), "--seed"},
+        // Exposure is a positive scale or 0 (automatic); a negative or NaN one is meaningless.
+        UsageCase{"ExposureNegative", refineWith({"--exposure", "-1"}), "--exposure"},
+        UsageCase{"ExposureNaN", refineWith({"--exposure", "nan"}), "--exposure"},
+        // The format comes from the extension; an unknown one is refused before the solve.
+        UsageCase{"UnknownOutputExtension", {"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/b.stl"}, ".stl"},
+        UsageCase{"OutputWithoutExtension", {"refine", "cornell-box", "-o", "out/mesh"}, "out/mesh"}),
+    [](const ::testing::TestParamInfo<UsageCase>& p) { return p.param.name; });
+
+// ---------------------------------------------------------------------------------------------
+// A successful run
+
+TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
+  Scratch s;
+  const RunResult r =
+      run(s, concat({"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/a.obj", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_EQ(entries(s.out()), (std::vector<std::string>{"a.obj", "a.ply", "r.json"})) << describe(r);
+
+  const nlohmann::json report = readJson(s.out() / "r.json");
+  const auto leaves = report.at("counts").at("leaves").get<std::size_t>();
+  EXPECT_EQ(report.at("settings").at("rays").get<unsigned long long>(), 20000u);
+  EXPECT_EQ(report.at("counts").at("patches").get<std::size_t>(), 24u);  // data/scenes/cornell_box.obj
+  EXPECT_GT(leaves, 24u) << "the default oracle should refine the Cornell box";
+
+  const Ply ply = parsePly(readFile(s.out() / "a.ply"));
+  for (const char* c : {"red", "green", "blue"}) EXPECT_TRUE(ply.hasProperty("vertex", "uchar", c)) << c;
+  for (const char* c : {"radiosity_r", "radiosity_g", "radiosity_b"}) EXPECT_TRUE(ply.hasProperty("vertex", "float", c)) << c;
+  ASSERT_NE(ply.element("vertex"), nullptr);
+  ASSERT_NE(ply.element("face"), nullptr);
+  EXPECT_EQ(ply.faces.size(), leaves) << "one face per leaf element";
+  EXPECT_EQ(report.at("counts").at("faces_written").get<std::size_t>(), ply.faces.size());
+  const auto vertexCount = static_cast<long long>(ply.vertexRadiosity.size());
+  for (const auto& face : ply.faces) {
+    EXPECT_GE(face.size(), 3u);
+    for (long long i : face) EXPECT_TRUE(i >= 0 && i < vertexCount) << i;
+  }
+  bool lit = false;
+  for (std::size_t v = 0; v < ply.vertexRadiosity.size(); ++v) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_TRUE(std::isfinite(ply.vertexRadiosity[v][c]) && ply.vertexRadiosity[v][c] >= 0) << ply.vertexRadiosity[v][c];
+      lit |= ply.vertexColour[v][c] > 0;
+    }
+  }
+  EXPECT_TRUE(lit) << "every vertex colour is black";
+
+  const Obj obj = parseObj(readFile(s.out() / "a.obj"));
+  EXPECT_TRUE(obj.everyVertexHasColour) << "every v line must be 'v x y z r g b'";
+  EXPECT_TRUE(obj.coloursInUnitRange);
+  EXPECT_TRUE(obj.indicesInRange);
+  EXPECT_EQ(obj.vertices, ply.vertexRadiosity.size()) << "both formats write the same mesh";
+  EXPECT_EQ(obj.faces, ply.faces.size());
+
+  // stdout: the summary only, agreeing with the report; stderr: settings and progress.
+  EXPECT_TRUE(contains(r.out, ": " + std::to_string(leaves) + " leaves")) << describe(r);
+  EXPECT_TRUE(contains(r.out, "wrote out/a.ply")) << describe(r);
+  EXPECT_TRUE(contains(r.out, "wrote out/a.obj")) << describe(r);
+  EXPECT_FALSE(contains(r.out, "iteration 1")) << "progress belongs on stderr\n" << describe(r);
+  EXPECT_FALSE(contains(r.out, "oracle mi, eps")) << "settings belong on stderr\n" << describe(r);
+  EXPECT_TRUE(contains(r.err, "oracle mi")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "rays 20000")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "iteration 1")) << describe(r);
+  EXPECT_FALSE(contains(r.err, "wrote")) << describe(r);
+  EXPECT_TRUE(isPrintable(r.err)) << "no terminal control codes when stderr is a file\n" << describe(r);
+}
+
+TEST(Refine, QuietPrintsNothing) {
+  Scratch s;
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/a.ply"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_EQ(r.out, "") << describe(r);
+  EXPECT_EQ(r.err, "") << describe(r);
+  EXPECT_EQ(entries(s.out()), std::vector<std::string>{"a.ply"});
+}
+
+TEST(Refine, SceneWarningsGoToStderrAndQuietSilencesThem) {
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", kSquaresMtl);
+  writeFile(s.in() / "scene.obj", twoSquaresObj() + "l 1 2\n");  // an unsupported statement on line 14
+  const RunResult loud = run(s, concat({"refine", "in/scene.obj", "-o", "out/a.ply"}, kFast));
+  ASSERT_EQ(loud.exitCode, 0) << describe(loud);
+  EXPECT_TRUE(contains(loud.err, "warning")) << describe(loud);
+  EXPECT_TRUE(contains(loud.err, "scene.obj:14")) << describe(loud);
+  EXPECT_FALSE(contains(loud.out, "warning")) << describe(loud);
+  const RunResult quiet = run(s, concat({"refine", "in/scene.obj", "-q", "-o", "out/b.ply"}, kFast));
+  ASSERT_EQ(quiet.exitCode, 0) << describe(quiet);
+  EXPECT_EQ(quiet.err, "") << describe(quiet);
+  EXPECT_EQ(quiet.out, "") << describe(quiet);
+}
+
+TEST(Refine, TriangulateWritesOnlyTrianglesFannedFromEachPolygon) {
+  Scratch s;
+  const RunResult polygons = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/p.ply"}, kFast));
+  const RunResult triangles = run(s, concat({"refine", "cornell-box", "-q", "--triangulate", "-o", "out/t.ply"}, kFast));
+  ASSERT_EQ(polygons.exitCode, 0) << describe(polygons);
+  ASSERT_EQ(triangles.exitCode, 0) << describe(triangles);
+  const Ply p = parsePly(readFile(s.out() / "p.ply"));
+  const Ply t = parsePly(readFile(s.out() / "t.ply"));
+  for (const auto& face : t.faces) ASSERT_EQ(face.size(), 3u);
+
+  // Same seed, same mesh (determinism); writers.h: a triangle is copied, an n-gon (n > 3) gets
+  // one centre vertex and n triangles. So the counts follow exactly from the polygon mesh.
+  std::size_t expectedFaces = 0, polygonsAboveThree = 0;
+  for (const auto& face : p.faces) {
+    expectedFaces += face.size() == 3 ? 1 : face.size();
+    polygonsAboveThree += face.size() > 3 ? 1 : 0;
+  }
+  ASSERT_GT(polygonsAboveThree, 0u) << "the Cornell box's quads should give polygons, else this test checks nothing";
+  EXPECT_EQ(t.faces.size(), expectedFaces);
+  EXPECT_EQ(t.vertexRadiosity.size(), p.vertexRadiosity.size() + polygonsAboveThree);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Determinism
+
+TEST(Determinism, SameSeedGivesIdenticalBytesForAnyThreadCountAndAnotherSeedDiffers) {
+  Scratch s;
+  const auto base = concat({"refine", "cornell-box", "-q"}, kFast);
+  const RunResult one = run(s, concat(base, {"--seed", "7", "--threads", "1", "-o", "out/one.ply"}));
+  const RunResult two = run(s, concat(base, {"--seed", "7", "--threads", "2", "-o", "out/two.ply"}));
+  const RunResult other = run(s, concat(base, {"--seed", "8", "--threads", "2", "-o", "out/other.ply"}));
+  ASSERT_EQ(one.exitCode, 0) << describe(one);
+  ASSERT_EQ(two.exitCode, 0) << describe(two);
+  ASSERT_EQ(other.exitCode, 0) << describe(other);
+  const std::string a = readFile(s.out() / "one.ply"), b = readFile(s.out() / "two.ply"), c = readFile(s.out() / "other.ply");
+  ASSERT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "--threads 1 and --threads 2 with the same seed differ (" << a.size() << " vs " << b.size()
+                      << " bytes)";
+  // Monte Carlo radiosity with 20000+ rays: another seed changes the float radiosities (the
+  // chance that every float is bit-identical under different rays is nil).
+  EXPECT_TRUE(a != c) << "--seed 7 and --seed 8 gave the same file";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output paths
+
+TEST(Output, MissingDirectoriesAreCreated) {
+  Scratch s;
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/new/deeper/a.ply", "--report",
+                                     "out/reports/r.json"},
+                                    kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_TRUE(fs::is_regular_file(s.out() / "new" / "deeper" / "a.ply"));
+  EXPECT_TRUE(fs::is_regular_file(s.out() / "reports" / "r.json"));
+  EXPECT_EQ(entries(s.out() / "new" / "deeper"), std::vector<std::string>{"a.ply"}) << "no temporary left";
+}
+
+TEST(Output, AnOutputPathThatIsADirectoryFailsWithExitOne) {
+  Scratch s;
+  fs::create_directories(s.out() / "d.ply");
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-o", "out/d.ply"}, kFast));
+  EXPECT_EQ(r.exitCode, 1) << describe(r);
+  EXPECT_TRUE(contains(r.err, "out/d.ply")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "directory")) << describe(r);
+  EXPECT_TRUE(fs::is_directory(s.out() / "d.ply"));
+  EXPECT_TRUE(entries(s.out() / "d.ply").empty());
+  EXPECT_EQ(entries(s.out()), std::vector<std::string>{"d.ply"}) << "no temporary left";
+}
+
+// A failed run must not leave part of its outputs: with one good and one impossible output,
+// neither is written (the impossible one is known before the solve).
+TEST(Output, AFailedOutputLeavesNoOtherOutputBehind) {
+  Scratch s;
+  fs::create_directories(s.out() / "d.ply");
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/d.ply", "--report",
+                                     "out/r.json"},
+                                    kFast));
+  EXPECT_EQ(r.exitCode, 1) << describe(r);
+  EXPECT_TRUE(contains(r.err, "out/d.ply")) << describe(r);
+  EXPECT_EQ(entries(s.out()), std::vector<std::string>{"d.ply"}) << describe(r);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scene reader errors through the command line
+
+struct SceneErrorCase {
+  std::string name;
+  std::map<std::string, std::string> files;  ///< written into in/ (name -> bytes)
+  std::string scene;                         ///< SCENE argument
+  std::vector<std::string> mentions;         ///< substrings the message must contain ("file:line:" first)
+};
+
+class SceneError : public ::testing::TestWithParam<SceneErrorCase> {};
+
+// Bad input: exit 1, a readable "radmesh: error: file[:line]: ..." on stderr, nothing on
+// stdout, and out/ still empty — no mesh, no report, no temporary.
+TEST_P(SceneError, ExitsOneWithFileAndLineAndLeavesNothing) {
+  Scratch s;
+  for (const auto& [name, bytes] : GetParam().files) writeFile(s.in() / name, bytes);
+  const RunResult r = run(s, concat({"refine", GetParam().scene, "-o", "out/a.ply", "-o", "out/a.obj", "--report",
+                                     "out/r.json"},
+                                    kFast));
+  EXPECT_EQ(r.exitCode, 1) << describe(r);
+  EXPECT_TRUE(contains(r.err, "radmesh: error: ")) << describe(r);
+  for (const auto& part : GetParam().mentions) EXPECT_TRUE(contains(r.err, part)) << "expected '" << part << "'\n" << describe(r);
+  EXPECT_TRUE(isPrintable(r.err)) << "raw control bytes in the message\n" << describe(r);
+  EXPECT_EQ(r.out, "") << describe(r);
+  EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n"
+                                        << describe(r);
+}
+
+std::map<std::string, std::string> squaresWith(const std::string& obj, const std::string& mtl = kSquaresMtl) {
+  return {{"scene.obj", obj}, {"squares.mtl", mtl}};
+}
+
+/// Deterministic binary junk: every byte value, NULs and CRs included, no valid statement.
+std::string binaryJunk() {
+  std::mt19937 random(12345);
+  std::string bytes;
+  for (int i = 0; i < 4096; ++i) bytes += static_cast<char>(random() & 0xff);
+  return bytes;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, SceneError,
+    ::testing::Values(
+        SceneErrorCase{"MissingSceneFile", {}, "in/nothere.obj", {"in/nothere.obj", "no such"}},
+        SceneErrorCase{"UnknownBuiltinNameListsTheBuiltins", {}, "cornell-boxx", {"cornell-boxx", "cornell-box,"}},
+        SceneErrorCase{"UnreadableNumber",
+                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 x\n")),
+                       "in/scene.obj",
+                       {"scene.obj:4:", "'x'"}},
+        SceneErrorCase{"IndexOutOfRange",
+                       squaresWith(replaced(twoSquaresObj(), "f 1 2 3 4\n", "f 1 2 3 9\n")),
+                       "in/scene.obj",
+                       {"scene.obj:11:", "9"}},
+        SceneErrorCase{"UnknownMaterial",
+                       squaresWith(replaced(twoSquaresObj(), "usemtl white\n", "usemtl nosuch\n")),
+                       "in/scene.obj",
+                       {"scene.obj:10:", "nosuch"}},
+        SceneErrorCase{"MissingMaterialLibrary",
+                       {{"scene.obj", twoSquaresObj("missing.mtl")}},
+                       "in/scene.obj",
+                       {"scene.obj:1:", "missing.mtl"}},
+        SceneErrorCase{"ReflectanceOne",
+                       squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Kd 0.5 0.5 0.5\n", "Kd 1 0.5 0.5\n")),
+                       "in/scene.obj",
+                       {"squares.mtl:2:", "Kd"}},
+        SceneErrorCase{"ReflectanceAboveOne",
+                       squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Kd 0.5 0.5 0.5\n", "Kd 0.5 1.5 0.5\n")),
+                       "in/scene.obj",
+                       {"squares.mtl:2:", "Kd"}},
+        SceneErrorCase{"NegativeEmission",
+                       squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Ke 1 1 1\n", "Ke 1 -1 1\n")),
+                       "in/scene.obj",
+                       {"squares.mtl:5:", "Ke"}},
+        SceneErrorCase{"NaNCoordinate",
+                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 nan\n")),
+                       "in/scene.obj",
+                       {"scene.obj:4:", "nan"}},
+        SceneErrorCase{"OverflowingCoordinate",
+                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 1e999\n")),
+                       "in/scene.obj",
+                       {"scene.obj:4:", "1e999"}},
+        SceneErrorCase{"NoEmitter",
+                       squaresWith(replaced(twoSquaresObj(), "usemtl light\n", "usemtl white\n")),
+                       "in/scene.obj",
+                       {"scene.obj", "emitter"}},
+        SceneErrorCase{"EmptyFile", {{"scene.obj", ""}}, "in/scene.obj", {"scene.obj", "no faces"}},
+        SceneErrorCase{"CommentsOnly", {{"scene.obj", "# nothing here\n\n   \n"}}, "in/scene.obj", {"scene.obj", "no faces"}},
+        SceneErrorCase{"BinaryJunk", {{"scene.obj", binaryJunk()}}, "in/scene.obj", {"scene.obj"}},
+        // The offending token holds a NUL and a 0xff byte: the message must still be whole
+        // (a raw NUL cuts it off in printf) and printable.
+        SceneErrorCase{"NulByteInNumber",
+                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", std::string("v 1 0 \0\xff" "1\n", 10))),
+                       "in/scene.obj",
+                       {"scene.obj:4:", "number"}},
+        SceneErrorCase{"SceneIsADirectory", {{"dir.obj/x", "x"}}, "in/dir.obj", {"in/dir.obj"}}),
+    [](const ::testing::TestParamInfo<SceneErrorCase>& p) { return p.param.name; });
+
+// ---------------------------------------------------------------------------------------------
+// Unusual but valid paths
+
+struct PathCase {
+  std::string name;
+  std::string directory;  ///< below in/
+  std::string objName;
+  std::string mtlName;  ///< no whitespace: `mtllib a b` names two libraries
+  std::string output;   ///< below out/
+};
+
+class UnusualPath : public ::testing::TestWithParam<PathCase> {};
+
+TEST_P(UnusualPath, Works) {
+  Scratch s;
+  const PathCase& c = GetParam();
+  const fs::path dir = s.in() / fs::path(c.directory);
+  writeFile(dir / fs::path(c.mtlName), kSquaresMtl);
+  writeFile(dir / fs::path(c.objName), twoSquaresObj(c.mtlName));
+  const std::string scene = "in/" + c.directory + "/" + c.objName, output = "out/" + c.output;
+  const RunResult r = run(s, concat({"refine", scene, "-o", output, "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  const Ply ply = parsePly(readFile(s.out() / fs::path(c.output)));
+  EXPECT_EQ(ply.faces.size(), readJson(s.out() / "r.json").at("counts").at("leaves").get<std::size_t>());
+  EXPECT_GE(ply.faces.size(), 2u);
+  EXPECT_TRUE(contains(r.out, output)) << describe(r);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, UnusualPath,
+                         ::testing::Values(PathCase{"Spaces", "my scenes", "two squares.obj", "squares.mtl", "lit mesh.ply"},
+                                           PathCase{"NonAscii", "scènes", "carrés ☀.obj", "matériaux.mtl", "maillage é.ply"}),
+                         [](const ::testing::TestParamInfo<PathCase>& p) { return p.param.name; });
+
+}  // namespace
