@@ -54,12 +54,26 @@ std::string_view restAfterKeyword(std::string_view line, std::string_view keywor
   return trim(line.substr(keyword.size()));
 }
 
-// Built by append: GCC 12 gives a false -Wrestrict on "'" + std::string(s) + "'".
+// Quotes a token for a message. Control bytes (binary junk, a NUL that would cut the message
+// short) are escaped as \xNN; other bytes are kept, so UTF-8 names stay readable. Long tokens
+// are cut. Built by append: GCC 12 gives a false -Wrestrict on "'" + std::string(s) + "'".
 std::string inQuotes(std::string_view s) {
+  constexpr std::size_t kMaxShown = 64;
   std::string out;
-  out.reserve(s.size() + 2);
+  out.reserve(std::min(s.size(), kMaxShown) + 2);
   out.push_back('\'');
-  out.append(s);
+  for (std::size_t i = 0; i < s.size() && i < kMaxShown; ++i) {
+    const auto byte = static_cast<unsigned char>(s[i]);
+    if (byte < 0x20 || byte == 0x7F) {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      out += "\\x";
+      out.push_back(kHex[byte >> 4]);
+      out.push_back(kHex[byte & 0xF]);
+    } else {
+      out.push_back(s[i]);
+    }
+  }
+  if (s.size() > kMaxShown) out += "...";
   out.push_back('\'');
   return out;
 }

@@ -4,12 +4,10 @@
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -274,7 +272,7 @@ BENCHMARK(BM_SortOracleRequests)->Unit(benchmark::kMillisecond);
 // Sums of the solver's stats over the iterations of one benchmark run.
 struct StatsSum {
   double iterations = 0, solverIterations = 0, radiosityRays = 0, oracleEvaluations = 0, oracleShadowRays = 0;
-  double splits = 0, leaves = 0, bytesPerLeaf = 0;
+  double splits = 0, leaves = 0, bytesPerLeaf = 0, solverBytesPerLeaf = 0;
   double trace = 0, oracle = 0, refine = 0, total = 0, cpu = 0;
   void add(const SolverStats& s, const RadiosityMesh& mesh, double cpuSeconds) {
     cpu += cpuSeconds;
@@ -286,6 +284,7 @@ struct StatsSum {
     splits += double(s.splits);
     leaves += double(s.leaves);
     bytesPerLeaf += mesh.bytesPerLeaf();
+    solverBytesPerLeaf += s.bytesPerLeaf;
     trace += s.secondsTrace, oracle += s.secondsOracle, refine += s.secondsRefine, total += s.secondsTotal;
   }
 };
@@ -299,7 +298,8 @@ void reportSolver(benchmark::State& state, const StatsSum& s, bool withOracle) {
   state.counters["leaves"] = s.leaves / n;
   state.counters["solver_iterations"] = s.solverIterations / n;
   state.counters["splits"] = s.splits / n;
-  state.counters["bytes_per_leaf"] = s.bytesPerLeaf / n;
+  state.counters["bytes_per_leaf"] = s.bytesPerLeaf / n;  // mesh.bytesPerLeaf(): mesh only
+  state.counters["solver_bytes_per_leaf"] = s.solverBytesPerLeaf / n;  // stats: mesh + solver arrays
   state.counters["s_total"] = s.total / n;
   state.counters["s_trace"] = s.trace / n;
   state.counters["s_oracle"] = s.oracle / n;
@@ -362,16 +362,10 @@ double peakRssBytes() {
   return double(usage.ru_maxrss) * 1024.0;
 }
 
-// Resident set size now (VmRSS from /proc/self/statm), in bytes; 0 if unreadable.
-double currentRssBytes() {
-  std::ifstream statm("/proc/self/statm");
-  double pagesTotal = 0, pagesResident = 0;
-  if (!(statm >> pagesTotal >> pagesResident)) return 0;
-  return pagesResident * double(sysconf(_SC_PAGESIZE));
-}
-
-// Memory after a big run (ε = 2e-6 gives ≈ 15k leaves on the Cornell box). Registered last so the peak RSS before
-// the solve (everything earlier) and after it are both reported; the peak is process-wide.
+// Memory after a big run (ε = 2e-6 gives ≈ 15k leaves on the Cornell box). The peak RSS is
+// process-wide, so it is reported before and after these solves: in a full-suite run the
+// earlier benchmarks may already have set it; run this one alone (--benchmark_filter=Memory)
+// for the solver's own growth.
 void BM_SolverMemory(benchmark::State& state) {
   SolverOptions o;
   o.oracle = PowerOracle{};
@@ -379,21 +373,10 @@ void BM_SolverMemory(benchmark::State& state) {
   o.rays = 200000;
   o.averagingIterations = 2;
   o.threads = 2;
-  const CornellWorkload& w = cornell();  // load the scene first, so "before" includes it
+  cornell();  // load the scene first, so "before" includes it
   const double before = peakRssBytes();
   const StatsSum s = runSolves(state, o);
   reportSolver(state, s, false);
-  // Peak RSS is process-wide (earlier benchmarks may have set it), so also the growth of the
-  // current RSS across one more solve whose mesh is still alive when measured. The allocator
-  // may reuse memory freed by earlier benchmarks, so this delta is a lower bound.
-  const double rss0 = currentRssBytes();
-  {
-    RadiosityMesh mesh(w.scene);
-    const Solution solution = solveHierarchicalMonteCarlo(mesh, w.visibility, o);
-    state.counters["rss_delta_MiB_mesh_alive"] = (currentRssBytes() - rss0) / (1024.0 * 1024.0);
-    state.counters["mesh_MiB_bytesPerLeaf"] = mesh.bytesPerLeaf() * double(mesh.leafCount()) / (1024.0 * 1024.0);
-    benchmark::DoNotOptimize(solution.radiosity.data());
-  }
   state.counters["peak_rss_MiB_before"] = before / (1024.0 * 1024.0);
   state.counters["peak_rss_MiB"] = peakRssBytes() / (1024.0 * 1024.0);
 }

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <ostream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -93,11 +94,15 @@ struct RunResult {
 
 /// Runs radmesh with args in the scratch root (so relative paths like out/a.ply work), with
 /// stdout and stderr captured separately. RADMESH_DATA_DIR is removed from the environment so
-/// built-in scenes come from the source tree whatever the caller's environment holds.
-RunResult run(const Scratch& scratch, const std::vector<std::string>& args) {
+/// built-in scenes come from the source tree whatever the caller's environment holds; env
+/// entries ("NAME=value") are then added.
+RunResult run(const Scratch& scratch, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   RunResult r;
-  r.command = "cd " + quote(scratch.root().string()) + " && env -u RADMESH_DATA_DIR " + quote(RADMESH_EXE);
-  for (const auto& a : args) r.command += " " + quote(a);
+  r.command = "cd " + quote(scratch.root().string()) + " && env -u RADMESH_DATA_DIR";
+  for (const auto& e : env) r.command.append(" ").append(quote(e));
+  r.command.append(" ").append(quote(RADMESH_EXE));
+  // append() rather than `" " + quote(a)`: GCC 12 warns falsely (-Wrestrict) on the latter.
+  for (const auto& a : args) r.command.append(" ").append(quote(a));
   const fs::path outFile = scratch.capture() / "stdout", errFile = scratch.capture() / "stderr";
   const std::string full = r.command + " >" + quote(outFile.string()) + " 2>" + quote(errFile.string()) + " </dev/null";
   const int status = std::system(full.c_str());
@@ -383,6 +388,9 @@ struct UsageCase {
   std::string mentions;           ///< the message must name this (the option at fault)
 };
 
+/// gtest prints a failing parameter with this instead of a hex dump.
+void PrintTo(const UsageCase& c, std::ostream* os) { *os << c.name; }
+
 class UsageError : public ::testing::TestWithParam<UsageCase> {};
 
 // A usage error exits 2 before any work, says which option is wrong on stderr (nothing on
@@ -393,7 +401,8 @@ TEST_P(UsageError, ExitsTwoNamingTheOptionAndWritesNothing) {
   EXPECT_EQ(r.exitCode, 2) << describe(r);
   EXPECT_TRUE(contains(r.err, GetParam().mentions)) << "message should name " << GetParam().mentions << "\n" << describe(r);
   EXPECT_EQ(r.out, "") << describe(r);
-  EXPECT_FALSE(contains(r.err, "iteration")) << "work started before the usage error\n" << describe(r);
+  // "  iteration N (at most M)" is the solver's progress line.
+  EXPECT_FALSE(contains(r.err, "  iteration ")) << "work started before the usage error\n" << describe(r);
   EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n"
                                         << describe(r);
 }
@@ -606,6 +615,8 @@ struct SceneErrorCase {
   std::vector<std::string> mentions;         ///< substrings the message must contain ("file:line:" first)
 };
 
+void PrintTo(const SceneErrorCase& c, std::ostream* os) { *os << c.name; }
+
 class SceneError : public ::testing::TestWithParam<SceneErrorCase> {};
 
 // Bad input: exit 1, a readable "radmesh: error: file[:line]: ..." on stderr, nothing on
@@ -695,6 +706,25 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<SceneErrorCase>& p) { return p.param.name; });
 
 // ---------------------------------------------------------------------------------------------
+// Built-in scene lookup
+
+// $RADMESH_DATA_DIR/scenes replaces the built-in directory: its scenes are found by name
+// ('-' for '_'), and the source tree's are then unknown.
+TEST(BuiltinScenes, DataDirectoryFromTheEnvironmentIsUsed) {
+  Scratch s;
+  writeFile(s.in() / "data" / "scenes" / "squares.mtl", kSquaresMtl);
+  writeFile(s.in() / "data" / "scenes" / "two_squares.obj", twoSquaresObj());
+  const std::string env = "RADMESH_DATA_DIR=" + (s.in() / "data").string();
+  const RunResult found = run(s, concat({"refine", "two-squares", "-q", "-o", "out/a.ply"}, kFast), {env});
+  EXPECT_EQ(found.exitCode, 0) << describe(found);
+  EXPECT_TRUE(fs::is_regular_file(s.out() / "a.ply")) << describe(found);
+  const RunResult missing = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/b.ply"}, kFast), {env});
+  EXPECT_EQ(missing.exitCode, 1) << describe(missing);
+  EXPECT_TRUE(contains(missing.err, "two-squares")) << "the message lists the built-ins found\n" << describe(missing);
+  EXPECT_FALSE(fs::exists(s.out() / "b.ply"));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Unusual but valid paths
 
 struct PathCase {
@@ -704,6 +734,8 @@ struct PathCase {
   std::string mtlName;  ///< no whitespace: `mtllib a b` names two libraries
   std::string output;   ///< below out/
 };
+
+void PrintTo(const PathCase& c, std::ostream* os) { *os << c.name; }
 
 class UnusualPath : public ::testing::TestWithParam<PathCase> {};
 

@@ -1,5 +1,6 @@
 // `radmesh refine`: scene -> hierarchical Monte Carlo radiosity with an oracle -> lit mesh files.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -50,12 +51,42 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+/// Refuses an output path that cannot become a file: an existing directory, or a parent that
+/// exists but is not a directory. Missing parent directories are fine (they are created).
+void checkOutputPath(const std::string& out) {
+  std::error_code ec;
+  const fs::path path(out);
+  if (fs::is_directory(path, ec)) throw InputError(out, 0, "output path is a directory; give a file name such as " + out + "/mesh.ply");
+  for (fs::path parent = path.parent_path(); !parent.empty(); parent = parent.parent_path()) {
+    if (fs::exists(parent, ec)) {
+      if (!fs::is_directory(parent, ec)) throw InputError(out, 0, "cannot create the output: '" + parent.string() + "' is not a directory");
+      break;
+    }
+    if (parent == parent.parent_path()) break;
+  }
+}
+
+/// Removes the files of this run if a later write failed, so a run is all or nothing.
+struct WrittenFiles {
+  std::vector<fs::path> paths;
+  bool keep = false;
+  ~WrittenFiles() {
+    if (keep) return;
+    std::error_code ec;
+    for (const auto& p : paths) fs::remove(p, ec);
+  }
+};
+
 int runRefine(const RefineArguments& args) {
   const auto start = std::chrono::steady_clock::now();
   SolverOptions options = args.solver;
   options.oracle = oracleFromName(args.oracle);
   validate(options);
   for (const auto& out : args.outputs) formatOf(out);  // usage errors before any work
+  // Every output must be writable as a file before the (possibly long) solve starts.
+  std::vector<std::string> targets = args.outputs;
+  if (!args.report.empty()) targets.push_back(args.report);
+  for (const auto& out : targets) checkOutputPath(out);
 
   const fs::path scenePath = resolveScene(args.scene);
   const Scene scene = readObj(scenePath);
@@ -97,11 +128,13 @@ int runRefine(const RefineArguments& args) {
       args.exposure > 0 ? DisplayMapping{args.exposure}
                         : DisplayMapping::automatic(exported.faceRadiosity, std::span<const bool>(emitter.get(), exported.faceCount()));
   if (args.triangulate) exported = triangulated(exported);
+  WrittenFiles written;
   for (const auto& out : args.outputs) {
     const fs::path path(out);
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
     if (formatOf(out) == Format::Ply) writePly(path, exported, display);
     else writeObj(path, exported, display);
+    written.paths.push_back(path);
   }
   const double secondsWrite = seconds(t0);
 
@@ -128,6 +161,7 @@ int runRefine(const RefineArguments& args) {
     file.stream() << report.dump(2) << '\n';
     file.commit();
   }
+  written.keep = true;
 
   if (!args.quiet) {
     std::printf("%s: %llu leaves from %zu patches (%llu splits)\n", scene.name.c_str(),
@@ -164,6 +198,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--samples", args->solver.kernelSamples, "Kernel samples (shadow rays) per oracle evaluation (smooth, mi)")
       ->capture_default_str();
   cmd->add_option("--rays", args->solver.rays, "Radiosity rays of the first iteration; later ones scale with the unshot power")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--iterations", args->solver.iterations, "Most incremental (unshot power) iterations")->capture_default_str();
   cmd->add_option("--average", args->solver.averagingIterations,
@@ -172,9 +207,18 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--min-area", args->solver.minArea, "Smallest element area, relative to the total scene area")->capture_default_str();
   cmd->add_option("--max-depth", args->solver.maxDepth, "Deepest quadtree level below an input patch")->capture_default_str();
   cmd->add_option("--seed", args->solver.seed, "Random seed; the same seed gives the same output for any thread count")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--threads", args->solver.threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--exposure", args->exposure, "Display exposure for 8-bit colours (0: automatic, 95th percentile -> white)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double value = 0;
+            if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || value < 0)
+              return "must be a finite number >= 0 (0: automatic), got '" + text + "'";
+            return {};
+          },
+          "NUMBER >= 0"))
       ->capture_default_str();
   cmd->add_flag("--triangulate", args->triangulate, "Write triangles only, keeping T-vertices (crack-free on a GPU)");
   cmd->add_option("--report", args->report, "Write a JSON report (settings, counts, times) to this file");

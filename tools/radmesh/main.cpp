@@ -1,11 +1,41 @@
 // radmesh: command-line entry point; the only place that turns errors into exit codes.
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "core/error.h"
+
+namespace {
+
+/// Makes an error message safe for a terminal: valid UTF-8 is kept, control bytes and invalid
+/// sequences (from binary junk quoted by a reader) become \xNN escapes.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    std::size_t length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (valid && (length > 1 || (byte >= 0x20 && byte != 0x7F) || byte == '\n')) {
+      out.append(text.substr(i, length));
+      i += length;
+    } else {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", byte);
+      out += escaped;
+      ++i;
+    }
+  }
+  return out;
+}
+
+void printError(const char* message) { std::fprintf(stderr, "radmesh: error: %s\n", printable(message).c_str()); }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"radmesh: meshes the surfaces of a diffuse scene for its lighting (hierarchical radiosity with\n"
@@ -16,6 +46,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const radmesh::cli::CommandRunner refine = radmesh::cli::addRefineCommand(app);
 
+  if (argc > 1 && argv[1][0] != '-' && std::string_view(argv[1]) != "refine") {
+    std::fprintf(stderr, "radmesh: error: unknown subcommand '%s' (known: refine); see radmesh --help\n", printable(argv[1]).c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -26,13 +60,13 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("refine")) return refine();
   } catch (const radmesh::InputError& e) {
-    std::fprintf(stderr, "radmesh: error: %s\n", e.what());
+    printError(e.what());
     return 1;
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "radmesh: error: %s\n", e.what());
+    printError(e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "radmesh: error: %s\n", e.what());
+    printError(e.what());
     return 1;
   }
   return 2;
