@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -22,10 +23,27 @@
 
 namespace radmesh {
 
+double defaultEpsilon(const Oracle& oracle) {
+  struct Defaults {
+    double operator()(const PowerOracle&) const { return 5e-4; }
+    double operator()(const MiOracle&) const { return 1e-4; }
+    double operator()(const SmoothOracle&) const { return 1e-3; }
+  };
+  return std::visit(Defaults{}, oracle);
+}
+
+namespace {
+std::string shortNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+}  // namespace
+
 void validate(const SolverOptions& o) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
   if (!(o.epsilon > 0) || !std::isfinite(o.epsilon))
-    fail("--eps must be a positive number (got " + std::to_string(o.epsilon) + "); try 5e-4");
+    fail("--eps must be a positive number (got " + shortNumber(o.epsilon) + "); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth)");
   if (o.kernelSamples < 2 || o.kernelSamples > 1024)
     fail("--samples must be between 2 and 1024 (got " + std::to_string(o.kernelSamples) + ")");
   if (o.rays < 1 || o.rays > 10'000'000'000ull)
@@ -37,7 +55,7 @@ void validate(const SolverOptions& o) {
   // A minimum area bounds the element count: at most 1/minArea leaves (each ≥ minArea of the
   // total), so 1e-8 means at most 1e8 leaves (≈ 20 GB): refuse anything smaller.
   if (!(o.minArea >= 1e-8) || !(o.minArea <= 1))
-    fail("--min-area must be between 1e-8 and 1 (relative to the total scene area; got " + std::to_string(o.minArea) + ")");
+    fail("--min-area must be between 1e-8 and 1 (relative to the total scene area; got " + shortNumber(o.minArea) + ")");
   if (o.maxDepth < 0 || o.maxDepth > 24)
     fail("--max-depth must be between 0 and 24 (got " + std::to_string(o.maxDepth) + ")");
   if (o.threads < 0 || o.threads > 1024) fail("--threads must be between 0 (all cores) and 1024");

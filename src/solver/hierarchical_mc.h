@@ -77,6 +77,12 @@ struct Solution {
 Solution solveHierarchicalMonteCarlo(RadiosityMesh& mesh, const Visibility& visibility,
                                      const SolverOptions& options, const ProgressCallback& progress = {});
 
+/// Default ε of each oracle: their errors differ in scale (the MI bracket is smaller than
+/// the power oracle's form factor, the classic error is a radiosity), so one ε would give very
+/// different meshes. These give the Cornell box 800–1000 leaves with the default rays:
+/// power 5e-4 (RenderPark's default), mi 1e-4, smooth 1e-3.
+double defaultEpsilon(const Oracle& oracle);
+
 /// Checks options and throws std::invalid_argument with a message naming the bad setting.
 void validate(const SolverOptions& options);
 

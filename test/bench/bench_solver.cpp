@@ -249,26 +249,6 @@ void BM_OracleBodyCornell(benchmark::State& state) {
 }
 BENCHMARK(BM_OracleBodyCornell)->ArgName("samples")->Arg(10)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// The serial step in front of every oracle round of the solver: sort + unique of the
-// (receiver, source) keys of the rays that asked for an oracle. The first batch of each
-// solver iteration (its cache starts empty) asks with every one of its 65536 rays, drawn here
-// from all pairs of the Cornell box's patches.
-void BM_SortOracleRequests(benchmark::State& state) {
-  const auto patches = static_cast<std::uint64_t>(cornell().scene.patches.size());
-  std::vector<std::uint64_t> keys(1 << 16);
-  RandomStream rng(11, 0);
-  for (std::uint64_t& k : keys) k = ((rng.nextBits() % patches) << 32) | (rng.nextBits() % patches);
-  std::vector<std::uint64_t> work;
-  for (auto _ : state) {
-    work = keys;
-    std::sort(work.begin(), work.end());
-    work.erase(std::unique(work.begin(), work.end()), work.end());
-    benchmark::DoNotOptimize(work.data());
-  }
-  state.counters["unique_pairs"] = double(work.size());
-}
-BENCHMARK(BM_SortOracleRequests)->Unit(benchmark::kMillisecond);
-
 // Sums of the solver's stats over the iterations of one benchmark run.
 struct StatsSum {
   double iterations = 0, solverIterations = 0, radiosityRays = 0, oracleEvaluations = 0, oracleShadowRays = 0;

@@ -151,7 +151,9 @@ TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   const Solved t = solve("cornell_box", o);
   const double minArea = 1e-3 * t.scene.totalArea();
   for (ElementId e : t.mesh->leaves()) {
-    if (t.mesh->depth(e) > 0) EXPECT_GE(t.mesh->area(e), minArea * (1 - 1e-12));
+    if (t.mesh->depth(e) > 0) {
+      EXPECT_GE(t.mesh->area(e), minArea * (1 - 1e-12));
+    }
   }
   EXPECT_LE(t.mesh->leafCount(), static_cast<std::size_t>(1.0 / 1e-3) + t.scene.patches.size());
 }

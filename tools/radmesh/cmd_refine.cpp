@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -33,6 +34,7 @@ struct RefineArguments {
   std::string oracle = "mi";
   std::string report;
   double exposure = 0;  // 0: automatic
+  std::optional<double> epsilon;  // unset: the oracle's default
   bool triangulate = false;
   bool quiet = false;
   SolverOptions solver;
@@ -81,6 +83,7 @@ int runRefine(const RefineArguments& args) {
   const auto start = std::chrono::steady_clock::now();
   SolverOptions options = args.solver;
   options.oracle = oracleFromName(args.oracle);
+  options.epsilon = args.epsilon ? *args.epsilon : defaultEpsilon(options.oracle);
   validate(options);
   for (const auto& out : args.outputs) formatOf(out);  // usage errors before any work
   // Every output must be writable as a file before the (possibly long) solve starts.
@@ -193,8 +196,9 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--oracle", args->oracle, "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)")
       ->check(CLI::IsMember({"power", "smooth", "mi"}))
       ->capture_default_str();
-  cmd->add_option("--eps", args->solver.epsilon, "Refine when an interaction's error exceeds eps x the strongest emitter's power")
-      ->capture_default_str();
+  cmd->add_option("--eps", args->epsilon,
+                  "Refine when an interaction's error exceeds eps x the strongest emitter's power (mi, power)\n"
+                  "or radiosity (smooth). Default per oracle: mi 1e-4, power 5e-4, smooth 1e-3");
   cmd->add_option("--samples", args->solver.kernelSamples, "Kernel samples (shadow rays) per oracle evaluation (smooth, mi)")
       ->capture_default_str();
   cmd->add_option("--rays", args->solver.rays, "Radiosity rays of the first iteration; later ones scale with the unshot power")
