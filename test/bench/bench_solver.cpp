@@ -207,8 +207,9 @@ BENCHMARK(BM_VisibilityVisibleCornell)->ArgName("batch")->Arg(10)->Arg(1 << 16)-
 
 // The body of one mi-oracle evaluation, as the solver does it (N stratified point pairs on two
 // top elements, one Visibility::visible call, N point kernels, MiOracle::error), one thread,
-// over random element pairs. Its rate is what the solver's oracle phase would reach with no
-// per-round overhead; the solver's "oracle rays/s in oracle" below it is that overhead.
+// over random pairs of top elements. Its rate is what the solver's oracle phase would reach
+// with no per-round overhead; the gap down to BM_SolverMi's oracle_rays_per_s_in_oracle (same
+// thread count) is that overhead.
 void BM_OracleBodyCornell(benchmark::State& state) {
   const CornellWorkload& w = cornell();
   const RadiosityMesh mesh(w.scene);

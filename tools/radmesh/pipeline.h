@@ -1,0 +1,58 @@
+// The refine pipeline as a reusable job: scene -> solve -> exported files -> JSON report.
+// `refine` runs one job; `batch` runs many. Output formats plug in through writeOutputs().
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/display.h"
+#include "io/export_mesh.h"
+#include "mesh/radiosity_mesh.h"
+#include "solver/hierarchical_mc.h"
+
+namespace radmesh::cli {
+
+/// Everything one refine run needs. Paths are as the user gave them.
+struct RefineJob {
+  std::string scene;                 ///< OBJ path or built-in scene name
+  std::vector<std::string> outputs;  ///< mesh files; the format follows the extension
+  std::string report;                ///< JSON report path, empty for none
+  std::string oracle = "mi";
+  std::optional<double> epsilon;     ///< unset: defaultEpsilon(oracle)
+  double exposure = 0;               ///< 0: automatic
+  bool triangulate = false;
+  SolverOptions solver;              ///< its oracle and epsilon are set from the fields above
+};
+
+/// Where a job reports as it goes. Any may be empty.
+struct JobCallbacks {
+  std::function<void(const std::string&)> log;  ///< one human-readable line (settings, warnings)
+  ProgressCallback progress;                     ///< solver iterations
+};
+
+/// Output formats, by file extension (lower case, with the dot).
+std::vector<std::string> supportedOutputExtensions();
+
+/// Usage-level checks that need no scene: option ranges, output formats, output paths that
+/// cannot become files. Throws std::invalid_argument (usage, exit 2) or InputError (exit 1).
+/// Returns the solver options with oracle and epsilon resolved.
+SolverOptions checkJob(const RefineJob& job);
+
+/// Runs the job: reads the scene, solves, writes every output atomically (all or nothing),
+/// writes the report, and returns the report. Throws InputError / std::runtime_error.
+nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks);
+
+/// What an output writer gets.
+struct OutputContext {
+  const RefineJob& job;
+  const RadiosityMesh& mesh;      ///< the refined mesh, radiosity stored on its faces
+  const ExportMesh& polygons;     ///< leaves as polygons (T-vertices kept)
+  const ExportMesh& triangles;    ///< the same, triangulated with T-vertices kept
+  const DisplayMapping& display;  ///< exposure for 8-bit colours
+};
+
+}  // namespace radmesh::cli
