@@ -18,6 +18,7 @@ packages=(
   libopenmesh-dev libembree-dev libeigen3-dev libopenexr-dev libimath-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev
+  libtinygltf-dev
 )
 
 missing=()

@@ -18,6 +18,9 @@ struct ExportMesh {
   std::vector<std::uint32_t> faceStart{0};
   std::vector<std::uint32_t> faceVertices;
   std::vector<Rgb> faceRadiosity;     ///< linear, one per face
+  /// Lightmap texture coordinates in [0,1]², one per position; empty when there is no
+  /// lightmap. (A mesh with a lightmap has its vertices split per chart.)
+  std::vector<Vec2> lightmapUv;
 
   std::size_t faceCount() const { return faceStart.size() - 1; }
 };

@@ -48,6 +48,11 @@ int runRefine(const RefineArguments& args) {
               t["refine"].get<double>(), t["write"].get<double>());
   std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
               solve > 0 ? c["radiosity_rays"].get<double>() / solve * 1e-6 : 0.0, c["bytes_per_leaf"].get<double>());
+  if (report.contains("face_budget")) {
+    const auto& b = report["face_budget"];
+    std::printf("  face budget %llu: eps %.6g gives %llu faces (%zu trial solves, %.3f s)\n", b["target"].get<unsigned long long>(),
+                b["eps"].get<double>(), b["faces"].get<unsigned long long>(), b["trials"].size(), b["seconds"].get<double>());
+  }
   for (const auto& out : args.job.outputs) std::printf("  wrote %s\n", out.c_str());
   return 0;
 }
@@ -62,7 +67,8 @@ CommandRunner addRefineCommand(CLI::App& app) {
                                      "scene name: cornell-box, cube-room, ...");
   cmd->add_option("SCENE", args->job.scene, "OBJ file or built-in scene name")->required();
   cmd->add_option("-o,--output", args->job.outputs, "Output mesh; format from the extension: .ply (binary, uchar colours +\n"
-                                               "linear float radiosity) or .obj (v x y z r g b). Repeat for several.")
+                                               "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0 binary: crack-free\n"
+                                               "triangles, linear vertex colours, unlit material). Repeat for several.")
       ->required();
   cmd->add_option("--oracle", args->job.oracle, "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)")
       ->check(CLI::IsMember({"power", "smooth", "mi"}))
@@ -95,6 +101,10 @@ CommandRunner addRefineCommand(CLI::App& app) {
           },
           "NUMBER >= 0"))
       ->capture_default_str();
+  cmd->add_option("--max-faces", args->job.maxFaces,
+                  "Search eps (from --eps or the oracle's default, up to 12 solves) for at most N faces (leaves),\n"
+                  "as close to N as it gets; the report's face_budget lists the trials")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--triangulate", args->job.triangulate, "Write triangles only, keeping T-vertices (crack-free on a GPU)");
   cmd->add_option("--report", args->job.report, "Write a JSON report (settings, counts, times) to this file");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

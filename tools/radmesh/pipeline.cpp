@@ -10,9 +10,11 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/gltf_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
 #include "scene_lookup.h"
+#include "solver/face_budget.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::cli {
@@ -43,11 +45,16 @@ void writePlyOutput(const fs::path& path, const OutputContext& c) {
 void writeObjOutput(const fs::path& path, const OutputContext& c) {
   writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
 }
+// glTF is for GPUs: always the crack-free triangles, whatever --triangulate says. (When a
+// lightmap is written, its triangle mesh — vertices split per chart, lightmapUv filled — is
+// the one to pass here, so TEXCOORD_1 matches the texture.)
+void writeGlbOutput(const fs::path& path, const OutputContext& c) { writeGlb(path, c.triangles, c.display); }
 
 /// The formats `-o` accepts. Add a format here (and to supportedOutputExtensions' help text).
 constexpr OutputFormat kOutputFormats[] = {
     {".ply", writePlyOutput},
     {".obj", writeObjOutput},
+    {".glb", writeGlbOutput},
 };
 
 const OutputFormat& formatOf(const std::string& path) {
@@ -89,6 +96,68 @@ void createParent(const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
 }
 
+/// A solved mesh; with a face budget, the best trial and the search's record.
+struct SolvedMesh {
+  std::unique_ptr<RadiosityMesh> mesh;
+  Solution solution;
+  nlohmann::json faceBudget;  ///< null without a face budget
+};
+
+/// Solves once, or searches ε for job.maxFaces (options.epsilon becomes the chosen ε). Every
+/// trial is a fresh mesh with the same settings, so the best trial is the final mesh: it is
+/// kept rather than solved again.
+SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& scenePath, const Visibility& visibility,
+                     SolverOptions& options, const JobCallbacks& callbacks) {
+  SolvedMesh best;
+  if (!job.maxFaces) {
+    best.mesh = std::make_unique<RadiosityMesh>(scene);
+    best.solution = solveHierarchicalMonteCarlo(*best.mesh, visibility, options, callbacks.progress);
+    return best;
+  }
+  const std::size_t target = *job.maxFaces;
+  if (target < scene.patches.size())
+    throw InputError(scenePath.string(), 0,
+                     "--max-faces " + std::to_string(target) + " is below the scene's " + std::to_string(scene.patches.size()) +
+                         " patches: even the unrefined mesh has more faces");
+  FaceBudgetOptions budget;
+  budget.target = target;
+  budget.initialEpsilon = std::clamp(options.epsilon, budget.minEpsilon, budget.maxEpsilon);
+  const auto start = std::chrono::steady_clock::now();
+  SolvedMesh current;
+  const FaceBudgetResult result = findFaceBudgetEpsilon(
+      budget,
+      [&](double eps) {
+        SolverOptions trial = options;
+        trial.epsilon = eps;
+        current.mesh = std::make_unique<RadiosityMesh>(scene);
+        current.solution = solveHierarchicalMonteCarlo(*current.mesh, visibility, trial, callbacks.progress);
+        const std::size_t leaves = current.mesh->leafCount();
+        if (callbacks.log) {
+          char text[160];
+          std::snprintf(text, sizeof text, "face budget %zu: eps %.6g -> %zu faces", target, eps, leaves);
+          callbacks.log(text);
+        }
+        return leaves;
+      },
+      [&](std::size_t) { best = std::move(current); });
+  if (!result.best) {
+    std::size_t fewest = result.trials.front().faces;
+    for (const auto& t : result.trials) fewest = std::min(fewest, t.faces);
+    throw InputError(scenePath.string(), 0,
+                     "--max-faces " + std::to_string(target) + ": no eps up to " + std::to_string(budget.maxEpsilon) +
+                         " gives that few faces (fewest: " + std::to_string(fewest) + ")");
+  }
+  options.epsilon = result.trials[*result.best].epsilon;
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& t : result.trials) trials.push_back({{"eps", t.epsilon}, {"faces", t.faces}});
+  best.faceBudget = {{"target", target},
+                     {"eps", options.epsilon},
+                     {"faces", result.trials[*result.best].faces},
+                     {"trials", std::move(trials)},
+                     {"seconds", seconds(start)}};
+  return best;
+}
+
 }  // namespace
 
 std::vector<std::string> supportedOutputExtensions() {
@@ -102,6 +171,7 @@ SolverOptions checkJob(const RefineJob& job) {
   options.oracle = oracleFromName(job.oracle);
   options.epsilon = job.epsilon ? *job.epsilon : defaultEpsilon(options.oracle);
   validate(options);
+  if (job.maxFaces && *job.maxFaces < 1) throw std::invalid_argument("--max-faces must be at least 1");
   if (job.outputs.empty()) throw std::invalid_argument("no output: give at least one -o FILE");
   for (const auto& out : job.outputs) formatOf(out);
   // Every output must be writable as a file before the (possibly long) solve starts.
@@ -113,7 +183,7 @@ SolverOptions checkJob(const RefineJob& job) {
 
 nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
   const auto start = std::chrono::steady_clock::now();
-  const SolverOptions options = checkJob(job);
+  SolverOptions options = checkJob(job);  // with --max-faces, its epsilon becomes the chosen one
   auto log = [&](const std::string& line) {
     if (callbacks.log) callbacks.log(line);
   };
@@ -137,10 +207,11 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
 
   auto t0 = std::chrono::steady_clock::now();
   const Visibility visibility(scene);
-  RadiosityMesh mesh(scene);
   const double secondsBuild = seconds(t0);
 
-  const Solution solution = solveHierarchicalMonteCarlo(mesh, visibility, options, callbacks.progress);
+  const SolvedMesh solved = solveMesh(job, scene, scenePath, visibility, options, callbacks);
+  const RadiosityMesh& mesh = *solved.mesh;
+  const Solution& solution = solved.solution;
   const SolverStats& s = solution.stats;
 
   t0 = std::chrono::steady_clock::now();
@@ -182,6 +253,10 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
         {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", secondsWrite}, {"total", seconds(start)}}},
       {"exposure", display.exposure},
       {"outputs", job.outputs}};
+  if (job.maxFaces) {
+    report["settings"]["max_faces"] = *job.maxFaces;
+    report["face_budget"] = solved.faceBudget;
+  }
   if (!job.report.empty()) {
     const fs::path path(job.report);
     createParent(path);

@@ -25,6 +25,11 @@ struct RefineJob {
   std::optional<double> epsilon;     ///< unset: defaultEpsilon(oracle)
   double exposure = 0;               ///< 0: automatic
   bool triangulate = false;
+  /// Face budget: when set, ε is searched (starting from epsilon or the oracle's default) so
+  /// that the mesh has at most this many leaves (= polygon faces written; --triangulate writes
+  /// more triangles), as close to it as up to 12 solves get (solver/face_budget.h). The mesh
+  /// written is the best trial's; the report gains "face_budget".
+  std::optional<std::size_t> maxFaces;
   SolverOptions solver;              ///< its oracle and epsilon are set from the fields above
 };
 

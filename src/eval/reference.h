@@ -1,0 +1,56 @@
+// Reference solutions independent of any mesh: radiosity at stratified probe points on every
+// surface, path traced (diffuse random walk with next-event estimation), with standard errors.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/rgb.h"
+#include "core/vec.h"
+#include "scene/scene.h"
+#include "visibility/visibility.h"
+
+namespace radmesh {
+
+/// A point where the reference is evaluated; it stands for `area` of its patch.
+struct Probe {
+  std::uint32_t patch = 0;
+  Vec3 point = Vec3::Zero();
+  double area = 0;  ///< world units²; the probes of a patch sum to its area
+};
+
+/// Settings of a reference computation. Defaults resolve Cornell-box shadows in seconds.
+struct ReferenceOptions {
+  /// Probes in the whole scene, distributed in proportion to patch area...
+  int probes = 20000;
+  /// ...but at least this many on every patch (so small patches are resolved too).
+  int minProbesPerPatch = 16;
+  /// Random walks per probe; the standard error falls as 1/sqrt(paths).
+  int pathsPerProbe = 256;
+  /// Russian roulette starts after this many bounces (survival = max channel of ρ).
+  int rouletteAfter = 3;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores; the result does not depend on it
+};
+
+/// The reference: per probe radiosity B (linear) and its standard error (per channel).
+struct Reference {
+  std::vector<Probe> probes;
+  std::vector<Rgb> radiosity;
+  std::vector<Rgb> standardError;
+  std::uint64_t rays = 0;  ///< closest-hit plus shadow rays traced
+  double seconds = 0;
+};
+
+/// Stratified probes: patch p gets n_p = max(minPerPatch, round(total · A_p / A)) probes, on a
+/// jittered √n_p × √n_p grid over its parameter domain (quads) or over the triangle's
+/// square-to-triangle map, each standing for the area of its cell. Deterministic in seed.
+std::vector<Probe> stratifiedProbes(const Scene& scene, int total, int minPerPatch, std::uint64_t seed);
+
+/// Path-traces B = E + ρ·H at every probe: direct light by next-event estimation towards the
+/// emitters (sampled by power) and by the cosine-sampled bounce, combined with multiple
+/// importance sampling; the bounce recurses with ρ·H at the hit point.
+/// Cost: probes × paths × (bounces + 1) × 2 rays. Deterministic for any thread count.
+Reference computeReference(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options);
+
+}  // namespace radmesh

@@ -1,0 +1,212 @@
+// glTF 2.0 binary writer: the mesh goes into one little-endian buffer, tinygltf (Debian's shared
+// libtinygltf) serialises the JSON and the GLB container into an atomic file.
+#include "io/gltf_writer.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.h"
+#include "io/export_mesh_check.h"
+
+namespace radmesh {
+namespace {
+
+// The GLB header's total length is a uint32 and holds the 12-byte header, the JSON chunk (a
+// few KiB for this fixed layout) and the BIN chunk; 64 KiB of headroom covers the JSON.
+constexpr std::uint64_t kMaxBinaryBytes = std::numeric_limits<std::uint32_t>::max() - (std::uint64_t{1} << 16);
+
+// Appends 4-byte values little-endian (glTF buffers are little-endian whatever the host).
+class Bytes {
+ public:
+  explicit Bytes(std::size_t reserve) { data_.reserve(reserve); }
+  void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
+  void u32(std::uint32_t v) {
+    if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
+    unsigned char b[4];
+    std::memcpy(b, &v, 4);
+    data_.insert(data_.end(), b, b + 4);
+  }
+  std::size_t size() const { return data_.size(); }
+  std::vector<unsigned char>& data() { return data_; }
+
+ private:
+  std::vector<unsigned char> data_;
+};
+
+// Adds a tightly packed buffer view over bytes [begin, end) of buffer 0 and an accessor on it;
+// returns the accessor's index. Every section is a whole number of 4-byte values, so each view
+// starts 4-byte aligned as the spec requires for float and uint32 accessors.
+int addAccessor(tinygltf::Model& model, std::size_t begin, std::size_t end, int target, int componentType, int type,
+                std::size_t count) {
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = begin;
+  view.byteLength = end - begin;
+  view.target = target;
+  model.bufferViews.push_back(view);
+
+  tinygltf::Accessor accessor;
+  accessor.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+  accessor.byteOffset = 0;
+  accessor.componentType = componentType;
+  accessor.type = type;
+  accessor.count = count;
+  model.accessors.push_back(accessor);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+}  // namespace
+
+void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display) {
+  const std::string context = path.string();
+  detail::checkExportMesh(triangles, context, 3);  // glTF TRIANGLES: every face exactly 3 corners
+  const std::size_t vertices = triangles.positions.size();
+  const bool hasUv = !triangles.lightmapUv.empty();
+  if (hasUv && triangles.lightmapUv.size() != vertices) {
+    throw std::runtime_error(context + ": " + std::to_string(triangles.lightmapUv.size()) + " lightmap UVs for " +
+                             std::to_string(vertices) + " vertices");
+  }
+  // POSITION min/max and every consumer's bounding box need finite coordinates.
+  for (std::size_t v = 0; v < vertices; ++v) {
+    if (!triangles.positions[v].allFinite()) throw std::runtime_error(context + ": vertex " + std::to_string(v) + " is not finite");
+  }
+  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + 3 + (hasUv ? 2 : 0));
+  const std::uint64_t binaryBytes = bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size();
+  if (binaryBytes > kMaxBinaryBytes) {
+    throw std::runtime_error(context + ": " + std::to_string(binaryBytes) +
+                             " bytes of mesh data do not fit one glTF binary (at most 4 GiB)");
+  }
+
+  // Per-vertex normals: sum of the incident triangles' cross products (twice their area times
+  // the unit normal), so degenerate slivers contribute nothing; then normalised.
+  std::vector<Vec3> normalSum(vertices, Vec3::Zero());
+  for (std::size_t f = 0; f < triangles.faceCount(); ++f) {
+    const std::uint32_t* corner = &triangles.faceVertices[triangles.faceStart[f]];
+    const Vec3& a = triangles.positions[corner[0]];
+    const Vec3 cross = (triangles.positions[corner[1]] - a).cross(triangles.positions[corner[2]] - a);
+    for (int i = 0; i < 3; ++i) normalSum[corner[i]] += cross;
+  }
+
+  Bytes bin(static_cast<std::size_t>(binaryBytes));
+  tinygltf::Model model;
+  tinygltf::Primitive primitive;
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  primitive.material = 0;
+
+  // POSITION, with min/max of the float values actually stored (validators compare exactly).
+  std::array<double, 3> lo{}, hi{};
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  std::size_t begin = bin.size();
+  for (const Vec3& p : triangles.positions) {
+    for (int i = 0; i < 3; ++i) {
+      const float c = static_cast<float>(p[i]);
+      bin.f32(c);
+      lo[i] = std::min(lo[i], static_cast<double>(c));
+      hi[i] = std::max(hi[i], static_cast<double>(c));
+    }
+  }
+  const int position = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                   TINYGLTF_TYPE_VEC3, vertices);
+  if (vertices > 0) {
+    model.accessors[position].minValues.assign(lo.begin(), lo.end());
+    model.accessors[position].maxValues.assign(hi.begin(), hi.end());
+  }
+  primitive.attributes["POSITION"] = position;
+
+  begin = bin.size();
+  for (const Vec3& sum : normalSum) {
+    const double length = sum.norm();
+    // A vertex no triangle uses (or only zero-area ones) has no surface normal; +z keeps the
+    // accessor all-unit as the spec requires.
+    const Vec3 n = length > 0 && std::isfinite(length) ? Vec3(sum / length) : Vec3::UnitZ();
+    for (int i = 0; i < 3; ++i) bin.f32(static_cast<float>(n[i]));
+  }
+  primitive.attributes["NORMAL"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
+                                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
+
+  // COLOR_0 is LINEAR in glTF (the renderer encodes to sRGB on display), so this is the display
+  // value exposure · B/π before DisplayMapping's sRGB step — not toSrgb(), which PLY/OBJ use.
+  // Clamped to [0, 1] because float colours outside it are invalid glTF; NaN becomes 0.
+  const double scale = display.exposure / std::numbers::pi;
+  auto linear = [scale](double radiosity) {
+    const double v = scale * radiosity;
+    return static_cast<float>(v > 0 ? std::min(v, 1.0) : 0.0);
+  };
+  begin = bin.size();
+  for (const Rgb& b : triangles.vertexRadiosity) {
+    bin.f32(linear(b.r));
+    bin.f32(linear(b.g));
+    bin.f32(linear(b.b));
+  }
+  primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
+                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
+
+  if (hasUv) {
+    begin = bin.size();
+    for (const Vec2& uv : triangles.lightmapUv) {
+      bin.f32(static_cast<float>(uv.x()));
+      bin.f32(static_cast<float>(uv.y()));
+    }
+    primitive.attributes["TEXCOORD_1"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
+                                                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, vertices);
+  }
+
+  begin = bin.size();
+  for (std::uint32_t index : triangles.faceVertices) bin.u32(index);
+  primitive.indices = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
+                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                  triangles.faceVertices.size());
+
+  tinygltf::Buffer buffer;
+  buffer.data = std::move(bin.data());
+  model.buffers.push_back(std::move(buffer));  // no uri: written as the GLB's BIN chunk
+
+  tinygltf::Mesh mesh;
+  mesh.name = "radmesh";
+  mesh.primitives.push_back(std::move(primitive));
+  model.meshes.push_back(std::move(mesh));
+
+  tinygltf::Material material;
+  material.name = "baked radiosity";
+  material.emissiveFactor = {0, 0, 0};  // tinygltf writes a non-default (here: empty) factor
+  material.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};  // COLOR_0 alone gives the colour
+  // Fallback for viewers without KHR_materials_unlit: a rough dielectric (tinygltf's default
+  // metallic 1 would render the walls black).
+  material.pbrMetallicRoughness.metallicFactor = 0;
+  material.pbrMetallicRoughness.roughnessFactor = 1;
+  material.extensions["KHR_materials_unlit"] = tinygltf::Value(tinygltf::Value::Object());  // written as {}
+  model.materials.push_back(std::move(material));
+  model.extensionsUsed.push_back("KHR_materials_unlit");
+
+  tinygltf::Node node;
+  node.name = "radmesh";
+  node.mesh = 0;
+  model.nodes.push_back(std::move(node));
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  model.scenes.push_back(std::move(scene));
+  model.defaultScene = 0;
+  model.asset.version = "2.0";
+  model.asset.generator = "radmesh";
+
+  AtomicFile file(path, /*binary=*/true);
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, file.stream(), /*prettyPrint=*/false, /*writeBinary=*/true)) {
+    throw std::runtime_error(context + ": tinygltf could not serialise the glTF binary");
+  }
+  file.commit();  // checks the stream for write errors
+}
+
+}  // namespace radmesh

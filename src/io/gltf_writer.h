@@ -1,0 +1,32 @@
+// glTF 2.0 binary (.glb) writer for real-time display: baked linear vertex colours on an
+// unlit material, optional lightmap UVs. The only tinygltf code in radmesh.
+#pragma once
+
+#include <filesystem>
+
+#include "io/display.h"
+#include "io/export_mesh.h"
+
+namespace radmesh {
+
+/// Writes `triangles` as one glTF 2.0 binary file: one scene, one node, one mesh with one
+/// TRIANGLES primitive whose attributes are
+///   POSITION   float VEC3, with the accessor min/max the spec requires;
+///   NORMAL     float VEC3, per vertex: the area-weighted mean of the incident triangles' face
+///              normals, normalised (vertices are shared only within one surface, so this is
+///              that surface's normal; an unreferenced vertex gets +z so every normal is unit);
+///   COLOR_0    float VEC3, LINEAR display values clamp(exposure · B/π, 0, 1) per channel (glTF
+///              vertex colours are linear — the viewer applies the sRGB curve, unlike PLY/OBJ);
+///   TEXCOORD_1 float VEC2 from triangles.lightmapUv, only when that is non-empty (lightmap UVs
+///              on the second set, where engines look for them);
+/// and UNSIGNED_INT indices. Its material has baseColorFactor 1, metallic 0, roughness 1 and
+/// the KHR_materials_unlit extension (declared in extensionsUsed, not required), so viewers
+/// show the baked colours as they are and others fall back to a plain diffuse surface.
+/// Throws std::runtime_error, before creating any file, if the mesh is inconsistent (see
+/// writePly), a face is not a triangle, lightmapUv is neither empty nor one per vertex, or the
+/// mesh is too large for one glTF buffer (2^32 − 1 bytes); and on I/O failure, leaving no file.
+/// Written atomically (temporary file, then rename). Cost O(vertices + triangles); the whole
+/// binary chunk is built in memory (~40 bytes per vertex + 12 per triangle) before writing.
+void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display);
+
+}  // namespace radmesh

@@ -1,0 +1,130 @@
+// Tests of the path-traced reference and of the mesh error metrics against closed forms.
+#include "eval/reference.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eval/error.h"
+#include "formfactor/formfactor.h"
+#include "scene/obj_reader.h"
+#include "solver/hierarchical_mc.h"
+
+namespace radmesh {
+namespace {
+
+Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+
+TEST(StratifiedProbes, CoverEveryPatchAndSumToItsArea) {
+  const Scene scene = loadScene("cornell_box");
+  const auto probes = stratifiedProbes(scene, 5000, 16, 1);
+  std::vector<double> area(scene.patches.size(), 0.0);
+  std::vector<int> count(scene.patches.size(), 0);
+  for (const Probe& p : probes) {
+    area[p.patch] += p.area;
+    ++count[p.patch];
+    // Each probe lies on its patch's plane.
+    const Patch& patch = scene.patches[p.patch];
+    EXPECT_NEAR(patch.normal.dot(p.point - scene.corner(patch, 0)), 0.0, 1e-9 * 1000);
+  }
+  for (std::size_t p = 0; p < scene.patches.size(); ++p) {
+    EXPECT_GE(count[p], 16);
+    EXPECT_NEAR(area[p], scene.patches[p].area, 1e-9 * scene.patches[p].area);
+  }
+}
+
+TEST(Reference, FurnaceIsTwoEverywhere) {
+  // Closed cube, ρ = 0.5, E = 1 everywhere: B = E/(1−ρ) = 2 at every point. The estimator is
+  // unbiased (Russian roulette included), so each probe is within a few standard errors of 2;
+  // with ~100 probes a 5σ bound fails with probability < 1e-4 for an unbiased estimator.
+  const Scene scene = loadScene("furnace_cube");
+  const Visibility visibility(scene);
+  ReferenceOptions o;
+  o.probes = 96;
+  o.minProbesPerPatch = 16;
+  o.pathsPerProbe = 400;
+  const Reference ref = computeReference(scene, visibility, o);
+  ASSERT_EQ(ref.probes.size(), 96u);
+  double sum = 0, varianceOfMean = 0;
+  for (std::size_t k = 0; k < ref.probes.size(); ++k) {
+    EXPECT_NEAR(ref.radiosity[k].r, 2.0, 5 * ref.standardError[k].r + 1e-12) << "probe " << k;
+    sum += ref.radiosity[k].r;
+    varianceOfMean += ref.standardError[k].r * ref.standardError[k].r;
+  }
+  const double n = static_cast<double>(ref.probes.size());
+  EXPECT_NEAR(sum / n, 2.0, 5 * std::sqrt(varianceOfMean) / n);
+  EXPECT_GT(ref.standardError[0].r, 0.0);  // it is a Monte Carlo estimate
+}
+
+TEST(Reference, ParallelSquaresMatchLambertAtEveryProbe) {
+  // Black emitter (E = 1) facing a ρ = 0.5 receiver: B(x) = ρ·E·F(x → emitter), with F from
+  // Lambert's closed form, independently of the path tracer. Only direct light reaches x
+  // (the emitter reflects nothing), so NEE alone is exact up to its own noise.
+  const Scene scene = loadScene("parallel_squares");
+  const Visibility visibility(scene);
+  ReferenceOptions o;
+  o.probes = 64;
+  o.pathsPerProbe = 256;
+  const Reference ref = computeReference(scene, visibility, o);
+  int checked = 0;
+  for (std::size_t k = 0; k < ref.probes.size(); ++k) {
+    const Patch& patch = scene.patches[ref.probes[k].patch];
+    if (scene.materials[patch.material].isEmitter()) continue;
+    const std::uint32_t emitterIndex = ref.probes[k].patch == 0 ? 1 : 0;
+    const Patch& emitter = scene.patches[emitterIndex];
+    std::vector<Vec3> polygon;
+    for (int c = 0; c < emitter.cornerCount; ++c) polygon.push_back(scene.corner(emitter, c));
+    const double expected = 0.5 * pointToPolygonFormFactor(ref.probes[k].point, patch.normal, polygon);
+    EXPECT_NEAR(ref.radiosity[k].r, expected, 5 * ref.standardError[k].r + 1e-9) << "probe " << k;
+    ++checked;
+  }
+  EXPECT_GE(checked, 16);
+}
+
+TEST(Reference, SameSeedSameResultForAnyThreadCount) {
+  const Scene scene = loadScene("cornell_box");
+  const Visibility visibility(scene);
+  ReferenceOptions o;
+  o.probes = 500;
+  o.pathsPerProbe = 8;
+  o.threads = 1;
+  const Reference one = computeReference(scene, visibility, o);
+  o.threads = 2;
+  const Reference two = computeReference(scene, visibility, o);
+  ASSERT_EQ(one.probes.size(), two.probes.size());
+  for (std::size_t k = 0; k < one.probes.size(); ++k) EXPECT_EQ(one.radiosity[k], two.radiosity[k]);
+}
+
+TEST(MeshError, GouraudReproducesVertexValuesAndFurnaceErrorIsNoise) {
+  // Furnace: the exact solution is constant (2), so a solved mesh's error is its Monte Carlo
+  // noise, which falls as 1/sqrt(rays): ≈ sqrt(6(1−ρ)/R) ≈ 0.4 % for R = 2e5 per patch (see
+  // the solver's furnace test); the reference noise is sqrt(var)/2 ≈ a few %/sqrt(probes).
+  const Scene scene = loadScene("furnace_cube");
+  const Visibility visibility(scene);
+  RadiosityMesh mesh(scene);
+  SolverOptions so;
+  so.oracle = PowerOracle{};
+  so.maxDepth = 1;
+  so.averagingIterations = 0;
+  solveHierarchicalMonteCarlo(mesh, visibility, so);
+  const ExportMesh exported = mesh.toExportMesh();
+  // At a vertex of a leaf, the Gouraud value is that vertex's value.
+  const ElementId leaf = mesh.leaves().front();
+  for (auto v : mesh.surface().fv_range(mesh.face(leaf))) {
+    const auto& p = mesh.surface().point(v);
+    const Rgb g = gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, Vec3(p[0], p[1], p[2]));
+    EXPECT_NEAR(g.r, exported.vertexRadiosity[v.idx()].r, 1e-12);
+  }
+  ReferenceOptions o;
+  o.probes = 96;
+  o.pathsPerProbe = 200;
+  const Reference ref = computeReference(scene, visibility, o);
+  const MeshError error = meshError(mesh, exported, ref);
+  EXPECT_LT(error.flat.relativeL2Luminance, 0.05);
+  EXPECT_LT(error.gouraud.relativeL2Luminance, 0.05);
+  EXPECT_GT(error.referenceNoise, 0.0);
+  EXPECT_LT(error.referenceNoise, 0.05);
+}
+
+}  // namespace
+}  // namespace radmesh
