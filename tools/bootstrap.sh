@@ -18,7 +18,9 @@ packages=(
   libopenmesh-dev libembree-dev libeigen3-dev libopenexr-dev libimath-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev
+  clang libclang-rt-14-dev
   libtinygltf-dev
+  libpng-dev
 )
 
 missing=()
@@ -45,6 +47,19 @@ case "$mode" in
   test)
     cmake --build --preset release
     ctest --preset release -j2
+    # The same suite under AddressSanitizer + UndefinedBehaviorSanitizer (-O1, build/asan):
+    # any report aborts the test. Suppressions (only for other libraries' reports, each with
+    # its reason) live in test/sanitizers/.
+    cmake --preset asan >/dev/null
+    cmake --build --preset asan
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1 \
+      LSAN_OPTIONS="suppressions=$root/test/sanitizers/lsan.supp" \
+      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/test/sanitizers/ubsan.supp" \
+      ctest --preset asan -j2
+    # libFuzzer targets (clang, build/fuzz), each for a bounded time from its seed corpus.
+    cmake --preset fuzz >/dev/null
+    cmake --build --preset fuzz
+    ./test/fuzz/run_fuzzers.sh build/fuzz 60
     ;;
   *)
     echo "usage: tools/bootstrap.sh [demo|test]" >&2

@@ -104,6 +104,9 @@ MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const
   double noise = 0, norm = 0, weightedLuminance = 0, totalWeight = 0;
   for (std::size_t k = 0; k < reference.probes.size(); ++k) {
     const Probe& probe = reference.probes[k];
+    // Emitters are left out: their emission is known exactly and, being far brighter, it would
+    // dominate the norm and hide the error of the lighting itself.
+    if (mesh.material(mesh.topElement(probe.patch)).isEmitter()) continue;
     const ElementId leaf = mesh.leafContaining(mesh.topElement(probe.patch), probe.point);
     const Rgb& ref = reference.radiosity[k];
     flat.add(mesh.faceRadiosity(mesh.face(leaf)), ref, probe.area);

@@ -35,7 +35,7 @@ struct MeshError {
 Rgb gouraudRadiosity(const RadiosityMesh& mesh, std::span<const Rgb> vertexRadiosity, ElementId leaf, const Vec3& p);
 
 /// Compares the mesh's stored face radiosity (flat) and exported vertex radiosity (Gouraud)
-/// with the reference at every probe. Cost: O(probes × depth).
+/// with the reference at every probe not on an emitter. Cost: O(probes × depth).
 MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference);
 
 }  // namespace radmesh

@@ -26,7 +26,7 @@ struct ReferenceOptions {
   /// ...but at least this many on every patch (so small patches are resolved too).
   int minProbesPerPatch = 16;
   /// Random walks per probe; the standard error falls as 1/sqrt(paths).
-  int pathsPerProbe = 256;
+  int pathsPerProbe = 512;
   /// Russian roulette starts after this many bounces (survival = max channel of ρ).
   int rouletteAfter = 3;
   std::uint64_t seed = 1;

@@ -81,7 +81,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   for (std::size_t v = 0; v < vertices; ++v) {
     if (!triangles.positions[v].allFinite()) throw std::runtime_error(context + ": vertex " + std::to_string(v) + " is not finite");
   }
-  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + 3 + (hasUv ? 2 : 0));
+  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + 3 + (hasUv ? 2 + 2 : 0));
   const std::uint64_t binaryBytes = bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size();
   if (binaryBytes > kMaxBinaryBytes) {
     throw std::runtime_error(context + ": " + std::to_string(binaryBytes) +
@@ -153,14 +153,21 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
 
+  // Lightmap UVs go to TEXCOORD_1, where engines look for a lightmap's set (Unity's uv2,
+  // three.js's uv1). glTF requires TEXCOORD_n to be numbered from 0 without gaps (the Khronos
+  // validator's MESH_PRIMITIVE_INDEXED_SEMANTIC_CONTINUITY error), and radmesh has no other
+  // parametrisation, so TEXCOORD_0 carries a copy of the same UVs (its own view: two accessors
+  // on one vertex view would need a byteStride).
   if (hasUv) {
-    begin = bin.size();
-    for (const Vec2& uv : triangles.lightmapUv) {
-      bin.f32(static_cast<float>(uv.x()));
-      bin.f32(static_cast<float>(uv.y()));
+    for (const char* name : {"TEXCOORD_0", "TEXCOORD_1"}) {
+      begin = bin.size();
+      for (const Vec2& uv : triangles.lightmapUv) {
+        bin.f32(static_cast<float>(uv.x()));
+        bin.f32(static_cast<float>(uv.y()));
+      }
+      primitive.attributes[name] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
+                                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, vertices);
     }
-    primitive.attributes["TEXCOORD_1"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
-                                                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, vertices);
   }
 
   begin = bin.size();

@@ -18,7 +18,8 @@ namespace radmesh {
 ///   COLOR_0    float VEC3, LINEAR display values clamp(exposure · B/π, 0, 1) per channel (glTF
 ///              vertex colours are linear — the viewer applies the sRGB curve, unlike PLY/OBJ);
 ///   TEXCOORD_1 float VEC2 from triangles.lightmapUv, only when that is non-empty (lightmap UVs
-///              on the second set, where engines look for them);
+///              on the second set, where engines look for them), and TEXCOORD_0 a copy of it
+///              (glTF forbids a TEXCOORD_1 without a TEXCOORD_0);
 /// and UNSIGNED_INT indices. Its material has baseColorFactor 1, metallic 0, roughness 1 and
 /// the KHR_materials_unlit extension (declared in extensionsUsed, not required), so viewers
 /// show the baked colours as they are and others fall back to a plain diffuse surface.
@@ -26,7 +27,7 @@ namespace radmesh {
 /// writePly), a face is not a triangle, lightmapUv is neither empty nor one per vertex, or the
 /// mesh is too large for one glTF buffer (2^32 − 1 bytes); and on I/O failure, leaving no file.
 /// Written atomically (temporary file, then rename). Cost O(vertices + triangles); the whole
-/// binary chunk is built in memory (~40 bytes per vertex + 12 per triangle) before writing.
+/// binary chunk is built in memory (36 bytes per vertex, 52 with UVs, + 12 per triangle) before writing.
 void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display);
 
 }  // namespace radmesh

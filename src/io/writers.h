@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "io/display.h"
 #include "io/export_mesh.h"
@@ -38,5 +39,19 @@ void writeObj(const std::filesystem::path& path, const ExportMesh& mesh, const D
 /// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
 /// throws std::runtime_error otherwise. Cost O(vertices + face corners).
 ExportMesh triangulated(const ExportMesh& mesh);
+
+/// The material file written beside a lightmapped OBJ: the same path with extension ".mtl".
+std::filesystem::path lightmapMtlPath(const std::filesystem::path& objPath);
+
+/// OBJ + MTL of a lightmapped mesh (mesh.lightmapUv one per position, in [0,1]², v = 0 at the
+/// top of the image). The OBJ has `mtllib <stem>.mtl`, `usemtl radmesh_lightmap`, `v x y z r g b`
+/// (sRGB colours as writeObj), `vt u 1-v` (OBJ's v points up) and `f a/a b/b c/c` (one vt per
+/// v, same index). The MTL (lightmapMtlPath) defines radmesh_lightmap with `Kd 1 1 1`,
+/// `illum 0` (no lighting: the texture is the lighting) and `map_Kd <exrReference>` — the EXR
+/// path relative to the OBJ's directory. Both files are written atomically; if the OBJ fails,
+/// the MTL is removed again. Throws like writeObj, and std::runtime_error if the UVs are
+/// missing, outside [0,1] or the reference is empty or contains a line break.
+void writeObjWithLightmap(const std::filesystem::path& objPath, const ExportMesh& mesh, const DisplayMapping& display,
+                          const std::string& exrReference);
 
 }  // namespace radmesh

@@ -22,8 +22,9 @@ struct LightmapOptions {
   /// Gutter width around every chart, texels (>= 1). 2 keeps bilinear filtering and the first
   /// mipmap level from reading another chart.
   int padding = 2;
-  /// Largest atlas side accepted, texels; a larger layout throws InputError.
-  int maxSize = 16384;
+  /// Largest atlas side accepted, texels; a larger layout throws InputError. 8192² texels
+  /// take ~1.4 GB while baking (21 bytes each: float RGB, kind, owner, dilation source).
+  int maxSize = 8192;
   /// Worker threads for baking (0: all cores). The result does not depend on it.
   int threads = 0;
 };
@@ -36,8 +37,10 @@ enum class ChartShape : std::uint8_t { kQuad, kTriangle };
 /// One patch's chart. Texel space: texel (i, j) covers [i, i+1] × [j, j+1], j = 0 is the
 /// first scanline of the image (top). A patch point with chart parameters (s, t) lies at
 /// origin + s·uAxis + t·vAxis. Quads: s, t ∈ [0,1], corner k at (s,t) = (0,0), (1,0), (1,1),
-/// (0,1), bilinear in between. Triangles: s, t ≥ 0, s + t ≤ 1, affine: corner a (an end of the
-/// longest edge) at the origin, b (its other end) at s = 1, c at t = 1.
+/// (0,1), bilinear in between. Triangles: s, t ≥ 0, s + t ≤ 1, affine: corner a (the one whose
+/// angle is closest to 90°) at the origin, b (next counter-clockwise) at s = 1, c at t = 1.
+/// Legs are rounded up to whole texels, so one texel step along either axis moves at most
+/// texelSize in the world (quads: along the longer of the two opposite edges).
 struct LightmapChart {
   std::uint32_t patch = 0;
   ChartShape shape = ChartShape::kQuad;

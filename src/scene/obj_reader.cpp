@@ -25,6 +25,14 @@ namespace {
 constexpr double kPlanarityTolerance = 1e-4;  // max distance from best-fit plane, × d
 constexpr double kDegenerateArea = 1e-12;     // min area, × d²
 constexpr double kSharingCosine = 0.999;      // normals closer than ~2.6° are one smooth surface
+// Range limits that keep every derived quantity finite and representable in the outputs:
+// |coordinate| <= 1e15 keeps areas (<= ~1e31), squared distances and A·E in double range and
+// positions within the PLY's float range (3.4e38, which a scene scaled by 1e40 exceeds). Ke
+// channels <= 1e20 keep radiosity B <= E/(1 - ρ) far inside float range; an emitter's
+// strongest channel >= 1e-20 keeps its radiosity a normal float (not written as 0).
+constexpr double kMaxCoordinate = 1e15;
+constexpr double kMaxEmission = 1e20;
+constexpr double kMinEmission = 1e-20;
 
 // --- text helpers --------------------------------------------------------------------------
 
@@ -194,6 +202,20 @@ void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string
                 << " is negative; emission must be >= 0";
             where.fail(msg.str());
           }
+        }
+        for (int i = 0; i < 3; ++i) {
+          if (c[i] > kMaxEmission) {
+            std::ostringstream msg;
+            msg << "Ke (emitted radiance) channel " << kChannel[i] << " = " << c[i] << " is above " << kMaxEmission
+                << "; larger emission overflows the radiosity written to the outputs";
+            where.fail(msg.str());
+          }
+        }
+        if (const double strongest = std::max({c[0], c[1], c[2]}); strongest > 0 && strongest < kMinEmission) {
+          std::ostringstream msg;
+          msg << "Ke (emitted radiance) " << strongest << " is below " << kMinEmission
+              << "; an emitter this faint underflows the outputs' float radiosity (use Ke 0 for no emission)";
+          where.fail(msg.str());
         }
         // A Lambertian surface of radiance Le has exitance (radiosity) π·Le.
         current->material.emission = std::numbers::pi * le;
@@ -369,6 +391,12 @@ class ObjParser {
     }
     Vec3 p;
     for (int i = 0; i < 3; ++i) p[i] = parseNumber(words[1 + i], where_, "vertex coordinate");
+    for (int i = 0; i < 3; ++i) {
+      if (std::fabs(p[i]) > kMaxCoordinate) {
+        where_.fail("vertex coordinate " + inQuotes(words[1 + i]) +
+                    " is too large; coordinates must be within -1e15..1e15 (rescale the scene's units)");
+      }
+    }
     for (std::size_t i = 4; i < words.size(); ++i) parseNumber(words[i], where_, "vertex colour");
     objPositions_.push_back(p);
     cornerUses_.emplace_back();

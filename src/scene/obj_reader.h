@@ -14,7 +14,8 @@ namespace radmesh {
 /// Opens a material library named by `mtllib`; returns nullptr when it cannot be opened.
 using MtlOpener = std::function<std::unique_ptr<std::istream>(const std::string& name)>;
 
-/// Supported OBJ: `v x y z` (optionally followed by an r g b vertex colour, ignored), `vt`, `vn`
+/// Supported OBJ: `v x y z` (optionally followed by an r g b vertex colour, ignored; each
+/// coordinate within ±1e15 so areas and the outputs' float positions stay finite), `vt`, `vn`
 /// (checked and ignored), `f` with any number of corners in the forms v, v/vt, v//vn, v/vt/vn,
 /// positive or negative (relative) indices, `usemtl`, `mtllib` (one or more files), `o`, `g`,
 /// `s` (ignored), `#` comments, CRLF line endings. Other statements are ignored with one
@@ -22,7 +23,8 @@ using MtlOpener = std::function<std::unique_ptr<std::istream>(const std::string&
 /// adds a Camera (direction and up normalised).
 ///
 /// Supported MTL: `newmtl`, `Kd` (diffuse reflectance ρ, 1 or 3 numbers, each in [0, 1)),
-/// `Ke` (EMITTED RADIANCE Le, 1 or 3 numbers, each >= 0). Material::emission is the emitted
+/// `Ke` (EMITTED RADIANCE Le, 1 or 3 numbers, each in [0, 1e20], the largest 0 or >= 1e-20 so
+/// radiosity stays inside float range in the outputs). Material::emission is the emitted
 /// radiosity E = π · Ke (a Lambertian emitter of radiance Le has exitance π·Le). A material
 /// without Kd has ρ = 0; without Ke it does not emit. Other MTL keys are ignored.
 /// Scene::materials holds only the materials that faces use, in order of first use.

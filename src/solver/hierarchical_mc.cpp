@@ -330,7 +330,32 @@ class Solver {
   }
 
   /// Moves a ray down both hierarchies as far as known decisions and existing children allow.
-  void advance(RayState& ray) const {
+  /// Per-thread memo of cheap (sample-free) decisions: the power oracle's decision for a pair
+  /// is a pure function of the pair within an iteration, and every ray re-walks the same top
+  /// levels, so a small direct-mapped cache saves most of the form-factor estimates. Results do
+  /// not depend on what is cached.
+  struct CheapDecisionCache {
+    static constexpr std::size_t kSlots = 1 << 12;
+    std::vector<std::uint64_t> keys = std::vector<std::uint64_t>(kSlots, ~std::uint64_t{0});
+    std::vector<Refinement> values = std::vector<Refinement>(kSlots, Refinement::Accept);
+    std::uint64_t iteration = ~std::uint64_t{0};
+  };
+
+  Refinement cheapDecision(ElementId receiver, ElementId source, CheapDecisionCache& cache) const {
+    if (cache.iteration != iterationSalt_) {
+      std::fill(cache.keys.begin(), cache.keys.end(), ~std::uint64_t{0});
+      cache.iteration = iterationSalt_;
+    }
+    const std::uint64_t key = pairKey(receiver, source);
+    const std::size_t slot = static_cast<std::size_t>(mix64(key)) & (CheapDecisionCache::kSlots - 1);
+    if (cache.keys[slot] == key) return cache.values[slot];
+    const Refinement decision = decideWithoutSamples(receiver, source);
+    cache.keys[slot] = key;
+    cache.values[slot] = decision;
+    return decision;
+  }
+
+  void advance(RayState& ray, CheapDecisionCache& cheap) const {
     for (;;) {
       Refinement decision;
       if (needsKernel_) {
@@ -341,7 +366,7 @@ class Solver {
         }
         decision = static_cast<Refinement>(known);
       } else {
-        decision = decideWithoutSamples(ray.receiver, ray.source);
+        decision = cheapDecision(ray.receiver, ray.source, cheap);
       }
       if (decision == Refinement::Accept) {
         ray.state = RayState::Accepted;
@@ -368,7 +393,8 @@ class Solver {
     while (!active_.empty()) {
       auto t0 = Clock::now();
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_.size(), 512), [&](const auto& range) {
-        for (std::size_t k = range.begin(); k != range.end(); ++k) advance(batch[active_[k]]);
+        CheapDecisionCache& cheap = cheapCaches_.local();
+        for (std::size_t k = range.begin(); k != range.end(); ++k) advance(batch[active_[k]], cheap);
       });
       pairs_.clear();
       splits_.clear();
@@ -445,6 +471,7 @@ class Solver {
   std::vector<ElementId> splits_;          ///< elements to split this round
   std::vector<std::uint8_t> splitRequested_;
   tbb::enumerable_thread_specific<Scratch> scratch_;
+  tbb::enumerable_thread_specific<CheapDecisionCache> cheapCaches_;
 };
 
 }  // namespace

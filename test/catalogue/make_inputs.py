@@ -49,6 +49,7 @@ files["gzip_header.obj"] = b"\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03" + bytes(r
 files["overflow_coordinate.obj"] = squares(verts=sub_vertex(2, "v 1 0 1e400"))
 files["huge_coordinate.obj"] = squares(verts=sub_vertex(2, "v 1 0 1e300"))
 files["huge_scene.obj"] = squares(verts=[" ".join(["v"] + [str(float(c) * 1e150) for c in v.split()[1:]]) for v in V])
+files["float_overflow_scene.obj"] = squares(verts=[" ".join(["v"] + [str(float(c) * 1e40) for c in v.split()[1:]]) for v in V])
 files["tiny_scene.obj"] = squares(verts=[" ".join(["v"] + [str(float(c) * 1e-150) for c in v.split()[1:]]) for v in V])
 files["nan_coordinate.obj"] = squares(verts=sub_vertex(2, "v 1 0 NaN"))
 files["inf_coordinate.obj"] = squares(verts=sub_vertex(2, "v 1 0 -inf"))

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
 
 namespace {
 
@@ -545,6 +546,31 @@ TEST(Refine, TriangulateWritesOnlyTrianglesFannedFromEachPolygon) {
   EXPECT_EQ(t.vertexRadiosity.size(), p.vertexRadiosity.size() + polygonsAboveThree);
 }
 
+TEST(Refine, GlbHoldsTheTriangulatedMeshAndTinygltfLoadsIt) {
+  Scratch s;
+  // No --triangulate: .glb is always the triangle mesh, so it must match the triangulated PLY.
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/c.glb"}, kFast));
+  const RunResult t = run(s, concat({"refine", "cornell-box", "-q", "--triangulate", "-o", "out/t.ply"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  ASSERT_EQ(t.exitCode, 0) << describe(t);
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (s.out() / "c.glb").string())) << err;
+  EXPECT_EQ(warn, "");
+  EXPECT_EQ(model.asset.version, "2.0");
+  ASSERT_EQ(model.meshes.size(), 1u);
+  ASSERT_EQ(model.meshes[0].primitives.size(), 1u);
+  const tinygltf::Primitive& primitive = model.meshes[0].primitives[0];
+  const Ply ply = parsePly(readFile(s.out() / "t.ply"));  // same seed: the same mesh
+  for (const char* name : {"POSITION", "NORMAL", "COLOR_0"}) {
+    ASSERT_EQ(primitive.attributes.count(name), 1u) << name;
+    EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.attributes.at(name))).count, ply.vertexRadiosity.size()) << name;
+  }
+  ASSERT_GE(primitive.indices, 0);
+  EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.indices)).count, 3 * ply.faces.size());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Determinism
 
@@ -758,5 +784,79 @@ INSTANTIATE_TEST_SUITE_P(Cli, UnusualPath,
                          ::testing::Values(PathCase{"Spaces", "my scenes", "two squares.obj", "squares.mtl", "lit mesh.ply"},
                                            PathCase{"NonAscii", "scènes", "carrés ☀.obj", "matériaux.mtl", "maillage é.ply"}),
                          [](const ::testing::TestParamInfo<PathCase>& p) { return p.param.name; });
+
+// ---------------------------------------------------------------------------------------------
+// Lightmaps (--lightmap): the EXR itself is checked with OpenEXR's reader in test/lightmap;
+// here the command's files, their cross-references and the report.
+
+/// Counts the lines of an OBJ that start with `key `.
+std::size_t objLines(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) n += line.rfind(key + " ", 0) == 0;
+  return n;
+}
+
+/// The value of the first `key value` line of an MTL/OBJ, empty if none.
+std::string lineValue(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key + " ", 0) == 0) return line.substr(key.size() + 1);
+  return {};
+}
+
+TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
+  Scratch s;
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-o", "out/mesh/c.obj", "-o", "out/mesh/c.ply", "--lightmap",
+                                     "out/maps/c.exr", "--texel-size", "5", "--report", "out/r.json"},
+                                    kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_EQ(entries(s.out() / "mesh"), (std::vector<std::string>{"c.mtl", "c.obj", "c.ply"}));
+  EXPECT_EQ(entries(s.out() / "maps"), std::vector<std::string>{"c.exr"});
+  // OpenEXR magic number 76 2f 31 01 (little-endian 20000630).
+  const std::string exr = readFile(s.out() / "maps" / "c.exr");
+  ASSERT_GE(exr.size(), 4u);
+  EXPECT_EQ(exr.substr(0, 4), std::string("\x76\x2f\x31\x01", 4));
+  const std::string obj = readFile(s.out() / "mesh" / "c.obj"), mtl = readFile(s.out() / "mesh" / "c.mtl");
+  EXPECT_EQ(lineValue(obj, "mtllib"), "c.mtl");
+  EXPECT_EQ(lineValue(mtl, "newmtl"), lineValue(obj, "usemtl"));
+  EXPECT_EQ(lineValue(mtl, "map_Kd"), "../maps/c.exr");  // relative to the OBJ's directory
+  EXPECT_GT(objLines(obj, "v"), 0u);
+  EXPECT_EQ(objLines(obj, "vt"), objLines(obj, "v"));
+  const nlohmann::json report = readJson(s.out() / "r.json");
+  const auto& l = report.at("lightmap");
+  EXPECT_EQ(l.at("texel_size").get<double>(), 5.0);
+  EXPECT_EQ(l.at("charts").get<std::size_t>(), report.at("counts").at("patches").get<std::size_t>());
+  // The Cornell box is ~550 units across: at 5 units per texel the atlas is a few hundred
+  // texels wide (its area is ~ 6 walls of 110² texels plus blocks and gutters).
+  EXPECT_GT(l.at("width").get<int>(), 100);
+  EXPECT_LT(l.at("width").get<int>(), 2000);
+  EXPECT_GT(l.at("chart_texels").get<std::size_t>(), 0u);
+  EXPECT_TRUE(contains(r.out, "out/maps/c.exr")) << describe(r);
+}
+
+TEST(Lightmap, BadLightmapOptionsAreUsageErrorsAndWriteNothing) {
+  Scratch s;
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--lightmap", "out/c.png"},                                  // not an EXR
+           {"--texel-size", "2"},                                        // no --lightmap
+           {"--lightmap", "out/c.exr", "--texel-size", "-1"},            // negative
+           {"--lightmap", "out/c.exr", "-o", "out/c.mtl"}}) {            // .mtl is no mesh format
+    const RunResult r = run(s, concat(concat({"refine", "cornell-box", "-o", "out/c.obj"}, args), kFast));
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_TRUE(entries(s.out()).empty()) << describe(r);
+  }
+}
+
+TEST(Lightmap, AnImpossibleLightmapPathFailsBeforeTheSolveAndLeavesNothing) {
+  Scratch s;
+  fs::create_directories(s.out() / "c.exr");
+  const RunResult r = run(s, concat({"refine", "cornell-box", "-o", "out/c.obj", "--lightmap", "out/c.exr"}, kFast));
+  EXPECT_EQ(r.exitCode, 1) << describe(r);
+  EXPECT_TRUE(contains(r.err, "out/c.exr")) << describe(r);
+  EXPECT_EQ(entries(s.out()), std::vector<std::string>{"c.exr"}) << describe(r);
+}
 
 }  // namespace

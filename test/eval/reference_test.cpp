@@ -95,10 +95,7 @@ TEST(Reference, SameSeedSameResultForAnyThreadCount) {
   for (std::size_t k = 0; k < one.probes.size(); ++k) EXPECT_EQ(one.radiosity[k], two.radiosity[k]);
 }
 
-TEST(MeshError, GouraudReproducesVertexValuesAndFurnaceErrorIsNoise) {
-  // Furnace: the exact solution is constant (2), so a solved mesh's error is its Monte Carlo
-  // noise, which falls as 1/sqrt(rays): ≈ sqrt(6(1−ρ)/R) ≈ 0.4 % for R = 2e5 per patch (see
-  // the solver's furnace test); the reference noise is sqrt(var)/2 ≈ a few %/sqrt(probes).
+TEST(MeshError, GouraudReproducesVertexValues) {
   const Scene scene = loadScene("furnace_cube");
   const Visibility visibility(scene);
   RadiosityMesh mesh(scene);
@@ -109,21 +106,39 @@ TEST(MeshError, GouraudReproducesVertexValuesAndFurnaceErrorIsNoise) {
   solveHierarchicalMonteCarlo(mesh, visibility, so);
   const ExportMesh exported = mesh.toExportMesh();
   // At a vertex of a leaf, the Gouraud value is that vertex's value.
-  const ElementId leaf = mesh.leaves().front();
-  for (auto v : mesh.surface().fv_range(mesh.face(leaf))) {
-    const auto& p = mesh.surface().point(v);
-    const Rgb g = gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, Vec3(p[0], p[1], p[2]));
-    EXPECT_NEAR(g.r, exported.vertexRadiosity[v.idx()].r, 1e-12);
+  for (ElementId leaf : mesh.leaves())
+    for (auto v : mesh.surface().fv_range(mesh.face(leaf))) {
+      const auto& p = mesh.surface().point(v);
+      const Rgb g = gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, Vec3(p[0], p[1], p[2]));
+      EXPECT_NEAR(g.r, exported.vertexRadiosity[v.idx()].r, 1e-12);
+    }
+}
+
+TEST(MeshError, MetricsOfAHandBuiltCaseAreExact) {
+  // Receiver of parallel_squares, unsplit, stored radiosity 1.1 everywhere; reference probes
+  // say 1.0 with standard error 0.05. Then flat and Gouraud (constant vertex values) both have
+  // relative L2 = |1.1 − 1| / 1 = 0.1, the 95th percentile of |ΔL|/mean L is 0.1, and the
+  // reference noise is 0.05. Probes on the emitter are left out, whatever their values.
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  const std::uint32_t receiver = scene.materials[scene.patches[0].material].isEmitter() ? 1 : 0;
+  std::vector<Rgb> radiosity(mesh.elementCount(), Rgb::grey(7));
+  radiosity[receiver] = Rgb::grey(1.1);
+  mesh.storeRadiosity(radiosity);
+  Reference ref;
+  for (const Probe& p : stratifiedProbes(scene, 32, 16, 3)) {
+    ref.probes.push_back(p);
+    const bool onReceiver = p.patch == receiver;
+    ref.radiosity.push_back(Rgb::grey(onReceiver ? 1.0 : 1000.0));
+    ref.standardError.push_back(Rgb::grey(onReceiver ? 0.05 : 1e6));
   }
-  ReferenceOptions o;
-  o.probes = 96;
-  o.pathsPerProbe = 200;
-  const Reference ref = computeReference(scene, visibility, o);
-  const MeshError error = meshError(mesh, exported, ref);
-  EXPECT_LT(error.flat.relativeL2Luminance, 0.05);
-  EXPECT_LT(error.gouraud.relativeL2Luminance, 0.05);
-  EXPECT_GT(error.referenceNoise, 0.0);
-  EXPECT_LT(error.referenceNoise, 0.05);
+  ExportMesh exported = mesh.toExportMesh();
+  const MeshError e = meshError(mesh, exported, ref);
+  EXPECT_NEAR(e.flat.relativeL2Luminance, 0.1, 1e-12);
+  EXPECT_NEAR(e.gouraud.relativeL2Luminance, 0.1, 1e-12);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.flat.relativeL2[c], 0.1, 1e-12);
+  EXPECT_NEAR(e.flat.percentile95, 0.1, 1e-12);
+  EXPECT_NEAR(e.referenceNoise, 0.05, 1e-12);
 }
 
 }  // namespace

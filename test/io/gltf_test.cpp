@@ -239,15 +239,15 @@ TEST(Glb, ContainerIsAValidGlbWithJsonThenBinChunksFourByteAligned) {
   // The buffer may be up to 3 bytes shorter than its padded chunk; here every value is 4 bytes.
   const std::uint64_t byteLength = json.at("buffers").at(0).at("byteLength");
   EXPECT_EQ(byteLength, binLength);
-  // 7 vertices × (3 + 3 + 3 + 2) floats + 9 indices, 4 bytes each.
-  EXPECT_EQ(byteLength, 4u * (7 * 11 + 9));
+  // 7 vertices × (3 + 3 + 3 + 2 + 2) floats + 9 indices, 4 bytes each.
+  EXPECT_EQ(byteLength, 4u * (7 * 13 + 9));
   for (const auto& view : json.at("bufferViews")) {
     EXPECT_EQ(view.value("byteOffset", 0u) % 4, 0u);
     EXPECT_LE(view.value("byteOffset", 0u) + view.at("byteLength").get<std::uint64_t>(), byteLength);
   }
 }
 
-TEST(Glb, LightmapUvsBecomeTexcoord1AndRoundTrip) {
+TEST(Glb, LightmapUvsBecomeTexcoord1AndTexcoord0AndRoundTrip) {
   ScratchDirectory dir;
   const auto path = dir.path() / "m.glb";
   ExportMesh mesh = twoSurfaces();
@@ -255,16 +255,20 @@ TEST(Glb, LightmapUvsBecomeTexcoord1AndRoundTrip) {
                      Vec2(0.6, 0.1), Vec2(0.9, 0.1), Vec2(0.75, 1.0 / 3)};
   writeGlb(path, mesh, DisplayMapping{1});
   const tinygltf::Model model = load(path);
-  const tinygltf::Accessor& uv = attribute(model, "TEXCOORD_1");
-  EXPECT_EQ(uv.count, mesh.positions.size());
-  EXPECT_EQ(uv.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
-  EXPECT_EQ(uv.type, TINYGLTF_TYPE_VEC2);
-  EXPECT_EQ(model.meshes[0].primitives[0].attributes.count("TEXCOORD_0"), 0u);
-  const std::vector<double> got = values(model, attributeIndex(model, "TEXCOORD_1"));
-  ASSERT_EQ(got.size(), 2 * mesh.positions.size());
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    EXPECT_EQ(got[2 * v], static_cast<float>(mesh.lightmapUv[v].x())) << "vertex " << v;
-    EXPECT_EQ(got[2 * v + 1], static_cast<float>(mesh.lightmapUv[v].y())) << "vertex " << v;
+  // glTF needs TEXCOORD_0 before TEXCOORD_1; it carries the same UVs.
+  EXPECT_EQ(model.meshes[0].primitives[0].attributes.size(), 5u);
+  for (const char* name : {"TEXCOORD_0", "TEXCOORD_1"}) {
+    SCOPED_TRACE(name);
+    const tinygltf::Accessor& a = attribute(model, name);
+    EXPECT_EQ(a.count, mesh.positions.size());
+    EXPECT_EQ(a.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+    EXPECT_EQ(a.type, TINYGLTF_TYPE_VEC2);
+    const std::vector<double> got = values(model, attributeIndex(model, name));
+    ASSERT_EQ(got.size(), 2 * mesh.positions.size());
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      EXPECT_EQ(got[2 * v], static_cast<float>(mesh.lightmapUv[v].x())) << "vertex " << v;
+      EXPECT_EQ(got[2 * v + 1], static_cast<float>(mesh.lightmapUv[v].y())) << "vertex " << v;
+    }
   }
 }
 

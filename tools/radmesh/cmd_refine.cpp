@@ -53,7 +53,19 @@ int runRefine(const RefineArguments& args) {
     std::printf("  face budget %llu: eps %.6g gives %llu faces (%zu trial solves, %.3f s)\n", b["target"].get<unsigned long long>(),
                 b["eps"].get<double>(), b["faces"].get<unsigned long long>(), b["trials"].size(), b["seconds"].get<double>());
   }
+  if (report.contains("error")) {
+    const auto& e = report["error"];
+    std::printf("  error vs reference (rel. L2 of luminance): flat %.4f, gouraud %.4f; reference noise %.4f\n",
+                e["flat"]["rel_l2_luminance"].get<double>(), e["gouraud"]["rel_l2_luminance"].get<double>(),
+                e["reference_noise"].get<double>());
+  }
+  if (report.contains("lightmap")) {
+    const auto& l = report["lightmap"];
+    std::printf("  lightmap %dx%d, texel size %g, %llu charts: %.3f s\n", l["width"].get<int>(), l["height"].get<int>(),
+                l["texel_size"].get<double>(), l["charts"].get<unsigned long long>(), l["seconds"].get<double>());
+  }
   for (const auto& out : args.job.outputs) std::printf("  wrote %s\n", out.c_str());
+  if (!args.job.lightmap.empty()) std::printf("  wrote %s\n", args.job.lightmap.c_str());
   return 0;
 }
 
@@ -67,8 +79,9 @@ CommandRunner addRefineCommand(CLI::App& app) {
                                      "scene name: cornell-box, cube-room, ...");
   cmd->add_option("SCENE", args->job.scene, "OBJ file or built-in scene name")->required();
   cmd->add_option("-o,--output", args->job.outputs, "Output mesh; format from the extension: .ply (binary, uchar colours +\n"
-                                               "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0 binary: crack-free\n"
-                                               "triangles, linear vertex colours, unlit material). Repeat for several.")
+                                               "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0\n"
+                                               "binary: crack-free triangles, linear vertex colours, unlit material).\n"
+                                               "Repeat for several.")
       ->required();
   cmd->add_option("--oracle", args->job.oracle, "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)")
       ->check(CLI::IsMember({"power", "smooth", "mi"}))
@@ -106,7 +119,25 @@ CommandRunner addRefineCommand(CLI::App& app) {
                   "as close to N as it gets; the report's face_budget lists the trials")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--triangulate", args->job.triangulate, "Write triangles only, keeping T-vertices (crack-free on a GPU)");
+  cmd->add_option("--lightmap", args->job.lightmap,
+                  "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
+                  "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");
+  cmd->add_option("--texel-size", args->job.texelSize,
+                  "Lightmap texel size in world units (0: automatic, the atlas's longer side ~1024 texels)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--report", args->job.report, "Write a JSON report (settings, counts, times) to this file");
+  cmd->add_flag("--reference", args->job.measureError,
+                "Measure the mesh against a path-traced reference (computed once per scene, cached;\n"
+                "see `radmesh reference`): relative L2 of luminance for flat and Gouraud shading");
+  cmd->add_option("--reference-probes", args->job.reference.probes, "Reference probe points in the scene")
+      ->check(CLI::Range(1, 10'000'000))
+      ->capture_default_str();
+  cmd->add_option("--reference-paths", args->job.reference.pathsPerProbe, "Reference random walks per probe")
+      ->check(CLI::Range(2, 1'000'000))
+      ->capture_default_str();
+  cmd->add_option("--reference-cache", args->job.referenceCache,
+                  "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRefine(*args); };
 }

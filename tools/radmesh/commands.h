@@ -12,4 +12,10 @@ using CommandRunner = std::function<int()>;
 /// Adds `refine` to app; the returned runner executes it after parsing.
 CommandRunner addRefineCommand(CLI::App& app);
 
+/// Adds `batch` (many scenes from a manifest, through the refine pipeline) to app.
+CommandRunner addBatchCommand(CLI::App& app);
+
+/// Adds `reference` (path-traced reference radiosity at probes, cached) to app.
+CommandRunner addReferenceCommand(CLI::App& app);
+
 }  // namespace radmesh::cli

@@ -45,10 +45,21 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("radmesh ") + RADMESH_VERSION);
   app.require_subcommand(1);
   const radmesh::cli::CommandRunner refine = radmesh::cli::addRefineCommand(app);
+  const radmesh::cli::CommandRunner batch = radmesh::cli::addBatchCommand(app);
+  const radmesh::cli::CommandRunner reference = radmesh::cli::addReferenceCommand(app);
 
-  if (argc > 1 && argv[1][0] != '-' && std::string_view(argv[1]) != "refine") {
-    std::fprintf(stderr, "radmesh: error: unknown subcommand '%s' (known: refine); see radmesh --help\n", printable(argv[1]).c_str());
-    return 2;
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->get_name() == argv[1];
+    }
+    if (!found) {
+      std::fprintf(stderr, "radmesh: error: unknown subcommand '%s' (known: %s); see radmesh --help\n", printable(argv[1]).c_str(),
+                   known.c_str());
+      return 2;
+    }
   }
   try {
     app.parse(argc, argv);
@@ -59,6 +70,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("refine")) return refine();
+    if (app.got_subcommand("batch")) return batch();
+    if (app.got_subcommand("reference")) return reference();
   } catch (const radmesh::InputError& e) {
     printError(e.what());
     return 1;

@@ -3,13 +3,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "core/error.h"
+#include "eval/error.h"
+#include "eval/reference_cache.h"
 #include "io/atomic_file.h"
+#include "io/exr_writer.h"
 #include "io/gltf_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
@@ -43,12 +48,23 @@ void writePlyOutput(const fs::path& path, const OutputContext& c) {
   writePly(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
 }
 void writeObjOutput(const fs::path& path, const OutputContext& c) {
+  if (c.lightmap) {
+    // With a lightmap: the chart-split triangles with vt, and an MTL whose map_Kd names the
+    // EXR relative to the OBJ (so the pair can be moved together).
+    const fs::path objDirectory = fs::absolute(path).lexically_normal().parent_path();
+    fs::path reference = fs::absolute(c.lightmapPath).lexically_normal().lexically_relative(objDirectory);
+    if (reference.empty()) reference = fs::absolute(c.lightmapPath);
+    writeObjWithLightmap(path, c.lightmap->mesh, c.display, reference.generic_string());
+    return;
+  }
   writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
 }
-// glTF is for GPUs: always the crack-free triangles, whatever --triangulate says. (When a
-// lightmap is written, its triangle mesh — vertices split per chart, lightmapUv filled — is
-// the one to pass here, so TEXCOORD_1 matches the texture.)
-void writeGlbOutput(const fs::path& path, const OutputContext& c) { writeGlb(path, c.triangles, c.display); }
+// glTF is for GPUs: always the crack-free triangles, whatever --triangulate says. With a
+// lightmap, its triangle mesh (vertices split per chart, lightmapUv with (0,0) at the image's
+// top-left, glTF's convention) so TEXCOORD_1 addresses the EXR's texels.
+void writeGlbOutput(const fs::path& path, const OutputContext& c) {
+  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display);
+}
 
 /// The formats `-o` accepts. Add a format here (and to supportedOutputExtensions' help text).
 constexpr OutputFormat kOutputFormats[] = {
@@ -91,6 +107,23 @@ struct WrittenFiles {
     for (const auto& p : paths) fs::remove(p, ec);
   }
 };
+
+nlohmann::json metricsReport(const ErrorMetrics& m, double noise) {
+  // The reference's own noise adds to the squared error in quadrature (independent errors);
+  // subtracting it gives an unbiased estimate of the mesh's squared error.
+  const double corrected = std::sqrt(std::max(0.0, m.relativeL2Luminance * m.relativeL2Luminance - noise * noise));
+  return {{"rel_l2_luminance", m.relativeL2Luminance},
+          {"rel_l2_luminance_noise_corrected", corrected},
+          {"rel_l2_rgb", {m.relativeL2[0], m.relativeL2[1], m.relativeL2[2]}},
+          {"p95_luminance", m.percentile95}};
+}
+
+nlohmann::json errorReport(const MeshError& e, const Reference& reference, bool cached) {
+  return {{"flat", metricsReport(e.flat, e.referenceNoise)},
+          {"gouraud", metricsReport(e.gouraud, e.referenceNoise)},
+          {"reference_noise", e.referenceNoise},
+          {"reference", {{"probes", reference.probes.size()}, {"rays", reference.rays}, {"seconds", reference.seconds}, {"cached", cached}}}};
+}
 
 void createParent(const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
@@ -177,6 +210,23 @@ SolverOptions checkJob(const RefineJob& job) {
   // Every output must be writable as a file before the (possibly long) solve starts.
   std::vector<std::string> targets = job.outputs;
   if (!job.report.empty()) targets.push_back(job.report);
+  if (!(job.texelSize >= 0) || !std::isfinite(job.texelSize))
+    throw std::invalid_argument("--texel-size must be a finite number > 0 (0: automatic)");
+  if (job.texelSize > 0 && job.lightmap.empty()) throw std::invalid_argument("--texel-size needs --lightmap FILE.exr");
+  if (!job.lightmap.empty()) {
+    if (lowerExtension(job.lightmap) != ".exr")
+      throw std::invalid_argument("--lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");
+    std::vector<std::string> extra{job.lightmap};
+    for (const auto& out : job.outputs)
+      if (lowerExtension(out) == ".obj") extra.push_back(lightmapMtlPath(out).string());
+    // The EXR and the MTLs must not overwrite another output or each other.
+    for (const auto& file : extra) {
+      for (const auto& other : targets)
+        if (fs::path(file).lexically_normal() == fs::path(other).lexically_normal())
+          throw std::invalid_argument("output '" + file + "' would be written twice (an OBJ with --lightmap also writes its .mtl)");
+      targets.push_back(file);
+    }
+  }
   for (const auto& out : targets) checkOutputPath(out);
   return options;
 }
@@ -225,13 +275,37 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
       job.exposure > 0 ? DisplayMapping{job.exposure}
                        : DisplayMapping::automatic(polygons.faceRadiosity, std::span<const bool>(emitter.get(), polygons.faceCount()));
   const ExportMesh triangles = triangulated(polygons);
-  const OutputContext context{job, mesh, polygons, triangles, display};
   WrittenFiles written;
+  // The lightmap is baked once and shared by every output that uses it.
+  std::optional<Lightmap> lightmap;
+  double secondsLightmap = 0;
+  if (!job.lightmap.empty()) {
+    const auto tl = std::chrono::steady_clock::now();
+    LightmapOptions lightmapOptions;
+    lightmapOptions.texelSize = job.texelSize;
+    lightmapOptions.threads = options.threads;
+    lightmap = buildLightmap(mesh, lightmapOptions);
+    const fs::path path(job.lightmap);
+    createParent(path);
+    writeExr(path, lightmap->width, lightmap->height, lightmap->texels);
+    written.paths.push_back(path);
+    secondsLightmap = seconds(tl);
+    char text[256];
+    std::snprintf(text, sizeof text, "lightmap %dx%d texels, texel size %g (%s), %zu charts", lightmap->width, lightmap->height,
+                  lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
+    log(text);
+  }
+  OutputContext context{job, mesh, polygons, triangles, display, nullptr, {}};
+  if (lightmap) {
+    context.lightmap = &*lightmap;
+    context.lightmapPath = job.lightmap;
+  }
   for (const auto& out : job.outputs) {
     const fs::path path(out);
     createParent(path);
     formatOf(out).write(path, context);
     written.paths.push_back(path);
+    if (lightmap && lowerExtension(out) == ".obj") written.paths.push_back(lightmapMtlPath(path));
   }
   const double secondsWrite = seconds(t0);
 
@@ -253,9 +327,29 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
         {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", secondsWrite}, {"total", seconds(start)}}},
       {"exposure", display.exposure},
       {"outputs", job.outputs}};
+  if (lightmap) {
+    report["settings"]["texel_size"] = job.texelSize;
+    report["lightmap"] = {{"file", job.lightmap},
+                          {"width", lightmap->width},
+                          {"height", lightmap->height},
+                          {"texel_size", lightmap->texelSize},
+                          {"texel_size_automatic", job.texelSize == 0},
+                          {"padding", lightmap->padding},
+                          {"charts", lightmap->charts.size()},
+                          {"chart_texels", lightmap->chartTexels},
+                          {"gutter_texels", lightmap->gutterTexels},
+                          {"seconds", secondsLightmap}};
+  }
   if (job.maxFaces) {
     report["settings"]["max_faces"] = *job.maxFaces;
     report["face_budget"] = solved.faceBudget;
+  }
+  if (job.measureError) {
+    const fs::path cache = job.referenceCache.empty() ? defaultCacheDirectory() : fs::path(job.referenceCache);
+    bool cached = false;
+    const Reference reference = cachedReference(scene, visibility, job.reference, cache, cached);
+    log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) + " probes");
+    report["error"] = errorReport(meshError(mesh, polygons, reference), reference, cached);
   }
   if (!job.report.empty()) {
     const fs::path path(job.report);

@@ -2,6 +2,7 @@
 // `refine` runs one job; `batch` runs many. Output formats plug in through writeOutputs().
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -9,8 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "eval/reference.h"
 #include "io/display.h"
 #include "io/export_mesh.h"
+#include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
 #include "solver/hierarchical_mc.h"
 
@@ -30,6 +33,16 @@ struct RefineJob {
   /// more triangles), as close to it as up to 12 solves get (solver/face_budget.h). The mesh
   /// written is the best trial's; the report gains "face_budget".
   std::optional<std::size_t> maxFaces;
+  /// --reference: measure the solved mesh against the path-traced reference (eval/), computed
+  /// once per scene content and settings and cached in referenceCache (empty: the default
+  /// cache directory); the report gains "error".
+  bool measureError = false;
+  ReferenceOptions reference;
+  std::string referenceCache;
+  /// --lightmap: EXR atlas path (empty: none); every .obj output then carries its UVs and an
+  /// MTL beside it. texelSize: world units per texel, 0 for automatic (atlas ~1024²).
+  std::string lightmap;
+  double texelSize = 0;
   SolverOptions solver;              ///< its oracle and epsilon are set from the fields above
 };
 
@@ -58,6 +71,11 @@ struct OutputContext {
   const ExportMesh& polygons;     ///< leaves as polygons (T-vertices kept)
   const ExportMesh& triangles;    ///< the same, triangulated with T-vertices kept
   const DisplayMapping& display;  ///< exposure for 8-bit colours
+  /// The baked lightmap when --lightmap was given (its mesh: triangles with vertices split
+  /// per chart and lightmapUv filled), nullptr otherwise.
+  const Lightmap* lightmap = nullptr;
+  /// Where the lightmap's EXR is written (empty without one).
+  std::filesystem::path lightmapPath;
 };
 
 }  // namespace radmesh::cli

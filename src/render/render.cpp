@@ -1,0 +1,165 @@
+// Ray caster for mesh images: fan triangles in one Embree scene (via Visibility), one closest hit per ray.
+#include "render/render.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <thread>
+
+#include "core/error.h"
+#include "visibility/visibility.h"
+
+namespace radmesh {
+namespace {
+
+constexpr const char* kWhat = "render";
+
+void check(const RenderMesh& m, const RenderOptions& o) {
+  const ExportMesh& mesh = m.mesh;
+  if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
+    throw InputError(kWhat, 0, "image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + " must be 1..16384 on each side");
+  if (o.supersample < 1 || o.supersample > 8) throw InputError(kWhat, 0, "supersample must be 1..8");
+  if (!(o.lineWidth > 0) || !std::isfinite(o.lineWidth)) throw InputError(kWhat, 0, "line width must be a finite number > 0");
+  if (mesh.faceStart.empty() || mesh.faceStart.front() != 0 || mesh.faceStart.back() != mesh.faceVertices.size())
+    throw InputError(kWhat, 0, "mesh face offsets are inconsistent");
+  if (mesh.vertexRadiosity.size() != mesh.positions.size()) throw InputError(kWhat, 0, "mesh needs one radiosity per vertex");
+  if (m.faceColour.size() != mesh.faceCount()) throw InputError(kWhat, 0, "mesh needs one colour per face");
+  for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
+    if (mesh.faceStart[f + 1] < mesh.faceStart[f] + 3) throw InputError(kWhat, 0, "face " + std::to_string(f) + " has fewer than 3 vertices");
+  }
+  for (std::uint32_t v : mesh.faceVertices)
+    if (v >= mesh.positions.size()) throw InputError(kWhat, 0, "face vertex index " + std::to_string(v) + " is out of range");
+}
+
+/// The fan triangulation handed to Embree, with the way back to the mesh's faces.
+struct FanScene {
+  Scene scene;
+  std::vector<std::uint32_t> faceOfTriangle;
+  std::vector<Rgb> centreRadiosity;  // per face: mean of its vertex radiosities
+};
+
+FanScene buildFan(const ExportMesh& mesh) {
+  FanScene fan;
+  Scene& s = fan.scene;
+  s.name = "render mesh";
+  s.materials.push_back(Material{"render", Rgb{}, Rgb{}});
+  s.positions = mesh.positions;
+  fan.centreRadiosity.resize(mesh.faceCount());
+  for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
+    const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
+    Vec3 centre = Vec3::Zero();
+    Rgb radiosity;
+    for (std::uint32_t i = begin; i < end; ++i) {
+      centre += mesh.positions[mesh.faceVertices[i]];
+      radiosity += mesh.vertexRadiosity[mesh.faceVertices[i]];
+    }
+    const double n = static_cast<double>(end - begin);
+    fan.centreRadiosity[f] = radiosity * (1.0 / n);
+    const auto c = static_cast<std::uint32_t>(s.positions.size());
+    s.positions.push_back(centre / n);
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const std::uint32_t a = mesh.faceVertices[i], b = mesh.faceVertices[i + 1 < end ? i + 1 : begin];
+      const Vec3 cross = (s.positions[a] - s.positions[c]).cross(s.positions[b] - s.positions[c]);
+      const double norm = cross.norm();
+      // A zero-area fan triangle (repeated vertex) covers no pixel; Embree need not see it.
+      if (!(norm > 0) || !std::isfinite(norm)) continue;
+      Patch p;
+      p.corners = {c, a, b, 0};
+      p.cornerCount = 3;
+      p.normal = cross / norm;
+      p.area = 0.5 * norm;
+      s.patches.push_back(p);
+      fan.faceOfTriangle.push_back(static_cast<std::uint32_t>(f));
+    }
+  }
+  return fan;
+}
+
+double segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+Image render(const RenderMesh& m, const Camera& camera, const RenderOptions& o) {
+  check(m, o);
+  const ExportMesh& mesh = m.mesh;
+  const FanScene fan = buildFan(mesh);
+  const Visibility visibility(fan.scene);
+
+  const Vec3 forward = camera.direction.normalized();
+  const Vec3 right = forward.cross(camera.up).normalized();
+  const Vec3 up = right.cross(forward);
+  const double tanHalf = std::tan(camera.verticalFovDegrees * std::numbers::pi / 360.0);
+  const double aspect = static_cast<double>(o.width) / o.height;
+  // World size of one pixel per unit of distance along the ray (at the image centre).
+  const double footprintPerDistance = 2.0 * tanHalf / o.height;
+  const int n = o.supersample;
+
+  // sRGB-encoded colour in [0,1]³ seen along one ray.
+  auto shade = [&](const Vec3& direction) -> std::array<double, 3> {
+    const SurfaceHit hit = visibility.closestHit(camera.position, direction, direction);
+    if (!hit.valid() || !hit.frontFacing) return {0, 0, 0};
+    const std::uint32_t f = fan.faceOfTriangle[hit.patch];
+    if (o.mode == RenderMode::Wireframe) {
+      const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::uint32_t i = begin; i < end; ++i) {
+        nearest = std::min(nearest, segmentDistance(hit.point, mesh.positions[mesh.faceVertices[i]],
+                                                    mesh.positions[mesh.faceVertices[i + 1 < end ? i + 1 : begin]]));
+      }
+      const auto& colour = nearest < 0.5 * o.lineWidth * footprintPerDistance * hit.distance ? o.lineColour : m.faceColour[f];
+      return {colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0};
+    }
+    // Gouraud: barycentric blend over the fan triangle (centre, a, b) of the hit.
+    const Patch& t = fan.scene.patches[hit.patch];
+    const Vec3& c = fan.scene.positions[t.corners[0]];
+    const Vec3& a = fan.scene.positions[t.corners[1]];
+    const Vec3& b = fan.scene.positions[t.corners[2]];
+    const Vec3 normal = (a - c).cross(b - c);
+    const double inverse = 1.0 / normal.squaredNorm();
+    // The hit lies on the plane up to float rounding; clamping keeps the weights a convex blend.
+    double wa = std::max(0.0, (b - hit.point).cross(c - hit.point).dot(normal) * inverse);
+    double wb = std::max(0.0, (c - hit.point).cross(a - hit.point).dot(normal) * inverse);
+    double wc = std::max(0.0, 1.0 - wa - wb);
+    const double sum = wa + wb + wc;
+    wa /= sum, wb /= sum, wc /= sum;
+    const Rgb radiosity = wc * fan.centreRadiosity[f] + wa * mesh.vertexRadiosity[t.corners[1]] + wb * mesh.vertexRadiosity[t.corners[2]];
+    return m.display.toSrgb(radiosity);
+  };
+
+  Image image(o.width, o.height);
+  std::atomic<int> nextRow{0};
+  auto work = [&] {
+    for (int y = nextRow++; y < o.height; y = nextRow++) {
+      for (int x = 0; x < o.width; ++x) {
+        std::array<double, 3> sum{0, 0, 0};
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i < n; ++i) {
+            const double u = (2.0 * (x + (i + 0.5) / n) / o.width - 1.0) * tanHalf * aspect;
+            const double v = (1.0 - 2.0 * (y + (j + 0.5) / n) / o.height) * tanHalf;
+            const std::array<double, 3> colour = shade((forward + u * right + v * up).normalized());
+            for (int k = 0; k < 3; ++k) sum[k] += colour[k];
+          }
+        }
+        const std::size_t pixel = (static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x)) * 3;
+        for (int k = 0; k < 3; ++k)
+          image.rgb[pixel + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(std::clamp(sum[k] / (n * n), 0.0, 1.0) * 255.0));
+      }
+    }
+  };
+  const unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return image;
+}
+
+}  // namespace radmesh

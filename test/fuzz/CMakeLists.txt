@@ -1,0 +1,11 @@
+# libFuzzer targets (RADMESH_BUILD_FUZZERS, the "fuzz" preset): clang only. Libraries get
+# -fsanitize=fuzzer-no-link from the preset's flags; the targets link libFuzzer's main.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "RADMESH_BUILD_FUZZERS needs clang (cmake --preset fuzz); got ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+add_executable(fuzz_obj_reader obj_reader_fuzzer.cpp)
+target_link_libraries(fuzz_obj_reader PRIVATE radmesh::scene)
+target_compile_options(fuzz_obj_reader PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_obj_reader PRIVATE -fsanitize=fuzzer)
+radmesh_set_warnings(fuzz_obj_reader)

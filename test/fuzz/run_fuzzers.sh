@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of a fuzz build for a bounded time from its seed corpus:
+#   test/fuzz/run_fuzzers.sh BUILD_DIR SECONDS_PER_TARGET
+# New inputs go to BUILD_DIR/fuzz-corpus/<target>/ (the committed seeds are only read);
+# a crash is written to BUILD_DIR/fuzz-artifacts/ and makes this script fail.
+set -euo pipefail
+build="${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS}"
+seconds="${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS}"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+status=0
+for target in obj_reader; do
+  exe="$build/test/fuzz/fuzz_$target"
+  work="$build/fuzz-corpus/$target"
+  artifacts="$build/fuzz-artifacts/$target/"
+  mkdir -p "$work" "$artifacts"
+  echo "fuzz: $target for ${seconds} s" >&2
+  # -rss_limit_mb: the reader must not need 2 GB for any input; -timeout: nor 10 s.
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$exe" "$work" "$here/corpus/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=65536 -artifact_prefix="$artifacts" -print_final_stats=1 2>"$build/fuzz-$target.log" || {
+      status=1
+      echo "fuzz: $target FAILED; input in $artifacts, log in $build/fuzz-$target.log" >&2
+      tail -40 "$build/fuzz-$target.log" >&2
+    }
+  grep -E "^stat::number_of_executed_units|^Done" "$build/fuzz-$target.log" >&2 || true
+done
+exit $status

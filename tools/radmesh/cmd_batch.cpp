@@ -1,0 +1,770 @@
+// `radmesh batch`: runs the refine pipeline over a manifest of scenes, in parallel, sharded,
+// skipping up-to-date scenes, with machine-readable progress and a clean stop on Ctrl-C.
+#include <glob.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "pipeline.h"
+#include "scene_lookup.h"
+#include "terminal.h"
+
+namespace radmesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// Settings: one table for the manifest keys, the config file and the command-line overrides
+
+enum class Kind { Oracle, Number, OptionalNumber, Integer, OptionalInteger, Unsigned, OptionalUnsigned, Boolean, Formats };
+
+struct Setting {
+  const char* key;   ///< manifest / config key (the refine option name with '_')
+  const char* flag;  ///< command-line override
+  Kind kind;
+  const char* help;
+};
+
+constexpr Setting kSettings[] = {
+    {"oracle", "--oracle", Kind::Oracle, "Refinement oracle: power, smooth or mi"},
+    {"eps", "--eps", Kind::OptionalNumber, "Refinement threshold (null: the oracle's default)"},
+    {"samples", "--samples", Kind::Integer, "Kernel samples per oracle evaluation"},
+    {"rays", "--rays", Kind::Unsigned, "Radiosity rays of the first iteration"},
+    {"iterations", "--iterations", Kind::Integer, "Most incremental iterations"},
+    {"average", "--average", Kind::Integer, "Averaged Jacobi iterations"},
+    {"min_area", "--min-area", Kind::Number, "Smallest element area, relative to the scene's"},
+    {"max_depth", "--max-depth", Kind::Integer, "Deepest quadtree level below a patch"},
+    {"seed", "--seed", Kind::Unsigned, "Random seed"},
+    {"threads", "--threads", Kind::OptionalInteger, "Threads per scene (null: max(1, cores / -j); 0: all cores)"},
+    {"exposure", "--exposure", Kind::Number, "Display exposure (0: automatic)"},
+    {"triangulate", "--triangulate", Kind::Boolean, "Write triangles keeping T-vertices"},
+    {"max_faces", "--max-faces", Kind::OptionalUnsigned, "Face budget: search eps for at most N faces (null: none)"},
+    {"outputs", "--outputs", Kind::Formats, "Output formats, e.g. [\"ply\", \"obj\"]"},
+};
+
+/// Built-in defaults, taken from RefineJob and SolverOptions so they follow `refine`'s.
+json builtinDefaults() {
+  const RefineJob job;
+  const SolverOptions& s = job.solver;
+  return {{"oracle", job.oracle},         {"eps", nullptr},
+          {"samples", s.kernelSamples},   {"rays", s.rays},
+          {"iterations", s.iterations},   {"average", s.averagingIterations},
+          {"min_area", s.minArea},        {"max_depth", s.maxDepth},
+          {"seed", s.seed},               {"threads", nullptr},
+          {"exposure", job.exposure},     {"triangulate", job.triangulate},
+          {"max_faces", nullptr},         {"outputs", json::array({"ply"})}};
+}
+
+const Setting* findSetting(const std::string& key) {
+  for (const auto& s : kSettings)
+    if (key == s.key) return &s;
+  return nullptr;
+}
+
+std::string allowedKeys(bool sceneKeys) {
+  std::string list = sceneKeys ? "scene, name" : "";
+  for (const auto& s : kSettings) list += (list.empty() ? "" : ", ") + std::string(s.key);
+  return list;
+}
+
+std::vector<std::string> formatNames() {
+  std::vector<std::string> names;
+  for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
+  return names;
+}
+
+/// Checks a value's type (and the closed sets: oracle names, formats). Empty when fine.
+std::string typeProblem(const Setting& s, const json& v) {
+  switch (s.kind) {
+    case Kind::Oracle:
+      if (!v.is_string() || (v != "power" && v != "smooth" && v != "mi")) return "must be \"power\", \"smooth\" or \"mi\"";
+      return {};
+    case Kind::OptionalNumber:
+      if (v.is_null()) return {};
+      [[fallthrough]];
+    case Kind::Number:
+      return v.is_number() && std::isfinite(v.get<double>()) ? "" : "must be a number";
+    case Kind::OptionalInteger:
+      if (v.is_null()) return {};
+      [[fallthrough]];
+    case Kind::Integer:
+      return v.is_number_integer() ? "" : "must be an integer";
+    case Kind::OptionalUnsigned:
+      if (v.is_null()) return {};
+      [[fallthrough]];
+    case Kind::Unsigned:
+      return v.is_number_unsigned() || (v.is_number_integer() && v.get<long long>() >= 0) ? "" : "must be an integer >= 0";
+    case Kind::Boolean:
+      return v.is_boolean() ? "" : "must be true or false";
+    case Kind::Formats: {
+      const auto names = formatNames();
+      std::string allowed;
+      for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+      if (!v.is_array() || v.empty()) return "must be a non-empty list of formats (" + allowed + ")";
+      for (const auto& f : v)
+        if (!f.is_string() || std::find(names.begin(), names.end(), f.get<std::string>()) == names.end())
+          return "has " + f.dump() + ", not a format (allowed: " + allowed + ")";
+      return {};
+    }
+  }
+  return {};
+}
+
+/// One layer of settings (config file, manifest defaults, a scene entry): where it came from,
+/// for error messages and --print-config.
+struct Layer {
+  std::string source;  ///< "config", "manifest defaults", "scene", "command line"
+  json values = json::object();
+};
+
+/// Checks a JSON object of settings from file (context: where inside it, e.g. "scenes[2]"):
+/// every key must be known, like Mitsuba's unread-property check, and well typed.
+json checkedSettings(const json& object, const std::string& file, const std::string& context, bool sceneKeys) {
+  if (!object.is_object()) throw InputError(file, 0, context + " must be a JSON object");
+  json settings = json::object();
+  for (const auto& [key, value] : object.items()) {
+    if (sceneKeys && (key == "scene" || key == "name")) continue;
+    const Setting* s = findSetting(key);
+    if (!s) throw InputError(file, 0, context + ": unknown key '" + key + "' (allowed: " + allowedKeys(sceneKeys) + ")");
+    if (std::string problem = typeProblem(*s, value); !problem.empty())
+      throw InputError(file, 0, context + ": '" + key + "' " + problem + ", got " + value.dump());
+    settings[key] = value;
+  }
+  return settings;
+}
+
+json readJsonFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, "cannot open the file");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(path.string(), 0, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+/// Overwrites into's keys with layer's (a higher-precedence layer).
+void merge(json& into, const json& layer) {
+  for (const auto& [key, value] : layer.items()) into[key] = value;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Manifest: JSON, a plain list of paths, or a glob pattern
+
+struct SceneEntry {
+  std::string name;
+  std::string scene;     ///< path (resolved against the manifest's folder) or built-in name
+  json settings;         ///< this entry's own keys
+  std::size_t index = 0; ///< position in the manifest
+};
+
+struct Manifest {
+  std::string source;    ///< the argument, for messages
+  json defaults = json::object();
+  std::vector<SceneEntry> scenes;
+};
+
+/// A manifest path relative to the manifest's folder; built-in names stay as they are when no
+/// such file exists (resolveScene knows them).
+std::string sceneArgument(const std::string& text, const fs::path& base) {
+  const fs::path path(text);
+  if (path.is_absolute() || base.empty()) return text;
+  std::error_code ec;
+  const fs::path candidate = base / path;
+  return fs::exists(candidate, ec) || text.find('/') != std::string::npos || path.has_extension() ? candidate.string() : text;
+}
+
+std::string defaultName(const std::string& scene) { return fs::path(scene).stem().string(); }
+
+void checkName(const std::string& name, const std::string& file, const std::string& context) {
+  if (name.empty() || name == "." || name == ".." || name.front() == '.' || name.find('/') != std::string::npos ||
+      name.find('\\') != std::string::npos)
+    throw InputError(file, 0, context + ": scene name '" + name + "' cannot be a folder name (no '/', not starting with '.')");
+}
+
+bool hasGlobCharacters(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+Manifest readManifest(const std::string& argument) {
+  Manifest m;
+  m.source = argument;
+  std::error_code ec;
+  if (!fs::exists(argument, ec) && hasGlobCharacters(argument)) {
+    glob_t matches{};
+    const int rc = ::glob(argument.c_str(), 0, nullptr, &matches);
+    std::vector<std::string> paths(matches.gl_pathv, matches.gl_pathv + (rc == 0 ? matches.gl_pathc : 0));
+    ::globfree(&matches);
+    if (paths.empty()) throw InputError(argument, 0, "the pattern matches no files");
+    for (std::size_t i = 0; i < paths.size(); ++i) m.scenes.push_back({defaultName(paths[i]), paths[i], json::object(), i});
+    return m;
+  }
+  const fs::path path(argument);
+  if (!fs::is_regular_file(path, ec)) throw InputError(argument, 0, "no such manifest file (give a JSON manifest, a list of paths or a quoted glob pattern)");
+  const fs::path base = path.parent_path();
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto first = text.find_first_not_of(" \t\r\n");
+  const bool isJson = path.extension() == ".json" || (first != std::string::npos && text[first] == '{');
+  if (!isJson) {
+    std::istringstream lines(text);
+    std::string line;
+    for (std::size_t number = 1; std::getline(lines, line); ++number) {
+      const auto b = line.find_first_not_of(" \t\r"), e = line.find_last_not_of(" \t\r");
+      if (b == std::string::npos || line[b] == '#') continue;
+      const std::string entry = line.substr(b, e - b + 1);
+      m.scenes.push_back({defaultName(entry), sceneArgument(entry, base), json::object(), m.scenes.size()});
+      checkName(m.scenes.back().name, argument, "line " + std::to_string(number));
+    }
+    return m;
+  }
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(argument, 0, std::string("not valid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) throw InputError(argument, 0, "the manifest must be a JSON object {\"defaults\": {...}, \"scenes\": [...]}");
+  for (const auto& [key, value] : doc.items())
+    if (key != "defaults" && key != "scenes") throw InputError(argument, 0, "unknown key '" + key + "' (allowed: defaults, scenes)");
+  if (doc.contains("defaults")) m.defaults = checkedSettings(doc["defaults"], argument, "defaults", false);
+  if (!doc.contains("scenes") || !doc["scenes"].is_array()) throw InputError(argument, 0, "'scenes' must be a list of scene entries");
+  for (std::size_t i = 0; i < doc["scenes"].size(); ++i) {
+    const json& entry = doc["scenes"][i];
+    const std::string context = "scenes[" + std::to_string(i) + "]";
+    SceneEntry scene;
+    scene.index = i;
+    if (entry.is_string()) {
+      scene.scene = sceneArgument(entry.get<std::string>(), base);
+      scene.name = defaultName(entry.get<std::string>());
+    } else {
+      scene.settings = checkedSettings(entry, argument, context, true);
+      if (!entry.contains("scene") || !entry["scene"].is_string()) throw InputError(argument, 0, context + ": needs \"scene\": a path or built-in name");
+      if (entry.contains("name") && !entry["name"].is_string()) throw InputError(argument, 0, context + ": 'name' must be a string");
+      scene.scene = sceneArgument(entry["scene"].get<std::string>(), base);
+      scene.name = entry.contains("name") ? entry["name"].get<std::string>() : defaultName(entry["scene"].get<std::string>());
+    }
+    checkName(scene.name, argument, context);
+    m.scenes.push_back(std::move(scene));
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fingerprint: what a scene's outputs depend on
+
+/// FNV-1a, 64 bits: detects edits (not an adversary), so a cryptographic hash is not needed.
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  void add(const std::string& bytes) {
+    for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
+    // A separator that depends on the length, so ("ab","c") and ("a","bc") differ.
+    const std::string length = "|" + std::to_string(bytes.size()) + "|";
+    for (unsigned char c : length) h = (h ^ c) * 0x100000001b3ULL;
+  }
+  std::string hex() const {
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
+  }
+};
+
+std::string fileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "<missing>";
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Hash of the OBJ, its MTL files, the settings the outputs depend on, and the version.
+/// Threads are left out: results do not depend on them (SolverOptions::threads).
+std::string fingerprint(const fs::path& obj, json settings) {
+  settings.erase("threads");
+  Fnv1a hash;
+  hash.add(RADMESH_VERSION);
+  hash.add(settings.dump());
+  const std::string objText = fileBytes(obj);
+  hash.add(objText);
+  std::istringstream lines(objText);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string key, name;
+    if (!(words >> key) || key != "mtllib") continue;
+    while (words >> name) {
+      hash.add(name);
+      hash.add(fileBytes(obj.parent_path() / name));
+    }
+  }
+  return hash.hex();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ctrl-C: a watcher thread takes SIGINT/SIGTERM with sigtimedwait, so no signal handler and
+// no global flag are needed; the workers see the request through `stop`.
+
+class StopOnSignal {
+ public:
+  explicit StopOnSignal(std::atomic<bool>& stop) : stop_(stop) {
+    sigemptyset(&signals_);
+    sigaddset(&signals_, SIGINT);
+    sigaddset(&signals_, SIGTERM);
+    // Blocked before the workers start, so they inherit the mask and only the watcher takes them.
+    pthread_sigmask(SIG_BLOCK, &signals_, &previous_);
+    watcher_ = std::thread([this] {
+      const timespec tick{0, 100'000'000};
+      int received = 0;
+      while (!finished_.load()) {
+        if (sigtimedwait(&signals_, nullptr, &tick) < 0) continue;
+        if (++received == 1) {
+          stop_.store(true);
+        } else {
+          // A second Ctrl-C: the user does not want to wait for the running scenes.
+          static const char message[] = "\nradmesh: interrupted twice; exiting now (temporary files may remain)\n";
+          (void)!::write(2, message, sizeof message - 1);
+          std::_Exit(130);
+        }
+      }
+    });
+  }
+  ~StopOnSignal() {
+    finished_.store(true);
+    watcher_.join();
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  std::atomic<bool>& stop_;
+  std::atomic<bool> finished_{false};
+  sigset_t signals_{}, previous_{};
+  std::thread watcher_;
+};
+
+/// Thrown from the solver's progress callback to abandon a scene after Ctrl-C.
+struct Abandoned {};
+
+// ---------------------------------------------------------------------------------------------
+// The run
+
+struct BatchArguments {
+  std::string manifest;
+  std::string outputDir;
+  int jobs = 1;
+  std::string shard;
+  std::string config;
+  bool printConfig = false;
+  bool force = false;
+  std::vector<std::pair<const Setting*, CLI::Option*>> overrides;
+  std::map<std::string, std::string> overrideText;
+  std::vector<std::string> overrideFormats;
+  bool overrideTriangulate = false;
+};
+
+/// Parses a command-line override into the setting's JSON type; usage errors exit 2.
+json overrideValue(const BatchArguments& args, const Setting& s) {
+  const std::string flag = s.flag;
+  if (s.kind == Kind::Boolean) return args.overrideTriangulate;
+  json value;
+  if (s.kind == Kind::Formats) {
+    value = args.overrideFormats;
+  } else {
+    const std::string& text = args.overrideText.at(s.key);
+    if (s.kind == Kind::Oracle) {
+      value = text;
+    } else {
+      try {
+        value = json::parse(text);
+      } catch (const json::parse_error&) {
+        throw std::invalid_argument(flag + " " + text + ": not a number");
+      }
+    }
+  }
+  if (std::string problem = typeProblem(s, value); !problem.empty()) throw std::invalid_argument(flag + " " + problem);
+  return value;
+}
+
+struct Shard {
+  std::size_t index = 0, count = 1;
+};
+
+Shard parseShard(const std::string& text) {
+  Shard shard;
+  if (text.empty()) return shard;
+  const auto slash = text.find('/');
+  auto number = [&](const std::string& part) -> std::size_t {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw std::invalid_argument("--shard " + text + ": expected i/n with whole numbers, e.g. 0/4");
+    return std::stoul(part);
+  };
+  if (slash == std::string::npos) throw std::invalid_argument("--shard " + text + ": expected i/n, e.g. 0/4");
+  shard.index = number(text.substr(0, slash));
+  shard.count = number(text.substr(slash + 1));
+  if (shard.count < 1 || shard.index >= shard.count)
+    throw std::invalid_argument("--shard " + text + ": need 0 <= i < n (i is 0-based)");
+  return shard;
+}
+
+enum class Status { Pending, Done, Skipped, Failed, Interrupted };
+
+const char* statusName(Status s) {
+  switch (s) {
+    case Status::Pending: return "not run";
+    case Status::Done: return "done";
+    case Status::Skipped: return "skipped";
+    case Status::Failed: return "failed";
+    case Status::Interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+struct Outcome {
+  Status status = Status::Pending;
+  std::optional<std::uint64_t> faces;
+  double seconds = 0;
+  std::string error;
+};
+
+/// Progress on stderr: JSON lines for programs, a redrawn line on a terminal. Thread-safe.
+class Progress {
+ public:
+  Progress(std::size_t total, int jobs) : total_(total), jobs_(jobs), terminal_(stderrIsTerminal()), line_(true) {}
+
+  void event(const char* name, const std::string& scene, std::size_t index, const Outcome* outcome) {
+    std::lock_guard lock(mutex_);
+    const std::string kind = name;
+    if (kind == "start") ++running_;
+    if (outcome) {
+      --running_;
+      ++finished_;
+      if (outcome->status == Status::Failed) ++failed_;
+      if (outcome->status == Status::Done) {
+        ++solved_;
+        solvedSeconds_ += outcome->seconds;
+      }
+    }
+    if (!terminal_) {
+      json line = {{"event", kind}, {"scene", scene}, {"index", index}, {"total", total_}};
+      if (outcome) line["seconds"] = outcome->seconds;
+      if (outcome && outcome->faces) line["faces"] = *outcome->faces;
+      if (outcome && !outcome->error.empty()) line["error"] = outcome->error;
+      std::fprintf(stderr, "%s\n", line.dump().c_str());
+      std::fflush(stderr);
+      return;
+    }
+    if (outcome && outcome->status == Status::Failed) {
+      line_.finish();
+      std::fprintf(stderr, "radmesh: %s failed: %s\n", scene.c_str(), outcome->error.c_str());
+    }
+    char text[200];
+    std::string eta = "";
+    const std::size_t left = total_ - finished_;
+    if (solved_ > 0 && left > 0) {
+      // Mean time of the scenes solved so far, spread over the workers.
+      const double s = solvedSeconds_ / static_cast<double>(solved_) * static_cast<double>(left) /
+                       static_cast<double>(std::min<std::size_t>(static_cast<std::size_t>(jobs_), left));
+      char buffer[40];
+      std::snprintf(buffer, sizeof buffer, ", ETA %dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+      eta = buffer;
+    }
+    std::snprintf(text, sizeof text, "batch: %zu/%zu done, %zu failed, %zu running%s", finished_, total_, failed_, running_, eta.c_str());
+    line_.update(text);
+  }
+  void warning(const std::string& scene, const std::string& message) {
+    std::lock_guard lock(mutex_);
+    if (!terminal_) {
+      std::fprintf(stderr, "%s\n", json({{"event", "warning"}, {"scene", scene}, {"message", message}}).dump().c_str());
+      return;
+    }
+    line_.finish();
+    std::fprintf(stderr, "radmesh: %s: %s\n", scene.c_str(), message.c_str());
+  }
+  void finish() {
+    std::lock_guard lock(mutex_);
+    line_.finish();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::size_t total_;
+  int jobs_;
+  bool terminal_;
+  ProgressLine line_;
+  std::size_t running_ = 0, finished_ = 0, failed_ = 0, solved_ = 0;
+  double solvedSeconds_ = 0;
+};
+
+void writeText(const fs::path& path, const std::string& text) {
+  AtomicFile file(path, false);
+  file.stream() << text;
+  file.commit();
+}
+
+/// True when dir/report.json records this fingerprint and every output exists.
+std::optional<std::uint64_t> upToDate(const fs::path& report, const std::string& print, const std::vector<std::string>& outputs) {
+  std::error_code ec;
+  if (!fs::is_regular_file(report, ec)) return std::nullopt;
+  for (const auto& out : outputs)
+    if (!fs::is_regular_file(out, ec)) return std::nullopt;
+  try {
+    std::ifstream in(report);
+    const json doc = json::parse(in);
+    if (doc.at("batch").at("fingerprint") != print) return std::nullopt;
+    return doc.at("counts").at("faces_written").get<std::uint64_t>();
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable or from another version: solve again
+  }
+}
+
+/// Builds the refine job of one scene from its effective settings.
+RefineJob makeJob(const fs::path& obj, const json& s, const std::vector<std::string>& outputs, int threadsPerScene) {
+  RefineJob job;
+  job.scene = obj.string();
+  job.outputs = outputs;
+  job.oracle = s["oracle"].get<std::string>();
+  if (!s["eps"].is_null()) job.epsilon = s["eps"].get<double>();
+  job.exposure = s["exposure"].get<double>();
+  job.triangulate = s["triangulate"].get<bool>();
+  if (!s["max_faces"].is_null()) job.maxFaces = s["max_faces"].get<std::size_t>();
+  job.solver.kernelSamples = s["samples"].get<int>();
+  job.solver.rays = s["rays"].get<std::uint64_t>();
+  job.solver.iterations = s["iterations"].get<int>();
+  job.solver.averagingIterations = s["average"].get<int>();
+  job.solver.minArea = s["min_area"].get<double>();
+  job.solver.maxDepth = s["max_depth"].get<int>();
+  job.solver.seed = s["seed"].get<std::uint64_t>();
+  job.solver.threads = s["threads"].is_null() ? threadsPerScene : s["threads"].get<int>();
+  return job;
+}
+
+int runBatch(BatchArguments& args) {
+  if (args.jobs < 1 || args.jobs > 1024) throw std::invalid_argument("-j must be between 1 and 1024");
+  const Shard shard = parseShard(args.shard);
+
+  // Layers, lowest precedence first: built-in < config < manifest defaults < scene < command line.
+  const json defaults = builtinDefaults();
+  json base = defaults;
+  std::map<std::string, std::string> sourceOf;
+  for (const auto& [key, value] : defaults.items()) sourceOf[key] = "built-in";
+  auto apply = [&](json& into, const json& layer, const std::string& source) {
+    for (const auto& [key, value] : layer.items()) {
+      into[key] = value;
+      sourceOf[key] = source;
+    }
+  };
+  if (!args.config.empty()) apply(base, checkedSettings(readJsonFile(args.config), args.config, "config", false), "config " + args.config);
+  json commandLine = json::object();
+  for (const auto& [setting, option] : args.overrides)
+    if (option->count() > 0) commandLine[setting->key] = overrideValue(args, *setting);
+
+  std::optional<Manifest> manifest;
+  if (!args.manifest.empty()) manifest = readManifest(args.manifest);
+
+  if (args.printConfig) {
+    json effective = base;
+    if (manifest) apply(effective, manifest->defaults, "manifest defaults");
+    apply(effective, commandLine, "command line");
+    json settings = json::object();
+    for (const auto& s : kSettings)
+      settings[s.key] = {{"default", defaults[s.key]}, {"value", effective[s.key]}, {"source", sourceOf[s.key]}, {"help", s.help}};
+    const json out = {{"settings", settings},
+                      {"batch",
+                       {{"manifest", args.manifest.empty() ? json(nullptr) : json(args.manifest)},
+                        {"output", args.outputDir.empty() ? json(nullptr) : json(args.outputDir)},
+                        {"jobs", args.jobs},
+                        {"shard", std::to_string(shard.index) + "/" + std::to_string(shard.count)},
+                        {"config", args.config.empty() ? json(nullptr) : json(args.config)},
+                        {"force", args.force}}},
+                      {"precedence", {"built-in", "config", "manifest defaults", "scene", "command line"}}};
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  if (!manifest) throw std::invalid_argument("batch needs a MANIFEST (JSON, a list of paths, or a quoted glob pattern)");
+  if (args.outputDir.empty()) throw std::invalid_argument("batch needs -o DIR, the folder for the outputs");
+
+  {
+    std::map<std::string, std::size_t> seen;
+    for (const auto& scene : manifest->scenes)
+      if (auto [it, fresh] = seen.emplace(scene.name, scene.index); !fresh)
+        throw InputError(args.manifest, 0, "scenes[" + std::to_string(it->second) + "] and scenes[" + std::to_string(scene.index) +
+                                               "] are both named '" + scene.name + "'; give one a \"name\"");
+  }
+  std::vector<SceneEntry> selected;
+  for (const auto& scene : manifest->scenes)
+    if (scene.index % shard.count == shard.index) selected.push_back(scene);
+
+  const fs::path outDir(args.outputDir);
+  std::error_code ec;
+  if (fs::exists(outDir, ec) && !fs::is_directory(outDir, ec)) throw InputError(args.outputDir, 0, "the output folder is a file");
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const int threadsPerScene = static_cast<int>(std::max(1u, cores / static_cast<unsigned>(args.jobs)));
+
+  std::vector<Outcome> outcomes(selected.size());
+  std::atomic<bool> stop{false};
+  std::atomic<std::size_t> next{0};
+  Progress progress(selected.size(), args.jobs);
+  const auto runStart = std::chrono::steady_clock::now();
+
+  auto runOne = [&](std::size_t i) {
+    const SceneEntry& entry = selected[i];
+    Outcome& outcome = outcomes[i];
+    progress.event("start", entry.name, i, nullptr);
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path dir = outDir / entry.name;
+    const char* event = "done";
+    try {
+      json settings = base;
+      merge(settings, manifest->defaults);
+      merge(settings, entry.settings);
+      merge(settings, commandLine);
+      const fs::path obj = resolveScene(entry.scene);
+      const std::string print = fingerprint(obj, settings);
+      std::vector<std::string> outputs;
+      for (const auto& format : settings["outputs"]) outputs.push_back((dir / (entry.name + "." + format.get<std::string>())).string());
+      const fs::path reportPath = dir / "report.json";
+      if (auto faces = args.force ? std::nullopt : upToDate(reportPath, print, outputs)) {
+        outcome.status = Status::Skipped;
+        outcome.faces = faces;
+        event = "skipped";
+      } else {
+        const RefineJob job = makeJob(obj, settings, outputs, threadsPerScene);
+        JobCallbacks callbacks;
+        callbacks.log = [&](const std::string& line) {
+          if (line.rfind("warning: ", 0) == 0) progress.warning(entry.name, line);
+        };
+        callbacks.progress = [&](int, int, std::size_t) {
+          if (stop.load()) throw Abandoned{};
+        };
+        json report = runJob(job, callbacks);
+        report["batch"] = {{"fingerprint", print}, {"name", entry.name}, {"manifest", args.manifest}, {"version", RADMESH_VERSION},
+                           {"effective_settings", settings}};
+        // The report comes last: its presence (with the fingerprint) says the outputs are complete.
+        writeText(reportPath, report.dump(2) + "\n");
+        fs::remove(dir / "error.txt", ec);
+        outcome.status = Status::Done;
+        outcome.faces = report["counts"]["faces_written"].get<std::uint64_t>();
+      }
+    } catch (const Abandoned&) {
+      outcome.status = Status::Interrupted;
+      outcome.error = "interrupted";
+      event = "interrupted";
+    } catch (const std::exception& e) {
+      outcome.status = Status::Failed;
+      outcome.error = e.what();
+      event = "failed";
+      // A report from an earlier run would describe outputs this run did not make.
+      fs::remove(dir / "report.json", ec);
+      try {
+        fs::create_directories(dir, ec);
+        writeText(dir / "error.txt", outcome.error + "\n");
+      } catch (const std::exception&) {
+        // The summary still names the failure; an unwritable folder must not stop the batch.
+      }
+    }
+    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress.event(event, entry.name, i, &outcome);
+  };
+
+  {
+    StopOnSignal signals(stop);
+    std::vector<std::thread> workers;
+    const std::size_t count = std::min<std::size_t>(static_cast<std::size_t>(args.jobs), selected.size());
+    for (std::size_t w = 0; w < count; ++w)
+      workers.emplace_back([&] {
+        for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < selected.size();) runOne(i);
+      });
+    for (auto& w : workers) w.join();
+  }
+  progress.finish();
+
+  // Summary table on stdout.
+  std::size_t width = 5;
+  for (const auto& s : selected) width = std::max(width, s.name.size());
+  std::size_t counts[5] = {};
+  std::printf("%-*s  %-11s  %9s  %9s\n", static_cast<int>(width), "scene", "status", "faces", "seconds");
+  for (std::size_t i = 0; i < selected.size(); ++i) {
+    const Outcome& o = outcomes[i];
+    ++counts[static_cast<int>(o.status)];
+    const std::string faces = o.faces ? std::to_string(*o.faces) : "-";
+    std::printf("%-*s  %-11s  %9s  %9.2f\n", static_cast<int>(width), selected[i].name.c_str(), statusName(o.status), faces.c_str(), o.seconds);
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - runStart).count();
+  std::printf("%zu scenes: %zu done, %zu skipped, %zu failed", selected.size(), counts[1], counts[2], counts[3]);
+  if (counts[4] + counts[0] > 0) std::printf(", %zu interrupted, %zu not run", counts[4], counts[0]);
+  std::printf(" (%.1f s)\n", total);
+  for (std::size_t i = 0; i < selected.size(); ++i)
+    if (outcomes[i].status == Status::Failed) std::printf("failed %s: %s\n", selected[i].name.c_str(), outcomes[i].error.c_str());
+  std::fflush(stdout);
+  if (stop.load()) {
+    std::fprintf(stderr, "radmesh: interrupted; finished scenes are intact, unfinished ones left no files\n");
+    return 130;
+  }
+  return counts[3] > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+CommandRunner addBatchCommand(CLI::App& app) {
+  auto args = std::make_shared<BatchArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch",
+      "Refine many scenes: DIR/<name>/<name>.<format> and DIR/<name>/report.json per scene.\n"
+      "MANIFEST is JSON {\"defaults\": {...}, \"scenes\": [{\"scene\": PATH, \"name\": ..., options...}]}, a text\n"
+      "file of paths (one per line, # comments) or a quoted glob pattern. Relative paths are relative to\n"
+      "the manifest's folder. Option keys: the refine options with '_' (oracle, eps, samples, rays,\n"
+      "iterations, average, min_area, max_depth, seed, threads, exposure, triangulate, max_faces, outputs).\n"
+      "Precedence: built-in < --config < manifest defaults < scene entry < command line.\n"
+      "Up-to-date scenes (same inputs, settings and version) are skipped unless --force.\n"
+      "Exit codes: 0 all done, 1 a scene failed or the manifest is bad, 2 usage, 130 interrupted.");
+  cmd->add_option("MANIFEST", args->manifest, "JSON manifest, list of paths, or quoted glob pattern");
+  cmd->add_option("-o,--output", args->outputDir, "Output folder (one sub-folder per scene)");
+  cmd->add_option("-j,--jobs", args->jobs, "Scenes solved in parallel (threads per scene: max(1, cores / N) unless set)")
+      ->capture_default_str();
+  cmd->add_option("--shard", args->shard, "i/n: only scenes i, i+n, i+2n, ... (0-based), to spread a manifest over machines");
+  cmd->add_option("--config", args->config, "JSON file of default settings (the manifest's \"defaults\" keys)");
+  cmd->add_flag("--print-config", args->printConfig, "Print every setting with its default and effective value as JSON, then exit");
+  cmd->add_flag("--force", args->force, "Solve every scene, even up-to-date ones");
+  for (const auto& s : kSettings) {
+    CLI::Option* option = nullptr;
+    if (s.kind == Kind::Boolean) {
+      option = cmd->add_flag(std::string(s.flag) + ",!--no-" + std::string(s.flag).substr(2), args->overrideTriangulate,
+                             std::string(s.help) + " (overrides the manifest)");
+    } else if (s.kind == Kind::Formats) {
+      option = cmd->add_option(s.flag, args->overrideFormats, std::string(s.help) + ", comma-separated (overrides the manifest)")
+                   ->delimiter(',');
+    } else {
+      option = cmd->add_option(s.flag, args->overrideText[s.key], std::string(s.help) + " (overrides the manifest)");
+    }
+    args->overrides.emplace_back(&s, option);
+  }
+  return [args] { return runBatch(*args); };
+}
+
+}  // namespace radmesh::cli
