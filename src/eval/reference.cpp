@@ -13,6 +13,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/random.h"
+#include "core/sampling.h"
 #include "formfactor/formfactor.h"
 
 namespace radmesh {
@@ -44,14 +45,6 @@ Vec3 samplePatch(const Scene& scene, const Patch& p, double u1, double u2) {
   const double split = a1 / (a1 + a2);
   if (u1 < split) return onTriangle(a, b, c, std::min(u1 / split, 1.0), u2);
   return onTriangle(a, c, d, std::min((u1 - split) / (1 - split), 1.0), u2);
-}
-
-void basisAround(const Vec3& n, Vec3& t, Vec3& b) {
-  const double sign = std::copysign(1.0, n.z());
-  const double a = -1.0 / (sign + n.z());
-  const double c = n.x() * n.y() * a;
-  t = Vec3(1.0 + sign * n.x() * n.x() * a, sign * c, -sign * n.x());
-  b = Vec3(c, sign + n.y() * n.y() * a, -n.y());
 }
 
 /// Emitting patches with a CDF over their power (max channel of E·A).
@@ -91,11 +84,8 @@ class PathTracer {
       total += throughput * directByLightSampling(x, n, rng, rays);
       // The bounce: cosine-sampled, pdf cosθ/π, so a hit of radiosity B' contributes
       // π·(B'/π) = B' to H; its emitted part is MIS-weighted, its reflected part ρH recurses.
-      Vec3 t, b;
-      basisAround(n, t, b);
-      const double u1 = rng.uniform(), phi = 2 * std::numbers::pi * rng.uniform();
-      const double sinTheta = std::sqrt(u1), cosTheta = std::sqrt(1 - u1);
-      const Vec3 dir = (t * (sinTheta * std::cos(phi)) + b * (sinTheta * std::sin(phi)) + n * cosTheta).normalized();
+      const double u1 = rng.uniform(), u2 = rng.uniform();
+      const Vec3 dir = cosineDirection(n, u1, u2);
       ++rays;
       const SurfaceHit hit = visibility_.closestHit(x, n, dir);
       if (!hit.valid() || !hit.frontFacing) break;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -33,12 +34,18 @@ struct Item {
   int x = 0, y = 0;  ///< placement
 };
 
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
 int texelsFor(double length, double texelSize, int maxSize) {
   const double n = std::ceil(length / texelSize - 1e-9);
   if (!(n <= maxSize)) {
     throw InputError("", 0,
-                     "lightmap: a patch edge of length " + std::to_string(length) + " needs " +
-                         std::to_string(n) + " texels at texel size " + std::to_string(texelSize) +
+                     "lightmap: a patch edge of length " + number(length) + " needs " + number(n) +
+                         " texels at texel size " + number(texelSize) +
                          ", more than the largest atlas side " + std::to_string(maxSize) +
                          "; use a larger --texel-size");
   }
@@ -419,7 +426,7 @@ Vec2 chartParameters(const RadiosityMesh& mesh, const LightmapChart& chart, cons
 
 Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options) {
   if (!(options.texelSize >= 0) || !std::isfinite(options.texelSize))
-    throw InputError("", 0, "lightmap: texel size must be a finite number > 0 (or 0: automatic), got " + std::to_string(options.texelSize));
+    throw InputError("", 0, "lightmap: texel size must be a finite number > 0 (or 0: automatic), got " + number(options.texelSize));
   if (options.padding < 1 || options.padding > 64) throw InputError("", 0, "lightmap: padding must be in [1, 64] texels");
   if (options.targetSize < 16 || options.maxSize < options.targetSize)
     throw InputError("", 0, "lightmap: target size must be >= 16 and at most the largest size");
@@ -448,7 +455,7 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
   if (std::max(layout.width, layout.height) > options.maxSize) {
     throw InputError("", 0,
                      "lightmap: the atlas would be " + std::to_string(layout.width) + "x" + std::to_string(layout.height) +
-                         " texels at texel size " + std::to_string(texelSize) + ", larger than " +
+                         " texels at texel size " + number(texelSize) + ", larger than " +
                          std::to_string(options.maxSize) + "; use a larger --texel-size");
   }
 

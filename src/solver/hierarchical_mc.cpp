@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/random.h"
+#include "core/sampling.h"
 #include "formfactor/formfactor.h"
 #include "solver/decision_table.h"
 
@@ -60,21 +61,15 @@ void validate(const SolverOptions& o) {
     fail("--max-depth must be between 0 and 24 (got " + std::to_string(o.maxDepth) + ")");
   if (o.threads < 0 || o.threads > 1024) fail("--threads must be between 0 (all cores) and 1024");
   if (!(o.unshotFraction > 0 && o.unshotFraction < 1)) fail("unshot fraction must be in (0, 1)");
+  if (!(o.gatherTolerance > 0 && o.gatherTolerance < 1)) fail("gather tolerance must be in (0, 1)");
+  if (o.gatherMaxIterations < 1 || o.gatherMaxIterations > 100000) fail("gather iterations must be between 1 and 100000");
+  if (o.gatherPasses < 1 || o.gatherPasses > 1000) fail("gather passes must be between 1 and 1000");
 }
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-/// Orthonormal basis around a unit normal (Duff et al. 2017, branchless).
-void basisAround(const Vec3& n, Vec3& t, Vec3& b) {
-  const double sign = std::copysign(1.0, n.z());
-  const double a = -1.0 / (sign + n.z());
-  const double c = n.x() * n.y() * a;
-  t = Vec3(1.0 + sign * n.x() * n.x() * a, sign * c, -sign * n.x());
-  b = Vec3(c, sign + n.y() * n.y() * a, -n.y());
-}
 
 /// Threads actually used: the request, bounded by the cores (more would only add overhead;
 /// the result is the same either way). 0 means all cores.
@@ -263,11 +258,8 @@ class Solver {
     if (!(weight > 0)) return;
     const Vec3 origin = mesh_.samplePoint(leaf, rng.uniform(), rng.uniform());
     const Vec3& n = mesh_.normal(leaf);
-    Vec3 t, b;
-    basisAround(n, t, b);
-    const double u1 = rng.uniform(), phi = 2.0 * std::numbers::pi * rng.uniform();
-    const double sinTheta = std::sqrt(u1), cosTheta = std::sqrt(1.0 - u1);
-    const Vec3 direction = (t * (sinTheta * std::cos(phi)) + b * (sinTheta * std::sin(phi)) + n * cosTheta).normalized();
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const Vec3 direction = cosineDirection(n, u1, u2);
     const SurfaceHit hit = visibility_.closestHit(origin, n, direction);
     if (!hit.valid() || !hit.frontFacing) return;  // escaped or hit a back side: absorbed
     // Power of the leaf A·B divided by its probability weight/total and the ray count.
@@ -392,10 +384,14 @@ class Solver {
       if (batch[k].state == RayState::Descending) active_.push_back(k);
     while (!active_.empty()) {
       auto t0 = Clock::now();
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_.size(), 512), [&](const auto& range) {
+      auto descend = [&](const tbb::blocked_range<std::size_t>& range) {
         CheapDecisionCache& cheap = cheapCaches_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k) advance(batch[active_[k]], cheap);
-      });
+      };
+      // Late rounds move only a few rays: not worth waking the other workers.
+      constexpr std::size_t kParallelRays = 2048;
+      if (active_.size() < kParallelRays) descend(tbb::blocked_range<std::size_t>(0, active_.size()));
+      else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_.size(), 512), descend);
       pairs_.clear();
       splits_.clear();
       splitRequested_.resize(mesh_.elementCount(), 0);
@@ -418,12 +414,17 @@ class Solver {
 
       t0 = Clock::now();
       decisions_.resize(pairs_.size());
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs_.size(), 8), [&](const auto& range) {
+      auto evaluate = [&](const tbb::blocked_range<std::size_t>& range) {
         Scratch& scratch = scratch_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k)
           decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32), static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu),
                                             scratch.segments, scratch.visible, scratch.kernel);
-      });
+      };
+      // Many rounds ask for only a few pairs; waking the other workers for those costs more
+      // than it saves (measured: the oracle phase ran slower on 2 threads than on 1).
+      constexpr std::size_t kParallelPairs = 64;
+      if (pairs_.size() < kParallelPairs) evaluate(tbb::blocked_range<std::size_t>(0, pairs_.size()));
+      else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs_.size(), 8), evaluate);
       for (std::size_t k = 0; k < pairs_.size(); ++k) table_.assign(pairs_[k], decisions_[k]);
       stats_.oracleEvaluations += pairs_.size();
       stats_.oracleShadowRays += pairs_.size() * static_cast<std::uint64_t>(options_.kernelSamples);

@@ -41,6 +41,12 @@ struct SolverOptions {
   /// Worker threads (0: all cores; more than the cores are bounded to the cores).
   /// Results do not depend on it.
   int threads = 0;
+  /// Gathering solver only (solver/gathering.h): Jacobi stops when max |ΔB| / max B over the
+  /// leaves (max channel) is at most this, or after gatherMaxIterations iterations per pass;
+  /// at most gatherPasses refinement + solve passes (fewer once a pass refines no link).
+  double gatherTolerance = 1e-4;
+  int gatherMaxIterations = 500;
+  int gatherPasses = 8;
 };
 
 /// Counters and timings of a solve, for the summary and the JSON report.
@@ -60,6 +66,7 @@ struct SolverStats {
   double secondsTotal = 0;
   double emittedPower = 0;    ///< Σ A·E (max channel)
   double unshotPowerLeft = 0; ///< unshot power left at the end of the incremental phase
+  std::uint64_t links = 0;    ///< gathering solver: accepted links at the end (0 for Monte Carlo)
 };
 
 /// Progress report: (iteration done, iterations planned at most, leaves so far).

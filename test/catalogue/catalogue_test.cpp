@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -115,10 +116,16 @@ bool isPrintable(const std::string& text) {
   });
 }
 
-/// Radiosity values of a binary little-endian PLY's vertices and faces (properties named
-/// radiosity_*), read independently of the writer: only the header's declared layout is used.
-/// Throws on a malformed file.
-std::vector<double> plyRadiosities(const std::string& bytes) {
+/// What the checks need from a PLY: every radiosity value (vertices and faces, properties named
+/// radiosity_*) and each vertex's x y z radiosity_r g b.
+struct PlyValues {
+  std::vector<double> radiosity;
+  std::vector<std::array<double, 6>> vertices;
+};
+
+/// Reads a binary little-endian PLY independently of the writer: only the header's declared
+/// layout is used. Throws on a malformed file.
+PlyValues readPly(const std::string& bytes) {
   const std::string endHeader = "end_header\n";
   const std::size_t headerEnd = bytes.find(endHeader);
   if (bytes.rfind("ply\nformat binary_little_endian 1.0\n", 0) != 0 || headerEnd == std::string::npos)
@@ -127,6 +134,7 @@ std::vector<double> plyRadiosities(const std::string& bytes) {
     std::string type, countType, name;
   };
   struct Element {
+    std::string name;
     std::size_t count = 0;
     std::vector<Property> properties;
   };
@@ -139,7 +147,7 @@ std::vector<double> plyRadiosities(const std::string& bytes) {
     words >> keyword;
     if (keyword == "element") {
       elements.emplace_back();
-      words >> name >> elements.back().count;
+      words >> elements.back().name >> elements.back().count;
     } else if (keyword == "property") {
       if (elements.empty()) throw std::runtime_error("property before element");
       Property p;
@@ -163,9 +171,10 @@ std::vector<double> plyRadiosities(const std::string& bytes) {
     at += n;
     return p;
   };
-  std::vector<double> values;
+  PlyValues values;
   for (const Element& e : elements) {
     for (std::size_t i = 0; i < e.count; ++i) {
+      std::array<double, 6> vertex{};
       for (const Property& p : e.properties) {
         if (!p.countType.empty()) {
           if (size(p.countType) != 1) throw std::runtime_error("this reader expects uchar list counts");
@@ -174,12 +183,18 @@ std::vector<double> plyRadiosities(const std::string& bytes) {
           continue;
         }
         const char* raw = take(size(p.type));
-        if (p.name.rfind("radiosity_", 0) != 0) continue;
-        if (p.type != "float" && p.type != "float32") throw std::runtime_error("radiosity is not float");
+        const bool isRadiosity = p.name.rfind("radiosity_", 0) == 0;
+        const bool isPosition = p.name == "x" || p.name == "y" || p.name == "z";
+        if (!isRadiosity && !isPosition) continue;
+        if (p.type != "float" && p.type != "float32") throw std::runtime_error(p.name + " is not float");
         float v;
         std::memcpy(&v, raw, sizeof v);
-        values.push_back(v);
+        if (isRadiosity) values.radiosity.push_back(v);
+        static const std::string kSlots[6] = {"x", "y", "z", "radiosity_r", "radiosity_g", "radiosity_b"};
+        for (int k = 0; k < 6; ++k)
+          if (p.name == kSlots[k]) vertex[k] = v;
       }
+      if (e.name == "vertex") values.vertices.push_back(vertex);
     }
   }
   if (at != bytes.size()) throw std::runtime_error("bytes after the last PLY element");
@@ -247,7 +262,7 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
   for (const auto& name : c.outputs) {
     if (fs::path(name).extension() != ".ply") continue;
     std::vector<double> radiosity;
-    ASSERT_NO_THROW(radiosity = plyRadiosities(readFile(root / "out" / name))) << name << "\n" << described;
+    ASSERT_NO_THROW(radiosity = readPly(readFile(root / "out" / name)).radiosity) << name << "\n" << described;
     ASSERT_FALSE(radiosity.empty()) << name << " has no radiosity properties";
     const auto bad = std::count_if(radiosity.begin(), radiosity.end(), [](double v) { return !std::isfinite(v) || v < 0; });
     EXPECT_EQ(bad, 0) << bad << " of " << radiosity.size() << " radiosity values in " << name
@@ -267,6 +282,63 @@ TEST(CatalogueTable, HasAtLeastFortyCasesWithUniqueNames) {
   for (const auto& c : cases) names.push_back(c.name);
   std::sort(names.begin(), names.end());
   EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end()) << "duplicate case name";
+}
+
+// Watertightness: a closed box (normals inward) whose only light is a quad outside it, facing
+// it. Every ray from the light hits the box's outside (a back face: absorbed) or escapes; a
+// ray that slipped through a crack along an edge or corner would light the inside. So every
+// box vertex must have radiosity exactly 0 after many rays; the light's own vertices lie
+// outside the box and keep their emission.
+TEST(Watertight, ClosedBoxLitFromOutsideReceivesExactlyNothing) {
+  const fs::path root = fs::temp_directory_path() / ("radmesh-catalogue-" + std::to_string(::getpid()) + "-watertight");
+  fs::remove_all(root);
+  fs::create_directories(root / "out");
+  struct Cleanup {
+    fs::path root;
+    ~Cleanup() {
+      std::error_code ignored;
+      fs::remove_all(root, ignored);
+    }
+  } cleanup{root};
+  {
+    std::ofstream obj(root / "box.obj"), mtl(root / "box.mtl");
+    mtl << "newmtl grey\nKd 0.7 0.7 0.7\nnewmtl light\nKd 0 0 0\nKe 5 5 5\n";
+    obj << "mtllib box.mtl\n"
+           "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+           // The light: 2 x 2 at y = 1.5, facing down (-y), over the box's top.
+           "v -0.5 1.5 -0.5\nv 1.5 1.5 -0.5\nv 1.5 1.5 1.5\nv -0.5 1.5 1.5\n"
+           "usemtl grey\n"
+           // Box faces counter-clockwise seen from inside (normals inward).
+           "f 1 2 3 4\n"   // z = 0, normal +z
+           "f 5 8 7 6\n"   // z = 1, normal -z
+           "f 1 4 8 5\n"   // x = 0, normal +x
+           "f 2 6 7 3\n"   // x = 1, normal -x
+           "f 1 5 6 2\n"   // y = 0, normal +y
+           "f 4 3 7 8\n"   // y = 1, normal -y
+           "usemtl light\n"
+           "f 9 10 11 12\n";  // normal -y: faces the box top
+  }
+  const std::string command = "cd " + quote(root.string()) + " && timeout -k 10 300 " + quote(RADMESH_EXE) +
+                              " refine box.obj -q -o out/box.ply --rays 200000 --threads 2";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
+  const PlyValues ply = readPly(readFile(root / "out" / "box.ply"));
+  std::size_t boxVertices = 0, litLight = 0;
+  for (const auto& v : ply.vertices) {
+    const bool inBox = v[0] >= 0 && v[0] <= 1 && v[1] >= 0 && v[1] <= 1 && v[2] >= 0 && v[2] <= 1;
+    if (inBox) {
+      ++boxVertices;
+      EXPECT_TRUE(v[3] == 0 && v[4] == 0 && v[5] == 0)
+          << "light leaked into the box at (" << v[0] << ", " << v[1] << ", " << v[2] << "): " << v[3];
+    } else {
+      litLight += v[3] > 0 ? 1 : 0;
+    }
+  }
+  // No energy enters, so nothing drives refinement: the box stays 6 quads, 4 own corners each
+  // (corners are shared only within one surface). Fewer would mean faces went missing.
+  EXPECT_EQ(boxVertices, 24u);
+  EXPECT_EQ(litLight, 4u) << "the light's 4 corners carry its emission";
+  for (double r : ply.radiosity) EXPECT_TRUE(std::isfinite(r) && r >= 0) << r;
 }
 
 }  // namespace

@@ -621,5 +621,32 @@ TEST(ObjReaderRobustness, MutatedInputEitherParsesOrThrowsInputError) {
   EXPECT_GT(rejected, 100);
 }
 
+// --- range limits (regressions from test/catalogue: these inputs reached the PLY as NaN/inf) --
+
+// A scene scaled by 1e40 is finite in double but its positions overflow the PLY's floats
+// (max 3.4e38); Ke 1e300 overflowed the radiosity. Both are refused at their line, and the
+// bounds themselves (1e15, 1e20, 1e-20) are accepted.
+TEST(ObjReaderLimits, CoordinatesBeyondOneE15AreRefusedAtTheirLine) {
+  const Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1e40 0 0\nv 0 1 0\nusemtl light\nf 1 2 3\n");
+  EXPECT_EQ(f.line, 3u);
+  EXPECT_HAS(f.message, "'1e40'");
+  EXPECT_HAS(f.message, "1e15");
+  EXPECT_EQ(failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 -1.5e15 0\nusemtl light\nf 1 2 3\n").line, 4u);
+  EXPECT_EQ(parse("mtllib m.mtl\nv 0 0 0\nv 1e15 0 0\nv 0 -1e15 0\nusemtl light\nf 1 2 3\n").patches.size(), 1u);
+}
+
+TEST(ObjReaderLimits, EmissionOutsideOneEMinus20ToOneE20IsRefusedAtItsLine) {
+  const std::string obj = "mtllib e.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl e\nf 1 2 3\n";
+  for (const char* ke : {"Ke 1e300 1e300 1e300", "Ke 1 2e20 1", "Ke 1e-300", "Ke 4.9e-324"}) {
+    const Failure f = failure(obj, {{"e.mtl", std::string("newmtl e\n") + ke + "\n"}});
+    EXPECT_EQ(f.line, 2u) << ke;
+    EXPECT_HAS(f.message, "Ke");
+  }
+  // The bounds, and a faint channel beside a normal one, are fine; Ke 0 is "no emission".
+  for (const char* ke : {"Ke 1e20", "Ke 1e-20", "Ke 1 1e-30 0"}) {
+    EXPECT_EQ(parse(obj, {{"e.mtl", std::string("newmtl e\n") + ke + "\n"}}).patches.size(), 1u) << ke;
+  }
+}
+
 }  // namespace
 }  // namespace radmesh

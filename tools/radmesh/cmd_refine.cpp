@@ -83,6 +83,11 @@ CommandRunner addRefineCommand(CLI::App& app) {
                                                "binary: crack-free triangles, linear vertex colours, unlit material).\n"
                                                "Repeat for several.")
       ->required();
+  cmd->add_option("--solver", args->job.solverName,
+                  "Solver: hmc (hierarchical Monte Carlo) or gather (deterministic Hanrahan-style link\n"
+                  "refinement with Jacobi gathering; ignores --rays, --iterations, --average)")
+      ->check(CLI::IsMember({"hmc", "gather"}))
+      ->capture_default_str();
   cmd->add_option("--oracle", args->job.oracle, "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)")
       ->check(CLI::IsMember({"power", "smooth", "mi"}))
       ->capture_default_str();

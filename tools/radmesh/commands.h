@@ -18,4 +18,10 @@ CommandRunner addBatchCommand(CLI::App& app);
 /// Adds `reference` (path-traced reference radiosity at probes, cached) to app.
 CommandRunner addReferenceCommand(CLI::App& app);
 
+/// Adds `render` (a refined mesh or a scene ray cast to PNG: wireframe and Gouraud images) to app.
+CommandRunner addRenderCommand(CLI::App& app);
+
+/// Adds `compare` (the oracles at matched face counts against a reference: CSV, JSON, charts) to app.
+CommandRunner addCompareCommand(CLI::App& app);
+
 }  // namespace radmesh::cli

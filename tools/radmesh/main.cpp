@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   const radmesh::cli::CommandRunner refine = radmesh::cli::addRefineCommand(app);
   const radmesh::cli::CommandRunner batch = radmesh::cli::addBatchCommand(app);
   const radmesh::cli::CommandRunner reference = radmesh::cli::addReferenceCommand(app);
+  const radmesh::cli::CommandRunner render = radmesh::cli::addRenderCommand(app);
+  const radmesh::cli::CommandRunner compare = radmesh::cli::addCompareCommand(app);
 
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;
@@ -72,6 +74,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("refine")) return refine();
     if (app.got_subcommand("batch")) return batch();
     if (app.got_subcommand("reference")) return reference();
+    if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("compare")) return compare();
   } catch (const radmesh::InputError& e) {
     printError(e.what());
     return 1;

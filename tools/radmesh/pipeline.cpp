@@ -20,6 +20,7 @@
 #include "scene/obj_reader.h"
 #include "scene_lookup.h"
 #include "solver/face_budget.h"
+#include "solver/gathering.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::cli {
@@ -129,6 +130,13 @@ void createParent(const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
 }
 
+/// One solve with the job's solver (checkJob has checked its name).
+Solution runSolver(const RefineJob& job, RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
+                   const ProgressCallback& progress) {
+  if (job.solverName == "gather") return solveGathering(mesh, visibility, options, progress);
+  return solveHierarchicalMonteCarlo(mesh, visibility, options, progress);
+}
+
 /// A solved mesh; with a face budget, the best trial and the search's record.
 struct SolvedMesh {
   std::unique_ptr<RadiosityMesh> mesh;
@@ -144,7 +152,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
   SolvedMesh best;
   if (!job.maxFaces) {
     best.mesh = std::make_unique<RadiosityMesh>(scene);
-    best.solution = solveHierarchicalMonteCarlo(*best.mesh, visibility, options, callbacks.progress);
+    best.solution = runSolver(job, *best.mesh, visibility, options, callbacks.progress);
     return best;
   }
   const std::size_t target = *job.maxFaces;
@@ -163,7 +171,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
         SolverOptions trial = options;
         trial.epsilon = eps;
         current.mesh = std::make_unique<RadiosityMesh>(scene);
-        current.solution = solveHierarchicalMonteCarlo(*current.mesh, visibility, trial, callbacks.progress);
+        current.solution = runSolver(job, *current.mesh, visibility, trial, callbacks.progress);
         const std::size_t leaves = current.mesh->leafCount();
         if (callbacks.log) {
           char text[160];
@@ -204,6 +212,8 @@ SolverOptions checkJob(const RefineJob& job) {
   options.oracle = oracleFromName(job.oracle);
   options.epsilon = job.epsilon ? *job.epsilon : defaultEpsilon(options.oracle);
   validate(options);
+  if (job.solverName != "hmc" && job.solverName != "gather")
+    throw std::invalid_argument("--solver must be hmc or gather (got \"" + job.solverName + "\")");
   if (job.maxFaces && *job.maxFaces < 1) throw std::invalid_argument("--max-faces must be at least 1");
   if (job.outputs.empty()) throw std::invalid_argument("no output: give at least one -o FILE");
   for (const auto& out : job.outputs) formatOf(out);
@@ -246,9 +256,9 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
     char text[512];
     std::snprintf(text, sizeof text,
                   "refine %s (%zu patches)\n"
-                  "  oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged,\n"
+                  "  solver %s, oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged,\n"
                   "  min-area %g (relative), max-depth %d, seed %llu, threads %u",
-                  scenePath.string().c_str(), scene.patches.size(), job.oracle.c_str(), options.epsilon, options.kernelSamples,
+                  scenePath.string().c_str(), scene.patches.size(), job.solverName.c_str(), job.oracle.c_str(), options.epsilon, options.kernelSamples,
                   static_cast<unsigned long long>(options.rays), options.iterations, options.averagingIterations, options.minArea,
                   options.maxDepth, static_cast<unsigned long long>(options.seed), threads);
     log(text);
@@ -313,14 +323,14 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
       {"scene", scenePath.string()},
       {"scene_name", scene.name},
       {"settings",
-       {{"oracle", job.oracle}, {"eps", options.epsilon}, {"samples", options.kernelSamples}, {"rays", options.rays},
+       {{"solver", job.solverName}, {"oracle", job.oracle}, {"eps", options.epsilon}, {"samples", options.kernelSamples}, {"rays", options.rays},
         {"iterations", options.iterations}, {"average", options.averagingIterations}, {"min_area", options.minArea},
         {"max_depth", options.maxDepth}, {"seed", options.seed}, {"threads", options.threads},
         {"triangulate", job.triangulate}, {"exposure", job.exposure}}},
       {"counts",
        {{"patches", scene.patches.size()}, {"radiosity_rays", s.radiosityRays}, {"oracle_evaluations", s.oracleEvaluations},
         {"oracle_shadow_rays", s.oracleShadowRays}, {"splits", s.splits}, {"leaves", s.leaves}, {"iterations", s.iterations},
-        {"faces_written", job.triangulate ? triangles.faceCount() : polygons.faceCount()}, {"bytes_per_leaf", s.bytesPerLeaf}}},
+        {"links", s.links}, {"faces_written", job.triangulate ? triangles.faceCount() : polygons.faceCount()}, {"bytes_per_leaf", s.bytesPerLeaf}}},
       {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
       {"seconds",
        {{"read", secondsRead}, {"build", secondsBuild}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},

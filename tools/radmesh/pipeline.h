@@ -25,6 +25,9 @@ struct RefineJob {
   std::vector<std::string> outputs;  ///< mesh files; the format follows the extension
   std::string report;                ///< JSON report path, empty for none
   std::string oracle = "mi";
+  /// "hmc" (hierarchical Monte Carlo, solver/hierarchical_mc.h) or "gather" (deterministic
+  /// link refinement with Jacobi gathering, solver/gathering.h). (`solver` holds the options.)
+  std::string solverName = "hmc";
   std::optional<double> epsilon;     ///< unset: defaultEpsilon(oracle)
   double exposure = 0;               ///< 0: automatic
   bool triangulate = false;

@@ -1,0 +1,378 @@
+// Hierarchical radiosity by gathering: link refinement in rounds (parallel link evaluation over
+// a fixed list, serial splits in id order), then Jacobi gathering with push-pull. No global
+// state; the result is a pure function of the options for any thread count.
+#include "solver/gathering.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/random.h"
+#include "formfactor/formfactor.h"
+
+namespace radmesh {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+int workerThreads(int requested) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return requested <= 0 ? cores : std::min(requested, cores);
+}
+
+/// Max-channel emitted radiosity of the patch with the largest emitted power (as the Monte
+/// Carlo solver: the smooth oracle's error is a radiosity, compared with ε·E_max).
+double strongestEmitterRadiosity(const Scene& scene) {
+  double bestPower = 0, radiosity = 0;
+  for (const Patch& p : scene.patches) {
+    const Rgb& e = scene.materials[p.material].emission;
+    if ((e * p.area).maxComponent() > bestPower) {
+      bestPower = (e * p.area).maxComponent();
+      radiosity = e.maxComponent();
+    }
+  }
+  return radiosity;
+}
+
+std::uint64_t pairKey(ElementId receiver, ElementId source) {
+  return (static_cast<std::uint64_t>(receiver) << 32) | source;
+}
+
+/// A link waiting for its evaluation.
+struct Candidate {
+  ElementId receiver, source;
+};
+
+/// What evaluating a candidate gave (computed in parallel, applied serially).
+struct Evaluation {
+  Refinement decision = Refinement::Accept;
+  double formFactor = 0;
+  double errorPerRadiosity = 0;
+  bool sampled = false;  ///< shadow rays were cast
+};
+
+/// A link the oracle refined: the element to split is the receiver or the source.
+struct Refined {
+  Candidate link;
+  Refinement decision;
+};
+
+class Gatherer {
+ public:
+  Gatherer(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
+      : mesh_(mesh), visibility_(visibility), options_(options), arena_(workerThreads(options.threads)) {
+    const Scene& scene = mesh.scene();
+    minArea_ = options.minArea * scene.totalArea();
+    // Coplanar patches (a tessellated floor) must not link: their kernel is 0 but rounding
+    // puts corners ~1e-16 off the plane. A scene-relative tolerance separates the two.
+    planeTolerance_ = 1e-9 * std::sqrt(scene.totalArea());
+    bool errorIsRadiosity = false;
+    std::visit([&](const auto& o) { needsKernel_ = o.needsKernelSamples; errorIsRadiosity = o.errorIsRadiosity; }, options.oracle);
+    stats_.threads = workerThreads(options.threads);
+    stats_.threshold = options.epsilon * (errorIsRadiosity ? strongestEmitterRadiosity(scene) : scene.strongestEmitterPower());
+    const std::size_t n = mesh.elementCount();
+    radiosity_.resize(n);
+    for (ElementId e = 0; e < n; ++e) radiosity_[e] = mesh.material(e).emission;
+    for (ElementId e = 0; e < n; ++e) stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
+  }
+
+  Solution run(const ProgressCallback& progress, std::vector<GatherLink>* linksOut) {
+    const auto start = Clock::now();
+    arena_.execute([&] { runPasses(progress); });
+    stats_.secondsTotal = secondsSince(start);
+    stats_.leaves = mesh_.leafCount();
+    stats_.links = links_.size();
+    // Per leaf: the mesh's arrays, the solver's per-element B, and the links.
+    stats_.bytesPerLeaf = mesh_.bytesPerLeaf() +
+                          static_cast<double>(sizeof(Rgb) * mesh_.elementCount() + sizeof(GatherLink) * links_.size()) /
+                              static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
+    mesh_.storeRadiosity(radiosity_);
+    if (linksOut) *linksOut = links_;
+    return {std::move(radiosity_), stats_};
+  }
+
+ private:
+  void runPasses(const ProgressCallback& progress) {
+    // Initial links: every ordered pair of facing input patches, receiver-major.
+    std::vector<Candidate> candidates;
+    const auto patches = static_cast<ElementId>(mesh_.patchCount());
+    for (ElementId i = 0; i < patches; ++i)
+      for (ElementId j = 0; j < patches; ++j)
+        if (i != j && facing(i, j)) candidates.push_back({i, j});
+    refineCandidates(std::move(candidates));
+    for (int pass = 0; pass < options_.gatherPasses; ++pass) {
+      solve();
+      if (progress) progress(pass + 1, options_.gatherPasses, mesh_.leafCount());
+      if (pass + 1 == options_.gatherPasses || !recheckLinks()) break;
+    }
+  }
+
+  bool splittable(ElementId e) const {
+    return mesh_.depth(e) < options_.maxDepth && mesh_.area(e) * 0.25 >= minArea_;
+  }
+
+  /// Some corner or the centroid of `other` strictly in front of e's plane.
+  bool inFront(ElementId e, ElementId other) const {
+    const Vec3 c = mesh_.centroid(e);
+    const Vec3& n = mesh_.normal(e);
+    if ((mesh_.centroid(other) - c).dot(n) > planeTolerance_) return true;
+    for (int k = 0; k < mesh_.cornerCount(other); ++k)
+      if ((mesh_.corner(other, k) - c).dot(n) > planeTolerance_) return true;
+    return false;
+  }
+  bool facing(ElementId receiver, ElementId source) const { return inFront(receiver, source) && inFront(source, receiver); }
+
+  /// Per-thread buffers of one evaluation.
+  struct Scratch {
+    std::vector<Segment> segments;
+    std::vector<std::uint8_t> visible;
+    std::vector<double> kernel;
+    std::vector<int> strata;  ///< source stratum of sample k
+  };
+
+  /// N stratified point pairs with one shadow ray each, keyed by the element pair only, so the
+  /// same pair always gets the same samples. The first coordinate is stratified on both sides
+  /// and the source strata are paired by a random permutation (Latin hypercube): every pair is
+  /// then uniform on the product of the two elements, so Ḡ is unbiased. A FIXED pairing (e.g.
+  /// stratum k with N−1−k) only visits N of the N² stratum blocks and biases Ḡ — by +50 % for
+  /// two squares sharing an edge, whose kernel peaks in one block.
+  void sampleKernel(ElementId receiver, ElementId source, Scratch& s) const {
+    const int n = options_.kernelSamples;
+    RandomStream rng(options_.seed ^ 0x67617468657221ull, 0, pairKey(receiver, source));
+    s.segments.resize(n);
+    s.visible.resize(n);
+    s.kernel.resize(n);
+    s.strata.resize(n);
+    for (int k = 0; k < n; ++k) s.strata[k] = k;
+    for (int k = n - 1; k > 0; --k)
+      std::swap(s.strata[k], s.strata[static_cast<int>(rng.nextBits() % static_cast<std::uint64_t>(k + 1))]);
+    const Vec3& nr = mesh_.normal(receiver);
+    const Vec3& ns = mesh_.normal(source);
+    for (int k = 0; k < n; ++k) {
+      const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
+      const Vec3 y = mesh_.samplePoint(source, (s.strata[k] + rng.uniform()) / n, rng.uniform());
+      s.segments[k] = {x, nr, y, ns};
+    }
+    visibility_.visible(s.segments, s.visible);
+    for (int k = 0; k < n; ++k) s.kernel[k] = s.visible[k] ? pointKernel(s.segments[k].from, nr, s.segments[k].to, ns) : 0.0;
+  }
+
+  Evaluation evaluate(const Candidate& c, Scratch& scratch) const {
+    OracleQuery q;
+    q.receiverArea = mesh_.area(c.receiver);
+    q.sourceArea = mesh_.area(c.source);
+    q.receiverReflectance = mesh_.material(c.receiver).reflectance.maxComponent();
+    q.sourceRadiosity = 1;  // every oracle is linear in B_j: the error per unit radiosity
+    const SplitLimits limits{splittable(c.receiver), splittable(c.source)};
+    const double sourceRadiosity = radiosity_[c.source].maxComponent();
+    Evaluation result;
+    auto formFactor = [&] {
+      double sum = 0;
+      for (const double g : scratch.kernel) sum += g;
+      // A form factor is at most 1. The kernel's 1/r² peak along a shared edge has infinite
+      // variance, so one sample landing next to the edge can make A_j·Ḡ ≫ 1 for a small
+      // element pair; clamping to the physical bound keeps the row sums (and Jacobi) sane.
+      return std::min(1.0, q.sourceArea * sum / static_cast<double>(scratch.kernel.size()));
+    };
+    if (!needsKernel_) {
+      // Power oracle: judged on the unoccluded disc estimate; samples only for the transport
+      // of a link it keeps (a refined link's samples would be wasted).
+      q.unoccludedFormFactor = discFormFactorEstimate(mesh_.centroid(c.receiver), mesh_.normal(c.receiver),
+                                                      mesh_.centroid(c.source), mesh_.normal(c.source), q.sourceArea);
+      result.errorPerRadiosity = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
+      result.decision = decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea,
+                                         q.sourceArea, limits);
+      if (result.decision != Refinement::Accept) return result;
+      sampleKernel(c.receiver, c.source, scratch);
+      result.sampled = true;
+      result.formFactor = formFactor();
+      return result;
+    }
+    sampleKernel(c.receiver, c.source, scratch);
+    result.sampled = true;
+    q.kernel = scratch.kernel;
+    result.errorPerRadiosity = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
+    result.decision = decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea,
+                                       q.sourceArea, limits);
+    result.formFactor = formFactor();
+    return result;
+  }
+
+  /// Hanrahan's Refine, breadth-first: evaluates every candidate (in parallel), keeps the
+  /// accepted ones as links, splits what the refined ones asked for and evaluates their child
+  /// links next round, until none is left.
+  void refineCandidates(std::vector<Candidate> candidates) {
+    std::vector<Evaluation> evaluations;
+    std::vector<Refined> refined;
+    while (!candidates.empty()) {
+      auto t0 = Clock::now();
+      evaluations.resize(candidates.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 16), [&](const auto& range) {
+        Scratch& scratch = scratch_.local();
+        for (std::size_t k = range.begin(); k != range.end(); ++k) evaluations[k] = evaluate(candidates[k], scratch);
+      });
+      stats_.secondsOracle += secondsSince(t0);
+      t0 = Clock::now();
+      refined.clear();
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        const Evaluation& ev = evaluations[k];
+        ++stats_.oracleEvaluations;
+        if (ev.sampled) stats_.oracleShadowRays += static_cast<std::uint64_t>(options_.kernelSamples);
+        if (ev.decision != Refinement::Accept) {
+          refined.push_back({candidates[k], ev.decision});
+        } else if (ev.formFactor > 0 || ev.errorPerRadiosity > 0) {
+          // A link with no transport and no error can never matter: dropped.
+          links_.push_back({candidates[k].receiver, candidates[k].source, ev.formFactor, ev.errorPerRadiosity});
+        }
+      }
+      candidates = expand(refined);
+      stats_.secondsRefine += secondsSince(t0);
+    }
+  }
+
+  /// Splits the elements the refined links asked for (serially, in id order; an element split
+  /// earlier keeps its children) and returns the child links, in the order of `refined`.
+  std::vector<Candidate> expand(const std::vector<Refined>& refined) {
+    std::vector<ElementId> toSplit;
+    for (const Refined& r : refined) {
+      const ElementId e = r.decision == Refinement::SplitReceiver ? r.link.receiver : r.link.source;
+      if (mesh_.isLeaf(e)) toSplit.push_back(e);
+    }
+    std::sort(toSplit.begin(), toSplit.end());
+    toSplit.erase(std::unique(toSplit.begin(), toSplit.end()), toSplit.end());
+    for (const ElementId e : toSplit) {
+      mesh_.split(e);
+      // Children start with their parent's B: the push-down of a uniform element.
+      for (int k = 0; k < 4; ++k) radiosity_.push_back(radiosity_[e]);
+      ++stats_.splits;
+    }
+    std::vector<Candidate> children;
+    children.reserve(4 * refined.size());
+    for (const Refined& r : refined) {
+      const bool receiverSide = r.decision == Refinement::SplitReceiver;
+      const ElementId first = mesh_.firstChild(receiverSide ? r.link.receiver : r.link.source);
+      for (ElementId k = 0; k < 4; ++k) {
+        const Candidate c = receiverSide ? Candidate{first + k, r.link.source} : Candidate{r.link.receiver, first + k};
+        if (facing(c.receiver, c.source)) children.push_back(c);
+      }
+    }
+    return children;
+  }
+
+  /// BF refinement: re-checks every link's stored error with the current B_j; refines those
+  /// above the threshold. Returns whether any link was refined.
+  bool recheckLinks() {
+    const auto t0 = Clock::now();
+    std::vector<Refined> refined;
+    std::size_t kept = 0;
+    for (const GatherLink& link : links_) {
+      const double error = link.errorPerRadiosity * radiosity_[link.source].maxComponent();
+      const Refinement decision = decideRefinement(error, stats_.threshold, mesh_.area(link.receiver), mesh_.area(link.source),
+                                                   {splittable(link.receiver), splittable(link.source)});
+      if (decision == Refinement::Accept)
+        links_[kept++] = link;
+      else
+        refined.push_back({{link.receiver, link.source}, decision});
+    }
+    links_.resize(kept);
+    std::vector<Candidate> children = expand(refined);
+    stats_.secondsRefine += secondsSince(t0);
+    if (refined.empty()) return false;
+    refineCandidates(std::move(children));
+    return true;
+  }
+
+  /// Jacobi gathering with push-pull until the leaves change by at most the tolerance.
+  void solve() {
+    const auto t0 = Clock::now();
+    std::sort(links_.begin(), links_.end(), [](const GatherLink& a, const GatherLink& b) {
+      return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
+    });
+    // Runs of links with one receiver: each run is summed by one task in link order, so the
+    // sums do not depend on the threads.
+    std::vector<std::size_t> runStart;
+    for (std::size_t k = 0; k < links_.size(); ++k)
+      if (k == 0 || links_[k].receiver != links_[k - 1].receiver) runStart.push_back(k);
+    runStart.push_back(links_.size());
+    const std::size_t runs = runStart.size() - 1;
+    const std::size_t n = mesh_.elementCount();
+    std::vector<Rgb> gathered(n), pushed(n);
+    for (int it = 0; it < options_.gatherMaxIterations; ++it) {
+      std::fill(gathered.begin(), gathered.end(), Rgb{});
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs, 64), [&](const auto& range) {
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          Rgb sum;
+          for (std::size_t k = runStart[r]; k < runStart[r + 1]; ++k) sum += radiosity_[links_[k].source] * links_[k].formFactor;
+          gathered[links_[runStart[r]].receiver] = sum;
+        }
+      });
+      // Push: parents have smaller ids than their children, so one pass in id order adds the
+      // gathered irradiance of every ancestor.
+      double maxChange = 0, maxRadiosity = 0;
+      for (ElementId e = 0; e < n; ++e) {
+        const ElementId p = mesh_.parent(e);
+        pushed[e] = gathered[e] + (p == kNoElement ? Rgb{} : pushed[p]);
+        if (!mesh_.isLeaf(e)) continue;
+        const Rgb b = mesh_.material(e).emission + mesh_.material(e).reflectance * pushed[e];
+        const Rgb delta = b - radiosity_[e];
+        maxChange = std::max({maxChange, std::abs(delta.r), std::abs(delta.g), std::abs(delta.b)});
+        maxRadiosity = std::max(maxRadiosity, b.maxComponent());
+        radiosity_[e] = b;
+      }
+      pull();
+      ++stats_.iterations;
+      stats_.unshotPowerLeft = maxChange * mesh_.scene().totalArea();
+      if (maxChange <= options_.gatherTolerance * maxRadiosity) break;
+    }
+    stats_.secondsRefine += secondsSince(t0);
+  }
+
+  /// Interior values become area-weighted averages of their children (reverse id order).
+  void pull() {
+    for (ElementId e = static_cast<ElementId>(mesh_.elementCount()); e-- > 0;) {
+      if (mesh_.isLeaf(e)) continue;
+      Rgb sum;
+      const ElementId c = mesh_.firstChild(e);
+      for (ElementId k = 0; k < 4; ++k) sum += radiosity_[c + k] * mesh_.area(c + k);
+      radiosity_[e] = sum * (1.0 / mesh_.area(e));
+    }
+  }
+
+  RadiosityMesh& mesh_;
+  const Visibility& visibility_;
+  const SolverOptions& options_;
+  tbb::task_arena arena_;
+  double minArea_ = 0;
+  double planeTolerance_ = 0;
+  bool needsKernel_ = false;
+  SolverStats stats_;
+  std::vector<Rgb> radiosity_;     ///< B per element (leaves authoritative, interiors pulled)
+  std::vector<GatherLink> links_;  ///< accepted links
+  tbb::enumerable_thread_specific<Scratch> scratch_;
+};
+
+}  // namespace
+
+Solution solveGathering(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
+                        const ProgressCallback& progress, std::vector<GatherLink>* links) {
+  validate(options);
+  if (mesh.patchCount() > kMaxGatheringPatches)
+    throw std::runtime_error("the gathering solver links every pair of input patches (P² links); this scene has " +
+                             std::to_string(mesh.patchCount()) + " patches, more than its limit of " +
+                             std::to_string(kMaxGatheringPatches) + ": use --solver hmc");
+  if (mesh.elementCount() != mesh.patchCount())
+    throw std::invalid_argument("solveGathering needs an unrefined mesh (one element per patch)");
+  Gatherer gatherer(mesh, visibility, options);
+  return gatherer.run(progress, links);
+}
+
+}  // namespace radmesh

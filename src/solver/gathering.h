@@ -1,0 +1,67 @@
+// Deterministic hierarchical radiosity (Hanrahan, Salzman, Aupperle 1991): links refined by
+// the same oracles as the Monte Carlo solver, Jacobi gathering over the links, push-pull.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/radiosity_mesh.h"
+#include "solver/hierarchical_mc.h"
+#include "visibility/visibility.h"
+
+namespace radmesh {
+
+/// One accepted link: the receiver gathers F · B_source (RGB) per unit area.
+struct GatherLink {
+  ElementId receiver = kNoElement;
+  ElementId source = kNoElement;
+  /// F_ij ≈ A_j · Ḡ: the mean of the N visibility-weighted kernel samples (the samples the
+  /// oracle saw) times the source area. Dimensionless.
+  double formFactor = 0;
+  /// The oracle's error for B_j = 1 (all three oracles are linear in B_j, eq. 1, 2, 15), so
+  /// a refinement pass re-checks the link against a new B_j without new shadow rays.
+  double errorPerRadiosity = 0;
+};
+
+/// Most input patches the initial all-pairs linking accepts: P² candidate pairs cost P²
+/// facing tests and about P²·N shadow rays, so 20 000 patches (4e8 pairs) is already hours.
+inline constexpr std::size_t kMaxGatheringPatches = 20000;
+
+/// Solves mesh's scene by hierarchical radiosity with gathering, refining mesh in place.
+///
+/// Links start between every pair of input patches that face each other (a corner or the
+/// centroid of each in front of the other's plane). A new link (i, j) draws N stratified point
+/// pairs from RandomStream(seed, pair) with one shadow ray each (Visibility::visible): the
+/// kernel samples G_k give the oracle's query and the form factor F_ij = A_j·Ḡ. The power
+/// oracle judges with the unoccluded disc estimate F̃ instead, and the samples are drawn only
+/// for links it accepts (they still carry the transport). When the oracle's error exceeds the
+/// threshold (ε·Φ_max; ε·E_max for the smooth oracle), the larger splittable element is split
+/// (same limits as solveHierarchicalMonteCarlo: min area relative to the scene area, max depth)
+/// and the link is replaced by four links to or from its children, recursively.
+/// Then Jacobi gathering: H_i = Σ_links F_ij B_j, pushed down (added along the path), leaf
+/// B = E + ρ·H, area-weighted pull; until max |ΔB| / max B over the leaves (max channel) is at
+/// most options.gatherTolerance, or options.gatherMaxIterations iterations. Refinement passes
+/// (every link re-checked with the current B_j, "BF refinement") and solves alternate, at most
+/// options.gatherPasses times, until a pass refines no link.
+///
+/// Options used: oracle, epsilon, kernelSamples, minArea, maxDepth, seed, threads and the
+/// gather* fields; rays, iterations, unshotFraction and averagingIterations are ignored.
+/// Stats: oracleEvaluations counts fresh link evaluations (a re-check of a stored link's error
+/// against a new B_j costs no ray and is not counted); oracleShadowRays all shadow rays cast
+/// for kernel samples (they also give the form factors: the transport costs no other ray);
+/// radiosityRays 0; iterations the Jacobi iterations of all passes; links the accepted links at
+/// the end; secondsOracle the kernel sampling (shadow rays); secondsRefine link bookkeeping,
+/// splits, gathering and push-pull; unshotPowerLeft the last iteration's max |ΔB| times the
+/// scene area (a bound on the power still changing). The progress callback is called after
+/// each pass: (pass, gatherPasses, leaves).
+///
+/// Deterministic: a pure function of the options (seed included) for any thread count. Link
+/// evaluations run in parallel in rounds over a fixed list, splits are applied serially in
+/// element-id order, and each receiver gathers its links in a fixed order.
+/// Throws std::invalid_argument for settings out of range, std::runtime_error for a scene of
+/// more than kMaxGatheringPatches patches. If links is not null it receives the final links,
+/// sorted by (receiver, source).
+Solution solveGathering(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
+                        const ProgressCallback& progress = {}, std::vector<GatherLink>* links = nullptr);
+
+}  // namespace radmesh

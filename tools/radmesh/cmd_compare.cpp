@@ -1,0 +1,519 @@
+// `radmesh compare`: the oracle comparison — every oracle × kernel samples × face budget × seed
+// solved at a matched face count (ε bisected), measured against one cached path-traced
+// reference; writes results.csv/results.json, draws the charts (tools/charts.py), prints a table.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/error.h"
+#include "eval/reference_cache.h"
+#include "io/atomic_file.h"
+#include "pipeline.h"
+#include "scene/obj_reader.h"
+#include "scene_lookup.h"
+#include "visibility/visibility.h"
+
+extern char** environ;
+
+namespace radmesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Settings of a comparison. The defaults are the full Cornell-box comparison at the paper's
+/// sizes, chosen so that it takes at most ~5 minutes on 2 cores (measured: see README
+/// "Results"); --quick replaces them by a test-suite-sized run.
+struct CompareArguments {
+  std::string scene;
+  std::string outputDir;
+  bool quick = false;
+  std::vector<std::string> oracles{"mi", "power", "smooth"};
+  std::vector<int> samples{4, 10};
+  std::vector<std::size_t> budgets{1050, 2000};
+  int seeds = 3;
+  std::vector<std::string> solvers{"hmc"};
+  std::uint64_t rays = 200000;
+  ReferenceOptions reference;  ///< probes/paths overridden below (defaults in addCompareCommand)
+  std::string referenceCache;
+  int threads = 0;
+  bool noCharts = false;
+  bool quiet = false;
+};
+
+/// The solvers this build knows. `gather` is added when the pipeline gains it.
+const std::vector<std::string>& knownSolvers() {
+  static const std::vector<std::string> names{"hmc"};
+  return names;
+}
+
+/// Selects the solver of a job by name (validated against knownSolvers() beforehand).
+void applySolver(RefineJob& /*job*/, const std::string& name) {
+  if (name != "hmc") throw std::invalid_argument("--solvers: unknown solver '" + name + "'");
+}
+
+/// What one run measured, flattened for the CSV (and kept whole for the JSON).
+struct RunRecord {
+  std::string solver, oracle;
+  std::optional<int> samples;  ///< empty for power (it takes no kernel samples)
+  std::size_t budget = 0;
+  std::uint64_t seed = 0;
+  nlohmann::json report;
+  double maxRssBytes = 0;
+  double wallSeconds = 0;
+};
+
+double maxRssBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024.0;  // Linux: kilobytes
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) {
+        std::string model = line.substr(colon + 1);
+        model.erase(0, model.find_first_not_of(" \t"));
+        return model;
+      }
+    }
+  return "unknown";
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+/// The CSV columns, in order; values come from row().
+const std::vector<std::string>& csvHeader() {
+  static const std::vector<std::string> header{
+      "scene", "solver", "oracle", "samples", "budget", "seed", "rays_setting", "eps", "faces", "within_tolerance", "trials",
+      "radiosity_rays", "oracle_rays", "oracle_evaluations", "total_rays", "seconds_trace", "seconds_oracle", "seconds_refine",
+      "seconds_solve", "seconds_search", "bytes_per_leaf", "mesh_bytes", "max_rss_bytes", "flat_rel_l2_luminance",
+      "flat_rel_l2_luminance_noise_corrected", "flat_rel_l2_r", "flat_rel_l2_g", "flat_rel_l2_b", "flat_p95_luminance",
+      "gouraud_rel_l2_luminance", "gouraud_rel_l2_luminance_noise_corrected", "gouraud_rel_l2_r", "gouraud_rel_l2_g",
+      "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise"};
+  return header;
+}
+
+std::string number(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+/// Faces within the search's tolerance: between 98 % of the budget and the budget.
+bool withinTolerance(std::size_t faces, std::size_t budget) {
+  return faces <= budget && static_cast<double>(faces) >= 0.98 * static_cast<double>(budget);
+}
+
+std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
+  const auto& rep = r.report;
+  const auto& c = rep["counts"];
+  const auto& s = rep["seconds"];
+  const auto& fb = rep["face_budget"];
+  const auto& e = rep["error"];
+  const auto faces = c["leaves"].get<std::size_t>();
+  const double radiosityRays = c["radiosity_rays"].get<double>(), oracleRays = c["oracle_shadow_rays"].get<double>();
+  const double bytesPerLeaf = c["bytes_per_leaf"].get<double>();
+  std::vector<std::string> v{sceneName,
+                             r.solver,
+                             r.oracle,
+                             r.samples ? std::to_string(*r.samples) : "n/a",
+                             std::to_string(r.budget),
+                             std::to_string(r.seed),
+                             number(rep["settings"]["rays"].get<double>()),
+                             number(rep["settings"]["eps"].get<double>()),
+                             std::to_string(faces),
+                             withinTolerance(faces, r.budget) ? "1" : "0",
+                             std::to_string(fb["trials"].size()),
+                             number(radiosityRays),
+                             number(oracleRays),
+                             number(c["oracle_evaluations"].get<double>()),
+                             number(radiosityRays + oracleRays),
+                             number(s["trace"].get<double>()),
+                             number(s["oracle"].get<double>()),
+                             number(s["refine"].get<double>()),
+                             number(s["solve"].get<double>()),
+                             number(fb["seconds"].get<double>()),
+                             number(bytesPerLeaf),
+                             number(bytesPerLeaf * static_cast<double>(faces)),
+                             number(r.maxRssBytes)};
+  for (const char* kind : {"flat", "gouraud"}) {
+    const auto& m = e[kind];
+    v.push_back(number(m["rel_l2_luminance"].get<double>()));
+    v.push_back(number(m["rel_l2_luminance_noise_corrected"].get<double>()));
+    for (int k = 0; k < 3; ++k) v.push_back(number(m["rel_l2_rgb"][k].get<double>()));
+    v.push_back(number(m["p95_luminance"].get<double>()));
+  }
+  v.push_back(number(e["reference_noise"].get<double>()));
+  return v;
+}
+
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+void writeCsv(const fs::path& path, const std::string& sceneName, const std::vector<RunRecord>& runs) {
+  AtomicFile file(path, false);
+  auto& out = file.stream();
+  auto line = [&](const std::vector<std::string>& fields) {
+    for (std::size_t k = 0; k < fields.size(); ++k) out << (k ? "," : "") << csvField(fields[k]);
+    out << '\n';
+  };
+  line(csvHeader());
+  for (const auto& r : runs) line(row(sceneName, r));
+  file.commit();
+}
+
+/// Runs a program (argv[0] is its path), stdout/stderr inherited or sent to /dev/null; returns
+/// its exit status, or -1 if it could not be started or was killed.
+int runProgram(const std::vector<std::string>& args, bool silent) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (silent) {
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  } else {
+    // The charts script's messages belong with the other progress on stderr.
+    posix_spawn_file_actions_adddup2(&actions, 2, 1);
+  }
+  pid_t pid = 0;
+  const int started = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path chartsScript() { return fs::path(RADMESH_TOOLS_DIR) / "charts.py"; }
+
+/// Parses "a,b,c" into items, refusing empty items.
+std::vector<std::string> splitList(const std::string& text, const std::string& option) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) throw std::invalid_argument(option + ": empty item in '" + text + "'");
+    items.push_back(item);
+  }
+  if (items.empty()) throw std::invalid_argument(option + ": give at least one value");
+  return items;
+}
+
+struct ListOptions {
+  std::string oracles, samples, budgets, solvers;
+};
+
+void parseLists(const ListOptions& lists, CompareArguments& args) {
+  if (!lists.oracles.empty()) {
+    args.oracles = splitList(lists.oracles, "--oracles");
+    for (const auto& o : args.oracles)
+      if (o != "mi" && o != "power" && o != "smooth")
+        throw std::invalid_argument("--oracles: unknown oracle '" + o + "' (allowed: mi, power, smooth)");
+  }
+  auto positive = [](const std::string& item, const std::string& option, long long most) {
+    std::size_t used = 0;
+    long long value = 0;
+    try {
+      value = std::stoll(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || value < 1 || value > most)
+      throw std::invalid_argument(option + ": '" + item + "' is not a whole number in [1, " + std::to_string(most) + "]");
+    return value;
+  };
+  if (!lists.samples.empty()) {
+    args.samples.clear();
+    for (const auto& s : splitList(lists.samples, "--samples")) args.samples.push_back(static_cast<int>(positive(s, "--samples", 1'000'000)));
+  }
+  if (!lists.budgets.empty()) {
+    args.budgets.clear();
+    for (const auto& b : splitList(lists.budgets, "--budgets"))
+      args.budgets.push_back(static_cast<std::size_t>(positive(b, "--budgets", 100'000'000)));
+  }
+  if (!lists.solvers.empty()) {
+    args.solvers = splitList(lists.solvers, "--solvers");
+    for (const auto& s : args.solvers) {
+      const auto& known = knownSolvers();
+      if (std::find(known.begin(), known.end(), s) == known.end()) {
+        std::string allowed;
+        for (const auto& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
+        throw std::invalid_argument("--solvers: unknown solver '" + s + "' (this build has: " + allowed + ")");
+      }
+    }
+  }
+  if (args.seeds < 1) throw std::invalid_argument("--seeds must be at least 1");
+}
+
+std::string runTag(const RunRecord& r) {
+  return r.solver + "-" + r.oracle + (r.samples ? "-s" + std::to_string(*r.samples) : std::string()) + "-b" +
+         std::to_string(r.budget) + "-seed" + std::to_string(r.seed);
+}
+
+int runCompare(CompareArguments args, const ListOptions& lists) {
+  const auto start = std::chrono::steady_clock::now();
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  parseLists(lists, args);
+  const fs::path dir(args.outputDir);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError(args.outputDir, 0, "-o must be a directory (it is created if missing), not a file");
+  fs::create_directories(dir / "meshes");
+
+  // The reference is computed (or loaded) once here, so its cost is reported once; every run
+  // then finds it in the cache.
+  const fs::path scenePath = resolveScene(args.scene);
+  const fs::path cache = args.referenceCache.empty() ? defaultCacheDirectory() : fs::path(args.referenceCache);
+  args.reference.threads = args.threads;
+  const auto tr = std::chrono::steady_clock::now();
+  Reference reference;
+  bool cached = false;
+  std::string sceneName;
+  {
+    const Scene scene = readObj(scenePath);
+    sceneName = scene.name;
+    const Visibility visibility(scene);
+    reference = cachedReference(scene, visibility, args.reference, cache, cached);
+  }
+  const double referenceLoadSeconds = since(tr);
+  if (!args.quiet)
+    std::fprintf(stderr, "radmesh: compare %s: reference %zu probes x %d paths %s (%.2f s to compute, %.2f s here)\n",
+                 scenePath.string().c_str(), reference.probes.size(), args.reference.pathsPerProbe,
+                 cached ? "from the cache" : "computed", reference.seconds, referenceLoadSeconds);
+
+  // Every run: same seeds across oracles and sample counts, so they see the same random numbers.
+  std::vector<RunRecord> plan;
+  for (const auto& solver : args.solvers)
+    for (std::size_t budget : args.budgets)
+      for (int k = 0; k < args.seeds; ++k)
+        for (const auto& oracle : args.oracles) {
+          if (oracle == "power") {
+            plan.push_back({solver, oracle, std::nullopt, budget, static_cast<std::uint64_t>(k + 1), {}, 0, 0});
+            continue;
+          }
+          for (int samples : args.samples)
+            plan.push_back({solver, oracle, samples, budget, static_cast<std::uint64_t>(k + 1), {}, 0, 0});
+        }
+
+  std::vector<RunRecord> runs;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    RunRecord r = plan[i];
+    RefineJob job;
+    job.scene = scenePath.string();
+    job.outputs = {(dir / "meshes" / (runTag(r) + ".ply")).string()};
+    job.oracle = r.oracle;
+    job.maxFaces = r.budget;
+    job.measureError = true;
+    job.reference = args.reference;
+    job.referenceCache = cache.string();
+    job.solver.rays = args.rays;
+    job.solver.seed = r.seed;
+    job.solver.threads = args.threads;
+    if (r.samples) job.solver.kernelSamples = *r.samples;
+    applySolver(job, r.solver);
+    const auto t0 = std::chrono::steady_clock::now();
+    r.report = runJob(job, {});
+    r.wallSeconds = since(t0);
+    r.maxRssBytes = maxRssBytes();
+    if (!args.quiet) {
+      const auto faces = r.report["counts"]["leaves"].get<std::size_t>();
+      std::fprintf(stderr, "radmesh: [%zu/%zu] %s %s samples %s budget %zu seed %llu: eps %.4g, %zu faces%s, gouraud %.4f, %.2f s\n",
+                   i + 1, plan.size(), r.solver.c_str(), r.oracle.c_str(), r.samples ? std::to_string(*r.samples).c_str() : "n/a",
+                   r.budget, static_cast<unsigned long long>(r.seed), r.report["settings"]["eps"].get<double>(), faces,
+                   withinTolerance(faces, r.budget) ? "" : " (not within 2 %)",
+                   r.report["error"]["gouraud"]["rel_l2_luminance"].get<double>(), r.wallSeconds);
+    }
+    runs.push_back(std::move(r));
+  }
+
+  // results.csv and results.json.
+  writeCsv(dir / "results.csv", sceneName, runs);
+  const double totalSeconds = since(start);
+  nlohmann::json json;
+  json["scene"] = scenePath.string();
+  json["scene_name"] = sceneName;
+  json["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpuModel()}};
+  json["settings"] = {{"quick", args.quick},     {"oracles", args.oracles}, {"samples", args.samples}, {"budgets", args.budgets},
+                      {"seeds", args.seeds},     {"solvers", args.solvers}, {"rays", args.rays},       {"threads", args.threads},
+                      {"tolerance", 0.02}};
+  json["reference"] = {{"probes", reference.probes.size()},
+                       {"paths_per_probe", args.reference.pathsPerProbe},
+                       {"seed", args.reference.seed},
+                       {"rays", reference.rays},
+                       {"seconds", reference.seconds},
+                       {"cached", cached},
+                       {"load_seconds", referenceLoadSeconds}};
+  nlohmann::json list = nlohmann::json::array();
+  bool allWithin = true, noiseBelow = true;
+  for (const auto& r : runs) {
+    const auto faces = r.report["counts"]["leaves"].get<std::size_t>();
+    const bool within = withinTolerance(faces, r.budget);
+    allWithin = allWithin && within;
+    const auto& e = r.report["error"];
+    noiseBelow = noiseBelow && e["reference_noise"].get<double>() < std::min(e["flat"]["rel_l2_luminance"].get<double>(),
+                                                                             e["gouraud"]["rel_l2_luminance"].get<double>());
+    list.push_back({{"solver", r.solver},
+                    {"oracle", r.oracle},
+                    {"samples", r.samples ? nlohmann::json(*r.samples) : nlohmann::json(nullptr)},
+                    {"budget", r.budget},
+                    {"seed", r.seed},
+                    {"eps", r.report["settings"]["eps"]},
+                    {"faces", faces},
+                    {"within_tolerance", within},
+                    {"mesh_bytes", r.report["counts"]["bytes_per_leaf"].get<double>() * static_cast<double>(faces)},
+                    {"max_rss_bytes", r.maxRssBytes},
+                    {"wall_seconds", r.wallSeconds},
+                    {"mesh", runTag(r) + ".ply"},
+                    {"report", r.report}});
+  }
+  json["runs"] = std::move(list);
+  json["all_within_tolerance"] = allWithin;
+  json["reference_noise_below_errors"] = noiseBelow;
+  json["seconds"] = totalSeconds;
+  {
+    AtomicFile file(dir / "results.json", false);
+    file.stream() << json.dump(2) << '\n';
+    file.commit();
+  }
+
+  // Charts, by the script, from the CSV.
+  const fs::path script = chartsScript();
+  std::string chartsNote;
+  const std::string python = "/usr/bin/python3";
+  const std::string manual = python + " " + script.string() + " " + (dir / "results.csv").string() + " " + dir.string();
+  if (args.noCharts) {
+    chartsNote = "charts skipped (--no-charts); draw them with: " + manual;
+  } else if (!fs::exists(python, ec) || runProgram({python, "-c", "import matplotlib"}, true) != 0) {
+    chartsNote = "no charts: /usr/bin/python3 with matplotlib is missing (apt-get install python3-matplotlib), then run: " + manual;
+  } else if (!fs::exists(script, ec)) {
+    chartsNote = "no charts: " + script.string() + " is missing";
+  } else if (runProgram({python, script.string(), (dir / "results.csv").string(), dir.string()}, args.quiet) != 0) {
+    throw std::runtime_error("the charts script failed: " + manual);
+  } else {
+    chartsNote = "charts: " + (dir / "*.png").string();
+  }
+
+  if (!args.quiet) {
+    // Summary: medians over seeds per (solver, oracle, samples, budget).
+    std::map<std::tuple<std::string, std::string, int, std::size_t>, std::vector<const RunRecord*>> groups;
+    for (const auto& r : runs) groups[{r.solver, r.oracle, r.samples.value_or(0), r.budget}].push_back(&r);
+    std::printf("%s: %zu runs in %.1f s (reference %s, %.2f s to compute)\n", sceneName.c_str(), runs.size(), totalSeconds,
+                cached ? "cached" : "computed", reference.seconds);
+    std::printf("%-7s %-7s %7s %7s %11s %7s %9s %8s\n", "solver", "oracle", "samples", "budget", "median eps", "faces", "gouraud",
+                "time s");
+    for (const auto& [key, members] : groups) {
+      std::vector<double> eps, faces, error, time;
+      for (const RunRecord* r : members) {
+        eps.push_back(r->report["settings"]["eps"].get<double>());
+        faces.push_back(r->report["counts"]["leaves"].get<double>());
+        error.push_back(r->report["error"]["gouraud"]["rel_l2_luminance"].get<double>());
+        time.push_back(r->report["seconds"]["solve"].get<double>());
+      }
+      const int samples = std::get<2>(key);
+      std::printf("%-7s %-7s %7s %7zu %11.4g %7.0f %9.4f %8.3f\n", std::get<0>(key).c_str(), std::get<1>(key).c_str(),
+                  samples ? std::to_string(samples).c_str() : "n/a", std::get<3>(key), median(eps), median(faces), median(error),
+                  median(time));
+    }
+    std::printf("  (medians over %d seed%s; gouraud: relative L2 of luminance against the reference; time: the final solve)\n",
+                args.seeds, args.seeds == 1 ? "" : "s");
+    if (!allWithin) std::printf("  note: some runs are not within 2 %% of their budget (within_tolerance = 0 in the CSV)\n");
+    if (!noiseBelow)
+      std::printf("  WARNING: the reference's noise is not below every error; rankings within that noise mean nothing\n");
+    std::printf("  wrote %s, %s\n  %s\n", (dir / "results.csv").string().c_str(), (dir / "results.json").string().c_str(),
+                chartsNote.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner addCompareCommand(CLI::App& app) {
+  auto args = std::make_shared<CompareArguments>();
+  auto lists = std::make_shared<ListOptions>();
+  auto probes = std::make_shared<std::optional<int>>();
+  auto paths = std::make_shared<std::optional<int>>();
+  auto rays = std::make_shared<std::optional<std::uint64_t>>();
+  auto seeds = std::make_shared<std::optional<int>>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare",
+      "Compare the refinement oracles at matched face counts: for every oracle x kernel samples x face\n"
+      "budget x seed, search eps for the budget, solve, and measure against a cached path-traced\n"
+      "reference. Writes DIR/results.csv, DIR/results.json, DIR/meshes/ and the charts DIR/*.png.");
+  cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
+  cmd->add_option("-o,--output", args->outputDir, "Output directory")->required();
+  cmd->add_flag("--quick", args->quick,
+                "Small run for tests: budgets 300, 1 seed, 20000 rays, reference 2000 probes x 64 paths\n"
+                "(explicit options still win)");
+  cmd->add_option("--oracles", lists->oracles, "Oracles, comma-separated (default mi,power,smooth)");
+  cmd->add_option("--samples", lists->samples, "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
+  cmd->add_option("--budgets", lists->budgets, "Face budgets, comma-separated (default 1050,2000)");
+  cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated (default hmc)");
+  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->check(CLI::Range(1, 10'000'000));
+  cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->check(CLI::Range(2, 1'000'000));
+  cmd->add_option("--reference-cache", args->referenceCache,
+                  "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
+  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
+  cmd->add_flag("--no-charts", args->noCharts, "Do not run tools/charts.py");
+  cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
+  return [args, lists, probes, paths, rays, seeds] {
+    CompareArguments a = *args;
+    ListOptions l = *lists;
+    a.reference.probes = 20000;
+    a.reference.pathsPerProbe = 512;
+    if (a.quick) {
+      if (l.budgets.empty()) l.budgets = "300";
+      a.seeds = 1;
+      a.rays = 20000;
+      a.reference.probes = 2000;
+      a.reference.pathsPerProbe = 64;
+    }
+    if (*seeds) a.seeds = **seeds;
+    if (*rays) a.rays = **rays;
+    if (*probes) a.reference.probes = **probes;
+    if (*paths) a.reference.pathsPerProbe = **paths;
+    return runCompare(std::move(a), l);
+  };
+}
+
+}  // namespace radmesh::cli
