@@ -70,7 +70,9 @@ TEST(Gathering, FurnaceIsTwoWithinTheFormFactorError) {
   // K is positive and (K B)_l ≤ S_l · B_max (sources are area averages of leaves), so
   //   1 + ρ S_l B_min ≤ B_l ≤ 1 + ρ S_l B_max,  B_max ≤ 1/(1 − ρ S_max),  B_min ≥ 1/(1 − ρ S_min),
   // up to the Jacobi stopping error: |ΔB| ≤ 1e-4 B_max at the end, and the contraction q = ρ S_max
-  // leaves at most 1e-4 B_max q/(1 − q) ≤ 1e-4 B_max (q ≤ 1/2 below) still to move.
+  // (infinity norm) leaves at most 1e-4 B_max q/(1 − q) still to move; the slack below is
+  // 1e-4 B_max (1 + q/(1 − q)) = 1e-4 B_max/(1 − q), twice that for rounding headroom.
+  // (A few tiny edge-pair leaves reach S_l ≈ 1.9: the heavy tail; their bounds stay exact.)
   SolverOptions o;
   o.oracle = MiOracle{};
   o.epsilon = 1e-4;
@@ -87,8 +89,11 @@ TEST(Gathering, FurnaceIsTwoWithinTheFormFactorError) {
     bMax = std::max(bMax, s->solution.radiosity[e].r);
     sumAB += s->mesh->area(e) * s->solution.radiosity[e].r;
   }
-  ASSERT_LT(0.5 * sMax, 0.5);  // q < 1: the bound below holds (and Jacobi converges)
-  const double slack = 2e-4 * bMax;
+  const double q = 0.5 * sMax;
+  ASSERT_LT(q, 1.0);  // the bounds below hold (and Jacobi converges)
+  const double slack = 2e-4 * bMax / (1 - q);
+  RecordProperty("row_sum_min", std::to_string(sMin));
+  RecordProperty("row_sum_max", std::to_string(sMax));
   EXPECT_LE(bMax, 1.0 / (1.0 - 0.5 * sMax) + slack);
   EXPECT_GE(bMin, 1.0 / (1.0 - 0.5 * sMin) - slack);
   for (ElementId e : s->mesh->leaves()) {

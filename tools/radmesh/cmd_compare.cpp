@@ -62,16 +62,14 @@ struct CompareArguments {
   bool quiet = false;
 };
 
-/// The solvers this build knows. `gather` is added when the pipeline gains it.
+/// The solvers the pipeline knows (RefineJob::solverName).
 const std::vector<std::string>& knownSolvers() {
-  static const std::vector<std::string> names{"hmc"};
+  static const std::vector<std::string> names{"hmc", "gather"};
   return names;
 }
 
 /// Selects the solver of a job by name (validated against knownSolvers() beforehand).
-void applySolver(RefineJob& /*job*/, const std::string& name) {
-  if (name != "hmc") throw std::invalid_argument("--solvers: unknown solver '" + name + "'");
-}
+void applySolver(RefineJob& job, const std::string& name) { job.solverName = name; }
 
 /// What one run measured, flattened for the CSV (and kept whole for the JSON).
 struct RunRecord {
@@ -487,7 +485,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_option("--samples", lists->samples, "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
   cmd->add_option("--budgets", lists->budgets, "Face budgets, comma-separated (default 1050,2000)");
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated (default hmc)");
+  cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated: hmc, gather (default hmc)");
   cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->check(CLI::PositiveNumber);
   cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->check(CLI::Range(1, 10'000'000));
   cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->check(CLI::Range(2, 1'000'000));

@@ -1,0 +1,4 @@
+# End-to-end test of `radmesh compare --quick` (runs the built executable).
+radmesh_add_test(compare SOURCES compare_test.cpp DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_compare PRIVATE RADMESH_EXE="$<TARGET_FILE:radmesh>")
+add_dependencies(test_compare radmesh)

@@ -1,0 +1,218 @@
+// End-to-end test of `radmesh compare --quick`: the results files, their consistency, the
+// face budgets, the errors against the reference, and the charts (when matplotlib is present).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out, err, command;
+};
+
+/// Runs radmesh with args, stdout and stderr captured into dir.
+RunResult run(const fs::path& dir, const std::vector<std::string>& args) {
+  RunResult r;
+  r.command = "env -u RADMESH_DATA_DIR " + quote(RADMESH_EXE);
+  for (const auto& a : args) r.command.append(" ").append(quote(a));
+  const std::string full =
+      r.command + " >" + quote((dir / "stdout").string()) + " 2>" + quote((dir / "stderr").string()) + " </dev/null";
+  const int status = std::system(full.c_str());
+  if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
+  r.out = readFile(dir / "stdout");
+  r.err = readFile(dir / "stderr");
+  return r;
+}
+
+std::string describe(const RunResult& r) {
+  return "command: " + r.command + "\nexit " + std::to_string(r.exitCode) + "\n--- stdout ---\n" + r.out + "\n--- stderr ---\n" + r.err;
+}
+
+/// A minimal CSV reader (no quoted fields: compare writes none for the built-in scenes), written
+/// independently of the command's writer.
+std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream s(line);
+    std::string field;
+    while (std::getline(s, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+/// A scratch directory per test, removed afterwards.
+class Scratch {
+ public:
+  Scratch() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() / ("radmesh-compare-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  ~Scratch() {
+    std::error_code ignored;
+    fs::remove_all(root_, ignored);
+  }
+  const fs::path& root() const { return root_; }
+
+ private:
+  fs::path root_;
+};
+
+bool matplotlibPresent() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0; }
+
+/// PNG signature and a non-empty IHDR (width, height > 0), read by hand.
+void expectValidPng(const fs::path& path) {
+  const std::string bytes = readFile(path);
+  ASSERT_GE(bytes.size(), 33u) << path;
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << path;
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR") << path;
+  auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  EXPECT_GT(be32(16), 100u) << path << " width";
+  EXPECT_GT(be32(20), 100u) << path << " height";
+}
+
+const std::vector<std::string> kHeader{
+    "scene", "solver", "oracle", "samples", "budget", "seed", "rays_setting", "eps", "faces", "within_tolerance", "trials",
+    "radiosity_rays", "oracle_rays", "oracle_evaluations", "total_rays", "seconds_trace", "seconds_oracle", "seconds_refine",
+    "seconds_solve", "seconds_search", "bytes_per_leaf", "mesh_bytes", "max_rss_bytes", "flat_rel_l2_luminance",
+    "flat_rel_l2_luminance_noise_corrected", "flat_rel_l2_r", "flat_rel_l2_g", "flat_rel_l2_b", "flat_p95_luminance",
+    "gouraud_rel_l2_luminance", "gouraud_rel_l2_luminance_noise_corrected", "gouraud_rel_l2_r", "gouraud_rel_l2_g",
+    "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise"};
+
+TEST(Compare, QuickRunWritesConsistentResults) {
+  Scratch scratch;
+  const fs::path out = scratch.root() / "out";
+  const RunResult r = run(scratch.root(), {"compare", "cornell-box", "-o", out.string(), "--quick", "--reference-cache",
+                                     (scratch.root() / "cache").string()});
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+
+  const auto csv = readCsv(out / "results.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv[0], kHeader);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < kHeader.size(); ++k) column[kHeader[k]] = k;
+
+  // --quick: oracles mi, power, smooth; samples 4, 10 (power once, "n/a"); budget 300; seed 1;
+  // solver hmc: 2 + 1 + 2 = 5 runs, each exactly once.
+  std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> expected{
+      {"hmc", "mi", "4", "300", "1"}, {"hmc", "mi", "10", "300", "1"}, {"hmc", "power", "n/a", "300", "1"},
+      {"hmc", "smooth", "4", "300", "1"}, {"hmc", "smooth", "10", "300", "1"}};
+  std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> seen;
+  int flagged = 0;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const auto& row = csv[i];
+    ASSERT_EQ(row.size(), kHeader.size()) << "row " << i;
+    auto at = [&](const char* name) { return row[column.at(name)]; };
+    auto num = [&](const char* name) { return std::stod(at(name)); };
+    EXPECT_TRUE(seen.insert({at("solver"), at("oracle"), at("samples"), at("budget"), at("seed")}).second) << "duplicate row " << i;
+    // The search never returns an infeasible mesh: faces ≤ budget always; within 2 % below it
+    // unless the search hit its noise floor, which the row must flag.
+    const double faces = num("faces"), budget = num("budget");
+    EXPECT_LE(faces, budget) << "row " << i;
+    const bool within = faces >= 0.98 * budget;
+    EXPECT_EQ(at("within_tolerance"), within ? "1" : "0") << "row " << i;
+    if (!within) {
+      ++flagged;
+      std::printf("note: %s samples %s got %g faces for budget %g (flagged)\n", at("oracle").c_str(), at("samples").c_str(), faces, budget);
+    }
+    EXPECT_GT(num("eps"), 0) << "row " << i;
+    EXPECT_GT(num("radiosity_rays"), 0);
+    EXPECT_DOUBLE_EQ(num("total_rays"), num("radiosity_rays") + num("oracle_rays"));
+    // The power oracle traces no shadow rays; mi and smooth trace samples per evaluation.
+    if (at("oracle") == "power") EXPECT_EQ(num("oracle_rays"), 0) << "row " << i;
+    else EXPECT_DOUBLE_EQ(num("oracle_rays"), num("oracle_evaluations") * std::stod(at("samples"))) << "row " << i;
+    EXPECT_NEAR(num("mesh_bytes"), num("bytes_per_leaf") * faces, 1e-6 * num("mesh_bytes"));
+    EXPECT_GT(num("max_rss_bytes"), num("mesh_bytes"));  // the process holds at least the mesh
+    const double noise = num("reference_noise");
+    for (const char* e : {"flat_rel_l2_luminance", "gouraud_rel_l2_luminance", "flat_rel_l2_r", "gouraud_rel_l2_b",
+                          "flat_p95_luminance", "gouraud_p95_luminance"}) {
+      EXPECT_TRUE(std::isfinite(num(e)) && num(e) > 0) << e << " = " << at(e) << " in row " << i;
+    }
+    // The reference's noise must be below the errors for a ranking to mean anything; if it is
+    // not, that is a finding about the quick settings (more reference paths are needed).
+    EXPECT_LT(noise, num("gouraud_rel_l2_luminance")) << "FINDING: reference noise not below the Gouraud error, row " << i;
+    EXPECT_LT(noise, num("flat_rel_l2_luminance")) << "FINDING: reference noise not below the flat error, row " << i;
+    EXPECT_GT(noise, 0);
+  }
+  EXPECT_EQ(seen, expected);
+  std::printf("%d of %zu runs flagged (not within 2 %% of the budget)\n", flagged, csv.size() - 1);
+
+  // results.json parses and agrees with the CSV.
+  const auto json = nlohmann::json::parse(readFile(out / "results.json"));
+  ASSERT_EQ(json["runs"].size(), csv.size() - 1);
+  for (std::size_t i = 0; i < json["runs"].size(); ++i) {
+    const auto& run = json["runs"][i];
+    EXPECT_EQ(std::to_string(run["faces"].get<long long>()), csv[i + 1][column["faces"]]);
+    EXPECT_EQ(run["report"]["counts"]["leaves"], run["faces"]);
+    EXPECT_TRUE(fs::exists(out / "meshes" / run["mesh"].get<std::string>()));
+  }
+  EXPECT_EQ(json["reference"]["paths_per_probe"], 64);
+  EXPECT_GE(json["reference"]["probes"].get<int>(), 2000);
+  EXPECT_GT(json["machine"]["nproc"].get<int>(), 0);
+  // The summary table has a line per (oracle, samples).
+  EXPECT_NE(r.out.find("median eps"), std::string::npos) << r.out;
+
+  if (matplotlibPresent()) {
+    for (const char* png : {"error_vs_time.png", "error_vs_faces.png", "error_vs_rays.png", "stability.png", "faces_vs_eps.png"})
+      expectValidPng(out / png);
+  } else {
+    std::printf("matplotlib missing: charts not checked\n");
+    EXPECT_NE(r.out.find("python3-matplotlib"), std::string::npos) << r.out;
+  }
+  // No temporaries left behind.
+  for (const auto& entry : fs::directory_iterator(out)) EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+}
+
+TEST(Compare, BadListsAreUsageErrors) {
+  Scratch scratch;
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--solvers", "nope"}}) {
+    std::vector<std::string> all{"compare", "cornell-box", "-o", (scratch.root() / "out").string()};
+    all.insert(all.end(), args.begin(), args.end());
+    const RunResult r = run(scratch.root(), all);
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find(args[0]), std::string::npos) << describe(r);
+    EXPECT_FALSE(fs::exists(scratch.root() / "out" / "results.csv"));
+  }
+}
+
+}  // namespace
