@@ -21,6 +21,7 @@ packages=(
   clang libclang-rt-14-dev
   libtinygltf-dev
   libpng-dev
+  python3-matplotlib  # `radmesh compare` draws its charts with tools/charts.py
 )
 
 missing=()

@@ -30,8 +30,12 @@ def load(path):
 
 def series_key(r):
     samples = "" if r["samples"] == "n/a" else f", {r['samples']} samples"
-    solver = "" if r["solver"] == "hmc" else f"{r['solver']} "
-    return f"{solver}{r['oracle']}{samples}"
+    return f"{r['solver']} {r['oracle']}{samples}"
+
+
+def series_order(r):
+    """Sort key: solver, oracle, then samples numerically (power's "n/a" first)."""
+    return (r["solver"], r["oracle"], 0 if r["samples"] == "n/a" else int(r["samples"]))
 
 
 def quartiles(values):
@@ -71,17 +75,28 @@ def main(argv):
     outdir = argv[2]
     os.makedirs(outdir, exist_ok=True)
     scene = rows[0]["scene"]
-    keys = sorted({series_key(r) for r in rows})
+    keys = [series_key(r) for r in sorted(rows, key=series_order)]
+    keys = list(dict.fromkeys(keys))  # unique, in order
+    # Colour and marker by (oracle, samples); filled for hmc, hollow (and hatched bars) for gather.
     markers = "osD^vP*Xh"
-    style = {k: markers[i % len(markers)] for i, k in enumerate(keys)}
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    kinds = list(dict.fromkeys((r["oracle"], r["samples"]) for r in sorted(rows, key=series_order)))
+    solver_of = {series_key(r): r["solver"] for r in rows}
+    kind_of = {series_key(r): (r["oracle"], r["samples"]) for r in rows}
+
+    def look(k):
+        i = kinds.index(kind_of[k])
+        colour = colours[i % len(colours)]
+        hollow = solver_of[k] != "hmc"
+        return dict(marker=markers[i % len(markers)], color=colour, markerfacecolor="none" if hollow else colour)
     noise = sorted(r["reference_noise"] for r in rows)[len(rows) // 2]
 
     def scatter(xkey, xlabel, name, logx):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for k in keys:
             pts = [r for r in rows if series_key(r) == k]
-            ax.plot([r[xkey] for r in pts], [r["gouraud_rel_l2_luminance"] for r in pts], style[k], label=k,
-                    alpha=0.8, linestyle="none")
+            ax.plot([r[xkey] for r in pts], [r["gouraud_rel_l2_luminance"] for r in pts], label=k,
+                    alpha=0.8, linestyle="none", **look(k))
         ax.axhline(noise, color="grey", linestyle=":", linewidth=1, label="reference noise")
         if logx:
             ax.set_xscale("log")
@@ -90,7 +105,7 @@ def main(argv):
         ax.set_ylabel("Gouraud rel. L2 error of luminance")
         ax.set_title(f"{scene}: error against {xlabel.split(' (')[0]}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
         save(fig, outdir, name)
         plt.close(fig)
 
@@ -113,21 +128,22 @@ def main(argv):
             med.append(q2)
             lo.append(q2 - q1)
             hi.append(q3 - q2)
-        ax.bar(xs, med, width * 0.9, yerr=[lo, hi], capsize=3, label=k)
+        ax.bar(xs, med, width * 0.9, yerr=[lo, hi], capsize=3, label=k, color=look(k)["color"],
+               hatch="//" if solver_of[k] != "hmc" else None, edgecolor="white" if solver_of[k] != "hmc" else None)
     ax.set_xticks(range(len(budgets)))
     ax.set_xticklabels([f"{int(b)} faces" for b in budgets])
     ax.set_ylabel("Gouraud rel. L2 error (median, IQR over seeds)")
     ax.set_title(f"{scene}: stability at matched faces ({len({r['seed'] for r in rows})} seeds)")
     ax.axhline(noise, color="grey", linestyle=":", linewidth=1, label="reference noise")
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
     save(fig, outdir, "stability.png")
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for k in keys:
         pts = [r for r in rows if series_key(r) == k]
-        ax.plot([r["eps"] for r in pts], [r["faces"] for r in pts], style[k], label=k, alpha=0.8, linestyle="none")
+        ax.plot([r["eps"] for r in pts], [r["faces"] for r in pts], label=k, alpha=0.8, linestyle="none", **look(k))
     for b in budgets:
         ax.axhline(b, color="grey", linestyle=":", linewidth=1)
     ax.set_xscale("log")
@@ -136,7 +152,7 @@ def main(argv):
     ax.set_ylabel("faces (leaves)")
     ax.set_title(f"{scene}: faces against eps (dotted: budgets)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
     save(fig, outdir, "faces_vs_eps.png")
     plt.close(fig)
     return 0

@@ -295,20 +295,36 @@ class Solver {
     return q;
   }
 
+  /// Per-thread buffers of an oracle evaluation (no allocation once warmed up).
+  struct Scratch {
+    std::vector<Segment> segments;
+    std::vector<std::uint8_t> visible;
+    std::vector<double> kernel;
+    std::vector<int> sourceStratum;
+  };
+
   /// Oracle evaluation with N kernel samples: stratified point pairs, one shadow ray each.
-  Refinement decideWithSamples(ElementId receiver, ElementId source, std::vector<Segment>& segments,
-                               std::vector<std::uint8_t>& visible, std::vector<double>& kernel) const {
+  Refinement decideWithSamples(ElementId receiver, ElementId source, Scratch& scratch) const {
     const int n = options_.kernelSamples;
     RandomStream rng(options_.seed ^ 0x6F7261636C65ull, iterationSalt_, pairKey(receiver, source));
+    std::vector<Segment>& segments = scratch.segments;
+    std::vector<std::uint8_t>& visible = scratch.visible;
+    std::vector<double>& kernel = scratch.kernel;
+    std::vector<int>& order = scratch.sourceStratum;
     segments.resize(n);
     visible.resize(n);
     kernel.resize(n);
+    order.resize(n);
+    // Latin hypercube pairing: receiver stratum k meets source stratum order[k], a random
+    // permutation, so each pair (x_k, y_k) is uniform over the two elements and Ḡ is unbiased.
+    // (A fixed pairing, e.g. k with N−1−k, samples only N of the N² stratum pairs: biased.)
+    for (int k = 0; k < n; ++k) order[k] = k;
+    for (int k = n - 1; k > 0; --k) std::swap(order[k], order[static_cast<int>(rng.uniform() * (k + 1))]);
     const Vec3& nr = mesh_.normal(receiver);
     const Vec3& ns = mesh_.normal(source);
     for (int k = 0; k < n; ++k) {
-      // Stratify the first coordinate on both sides; pair the strata in reverse order.
       const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
-      const Vec3 y = mesh_.samplePoint(source, (n - 1 - k + rng.uniform()) / n, rng.uniform());
+      const Vec3 y = mesh_.samplePoint(source, (order[k] + rng.uniform()) / n, rng.uniform());
       segments[k] = {x, nr, y, ns};
     }
     visibility_.visible(segments, visible);
@@ -417,8 +433,7 @@ class Solver {
       auto evaluate = [&](const tbb::blocked_range<std::size_t>& range) {
         Scratch& scratch = scratch_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k)
-          decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32), static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu),
-                                            scratch.segments, scratch.visible, scratch.kernel);
+          decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32), static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu), scratch);
       };
       // Many rounds ask for only a few pairs; waking the other workers for those costs more
       // than it saves (measured: the oracle phase ran slower on 2 threads than on 1).
@@ -447,12 +462,6 @@ class Solver {
     }
   }
 
-  /// Per-thread buffers of an oracle evaluation (no allocation once warmed up).
-  struct Scratch {
-    std::vector<Segment> segments;
-    std::vector<std::uint8_t> visible;
-    std::vector<double> kernel;
-  };
 
   RadiosityMesh& mesh_;
   const Visibility& visibility_;

@@ -353,7 +353,7 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 const std::vector<std::string> kRefineOptions = {"-o",         "--output",      "--oracle",  "--eps",     "--samples",
                                                  "--rays",     "--iterations",  "--average", "--min-area", "--max-depth",
                                                  "--seed",     "--threads",     "--exposure", "--triangulate", "--report",
-                                                 "-q",         "--quiet",       "SCENE"};
+                                                 "-q",         "--quiet",       "--solver",  "SCENE"};
 
 TEST(Help, TopLevelHelpExitsZeroAndNamesTheSubcommandAndExitCodes) {
   Scratch s;
@@ -421,6 +421,7 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"MissingOutput", {"refine", "cornell-box"}, "--output"},
         UsageCase{"MissingScene", {"refine", "-o", "out/a.ply"}, "SCENE"},
         UsageCase{"UnknownOracle", refineWith({"--oracle", "foo"}), "--oracle"},
+        UsageCase{"UnknownSolver", refineWith({"--solver", "foo"}), "--solver"},
         UsageCase{"EpsNotANumber", refineWith({"--eps", "abc"}), "--eps"},
         UsageCase{"EpsZero", refineWith({"--eps", "0"}), "--eps"},
         UsageCase{"EpsNaN", refineWith({"--eps", "nan"}), "--eps"},
@@ -498,6 +499,25 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
   EXPECT_TRUE(contains(r.err, "iteration 1")) << describe(r);
   EXPECT_FALSE(contains(r.err, "wrote")) << describe(r);
   EXPECT_TRUE(isPrintable(r.err)) << "no terminal control codes when stderr is a file\n" << describe(r);
+}
+
+TEST(Refine, GatherSolverRefinesDeterministicallyAndReportsLinks) {
+  // The deterministic solver: same mesh for 1 and 2 threads (byte-identical PLY), the report
+  // names the solver, counts links and no radiosity rays.
+  Scratch s;
+  const RunResult a = run(s, {"refine", "cornell-box", "--solver", "gather", "--max-depth", "5", "--threads", "1", "-o",
+                              "out/a.ply", "--report", "out/a.json"});
+  ASSERT_EQ(a.exitCode, 0) << describe(a);
+  const RunResult b =
+      run(s, {"refine", "cornell-box", "--solver", "gather", "--max-depth", "5", "--threads", "2", "-o", "out/b.ply"});
+  ASSERT_EQ(b.exitCode, 0) << describe(b);
+  EXPECT_EQ(readFile(s.out() / "a.ply"), readFile(s.out() / "b.ply"));
+  const nlohmann::json report = readJson(s.out() / "a.json");
+  EXPECT_EQ(report.at("settings").at("solver"), "gather");
+  EXPECT_EQ(report.at("counts").at("radiosity_rays").get<unsigned long long>(), 0u);
+  EXPECT_GT(report.at("counts").at("links").get<unsigned long long>(), 0u);
+  EXPECT_GT(report.at("counts").at("leaves").get<std::size_t>(), 24u);
+  EXPECT_TRUE(contains(a.err, "solver gather")) << describe(a);
 }
 
 TEST(Refine, QuietPrintsNothing) {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -132,10 +133,15 @@ TEST(Compare, QuickRunWritesConsistentResults) {
   for (std::size_t k = 0; k < kHeader.size(); ++k) column[kHeader[k]] = k;
 
   // --quick: oracles mi, power, smooth; samples 4, 10 (power once, "n/a"); budget 300; seed 1;
-  // solver hmc: 2 + 1 + 2 = 5 runs, each exactly once.
-  std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> expected{
-      {"hmc", "mi", "4", "300", "1"}, {"hmc", "mi", "10", "300", "1"}, {"hmc", "power", "n/a", "300", "1"},
-      {"hmc", "smooth", "4", "300", "1"}, {"hmc", "smooth", "10", "300", "1"}};
+  // solvers hmc and gather: hmc 2 + 1 + 2, gather 2 + 2 + 2 (its links take form factors from
+  // kernel samples, so power has samples there) = 11 runs, each exactly once.
+  std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> expected;
+  for (const char* solver : {"hmc", "gather"})
+    for (const auto& [oracle, samples] : std::vector<std::pair<std::string, std::string>>{
+             {"mi", "4"}, {"mi", "10"}, {"power", "4"}, {"power", "10"}, {"smooth", "4"}, {"smooth", "10"}})
+      if (!(std::string(solver) == "hmc" && oracle == "power"))
+        expected.insert({solver, oracle, samples, "300", "1"});
+  expected.insert({"hmc", "power", "n/a", "300", "1"});
   std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> seen;
   int flagged = 0;
   for (std::size_t i = 1; i < csv.size(); ++i) {
@@ -155,11 +161,17 @@ TEST(Compare, QuickRunWritesConsistentResults) {
       std::printf("note: %s samples %s got %g faces for budget %g (flagged)\n", at("oracle").c_str(), at("samples").c_str(), faces, budget);
     }
     EXPECT_GT(num("eps"), 0) << "row " << i;
-    EXPECT_GT(num("radiosity_rays"), 0);
     EXPECT_DOUBLE_EQ(num("total_rays"), num("radiosity_rays") + num("oracle_rays"));
-    // The power oracle traces no shadow rays; mi and smooth trace samples per evaluation.
-    if (at("oracle") == "power") EXPECT_EQ(num("oracle_rays"), 0) << "row " << i;
-    else EXPECT_DOUBLE_EQ(num("oracle_rays"), num("oracle_evaluations") * std::stod(at("samples"))) << "row " << i;
+    if (at("solver") == "hmc") {
+      EXPECT_GT(num("radiosity_rays"), 0) << "row " << i;
+      // hmc's power oracle traces no shadow rays; mi and smooth trace samples per evaluation.
+      if (at("oracle") == "power") EXPECT_EQ(num("oracle_rays"), 0) << "row " << i;
+      else EXPECT_DOUBLE_EQ(num("oracle_rays"), num("oracle_evaluations") * std::stod(at("samples"))) << "row " << i;
+    } else {
+      // gather shoots no radiosity rays: all its rays are kernel samples (they give the form factors).
+      EXPECT_EQ(num("radiosity_rays"), 0) << "row " << i;
+      EXPECT_GT(num("oracle_rays"), 0) << "row " << i;
+    }
     EXPECT_NEAR(num("mesh_bytes"), num("bytes_per_leaf") * faces, 1e-6 * num("mesh_bytes"));
     EXPECT_GT(num("max_rss_bytes"), num("mesh_bytes"));  // the process holds at least the mesh
     const double noise = num("reference_noise");

@@ -32,12 +32,6 @@ std::unique_ptr<Solved> solve(const std::string& name, const SolverOptions& opti
   return s;
 }
 
-bool isAncestorOrSelf(const RadiosityMesh& mesh, ElementId a, ElementId e) {
-  for (; e != kNoElement; e = mesh.parent(e))
-    if (e == a) return true;
-  return false;
-}
-
 /// Per leaf: the sum of F over the links whose receiver is the leaf or an ancestor (what the
 /// leaf gathers from a uniform B = 1), and the weight c_l = Σ A_r F_rs / A_s over the links whose
 /// source s is the leaf or an ancestor (the fraction of the leaf's power others gather).
@@ -206,7 +200,9 @@ TEST(Gathering, RefinementRespectsMinAreaAndMaxDepth) {
     EXPECT_LE(mesh.depth(e), o.maxDepth);
     deepest = std::max(deepest, mesh.depth(e));
     // A split element's children are at least the minimum area (relative to the scene's).
-    if (!mesh.isLeaf(e)) EXPECT_GE(mesh.area(e) * 0.25, minArea) << "element " << e;
+    if (!mesh.isLeaf(e)) {
+      EXPECT_GE(mesh.area(e) * 0.25, minArea) << "element " << e;
+    }
   }
   EXPECT_GT(mesh.leafCount(), mesh.patchCount());
   EXPECT_EQ(deepest, o.maxDepth);  // the limit was reached somewhere, so it was what stopped it

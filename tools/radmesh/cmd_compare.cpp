@@ -53,7 +53,9 @@ struct CompareArguments {
   std::vector<int> samples{4, 10};
   std::vector<std::size_t> budgets{1050, 2000};
   int seeds = 3;
-  std::vector<std::string> solvers{"hmc"};
+  /// Both solvers: gather's solution has no Monte Carlo noise, so its errors show the meshes'
+  /// discretisation error alone; hmc's include the radiosity noise at `rays`.
+  std::vector<std::string> solvers{"hmc", "gather"};
   std::uint64_t rays = 200000;
   ReferenceOptions reference;  ///< probes/paths overridden below (defaults in addCompareCommand)
   std::string referenceCache;
@@ -324,7 +326,9 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     for (std::size_t budget : args.budgets)
       for (int k = 0; k < args.seeds; ++k)
         for (const auto& oracle : args.oracles) {
-          if (oracle == "power") {
+          // hmc's power oracle uses no kernel samples: once. gather's links take their form
+          // factors from kernel samples whatever the oracle, so power runs per sample count there.
+          if (oracle == "power" && solver == "hmc") {
             plan.push_back({solver, oracle, std::nullopt, budget, static_cast<std::uint64_t>(k + 1), {}, 0, 0});
             continue;
           }
@@ -485,7 +489,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_option("--samples", lists->samples, "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
   cmd->add_option("--budgets", lists->budgets, "Face budgets, comma-separated (default 1050,2000)");
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated: hmc, gather (default hmc)");
+  cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated: hmc, gather (default hmc,gather)");
   cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->check(CLI::PositiveNumber);
   cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->check(CLI::Range(1, 10'000'000));
   cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->check(CLI::Range(2, 1'000'000));

@@ -46,8 +46,11 @@ int runRefine(const RefineArguments& args) {
   std::printf("  time: read %.3f s, build %.3f s, solve %.3f s (trace %.3f, oracle %.3f, refine %.3f), write %.3f s\n",
               t["read"].get<double>(), t["build"].get<double>(), solve, t["trace"].get<double>(), t["oracle"].get<double>(),
               t["refine"].get<double>(), t["write"].get<double>());
-  std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
-              solve > 0 ? c["radiosity_rays"].get<double>() / solve * 1e-6 : 0.0, c["bytes_per_leaf"].get<double>());
+  if (c.value("links", 0ull) > 0)  // gathering: no radiosity rays, links instead
+    std::printf("  %llu links; %.0f bytes per leaf\n", c["links"].get<unsigned long long>(), c["bytes_per_leaf"].get<double>());
+  else
+    std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
+                solve > 0 ? c["radiosity_rays"].get<double>() / solve * 1e-6 : 0.0, c["bytes_per_leaf"].get<double>());
   if (report.contains("face_budget")) {
     const auto& b = report["face_budget"];
     std::printf("  face budget %llu: eps %.6g gives %llu faces (%zu trial solves, %.3f s)\n", b["target"].get<unsigned long long>(),
