@@ -60,6 +60,8 @@ void validate(const SolverOptions& o) {
   if (o.maxDepth < 0 || o.maxDepth > 24)
     fail("--max-depth must be between 0 and 24 (got " + std::to_string(o.maxDepth) + ")");
   if (o.threads < 0 || o.threads > 1024) fail("--threads must be between 0 (all cores) and 1024");
+  // Element ids are 32-bit; the children of a split are 4 consecutive ids.
+  if (o.maxElements < 1 || o.maxElements > 0xFFFFFFF0ull) fail("the element budget must be between 1 and 4294967280");
   if (!(o.unshotFraction > 0 && o.unshotFraction < 1)) fail("unshot fraction must be in (0, 1)");
   if (!(o.gatherTolerance > 0 && o.gatherTolerance < 1)) fail("gather tolerance must be in (0, 1)");
   if (o.gatherMaxIterations < 1 || o.gatherMaxIterations > 100000) fail("gather iterations must be between 1 and 100000");
@@ -131,6 +133,7 @@ class Solver {
     arena_.execute([&] { runIterations(progress); });
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
+    stats_.elementBudgetReached = budgetReached_;
     // Memory per leaf: the mesh's own arrays plus the solver's per-element radiosity arrays
     // (B, shooting, received), counted over all elements (interior ones included).
     stats_.bytesPerLeaf = mesh_.bytesPerLeaf() + static_cast<double>(3 * sizeof(Rgb) * mesh_.elementCount()) /
@@ -272,7 +275,7 @@ class Solver {
   }
 
   bool splittable(ElementId e) const {
-    return mesh_.depth(e) < options_.maxDepth && mesh_.area(e) * 0.25 >= minArea_;
+    return !budgetReached_ && mesh_.depth(e) < options_.maxDepth && mesh_.area(e) * 0.25 >= minArea_;
   }
 
   /// Error of the interaction, for oracles that need no kernel samples (inline, cheap).
@@ -383,6 +386,11 @@ class Solver {
       ElementId& side = decision == Refinement::SplitReceiver ? ray.receiver : ray.source;
       const Vec3& point = decision == Refinement::SplitReceiver ? ray.hit : ray.origin;
       if (mesh_.isLeaf(side)) {
+        // Over the element budget a cached split decision is accepted as it is (no split).
+        if (budgetReached_) {
+          ray.state = RayState::Accepted;
+          return;
+        }
         ray.state = RayState::NeedsSplit;
         ray.splitRequest = side;
         return;
@@ -449,6 +457,11 @@ class Solver {
       std::sort(splits_.begin(), splits_.end());
       for (const ElementId e : splits_) {
         splitRequested_[e] = 0;
+        // Serial and in id order, so where the budget stops refinement is thread-independent.
+        if (mesh_.elementCount() + 4 > options_.maxElements) {
+          budgetReached_ = true;
+          continue;
+        }
         mesh_.split(e);
         for (int k = 0; k < 4; ++k) {
           // Children start with their parent's values: the push-down of a uniform element.
@@ -469,6 +482,7 @@ class Solver {
   tbb::task_arena arena_;
   double minArea_ = 0;
   bool needsKernel_ = false;
+  bool budgetReached_ = false;  ///< SolverOptions::maxElements reached: no more splits
   std::uint64_t iterationSalt_ = 0;
   SolverStats stats_;
   std::vector<Rgb> radiosity_;  ///< B per element (leaves authoritative, interiors pulled)

@@ -41,6 +41,11 @@ struct SolverOptions {
   /// Worker threads (0: all cores; more than the cores are bounded to the cores).
   /// Results do not depend on it.
   int threads = 0;
+  /// Element budget (all quadtree levels, input patches included) that bounds memory whatever
+  /// ε, min-area, max-depth and rays say: once a split would exceed it, refinement stops (the
+  /// solve goes on with the mesh it has) and SolverStats::elementBudgetReached is set. At the
+  /// Cornell box's ~330 bytes per leaf, 20 million elements are at most ~7 GB.
+  std::size_t maxElements = 20'000'000;
   /// Gathering solver only (solver/gathering.h): Jacobi stops when max |ΔB| / max B over the
   /// leaves (max channel) is at most this, or after gatherMaxIterations iterations per pass;
   /// at most gatherPasses refinement + solve passes (fewer once a pass refines no link).
@@ -66,6 +71,7 @@ struct SolverStats {
   double secondsTotal = 0;
   double emittedPower = 0;    ///< Σ A·E (max channel)
   double unshotPowerLeft = 0; ///< unshot power left at the end of the incremental phase
+  bool elementBudgetReached = false;  ///< refinement stopped at SolverOptions::maxElements
   std::uint64_t links = 0;    ///< gathering solver: accepted links at the end (0 for Monte Carlo)
 };
 
@@ -86,7 +92,7 @@ Solution solveHierarchicalMonteCarlo(RadiosityMesh& mesh, const Visibility& visi
 
 /// Default ε of each oracle: their errors differ in scale (the MI bracket is smaller than
 /// the power oracle's form factor, the classic error is a radiosity), so one ε would give very
-/// different meshes. These give the Cornell box 800–1000 leaves with the default rays:
+/// different meshes. These give the Cornell box 750–900 leaves with the default rays:
 /// power 5e-4 (RenderPark's default), mi 1e-4, smooth 1e-3.
 double defaultEpsilon(const Oracle& oracle);
 

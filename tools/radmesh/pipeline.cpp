@@ -273,6 +273,9 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
   const RadiosityMesh& mesh = *solved.mesh;
   const Solution& solution = solved.solution;
   const SolverStats& s = solution.stats;
+  if (s.elementBudgetReached)
+    log("warning: refinement stopped at the element budget of " + std::to_string(options.maxElements) +
+        " elements (memory bound); the mesh is coarser than eps asks for");
 
   t0 = std::chrono::steady_clock::now();
   const ExportMesh polygons = mesh.toExportMesh();
@@ -332,6 +335,7 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
         {"oracle_shadow_rays", s.oracleShadowRays}, {"splits", s.splits}, {"leaves", s.leaves}, {"iterations", s.iterations},
         {"links", s.links}, {"faces_written", job.triangulate ? triangles.faceCount() : polygons.faceCount()}, {"bytes_per_leaf", s.bytesPerLeaf}}},
       {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
+      {"element_budget", {{"max_elements", options.maxElements}, {"reached", s.elementBudgetReached}}},
       {"seconds",
        {{"read", secondsRead}, {"build", secondsBuild}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},
         {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", secondsWrite}, {"total", seconds(start)}}},
