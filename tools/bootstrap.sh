@@ -59,7 +59,7 @@ case "$mode" in
       ctest --preset asan -j2
     # libFuzzer targets (clang, build/fuzz), each for a bounded time from its seed corpus.
     cmake --preset fuzz >/dev/null
-    cmake --build --preset fuzz
+    cmake --build --preset fuzz --target fuzzers
     ./test/fuzz/run_fuzzers.sh build/fuzz 60
     ;;
   *)

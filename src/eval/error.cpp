@@ -4,7 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/random.h"
 
 namespace radmesh {
 
@@ -99,8 +105,81 @@ Rgb gouraudRadiosity(const RadiosityMesh& mesh, std::span<const Rgb> vertexRadio
   return result;
 }
 
-MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference) {
+namespace {
+
+/// Distance from p to segment [a, b].
+double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+/// Distance from p to the convex planar polygon of patch q.
+double pointPatchDistance(const Scene& scene, const Patch& q, const Vec3& p) {
+  bool inside = true;
+  double edge = 1e300;
+  for (int k = 0; k < q.cornerCount; ++k) {
+    const Vec3& a = scene.corner(q, k);
+    const Vec3& b = scene.corner(q, (k + 1) % q.cornerCount);
+    if ((b - a).cross(p - a).dot(q.normal) < 0) inside = false;
+    edge = std::min(edge, pointSegmentDistance(p, a, b));
+  }
+  return inside ? std::abs(q.normal.dot(p - scene.corner(q, 0))) : edge;
+}
+
+Vec3 patchCentroid(const Scene& scene, const Patch& q) {
+  Vec3 c = Vec3::Zero();
+  for (int k = 0; k < q.cornerCount; ++k) c += scene.corner(q, k);
+  return c / q.cornerCount;
+}
+
+/// Patch edges along which another, non-coplanar patch meets this one concavely: the edge
+/// lies (within d) on the other patch, this patch rises into the other's lit side and the
+/// other reaches into this one's lit side.
+std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
+  // Patches meeting at less than ~10° are one surface (e.g. the Cornell red wall, non-planar
+  // by 3 mm, written as two triangles), not a crease.
+  const double coplanarCosine = std::cos(10.0 * 3.14159265358979323846 / 180.0);
+  std::vector<std::pair<Vec3, Vec3>> out;
+  for (std::size_t ia = 0; ia < scene.patches.size(); ++ia) {
+    const Patch& a = scene.patches[ia];
+    const Vec3 ca = patchCentroid(scene, a);
+    for (int k = 0; k < a.cornerCount; ++k) {
+      const Vec3& e0 = scene.corner(a, k);
+      const Vec3& e1 = scene.corner(a, (k + 1) % a.cornerCount);
+      const Vec3 mid = 0.5 * (e0 + e1);
+      const Vec3 along = (e1 - e0).normalized();
+      Vec3 inward = ca - mid;
+      inward -= inward.dot(along) * along;
+      if (!(inward.norm() > 0)) continue;
+      inward.normalize();
+      for (std::size_t ib = 0; ib < scene.patches.size(); ++ib) {
+        if (ib == ia) continue;
+        const Patch& b = scene.patches[ib];
+        if (std::abs(a.normal.dot(b.normal)) > coplanarCosine) continue;
+        if (b.normal.dot(inward) <= 0.1) continue;  // a does not rise into b's lit side
+        double reach = -1e300;
+        for (int j = 0; j < b.cornerCount; ++j) reach = std::max(reach, a.normal.dot(scene.corner(b, j) - mid));
+        if (reach <= 1e-3 * d) continue;  // b is not on a's lit side
+        if (pointPatchDistance(scene, b, e0) > d || pointPatchDistance(scene, b, e1) > d ||
+            pointPatchDistance(scene, b, mid) > d)
+          continue;
+        out.emplace_back(e0, e1);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
+                        const ProbeRegions* regions) {
   Accumulator flat, gouraud;
+  const std::size_t regionCount = regions ? regions->names.size() : 0;
+  std::vector<Accumulator> regionFlat(regionCount), regionGouraud(regionCount);
+  std::vector<std::size_t> regionProbes(regionCount, 0);
+  std::vector<double> regionArea(regionCount, 0.0), regionNoise(regionCount, 0.0), regionNorm(regionCount, 0.0);
   double noise = 0, norm = 0, weightedLuminance = 0, totalWeight = 0;
   for (std::size_t k = 0; k < reference.probes.size(); ++k) {
     const Probe& probe = reference.probes[k];
@@ -109,9 +188,20 @@ MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const
     if (mesh.material(mesh.topElement(probe.patch)).isEmitter()) continue;
     const ElementId leaf = mesh.leafContaining(mesh.topElement(probe.patch), probe.point);
     const Rgb& ref = reference.radiosity[k];
-    flat.add(mesh.faceRadiosity(mesh.face(leaf)), ref, probe.area);
-    gouraud.add(gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, probe.point), ref, probe.area);
+    const Rgb flatValue = mesh.faceRadiosity(mesh.face(leaf));
+    const Rgb gouraudValue = gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, probe.point);
     const double se = reference.standardError[k].luminance();
+    flat.add(flatValue, ref, probe.area);
+    gouraud.add(gouraudValue, ref, probe.area);
+    for (std::size_t r = 0; r < regionCount; ++r) {
+      if (!(regions->mask[k] & (1u << r))) continue;
+      regionFlat[r].add(flatValue, ref, probe.area);
+      regionGouraud[r].add(gouraudValue, ref, probe.area);
+      ++regionProbes[r];
+      regionArea[r] += probe.area;
+      regionNoise[r] += probe.area * se * se;
+      regionNorm[r] += probe.area * ref.luminance() * ref.luminance();
+    }
     noise += probe.area * se * se;
     norm += probe.area * ref.luminance() * ref.luminance();
     weightedLuminance += probe.area * ref.luminance();
@@ -122,7 +212,112 @@ MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const
   out.flat = flat.finish(meanLuminance);
   out.gouraud = gouraud.finish(meanLuminance);
   out.referenceNoise = norm > 0 ? std::sqrt(noise / norm) : 0;
+  for (std::size_t r = 0; r < regionCount; ++r) {
+    RegionError& e = out.regions[regions->names[r]];
+    e.flat = regionFlat[r].finish(meanLuminance);
+    e.gouraud = regionGouraud[r].finish(meanLuminance);
+    e.probes = regionProbes[r];
+    e.area = regionArea[r];
+    e.referenceNoise = regionNorm[r] > 0 ? std::sqrt(regionNoise[r] / regionNorm[r]) : 0;
+  }
   return out;
+}
+
+}  // namespace
+
+std::vector<double> emitterVisibleFraction(const Scene& scene, const Visibility& visibility, std::span<const Probe> probes,
+                                           int samples, std::uint64_t seed) {
+  // The fixed sample set: emitters chosen by area through a stratified CDF, a uniform point
+  // on the chosen one (a triangle, or a quad as two triangles split along corner 0-2).
+  struct Sample {
+    Vec3 point, normal;
+    std::uint32_t patch;
+  };
+  std::vector<std::uint32_t> emitters;
+  std::vector<double> cdf;
+  double total = 0;
+  for (std::uint32_t p = 0; p < scene.patches.size(); ++p) {
+    if (!scene.materials[scene.patches[p].material].isEmitter()) continue;
+    emitters.push_back(p);
+    total += scene.patches[p].area;
+    cdf.push_back(total);
+  }
+  std::vector<Sample> points;
+  if (total > 0) {
+    for (int s = 0; s < samples; ++s) {
+      RandomStream rng(seed, 0x656D6974ull, static_cast<std::uint64_t>(s));
+      const double u = (s + rng.uniform()) / samples * total;
+      const std::size_t e = std::min<std::size_t>(std::lower_bound(cdf.begin(), cdf.end(), u) - cdf.begin(), emitters.size() - 1);
+      const Patch& q = scene.patches[emitters[e]];
+      Vec3 a = scene.corner(q, 0), b = scene.corner(q, 1), c = scene.corner(q, 2);
+      if (q.cornerCount == 4) {
+        const double first = 0.5 * (b - a).cross(c - a).norm();
+        if (rng.uniform() * q.area >= first) b = c, c = scene.corner(q, 3);
+      }
+      double u1 = rng.uniform(), u2 = rng.uniform();
+      if (u1 + u2 > 1) u1 = 1 - u1, u2 = 1 - u2;
+      points.push_back({a + u1 * (b - a) + u2 * (c - a), q.normal, emitters[e]});
+    }
+  }
+  std::vector<double> fraction(probes.size(), 0.0);
+  if (points.empty()) return fraction;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, probes.size(), 64), [&](const auto& range) {
+    std::vector<Segment> segments;
+    std::vector<std::uint8_t> visible;
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      const Probe& probe = probes[k];
+      const Vec3& n = scene.patches[probe.patch].normal;
+      segments.clear();
+      for (const Sample& s : points) {
+        if (s.patch == probe.patch) continue;
+        const Vec3 d = s.point - probe.point;
+        if (n.dot(d) > 0 && s.normal.dot(d) < 0) segments.push_back({probe.point, n, s.point, s.normal});
+      }
+      if (segments.empty()) continue;
+      visible.assign(segments.size(), 0);
+      visibility.visible(segments, visible);
+      const double seen = std::accumulate(visible.begin(), visible.end(), 0.0);
+      fraction[k] = seen / static_cast<double>(segments.size());
+    }
+  });
+  return fraction;
+}
+
+ProbeRegions classifyProbes(const Scene& scene, const Visibility& visibility, std::span<const Probe> probes,
+                            const RegionOptions& options) {
+  ProbeRegions out;
+  out.names = {"penumbra", "concave_edges", "open_lit_floor"};
+  out.visibleFraction = emitterVisibleFraction(scene, visibility, probes, options.emitterSamples, options.seed);
+  out.mask.assign(probes.size(), 0);
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : scene.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  out.edgeBand = scene.positions.empty() ? 0 : options.edgeBandFraction * (hi - lo).norm();
+  const auto creases = creaseEdges(scene, out.edgeBand);
+  const Vec3 up = scene.cameras.empty() ? Vec3(Vec3::UnitY()) : Vec3(scene.cameras.front().up.normalized());
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    const double f = out.visibleFraction[k];
+    if (f > options.penumbraLow && f < options.penumbraHigh) out.mask[k] |= 1u;
+    for (const auto& [a, b] : creases) {
+      if (pointSegmentDistance(probes[k].point, a, b) <= out.edgeBand) {
+        out.mask[k] |= 2u;
+        break;
+      }
+    }
+    if (scene.patches[probes[k].patch].normal.dot(up) > options.floorCosine && f >= options.penumbraHigh) out.mask[k] |= 4u;
+  }
+  return out;
+}
+
+MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference) {
+  return meshErrorImpl(mesh, exported, reference, nullptr);
+}
+
+MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
+                    const ProbeRegions& regions) {
+  if (regions.mask.size() != reference.probes.size())
+    throw std::invalid_argument("meshError: the region classification has " + std::to_string(regions.mask.size()) +
+                                " probes, the reference " + std::to_string(reference.probes.size()));
+  return meshErrorImpl(mesh, exported, reference, &regions);
 }
 
 }  // namespace radmesh

@@ -2,7 +2,12 @@
 // for the Gouraud (vertex-interpolated) reconstruction users see.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <map>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "eval/reference.h"
 #include "io/export_mesh.h"
@@ -22,11 +27,63 @@ struct ErrorMetrics {
 
 /// Errors of the flat and Gouraud reconstructions; the reference's own noise in the same norm
 /// (sqrt(Σ w σ²)/sqrt(Σ w Lr²)) must be well below them for a ranking to mean anything.
+/// The metrics restricted to one region of the scene (a subset of the probes).
+struct RegionError {
+  ErrorMetrics flat;
+  ErrorMetrics gouraud;
+  std::size_t probes = 0;  ///< non-emitter probes in the region
+  double area = 0;         ///< world units² they stand for
+  double referenceNoise = 0;  ///< the reference's own noise over the region (as MeshError's)
+};
+
 struct MeshError {
   ErrorMetrics flat;
   ErrorMetrics gouraud;
   double referenceNoise = 0;
+  /// Per region name ("penumbra", "concave_edges", "open_lit_floor"); empty unless the probes
+  /// were classified (meshError overload with ProbeRegions). The p95 of a region is relative to
+  /// the whole scene's mean luminance, so regions compare on one scale.
+  std::map<std::string, RegionError> regions;
 };
+
+/// Settings of the probe classification into error regions.
+struct RegionOptions {
+  /// Fixed emitter sample points (shared by all probes) for the visible fraction.
+  int emitterSamples = 48;
+  /// A probe is in penumbra when penumbraLow < visible fraction < penumbraHigh.
+  double penumbraLow = 0.05;
+  double penumbraHigh = 0.95;
+  /// Half-width of the concave-edge bands as a fraction of the scene's bounding-box diagonal.
+  double edgeBandFraction = 0.02;
+  /// Open lit floor: patch normal · up above this and visible fraction ≥ penumbraHigh.
+  double floorCosine = 0.9;
+  std::uint64_t seed = 1;
+};
+
+/// Region membership of every probe.
+struct ProbeRegions {
+  /// Per probe: fraction of the emitter samples facing it (both cosines > 0) that are
+  /// unoccluded; 0 when none faces it (the probe gets no direct light at all).
+  std::vector<double> visibleFraction;
+  /// Region names; bit k of mask[probe] says the probe is in names[k].
+  std::vector<std::string> names;
+  std::vector<std::uint8_t> mask;
+  double edgeBand = 0;  ///< band half-width used, world units
+};
+
+/// Visible fraction of a fixed set of `samples` emitter points (chosen by area over all
+/// emitting patches, stratified, deterministic in seed) from each probe, by shadow rays.
+/// Cost: probes × samples shadow rays (parallel; the result does not depend on threads).
+std::vector<double> emitterVisibleFraction(const Scene& scene, const Visibility& visibility, std::span<const Probe> probes,
+                                           int samples, std::uint64_t seed);
+
+/// Classifies probes: "penumbra" (partial direct visibility), "concave_edges" (within the band
+/// of an edge where a patch meets another non-coplanar patch on its front side, the two
+/// facing each other), "open_lit_floor" (patch normal · up > floorCosine, up = the first
+/// camera's up or +y, and fully lit). Cost: the shadow rays above plus O(E·P) for the crease
+/// edges (E patch edges, P patches) and O(probes × crease edges) for the bands.
+ProbeRegions classifyProbes(const Scene& scene, const Visibility& visibility, std::span<const Probe> probes,
+                            const RegionOptions& options = {});
 
 /// Radiosity of the Gouraud reconstruction at point p of leaf e: the leaf's face polygon
 /// (T-vertices included) fanned from its centroid (value: the mean of its vertices), as
@@ -37,5 +94,10 @@ Rgb gouraudRadiosity(const RadiosityMesh& mesh, std::span<const Rgb> vertexRadio
 /// Compares the mesh's stored face radiosity (flat) and exported vertex radiosity (Gouraud)
 /// with the reference at every probe not on an emitter. Cost: O(probes × depth).
 MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference);
+
+/// The same, plus MeshError::regions from a classification of reference.probes (same order
+/// and size; throws std::invalid_argument otherwise).
+MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
+                    const ProbeRegions& regions);
 
 }  // namespace radmesh

@@ -5,24 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <OpenMesh/Core/System/omstream.hh>
-
 namespace radmesh {
 
 namespace {
-
-// OpenMesh prints "PolyMeshT::add_face: complex edge" on its own error stream (std::cerr) when
-// it refuses a face; the constructor handles that case, and library code never prints, so the
-// stream is muted while faces are added (and restored after, whatever happens).
-struct QuietOpenMesh {
-  bool wasEnabled = ::omerr().is_enabled();
-  QuietOpenMesh() { ::omerr().disable(); }
-  ~QuietOpenMesh() {
-    if (wasEnabled) ::omerr().enable();
-  }
-  QuietOpenMesh(const QuietOpenMesh&) = delete;
-  QuietOpenMesh& operator=(const QuietOpenMesh&) = delete;
-};
 
 Vec3 toVec3(const SurfaceMesh::Point& p) { return {p[0], p[1], p[2]}; }
 SurfaceMesh::Point toPoint(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -44,7 +29,6 @@ RadiosityMesh::RadiosityMesh(const Scene& scene) : scene_(&scene) {
 
   const std::size_t patchCount = scene.patches.size();
   patch_.reserve(patchCount * 2);
-  const QuietOpenMesh quiet;
   for (std::uint32_t p = 0; p < patchCount; ++p) {
     const Patch& patch = scene.patches[p];
     std::array<VertexHandle, 4> corners;

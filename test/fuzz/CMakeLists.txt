@@ -9,3 +9,6 @@ target_link_libraries(fuzz_obj_reader PRIVATE radmesh::scene)
 target_compile_options(fuzz_obj_reader PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_obj_reader PRIVATE -fsanitize=fuzzer)
 radmesh_set_warnings(fuzz_obj_reader)
+
+# `cmake --build --preset fuzz --target fuzzers` builds only what the fuzzers need.
+add_custom_target(fuzzers DEPENDS fuzz_obj_reader)

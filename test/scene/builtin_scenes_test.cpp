@@ -34,7 +34,7 @@ constexpr double kAreaRel = 1e-12;
 
 TEST(BuiltinScenes, AllLoadWithoutWarnings) {
   for (const char* name : {"cornell_box", "cube_room", "furnace_cube", "closed_cube_lit", "parallel_squares",
-                           "perpendicular_squares"}) {
+                           "perpendicular_squares", "shared_edge", "small_occluder", "smooth_floor", "symmetric_room"}) {
     SCOPED_TRACE(name);
     Scene s = load(name);
     EXPECT_EQ(s.name, name);

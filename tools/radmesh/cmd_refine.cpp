@@ -144,6 +144,10 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--reference-paths", args->job.reference.pathsPerProbe, "Reference random walks per probe")
       ->check(CLI::Range(2, 1'000'000))
       ->capture_default_str();
+  cmd->add_option("--discretisation-lines", args->job.discretisationLines,
+                  "With --reference: global lines for the discretisation error delta = (Ic - Id)/Ic (0: skip); "
+                  "Id's estimate needs many lines per leaf pair, so raise it for fine meshes")
+      ->capture_default_str();
   cmd->add_option("--reference-cache", args->job.referenceCache,
                   "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

@@ -24,4 +24,7 @@ CommandRunner addRenderCommand(CLI::App& app);
 /// Adds `compare` (the oracles at matched face counts against a reference: CSV, JSON, charts) to app.
 CommandRunner addCompareCommand(CLI::App& app);
 
+/// Adds `failures` (every oracle on the "where methods fail" scenes: yes/no per failure, CSV) to app.
+CommandRunner addFailuresCommand(CLI::App& app);
+
 }  // namespace radmesh::cli

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include <CLI/CLI.hpp>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include "commands.h"
 #include "core/error.h"
@@ -38,6 +39,10 @@ void printError(const char* message) { std::fprintf(stderr, "radmesh: error: %s\
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMesh reports a refused face ("PolyMeshT::add_face: complex edge") on its own global
+  // error stream; RadiosityMesh handles that case itself, and our logs go through callbacks.
+  // Muted once here, before any thread starts (toggling it per mesh raced in `batch -j`).
+  ::omerr().disable();
   CLI::App app{"radmesh: meshes the surfaces of a diffuse scene for its lighting (hierarchical radiosity with\n"
                "pluggable refinement oracles) and writes the lit, refined mesh.\n\n"
                "Exit codes: 0 success, 1 input or runtime error, 2 usage error.",
@@ -49,6 +54,7 @@ int main(int argc, char** argv) {
   const radmesh::cli::CommandRunner reference = radmesh::cli::addReferenceCommand(app);
   const radmesh::cli::CommandRunner render = radmesh::cli::addRenderCommand(app);
   const radmesh::cli::CommandRunner compare = radmesh::cli::addCompareCommand(app);
+  const radmesh::cli::CommandRunner failures = radmesh::cli::addFailuresCommand(app);
 
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;
@@ -76,6 +82,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("reference")) return reference();
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("compare")) return compare();
+    if (app.got_subcommand("failures")) return failures();
   } catch (const radmesh::InputError& e) {
     printError(e.what());
     return 1;

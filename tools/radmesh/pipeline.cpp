@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "eval/discretisation.h"
 #include "eval/error.h"
 #include "eval/reference_cache.h"
 #include "io/atomic_file.h"
@@ -119,11 +120,24 @@ nlohmann::json metricsReport(const ErrorMetrics& m, double noise) {
           {"p95_luminance", m.percentile95}};
 }
 
+/// Per region: probe count, area, the reference noise over it and the flat/Gouraud metrics.
+nlohmann::json regionsReport(const MeshError& e) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, r] : e.regions)
+    out[name] = {{"probes", r.probes},
+                 {"area", r.area},
+                 {"reference_noise", r.referenceNoise},
+                 {"flat", metricsReport(r.flat, r.referenceNoise)},
+                 {"gouraud", metricsReport(r.gouraud, r.referenceNoise)}};
+  return out;
+}
+
 nlohmann::json errorReport(const MeshError& e, const Reference& reference, bool cached) {
   return {{"flat", metricsReport(e.flat, e.referenceNoise)},
           {"gouraud", metricsReport(e.gouraud, e.referenceNoise)},
           {"reference_noise", e.referenceNoise},
-          {"reference", {{"probes", reference.probes.size()}, {"rays", reference.rays}, {"seconds", reference.seconds}, {"cached", cached}}}};
+          {"reference", {{"probes", reference.probes.size()}, {"rays", reference.rays}, {"seconds", reference.seconds}, {"cached", cached}}},
+          {"regions", regionsReport(e)}};
 }
 
 void createParent(const fs::path& path) {
@@ -272,6 +286,7 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
   const SolvedMesh solved = solveMesh(job, scene, scenePath, visibility, options, callbacks);
   const RadiosityMesh& mesh = *solved.mesh;
   const Solution& solution = solved.solution;
+  if (callbacks.solved) callbacks.solved(mesh, options);
   const SolverStats& s = solution.stats;
   if (s.elementBudgetReached)
     log("warning: refinement stopped at the element budget of " + std::to_string(options.maxElements) +
@@ -363,7 +378,23 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
     bool cached = false;
     const Reference reference = cachedReference(scene, visibility, job.reference, cache, cached);
     log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) + " probes");
-    report["error"] = errorReport(meshError(mesh, polygons, reference), reference, cached);
+    const ProbeRegions regions = classifyProbes(scene, visibility, reference.probes, RegionOptions{.seed = job.reference.seed});
+    report["error"] = errorReport(meshError(mesh, polygons, reference, regions), reference, cached);
+    report["error"]["regions_settings"] = {{"edge_band", regions.edgeBand}, {"emitter_samples", RegionOptions{}.emitterSamples}};
+  }
+  if (job.measureError && job.discretisationLines > 0) {
+    // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h).
+    const auto startDelta = std::chrono::steady_clock::now();
+    const DiscretisationEstimate delta = estimateDiscretisation(mesh, visibility, job.discretisationLines, job.reference.seed);
+    report["error"]["discretisation"] = {{"delta", delta.error},
+                                         {"delta_uncorrected", delta.errorUncorrected},
+                                         {"continuous_mi_bits", delta.continuousMI},
+                                         {"discrete_mi_bits", delta.discreteMICorrected},
+                                         {"discrete_mi_plugin_bits", delta.discreteMI},
+                                         {"lines", delta.lines},
+                                         {"segments", delta.segments},
+                                         {"leaf_pairs", delta.leafPairs},
+                                         {"seconds", seconds(startDelta)}};
   }
   if (!job.report.empty()) {
     const fs::path path(job.report);

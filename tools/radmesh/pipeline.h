@@ -42,6 +42,9 @@ struct RefineJob {
   bool measureError = false;
   ReferenceOptions reference;
   std::string referenceCache;
+  /// With measureError: global lines for the discretisation error Δ (eval/discretisation.h)
+  /// in report["error"]["discretisation"]; 0 skips it.
+  std::uint64_t discretisationLines = 1000000;
   /// --lightmap: EXR atlas path (empty: none); every .obj output then carries its UVs and an
   /// MTL beside it. texelSize: world units per texel, 0 for automatic (atlas ~1024²).
   std::string lightmap;
@@ -53,6 +56,9 @@ struct RefineJob {
 struct JobCallbacks {
   std::function<void(const std::string&)> log;  ///< one human-readable line (settings, warnings)
   ProgressCallback progress;                     ///< solver iterations
+  /// The final refined mesh (radiosity stored on its faces) and the options it was solved with
+  /// (ε resolved), before any output is written; for measures that need the hierarchy.
+  std::function<void(const RadiosityMesh&, const SolverOptions&)> solved;
 };
 
 /// Output formats, by file extension (lower case, with the dot).
