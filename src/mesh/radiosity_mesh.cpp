@@ -61,6 +61,7 @@ ElementId RadiosityMesh::addElement(std::uint32_t patch, ElementId parent, int d
   depth_.push_back(static_cast<std::uint8_t>(depth));
   area_.push_back(elementArea(corners, cornerCount, scene_->patches[patch].normal));
   centroid_.push_back(computeCentroid(id).cast<float>());
+  firstTriangleFraction_.push_back(computeFirstTriangleFraction(id));
   return id;
 }
 
@@ -92,29 +93,52 @@ const Material& RadiosityMesh::material(ElementId e) const {
 
 ElementId RadiosityMesh::childContaining(ElementId e, const Vec3& p) const {
   const ElementId first = firstChild_[e];
-  const Vec3& n = normal(e);
+  const ChildLocator& locator = locators_[(first - patchCount()) / 4];
+  const double s0 = locator.plane[0].dot(p) - locator.offset[0];
+  const double s1 = locator.plane[1].dot(p) - locator.offset[1];
   if (cornerCount(e) == 3) {
-    // Barycentric coordinates in the parent: a corner child holds the points whose weight of
-    // its corner is at least 1/2; the rest belong to the centre child (index 3).
-    const Vec3 a = corner(e, 0), b = corner(e, 1), c = corner(e, 2);
-    const double total = (b - a).cross(c - a).dot(n);
-    const double w0 = (b - p).cross(c - p).dot(n) / total;
-    const double w1 = (c - p).cross(a - p).dot(n) / total;
-    const double w2 = 1.0 - w0 - w1;
-    if (w0 >= 0.5) return first + 0;
-    if (w1 >= 0.5) return first + 1;
-    if (w2 >= 0.5) return first + 2;
+    // s0, s1 are the barycentric weights of corners 0 and 1: a corner child holds the points
+    // whose weight of its corner is at least 1/2; the rest belong to the centre child (3).
+    if (s0 >= 0.5) return first + 0;
+    if (s1 >= 0.5) return first + 1;
+    if (1.0 - s0 - s1 >= 0.5) return first + 2;
     return first + 3;
   }
-  // Quad: the lines m0–m2 and m3–m1 through the centre separate the four children. Compare
-  // the side p lies on with the side of corner 0 (children are 0:c0, 1:c1, 2:c2, 3:c3).
+  // Quad: s0 > 0 on corner 0's side of the line m0–m2 (u < 1/2), s1 > 0 on corner 0's side
+  // of m3–m1 (v < 1/2); children are 0:c0, 1:c1, 2:c2, 3:c3.
+  if (s0 > 0) return first + (s1 > 0 ? 0 : 3);
+  return first + (s1 > 0 ? 1 : 2);
+}
+
+RadiosityMesh::ChildLocator RadiosityMesh::makeLocator(ElementId e) const {
+  // Each test is linear in p: n·((b − a) × (p − a)) = p·(n × (b − a)) − a·(n × (b − a)),
+  // so it is stored as a plane (w, d) and evaluated with one dot product per descent step.
+  ChildLocator locator;
+  const Vec3& n = normal(e);
+  if (cornerCount(e) == 3) {
+    const Vec3 a = corner(e, 0), b = corner(e, 1), c = corner(e, 2);
+    const double total = (b - a).cross(c - a).dot(n);
+    // w0(p) = n·((b − p) × (c − p)) / total = [n·(b × c) + p·((b − c) × n)] / total, etc.
+    locator.plane[0] = (b - c).cross(n) / total;
+    locator.offset[0] = -n.dot(b.cross(c)) / total;
+    locator.plane[1] = (c - a).cross(n) / total;
+    locator.offset[1] = -n.dot(c.cross(a)) / total;
+    return locator;
+  }
   const Vec3 c0 = corner(e, 0), c1 = corner(e, 1), c2 = corner(e, 2), c3 = corner(e, 3);
   const Vec3 m0 = (c0 + c1) * 0.5, m1 = (c1 + c2) * 0.5, m2 = (c2 + c3) * 0.5, m3 = (c3 + c0) * 0.5;
-  auto side = [&](const Vec3& a, const Vec3& b, const Vec3& q) { return (b - a).cross(q - a).dot(n); };
-  const bool nearEdge30 = (side(m0, m2, p) > 0) == (side(m0, m2, c0) > 0);  // u < 1/2
-  const bool nearEdge01 = (side(m3, m1, p) > 0) == (side(m3, m1, c0) > 0);  // v < 1/2
-  if (nearEdge30) return first + (nearEdge01 ? 0 : 3);
-  return first + (nearEdge01 ? 1 : 2);
+  const Vec3 lines[2][2] = {{m0, m2}, {m3, m1}};
+  for (int k = 0; k < 2; ++k) {
+    Vec3 w = n.cross(lines[k][1] - lines[k][0]);
+    double d = w.dot(lines[k][0]);
+    if (w.dot(c0) - d < 0) {  // orient so that corner 0's side is positive
+      w = -w;
+      d = -d;
+    }
+    locator.plane[k] = w;
+    locator.offset[k] = d;
+  }
+  return locator;
 }
 
 ElementId RadiosityMesh::leafContaining(ElementId e, const Vec3& p) const {
@@ -125,24 +149,30 @@ ElementId RadiosityMesh::leafContaining(ElementId e, const Vec3& p) const {
 Vec3 RadiosityMesh::samplePoint(ElementId e, double u1, double u2) const {
   Vec3 a = corner(e, 0), b = corner(e, 1), c = corner(e, 2);
   if (cornerCount(e) == 4) {
-    // Pick one of the two triangles (a,b,c), (a,c,d) in proportion to its area, reusing u1.
-    const Vec3 d = corner(e, 3);
-    const Vec3& n = normal(e);
-    const double a1 = std::abs((b - a).cross(c - a).dot(n));
-    const double a2 = std::abs((c - a).cross(d - a).dot(n));
-    const double split = a1 / (a1 + a2);
+    // Pick one of the two triangles (a,b,c), (a,c,d) in proportion to its area (the cached
+    // fraction of the first), reusing u1.
+    const double split = firstTriangleFraction_[e];
     if (u1 < split) {
       u1 = u1 / split;
     } else {
       u1 = (u1 - split) / (1.0 - split);
       b = c;
-      c = d;
+      c = corner(e, 3);
     }
     u1 = std::min(u1, 1.0 - 0x1.0p-53);
   }
   // Uniform point in a triangle (square-root parametrisation).
   const double s = std::sqrt(u1);
   return a * (1.0 - s) + b * (s * (1.0 - u2)) + c * (s * u2);
+}
+
+double RadiosityMesh::computeFirstTriangleFraction(ElementId e) const {
+  if (cornerCount(e) != 4) return 1.0;
+  const Vec3 a = corner(e, 0), b = corner(e, 1), c = corner(e, 2), d = corner(e, 3);
+  const Vec3& n = normal(e);
+  const double a1 = std::abs((b - a).cross(c - a).dot(n));
+  const double a2 = std::abs((c - a).cross(d - a).dot(n));
+  return a1 + a2 > 0 ? a1 / (a1 + a2) : 0.5;
 }
 
 SurfaceMesh::HalfedgeHandle RadiosityMesh::halfedgeInto(FaceHandle f, VertexHandle v) const {
@@ -227,6 +257,7 @@ ElementId RadiosityMesh::split(ElementId e) {
     mesh_.property(faceRadiosity_, faces[k]) = inherited;
   }
   firstChild_[e] = first;
+  locators_.push_back(makeLocator(e));  // children groups are created in order: group (first − P)/4
   face_[e] = -1;
   leafCount_ += 3;
   return first;
@@ -272,7 +303,8 @@ ExportMesh RadiosityMesh::toExportMesh() const {
 double RadiosityMesh::bytesPerLeaf() const {
   const double hierarchy = static_cast<double>(elementCount()) *
                            (sizeof(std::uint32_t) + 2 * sizeof(ElementId) + sizeof(int) + sizeof(std::array<int, 4>) +
-                            sizeof(std::uint8_t) + sizeof(double) + sizeof(Eigen::Vector3f));
+                            sizeof(std::uint8_t) + sizeof(double) + sizeof(Eigen::Vector3f) + sizeof(double)) +
+                           static_cast<double>(locators_.size() * sizeof(ChildLocator));
   // OpenMesh ArrayKernel: a vertex holds its point and one halfedge handle, a halfedge its
   // next/prev/vertex/face handles, an edge two halfedges, a face one halfedge, plus status.
   const double openmesh = static_cast<double>(mesh_.n_vertices()) * (sizeof(SurfaceMesh::Point) + 4 + 4) +

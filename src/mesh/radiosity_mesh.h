@@ -112,6 +112,13 @@ class RadiosityMesh {
   /// Inserts the edge a–b across face f; both must be on f's boundary.
   void cutFace(FaceHandle f, VertexHandle a, VertexHandle b);
   Vec3 computeCentroid(ElementId e) const;
+  double computeFirstTriangleFraction(ElementId e) const;
+  /// Two planes that tell which child of a split element holds a point (see childContaining).
+  struct ChildLocator {
+    Vec3 plane[2];
+    double offset[2];
+  };
+  ChildLocator makeLocator(ElementId e) const;
   double elementArea(const std::array<VertexHandle, 4>& corners, int cornerCount, const Vec3& normal) const;
   Vec3 point(VertexHandle v) const {
     const auto& p = mesh_.point(v);
@@ -132,6 +139,8 @@ class RadiosityMesh {
   std::vector<std::uint8_t> depth_;
   std::vector<double> area_;
   std::vector<Eigen::Vector3f> centroid_;
+  std::vector<double> firstTriangleFraction_;  ///< quads: area share of triangle (c0, c1, c2)
+  std::vector<ChildLocator> locators_;         ///< per group of four children, in creation order
   std::size_t leafCount_ = 0;
 };
 
