@@ -30,7 +30,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 /// One segment of a global line: the leaves at its two lit-side ends, or one leaf and -1 when
-/// that end's line escapes the scene. Both ends are counted by the merge.
+/// that end's segment escapes the scene or meets a back side. Both ends are counted.
 struct SegmentRecord {
   std::int32_t a = -1, b = -1;  ///< leaf indices; b = -1: a's end escapes the scene
   double logKernel = 0;         ///< log2(A_T F(x,y)) for a surface-to-surface segment
@@ -99,30 +99,44 @@ DiscretisationEstimate estimateDiscretisation(const RadiosityMesh& mesh, const V
           const Vec3 d = y.point - x.point;
           const double r2 = d.squaredNorm();
           const double cx = x.normal.dot(w), cy = -y.normal.dot(w);
-          // Both lit sides must face the segment (it carries light between them).
-          if (!(cx > 0 && cy > 0 && r2 > 0)) continue;
-          if (x.leaf < 0 || y.leaf < 0) continue;
-          mine.push_back({x.leaf, y.leaf, std::log2(totalArea * cx * cy / (kPi * r2))});
+          if (x.leaf < 0 || y.leaf < 0 || !(r2 > 0)) continue;
+          // A segment carries light only between two lit sides facing it. A lit side facing
+          // the back of a surface (e.g. the floor under a block) still counts the end, with
+          // no partner, like an escape: every crossing of a leaf's lit side is one end, so
+          // the ends stay uniform in area over the leaf (a_i ≈ N_i / N).
+          if (cx > 0 && cy > 0) {
+            mine.push_back({x.leaf, y.leaf, std::log2(totalArea * cx * cy / (kPi * r2))});
+          } else if (cx > 0) {
+            mine.push_back({x.leaf, -1, 0});
+          } else if (cy > 0) {
+            mine.push_back({y.leaf, -1, 0});
+          }
         }
       }
     }
   });
 
   const std::size_t n = leaves.size();
-  std::vector<double> ends(n, 0.0), logSum(n, 0.0);
+  std::vector<double> ends(n, 0.0);
+  // Ic is stratified by input patch, not by leaf, so it does not depend on the mesh (the
+  // same lines give the same Ic for every refinement of a scene).
+  const std::size_t patches = scene.patches.size();
+  std::vector<double> patchEnds(patches, 0.0), patchLogSum(patches, 0.0);
   std::vector<double> partners(n, 0.0);  // K_i: distinct partner leaves, +1 for the environment
   std::vector<std::uint8_t> escapes(n, 0);
   std::vector<std::uint64_t> pairKeys;
   for (const auto& chunk : records) {
     for (const SegmentRecord& rec : chunk) {
       ends[rec.a] += 1;
+      patchEnds[mesh.patch(leaves[rec.a])] += 1;
       if (rec.b < 0) {
         escapes[rec.a] = 1;
         continue;
       }
       ends[rec.b] += 1;
-      logSum[rec.a] += rec.logKernel;
-      logSum[rec.b] += rec.logKernel;
+      patchEnds[mesh.patch(leaves[rec.b])] += 1;
+      patchLogSum[mesh.patch(leaves[rec.a])] += rec.logKernel;
+      patchLogSum[mesh.patch(leaves[rec.b])] += rec.logKernel;
       ++out.segments;
       const auto lo32 = static_cast<std::uint64_t>(std::min(rec.a, rec.b));
       const auto hi32 = static_cast<std::uint64_t>(std::max(rec.a, rec.b));
@@ -135,8 +149,8 @@ DiscretisationEstimate estimateDiscretisation(const RadiosityMesh& mesh, const V
   std::vector<double> a(n);
   for (std::size_t k = 0; k < n; ++k) a[k] = mesh.area(leaves[k]) / totalArea;
   double ic = 0, id = 0;
-  for (std::size_t k = 0; k < n; ++k)
-    if (ends[k] > 0) ic += a[k] * logSum[k] / ends[k];
+  for (std::size_t p = 0; p < patches; ++p)
+    if (patchEnds[p] > 0) ic += scene.patches[p].area / totalArea * patchLogSum[p] / patchEnds[p];
   for (std::size_t k = 0; k < pairKeys.size();) {
     std::size_t m = k;
     while (m < pairKeys.size() && pairKeys[m] == pairKeys[k]) ++m;
@@ -160,6 +174,7 @@ DiscretisationEstimate estimateDiscretisation(const RadiosityMesh& mesh, const V
   out.continuousMI = ic;
   out.discreteMI = id;
   out.discreteMICorrected = id - bias;
+  out.biasBits = bias;
   out.error = ic > 0 ? (ic - out.discreteMICorrected) / ic : 0;
   out.errorUncorrected = ic > 0 ? (ic - id) / ic : 0;
   return out;

@@ -11,7 +11,8 @@ namespace radmesh {
 
 /// The two visibility mutual informations (bits) and the discretisation error.
 struct DiscretisationEstimate {
-  /// Ic = ∫∫ (1/A_T) F(x,y) log2(A_T F(x,y)) dx dy, F the point-to-point form factor.
+  /// Ic = ∫∫ (1/A_T) F(x,y) log2(A_T F(x,y)) dx dy, F the point-to-point form factor
+  /// (estimated per input patch, so the same lines give the same Ic for any mesh).
   double continuousMI = 0;
   /// Id = Σ_i Σ_j a_i F_ij log2(F_ij / a_j) over the leaves, a_i = A_i / A_T.
   double discreteMI = 0;
@@ -19,6 +20,9 @@ struct DiscretisationEstimate {
   /// Σ_i a_i (K_i − 1) / (2 N_i ln 2) with K_i the partners (environment included) seen from
   /// leaf i and N_i its segment ends; good while N_i ≫ K_i, under-corrects when sparser.
   double discreteMICorrected = 0;
+  /// discreteMI − discreteMICorrected. When it is not small against Ic − Id (say > 10 %), the
+  /// leaf pairs are undersampled and Δ is unreliable: cast more lines.
+  double biasBits = 0;
   /// Δ = (Ic − Id) / Ic with the bias-corrected Id; 0 when Ic ≤ 0 (e.g. inside a sphere,
   /// where both are 0). Sampling noise can put it slightly outside [0, 1].
   double error = 0;
@@ -32,8 +36,9 @@ struct DiscretisationEstimate {
 /// Estimates Ic, Id and Δ with `lines` uniformly distributed random lines through the scene's
 /// bounding sphere (uniform direction, uniform point on the perpendicular disc). Each line's
 /// consecutive surface intersections whose lit sides face each other give a segment, a sample
-/// of the form-factor kernel between the leaves at its ends; a lit-side end whose line leaves
-/// the scene counts towards that leaf's total (open scenes: F_ij sums to less than 1).
+/// of the form-factor kernel between the leaves at its ends; a lit-side end whose segment leaves
+/// the scene or meets a back side counts towards that leaf's total only (F_ij then sums to
+/// less than 1: open scenes, surfaces hidden inside closed objects).
 /// F_ij = N_ij / N_i from the segment counts; Ic from the exact kernel at each segment.
 /// Id's plug-in estimate is biased upwards by about (pairs per leaf)/(2 N_i ln 2) bits, so
 /// lines must be well above leaves × (partners per leaf) for Δ to mean anything.

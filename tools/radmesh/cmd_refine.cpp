@@ -145,8 +145,10 @@ CommandRunner addRefineCommand(CLI::App& app) {
       ->check(CLI::Range(2, 1'000'000))
       ->capture_default_str();
   cmd->add_option("--discretisation-lines", args->job.discretisationLines,
-                  "With --reference: global lines for the discretisation error delta = (Ic - Id)/Ic (0: skip); "
-                  "Id's estimate needs many lines per leaf pair, so raise it for fine meshes")
+                  "With --reference: global lines for the discretisation error delta = (Ic - Id)/Ic; 0: skip, "
+                  "-1: automatic (4000 x leaves, 1e6 to 1.6e7). The report flags delta unreliable when the leaf "
+                  "pairs are undersampled")
+      ->check(CLI::Range(std::int64_t{-1}, std::int64_t{10'000'000'000}))
       ->capture_default_str();
   cmd->add_option("--reference-cache", args->job.referenceCache,
                   "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");

@@ -382,11 +382,19 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
     report["error"] = errorReport(meshError(mesh, polygons, reference, regions), reference, cached);
     report["error"]["regions_settings"] = {{"edge_band", regions.edgeBand}, {"emitter_samples", RegionOptions{}.emitterSamples}};
   }
-  if (job.measureError && job.discretisationLines > 0) {
-    // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h).
+  if (job.measureError && job.discretisationLines != 0) {
+    // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's plug-in
+    // bias grows with leaf pairs per line; 4000 lines per leaf kept it under 10 % of Ic − Id
+    // on the Cornell box up to ~1000 leaves.
+    const std::uint64_t lines = job.discretisationLines > 0
+                                    ? static_cast<std::uint64_t>(job.discretisationLines)
+                                    : std::clamp<std::uint64_t>(4000 * mesh.leafCount(), 1'000'000, 16'000'000);
     const auto startDelta = std::chrono::steady_clock::now();
-    const DiscretisationEstimate delta = estimateDiscretisation(mesh, visibility, job.discretisationLines, job.reference.seed);
+    const DiscretisationEstimate delta = estimateDiscretisation(mesh, visibility, lines, job.reference.seed);
+    const double gap = delta.continuousMI - delta.discreteMICorrected;
     report["error"]["discretisation"] = {{"delta", delta.error},
+                                         {"reliable", delta.biasBits < 0.1 * gap},
+                                         {"bias_correction_bits", delta.biasBits},
                                          {"delta_uncorrected", delta.errorUncorrected},
                                          {"continuous_mi_bits", delta.continuousMI},
                                          {"discrete_mi_bits", delta.discreteMICorrected},

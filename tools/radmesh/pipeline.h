@@ -43,8 +43,9 @@ struct RefineJob {
   ReferenceOptions reference;
   std::string referenceCache;
   /// With measureError: global lines for the discretisation error Δ (eval/discretisation.h)
-  /// in report["error"]["discretisation"]; 0 skips it.
-  std::uint64_t discretisationLines = 1000000;
+  /// in report["error"]["discretisation"]; 0 skips it, −1 picks 4000 × leaves within
+  /// [1e6, 1.6e7] (Id's estimate needs many lines per leaf pair).
+  std::int64_t discretisationLines = -1;
   /// --lightmap: EXR atlas path (empty: none); every .obj output then carries its UVs and an
   /// MTL beside it. texelSize: world units per texel, 0 for automatic (atlas ~1024²).
   std::string lightmap;
