@@ -879,4 +879,46 @@ TEST(Lightmap, AnImpossibleLightmapPathFailsBeforeTheSolveAndLeavesNothing) {
   EXPECT_EQ(entries(s.out()), std::vector<std::string>{"c.exr"}) << describe(r);
 }
 
+TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
+  // A tiny reference (cached under the scratch root, not in out/) keeps this fast; the
+  // numbers' meaning is tested in test/eval, here that they reach the report consistently.
+  Scratch s;
+  const std::vector<std::string> reference = {"--reference", "--reference-probes", "600", "--reference-paths", "8",
+                                              "--reference-cache", "cache"};
+  // --max-depth 1: at most 96 leaves, so 100k lines sample every leaf pair many times and Δ
+  // is well inside (0, 1) (fine meshes need far more lines; the report says "reliable").
+  RunResult r = run(s, concat(concat({"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json",
+                                      "--max-depth", "1", "--discretisation-lines", "100000"},
+                                     kFast),
+                              reference));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  nlohmann::json error = readJson(s.out() / "r.json").at("error");
+  std::size_t inRegions = 0;
+  for (const char* name : {"penumbra", "concave_edges", "open_lit_floor"}) {
+    const auto& region = error.at("regions").at(name);
+    const auto probes = region.at("probes").get<std::size_t>();
+    EXPECT_GT(probes, 0u) << name;  // the Cornell box has all three
+    inRegions += probes;
+    EXPECT_GE(region.at("flat").at("rel_l2_luminance").get<double>(), 0.0) << name;
+  }
+  EXPECT_LT(error.at("regions").at("penumbra").at("probes").get<std::size_t>(), 600u);
+  const auto& delta = error.at("discretisation");
+  EXPECT_EQ(delta.at("lines").get<unsigned long long>(), 100000u);
+  EXPECT_GT(delta.at("delta").get<double>(), 0.0);
+  EXPECT_LT(delta.at("delta").get<double>(), 1.0);
+  EXPECT_TRUE(delta.at("reliable").get<bool>());
+  EXPECT_GT(delta.at("continuous_mi_bits").get<double>(), delta.at("discrete_mi_bits").get<double>());
+
+  // 0 lines: no discretisation entry, the rest unchanged.
+  fs::remove(s.out() / "r.json");
+  r = run(s, concat(concat({"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json",
+                            "--discretisation-lines", "0"},
+                           kFast),
+                    reference));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  error = readJson(s.out() / "r.json").at("error");
+  EXPECT_FALSE(error.contains("discretisation"));
+  EXPECT_TRUE(error.contains("regions"));
+}
+
 }  // namespace

@@ -345,6 +345,9 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     job.oracle = r.oracle;
     job.maxFaces = r.budget;
     job.measureError = true;
+    // Δ needs tens of millions of global lines per fine mesh (seconds each): not part of the
+    // timed comparison; `refine --reference` reports it for a single mesh.
+    job.discretisationLines = 0;
     job.reference = args.reference;
     job.referenceCache = cache.string();
     job.solver.rays = args.rays;

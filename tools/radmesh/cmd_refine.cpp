@@ -146,7 +146,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--discretisation-lines", args->job.discretisationLines,
                   "With --reference: global lines for the discretisation error delta = (Ic - Id)/Ic; 0: skip, "
-                  "-1: automatic (4000 x leaves, 1e6 to 1.6e7). The report flags delta unreliable when the leaf "
+                  "-1: automatic (8000 x leaves, 1e6 to 1.6e7). The report flags delta unreliable when the leaf "
                   "pairs are undersampled")
       ->check(CLI::Range(std::int64_t{-1}, std::int64_t{10'000'000'000}))
       ->capture_default_str();

@@ -384,11 +384,11 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
   }
   if (job.measureError && job.discretisationLines != 0) {
     // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's plug-in
-    // bias grows with leaf pairs per line; 4000 lines per leaf kept it under 10 % of Ic − Id
-    // on the Cornell box up to ~1000 leaves.
+    // bias grows with the leaf pairs per line; on the Cornell box 16 M lines (~7 s) kept it
+    // under 10 % of Ic − Id at 1000 leaves, not at 2000 ("reliable" says which).
     const std::uint64_t lines = job.discretisationLines > 0
                                     ? static_cast<std::uint64_t>(job.discretisationLines)
-                                    : std::clamp<std::uint64_t>(4000 * mesh.leafCount(), 1'000'000, 16'000'000);
+                                    : std::clamp<std::uint64_t>(8000 * mesh.leafCount(), 1'000'000, 16'000'000);
     const auto startDelta = std::chrono::steady_clock::now();
     const DiscretisationEstimate delta = estimateDiscretisation(mesh, visibility, lines, job.reference.seed);
     const double gap = delta.continuousMI - delta.discreteMICorrected;

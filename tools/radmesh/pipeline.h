@@ -43,7 +43,7 @@ struct RefineJob {
   ReferenceOptions reference;
   std::string referenceCache;
   /// With measureError: global lines for the discretisation error Δ (eval/discretisation.h)
-  /// in report["error"]["discretisation"]; 0 skips it, −1 picks 4000 × leaves within
+  /// in report["error"]["discretisation"]; 0 skips it, −1 picks 8000 × leaves within
   /// [1e6, 1.6e7] (Id's estimate needs many lines per leaf pair).
   std::int64_t discretisationLines = -1;
   /// --lightmap: EXR atlas path (empty: none); every .obj output then carries its UVs and an
