@@ -310,7 +310,8 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   const RunResult r = run(s, {"batch", "--config", "in/config.json", "--print-config", "--seed", "7"});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const json config = json::parse(r.out);
-  const std::vector<std::string> keys = {"oracle",    "eps",     "samples",  "rays",        "iterations", "average",   "min_area",
+  // The solver key was added with the gathering solver (a batch must be able to choose it).
+  const std::vector<std::string> keys = {"oracle",    "solver",  "eps",     "samples",  "rays",        "iterations", "average",   "min_area",
                                          "max_depth", "seed",    "threads",  "exposure",    "triangulate", "max_faces", "outputs"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {

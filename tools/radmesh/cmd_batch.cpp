@@ -45,7 +45,7 @@ using nlohmann::json;
 // ---------------------------------------------------------------------------------------------
 // Settings: one table for the manifest keys, the config file and the command-line overrides
 
-enum class Kind { Oracle, Number, OptionalNumber, Integer, OptionalInteger, Unsigned, OptionalUnsigned, Boolean, Formats };
+enum class Kind { Oracle, Solver, Number, OptionalNumber, Integer, OptionalInteger, Unsigned, OptionalUnsigned, Boolean, Formats };
 
 struct Setting {
   const char* key;   ///< manifest / config key (the refine option name with '_')
@@ -56,6 +56,7 @@ struct Setting {
 
 constexpr Setting kSettings[] = {
     {"oracle", "--oracle", Kind::Oracle, "Refinement oracle: power, smooth or mi"},
+    {"solver", "--solver", Kind::Solver, "Solver: hmc (hierarchical Monte Carlo) or gather (deterministic)"},
     {"eps", "--eps", Kind::OptionalNumber, "Refinement threshold (null: the oracle's default)"},
     {"samples", "--samples", Kind::Integer, "Kernel samples per oracle evaluation"},
     {"rays", "--rays", Kind::Unsigned, "Radiosity rays of the first iteration"},
@@ -75,7 +76,7 @@ constexpr Setting kSettings[] = {
 json builtinDefaults() {
   const RefineJob job;
   const SolverOptions& s = job.solver;
-  return {{"oracle", job.oracle},         {"eps", nullptr},
+  return {{"oracle", job.oracle},         {"solver", job.solverName},  {"eps", nullptr},
           {"samples", s.kernelSamples},   {"rays", s.rays},
           {"iterations", s.iterations},   {"average", s.averagingIterations},
           {"min_area", s.minArea},        {"max_depth", s.maxDepth},
@@ -107,6 +108,9 @@ std::string typeProblem(const Setting& s, const json& v) {
   switch (s.kind) {
     case Kind::Oracle:
       if (!v.is_string() || (v != "power" && v != "smooth" && v != "mi")) return "must be \"power\", \"smooth\" or \"mi\"";
+      return {};
+    case Kind::Solver:
+      if (!v.is_string() || (v != "hmc" && v != "gather")) return "must be \"hmc\" or \"gather\"";
       return {};
     case Kind::OptionalNumber:
       if (v.is_null()) return {};
@@ -397,7 +401,7 @@ json overrideValue(const BatchArguments& args, const Setting& s) {
     value = args.overrideFormats;
   } else {
     const std::string& text = args.overrideText.at(s.key);
-    if (s.kind == Kind::Oracle) {
+    if (s.kind == Kind::Oracle || s.kind == Kind::Solver) {
       value = text;
     } else {
       try {
@@ -549,6 +553,7 @@ RefineJob makeJob(const fs::path& obj, const json& s, const std::vector<std::str
   job.scene = obj.string();
   job.outputs = outputs;
   job.oracle = s["oracle"].get<std::string>();
+  job.solverName = s["solver"].get<std::string>();
   if (!s["eps"].is_null()) job.epsilon = s["eps"].get<double>();
   job.exposure = s["exposure"].get<double>();
   job.triangulate = s["triangulate"].get<bool>();
