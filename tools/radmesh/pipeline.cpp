@@ -10,6 +10,8 @@
 #include <optional>
 #include <thread>
 
+#include <sys/resource.h>
+
 #include "core/error.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
@@ -138,6 +140,13 @@ nlohmann::json errorReport(const MeshError& e, const Reference& reference, bool 
           {"reference_noise", e.referenceNoise},
           {"reference", {{"probes", reference.probes.size()}, {"rays", reference.rays}, {"seconds", reference.seconds}, {"cached", cached}}},
           {"regions", regionsReport(e)}};
+}
+
+/// The process's peak resident memory so far (getrusage; Linux reports kilobytes).
+long long peakResidentBytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return -1;
+  return static_cast<long long>(usage.ru_maxrss) * 1024;
 }
 
 void createParent(const fs::path& path) {
@@ -355,6 +364,7 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
        {{"read", secondsRead}, {"build", secondsBuild}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},
         {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", secondsWrite}, {"total", seconds(start)}}},
       {"exposure", display.exposure},
+      {"peak_rss_bytes", peakResidentBytes()},
       {"outputs", job.outputs}};
   if (lightmap) {
     report["settings"]["texel_size"] = job.texelSize;
