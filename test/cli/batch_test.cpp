@@ -213,6 +213,13 @@ TEST(Batch, ManifestErrorsExitOneNamingFileAndKey) {
   r = run(s, {"batch", "in/format.json", "-o", "out/b"});
   EXPECT_EQ(r.exitCode, 1) << describe(r);
   EXPECT_TRUE(contains(r.err, "\"stl\"")) << describe(r);
+
+  // A number too large for a double: nlohmann throws out_of_range, not parse_error (found by
+  // the manifest fuzzer); it must still be an input error naming the file.
+  writeFile(s.in() / "overflow.json", R"({"defaults": {"eps": 8e888}, "scenes": ["furnace-cube"]})");
+  r = run(s, {"batch", "in/overflow.json", "-o", "out/b"});
+  EXPECT_EQ(r.exitCode, 1) << describe(r);
+  EXPECT_TRUE(contains(r.err, "in/overflow.json") && contains(r.err, "not valid JSON")) << describe(r);
   EXPECT_TRUE(fs::is_empty(s.out())) << "nothing ran";
 }
 
@@ -223,7 +230,8 @@ TEST(Batch, UsageErrorsExitTwo) {
                                                                 {"batch", "in/list.txt", "-o", "out/b", "--shard", "1"},
                                                                 {"batch", "in/list.txt", "-o", "out/b", "-j", "0"},
                                                                 {"batch", "in/list.txt"},
-                                                                {"batch", "in/list.txt", "-o", "out/b", "--rays", "lots"}}) {
+                                                                {"batch", "in/list.txt", "-o", "out/b", "--rays", "lots"},
+                                                                {"batch", "in/list.txt", "-o", "out/b", "--eps", "8e888"}}) {
     const RunResult r = run(s, args);
     EXPECT_EQ(r.exitCode, 2) << describe(r);
   }
