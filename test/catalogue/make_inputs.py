@@ -144,6 +144,16 @@ files["spaces_error.obj"] = squares("squares.mtl", verts=sub_vertex(2, "v 1 0 x"
 files["unicode_error.obj"] = squares("matériaux☀.mtl", white="blanc cassé")
 
 os.makedirs(HERE, exist_ok=True)
+
+# --- batch manifests (radmesh batch): bad JSON, unknown keys, wrong types, unsafe names
+files["manifest_unknown_key.json"] = '{"defaults": {"raays": 1}, "scenes": ["furnace-cube"]}\n'
+files["manifest_not_json.json"] = '{not json\n'
+files["manifest_number_overflow.json"] = '{"defaults": {"eps": 8e888}, "scenes": ["furnace-cube"]}\n'
+files["manifest_wrong_type.json"] = '{"scenes": [{"scene": "furnace-cube", "rays": "many"}]}\n'
+files["manifest_bad_name.json"] = '{"scenes": [{"scene": "furnace-cube", "name": "../up"}]}\n'
+files["manifest_missing_scene.json"] = '{"scenes": [{"name": "a"}]}\n'
+files["manifest_junk.json"] = bytes(rng.randrange(256) for _ in range(3000))
+
 for name, content in files.items():
     with open(os.path.join(HERE, name), "wb") as f:
         f.write(content if isinstance(content, bytes) else content.encode("utf-8"))
