@@ -20,4 +20,16 @@ double Scene::strongestEmitterPower() const {
   return best;
 }
 
+double Scene::strongestEmitterRadiosity() const {
+  double bestPower = 0, radiosity = 0;
+  for (const Patch& p : patches) {
+    const Rgb& e = materials[p.material].emission;
+    if ((e * p.area).maxComponent() > bestPower) {
+      bestPower = (e * p.area).maxComponent();
+      radiosity = e.maxComponent();
+    }
+  }
+  return radiosity;
+}
+
 }  // namespace radmesh

@@ -56,6 +56,8 @@ struct Scene {
   double totalArea() const;
   /// Power (max RGB channel of E·A) of the strongest emitting patch: Φ_max for ε.
   double strongestEmitterPower() const;
+  /// Emitted radiosity E (max RGB channel) of that same strongest-power patch: E_max.
+  double strongestEmitterRadiosity() const;
   /// Corner position k of patch p.
   const Vec3& corner(const Patch& p, int k) const { return positions[p.corners[k]]; }
 };

@@ -17,35 +17,19 @@
 
 #include "core/random.h"
 #include "formfactor/formfactor.h"
+#include "solver/solver_common.h"
 
 namespace radmesh {
+
+using solver_detail::needsKernelSamples;
+using solver_detail::pairKey;
+using solver_detail::refinementThreshold;
+using solver_detail::withinSplitLimits;
+using solver_detail::workerThreads;
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-int workerThreads(int requested) {
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  return requested <= 0 ? cores : std::min(requested, cores);
-}
-
-/// Max-channel emitted radiosity of the patch with the largest emitted power (as the Monte
-/// Carlo solver: the smooth oracle's error is a radiosity, compared with ε·E_max).
-double strongestEmitterRadiosity(const Scene& scene) {
-  double bestPower = 0, radiosity = 0;
-  for (const Patch& p : scene.patches) {
-    const Rgb& e = scene.materials[p.material].emission;
-    if ((e * p.area).maxComponent() > bestPower) {
-      bestPower = (e * p.area).maxComponent();
-      radiosity = e.maxComponent();
-    }
-  }
-  return radiosity;
-}
-
-std::uint64_t pairKey(ElementId receiver, ElementId source) {
-  return (static_cast<std::uint64_t>(receiver) << 32) | source;
-}
 
 /// A link waiting for its evaluation.
 struct Candidate {
@@ -75,10 +59,9 @@ class Gatherer {
     // Coplanar patches (a tessellated floor) must not link: their kernel is 0 but rounding
     // puts corners ~1e-16 off the plane. A scene-relative tolerance separates the two.
     planeTolerance_ = 1e-9 * std::sqrt(scene.totalArea());
-    bool errorIsRadiosity = false;
-    std::visit([&](const auto& o) { needsKernel_ = o.needsKernelSamples; errorIsRadiosity = o.errorIsRadiosity; }, options.oracle);
+    needsKernel_ = needsKernelSamples(options);
     stats_.threads = workerThreads(options.threads);
-    stats_.threshold = options.epsilon * (errorIsRadiosity ? strongestEmitterRadiosity(scene) : scene.strongestEmitterPower());
+    stats_.threshold = refinementThreshold(scene, options);
     const std::size_t n = mesh.elementCount();
     radiosity_.resize(n);
     for (ElementId e = 0; e < n; ++e) radiosity_[e] = mesh.material(e).emission;
@@ -117,7 +100,7 @@ class Gatherer {
   }
 
   bool splittable(ElementId e) const {
-    return mesh_.depth(e) < options_.maxDepth && mesh_.area(e) * 0.25 >= minArea_;
+    return withinSplitLimits(mesh_, e, options_.maxDepth, minArea_);
   }
 
   /// Some corner or the centroid of `other` strictly in front of e's plane.

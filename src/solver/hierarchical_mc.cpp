@@ -20,9 +20,16 @@
 #include "core/random.h"
 #include "core/sampling.h"
 #include "formfactor/formfactor.h"
+#include "solver/solver_common.h"
 #include "solver/decision_table.h"
 
 namespace radmesh {
+
+using solver_detail::needsKernelSamples;
+using solver_detail::pairKey;
+using solver_detail::refinementThreshold;
+using solver_detail::withinSplitLimits;
+using solver_detail::workerThreads;
 
 double defaultEpsilon(const Oracle& oracle) {
   struct Defaults {
@@ -73,13 +80,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Threads actually used: the request, bounded by the cores (more would only add overhead;
-/// the result is the same either way). 0 means all cores.
-int workerThreads(int requested) {
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  return requested <= 0 ? cores : std::min(requested, cores);
-}
-
 /// One radiosity ray on its way down the two hierarchies.
 struct RayState {
   ElementId receiver = kNoElement;  ///< current receiver element (kNoElement: ray lost)
@@ -90,23 +90,6 @@ struct RayState {
   ElementId splitRequest = kNoElement;
 };
 
-/// Max-channel emitted radiosity of the patch with the largest emitted power.
-double strongestEmitterRadiosity(const Scene& scene) {
-  double bestPower = 0, radiosity = 0;
-  for (const Patch& p : scene.patches) {
-    const Rgb& e = scene.materials[p.material].emission;
-    if ((e * p.area).maxComponent() > bestPower) {
-      bestPower = (e * p.area).maxComponent();
-      radiosity = e.maxComponent();
-    }
-  }
-  return radiosity;
-}
-
-std::uint64_t pairKey(ElementId receiver, ElementId source) {
-  return (static_cast<std::uint64_t>(receiver) << 32) | source;
-}
-
 class Solver {
  public:
   Solver(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
@@ -114,12 +97,9 @@ class Solver {
         arena_(workerThreads(options.threads)) {
     const Scene& scene = mesh.scene();
     minArea_ = options.minArea * scene.totalArea();
-    // Powers (power, mi) are compared with ε·Φ_max; the classic oracle's radiosity error with
-    // ε·E_max, the radiosity of that same strongest emitter.
-    bool errorIsRadiosity = false;
-    std::visit([&](const auto& o) { needsKernel_ = o.needsKernelSamples; errorIsRadiosity = o.errorIsRadiosity; }, options.oracle);
+    needsKernel_ = needsKernelSamples(options);
     stats_.threads = workerThreads(options.threads);
-    stats_.threshold = options.epsilon * (errorIsRadiosity ? strongestEmitterRadiosity(scene) : scene.strongestEmitterPower());
+    stats_.threshold = refinementThreshold(scene, options);
     const std::size_t n = mesh.elementCount();
     radiosity_.resize(n);
     shooting_.resize(n);
@@ -275,7 +255,7 @@ class Solver {
   }
 
   bool splittable(ElementId e) const {
-    return !budgetReached_ && mesh_.depth(e) < options_.maxDepth && mesh_.area(e) * 0.25 >= minArea_;
+    return !budgetReached_ && withinSplitLimits(mesh_, e, options_.maxDepth, minArea_);
   }
 
   /// Error of the interaction, for oracles that need no kernel samples (inline, cheap).
