@@ -117,7 +117,10 @@ const std::vector<std::string> kHeader{
     "seconds_solve", "seconds_search", "bytes_per_leaf", "mesh_bytes", "max_rss_bytes", "flat_rel_l2_luminance",
     "flat_rel_l2_luminance_noise_corrected", "flat_rel_l2_r", "flat_rel_l2_g", "flat_rel_l2_b", "flat_p95_luminance",
     "gouraud_rel_l2_luminance", "gouraud_rel_l2_luminance_noise_corrected", "gouraud_rel_l2_r", "gouraud_rel_l2_g",
-    "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise"};
+    "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise",
+    "penumbra_probes", "penumbra_flat_rel_l2_luminance", "penumbra_gouraud_rel_l2_luminance",
+    "concave_edges_probes", "concave_edges_flat_rel_l2_luminance", "concave_edges_gouraud_rel_l2_luminance",
+    "open_lit_floor_probes", "open_lit_floor_flat_rel_l2_luminance", "open_lit_floor_gouraud_rel_l2_luminance"};
 
 TEST(Compare, QuickRunWritesConsistentResults) {
   Scratch scratch;
@@ -184,6 +187,16 @@ TEST(Compare, QuickRunWritesConsistentResults) {
     EXPECT_LT(noise, num("gouraud_rel_l2_luminance")) << "FINDING: reference noise not below the Gouraud error, row " << i;
     EXPECT_LT(noise, num("flat_rel_l2_luminance")) << "FINDING: reference noise not below the flat error, row " << i;
     EXPECT_GT(noise, 0);
+    // The Cornell box has all three regions (the blocks' penumbrae, its concave corners, the lit
+    // floor between the blocks), so each has probes and a finite, positive error in every run.
+    for (const char* region : {"penumbra", "concave_edges", "open_lit_floor"}) {
+      const std::string name = region;
+      EXPECT_GT(std::stoi(at((name + "_probes").c_str())), 0) << name << " in row " << i;
+      for (const char* kind : {"_flat_rel_l2_luminance", "_gouraud_rel_l2_luminance"}) {
+        const double e = num((name + kind).c_str());
+        EXPECT_TRUE(std::isfinite(e) && e > 0) << name + kind << " in row " << i;
+      }
+    }
   }
   EXPECT_EQ(seen, expected);
   std::printf("%d of %zu runs flagged (not within 2 %% of the budget)\n", flagged, csv.size() - 1);
@@ -196,6 +209,10 @@ TEST(Compare, QuickRunWritesConsistentResults) {
     EXPECT_EQ(std::to_string(run["faces"].get<long long>()), csv[i + 1][column["faces"]]);
     EXPECT_EQ(run["report"]["counts"]["leaves"], run["faces"]);
     EXPECT_TRUE(fs::exists(out / "meshes" / run["mesh"].get<std::string>()));
+    const auto& penumbra = run["report"]["error"]["regions"]["penumbra"];
+    EXPECT_EQ(std::to_string(penumbra["probes"].get<long long>()), csv[i + 1][column["penumbra_probes"]]);
+    EXPECT_NEAR(std::stod(csv[i + 1][column["penumbra_gouraud_rel_l2_luminance"]]),
+                penumbra["gouraud"]["rel_l2_luminance"].get<double>(), 1e-8);  // CSV keeps 9 digits
   }
   EXPECT_EQ(json["reference"]["paths_per_probe"], 64);
   EXPECT_GE(json["reference"]["probes"].get<int>(), 2000);

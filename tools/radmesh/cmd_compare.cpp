@@ -112,6 +112,9 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+/// The error regions whose errors are CSV columns, in column order (eval/error.h's names).
+constexpr const char* kRegionColumns[] = {"penumbra", "concave_edges", "open_lit_floor"};
+
 /// The CSV columns, in order; values come from row().
 const std::vector<std::string>& csvHeader() {
   static const std::vector<std::string> header{
@@ -120,7 +123,10 @@ const std::vector<std::string>& csvHeader() {
       "seconds_solve", "seconds_search", "bytes_per_leaf", "mesh_bytes", "max_rss_bytes", "flat_rel_l2_luminance",
       "flat_rel_l2_luminance_noise_corrected", "flat_rel_l2_r", "flat_rel_l2_g", "flat_rel_l2_b", "flat_p95_luminance",
       "gouraud_rel_l2_luminance", "gouraud_rel_l2_luminance_noise_corrected", "gouraud_rel_l2_r", "gouraud_rel_l2_g",
-      "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise"};
+      "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise",
+      "penumbra_probes", "penumbra_flat_rel_l2_luminance", "penumbra_gouraud_rel_l2_luminance",
+      "concave_edges_probes", "concave_edges_flat_rel_l2_luminance", "concave_edges_gouraud_rel_l2_luminance",
+      "open_lit_floor_probes", "open_lit_floor_flat_rel_l2_luminance", "open_lit_floor_gouraud_rel_l2_luminance"};
   return header;
 }
 
@@ -175,6 +181,18 @@ std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
     v.push_back(number(m["p95_luminance"].get<double>()));
   }
   v.push_back(number(e["reference_noise"].get<double>()));
+  // Region errors (DESIGN.md "Evaluation"); a region without probes in this scene has 0 probes
+  // and "nan" errors, which the chart and table scripts skip.
+  for (const char* region : kRegionColumns) {
+    if (e.contains("regions") && e["regions"].contains(region)) {
+      const auto& g = e["regions"][region];
+      v.push_back(std::to_string(g["probes"].get<std::size_t>()));
+      v.push_back(number(g["flat"]["rel_l2_luminance"].get<double>()));
+      v.push_back(number(g["gouraud"]["rel_l2_luminance"].get<double>()));
+    } else {
+      v.insert(v.end(), {"0", "nan", "nan"});
+    }
+  }
   return v;
 }
 
