@@ -355,6 +355,22 @@ TEST(Batch, PrecedenceSceneOverDefaultsCommandLineOverAll) {
   EXPECT_EQ(g["settings"]["rays"], 2000);
 }
 
+// JSON has no integer exponent notation: 2e3 is a float. For a count it is the whole number
+// 2000, as `--rays 2e3` is on the command line; a fractional one is still refused.
+TEST(Batch, WholeFloatCountsAreIntegersAndFractionalOnesAreRefused) {
+  Scratch s;
+  writeFile(s.in() / "m.json", R"({"defaults": {"rays": 2e3, "average": 0}, "scenes": [{"scene": "furnace-cube", "name": "f"}]})");
+  const RunResult r = run(s, {"batch", "in/m.json", "-o", "out/b"});
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_EQ(json::parse(readFile(s.out() / "b/f/report.json"))["settings"]["rays"], 2000);
+
+  writeFile(s.in() / "half.json", R"({"scenes": [{"scene": "furnace-cube", "samples": 4.5}]})");
+  const RunResult half = run(s, {"batch", "in/half.json", "-o", "out/h"});
+  EXPECT_EQ(half.exitCode, 1) << describe(half);
+  EXPECT_TRUE(contains(half.err, "in/half.json") && contains(half.err, "'samples' must be an integer")) << describe(half);
+  EXPECT_FALSE(fs::exists(s.out() / "h/furnace-cube")) << "nothing ran";
+}
+
 TEST(RefineMaxFaces, StaysWithinTheBudgetAndReportsTheTrials) {
   Scratch s;
   const RunResult r = run(s, {"refine", "cornell-box", "--max-faces", "300", "--rays", "20000", "--average", "0", "-o", "out/c.ply",

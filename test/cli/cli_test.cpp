@@ -430,6 +430,10 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"MinAreaZero", refineWith({"--min-area", "0"}), "--min-area"},
         UsageCase{"RaysZero", refineWith({"--rays", "0"}), "--rays"},
         UsageCase{"RaysNegative", refineWith({"--rays", "-5"}), "--rays"},
+        // Exponent notation is accepted for counts only when it names a whole number.
+        UsageCase{"RaysFractionalExponent", refineWith({"--rays", "2.5e0"}), "--rays"},
+        UsageCase{"RaysExponentGarbage", refineWith({"--rays", "2e4x"}), "--rays"},
+        UsageCase{"MaxFacesNegativeExponent", refineWith({"--max-faces", "-1e3"}), "--max-faces"},
         UsageCase{"IterationsZero", refineWith({"--iterations", "0"}), "--iterations"},
         UsageCase{"AverageNegative", refineWith({"--average", "-1"}), "--average"},
         UsageCase{"MaxDepthTooDeep", refineWith({"--max-depth", "25"}), "--max-depth"},
@@ -518,6 +522,19 @@ TEST(Refine, GatherSolverRefinesDeterministicallyAndReportsLinks) {
   EXPECT_GT(report.at("counts").at("links").get<unsigned long long>(), 0u);
   EXPECT_GT(report.at("counts").at("leaves").get<std::size_t>(), 24u);
   EXPECT_TRUE(contains(a.err, "solver gather")) << describe(a);
+}
+
+// Scripts write ray counts and budgets as 2e4; that is the whole number 20000, exactly.
+TEST(Refine, CountsAcceptExponentNotation) {
+  Scratch s;
+  const RunResult r = run(s, {"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json", "--oracle", "power",
+                              "--rays", "2e4", "--max-faces", "1.5E2", "--iterations", "3"});
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  const nlohmann::json report = readJson(s.out() / "r.json");
+  EXPECT_EQ(report.at("settings").at("rays").get<unsigned long long>(), 20000u);
+  EXPECT_EQ(report.at("settings").at("max_faces").get<unsigned long long>(), 150u);
+  EXPECT_EQ(report.at("face_budget").at("target").get<unsigned long long>(), 150u);
+  EXPECT_LE(report.at("counts").at("leaves").get<unsigned long long>(), 150u);
 }
 
 TEST(Refine, QuietPrintsNothing) {

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "count_notation.h"
 #include "core/error.h"
 #include "eval/reference_cache.h"
 #include "io/atomic_file.h"
@@ -266,14 +267,15 @@ void parseLists(const ListOptions& lists, CompareArguments& args) {
         throw std::invalid_argument("--oracles: unknown oracle '" + o + "' (allowed: mi, power, smooth)");
   }
   auto positive = [](const std::string& item, const std::string& option, long long most) {
+    const std::string text = expandCountNotation(item);  // "14e3" is 14000
     std::size_t used = 0;
     long long value = 0;
     try {
-      value = std::stoll(item, &used);
+      value = std::stoll(text, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || value < 1 || value > most)
+    if (used != text.size() || value < 1 || value > most)
       throw std::invalid_argument(option + ": '" + item + "' is not a whole number in [1, " + std::to_string(most) + "]");
     return value;
   };
@@ -511,9 +513,9 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_option("--budgets", lists->budgets, "Face budgets, comma-separated (default 1050,2000)");
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
   cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated: hmc, gather (default hmc,gather)");
-  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->check(CLI::Range(1, 10'000'000));
-  cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->check(CLI::Range(2, 1'000'000));
+  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->transform(expandCountNotation)->check(CLI::PositiveNumber);
+  cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->transform(expandCountNotation)->check(CLI::Range(1, 10'000'000));
+  cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->transform(expandCountNotation)->check(CLI::Range(2, 1'000'000));
   cmd->add_option("--reference-cache", args->referenceCache,
                   "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "count_notation.h"
 #include "core/error.h"
 #include "eval/failure_metrics.h"
 #include "io/atomic_file.h"
@@ -198,9 +199,9 @@ CommandRunner addFailuresCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->capture_default_str();
   args->outputDir = "failures";
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting (default 3; --quick 2)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->transform(expandCountNotation)->check(CLI::PositiveNumber);
   cmd->add_option("--max-faces", args->maxFaces, "Face budget per run: eps searched for at most N leaves, emitters included\n"
-                 "(default: none, every oracle at its default eps)")->check(CLI::PositiveNumber);
+                 "(default: none, every oracle at its default eps)")->transform(expandCountNotation)->check(CLI::PositiveNumber);
   cmd->add_flag("--quick", args->quick, "Small run for tests: 2 seeds, 20000 rays (explicit options still win)");
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but the table and errors");

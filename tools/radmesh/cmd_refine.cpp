@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "count_notation.h"
 #include "pipeline.h"
 #include "terminal.h"
 
@@ -100,6 +101,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--samples", args->job.solver.kernelSamples, "Kernel samples (shadow rays) per oracle evaluation (smooth, mi)")
       ->capture_default_str();
   cmd->add_option("--rays", args->job.solver.rays, "Radiosity rays of the first iteration; later ones scale with the unshot power")
+      ->transform(expandCountNotation)
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--iterations", args->job.solver.iterations, "Most incremental (unshot power) iterations")->capture_default_str();
@@ -125,6 +127,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--max-faces", args->job.maxFaces,
                   "Search eps (from --eps or the oracle's default, up to 12 solves) for at most N faces (leaves),\n"
                   "as close to N as it gets; the report's face_budget lists the trials")
+      ->transform(expandCountNotation)
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--triangulate", args->job.triangulate, "Write triangles only, keeping T-vertices (crack-free on a GPU)");
   cmd->add_option("--lightmap", args->job.lightmap,
@@ -139,15 +142,18 @@ CommandRunner addRefineCommand(CLI::App& app) {
                 "Measure the mesh against a path-traced reference (computed once per scene, cached;\n"
                 "see `radmesh reference`): relative L2 of luminance for flat and Gouraud shading");
   cmd->add_option("--reference-probes", args->job.reference.probes, "Reference probe points in the scene")
+      ->transform(expandCountNotation)
       ->check(CLI::Range(1, 10'000'000))
       ->capture_default_str();
   cmd->add_option("--reference-paths", args->job.reference.pathsPerProbe, "Reference random walks per probe")
+      ->transform(expandCountNotation)
       ->check(CLI::Range(2, 1'000'000))
       ->capture_default_str();
   cmd->add_option("--discretisation-lines", args->job.discretisationLines,
                   "With --reference: global lines for the discretisation error delta = (Ic - Id)/Ic; 0: skip, "
                   "-1: automatic (8000 x leaves, 1e6 to 1.6e7). The report flags delta unreliable when the leaf "
                   "pairs are undersampled")
+      ->transform(expandCountNotation)
       ->check(CLI::Range(std::int64_t{-1}, std::int64_t{10'000'000'000}))
       ->capture_default_str();
   cmd->add_option("--reference-cache", args->job.referenceCache,

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "count_notation.h"
 #include "core/error.h"
 #include "io/ply_reader.h"
 #include "pipeline.h"
@@ -222,7 +223,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
                      ->capture_default_str());
   only.push_back(cmd->add_option("--eps", args->job.epsilon, "Refinement threshold (see refine --help)"));
   only.push_back(cmd->add_option("--samples", args->job.solver.kernelSamples, "Kernel samples per oracle evaluation")->capture_default_str());
-  only.push_back(cmd->add_option("--rays", args->job.solver.rays, "Radiosity rays of the first iteration")
+  only.push_back(cmd->add_option("--rays", args->job.solver.rays, "Radiosity rays of the first iteration")->transform(expandCountNotation)
                      ->check(CLI::NonNegativeNumber)
                      ->capture_default_str());
   only.push_back(cmd->add_option("--iterations", args->job.solver.iterations, "Most incremental iterations")->capture_default_str());
@@ -230,7 +231,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
   only.push_back(cmd->add_option("--min-area", args->job.solver.minArea, "Smallest element area, relative")->capture_default_str());
   only.push_back(cmd->add_option("--max-depth", args->job.solver.maxDepth, "Deepest quadtree level")->capture_default_str());
   only.push_back(cmd->add_option("--seed", args->job.solver.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str());
-  only.push_back(cmd->add_option("--max-faces", args->job.maxFaces, "Face budget (see refine --help)")->check(CLI::PositiveNumber));
+  only.push_back(cmd->add_option("--max-faces", args->job.maxFaces, "Face budget (see refine --help)")->transform(expandCountNotation)->check(CLI::PositiveNumber));
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
 }

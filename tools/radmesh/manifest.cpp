@@ -66,6 +66,18 @@ std::string typeProblem(const Setting& s, const json& v, const std::vector<std::
   return {};
 }
 
+/// JSON writes 2e6 as a float; for an integer setting a whole float in [-2^53, 2^53] (exact as a
+/// double) is that integer, as the command line's exponent notation is. Other values unchanged.
+json wholeNumbersAsIntegers(const Setting& s, const json& v) {
+  const bool integerKind = s.kind == Kind::Integer || s.kind == Kind::OptionalInteger || s.kind == Kind::Unsigned ||
+                           s.kind == Kind::OptionalUnsigned;
+  if (!integerKind || !v.is_number_float()) return v;
+  const double x = v.get<double>();
+  constexpr double kExact = 9007199254740992.0;  // 2^53
+  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > kExact) return v;
+  return json(static_cast<long long>(x));
+}
+
 /// Checks a JSON object of settings from file (context: where inside it, e.g. "scenes[2]"):
 /// every key must be known, like Mitsuba's unread-property check, and well typed.
 json checkedSettings(const json& object, const std::string& file, const std::string& context, bool sceneKeys,
@@ -76,9 +88,10 @@ json checkedSettings(const json& object, const std::string& file, const std::str
     if (sceneKeys && (key == "scene" || key == "name")) continue;
     const Setting* s = findSetting(key);
     if (!s) throw InputError(file, 0, context + ": unknown key '" + key + "' (allowed: " + allowedKeys(sceneKeys) + ")");
-    if (std::string problem = typeProblem(*s, value, formats); !problem.empty())
+    const json checked = wholeNumbersAsIntegers(*s, value);
+    if (std::string problem = typeProblem(*s, checked, formats); !problem.empty())
       throw InputError(file, 0, context + ": '" + key + "' " + problem + ", got " + value.dump());
-    settings[key] = value;
+    settings[key] = checked;
   }
   return settings;
 }

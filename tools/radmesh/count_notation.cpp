@@ -1,0 +1,23 @@
+// Exponent notation for whole-number options: "2e5" becomes "200000" before CLI11 parses it.
+#include "count_notation.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace radmesh::cli {
+
+std::string expandCountNotation(const std::string& text) {
+  if (text.find_first_of("eE") == std::string::npos) return text;
+  double value = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value, std::chars_format::scientific);
+  // 2^53: the largest range in which every whole number is a double, so the conversion is exact.
+  constexpr double kExact = 9007199254740992.0;
+  if (error != std::errc() || stop != end || !(value >= 0) || value > kExact || value != std::floor(value)) return text;
+  char digits[32];
+  std::snprintf(digits, sizeof digits, "%.0f", value);
+  return digits;
+}
+
+}  // namespace radmesh::cli
