@@ -1,17 +1,29 @@
 #!/usr/bin/python3
-"""Turns a `radmesh compare` results.csv into the Markdown of the README's "Results" section.
+"""Turns `radmesh compare` results.csv files into the Markdown of the README's "Results" section.
 
-usage: /usr/bin/python3 tools/results_section.py DIR/results.csv > results.md
+usage: /usr/bin/python3 tools/results_section.py [--readme README.md] [--images DIR] RESULTS.csv...
 
-Medians (and min–max) over seeds per (solver, oracle, samples, budget). The machine (nproc,
-CPU model), the reference settings and the run's wall time come from results.json beside the
-CSV (where the comparison ran); without it, from this machine. Standard library only.
+One subsection per CSV (scene): the settings and machine, a table of medians (and min–max) over
+seeds per (solver, oracle, samples, budget), the charts and renders found in DIR/SCENE/*.png, and
+findings computed from the table (rankings, MI against power with the seed spread, 4 against 10
+samples, regions, the reference's noise). The machine (nproc, CPU), the reference settings and
+each comparison's wall time come from results.json beside each CSV; without it, from this machine.
+With --readme the text replaces what lies between the file's "<!-- results:begin -->" and
+"<!-- results:end -->" lines (written atomically); without it, it goes to stdout.
+Standard library only. tools/results.sh runs it after the comparisons.
 """
+import argparse
 import csv
 import json
+import math
 import os
 import statistics
 import sys
+
+BEGIN = "<!-- results:begin -->"
+END = "<!-- results:end -->"
+REGIONS = [("penumbra", "penumbra"), ("concave_edges", "concave edges"), ("open_lit_floor", "open lit floor")]
+TITLES = {"cornell_box": "Cornell box", "cube_room": "Cube room"}
 
 
 def this_machine():
@@ -27,77 +39,310 @@ def this_machine():
     return {"nproc": os.cpu_count(), "cpu": cpu}
 
 
+def label(key):
+    """'mi (10)' for an oracle with kernel samples, 'power' for hmc's sample-free power."""
+    _, oracle, samples, _ = key
+    return oracle if samples == "n/a" else f"{oracle} ({samples})"
+
+
 def order(key):
     solver, oracle, samples, budget = key
     return (solver, budget, oracle, 0 if samples == "n/a" else int(samples))
 
 
-def main(argv):
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 1
-    with open(argv[1], newline="") as f:
+class Group:
+    """The runs of one (solver, oracle, samples, budget) over seeds."""
+
+    def __init__(self, key, rows):
+        self.key = key
+        self.rows = rows
+
+    def values(self, column):
+        out = []
+        for r in self.rows:
+            v = float(r.get(column, "nan"))  # older CSVs lack the region columns
+            if not math.isnan(v):
+                out.append(v)
+        return out
+
+    def median(self, column):
+        v = self.values(column)
+        return statistics.median(v) if v else float("nan")
+
+    def spread(self, column):
+        v = self.values(column)
+        return (min(v), max(v)) if v else (float("nan"), float("nan"))
+
+    @property
+    def error(self):
+        return self.median("gouraud_rel_l2_luminance")
+
+
+def load(csv_path):
+    with open(csv_path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
-        print(f"results_section.py: {argv[1]}: no runs", file=sys.stderr)
-        return 1
+        raise ValueError(f"{csv_path}: no runs")
     meta = {}
-    json_path = os.path.join(os.path.dirname(argv[1]) or ".", "results.json")
+    json_path = os.path.join(os.path.dirname(csv_path) or ".", "results.json")
     if os.path.exists(json_path):
         with open(json_path) as f:
             meta = json.load(f)
-    machine = meta.get("machine", this_machine())
     groups = {}
     for r in rows:
         groups.setdefault((r["solver"], r["oracle"], r["samples"], int(r["budget"])), []).append(r)
-    seeds = sorted({r["seed"] for r in rows})
+    return rows, meta, {k: Group(k, v) for k, v in groups.items()}
 
-    def med(members, key):
-        return statistics.median(float(m[key]) for m in members)
 
-    def spread(members, key):
-        values = [float(m[key]) for m in members]
-        return min(values), max(values)
+def fmt(x, digits=4):
+    return "–" if math.isnan(x) else f"{x:.{digits}f}"
 
+
+def table(groups):
+    header = "| solver | oracle | samples | budget | median ε | median faces | Gouraud error [min–max] | flat error |"
+    rule = "|---|---|---|---|---|---|---|---|"
+    for _, title in REGIONS:
+        header += f" {title} |"
+        rule += "---|"
+    header += " rays (M) | solve s | within 2 % |"
+    rule += "---|---|---|"
+    out = [header, rule]
+    for key in sorted(groups, key=order):
+        g = groups[key]
+        lo, hi = g.spread("gouraud_rel_l2_luminance")
+        within = sum(1 for r in g.rows if r["within_tolerance"] == "1")
+        line = (f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {g.median('eps'):.3g} | {g.median('faces'):.0f} | "
+                f"{fmt(g.error)} [{fmt(lo)}–{fmt(hi)}] | {fmt(g.median('flat_rel_l2_luminance'))} |")
+        for column, _ in REGIONS:
+            line += f" {fmt(g.median(column + '_gouraud_rel_l2_luminance'))} |"
+        line += f" {g.median('total_rays') / 1e6:.2f} | {g.median('seconds_solve'):.2f} | {within}/{len(g.rows)} |"
+        out.append(line)
+    return out
+
+
+def cells(groups):
+    """(solver, budget) -> the groups run there."""
+    out = {}
+    for key, g in groups.items():
+        out.setdefault((key[0], key[3]), []).append(g)
+    return out
+
+
+def best_of(members, oracle):
+    candidates = [g for g in members if g.key[1] == oracle]
+    return min(candidates, key=lambda g: g.error) if candidates else None
+
+
+def compare_pair(a, b):
+    """'a lower/higher than b by x %', and whether their min–max ranges over seeds are apart
+    (None with a single seed: one run has no spread to compare against)."""
+    change = (a.error - b.error) / b.error * 100
+    if len(a.rows) < 2 or len(b.rows) < 2:
+        return change, None
+    lo_a, hi_a = a.spread("gouraud_rel_l2_luminance")
+    lo_b, hi_b = b.spread("gouraud_rel_l2_luminance")
+    separated = hi_a < lo_b or hi_b < lo_a
+    return change, separated
+
+
+def findings(groups):
     out = []
+    by_cell = cells(groups)
+    for (solver, budget) in sorted(by_cell):
+        members = sorted(by_cell[(solver, budget)], key=lambda g: g.error)
+        ranking = " < ".join(f"{label(g.key)} {fmt(g.error)}" for g in members)
+        out.append(f"- **{solver}, {budget} faces**, median Gouraud error, lowest first: {ranking}.")
+        mi, power = best_of(members, "mi"), best_of(members, "power")
+        if mi and power:
+            change, separated = compare_pair(mi, power)
+            word = "lower" if change < 0 else "higher"
+            rays = mi.median("total_rays") / power.median("total_rays")
+            out.append(f"  Best MI, {label(mi.key)}, is {abs(change):.1f} % {word} than best power, {label(power.key)}; "
+                       + {True: "their ranges over seeds do not overlap",
+                          False: "their ranges over seeds overlap, so the seeds do not tell them apart",
+                          None: "one seed, so no spread to judge the difference by"}[separated]
+                       + f". MI used {rays:.2f}× power's rays.")
+        pairs = []
+        for oracle in ("mi", "smooth"):
+            four = [g for g in members if g.key[1] == oracle and g.key[2] == "4"]
+            ten = [g for g in members if g.key[1] == oracle and g.key[2] == "10"]
+            if four and ten:
+                lo4, hi4 = four[0].spread("gouraud_rel_l2_luminance")
+                lo10, hi10 = ten[0].spread("gouraud_rel_l2_luminance")
+                pairs.append(f"{oracle} {fmt(four[0].error)} with 4 samples (seed range {fmt(hi4 - lo4)}) and "
+                             f"{fmt(ten[0].error)} with 10 (range {fmt(hi10 - lo10)})")
+        if pairs:
+            out.append("  4 against 10 samples: " + "; ".join(pairs) + ".")
+        region_best = []
+        for column, title in REGIONS:
+            scored = [(g.median(column + "_gouraud_rel_l2_luminance"), g) for g in members]
+            scored = [(e, g) for e, g in scored if not math.isnan(e)]
+            if scored:
+                e, g = min(scored, key=lambda t: t[0])
+                region_best.append(f"{title} {label(g.key)} {fmt(e)}")
+        if region_best:
+            out.append("  Lowest by region: " + "; ".join(region_best) + ".")
+    return out
+
+
+def budget_trend(groups):
+    """Does each (solver, oracle, samples)'s median error fall as the face budget grows?"""
+    series = {}
+    for key, g in groups.items():
+        series.setdefault(key[:3], []).append(g)
+    budgets = sorted({key[3] for key in groups})
+    if len(budgets) < 2:
+        return []
+    falls, rises = [], []
+    for name in sorted(series, key=lambda k: order(k + (0,))):
+        members = sorted(series[name], key=lambda g: g.key[3])
+        errors = [g.error for g in members]
+        path = " → ".join(f"{fmt(g.error)} ({g.key[3]})" for g in members)
+        text = f"{name[0]} {label(name + (0,))} {path}"
+        (rises if any(b > a for a, b in zip(errors, errors[1:])) else falls).append(text)
+    out = [f"- **Error against the budget** ({' → '.join(str(b) for b in budgets)} faces): it falls at every step for "
+           f"{len(falls)} of {len(falls) + len(rises)} (solver, oracle, samples)"
+           + (", and rises somewhere for: " + "; ".join(rises) + "." if rises else ".")]
+    return out
+
+
+def tally(all_groups):
+    """Over every (scene, solver, budget): which oracle has the lowest median, and MI against power."""
+    wins = {}
+    mi_better = power_better = tied = single = 0
+    ray_ratios = []
+    for groups in all_groups:
+        for members in cells(groups).values():
+            best = min(members, key=lambda g: g.error)
+            wins[best.key[1]] = wins.get(best.key[1], 0) + 1
+            mi, power = best_of(members, "mi"), best_of(members, "power")
+            if mi and power:
+                change, separated = compare_pair(mi, power)
+                ray_ratios.append(mi.median("total_rays") / power.median("total_rays"))
+                if separated is None:
+                    single += 1
+                elif not separated:
+                    tied += 1
+                elif change < 0:
+                    mi_better += 1
+                else:
+                    power_better += 1
+    total = sum(wins.values())
+    out = [f"Over all {total} (scene, solver, budget) settings below, the lowest median Gouraud error is "
+           + ", ".join(f"{oracle}'s in {n}" for oracle, n in sorted(wins.items(), key=lambda t: -t[1])) + ". "
+           f"Best MI against best power: MI lower with the seed ranges apart in {mi_better}, power lower with the "
+           f"ranges apart in {power_better}, ranges overlapping in {tied}"
+           + (f", a single seed in {single}." if single else ".")
+           + (f" That is at matched faces; best MI used {min(ray_ratios):.2f}× to {max(ray_ratios):.2f}× best power's rays"
+              " (radiosity + oracle shadow rays), which the error-against-rays charts weigh." if ray_ratios else "")]
+    return out
+
+
+def images(images_dir, scene, relative_to):
+    if not images_dir:
+        return []
+    folder = os.path.join(images_dir, scene)
+    if not os.path.isdir(folder):
+        return []
+    files = sorted(f for f in os.listdir(folder) if f.endswith(".png"))
+    rel = lambda f: os.path.relpath(os.path.join(folder, f), relative_to)
+    out = []
+    charts = [f for f in ("error_vs_rays.png", "stability.png") if f in files]
+    if charts:
+        out.append(" ".join(f"![{scene}: {f[:-4].replace('_', ' ')}]({rel(f)})" for f in charts))
+        out.append("")
+    others = [f for f in ("error_vs_faces.png", "error_vs_time.png", "faces_vs_eps.png") if f in files]
+    if others:
+        out.append("More charts: " + ", ".join(f"[{f[:-4].replace('_', ' ')}]({rel(f)})" for f in others) + ".")
+        out.append("")
+    renders = [f for f in files if f.startswith("render-")]
+    if renders:
+        out.append("Renders (`radmesh render`, wireframe over flat colours | Gouraud) of seed 1's meshes:")
+        out.append("")
+        for f in renders:
+            name = f[len("render-"):-4]
+            out.append(f"`{name}`:")
+            out.append("")
+            out.append(f"![{scene} {name}]({rel(f)})")
+            out.append("")
+    return out
+
+
+def scene_section(rows, meta, groups, images_dir, relative_to):
+    scene = rows[0]["scene"]
+    machine = meta.get("machine", this_machine())
     ref = meta.get("reference", {})
     settings = meta.get("settings", {})
-    out.append(f"Scene `{rows[0]['scene']}`, {len(rows)} runs, seeds {', '.join(seeds)} (the same across oracles), "
+    seeds = sorted({r["seed"] for r in rows}, key=int)
+    out = [f"### {TITLES.get(scene, scene)}", ""]
+    out.append(f"Scene `{scene}`, {len(rows)} runs, seeds {', '.join(seeds)} (the same across oracles), "
                f"{settings.get('rays', rows[0]['rays_setting'])} radiosity rays in the first iteration. "
                f"Machine: {machine['nproc']} cores, {machine['cpu']}."
-               + (f" Whole comparison: {meta['seconds']:.0f} s wall" if "seconds" in meta else "")
+               + (f" Comparison: {meta['seconds']:.0f} s wall" if "seconds" in meta else "")
                + (f" (reference {ref.get('probes')} probes × {ref.get('paths_per_probe')} paths, "
                   f"{ref.get('seconds', 0):.1f} s to compute{', cached' if ref.get('cached') else ''})." if ref else "."))
     out.append("")
-    out.append("Error: relative L2 of luminance against the path-traced reference (Gouraud = vertex-interpolated, "
-               "what viewers show), median over seeds with [min–max]; time: the final solve at the ε found; "
-               "rays: radiosity + oracle shadow rays.")
+    out.extend(table(groups))
     out.append("")
-    out.append("| solver | oracle | samples | budget | median ε | median faces | Gouraud error | flat error | rays (M) | solve s | within 2 % |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|")
-    for key in sorted(groups, key=order):
-        m = groups[key]
-        lo, hi = spread(m, "gouraud_rel_l2_luminance")
-        within = sum(1 for r in m if r["within_tolerance"] == "1")
-        out.append(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {med(m, 'eps'):.3g} | {med(m, 'faces'):.0f} | "
-                   f"{med(m, 'gouraud_rel_l2_luminance'):.4f} [{lo:.4f}–{hi:.4f}] | {med(m, 'flat_rel_l2_luminance'):.4f} | "
-                   f"{med(m, 'total_rays') / 1e6:.2f} | {med(m, 'seconds_solve'):.2f} | {within}/{len(m)} |")
     noise = statistics.median(float(r["reference_noise"]) for r in rows)
     lowest = min(float(r["gouraud_rel_l2_luminance"]) for r in rows)
-    out.append("")
-    out.append(f"Reference noise (same norm): {noise:.4f}; lowest error measured: {lowest:.4f}"
+    out.append(f"Reference noise (same norm): {noise:.4f}, {noise / lowest:.2f} of the lowest error measured ({lowest:.4f})"
                + ("." if noise < lowest else " — **the reference noise is not below every error: rankings within it mean nothing**."))
-    best = {}
-    for key, m in groups.items():
-        budget = key[3]
-        e = med(m, "gouraud_rel_l2_luminance")
-        if budget not in best or e < best[budget][0]:
-            best[budget] = (e, key)
-    for budget in sorted(best):
-        e, key = best[budget]
-        label = f"{key[0]} {key[1]}" + ("" if key[2] == "n/a" else f" ({key[2]} samples)")
-        out.append(f"Lowest median Gouraud error at {budget} faces: {label}, {e:.4f}.")
-    print("\n".join(out))
+    out.append("")
+    out.extend(findings(groups))
+    out.extend(budget_trend(groups))
+    out.append("")
+    out.extend(images(images_dir, scene, relative_to))
+    return out
+
+
+def splice(readme, text):
+    with open(readme) as f:
+        lines = f.read().split("\n")
+    try:
+        begin = lines.index(BEGIN)
+        end = lines.index(END)
+    except ValueError:
+        raise ValueError(f"{readme}: needs a line '{BEGIN}' and a later line '{END}'")
+    if end < begin:
+        raise ValueError(f"{readme}: '{END}' comes before '{BEGIN}'")
+    new = lines[:begin + 1] + text + lines[end:]
+    temporary = readme + ".tmp"
+    with open(temporary, "w") as f:
+        f.write("\n".join(new))
+    os.replace(temporary, readme)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("csv", nargs="+", help="results.csv of a `radmesh compare` run")
+    parser.add_argument("--readme", help="rewrite this file's text between the results markers")
+    parser.add_argument("--images", help="directory holding SCENE/*.png (charts, renders) to show")
+    args = parser.parse_args(argv[1:])
+    relative_to = os.path.dirname(os.path.abspath(args.readme)) if args.readme else os.getcwd()
+    try:
+        loaded = [load(path) for path in args.csv]
+    except (OSError, ValueError, KeyError) as e:
+        print(f"results_section.py: {e}", file=sys.stderr)
+        return 1
+    text = ["", "<!-- Written by tools/results.sh (tools/results_section.py); do not edit by hand. -->", ""]
+    text.extend(tally([groups for _, _, groups in loaded]))
+    text.append("")
+    text.append("Error: relative L2 of luminance against the path-traced reference (Gouraud = vertex-interpolated, "
+                "what viewers show; regions: Gouraud error over the probes in penumbra, in bands along concave edges "
+                "and on the open lit floor), median over seeds with [min–max]; time: the final solve at the ε found; "
+                "rays: radiosity + oracle shadow rays. Samples in brackets after an oracle: kernel samples per evaluation.")
+    text.append("")
+    for rows, meta, groups in loaded:
+        text.extend(scene_section(rows, meta, groups, args.images, relative_to))
+    if args.readme:
+        try:
+            splice(args.readme, text)
+        except (OSError, ValueError) as e:
+            print(f"results_section.py: {e}", file=sys.stderr)
+            return 1
+    else:
+        print("\n".join(text))
     return 0
 
 

@@ -229,12 +229,44 @@ TEST(Compare, QuickRunWritesConsistentResults) {
   }
   // No temporaries left behind.
   for (const auto& entry : fs::directory_iterator(out)) EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+
+  // tools/results_section.py (what tools/results.sh writes into README "Results") on this CSV:
+  // it replaces exactly the text between the markers, with one table row per (solver, oracle,
+  // samples) — the 11 runs above at one budget and seed — and a findings line per solver.
+  const fs::path readme = scratch.root() / "README.md";
+  const std::string before = "# Title\n\nkept above\n<!-- results:begin -->\nstale text\n<!-- results:end -->\nkept below\n";
+  {
+    std::ofstream f(readme);
+    f << before;
+  }
+  const std::string script = std::string(RADMESH_TOOLS_DIR) + "/results_section.py";
+  const std::string command = "/usr/bin/python3 '" + script + "' --readme '" + readme.string() + "' '" + (out / "results.csv").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string after = readFile(readme);
+  EXPECT_EQ(after.find("stale text"), std::string::npos) << after;
+  EXPECT_EQ(after.rfind("# Title\n\nkept above\n<!-- results:begin -->\n", 0), 0u) << after;
+  EXPECT_NE(after.find("\n<!-- results:end -->\nkept below\n"), std::string::npos) << after;
+  EXPECT_NE(after.find("### Cornell box"), std::string::npos) << after;
+  std::size_t rows = 0;
+  std::istringstream lines(after);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("| hmc | ", 0) == 0 || line.rfind("| gather | ", 0) == 0) ++rows;
+  EXPECT_EQ(rows, csv.size() - 1) << after;  // one seed: a row per run
+  for (const char* finding : {"**hmc, 300 faces**", "**gather, 300 faces**"}) EXPECT_NE(after.find(finding), std::string::npos) << finding;
+
+  // Without the markers it refuses (exit 1) and leaves the file as it was.
+  {
+    std::ofstream f(readme);
+    f << "no markers here\n";
+  }
+  EXPECT_NE(std::system((command + " 2>/dev/null").c_str()), 0);
+  EXPECT_EQ(readFile(readme), "no markers here\n");
 }
 
 TEST(Compare, BadListsAreUsageErrors) {
   Scratch scratch;
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--solvers", "nope"}}) {
+       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--budgets", "2.5e0"}, {"--solvers", "nope"}}) {
     std::vector<std::string> all{"compare", "cornell-box", "-o", (scratch.root() / "out").string()};
     all.insert(all.end(), args.begin(), args.end());
     const RunResult r = run(scratch.root(), all);

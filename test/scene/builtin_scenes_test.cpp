@@ -204,7 +204,13 @@ TEST(CubeRoom, ShellFacesInwardAndTwoPanelsLightIt) {
   EXPECT_EQ(shell, 36 + 36 + 4 * 18);                        // 1 m tiles; lights are part of the ceiling
   EXPECT_NEAR(shellArea, 2 * 36 + 4 * 18, 1e-12 * 144);     // closed 6×6×3 room
   EXPECT_NEAR(s.strongestEmitterPower(), 10 * std::numbers::pi, 1e-12);
-  EXPECT_EQ(s.cameras.size(), 1u);
+  // Two views of the room (issue: "two views of the cube room"), both from inside it.
+  ASSERT_EQ(s.cameras.size(), 2u);
+  for (const Camera& cam : s.cameras) {
+    EXPECT_TRUE(cam.position.x() > 0 && cam.position.x() < 6 && cam.position.y() > 0 && cam.position.y() < 3 &&
+                cam.position.z() > 0 && cam.position.z() < 6)
+        << cam.position.transpose();
+  }
 }
 
 // --- analytic scenes ------------------------------------------------------------------------

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Regenerates README.md's "Results" section: the oracle comparison on both built-in scenes, charts and renders.
+#
+#   tools/results.sh [OUT]      (default OUT: out/results; $RADMESH: another radmesh binary)
+#
+# 1. `radmesh compare` on the Cornell box at the paper's 1050 and 2000 faces and beyond (4000), and on
+#    the cube room at the paper's 14 000 faces and beyond (28 000): oracles mi, power, smooth ×
+#    4 and 10 kernel samples × seeds 1-3 × solvers hmc and gather, each against a cached path-traced
+#    reference with 2048 walks per probe (so its noise is well below the errors it ranks).
+# 2. `radmesh render` of seed 1's mi (10 samples) and power meshes at the paper's size, from every
+#    scene camera (the cube room has two).
+# 3. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
+#    README.md's "results:begin" and "results:end" markers with tools/results_section.py.
+# Every figure in that part of the README comes from this command; nothing there is typed by hand.
+# About 20-25 minutes on 2 cores (the compare runs print their progress).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="${1:-$root/out/results}"
+radmesh="${RADMESH:-$root/build/release/tools/radmesh/radmesh}"
+if [[ ! -x "$radmesh" ]]; then
+  echo "results.sh: $radmesh not found; build it first (./tools/bootstrap.sh demo) or set RADMESH" >&2
+  exit 2
+fi
+if ! /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  echo "results.sh: /usr/bin/python3 has no matplotlib (apt-get install python3-matplotlib)" >&2
+  exit 2
+fi
+
+# scene name | output name | budgets | the paper's budget for the renders
+scenes=("cornell-box cornell_box 1050,2000,4000 2000"
+        "cube-room cube_room 14000,28000 14000")
+
+for entry in "${scenes[@]}"; do
+  read -r scene name budgets paper <<<"$entry"
+  echo "== compare $scene (budgets $budgets)" >&2
+  "$radmesh" compare "$scene" -o "$out/$name" --budgets "$budgets" --samples 4,10 --seeds 3 \
+    --solvers hmc,gather --reference-paths 2048
+  cameras="$(grep -c '^# radmesh camera' "$root/data/scenes/$name.obj")"
+  for mesh in "hmc-mi-s10-b$paper-seed1" "hmc-power-b$paper-seed1"; do
+    for ((view = 0; view < cameras; ++view)); do
+      echo "== render $mesh view $view" >&2
+      "$radmesh" render "$out/$name/meshes/$mesh.ply" --scene "$scene" --view "$view" \
+        --width 480 --height 360 -o "$out/$name/render-$mesh-view$view.png" -q
+    done
+  done
+  mkdir -p "$root/data/results/$name"
+  rm -f "$root/data/results/$name"/*.png
+  cp "$out/$name"/*.png "$root/data/results/$name/"
+done
+
+/usr/bin/python3 "$root/tools/results_section.py" --readme "$root/README.md" --images "$root/data/results" \
+  "$out/cornell_box/results.csv" "$out/cube_room/results.csv"
+echo "results.sh: README.md's Results section rewritten from $out; images in data/results/" >&2
