@@ -9,7 +9,7 @@ Writes (atomically: a temporary file renamed into place) OUTDIR/
   error_vs_rays.png   Gouraud error against total rays (radiosity + oracle shadow rays)
   stability.png       Gouraud error per budget for 4 vs 10 samples: median over seeds, IQR whiskers
   faces_vs_eps.png    faces against the eps the search found
-One marker set per (solver, oracle, samples). Exit codes: 0 ok, 1 bad input, 3 no matplotlib.
+One marker set per (solver, oracle, samples[, rays when hmc ran at several ray counts]). Exit codes: 0 ok, 1 bad input, 3 no matplotlib.
 """
 import csv
 import os
@@ -28,14 +28,16 @@ def load(path):
     return rows
 
 
-def series_key(r):
+def series_key(r, several_rays=False):
     samples = "" if r["samples"] == "n/a" else f", {r['samples']} samples"
-    return f"{r['solver']} {r['oracle']}{samples}"
+    rays = f", {int(r['rays_setting']):,} rays" if several_rays and r["rays_setting"] != "n/a" else ""
+    return f"{r['solver']} {r['oracle']}{samples}{rays}"
 
 
 def series_order(r):
-    """Sort key: solver, oracle, then samples numerically (power's "n/a" first)."""
-    return (r["solver"], r["oracle"], 0 if r["samples"] == "n/a" else int(r["samples"]))
+    """Sort key: solver, oracle, samples numerically (power's "n/a" first), then rays."""
+    return (r["solver"], r["oracle"], 0 if r["samples"] == "n/a" else int(r["samples"]),
+            0 if r["rays_setting"] == "n/a" else int(r["rays_setting"]))
 
 
 def quartiles(values):
@@ -75,26 +77,34 @@ def main(argv):
     outdir = argv[2]
     os.makedirs(outdir, exist_ok=True)
     scene = rows[0]["scene"]
-    keys = [series_key(r) for r in sorted(rows, key=series_order)]
+    # hmc runs at several first-iteration ray counts (compare --rays a,b) are separate series:
+    # the same colour per (oracle, samples), another marker per ray count.
+    ray_counts = sorted({int(r["rays_setting"]) for r in rows if r["rays_setting"] != "n/a"})
+    several = len(ray_counts) > 1
+    for r in rows:
+        r["series"] = series_key(r, several)
+    keys = [r["series"] for r in sorted(rows, key=series_order)]
     keys = list(dict.fromkeys(keys))  # unique, in order
     # Colour and marker by (oracle, samples); filled for hmc, hollow (and hatched bars) for gather.
     markers = "osD^vP*Xh"
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     kinds = list(dict.fromkeys((r["oracle"], r["samples"]) for r in sorted(rows, key=series_order)))
-    solver_of = {series_key(r): r["solver"] for r in rows}
-    kind_of = {series_key(r): (r["oracle"], r["samples"]) for r in rows}
+    solver_of = {r["series"]: r["solver"] for r in rows}
+    kind_of = {r["series"]: (r["oracle"], r["samples"]) for r in rows}
+    rays_of = {r["series"]: r["rays_setting"] for r in rows}
 
     def look(k):
         i = kinds.index(kind_of[k])
         colour = colours[i % len(colours)]
         hollow = solver_of[k] != "hmc"
-        return dict(marker=markers[i % len(markers)], color=colour, markerfacecolor="none" if hollow else colour)
+        shift = ray_counts.index(int(rays_of[k])) if several and rays_of[k] != "n/a" else 0
+        return dict(marker=markers[(i + 3 * shift) % len(markers)], color=colour, markerfacecolor="none" if hollow else colour)
     noise = sorted(r["reference_noise"] for r in rows)[len(rows) // 2]
 
     def scatter(xkey, xlabel, name, logx):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for k in keys:
-            pts = [r for r in rows if series_key(r) == k]
+            pts = [r for r in rows if r["series"] == k]
             ax.plot([r[xkey] for r in pts], [r["gouraud_rel_l2_luminance"] for r in pts], label=k,
                     alpha=0.8, linestyle="none", **look(k))
         ax.axhline(noise, color="grey", linestyle=":", linewidth=1, label="reference noise")
@@ -115,12 +125,12 @@ def main(argv):
 
     # Stability: per budget, per oracle (and samples), median and IQR over seeds.
     budgets = sorted({r["budget"] for r in rows})
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(min(16.0, max(7.0, 2.0 + 0.3 * len(keys) * len(budgets))), 4.5))
     width = 0.8 / max(1, len(keys))
     for i, k in enumerate(keys):
         xs, med, lo, hi = [], [], [], []
         for j, b in enumerate(budgets):
-            values = [r["gouraud_rel_l2_luminance"] for r in rows if series_key(r) == k and r["budget"] == b]
+            values = [r["gouraud_rel_l2_luminance"] for r in rows if r["series"] == k and r["budget"] == b]
             if not values:
                 continue
             q1, q2, q3 = quartiles(values)
@@ -142,7 +152,7 @@ def main(argv):
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for k in keys:
-        pts = [r for r in rows if series_key(r) == k]
+        pts = [r for r in rows if r["series"] == k]
         ax.plot([r["eps"] for r in pts], [r["faces"] for r in pts], label=k, alpha=0.8, linestyle="none", **look(k))
     for b in budgets:
         ax.axhline(b, color="grey", linestyle=":", linewidth=1)

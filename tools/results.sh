@@ -5,14 +5,16 @@
 #
 # 1. `radmesh compare` on the Cornell box at the paper's 1050 and 2000 faces and beyond (4000), and on
 #    the cube room at the paper's 14 000 faces and beyond (28 000): oracles mi, power, smooth ×
-#    4 and 10 kernel samples × seeds 1-3 × solvers hmc and gather, each against a cached path-traced
-#    reference with 2048 walks per probe (so its noise is well below the errors it ranks).
-# 2. `radmesh render` of seed 1's mi (10 samples) and power meshes at the paper's size, from every
+#    4 and 10 kernel samples × seeds 1-3 × solvers hmc (at 200 000 and 800 000 first-iteration rays:
+#    at a fixed ray count hmc's noise grows as the elements shrink) and gather, each against a cached path-traced
+#    reference with 2048 (Cornell box) or 4096 (cube room, whose finest errors are lower) walks per
+#    probe, so that its noise stays well below the errors it ranks.
+# 2. `radmesh render` of seed 1's hmc mi (10 samples) and power meshes (800 000 rays) at the paper's size, from every
 #    scene camera (the cube room has two).
 # 3. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
 #    README.md's "results:begin" and "results:end" markers with tools/results_section.py.
 # Every figure in that part of the README comes from this command; nothing there is typed by hand.
-# About 20-25 minutes on 2 cores (the compare runs print their progress).
+# About 25 minutes on 2 cores (the compare runs print their progress).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/results}"
@@ -26,17 +28,17 @@ if ! /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   exit 2
 fi
 
-# scene name | output name | budgets | the paper's budget for the renders
-scenes=("cornell-box cornell_box 1050,2000,4000 2000"
-        "cube-room cube_room 14000,28000 14000")
+# scene name | output name | budgets | the paper's budget for the renders | reference walks per probe
+scenes=("cornell-box cornell_box 1050,2000,4000 2000 2048"
+        "cube-room cube_room 14000,28000 14000 4096")
 
 for entry in "${scenes[@]}"; do
-  read -r scene name budgets paper <<<"$entry"
+  read -r scene name budgets paper paths <<<"$entry"
   echo "== compare $scene (budgets $budgets)" >&2
   "$radmesh" compare "$scene" -o "$out/$name" --budgets "$budgets" --samples 4,10 --seeds 3 \
-    --solvers hmc,gather --reference-paths 2048
+    --solvers hmc,gather --rays 200000,800000 --reference-paths "$paths"
   cameras="$(grep -c '^# radmesh camera' "$root/data/scenes/$name.obj")"
-  for mesh in "hmc-mi-s10-b$paper-seed1" "hmc-power-b$paper-seed1"; do
+  for mesh in "hmc-mi-s10-r800000-b$paper-seed1" "hmc-power-r800000-b$paper-seed1"; do
     for ((view = 0; view < cameras; ++view)); do
       echo "== render $mesh view $view" >&2
       "$radmesh" render "$out/$name/meshes/$mesh.ply" --scene "$scene" --view "$view" \

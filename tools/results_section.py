@@ -13,6 +13,7 @@ With --readme the text replaces what lies between the file's "<!-- results:begin
 Standard library only. tools/results.sh runs it after the comparisons.
 """
 import argparse
+import collections
 import csv
 import json
 import math
@@ -39,15 +40,22 @@ def this_machine():
     return {"nproc": os.cpu_count(), "cpu": cpu}
 
 
+# One setting of a comparison; rays is hmc's first-iteration ray count ("n/a" for gather).
+Key = collections.namedtuple("Key", "solver oracle samples rays budget")
+
+
 def label(key):
     """'mi (10)' for an oracle with kernel samples, 'power' for hmc's sample-free power."""
-    _, oracle, samples, _ = key
-    return oracle if samples == "n/a" else f"{oracle} ({samples})"
+    return key.oracle if key.samples == "n/a" else f"{key.oracle} ({key.samples})"
+
+
+def count(rays):
+    return rays if rays == "n/a" else f"{int(rays):,}".replace(",", " ")
 
 
 def order(key):
-    solver, oracle, samples, budget = key
-    return (solver, budget, oracle, 0 if samples == "n/a" else int(samples))
+    return (key.solver, key.budget, 0 if key.rays == "n/a" else int(key.rays), key.oracle,
+            0 if key.samples == "n/a" else int(key.samples))
 
 
 class Group:
@@ -90,7 +98,7 @@ def load(csv_path):
             meta = json.load(f)
     groups = {}
     for r in rows:
-        groups.setdefault((r["solver"], r["oracle"], r["samples"], int(r["budget"])), []).append(r)
+        groups.setdefault(Key(r["solver"], r["oracle"], r["samples"], r.get("rays_setting", "n/a"), int(r["budget"])), []).append(r)
     return rows, meta, {k: Group(k, v) for k, v in groups.items()}
 
 
@@ -99,8 +107,8 @@ def fmt(x, digits=4):
 
 
 def table(groups):
-    header = "| solver | oracle | samples | budget | median ε | median faces | Gouraud error [min–max] | flat error |"
-    rule = "|---|---|---|---|---|---|---|---|"
+    header = "| solver | oracle | samples | hmc rays | budget | median ε | median faces | Gouraud error [min–max] | flat error |"
+    rule = "|---|---|---|---|---|---|---|---|---|"
     for _, title in REGIONS:
         header += f" {title} |"
         rule += "---|"
@@ -111,7 +119,7 @@ def table(groups):
         g = groups[key]
         lo, hi = g.spread("gouraud_rel_l2_luminance")
         within = sum(1 for r in g.rows if r["within_tolerance"] == "1")
-        line = (f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {g.median('eps'):.3g} | {g.median('faces'):.0f} | "
+        line = (f"| {key.solver} | {key.oracle} | {key.samples} | {count(key.rays)} | {key.budget} | {g.median('eps'):.3g} | {g.median('faces'):.0f} | "
                 f"{fmt(g.error)} [{fmt(lo)}–{fmt(hi)}] | {fmt(g.median('flat_rel_l2_luminance'))} |")
         for column, _ in REGIONS:
             line += f" {fmt(g.median(column + '_gouraud_rel_l2_luminance'))} |"
@@ -121,15 +129,20 @@ def table(groups):
 
 
 def cells(groups):
-    """(solver, budget) -> the groups run there."""
+    """(solver, rays, budget) -> the groups run there: the settings whose oracles compete on equal terms."""
     out = {}
     for key, g in groups.items():
-        out.setdefault((key[0], key[3]), []).append(g)
+        out.setdefault((key.solver, key.rays, key.budget), []).append(g)
     return out
 
 
+def cell_order(cell):
+    solver, rays, budget = cell
+    return (solver, budget, 0 if rays == "n/a" else int(rays))
+
+
 def best_of(members, oracle):
-    candidates = [g for g in members if g.key[1] == oracle]
+    candidates = [g for g in members if g.key.oracle == oracle]
     return min(candidates, key=lambda g: g.error) if candidates else None
 
 
@@ -148,10 +161,13 @@ def compare_pair(a, b):
 def findings(groups):
     out = []
     by_cell = cells(groups)
-    for (solver, budget) in sorted(by_cell):
-        members = sorted(by_cell[(solver, budget)], key=lambda g: g.error)
+    several_rays = len({key.rays for key in groups if key.rays != "n/a"}) > 1
+    for cell in sorted(by_cell, key=cell_order):
+        solver, rays, budget = cell
+        members = sorted(by_cell[cell], key=lambda g: g.error)
         ranking = " < ".join(f"{label(g.key)} {fmt(g.error)}" for g in members)
-        out.append(f"- **{solver}, {budget} faces**, median Gouraud error, lowest first: {ranking}.")
+        setting = f"{solver}, {count(rays)} rays, {budget} faces" if several_rays and rays != "n/a" else f"{solver}, {budget} faces"
+        out.append(f"- **{setting}**, median Gouraud error, lowest first: {ranking}.")
         mi, power = best_of(members, "mi"), best_of(members, "power")
         if mi and power:
             change, separated = compare_pair(mi, power)
@@ -164,8 +180,8 @@ def findings(groups):
                        + f". MI used {rays:.2f}× power's rays.")
         pairs = []
         for oracle in ("mi", "smooth"):
-            four = [g for g in members if g.key[1] == oracle and g.key[2] == "4"]
-            ten = [g for g in members if g.key[1] == oracle and g.key[2] == "10"]
+            four = [g for g in members if g.key.oracle == oracle and g.key.samples == "4"]
+            ten = [g for g in members if g.key.oracle == oracle and g.key.samples == "10"]
             if four and ten:
                 lo4, hi4 = four[0].spread("gouraud_rel_l2_luminance")
                 lo10, hi10 = ten[0].spread("gouraud_rel_l2_luminance")
@@ -186,24 +202,48 @@ def findings(groups):
 
 
 def budget_trend(groups):
-    """Does each (solver, oracle, samples)'s median error fall as the face budget grows?"""
+    """Does each (solver, oracle, samples, rays)'s median error fall as the face budget grows?"""
     series = {}
     for key, g in groups.items():
-        series.setdefault(key[:3], []).append(g)
-    budgets = sorted({key[3] for key in groups})
+        series.setdefault(key._replace(budget=0), []).append(g)
+    budgets = sorted({key.budget for key in groups})
+    several_rays = len({key.rays for key in groups if key.rays != "n/a"}) > 1
     if len(budgets) < 2:
         return []
     falls, rises = [], []
-    for name in sorted(series, key=lambda k: order(k + (0,))):
-        members = sorted(series[name], key=lambda g: g.key[3])
+    for name in sorted(series, key=order):
+        members = sorted(series[name], key=lambda g: g.key.budget)
         errors = [g.error for g in members]
-        path = " → ".join(f"{fmt(g.error)} ({g.key[3]})" for g in members)
-        text = f"{name[0]} {label(name + (0,))} {path}"
+        path = " → ".join(f"{fmt(g.error)} ({g.key.budget})" for g in members)
+        rays = f" at {count(name.rays)} rays" if several_rays and name.rays != "n/a" else ""
+        text = f"{name.solver} {label(name)}{rays} {path}"
         (rises if any(b > a for a, b in zip(errors, errors[1:])) else falls).append(text)
     out = [f"- **Error against the budget** ({' → '.join(str(b) for b in budgets)} faces): it falls at every step for "
-           f"{len(falls)} of {len(falls) + len(rises)} (solver, oracle, samples)"
+           f"{len(falls)} of {len(falls) + len(rises)} (solver, oracle, samples{', rays' if several_rays else ''})"
            + (", and rises somewhere for: " + "; ".join(rises) + "." if rises else ".")]
     return out
+
+
+def rays_trend(groups):
+    """hmc at several first-iteration ray counts: what do more rays buy at each budget?"""
+    counts = sorted({int(key.rays) for key in groups if key.rays != "n/a"})
+    if len(counts) < 2:
+        return []
+    series = {}
+    for key, g in groups.items():
+        if key.rays != "n/a":
+            series.setdefault(key._replace(rays="n/a"), []).append(g)
+    lower, items = 0, []
+    for name in sorted(series, key=order):
+        members = sorted(series[name], key=lambda g: int(g.key.rays))
+        if len(members) < 2:
+            continue
+        first, last = members[0], members[-1]
+        lower += last.error < first.error
+        items.append(f"{label(name)} at {name.budget} faces {fmt(first.error)} → {fmt(last.error)} "
+                     f"({last.median('total_rays') / first.median('total_rays'):.1f}× the rays)")
+    return [f"- **More rays for hmc** ({' → '.join(count(str(c)) for c in counts)} in the first iteration): the median error "
+            f"is lower with the most rays for {lower} of {len(items)} (oracle, samples, budget): " + "; ".join(items) + "."]
 
 
 def tally(all_groups):
@@ -214,7 +254,7 @@ def tally(all_groups):
     for groups in all_groups:
         for members in cells(groups).values():
             best = min(members, key=lambda g: g.error)
-            wins[best.key[1]] = wins.get(best.key[1], 0) + 1
+            wins[best.key.oracle] = wins.get(best.key.oracle, 0) + 1
             mi, power = best_of(members, "mi"), best_of(members, "power")
             if mi and power:
                 change, separated = compare_pair(mi, power)
@@ -228,7 +268,7 @@ def tally(all_groups):
                 else:
                     power_better += 1
     total = sum(wins.values())
-    out = [f"Over all {total} (scene, solver, budget) settings below, the lowest median Gouraud error is "
+    out = [f"Over all {total} (scene, solver, rays, budget) settings below, the lowest median Gouraud error is "
            + ", ".join(f"{oracle}'s in {n}" for oracle, n in sorted(wins.items(), key=lambda t: -t[1])) + ". "
            f"Best MI against best power: MI lower with the seed ranges apart in {mi_better}, power lower with the "
            f"ranges apart in {power_better}, ranges overlapping in {tied}"
@@ -275,9 +315,10 @@ def scene_section(rows, meta, groups, images_dir, relative_to):
     settings = meta.get("settings", {})
     seeds = sorted({r["seed"] for r in rows}, key=int)
     out = [f"### {TITLES.get(scene, scene)}", ""]
-    out.append(f"Scene `{scene}`, {len(rows)} runs, seeds {', '.join(seeds)} (the same across oracles), "
-               f"{settings.get('rays', rows[0]['rays_setting'])} radiosity rays in the first iteration. "
-               f"Machine: {machine['nproc']} cores, {machine['cpu']}."
+    ray_counts = sorted({int(r["rays_setting"]) for r in rows if r.get("rays_setting", "n/a") != "n/a"})
+    out.append(f"Scene `{scene}`, {len(rows)} runs, seeds {', '.join(seeds)} (the same across oracles)"
+               + (f"; hmc with {' or '.join(count(str(c)) for c in ray_counts)} radiosity rays in the first iteration" if ray_counts else "")
+               + f". Machine: {machine['nproc']} cores, {machine['cpu']}."
                + (f" Comparison: {meta['seconds']:.0f} s wall" if "seconds" in meta else "")
                + (f" (reference {ref.get('probes')} probes × {ref.get('paths_per_probe')} paths, "
                   f"{ref.get('seconds', 0):.1f} s to compute{', cached' if ref.get('cached') else ''})." if ref else "."))
@@ -287,10 +328,13 @@ def scene_section(rows, meta, groups, images_dir, relative_to):
     noise = statistics.median(float(r["reference_noise"]) for r in rows)
     lowest = min(float(r["gouraud_rel_l2_luminance"]) for r in rows)
     out.append(f"Reference noise (same norm): {noise:.4f}, {noise / lowest:.2f} of the lowest error measured ({lowest:.4f})"
-               + ("." if noise < lowest else " — **the reference noise is not below every error: rankings within it mean nothing**."))
+               + ("." if noise < lowest else " — **the reference noise is not below every error: rankings within it mean nothing**.")
+               + " One reference serves every run, so its noise adds the same amount in quadrature to each error:"
+               " in expectation it narrows the differences between runs but does not reorder them.")
     out.append("")
     out.extend(findings(groups))
     out.extend(budget_trend(groups))
+    out.extend(rays_trend(groups))
     out.append("")
     out.extend(images(images_dir, scene, relative_to))
     return out
@@ -331,7 +375,9 @@ def main(argv):
     text.append("Error: relative L2 of luminance against the path-traced reference (Gouraud = vertex-interpolated, "
                 "what viewers show; regions: Gouraud error over the probes in penumbra, in bands along concave edges "
                 "and on the open lit floor), median over seeds with [min–max]; time: the final solve at the ε found; "
-                "rays: radiosity + oracle shadow rays. Samples in brackets after an oracle: kernel samples per evaluation.")
+                "hmc rays: hmc's radiosity rays in the first iteration (later iterations shoot the unshot power with "
+                "proportionally fewer; gather shoots none); rays (M): all rays traced, radiosity + oracle shadow rays. "
+                "Samples in brackets after an oracle: kernel samples per evaluation.")
     text.append("")
     for rows, meta, groups in loaded:
         text.extend(scene_section(rows, meta, groups, args.images, relative_to))

@@ -263,10 +263,50 @@ TEST(Compare, QuickRunWritesConsistentResults) {
   EXPECT_EQ(readFile(readme), "no markers here\n");
 }
 
+// --rays a,b is a cost axis for hmc: one hmc run per count (more first-iteration rays trace more
+// radiosity rays in all), each with its own mesh; gather shoots no radiosity rays, so it runs
+// once and says "n/a".
+TEST(Compare, SeveralRayCountsRunHmcPerCountAndGatherOnce) {
+  Scratch scratch;
+  const fs::path out = scratch.root() / "out";
+  const RunResult r = run(scratch.root(), {"compare", "cornell-box", "-o", out.string(), "--quick", "--oracles", "power", "--samples",
+                                     "4", "--rays", "2e4,40000", "--no-charts", "--reference-cache", (scratch.root() / "cache").string()});
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  const auto csv = readCsv(out / "results.csv");
+  ASSERT_EQ(csv.size(), 4u) << "header + hmc power at 2 ray counts + gather power once";
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < csv[0].size(); ++k) column[csv[0][k]] = k;
+  std::map<std::string, double> hmcRadiosityRays;
+  int gatherRows = 0;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const auto& row = csv[i];
+    if (row[column["solver"]] == "gather") {
+      ++gatherRows;
+      EXPECT_EQ(row[column["rays_setting"]], "n/a");
+    } else {
+      hmcRadiosityRays[row[column["rays_setting"]]] = std::stod(row[column["radiosity_rays"]]);
+    }
+  }
+  EXPECT_EQ(gatherRows, 1);
+  ASSERT_EQ(hmcRadiosityRays.size(), 2u);
+  // The first iteration alone shoots the setting's rays; later ones add more.
+  EXPECT_GE(hmcRadiosityRays.at("20000"), 20000);
+  EXPECT_GE(hmcRadiosityRays.at("40000"), 40000);
+  EXPECT_GT(hmcRadiosityRays.at("40000"), hmcRadiosityRays.at("20000"));
+  const auto json = nlohmann::json::parse(readFile(out / "results.json"));
+  std::set<std::string> meshes;
+  for (const auto& run : json["runs"]) {
+    meshes.insert(run["mesh"].get<std::string>());
+    EXPECT_TRUE(fs::exists(out / "meshes" / run["mesh"].get<std::string>()));
+  }
+  EXPECT_EQ(meshes, (std::set<std::string>{"hmc-power-r20000-b300-seed1.ply", "hmc-power-r40000-b300-seed1.ply",
+                                           "gather-power-s4-b300-seed1.ply"}));
+}
+
 TEST(Compare, BadListsAreUsageErrors) {
   Scratch scratch;
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--budgets", "2.5e0"}, {"--solvers", "nope"}}) {
+       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--budgets", "2.5e0"}, {"--rays", "0"}, {"--rays", "1000,"}, {"--solvers", "nope"}}) {
     std::vector<std::string> all{"compare", "cornell-box", "-o", (scratch.root() / "out").string()};
     all.insert(all.end(), args.begin(), args.end());
     const RunResult r = run(scratch.root(), all);

@@ -57,7 +57,9 @@ struct CompareArguments {
   /// Both solvers: gather's solution has no Monte Carlo noise, so its errors show the meshes'
   /// discretisation error alone; hmc's include the radiosity noise at `rays`.
   std::vector<std::string> solvers{"hmc", "gather"};
-  std::uint64_t rays = 200000;
+  /// hmc's radiosity rays in the first iteration, one run per value (the cost axis of the
+  /// speed-against-accuracy charts); gather shoots none, so it runs once whatever the list.
+  std::vector<std::uint64_t> rays{200000};
   ReferenceOptions reference;  ///< probes/paths overridden below (defaults in addCompareCommand)
   std::string referenceCache;
   int threads = 0;
@@ -78,6 +80,7 @@ void applySolver(RefineJob& job, const std::string& name) { job.solverName = nam
 struct RunRecord {
   std::string solver, oracle;
   std::optional<int> samples;  ///< empty for power (it takes no kernel samples)
+  std::optional<std::uint64_t> rays;  ///< hmc's first-iteration rays; empty for gather (it shoots none)
   std::size_t budget = 0;
   std::uint64_t seed = 0;
   nlohmann::json report;
@@ -157,7 +160,7 @@ std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
                              r.samples ? std::to_string(*r.samples) : "n/a",
                              std::to_string(r.budget),
                              std::to_string(r.seed),
-                             number(rep["settings"]["rays"].get<double>()),
+                             r.rays ? std::to_string(*r.rays) : "n/a",
                              number(rep["settings"]["eps"].get<double>()),
                              std::to_string(faces),
                              withinTolerance(faces, r.budget) ? "1" : "0",
@@ -251,12 +254,14 @@ std::vector<std::string> splitList(const std::string& text, const std::string& o
     if (item.empty()) throw std::invalid_argument(option + ": empty item in '" + text + "'");
     items.push_back(item);
   }
+  // getline yields no item after a final comma: "4," would silently be "4".
+  if (!text.empty() && text.back() == ',') throw std::invalid_argument(option + ": empty item in '" + text + "'");
   if (items.empty()) throw std::invalid_argument(option + ": give at least one value");
   return items;
 }
 
 struct ListOptions {
-  std::string oracles, samples, budgets, solvers;
+  std::string oracles, samples, budgets, solvers, rays;
 };
 
 void parseLists(const ListOptions& lists, CompareArguments& args) {
@@ -288,6 +293,11 @@ void parseLists(const ListOptions& lists, CompareArguments& args) {
     for (const auto& b : splitList(lists.budgets, "--budgets"))
       args.budgets.push_back(static_cast<std::size_t>(positive(b, "--budgets", 100'000'000)));
   }
+  if (!lists.rays.empty()) {
+    args.rays.clear();
+    for (const auto& b : splitList(lists.rays, "--rays"))
+      args.rays.push_back(static_cast<std::uint64_t>(positive(b, "--rays", 10'000'000'000)));
+  }
   if (!lists.solvers.empty()) {
     args.solvers = splitList(lists.solvers, "--solvers");
     for (const auto& s : args.solvers) {
@@ -302,9 +312,12 @@ void parseLists(const ListOptions& lists, CompareArguments& args) {
   if (args.seeds < 1) throw std::invalid_argument("--seeds must be at least 1");
 }
 
-std::string runTag(const RunRecord& r) {
-  return r.solver + "-" + r.oracle + (r.samples ? "-s" + std::to_string(*r.samples) : std::string()) + "-b" +
-         std::to_string(r.budget) + "-seed" + std::to_string(r.seed);
+/// The run's mesh name, e.g. hmc-mi-s10-b2000-seed1; with several ray counts hmc's names carry
+/// theirs too (hmc-power-r800000-b2000-seed1).
+std::string runTag(const RunRecord& r, bool severalRayCounts) {
+  return r.solver + "-" + r.oracle + (r.samples ? "-s" + std::to_string(*r.samples) : std::string()) +
+         (r.rays && severalRayCounts ? "-r" + std::to_string(*r.rays) : std::string()) + "-b" + std::to_string(r.budget) +
+         "-seed" + std::to_string(r.seed);
 }
 
 int runCompare(CompareArguments args, const ListOptions& lists) {
@@ -342,26 +355,43 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
 
   // Every run: same seeds across oracles and sample counts, so they see the same random numbers.
   std::vector<RunRecord> plan;
-  for (const auto& solver : args.solvers)
+  const bool severalRayCounts = args.rays.size() > 1;
+  for (const auto& solver : args.solvers) {
+    // gather shoots no radiosity rays: one run per setting, whatever --rays lists.
+    std::vector<std::optional<std::uint64_t>> rayCounts;
+    if (solver == "hmc")
+      for (std::uint64_t rays : args.rays) rayCounts.emplace_back(rays);
+    else
+      rayCounts.emplace_back(std::nullopt);
     for (std::size_t budget : args.budgets)
-      for (int k = 0; k < args.seeds; ++k)
-        for (const auto& oracle : args.oracles) {
-          // hmc's power oracle uses no kernel samples: once. gather's links take their form
-          // factors from kernel samples whatever the oracle, so power runs per sample count there.
-          if (oracle == "power" && solver == "hmc") {
-            plan.push_back({solver, oracle, std::nullopt, budget, static_cast<std::uint64_t>(k + 1), {}, 0, 0});
-            continue;
+      for (const auto& rays : rayCounts)
+        for (int k = 0; k < args.seeds; ++k)
+          for (const auto& oracle : args.oracles) {
+            RunRecord run;
+            run.solver = solver;
+            run.oracle = oracle;
+            run.rays = rays;
+            run.budget = budget;
+            run.seed = static_cast<std::uint64_t>(k + 1);
+            // hmc's power oracle uses no kernel samples: once. gather's links take their form
+            // factors from kernel samples whatever the oracle, so power runs per sample count there.
+            if (oracle == "power" && solver == "hmc") {
+              plan.push_back(run);
+              continue;
+            }
+            for (int samples : args.samples) {
+              run.samples = samples;
+              plan.push_back(run);
+            }
           }
-          for (int samples : args.samples)
-            plan.push_back({solver, oracle, samples, budget, static_cast<std::uint64_t>(k + 1), {}, 0, 0});
-        }
+  }
 
   std::vector<RunRecord> runs;
   for (std::size_t i = 0; i < plan.size(); ++i) {
     RunRecord r = plan[i];
     RefineJob job;
     job.scene = scenePath.string();
-    job.outputs = {(dir / "meshes" / (runTag(r) + ".ply")).string()};
+    job.outputs = {(dir / "meshes" / (runTag(r, severalRayCounts) + ".ply")).string()};
     job.oracle = r.oracle;
     job.maxFaces = r.budget;
     job.measureError = true;
@@ -370,7 +400,7 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     job.discretisationLines = 0;
     job.reference = args.reference;
     job.referenceCache = cache.string();
-    job.solver.rays = args.rays;
+    job.solver.rays = r.rays.value_or(args.rays.front());  // gather ignores it
     job.solver.seed = r.seed;
     job.solver.threads = args.threads;
     if (r.samples) job.solver.kernelSamples = *r.samples;
@@ -381,9 +411,10 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     r.maxRssBytes = maxRssBytes();
     if (!args.quiet) {
       const auto faces = r.report["counts"]["leaves"].get<std::size_t>();
-      std::fprintf(stderr, "radmesh: [%zu/%zu] %s %s samples %s budget %zu seed %llu: eps %.4g, %zu faces%s, gouraud %.4f, %.2f s\n",
+      const std::string rays = r.rays && severalRayCounts ? " rays " + std::to_string(*r.rays) : "";
+      std::fprintf(stderr, "radmesh: [%zu/%zu] %s %s samples %s%s budget %zu seed %llu: eps %.4g, %zu faces%s, gouraud %.4f, %.2f s\n",
                    i + 1, plan.size(), r.solver.c_str(), r.oracle.c_str(), r.samples ? std::to_string(*r.samples).c_str() : "n/a",
-                   r.budget, static_cast<unsigned long long>(r.seed), r.report["settings"]["eps"].get<double>(), faces,
+                   rays.c_str(), r.budget, static_cast<unsigned long long>(r.seed), r.report["settings"]["eps"].get<double>(), faces,
                    withinTolerance(faces, r.budget) ? "" : " (not within 2 %)",
                    r.report["error"]["gouraud"]["rel_l2_luminance"].get<double>(), r.wallSeconds);
     }
@@ -427,7 +458,8 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
                     {"mesh_bytes", r.report["counts"]["bytes_per_leaf"].get<double>() * static_cast<double>(faces)},
                     {"max_rss_bytes", r.maxRssBytes},
                     {"wall_seconds", r.wallSeconds},
-                    {"mesh", runTag(r) + ".ply"},
+                    {"rays", r.rays ? nlohmann::json(*r.rays) : nlohmann::json(nullptr)},
+                    {"mesh", runTag(r, severalRayCounts) + ".ply"},
                     {"report", r.report}});
   }
   json["runs"] = std::move(list);
@@ -459,12 +491,12 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
 
   if (!args.quiet) {
     // Summary: medians over seeds per (solver, oracle, samples, budget).
-    std::map<std::tuple<std::string, std::string, int, std::size_t>, std::vector<const RunRecord*>> groups;
-    for (const auto& r : runs) groups[{r.solver, r.oracle, r.samples.value_or(0), r.budget}].push_back(&r);
+    std::map<std::tuple<std::string, std::string, int, std::size_t, std::uint64_t>, std::vector<const RunRecord*>> groups;
+    for (const auto& r : runs) groups[{r.solver, r.oracle, r.samples.value_or(0), r.budget, r.rays.value_or(0)}].push_back(&r);
     std::printf("%s: %zu runs in %.1f s (reference %s, %.2f s to compute)\n", sceneName.c_str(), runs.size(), totalSeconds,
                 cached ? "cached" : "computed", reference.seconds);
-    std::printf("%-7s %-7s %7s %7s %11s %7s %9s %8s\n", "solver", "oracle", "samples", "budget", "median eps", "faces", "gouraud",
-                "time s");
+    std::printf("%-7s %-7s %7s %10s %7s %11s %7s %9s %8s\n", "solver", "oracle", "samples", "rays", "budget", "median eps", "faces",
+                "gouraud", "time s");
     for (const auto& [key, members] : groups) {
       std::vector<double> eps, faces, error, time;
       for (const RunRecord* r : members) {
@@ -474,9 +506,10 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
         time.push_back(r->report["seconds"]["solve"].get<double>());
       }
       const int samples = std::get<2>(key);
-      std::printf("%-7s %-7s %7s %7zu %11.4g %7.0f %9.4f %8.3f\n", std::get<0>(key).c_str(), std::get<1>(key).c_str(),
-                  samples ? std::to_string(samples).c_str() : "n/a", std::get<3>(key), median(eps), median(faces), median(error),
-                  median(time));
+      const std::uint64_t rays = std::get<4>(key);
+      std::printf("%-7s %-7s %7s %10s %7zu %11.4g %7.0f %9.4f %8.3f\n", std::get<0>(key).c_str(), std::get<1>(key).c_str(),
+                  samples ? std::to_string(samples).c_str() : "n/a", rays ? std::to_string(rays).c_str() : "n/a", std::get<3>(key),
+                  median(eps), median(faces), median(error), median(time));
     }
     std::printf("  (medians over %d seed%s; gouraud: relative L2 of luminance against the reference; time: the final solve)\n",
                 args.seeds, args.seeds == 1 ? "" : "s");
@@ -496,7 +529,6 @@ CommandRunner addCompareCommand(CLI::App& app) {
   auto lists = std::make_shared<ListOptions>();
   auto probes = std::make_shared<std::optional<int>>();
   auto paths = std::make_shared<std::optional<int>>();
-  auto rays = std::make_shared<std::optional<std::uint64_t>>();
   auto seeds = std::make_shared<std::optional<int>>();
   CLI::App* cmd = app.add_subcommand(
       "compare",
@@ -513,7 +545,9 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_option("--budgets", lists->budgets, "Face budgets, comma-separated (default 1050,2000)");
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
   cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated: hmc, gather (default hmc,gather)");
-  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->transform(expandCountNotation)->check(CLI::PositiveNumber);
+  cmd->add_option("--rays", lists->rays,
+                  "hmc's radiosity rays of the first iteration, comma-separated, one run per value (default 200000;\n"
+                  "--quick 20000; gather shoots none and runs once)");
   cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->transform(expandCountNotation)->check(CLI::Range(1, 10'000'000));
   cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->transform(expandCountNotation)->check(CLI::Range(2, 1'000'000));
   cmd->add_option("--reference-cache", args->referenceCache,
@@ -521,7 +555,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
   cmd->add_flag("--no-charts", args->noCharts, "Do not run tools/charts.py");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
-  return [args, lists, probes, paths, rays, seeds] {
+  return [args, lists, probes, paths, seeds] {
     CompareArguments a = *args;
     ListOptions l = *lists;
     a.reference.probes = 20000;
@@ -529,12 +563,11 @@ CommandRunner addCompareCommand(CLI::App& app) {
     if (a.quick) {
       if (l.budgets.empty()) l.budgets = "300";
       a.seeds = 1;
-      a.rays = 20000;
+      if (l.rays.empty()) l.rays = "20000";
       a.reference.probes = 2000;
       a.reference.pathsPerProbe = 64;
     }
     if (*seeds) a.seeds = **seeds;
-    if (*rays) a.rays = **rays;
     if (*probes) a.reference.probes = **probes;
     if (*paths) a.reference.pathsPerProbe = **paths;
     return runCompare(std::move(a), l);
