@@ -11,7 +11,9 @@
 #    probe, so that its noise stays well below the errors it ranks.
 # 2. `radmesh render` of seed 1's hmc mi (10 samples) and power meshes (800 000 rays) at the paper's size, from every
 #    scene camera (the cube room has two).
-# 3. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
+# 3. `radmesh failures` (the "where methods fail" scenes, 3 seeds) at each oracle's default ε and at a
+#    common budget of 1000 faces: its yes/no tables.
+# 4. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
 #    README.md's "results:begin" and "results:end" markers with tools/results_section.py.
 # Every figure in that part of the README comes from this command; nothing there is typed by hand.
 # About 25 minutes on 2 cores (the compare runs print their progress).
@@ -50,6 +52,21 @@ for entry in "${scenes[@]}"; do
   cp "$out/$name"/*.png "$root/data/results/$name/"
 done
 
+failure_tables=()
+for budget in default 1000; do
+  echo "== failures ($budget)" >&2
+  table="$out/failures-$budget.md"
+  if [[ $budget == default ]]; then
+    echo "At each oracle's default ε (\`radmesh failures -o DIR --seeds 3\`):" >"$table.tmp"
+    "$radmesh" failures -o "$out/failures-$budget" --seeds 3 -q >>"$table.tmp"
+  else
+    echo "At a common budget of $budget faces (\`radmesh failures -o DIR --seeds 3 --max-faces $budget\`):" >"$table.tmp"
+    "$radmesh" failures -o "$out/failures-$budget" --seeds 3 --max-faces "$budget" -q >>"$table.tmp"
+  fi
+  mv "$table.tmp" "$table"
+  failure_tables+=(--failures "$table")
+done
+
 /usr/bin/python3 "$root/tools/results_section.py" --readme "$root/README.md" --images "$root/data/results" \
-  "$out/cornell_box/results.csv" "$out/cube_room/results.csv"
+  "${failure_tables[@]}" "$out/cornell_box/results.csv" "$out/cube_room/results.csv"
 echo "results.sh: README.md's Results section rewritten from $out; images in data/results/" >&2

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Turns `radmesh compare` results.csv files into the Markdown of the README's "Results" section.
 
-usage: /usr/bin/python3 tools/results_section.py [--readme README.md] [--images DIR] RESULTS.csv...
+usage: /usr/bin/python3 tools/results_section.py [--readme README.md] [--images DIR] [--failures TABLE.md]... RESULTS.csv...
 
 One subsection per CSV (scene): the settings and machine, a table of medians (and min–max) over
 seeds per (solver, oracle, samples, budget), the charts and renders found in DIR/SCENE/*.png, and
 findings computed from the table (rankings, MI against power with the seed spread, 4 against 10
-samples, regions, the reference's noise). The machine (nproc, CPU), the reference settings and
+samples, regions, the reference's noise). Each --failures file (what tools/results.sh writes:
+a caption line and `radmesh failures`' Markdown table) is included as it is, under "Where methods
+fail, measured". The machine (nproc, CPU), the reference settings and
 each comparison's wall time come from results.json beside each CSV; without it, from this machine.
 With --readme the text replaces what lies between the file's "<!-- results:begin -->" and
 "<!-- results:end -->" lines (written atomically); without it, it goes to stdout.
@@ -224,6 +226,29 @@ def budget_trend(groups):
     return out
 
 
+def cost_front(groups):
+    """Per (solver, budget): the settings no other beats on both median total rays and median error
+    (the lower-left front of the error-against-rays chart), cheapest first."""
+    by = {}
+    for key, g in groups.items():
+        by.setdefault((key.solver, key.budget), []).append(g)
+    several_rays = len({key.rays for key in groups if key.rays != "n/a"}) > 1
+    out = []
+    for solver, budget in sorted(by):
+        members = sorted(by[(solver, budget)], key=lambda g: (g.median("total_rays"), g.error))
+        front, best = [], float("inf")
+        for g in members:
+            if g.error < best - 5e-5:  # lower at the table's four decimals, not a tie shown as one
+                front.append(g)
+                best = g.error
+        def name(g):
+            rays = f" at {count(g.key.rays)} rays" if several_rays and g.key.rays != "n/a" else ""
+            return f"{label(g.key)}{rays} ({g.median('total_rays') / 1e6:.2f} M rays, {fmt(g.error)})"
+        out.append(f"- **Cheapest for its error, {solver} at {budget} faces** (the error-against-rays front, cheapest "
+                   f"first; for every setting not listed, a listed one has no more rays and a lower error): " + " → ".join(name(g) for g in front) + ".")
+    return out
+
+
 def rays_trend(groups):
     """hmc at several first-iteration ray counts: what do more rays buy at each budget?"""
     counts = sorted({int(key.rays) for key in groups if key.rays != "n/a"})
@@ -335,6 +360,7 @@ def scene_section(rows, meta, groups, images_dir, relative_to):
     out.extend(findings(groups))
     out.extend(budget_trend(groups))
     out.extend(rays_trend(groups))
+    out.extend(cost_front(groups))
     out.append("")
     out.extend(images(images_dir, scene, relative_to))
     return out
@@ -362,10 +388,15 @@ def main(argv):
     parser.add_argument("csv", nargs="+", help="results.csv of a `radmesh compare` run")
     parser.add_argument("--readme", help="rewrite this file's text between the results markers")
     parser.add_argument("--images", help="directory holding SCENE/*.png (charts, renders) to show")
+    parser.add_argument("--failures", action="append", default=[], help="a `radmesh failures` table (Markdown) to include")
     args = parser.parse_args(argv[1:])
     relative_to = os.path.dirname(os.path.abspath(args.readme)) if args.readme else os.getcwd()
     try:
         loaded = [load(path) for path in args.csv]
+        failure_tables = []
+        for path in args.failures:
+            with open(path) as f:
+                failure_tables.append(f.read().rstrip("\n").split("\n"))
     except (OSError, ValueError, KeyError) as e:
         print(f"results_section.py: {e}", file=sys.stderr)
         return 1
@@ -381,6 +412,11 @@ def main(argv):
     text.append("")
     for rows, meta, groups in loaded:
         text.extend(scene_section(rows, meta, groups, args.images, relative_to))
+    if failure_tables:
+        text.extend(["### Where methods fail, measured", "",
+                     "The scenes and criteria are described under \"Where methods fail\" below; yes/no counts over seeds.", ""])
+        for table in failure_tables:
+            text.extend([table[0], ""] + table[1:] + [""])  # caption, blank line, the table
     if args.readme:
         try:
             splice(args.readme, text)

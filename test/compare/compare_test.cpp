@@ -254,6 +254,21 @@ TEST(Compare, QuickRunWritesConsistentResults) {
   EXPECT_EQ(rows, csv.size() - 1) << after;  // one seed: a row per run
   for (const char* finding : {"**hmc, 300 faces**", "**gather, 300 faces**"}) EXPECT_NE(after.find(finding), std::string::npos) << finding;
 
+  // A --failures table (caption line + `radmesh failures` Markdown) is included as it is, with a
+  // blank line after the caption so that Markdown sees a table.
+  const fs::path failures = scratch.root() / "failures.md";
+  {
+    std::ofstream f(failures);
+    f << "At the default eps:\n| scene | yes |\n|---|---|\n| shared_edge | 0 |\n";
+  }
+  {
+    std::ofstream f(readme);
+    f << before;
+  }
+  ASSERT_EQ(std::system((command + " --failures '" + failures.string() + "'").c_str()), 0);
+  EXPECT_NE(readFile(readme).find("At the default eps:\n\n| scene | yes |\n|---|---|\n| shared_edge | 0 |\n"), std::string::npos)
+      << readFile(readme);
+
   // Without the markers it refuses (exit 1) and leaves the file as it was.
   {
     std::ofstream f(readme);
