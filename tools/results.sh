@@ -16,7 +16,7 @@
 # 4. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
 #    README.md's "results:begin" and "results:end" markers with tools/results_section.py.
 # Every figure in that part of the README comes from this command; nothing there is typed by hand.
-# About 25 minutes on 2 cores (the compare runs print their progress).
+# About 20 minutes on 2 cores (the compare runs print their progress).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/results}"
