@@ -321,7 +321,9 @@ TEST(Compare, SeveralRayCountsRunHmcPerCountAndGatherOnce) {
 TEST(Compare, BadListsAreUsageErrors) {
   Scratch scratch;
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--budgets", "2.5e0"}, {"--rays", "0"}, {"--rays", "1000,"}, {"--solvers", "nope"}}) {
+       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--budgets", "2.5e0"}, {"--rays", "0"}, {"--rays", "1000,"},
+        // Listed twice (2e4 is 20000): the runs would overwrite each other's meshes.
+        {"--rays", "2e4,20000"}, {"--budgets", "300,300"}, {"--oracles", "mi,mi"}, {"--solvers", "nope"}}) {
     std::vector<std::string> all{"compare", "cornell-box", "-o", (scratch.root() / "out").string()};
     all.insert(all.end(), args.begin(), args.end());
     const RunResult r = run(scratch.root(), all);

@@ -260,6 +260,18 @@ std::vector<std::string> splitList(const std::string& text, const std::string& o
   return items;
 }
 
+/// A value listed twice would run twice and write the same mesh file: refused.
+template <typename T>
+void refuseRepeats(const std::vector<T>& values, const std::string& option) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (values[i] == values[j]) {
+        std::ostringstream text;
+        text << option << ": " << values[i] << " is listed twice";
+        throw std::invalid_argument(text.str());
+      }
+}
+
 struct ListOptions {
   std::string oracles, samples, budgets, solvers, rays;
 };
@@ -270,6 +282,7 @@ void parseLists(const ListOptions& lists, CompareArguments& args) {
     for (const auto& o : args.oracles)
       if (o != "mi" && o != "power" && o != "smooth")
         throw std::invalid_argument("--oracles: unknown oracle '" + o + "' (allowed: mi, power, smooth)");
+    refuseRepeats(args.oracles, "--oracles");
   }
   auto positive = [](const std::string& item, const std::string& option, long long most) {
     const std::string text = expandCountNotation(item);  // "14e3" is 14000
@@ -287,16 +300,19 @@ void parseLists(const ListOptions& lists, CompareArguments& args) {
   if (!lists.samples.empty()) {
     args.samples.clear();
     for (const auto& s : splitList(lists.samples, "--samples")) args.samples.push_back(static_cast<int>(positive(s, "--samples", 1'000'000)));
+    refuseRepeats(args.samples, "--samples");
   }
   if (!lists.budgets.empty()) {
     args.budgets.clear();
     for (const auto& b : splitList(lists.budgets, "--budgets"))
       args.budgets.push_back(static_cast<std::size_t>(positive(b, "--budgets", 100'000'000)));
+    refuseRepeats(args.budgets, "--budgets");
   }
   if (!lists.rays.empty()) {
     args.rays.clear();
     for (const auto& b : splitList(lists.rays, "--rays"))
       args.rays.push_back(static_cast<std::uint64_t>(positive(b, "--rays", 10'000'000'000)));
+    refuseRepeats(args.rays, "--rays");
   }
   if (!lists.solvers.empty()) {
     args.solvers = splitList(lists.solvers, "--solvers");
@@ -308,6 +324,7 @@ void parseLists(const ListOptions& lists, CompareArguments& args) {
         throw std::invalid_argument("--solvers: unknown solver '" + s + "' (this build has: " + allowed + ")");
       }
     }
+    refuseRepeats(args.solvers, "--solvers");
   }
   if (args.seeds < 1) throw std::invalid_argument("--seeds must be at least 1");
 }
