@@ -2,7 +2,6 @@
 #include "count_notation.h"
 
 #include <charconv>
-#include <cmath>
 #include <cstdio>
 
 namespace radmesh::cli {
@@ -12,9 +11,7 @@ std::string expandCountNotation(const std::string& text) {
   double value = 0;
   const char* end = text.data() + text.size();
   const auto [stop, error] = std::from_chars(text.data(), end, value, std::chars_format::scientific);
-  // 2^53: the largest range in which every whole number is a double, so the conversion is exact.
-  constexpr double kExact = 9007199254740992.0;
-  if (error != std::errc() || stop != end || !(value >= 0) || value > kExact || value != std::floor(value)) return text;
+  if (error != std::errc() || stop != end || !(value >= 0) || !isExactWholeNumber(value)) return text;
   char digits[32];
   std::snprintf(digits, sizeof digits, "%.0f", value);
   return digits;

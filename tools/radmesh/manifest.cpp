@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "count_notation.h"
 
 namespace radmesh::cli {
 
@@ -66,16 +67,14 @@ std::string typeProblem(const Setting& s, const json& v, const std::vector<std::
   return {};
 }
 
-/// JSON writes 2e6 as a float; for an integer setting a whole float in [-2^53, 2^53] (exact as a
-/// double) is that integer, as the command line's exponent notation is. Other values unchanged.
+/// JSON writes 2e6 as a float; for an integer setting a float that is an exact whole number is
+/// that integer, as the command line's exponent notation is (count_notation.h). Other values unchanged.
 json wholeNumbersAsIntegers(const Setting& s, const json& v) {
   const bool integerKind = s.kind == Kind::Integer || s.kind == Kind::OptionalInteger || s.kind == Kind::Unsigned ||
                            s.kind == Kind::OptionalUnsigned;
   if (!integerKind || !v.is_number_float()) return v;
   const double x = v.get<double>();
-  constexpr double kExact = 9007199254740992.0;  // 2^53
-  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > kExact) return v;
-  return json(static_cast<long long>(x));
+  return isExactWholeNumber(x) ? json(static_cast<long long>(x)) : v;
 }
 
 /// Checks a JSON object of settings from file (context: where inside it, e.g. "scenes[2]"):
