@@ -21,18 +21,7 @@ struct RefineArguments {
 
 int runRefine(const RefineArguments& args) {
   ProgressLine progressLine(!args.quiet);
-  JobCallbacks callbacks;
-  if (!args.quiet) {
-    callbacks.log = [&](const std::string& line) {
-      progressLine.finish();
-      std::fprintf(stderr, "radmesh: %s\n", line.c_str());
-    };
-    callbacks.progress = [&](int it, int planned, std::size_t leaves) {
-      progressLine.update("  iteration " + std::to_string(it) + " (at most " + std::to_string(planned) + "): " +
-                          std::to_string(leaves) + " leaves");
-    };
-  }
-  const nlohmann::json report = runJob(args.job, callbacks);
+  const nlohmann::json report = runJob(args.job, args.quiet ? JobCallbacks{} : consoleCallbacks(progressLine));
   progressLine.finish();
   if (args.quiet) return 0;
 

@@ -129,18 +129,7 @@ int runRender(RenderArguments& args) {
     RefineJob job = args.job;
     job.scene = args.input;
     job.outputs = {(scratch.path() / "mesh.ply").string()};
-    JobCallbacks callbacks;
-    if (!args.quiet) {
-      callbacks.log = [&](const std::string& line) {
-        progressLine.finish();
-        std::fprintf(stderr, "radmesh: %s\n", line.c_str());
-      };
-      callbacks.progress = [&](int it, int planned, std::size_t leaves) {
-        progressLine.update("  iteration " + std::to_string(it) + " (at most " + std::to_string(planned) + "): " +
-                            std::to_string(leaves) + " leaves");
-      };
-    }
-    runJob(job, callbacks);
+    runJob(job, args.quiet ? JobCallbacks{} : consoleCallbacks(progressLine));
     progressLine.finish();
     ply = readPly(job.outputs.front());
   }

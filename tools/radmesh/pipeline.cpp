@@ -24,6 +24,7 @@
 #include "scene_lookup.h"
 #include "solver/face_budget.h"
 #include "solver/gathering.h"
+#include "terminal.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::cli {
@@ -423,6 +424,19 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
   }
   written.keep = true;
   return report;
+}
+
+JobCallbacks consoleCallbacks(ProgressLine& progressLine) {
+  JobCallbacks callbacks;
+  callbacks.log = [&progressLine](const std::string& line) {
+    progressLine.finish();
+    std::fprintf(stderr, "radmesh: %s\n", line.c_str());
+  };
+  callbacks.progress = [&progressLine](int it, int planned, std::size_t leaves) {
+    progressLine.update("  iteration " + std::to_string(it) + " (at most " + std::to_string(planned) + "): " +
+                        std::to_string(leaves) + " leaves");
+  };
+  return callbacks;
 }
 
 }  // namespace radmesh::cli

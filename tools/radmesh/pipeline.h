@@ -74,6 +74,12 @@ SolverOptions checkJob(const RefineJob& job);
 /// writes the report, and returns the report. Throws InputError / std::runtime_error.
 nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks);
 
+class ProgressLine;
+
+/// The callbacks of a single interactive job (refine, render): log lines on stderr and the
+/// solver's iterations as a progress line, which a log line first ends.
+JobCallbacks consoleCallbacks(ProgressLine& progressLine);
+
 /// What an output writer gets.
 struct OutputContext {
   const RefineJob& job;
