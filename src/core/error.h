@@ -28,4 +28,28 @@ class InputError : public std::runtime_error {
   std::size_t line_;
 };
 
+/// A usage error: a setting or argument the user gave is out of range or inconsistent, found
+/// before any work starts. main() exits with 2 for it (InputError: 1).
+class UsageError : public std::runtime_error {
+ public:
+  explicit UsageError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// A usage error about one setting, named by its settings-schema key (e.g. "min_area"), not by
+/// a command-line flag: the library does not know where the value came from. what() reads
+/// "<key> <problem>"; problem() is the part after the key, so a caller that knows the source
+/// can name the setting as the user wrote it ("--min-area must be…", "'min_area' must be…").
+class SettingError : public UsageError {
+ public:
+  SettingError(std::string key, std::string problem)
+      : UsageError(key + " " + problem), key_(std::move(key)), problem_(std::move(problem)) {}
+
+  const std::string& key() const { return key_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string key_;
+  std::string problem_;
+};
+
 }  // namespace radmesh
