@@ -1,7 +1,15 @@
-# Modules, dependencies pointing one way:
-# core <- scene <- {formfactor, oracle} <- mesh <- visibility <- solver <- io
-foreach(module core scene formfactor oracle mesh visibility solver io eval lightmap render)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
+# One static library per module (radmesh::<module>), listed explicitly: a missing module is a
+# configure error. The dependency chain (each module uses only those above it) is documented
+# in README "Layout".
+add_subdirectory(core)
+add_subdirectory(scene)
+add_subdirectory(formfactor)
+add_subdirectory(oracle)
+add_subdirectory(mesh)
+add_subdirectory(visibility)
+add_subdirectory(solver)
+add_subdirectory(io)
+add_subdirectory(eval)
+add_subdirectory(lightmap)
+add_subdirectory(render)
+add_subdirectory(app)

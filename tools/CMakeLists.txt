@@ -1,3 +1,2 @@
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/radmesh/CMakeLists.txt)
-  add_subdirectory(radmesh)
-endif()
+# The radmesh command line and the scripts beside it.
+add_subdirectory(radmesh)

@@ -10,10 +10,9 @@ target_compile_options(fuzz_obj_reader PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_obj_reader PRIVATE -fsanitize=fuzzer)
 radmesh_set_warnings(fuzz_obj_reader)
 
-# The manifest parser lives in the command's sources (tools/radmesh/manifest.cpp): compiled in.
-add_executable(fuzz_manifest manifest_fuzzer.cpp ${PROJECT_SOURCE_DIR}/tools/radmesh/manifest.cpp)
-target_include_directories(fuzz_manifest PRIVATE ${PROJECT_SOURCE_DIR}/tools/radmesh)
-target_link_libraries(fuzz_manifest PRIVATE radmesh::core nlohmann_json::nlohmann_json)
+# The manifest parser and the settings schema it checks against (src/app).
+add_executable(fuzz_manifest manifest_fuzzer.cpp)
+target_link_libraries(fuzz_manifest PRIVATE radmesh::app)
 target_compile_options(fuzz_manifest PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_manifest PRIVATE -fsanitize=fuzzer)
 radmesh_set_warnings(fuzz_manifest)

@@ -6,15 +6,14 @@
 #include <string>
 
 #include "core/error.h"
-#include "manifest.h"
+#include "app/manifest.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  static const std::vector<std::string> formats = {"ply", "obj", "glb"};
   // Both readings: as a .json manifest and as a list of paths (the first byte decides then).
   for (const bool asJson : {true, false}) {
     try {
-      const radmesh::cli::Manifest m = radmesh::cli::parseManifest(text, "fuzz.json", "/nonexistent-fuzz-base", asJson, formats);
+      const radmesh::app::Manifest m = radmesh::app::parseManifest(text, "fuzz.json", "/nonexistent-fuzz-base", asJson);
       for (std::size_t i = 0; i < m.scenes.size(); ++i) {
         const auto& s = m.scenes[i];
         // Names become folder names: the parser must have refused anything else.

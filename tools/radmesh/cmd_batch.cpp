@@ -28,12 +28,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/manifest.h"
+#include "app/pipeline.h"
+#include "app/report.h"
+#include "app/scene_lookup.h"
+#include "app/settings.h"
 #include "commands.h"
+#include "core/cancel.h"
 #include "core/error.h"
+#include "core/threads.h"
 #include "io/atomic_file.h"
-#include "manifest.h"
-#include "pipeline.h"
-#include "scene_lookup.h"
+#include "setting_options.h"
 #include "terminal.h"
 
 namespace radmesh::cli {
@@ -42,27 +47,19 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using app::Manifest;
+using app::SceneEntry;
 
 // ---------------------------------------------------------------------------------------------
 // Settings: one table for the manifest keys, the config file and the command-line overrides
 
-/// Built-in defaults, taken from RefineJob and SolverOptions so they follow `refine`'s.
+/// Built-in defaults: the schema's (those of `refine`), except threads, which in a batch
+/// default to a share of the cores (null: max(1, cores / -j)).
 json builtinDefaults() {
-  const RefineJob job;
-  const SolverOptions& s = job.solver;
-  return {{"oracle", job.oracle},         {"solver", job.solverName},  {"eps", nullptr},
-          {"samples", s.kernelSamples},   {"rays", s.rays},
-          {"iterations", s.iterations},   {"average", s.averagingIterations},
-          {"min_area", s.minArea},        {"max_depth", s.maxDepth},
-          {"seed", s.seed},               {"threads", nullptr},
-          {"exposure", job.exposure},     {"triangulate", job.triangulate},
-          {"max_faces", nullptr},         {"outputs", json::array({"ply"})}};
-}
-
-std::vector<std::string> formatNames() {
-  std::vector<std::string> names;
-  for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
-  return names;
+  json defaults = json::object();
+  for (auto key : app::manifestKeys()) defaults[std::string(key)] = app::defaultValue(app::setting(key));
+  defaults["threads"] = nullptr;
+  return defaults;
 }
 
 /// One layer of settings (config file, manifest defaults, a scene entry): where it came from,
@@ -138,11 +135,11 @@ std::string fingerprint(const fs::path& obj, json settings) {
 
 // ---------------------------------------------------------------------------------------------
 // Ctrl-C: a watcher thread takes SIGINT/SIGTERM with sigtimedwait, so no signal handler and
-// no global flag are needed; the workers see the request through `stop`.
+// no global flag are needed; the workers and the running solves see the request through `stop`.
 
 class StopOnSignal {
  public:
-  explicit StopOnSignal(std::atomic<bool>& stop) : stop_(stop) {
+  explicit StopOnSignal(CancelToken& stop) : stop_(stop) {
     sigemptyset(&signals_);
     sigaddset(&signals_, SIGINT);
     sigaddset(&signals_, SIGTERM);
@@ -154,7 +151,7 @@ class StopOnSignal {
       while (!finished_.load()) {
         if (sigtimedwait(&signals_, nullptr, &tick) < 0) continue;
         if (++received == 1) {
-          stop_.store(true);
+          stop_.cancel();
         } else {
           // A second Ctrl-C: the user does not want to wait for the running scenes.
           static const char message[] = "\nradmesh: interrupted twice; exiting now (temporary files may remain)\n";
@@ -173,14 +170,11 @@ class StopOnSignal {
   StopOnSignal& operator=(const StopOnSignal&) = delete;
 
  private:
-  std::atomic<bool>& stop_;
+  CancelToken& stop_;
   std::atomic<bool> finished_{false};
   sigset_t signals_{}, previous_{};
   std::thread watcher_;
 };
-
-/// Thrown from the solver's progress callback to abandon a scene after Ctrl-C.
-struct Abandoned {};
 
 // ---------------------------------------------------------------------------------------------
 // The run
@@ -193,34 +187,8 @@ struct BatchArguments {
   std::string config;
   bool printConfig = false;
   bool force = false;
-  std::vector<std::pair<const Setting*, CLI::Option*>> overrides;
-  std::map<std::string, std::string> overrideText;
-  std::vector<std::string> overrideFormats;
-  bool overrideTriangulate = false;
+  SettingOptions overrides;  ///< the manifest keys as command-line overrides
 };
-
-/// Parses a command-line override into the setting's JSON type; usage errors exit 2.
-json overrideValue(const BatchArguments& args, const Setting& s) {
-  const std::string flag = s.flag;
-  if (s.kind == Kind::Boolean) return args.overrideTriangulate;
-  json value;
-  if (s.kind == Kind::Formats) {
-    value = args.overrideFormats;
-  } else {
-    const std::string& text = args.overrideText.at(s.key);
-    if (s.kind == Kind::Oracle || s.kind == Kind::Solver) {
-      value = text;
-    } else {
-      try {
-        value = json::parse(text);
-      } catch (const json::exception&) {  // parse_error, or out_of_range (8e888)
-        throw std::invalid_argument(flag + " " + text + ": not a number");
-      }
-    }
-  }
-  if (std::string problem = typeProblem(s, value, formatNames()); !problem.empty()) throw std::invalid_argument(flag + " " + problem);
-  return value;
-}
 
 struct Shard {
   std::size_t index = 0, count = 1;
@@ -232,14 +200,14 @@ Shard parseShard(const std::string& text) {
   const auto slash = text.find('/');
   auto number = [&](const std::string& part) -> std::size_t {
     if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos)
-      throw std::invalid_argument("--shard " + text + ": expected i/n with whole numbers, e.g. 0/4");
+      throw UsageError("--shard " + text + ": expected i/n with whole numbers, e.g. 0/4");
     return std::stoul(part);
   };
-  if (slash == std::string::npos) throw std::invalid_argument("--shard " + text + ": expected i/n, e.g. 0/4");
+  if (slash == std::string::npos) throw UsageError("--shard " + text + ": expected i/n, e.g. 0/4");
   shard.index = number(text.substr(0, slash));
   shard.count = number(text.substr(slash + 1));
   if (shard.count < 1 || shard.index >= shard.count)
-    throw std::invalid_argument("--shard " + text + ": need 0 <= i < n (i is 0-based)");
+    throw UsageError("--shard " + text + ": need 0 <= i < n (i is 0-based)");
   return shard;
 }
 
@@ -354,30 +322,21 @@ std::optional<std::uint64_t> upToDate(const fs::path& report, const std::string&
   }
 }
 
-/// Builds the refine job of one scene from its effective settings.
-RefineJob makeJob(const fs::path& obj, const json& s, const std::vector<std::string>& outputs, int threadsPerScene) {
-  RefineJob job;
+/// Builds the refine job of one scene from its effective settings (checked by the schema).
+app::RefineJob makeJob(const fs::path& obj, const json& settings, const std::vector<std::string>& outputs, int threadsPerScene) {
+  app::RefineJob job;
   job.scene = obj.string();
   job.outputs = outputs;
-  job.oracle = s["oracle"].get<std::string>();
-  job.solverName = s["solver"].get<std::string>();
-  if (!s["eps"].is_null()) job.epsilon = s["eps"].get<double>();
-  job.exposure = s["exposure"].get<double>();
-  job.triangulate = s["triangulate"].get<bool>();
-  if (!s["max_faces"].is_null()) job.maxFaces = s["max_faces"].get<std::size_t>();
-  job.solver.kernelSamples = s["samples"].get<int>();
-  job.solver.rays = s["rays"].get<std::uint64_t>();
-  job.solver.iterations = s["iterations"].get<int>();
-  job.solver.averagingIterations = s["average"].get<int>();
-  job.solver.minArea = s["min_area"].get<double>();
-  job.solver.maxDepth = s["max_depth"].get<int>();
-  job.solver.seed = s["seed"].get<std::uint64_t>();
-  job.solver.threads = s["threads"].is_null() ? threadsPerScene : s["threads"].get<int>();
+  for (const auto& [key, value] : settings.items()) {
+    const app::Setting& s = app::setting(key);
+    if (s.set && !value.is_null()) app::applySetting(job, s, value);
+  }
+  if (settings["threads"].is_null()) job.solver.threads = threadsPerScene;
   return job;
 }
 
 int runBatch(BatchArguments& args) {
-  if (args.jobs < 1 || args.jobs > 1024) throw std::invalid_argument("-j must be between 1 and 1024");
+  if (args.jobs < 1 || args.jobs > 1024) throw UsageError("-j must be between 1 and 1024");
   const Shard shard = parseShard(args.shard);
 
   // Layers, lowest precedence first: built-in < config < manifest defaults < scene < command line.
@@ -391,21 +350,21 @@ int runBatch(BatchArguments& args) {
       sourceOf[key] = source;
     }
   };
-  if (!args.config.empty()) apply(base, checkedSettings(readJsonFile(args.config), args.config, "config", false, formatNames()), "config " + args.config);
-  json commandLine = json::object();
-  for (const auto& [setting, option] : args.overrides)
-    if (option->count() > 0) commandLine[setting->key] = overrideValue(args, *setting);
+  if (!args.config.empty()) apply(base, app::checkedSettings(readJsonFile(args.config), args.config, "config", false), "config " + args.config);
+  const json commandLine = args.overrides.given();
 
   std::optional<Manifest> manifest;
-  if (!args.manifest.empty()) manifest = readManifest(args.manifest, formatNames());
+  if (!args.manifest.empty()) manifest = app::readManifest(args.manifest);
 
   if (args.printConfig) {
     json effective = base;
     if (manifest) apply(effective, manifest->defaults, "manifest defaults");
     apply(effective, commandLine, "command line");
     json settings = json::object();
-    for (const auto& s : kSettings)
-      settings[s.key] = {{"default", defaults[s.key]}, {"value", effective[s.key]}, {"source", sourceOf[s.key]}, {"help", s.help}};
+    for (auto key : app::manifestKeys()) {
+      const std::string k(key);
+      settings[k] = {{"default", defaults[k]}, {"value", effective[k]}, {"source", sourceOf[k]}, {"help", std::string(app::setting(key).help)}};
+    }
     const json out = {{"settings", settings},
                       {"batch",
                        {{"manifest", args.manifest.empty() ? json(nullptr) : json(args.manifest)},
@@ -418,8 +377,8 @@ int runBatch(BatchArguments& args) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  if (!manifest) throw std::invalid_argument("batch needs a MANIFEST (JSON, a list of paths, or a quoted glob pattern)");
-  if (args.outputDir.empty()) throw std::invalid_argument("batch needs -o DIR, the folder for the outputs");
+  if (!manifest) throw UsageError("batch needs a MANIFEST (JSON, a list of paths, or a quoted glob pattern)");
+  if (args.outputDir.empty()) throw UsageError("batch needs -o DIR, the folder for the outputs");
 
   {
     std::map<std::string, std::size_t> seen;
@@ -435,11 +394,10 @@ int runBatch(BatchArguments& args) {
   const fs::path outDir(args.outputDir);
   std::error_code ec;
   if (fs::exists(outDir, ec) && !fs::is_directory(outDir, ec)) throw InputError(args.outputDir, 0, "the output folder is a file");
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const int threadsPerScene = static_cast<int>(std::max(1u, cores / static_cast<unsigned>(args.jobs)));
+  const int threadsPerScene = std::max(1, coreCount() / args.jobs);
 
   std::vector<Outcome> outcomes(selected.size());
-  std::atomic<bool> stop{false};
+  CancelToken stop;
   std::atomic<std::size_t> next{0};
   Progress progress(selected.size(), args.jobs);
   const auto runStart = std::chrono::steady_clock::now();
@@ -456,7 +414,7 @@ int runBatch(BatchArguments& args) {
       merge(settings, manifest->defaults);
       merge(settings, entry.settings);
       merge(settings, commandLine);
-      const fs::path obj = resolveScene(entry.scene);
+      const fs::path obj = app::resolveScene(entry.scene);
       const std::string print = fingerprint(obj, settings);
       std::vector<std::string> outputs;
       for (const auto& format : settings["outputs"]) outputs.push_back((dir / (entry.name + "." + format.get<std::string>())).string());
@@ -466,24 +424,23 @@ int runBatch(BatchArguments& args) {
         outcome.faces = faces;
         event = "skipped";
       } else {
-        const RefineJob job = makeJob(obj, settings, outputs, threadsPerScene);
-        JobCallbacks callbacks;
+        const app::RefineJob job = makeJob(obj, settings, outputs, threadsPerScene);
+        app::JobCallbacks callbacks;
         callbacks.log = [&](const std::string& line) {
           if (line.rfind("warning: ", 0) == 0) progress.warning(entry.name, line);
         };
-        callbacks.progress = [&](int, int, std::size_t) {
-          if (stop.load()) throw Abandoned{};
-        };
-        json report = runJob(job, callbacks);
+        callbacks.cancel = &stop;
+        const app::RefineResult result = app::runJob(job, callbacks);
+        json report = app::reportJson(result);
         report["batch"] = {{"fingerprint", print}, {"name", entry.name}, {"manifest", args.manifest}, {"version", RADMESH_VERSION},
                            {"effective_settings", settings}};
         // The report comes last: its presence (with the fingerprint) says the outputs are complete.
         writeText(reportPath, report.dump(2) + "\n");
         fs::remove(dir / "error.txt", ec);
         outcome.status = Status::Done;
-        outcome.faces = report["counts"]["faces_written"].get<std::uint64_t>();
+        outcome.faces = result.facesWritten;
       }
-    } catch (const Abandoned&) {
+    } catch (const Cancelled&) {
       outcome.status = Status::Interrupted;
       outcome.error = "interrupted";
       event = "interrupted";
@@ -510,7 +467,7 @@ int runBatch(BatchArguments& args) {
     const std::size_t count = std::min<std::size_t>(static_cast<std::size_t>(args.jobs), selected.size());
     for (std::size_t w = 0; w < count; ++w)
       workers.emplace_back([&] {
-        for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < selected.size();) runOne(i);
+        for (std::size_t i; !stop.cancelled() && (i = next.fetch_add(1)) < selected.size();) runOne(i);
       });
     for (auto& w : workers) w.join();
   }
@@ -534,7 +491,7 @@ int runBatch(BatchArguments& args) {
   for (std::size_t i = 0; i < selected.size(); ++i)
     if (outcomes[i].status == Status::Failed) std::printf("failed %s: %s\n", selected[i].name.c_str(), outcomes[i].error.c_str());
   std::fflush(stdout);
-  if (stop.load()) {
+  if (stop.cancelled()) {
     std::fprintf(stderr, "radmesh: interrupted; finished scenes are intact, unfinished ones left no files\n");
     return 130;
   }
@@ -563,19 +520,7 @@ CommandRunner addBatchCommand(CLI::App& app) {
   cmd->add_option("--config", args->config, "JSON file of default settings (the manifest's \"defaults\" keys)");
   cmd->add_flag("--print-config", args->printConfig, "Print every setting with its default and effective value as JSON, then exit");
   cmd->add_flag("--force", args->force, "Solve every scene, even up-to-date ones");
-  for (const auto& s : kSettings) {
-    CLI::Option* option = nullptr;
-    if (s.kind == Kind::Boolean) {
-      option = cmd->add_flag(std::string(s.flag) + ",!--no-" + std::string(s.flag).substr(2), args->overrideTriangulate,
-                             std::string(s.help) + " (overrides the manifest)");
-    } else if (s.kind == Kind::Formats) {
-      option = cmd->add_option(s.flag, args->overrideFormats, std::string(s.help) + ", comma-separated (overrides the manifest)")
-                   ->delimiter(',');
-    } else {
-      option = cmd->add_option(s.flag, args->overrideText[s.key], std::string(s.help) + " (overrides the manifest)");
-    }
-    args->overrides.emplace_back(&s, option);
-  }
+  args->overrides.add(cmd, app::manifestKeys(), "(overrides the manifest)");
   return [args] { return runBatch(*args); };
 }
 

@@ -25,14 +25,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/pipeline.h"
+#include "app/report.h"
+#include "app/scene_lookup.h"
 #include "commands.h"
-#include "count_notation.h"
 #include "core/error.h"
 #include "eval/reference_cache.h"
 #include "io/atomic_file.h"
-#include "pipeline.h"
 #include "scene/obj_reader.h"
-#include "scene_lookup.h"
+#include "setting_options.h"
 #include "visibility/visibility.h"
 
 extern char** environ;
@@ -67,15 +68,6 @@ struct CompareArguments {
   bool quiet = false;
 };
 
-/// The solvers the pipeline knows (RefineJob::solverName).
-const std::vector<std::string>& knownSolvers() {
-  static const std::vector<std::string> names{"hmc", "gather"};
-  return names;
-}
-
-/// Selects the solver of a job by name (validated against knownSolvers() beforehand).
-void applySolver(RefineJob& job, const std::string& name) { job.solverName = name; }
-
 /// What one run measured, flattened for the CSV (and kept whole for the JSON).
 struct RunRecord {
   std::string solver, oracle;
@@ -83,7 +75,7 @@ struct RunRecord {
   std::optional<std::uint64_t> rays;  ///< hmc's first-iteration rays; empty for gather (it shoots none)
   std::size_t budget = 0;
   std::uint64_t seed = 0;
-  nlohmann::json report;
+  app::RefineResult result;
   double maxRssBytes = 0;
   double wallSeconds = 0;
 };
@@ -146,14 +138,11 @@ bool withinTolerance(std::size_t faces, std::size_t budget) {
 }
 
 std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
-  const auto& rep = r.report;
-  const auto& c = rep["counts"];
-  const auto& s = rep["seconds"];
-  const auto& fb = rep["face_budget"];
-  const auto& e = rep["error"];
-  const auto faces = c["leaves"].get<std::size_t>();
-  const double radiosityRays = c["radiosity_rays"].get<double>(), oracleRays = c["oracle_shadow_rays"].get<double>();
-  const double bytesPerLeaf = c["bytes_per_leaf"].get<double>();
+  const SolverStats& s = r.result.stats;
+  const app::FaceBudgetRecord& fb = *r.result.faceBudget;
+  const MeshError& e = r.result.error->error;
+  const auto faces = static_cast<std::size_t>(s.leaves);
+  const double radiosityRays = static_cast<double>(s.radiosityRays), oracleRays = static_cast<double>(s.oracleShadowRays);
   std::vector<std::string> v{sceneName,
                              r.solver,
                              r.oracle,
@@ -161,38 +150,36 @@ std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
                              std::to_string(r.budget),
                              std::to_string(r.seed),
                              r.rays ? std::to_string(*r.rays) : "n/a",
-                             number(rep["settings"]["eps"].get<double>()),
+                             number(r.result.job.solver.epsilon),
                              std::to_string(faces),
                              withinTolerance(faces, r.budget) ? "1" : "0",
-                             std::to_string(fb["trials"].size()),
+                             std::to_string(fb.trials.size()),
                              number(radiosityRays),
                              number(oracleRays),
-                             number(c["oracle_evaluations"].get<double>()),
+                             number(static_cast<double>(s.oracleEvaluations)),
                              number(radiosityRays + oracleRays),
-                             number(s["trace"].get<double>()),
-                             number(s["oracle"].get<double>()),
-                             number(s["refine"].get<double>()),
-                             number(s["solve"].get<double>()),
-                             number(fb["seconds"].get<double>()),
-                             number(bytesPerLeaf),
-                             number(bytesPerLeaf * static_cast<double>(faces)),
+                             number(s.secondsTrace),
+                             number(s.secondsOracle),
+                             number(s.secondsRefine),
+                             number(s.secondsTotal),
+                             number(fb.seconds),
+                             number(s.bytesPerLeaf),
+                             number(s.bytesPerLeaf * static_cast<double>(faces)),
                              number(r.maxRssBytes)};
-  for (const char* kind : {"flat", "gouraud"}) {
-    const auto& m = e[kind];
-    v.push_back(number(m["rel_l2_luminance"].get<double>()));
-    v.push_back(number(m["rel_l2_luminance_noise_corrected"].get<double>()));
-    for (int k = 0; k < 3; ++k) v.push_back(number(m["rel_l2_rgb"][k].get<double>()));
-    v.push_back(number(m["p95_luminance"].get<double>()));
+  for (const ErrorMetrics* m : {&e.flat, &e.gouraud}) {
+    v.push_back(number(m->relativeL2Luminance));
+    v.push_back(number(app::noiseCorrected(*m, e.referenceNoise)));
+    for (int k = 0; k < 3; ++k) v.push_back(number(m->relativeL2[k]));
+    v.push_back(number(m->percentile95));
   }
-  v.push_back(number(e["reference_noise"].get<double>()));
+  v.push_back(number(e.referenceNoise));
   // Region errors (DESIGN.md "Evaluation"); a region without probes in this scene has 0 probes
   // and "nan" errors, which the chart and table scripts skip.
   for (const char* region : kRegionColumns) {
-    if (e.contains("regions") && e["regions"].contains(region)) {
-      const auto& g = e["regions"][region];
-      v.push_back(std::to_string(g["probes"].get<std::size_t>()));
-      v.push_back(number(g["flat"]["rel_l2_luminance"].get<double>()));
-      v.push_back(number(g["gouraud"]["rel_l2_luminance"].get<double>()));
+    if (const auto g = e.regions.find(region); g != e.regions.end()) {
+      v.push_back(std::to_string(g->second.probes));
+      v.push_back(number(g->second.flat.relativeL2Luminance));
+      v.push_back(number(g->second.gouraud.relativeL2Luminance));
     } else {
       v.insert(v.end(), {"0", "nan", "nan"});
     }
@@ -246,103 +233,48 @@ int runProgram(const std::vector<std::string>& args, bool silent) {
 fs::path chartsScript() { return fs::path(RADMESH_TOOLS_DIR) / "charts.py"; }
 
 /// Parses "a,b,c" into items, refusing empty items.
-std::vector<std::string> splitList(const std::string& text, const std::string& option) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item.empty()) throw std::invalid_argument(option + ": empty item in '" + text + "'");
-    items.push_back(item);
+/// Takes compare's list options (each item checked by the settings schema, as refine checks
+/// the single value) and the single settings into args.
+void parseLists(const SettingOptions& options, CompareArguments& args) {
+  if (auto v = options.list("oracle"); !v.empty()) {
+    args.oracles.clear();
+    for (const auto& x : v) args.oracles.push_back(x.get<std::string>());
   }
-  // getline yields no item after a final comma: "4," would silently be "4".
-  if (!text.empty() && text.back() == ',') throw std::invalid_argument(option + ": empty item in '" + text + "'");
-  if (items.empty()) throw std::invalid_argument(option + ": give at least one value");
-  return items;
-}
-
-/// A value listed twice would run twice and write the same mesh file: refused.
-template <typename T>
-void refuseRepeats(const std::vector<T>& values, const std::string& option) {
-  for (std::size_t i = 0; i < values.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (values[i] == values[j]) {
-        std::ostringstream text;
-        text << option << ": " << values[i] << " is listed twice";
-        throw std::invalid_argument(text.str());
-      }
-}
-
-struct ListOptions {
-  std::string oracles, samples, budgets, solvers, rays;
-};
-
-void parseLists(const ListOptions& lists, CompareArguments& args) {
-  if (!lists.oracles.empty()) {
-    args.oracles = splitList(lists.oracles, "--oracles");
-    for (const auto& o : args.oracles)
-      if (o != "mi" && o != "power" && o != "smooth")
-        throw std::invalid_argument("--oracles: unknown oracle '" + o + "' (allowed: mi, power, smooth)");
-    refuseRepeats(args.oracles, "--oracles");
-  }
-  auto positive = [](const std::string& item, const std::string& option, long long most) {
-    const std::string text = expandCountNotation(item);  // "14e3" is 14000
-    std::size_t used = 0;
-    long long value = 0;
-    try {
-      value = std::stoll(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != text.size() || value < 1 || value > most)
-      throw std::invalid_argument(option + ": '" + item + "' is not a whole number in [1, " + std::to_string(most) + "]");
-    return value;
-  };
-  if (!lists.samples.empty()) {
+  if (auto v = options.list("samples"); !v.empty()) {
     args.samples.clear();
-    for (const auto& s : splitList(lists.samples, "--samples")) args.samples.push_back(static_cast<int>(positive(s, "--samples", 1'000'000)));
-    refuseRepeats(args.samples, "--samples");
+    for (const auto& x : v) args.samples.push_back(x.get<int>());
   }
-  if (!lists.budgets.empty()) {
+  if (auto v = options.list("max_faces"); !v.empty()) {
     args.budgets.clear();
-    for (const auto& b : splitList(lists.budgets, "--budgets"))
-      args.budgets.push_back(static_cast<std::size_t>(positive(b, "--budgets", 100'000'000)));
-    refuseRepeats(args.budgets, "--budgets");
+    for (const auto& x : v) args.budgets.push_back(x.get<std::size_t>());
   }
-  if (!lists.rays.empty()) {
+  if (auto v = options.list("rays"); !v.empty()) {
     args.rays.clear();
-    for (const auto& b : splitList(lists.rays, "--rays"))
-      args.rays.push_back(static_cast<std::uint64_t>(positive(b, "--rays", 10'000'000'000)));
-    refuseRepeats(args.rays, "--rays");
+    for (const auto& x : v) args.rays.push_back(x.get<std::uint64_t>());
   }
-  if (!lists.solvers.empty()) {
-    args.solvers = splitList(lists.solvers, "--solvers");
-    for (const auto& s : args.solvers) {
-      const auto& known = knownSolvers();
-      if (std::find(known.begin(), known.end(), s) == known.end()) {
-        std::string allowed;
-        for (const auto& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
-        throw std::invalid_argument("--solvers: unknown solver '" + s + "' (this build has: " + allowed + ")");
-      }
-    }
-    refuseRepeats(args.solvers, "--solvers");
+  if (auto v = options.list("solver"); !v.empty()) {
+    args.solvers.clear();
+    for (const auto& x : v) args.solvers.push_back(x.get<std::string>());
   }
-  if (args.seeds < 1) throw std::invalid_argument("--seeds must be at least 1");
+  const nlohmann::json single = options.given();
+  if (single.contains("threads")) args.threads = single["threads"].get<int>();
+  if (single.contains("reference_probes")) args.reference.probes = single["reference_probes"].get<int>();
+  if (single.contains("reference_paths")) args.reference.pathsPerProbe = single["reference_paths"].get<int>();
+  if (args.seeds < 1) throw UsageError("--seeds must be at least 1");
 }
 
-/// The run's mesh name, e.g. hmc-mi-s10-b2000-seed1; with several ray counts hmc's names carry
-/// theirs too (hmc-power-r800000-b2000-seed1).
 std::string runTag(const RunRecord& r, bool severalRayCounts) {
   return r.solver + "-" + r.oracle + (r.samples ? "-s" + std::to_string(*r.samples) : std::string()) +
          (r.rays && severalRayCounts ? "-r" + std::to_string(*r.rays) : std::string()) + "-b" + std::to_string(r.budget) +
          "-seed" + std::to_string(r.seed);
 }
 
-int runCompare(CompareArguments args, const ListOptions& lists) {
+int runCompare(CompareArguments args, const SettingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
-  parseLists(lists, args);
+  parseLists(options, args);
   const fs::path dir(args.outputDir);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
@@ -351,7 +283,7 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
 
   // The reference is computed (or loaded) once here, so its cost is reported once; every run
   // then finds it in the cache.
-  const fs::path scenePath = resolveScene(args.scene);
+  const fs::path scenePath = app::resolveScene(args.scene);
   const fs::path cache = args.referenceCache.empty() ? defaultCacheDirectory() : fs::path(args.referenceCache);
   args.reference.threads = args.threads;
   const auto tr = std::chrono::steady_clock::now();
@@ -406,10 +338,10 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
   std::vector<RunRecord> runs;
   for (std::size_t i = 0; i < plan.size(); ++i) {
     RunRecord r = plan[i];
-    RefineJob job;
+    app::RefineJob job;
     job.scene = scenePath.string();
     job.outputs = {(dir / "meshes" / (runTag(r, severalRayCounts) + ".ply")).string()};
-    job.oracle = r.oracle;
+    app::applySetting(job, app::setting("oracle"), r.oracle);
     job.maxFaces = r.budget;
     job.measureError = true;
     // Δ needs tens of millions of global lines per fine mesh (seconds each): not part of the
@@ -421,19 +353,19 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     job.solver.seed = r.seed;
     job.solver.threads = args.threads;
     if (r.samples) job.solver.kernelSamples = *r.samples;
-    applySolver(job, r.solver);
+    job.solverName = r.solver;
     const auto t0 = std::chrono::steady_clock::now();
-    r.report = runJob(job, {});
+    r.result = app::runJob(job, {});
     r.wallSeconds = since(t0);
     r.maxRssBytes = maxRssBytes();
     if (!args.quiet) {
-      const auto faces = r.report["counts"]["leaves"].get<std::size_t>();
+      const auto faces = static_cast<std::size_t>(r.result.stats.leaves);
       const std::string rays = r.rays && severalRayCounts ? " rays " + std::to_string(*r.rays) : "";
       std::fprintf(stderr, "radmesh: [%zu/%zu] %s %s samples %s%s budget %zu seed %llu: eps %.4g, %zu faces%s, gouraud %.4f, %.2f s\n",
                    i + 1, plan.size(), r.solver.c_str(), r.oracle.c_str(), r.samples ? std::to_string(*r.samples).c_str() : "n/a",
-                   rays.c_str(), r.budget, static_cast<unsigned long long>(r.seed), r.report["settings"]["eps"].get<double>(), faces,
+                   rays.c_str(), r.budget, static_cast<unsigned long long>(r.seed), r.result.job.solver.epsilon, faces,
                    withinTolerance(faces, r.budget) ? "" : " (not within 2 %)",
-                   r.report["error"]["gouraud"]["rel_l2_luminance"].get<double>(), r.wallSeconds);
+                   r.result.error->error.gouraud.relativeL2Luminance, r.wallSeconds);
     }
     runs.push_back(std::move(r));
   }
@@ -458,26 +390,25 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
   nlohmann::json list = nlohmann::json::array();
   bool allWithin = true, noiseBelow = true;
   for (const auto& r : runs) {
-    const auto faces = r.report["counts"]["leaves"].get<std::size_t>();
+    const auto faces = static_cast<std::size_t>(r.result.stats.leaves);
     const bool within = withinTolerance(faces, r.budget);
     allWithin = allWithin && within;
-    const auto& e = r.report["error"];
-    noiseBelow = noiseBelow && e["reference_noise"].get<double>() < std::min(e["flat"]["rel_l2_luminance"].get<double>(),
-                                                                             e["gouraud"]["rel_l2_luminance"].get<double>());
+    const MeshError& e = r.result.error->error;
+    noiseBelow = noiseBelow && e.referenceNoise < std::min(e.flat.relativeL2Luminance, e.gouraud.relativeL2Luminance);
     list.push_back({{"solver", r.solver},
                     {"oracle", r.oracle},
                     {"samples", r.samples ? nlohmann::json(*r.samples) : nlohmann::json(nullptr)},
                     {"budget", r.budget},
                     {"seed", r.seed},
-                    {"eps", r.report["settings"]["eps"]},
+                    {"eps", r.result.job.solver.epsilon},
                     {"faces", faces},
                     {"within_tolerance", within},
-                    {"mesh_bytes", r.report["counts"]["bytes_per_leaf"].get<double>() * static_cast<double>(faces)},
+                    {"mesh_bytes", r.result.stats.bytesPerLeaf * static_cast<double>(faces)},
                     {"max_rss_bytes", r.maxRssBytes},
                     {"wall_seconds", r.wallSeconds},
                     {"rays", r.rays ? nlohmann::json(*r.rays) : nlohmann::json(nullptr)},
                     {"mesh", runTag(r, severalRayCounts) + ".ply"},
-                    {"report", r.report}});
+                    {"report", app::reportJson(r.result)}});
   }
   json["runs"] = std::move(list);
   json["all_within_tolerance"] = allWithin;
@@ -517,10 +448,10 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     for (const auto& [key, members] : groups) {
       std::vector<double> eps, faces, error, time;
       for (const RunRecord* r : members) {
-        eps.push_back(r->report["settings"]["eps"].get<double>());
-        faces.push_back(r->report["counts"]["leaves"].get<double>());
-        error.push_back(r->report["error"]["gouraud"]["rel_l2_luminance"].get<double>());
-        time.push_back(r->report["seconds"]["solve"].get<double>());
+        eps.push_back(r->result.job.solver.epsilon);
+        faces.push_back(static_cast<double>(r->result.stats.leaves));
+        error.push_back(r->result.error->error.gouraud.relativeL2Luminance);
+        time.push_back(r->result.stats.secondsTotal);
       }
       const int samples = std::get<2>(key);
       const std::uint64_t rays = std::get<4>(key);
@@ -543,9 +474,7 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
 
 CommandRunner addCompareCommand(CLI::App& app) {
   auto args = std::make_shared<CompareArguments>();
-  auto lists = std::make_shared<ListOptions>();
-  auto probes = std::make_shared<std::optional<int>>();
-  auto paths = std::make_shared<std::optional<int>>();
+  auto options = std::make_shared<SettingOptions>();
   auto seeds = std::make_shared<std::optional<int>>();
   CLI::App* cmd = app.add_subcommand(
       "compare",
@@ -557,37 +486,34 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_flag("--quick", args->quick,
                 "Small run for tests: budgets 300, 1 seed, 20000 rays, reference 2000 probes x 64 paths\n"
                 "(explicit options still win)");
-  cmd->add_option("--oracles", lists->oracles, "Oracles, comma-separated (default mi,power,smooth)");
-  cmd->add_option("--samples", lists->samples, "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
-  cmd->add_option("--budgets", lists->budgets, "Face budgets, comma-separated (default 1050,2000)");
+  // Lists of schema settings: each item is checked as refine checks the one value.
+  options->addList(cmd, "oracle", "--oracles", "Oracles, comma-separated (default mi,power,smooth)");
+  options->addList(cmd, "samples", "--samples", "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
+  options->addList(cmd, "max_faces", "--budgets", "Face budgets, comma-separated (default 1050,2000)");
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--solvers", lists->solvers, "Solvers, comma-separated: hmc, gather (default hmc,gather)");
-  cmd->add_option("--rays", lists->rays,
-                  "hmc's radiosity rays of the first iteration, comma-separated, one run per value (default 200000;\n"
-                  "--quick 20000; gather shoots none and runs once)");
-  cmd->add_option("--reference-probes", *probes, "Reference probe points (default 20000; --quick 2000)")->transform(expandCountNotation)->check(CLI::Range(1, 10'000'000));
-  cmd->add_option("--reference-paths", *paths, "Reference random walks per probe (default 512; --quick 64)")->transform(expandCountNotation)->check(CLI::Range(2, 1'000'000));
+  options->addList(cmd, "solver", "--solvers", "Solvers, comma-separated: hmc, gather (default hmc,gather)");
+  options->addList(cmd, "rays", "--rays",
+                   "hmc's radiosity rays of the first iteration, comma-separated, one run per value (default 200000;\n"
+                   "--quick 20000; gather shoots none and runs once)");
+  options->add(cmd, {"reference_probes", "reference_paths"}, "(compare: default 20000 probes x 512 paths; --quick 2000 x 64)");
   cmd->add_option("--reference-cache", args->referenceCache,
                   "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
-  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
+  options->add(cmd, {"threads"});
   cmd->add_flag("--no-charts", args->noCharts, "Do not run tools/charts.py");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
-  return [args, lists, probes, paths, seeds] {
+  return [args, options, seeds] {
     CompareArguments a = *args;
-    ListOptions l = *lists;
     a.reference.probes = 20000;
     a.reference.pathsPerProbe = 512;
     if (a.quick) {
-      if (l.budgets.empty()) l.budgets = "300";
+      a.budgets = {300};
       a.seeds = 1;
-      if (l.rays.empty()) l.rays = "20000";
+      a.rays = {20000};
       a.reference.probes = 2000;
       a.reference.pathsPerProbe = 64;
     }
     if (*seeds) a.seeds = **seeds;
-    if (*probes) a.reference.probes = **probes;
-    if (*paths) a.reference.pathsPerProbe = **paths;
-    return runCompare(std::move(a), l);
+    return runCompare(std::move(a), *options);
   };
 }
 

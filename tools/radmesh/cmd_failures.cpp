@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "app/pipeline.h"
 #include "commands.h"
-#include "count_notation.h"
 #include "core/error.h"
 #include "eval/failure_metrics.h"
 #include "io/atomic_file.h"
-#include "pipeline.h"
+#include "setting_options.h"
 
 namespace radmesh::cli {
 
@@ -118,9 +118,9 @@ int runFailures(const FailuresArguments& a) {
       for (int seed = 1; seed <= a.seeds; ++seed) {
         const std::string samples = setting.samples ? std::to_string(setting.samples) : "-";
         const std::string stem = std::string(s.scene) + "_" + setting.oracle + (setting.samples ? "_n" + samples : "") + "_s" + std::to_string(seed);
-        RefineJob job;
+        app::RefineJob job;
         job.scene = s.scene;
-        job.oracle = setting.oracle;
+        app::applySetting(job, app::setting("oracle"), setting.oracle);
         job.outputs = {(dir / "meshes" / (stem + ".ply")).string()};
         job.solver.rays = a.rays;
         job.solver.seed = static_cast<std::uint64_t>(seed);
@@ -128,14 +128,14 @@ int runFailures(const FailuresArguments& a) {
         job.maxFaces = a.maxFaces;
         if (setting.samples) job.solver.kernelSamples = setting.samples;
         Run run{s.scene, setting.oracle, samples, static_cast<std::uint64_t>(seed), {}, 0, {}, job.outputs.front(), 0};
-        JobCallbacks callbacks;
+        app::JobCallbacks callbacks;
         callbacks.solved = [&](const RadiosityMesh& mesh, const SolverOptions& options) {
           run.summary = summarize(mesh);
           run.epsilon = options.epsilon;
           run.result = measure(s.scene, mesh, options);
         };
         const auto start = std::chrono::steady_clock::now();
-        runJob(job, callbacks);
+        app::runJob(job, callbacks);
         run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!a.quiet)
           std::fprintf(stderr, "%s: %s %zu leaves, %s = %s (%s)\n", stem.c_str(), s.criterion, run.summary.leaves,
@@ -189,7 +189,7 @@ int runFailures(const FailuresArguments& a) {
 CommandRunner addFailuresCommand(CLI::App& app) {
   auto args = std::make_shared<FailuresArguments>();
   auto seeds = std::make_shared<std::optional<int>>();
-  auto rays = std::make_shared<std::optional<std::uint64_t>>();
+  auto options = std::make_shared<SettingOptions>();
   CLI::App* cmd = app.add_subcommand(
       "failures",
       "Where methods fail: every oracle (mi and smooth with 4 and 10 kernel samples, power) x seed on\n"
@@ -199,20 +199,22 @@ CommandRunner addFailuresCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->capture_default_str();
   args->outputDir = "failures";
   cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting (default 3; --quick 2)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--rays", *rays, "Radiosity rays of the first iteration (default 200000; --quick 20000)")->transform(expandCountNotation)->check(CLI::PositiveNumber);
-  cmd->add_option("--max-faces", args->maxFaces, "Face budget per run: eps searched for at most N leaves, emitters included\n"
-                 "(default: none, every oracle at its default eps)")->transform(expandCountNotation)->check(CLI::PositiveNumber);
+  options->add(cmd, {"rays"}, "(failures: --quick 20000)");
+  options->add(cmd, {"max_faces"}, "(failures: per run, emitters included; default none, every oracle at its default eps)");
   cmd->add_flag("--quick", args->quick, "Small run for tests: 2 seeds, 20000 rays (explicit options still win)");
-  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
+  options->add(cmd, {"threads"});
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but the table and errors");
-  return [args, seeds, rays] {
+  return [args, seeds, options] {
     FailuresArguments a = *args;
     if (a.quick) {
       a.seeds = 2;
       a.rays = 20000;
     }
     if (*seeds) a.seeds = **seeds;
-    if (*rays) a.rays = **rays;
+    const nlohmann::json given = options->given();
+    if (given.contains("rays")) a.rays = given["rays"].get<std::uint64_t>();
+    if (given.contains("max_faces")) a.maxFaces = given["max_faces"].get<std::size_t>();
+    if (given.contains("threads")) a.threads = given["threads"].get<int>();
     return runFailures(a);
   };
 }

@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "count_notation.h"
+#include "app/count_notation.h"
+#include "app/scene_lookup.h"
 #include "eval/reference_cache.h"
 #include "io/atomic_file.h"
 #include "scene/obj_reader.h"
-#include "scene_lookup.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::cli {
@@ -27,7 +27,7 @@ struct ReferenceArguments {
 };
 
 int runReference(const ReferenceArguments& args) {
-  const std::filesystem::path scenePath = resolveScene(args.scene);
+  const std::filesystem::path scenePath = app::resolveScene(args.scene);
   const Scene scene = readObj(scenePath);
   const Visibility visibility(scene);
   const std::filesystem::path cache = args.cache.empty() ? defaultCacheDirectory() : std::filesystem::path(args.cache);
@@ -75,11 +75,11 @@ CommandRunner addReferenceCommand(CLI::App& app) {
       "Cached by the scene's content and these settings; `refine --reference` uses the same cache.");
   cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
   cmd->add_option("-o,--output", args->output, "Also write the probes as CSV (patch,x,y,z,area,r,g,b,se_r,se_g,se_b)");
-  cmd->add_option("--probes", args->options.probes, "Probe points in the scene, by area")->transform(expandCountNotation)->check(CLI::Range(1, 10'000'000))->capture_default_str();
+  cmd->add_option("--probes", args->options.probes, "Probe points in the scene, by area")->transform(app::expandCountNotation)->check(CLI::Range(1, 10'000'000))->capture_default_str();
   cmd->add_option("--min-per-patch", args->options.minProbesPerPatch, "At least this many probes on every patch")
       ->check(CLI::Range(1, 1'000'000))
       ->capture_default_str();
-  cmd->add_option("--paths", args->options.pathsPerProbe, "Random walks per probe")->transform(expandCountNotation)->check(CLI::Range(2, 1'000'000))->capture_default_str();
+  cmd->add_option("--paths", args->options.pathsPerProbe, "Random walks per probe")->transform(app::expandCountNotation)->check(CLI::Range(2, 1'000'000))->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
   cmd->add_option("--cache-dir", args->cache, "Cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");

@@ -1,8 +1,5 @@
 // `radmesh render`: a refined mesh (PLY from refine, or a scene refined on the spot) ray cast to PNG.
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,15 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "app/pipeline.h"
+#include "app/scene_lookup.h"
 #include "commands.h"
-#include "count_notation.h"
+#include "console.h"
 #include "core/error.h"
 #include "io/ply_reader.h"
-#include "pipeline.h"
 #include "render/png_writer.h"
 #include "render/render.h"
 #include "scene/obj_reader.h"
-#include "scene_lookup.h"
+#include "setting_options.h"
 #include "terminal.h"
 
 namespace radmesh::cli {
@@ -37,8 +35,9 @@ struct RenderArguments {
   std::vector<double> camera;  ///< 10 numbers, or empty
   std::string cameraScene;     ///< --scene: take the camera from this scene
   int supersample = 2;
-  RefineJob job;               ///< refine settings for a scene input
-  std::vector<CLI::Option*> refineOnly;
+  app::RefineJob job;          ///< refine settings for a scene input
+  SettingOptions shared;       ///< exposure, threads: for either input
+  SettingOptions refineOnly;   ///< refine settings: a SCENE input only
   bool quiet = false;
 };
 
@@ -52,20 +51,20 @@ Camera cameraFromNumbers(const std::vector<double>& v) {
   c.position = {v[0], v[1], v[2]};
   const Vec3 direction(v[3], v[4], v[5]), up(v[6], v[7], v[8]);
   for (double x : v)
-    if (!std::isfinite(x)) throw std::invalid_argument("--camera: every value must be finite");
-  if (direction.norm() == 0) throw std::invalid_argument("--camera: the view direction (values 4-6) is zero");
-  if (up.norm() == 0) throw std::invalid_argument("--camera: the up vector (values 7-9) is zero");
+    if (!std::isfinite(x)) throw UsageError("--camera: every value must be finite");
+  if (direction.norm() == 0) throw UsageError("--camera: the view direction (values 4-6) is zero");
+  if (up.norm() == 0) throw UsageError("--camera: the up vector (values 7-9) is zero");
   c.direction = direction.normalized();
   c.up = up.normalized();
-  if (std::fabs(c.direction.dot(c.up)) > 0.9999) throw std::invalid_argument("--camera: the up vector is parallel to the view direction");
-  if (!(v[9] > 0 && v[9] < 180)) throw std::invalid_argument("--camera: the vertical field of view (value 10) must be in (0, 180) degrees");
+  if (std::fabs(c.direction.dot(c.up)) > 0.9999) throw UsageError("--camera: the up vector is parallel to the view direction");
+  if (!(v[9] > 0 && v[9] < 180)) throw UsageError("--camera: the vertical field of view (value 10) must be in (0, 180) degrees");
   c.verticalFovDegrees = v[9];
   return c;
 }
 
 /// The scene's camera number `view` (its `# radmesh camera` lines, in file order).
 Camera sceneCamera(const std::string& sceneArgument, int view) {
-  const fs::path path = resolveScene(sceneArgument);
+  const fs::path path = app::resolveScene(sceneArgument);
   const Scene scene = readObj(path);
   if (scene.cameras.empty())
     throw InputError(path.string(), 0, "the scene has no '# radmesh camera' line; give --camera px py pz dx dy dz ux uy uz fov");
@@ -76,36 +75,17 @@ Camera sceneCamera(const std::string& sceneArgument, int view) {
   return scene.cameras[static_cast<std::size_t>(view)];
 }
 
-/// A private directory for the scene's intermediate PLY, removed with everything in it.
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = fs::temp_directory_path() / ("radmesh-render-" + std::to_string(::getpid()) + "-" + std::to_string(now));
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TemporaryDirectory(const TemporaryDirectory&) = delete;
-  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 int runRender(RenderArguments& args) {
   if (lower(fs::path(args.output).extension().string()) != ".png")
-    throw std::invalid_argument("-o '" + args.output + "': render writes PNG images; give a name ending in .png");
+    throw UsageError("-o '" + args.output + "': render writes PNG images; give a name ending in .png");
   const bool isPly = lower(fs::path(args.input).extension().string()) == ".ply";
+  args.shared.applyTo(args.job);
+  args.refineOnly.applyTo(args.job);
   if (isPly) {
-    for (const CLI::Option* option : args.refineOnly)
-      if (option->count() > 0)
-        throw std::invalid_argument(option->get_name() + " applies to a SCENE input (which is refined first), not to a PLY mesh");
+    for (const auto& flag : args.refineOnly.givenFlags())
+      throw UsageError(flag + " applies to a SCENE input (which is refined first), not to a PLY mesh");
   } else if (!args.cameraScene.empty()) {
-    throw std::invalid_argument("--scene gives the camera for a PLY input; a SCENE input has its own cameras");
+    throw UsageError("--scene gives the camera for a PLY input; a SCENE input has its own cameras");
   }
 
   // The camera first: a bad --view should fail before a (possibly long) solve.
@@ -114,33 +94,35 @@ int runRender(RenderArguments& args) {
     camera = cameraFromNumbers(args.camera);
   } else if (isPly) {
     if (args.cameraScene.empty())
-      throw std::invalid_argument("a PLY mesh has no camera: give --camera px py pz dx dy dz ux uy uz fov, or --scene SCENE for its camera");
+      throw UsageError("a PLY mesh has no camera: give --camera px py pz dx dy dz ux uy uz fov, or --scene SCENE for its camera");
     camera = sceneCamera(args.cameraScene, args.view);
   } else {
     camera = sceneCamera(args.input, args.view);
   }
 
   ProgressLine progressLine(!args.quiet);
-  PlyMesh ply;
+  RenderMesh mesh;
   if (isPly) {
-    ply = readPly(args.input);
+    PlyMesh ply = readPly(args.input);
+    mesh = {std::move(ply.mesh), std::move(ply.faceColour), {}};
+    if (args.job.exposure > 0) {
+      mesh.display.exposure = args.job.exposure;
+    } else if (ply.exposure) {
+      mesh.display.exposure = *ply.exposure;  // the exposure the PLY's 8-bit colours were made with
+    } else {
+      mesh.display = DisplayMapping::automatic(mesh.mesh.faceRadiosity, {});
+    }
   } else {
-    const TemporaryDirectory scratch;
-    RefineJob job = args.job;
+    // The scene is refined in memory: the polygons and the exposure come straight from the run.
+    app::RefineJob job = args.job;
     job.scene = args.input;
-    job.outputs = {(scratch.path() / "mesh.ply").string()};
-    runJob(job, args.quiet ? JobCallbacks{} : consoleCallbacks(progressLine));
+    job.outputs.clear();
+    app::RefineResult result = app::runJob(job, args.quiet ? app::JobCallbacks{} : consoleCallbacks(progressLine), {.keepPolygons = true});
     progressLine.finish();
-    ply = readPly(job.outputs.front());
-  }
-
-  RenderMesh mesh{std::move(ply.mesh), std::move(ply.faceColour), {}};
-  if (args.job.exposure > 0) {
-    mesh.display.exposure = args.job.exposure;
-  } else if (ply.exposure) {
-    mesh.display.exposure = *ply.exposure;  // the exposure the PLY's 8-bit colours were made with
-  } else {
-    mesh.display = DisplayMapping::automatic(mesh.mesh.faceRadiosity, {});
+    mesh.display.exposure = result.exposure;
+    mesh.mesh = std::move(*result.polygons);
+    mesh.faceColour.reserve(mesh.mesh.faceCount());
+    for (const Rgb& b : mesh.mesh.faceRadiosity) mesh.faceColour.push_back(mesh.display.toSrgb8(b));
   }
 
   RenderOptions options;
@@ -198,29 +180,11 @@ CommandRunner addRenderCommand(CLI::App& app) {
       ->type_name("PX PY PZ DX DY DZ UX UY UZ FOV");
   cmd->add_option("--scene", args->cameraScene, "For a PLY input: use this scene's camera (--view picks which)");
   cmd->add_option("--supersample", args->supersample, "n x n rays per pixel (smooth lines)")->check(CLI::Range(1, 8))->capture_default_str();
-  cmd->add_option("--exposure", args->job.exposure,
-                  "Display exposure (0: the PLY's own, or refine's automatic one for a SCENE)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--threads", args->job.solver.threads, "Worker threads for solving and rendering (0: all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
-  // Refine settings (SCENE input only); the same meaning and defaults as `radmesh refine`.
-  auto& only = args->refineOnly;
-  only.push_back(cmd->add_option("--oracle", args->job.oracle, "Refinement oracle: power, smooth or mi")
-                     ->check(CLI::IsMember({"power", "smooth", "mi"}))
-                     ->capture_default_str());
-  only.push_back(cmd->add_option("--eps", args->job.epsilon, "Refinement threshold (see refine --help)"));
-  only.push_back(cmd->add_option("--samples", args->job.solver.kernelSamples, "Kernel samples per oracle evaluation")->capture_default_str());
-  only.push_back(cmd->add_option("--rays", args->job.solver.rays, "Radiosity rays of the first iteration")->transform(expandCountNotation)
-                     ->check(CLI::NonNegativeNumber)
-                     ->capture_default_str());
-  only.push_back(cmd->add_option("--iterations", args->job.solver.iterations, "Most incremental iterations")->capture_default_str());
-  only.push_back(cmd->add_option("--average", args->job.solver.averagingIterations, "Averaged Jacobi iterations")->capture_default_str());
-  only.push_back(cmd->add_option("--min-area", args->job.solver.minArea, "Smallest element area, relative")->capture_default_str());
-  only.push_back(cmd->add_option("--max-depth", args->job.solver.maxDepth, "Deepest quadtree level")->capture_default_str());
-  only.push_back(cmd->add_option("--seed", args->job.solver.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str());
-  only.push_back(cmd->add_option("--max-faces", args->job.maxFaces, "Face budget (see refine --help)")->transform(expandCountNotation)->check(CLI::PositiveNumber));
+  // Display settings for either input; refine settings for a SCENE input only, with the same
+  // meaning, defaults and checks as `radmesh refine`.
+  args->shared.add(cmd, {"exposure", "threads"});
+  args->refineOnly.add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed", "max_faces"},
+                       "(SCENE input)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
 }

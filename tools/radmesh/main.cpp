@@ -8,6 +8,8 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include "commands.h"
+#include "app/settings.h"
+#include "core/cancel.h"
 #include "core/error.h"
 
 namespace {
@@ -86,9 +88,17 @@ int main(int argc, char** argv) {
   } catch (const radmesh::InputError& e) {
     printError(e.what());
     return 1;
-  } catch (const std::invalid_argument& e) {
+  } catch (const radmesh::SettingError& e) {
+    // From the library, which names the setting's key: name it as the user typed it.
+    const radmesh::app::Setting* s = radmesh::app::findSetting(e.key());
+    printError(((s ? std::string(s->flag) : e.key()) + " " + e.problem()).c_str());
+    return 2;
+  } catch (const radmesh::UsageError& e) {
     printError(e.what());
     return 2;
+  } catch (const radmesh::Cancelled&) {
+    printError("interrupted");
+    return 130;
   } catch (const std::exception& e) {
     printError(e.what());
     return 1;

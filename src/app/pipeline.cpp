@@ -1,5 +1,5 @@
-// The refine pipeline shared by `refine` and `batch`.
-#include "pipeline.h"
+// The refine pipeline (see pipeline.h): read, solve, write, measure; a typed result.
+#include "app/pipeline.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include <sys/resource.h>
 
+#include "app/report.h"
+#include "app/scene_lookup.h"
 #include "core/error.h"
+#include "core/threads.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
 #include "eval/reference_cache.h"
@@ -21,13 +23,11 @@
 #include "io/gltf_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
-#include "scene_lookup.h"
 #include "solver/face_budget.h"
 #include "solver/gathering.h"
-#include "terminal.h"
 #include "visibility/visibility.h"
 
-namespace radmesh::cli {
+namespace radmesh::app {
 
 namespace fs = std::filesystem;
 
@@ -42,6 +42,19 @@ std::string lowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
+
+/// What an output writer gets.
+struct OutputContext {
+  const RefineJob& job;
+  const ExportMesh& polygons;     ///< leaves as polygons (T-vertices kept)
+  const ExportMesh& triangles;    ///< the same, triangulated with T-vertices kept
+  const DisplayMapping& display;  ///< exposure for 8-bit colours
+  /// The baked lightmap when the job has one (its mesh: triangles with vertices split per
+  /// chart and lightmapUv filled), nullptr otherwise.
+  const Lightmap* lightmap = nullptr;
+  /// Where the lightmap's EXR is written (empty without one).
+  std::filesystem::path lightmapPath;
+};
 
 /// One output format: its extension and the function that writes it atomically.
 struct OutputFormat {
@@ -84,7 +97,7 @@ const OutputFormat& formatOf(const std::string& path) {
     if (ext == format.extension) return format;
   std::string allowed;
   for (const auto& format : kOutputFormats) allowed += std::string(allowed.empty() ? "" : ", ") + format.extension;
-  throw std::invalid_argument("output '" + path + "': unknown format '" + ext + "' (allowed: " + allowed + ")");
+  throw UsageError("output '" + path + "': unknown format '" + ext + "' (allowed: " + allowed + ")");
 }
 
 /// Refuses an output path that cannot become a file: an existing directory, or a parent that
@@ -113,36 +126,6 @@ struct WrittenFiles {
   }
 };
 
-nlohmann::json metricsReport(const ErrorMetrics& m, double noise) {
-  // The reference's own noise adds to the squared error in quadrature (independent errors);
-  // subtracting it gives an unbiased estimate of the mesh's squared error.
-  const double corrected = std::sqrt(std::max(0.0, m.relativeL2Luminance * m.relativeL2Luminance - noise * noise));
-  return {{"rel_l2_luminance", m.relativeL2Luminance},
-          {"rel_l2_luminance_noise_corrected", corrected},
-          {"rel_l2_rgb", {m.relativeL2[0], m.relativeL2[1], m.relativeL2[2]}},
-          {"p95_luminance", m.percentile95}};
-}
-
-/// Per region: probe count, area, the reference noise over it and the flat/Gouraud metrics.
-nlohmann::json regionsReport(const MeshError& e) {
-  nlohmann::json out = nlohmann::json::object();
-  for (const auto& [name, r] : e.regions)
-    out[name] = {{"probes", r.probes},
-                 {"area", r.area},
-                 {"reference_noise", r.referenceNoise},
-                 {"flat", metricsReport(r.flat, r.referenceNoise)},
-                 {"gouraud", metricsReport(r.gouraud, r.referenceNoise)}};
-  return out;
-}
-
-nlohmann::json errorReport(const MeshError& e, const Reference& reference, bool cached) {
-  return {{"flat", metricsReport(e.flat, e.referenceNoise)},
-          {"gouraud", metricsReport(e.gouraud, e.referenceNoise)},
-          {"reference_noise", e.referenceNoise},
-          {"reference", {{"probes", reference.probes.size()}, {"rays", reference.rays}, {"seconds", reference.seconds}, {"cached", cached}}},
-          {"regions", regionsReport(e)}};
-}
-
 /// The process's peak resident memory so far (getrusage; Linux reports kilobytes).
 long long peakResidentBytes() {
   rusage usage{};
@@ -165,7 +148,7 @@ Solution runSolver(const RefineJob& job, RadiosityMesh& mesh, const Visibility& 
 struct SolvedMesh {
   std::unique_ptr<RadiosityMesh> mesh;
   Solution solution;
-  nlohmann::json faceBudget;  ///< null without a face budget
+  std::optional<FaceBudgetRecord> faceBudget;  ///< without a face budget: none
 };
 
 /// Solves once, or searches ε for job.maxFaces (options.epsilon becomes the chosen ε). Every
@@ -213,13 +196,10 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
                          " gives that few faces (fewest: " + std::to_string(fewest) + ")");
   }
   options.epsilon = result.trials[*result.best].epsilon;
-  nlohmann::json trials = nlohmann::json::array();
-  for (const auto& t : result.trials) trials.push_back({{"eps", t.epsilon}, {"faces", t.faces}});
-  best.faceBudget = {{"target", target},
-                     {"eps", options.epsilon},
-                     {"faces", result.trials[*result.best].faces},
-                     {"trials", std::move(trials)},
-                     {"seconds", seconds(start)}};
+  FaceBudgetRecord record{target, options.epsilon, result.trials[*result.best].faces, {}, 0};
+  for (const auto& t : result.trials) record.trials.push_back({t.epsilon, t.faces});
+  record.seconds = seconds(start);
+  best.faceBudget = std::move(record);
   return best;
 }
 
@@ -231,25 +211,27 @@ std::vector<std::string> supportedOutputExtensions() {
   return result;
 }
 
-SolverOptions checkJob(const RefineJob& job) {
+namespace {
+
+/// checkJob(); outputsRequired false for a run whose mesh is taken in memory.
+SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
   SolverOptions options = job.solver;
-  options.oracle = oracleFromName(job.oracle);
   options.epsilon = job.epsilon ? *job.epsilon : defaultEpsilon(options.oracle);
   validate(options);
   if (job.solverName != "hmc" && job.solverName != "gather")
-    throw std::invalid_argument("--solver must be hmc or gather (got \"" + job.solverName + "\")");
-  if (job.maxFaces && *job.maxFaces < 1) throw std::invalid_argument("--max-faces must be at least 1");
-  if (job.outputs.empty()) throw std::invalid_argument("no output: give at least one -o FILE");
+    throw SettingError("solver", "must be one of hmc, gather (got \"" + job.solverName + "\")");
+  if (job.maxFaces && *job.maxFaces < 1) throw SettingError("max_faces", "must be at least 1");
+  if (outputsRequired && job.outputs.empty()) throw UsageError("no output: give at least one -o FILE");
   for (const auto& out : job.outputs) formatOf(out);
   // Every output must be writable as a file before the (possibly long) solve starts.
   std::vector<std::string> targets = job.outputs;
   if (!job.report.empty()) targets.push_back(job.report);
   if (!(job.texelSize >= 0) || !std::isfinite(job.texelSize))
-    throw std::invalid_argument("--texel-size must be a finite number > 0 (0: automatic)");
-  if (job.texelSize > 0 && job.lightmap.empty()) throw std::invalid_argument("--texel-size needs --lightmap FILE.exr");
+    throw SettingError("texel_size", "must be a finite number > 0 (0: automatic)");
+  if (job.texelSize > 0 && job.lightmap.empty()) throw SettingError("texel_size", "needs a lightmap (FILE.exr) to bake");
   if (!job.lightmap.empty()) {
     if (lowerExtension(job.lightmap) != ".exr")
-      throw std::invalid_argument("--lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");
+      throw UsageError("lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");
     std::vector<std::string> extra{job.lightmap};
     for (const auto& out : job.outputs)
       if (lowerExtension(out) == ".obj") extra.push_back(lightmapMtlPath(out).string());
@@ -257,7 +239,7 @@ SolverOptions checkJob(const RefineJob& job) {
     for (const auto& file : extra) {
       for (const auto& other : targets)
         if (fs::path(file).lexically_normal() == fs::path(other).lexically_normal())
-          throw std::invalid_argument("output '" + file + "' would be written twice (an OBJ with --lightmap also writes its .mtl)");
+          throw UsageError("output '" + file + "' would be written twice (an OBJ with a lightmap also writes its .mtl)");
       targets.push_back(file);
     }
   }
@@ -265,45 +247,69 @@ SolverOptions checkJob(const RefineJob& job) {
   return options;
 }
 
-nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
+}  // namespace
+
+SolverOptions checkJob(const RefineJob& job) { return checkJobFor(job, true); }
+
+RefineResult runJob(const RefineJob& job, const JobCallbacks& given, const RunRequests& requests) {
   const auto start = std::chrono::steady_clock::now();
-  SolverOptions options = checkJob(job);  // with --max-faces, its epsilon becomes the chosen one
+  SolverOptions options = checkJobFor(job, !requests.keepPolygons);  // with a face budget, epsilon becomes the chosen one
+  // The solver checks no token yet: the run checks it between iterations (the solver's
+  // progress points) and between phases.
+  JobCallbacks callbacks = given;
+  if (given.cancel) {
+    callbacks.progress = [&given](int it, int planned, std::size_t leaves) {
+      given.cancel->check();
+      if (given.progress) given.progress(it, planned, leaves);
+    };
+  }
+  auto checkCancel = [&] {
+    if (given.cancel) given.cancel->check();
+  };
   auto log = [&](const std::string& line) {
     if (callbacks.log) callbacks.log(line);
   };
 
-  const fs::path scenePath = resolveScene(job.scene);
-  const Scene scene = readObj(scenePath);
+  RefineResult result;
+  result.scenePath = resolveScene(job.scene);
+  const Scene scene = readObj(result.scenePath);
+  result.sceneName = scene.name;
+  result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);
   {
-    const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
     char text[512];
     std::snprintf(text, sizeof text,
                   "refine %s (%zu patches)\n"
                   "  solver %s, oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged,\n"
-                  "  min-area %g (relative), max-depth %d, seed %llu, threads %u",
-                  scenePath.string().c_str(), scene.patches.size(), job.solverName.c_str(), job.oracle.c_str(), options.epsilon, options.kernelSamples,
+                  "  min-area %g (relative), max-depth %d, seed %llu, threads %d",
+                  result.scenePath.string().c_str(), scene.patches.size(), job.solverName.c_str(),
+                  std::string(oracleName(options.oracle)).c_str(), options.epsilon, options.kernelSamples,
                   static_cast<unsigned long long>(options.rays), options.iterations, options.averagingIterations, options.minArea,
-                  options.maxDepth, static_cast<unsigned long long>(options.seed), threads);
+                  options.maxDepth, static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text);
   }
-  const double secondsRead = seconds(start);
+  result.seconds.read = seconds(start);
 
   auto t0 = std::chrono::steady_clock::now();
   const Visibility visibility(scene);
-  const double secondsBuild = seconds(t0);
+  result.seconds.build = seconds(t0);
+  checkCancel();
 
-  const SolvedMesh solved = solveMesh(job, scene, scenePath, visibility, options, callbacks);
+  SolvedMesh solved = solveMesh(job, scene, result.scenePath, visibility, options, callbacks);
   const RadiosityMesh& mesh = *solved.mesh;
-  const Solution& solution = solved.solution;
+  result.stats = solved.solution.stats;
+  result.faceBudget = std::move(solved.faceBudget);
+  result.job = job;
+  result.job.solver = options;
+  result.job.epsilon = options.epsilon;
   if (callbacks.solved) callbacks.solved(mesh, options);
-  const SolverStats& s = solution.stats;
-  if (s.elementBudgetReached)
+  if (result.stats.elementBudgetReached)
     log("warning: refinement stopped at the element budget of " + std::to_string(options.maxElements) +
         " elements (memory bound); the mesh is coarser than eps asks for");
+  checkCancel();
 
   t0 = std::chrono::steady_clock::now();
-  const ExportMesh polygons = mesh.toExportMesh();
+  ExportMesh polygons = mesh.toExportMesh();
   // Exposure from the leaf faces (emitters excluded); the export's faces come in the mesh's
   // face order.
   std::unique_ptr<bool[]> emitter(new bool[polygons.faceCount()]);
@@ -312,11 +318,12 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
   const DisplayMapping display =
       job.exposure > 0 ? DisplayMapping{job.exposure}
                        : DisplayMapping::automatic(polygons.faceRadiosity, std::span<const bool>(emitter.get(), polygons.faceCount()));
+  result.exposure = display.exposure;
   const ExportMesh triangles = triangulated(polygons);
+  result.facesWritten = job.triangulate ? triangles.faceCount() : polygons.faceCount();
   WrittenFiles written;
   // The lightmap is baked once and shared by every output that uses it.
   std::optional<Lightmap> lightmap;
-  double secondsLightmap = 0;
   if (!job.lightmap.empty()) {
     const auto tl = std::chrono::steady_clock::now();
     LightmapOptions lightmapOptions;
@@ -327,13 +334,22 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
     createParent(path);
     writeExr(path, lightmap->width, lightmap->height, lightmap->texels);
     written.paths.push_back(path);
-    secondsLightmap = seconds(tl);
+    result.lightmap = LightmapRecord{job.lightmap,
+                                     lightmap->width,
+                                     lightmap->height,
+                                     lightmap->texelSize,
+                                     job.texelSize == 0,
+                                     lightmap->padding,
+                                     lightmap->charts.size(),
+                                     lightmap->chartTexels,
+                                     lightmap->gutterTexels,
+                                     seconds(tl)};
     char text[256];
     std::snprintf(text, sizeof text, "lightmap %dx%d texels, texel size %g (%s), %zu charts", lightmap->width, lightmap->height,
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
     log(text);
   }
-  OutputContext context{job, mesh, polygons, triangles, display, nullptr, {}};
+  OutputContext context{job, polygons, triangles, display, nullptr, {}};
   if (lightmap) {
     context.lightmap = &*lightmap;
     context.lightmapPath = job.lightmap;
@@ -345,98 +361,48 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
     written.paths.push_back(path);
     if (lightmap && lowerExtension(out) == ".obj") written.paths.push_back(lightmapMtlPath(path));
   }
-  const double secondsWrite = seconds(t0);
+  result.seconds.write = seconds(t0);
 
-  nlohmann::json report = {
-      {"scene", scenePath.string()},
-      {"scene_name", scene.name},
-      {"settings",
-       {{"solver", job.solverName}, {"oracle", job.oracle}, {"eps", options.epsilon}, {"samples", options.kernelSamples}, {"rays", options.rays},
-        {"iterations", options.iterations}, {"average", options.averagingIterations}, {"min_area", options.minArea},
-        {"max_depth", options.maxDepth}, {"seed", options.seed}, {"threads", options.threads},
-        {"triangulate", job.triangulate}, {"exposure", job.exposure}}},
-      {"counts",
-       {{"patches", scene.patches.size()}, {"radiosity_rays", s.radiosityRays}, {"oracle_evaluations", s.oracleEvaluations},
-        {"oracle_shadow_rays", s.oracleShadowRays}, {"splits", s.splits}, {"leaves", s.leaves}, {"iterations", s.iterations},
-        {"links", s.links}, {"faces_written", job.triangulate ? triangles.faceCount() : polygons.faceCount()}, {"bytes_per_leaf", s.bytesPerLeaf}}},
-      {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
-      {"element_budget", {{"max_elements", options.maxElements}, {"reached", s.elementBudgetReached}}},
-      {"seconds",
-       {{"read", secondsRead}, {"build", secondsBuild}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},
-        {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", secondsWrite}, {"total", seconds(start)}}},
-      {"exposure", display.exposure},
-      {"peak_rss_bytes", peakResidentBytes()},
-      {"outputs", job.outputs}};
-  if (lightmap) {
-    report["settings"]["texel_size"] = job.texelSize;
-    report["lightmap"] = {{"file", job.lightmap},
-                          {"width", lightmap->width},
-                          {"height", lightmap->height},
-                          {"texel_size", lightmap->texelSize},
-                          {"texel_size_automatic", job.texelSize == 0},
-                          {"padding", lightmap->padding},
-                          {"charts", lightmap->charts.size()},
-                          {"chart_texels", lightmap->chartTexels},
-                          {"gutter_texels", lightmap->gutterTexels},
-                          {"seconds", secondsLightmap}};
-  }
-  if (job.maxFaces) {
-    report["settings"]["max_faces"] = *job.maxFaces;
-    report["face_budget"] = solved.faceBudget;
-  }
   if (job.measureError) {
     const fs::path cache = job.referenceCache.empty() ? defaultCacheDirectory() : fs::path(job.referenceCache);
     bool cached = false;
     const Reference reference = cachedReference(scene, visibility, job.reference, cache, cached);
     log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) + " probes");
-    const ProbeRegions regions = classifyProbes(scene, visibility, reference.probes, RegionOptions{.seed = job.reference.seed});
-    report["error"] = errorReport(meshError(mesh, polygons, reference, regions), reference, cached);
-    report["error"]["regions_settings"] = {{"edge_band", regions.edgeBand}, {"emitter_samples", RegionOptions{}.emitterSamples}};
+    const RegionOptions regionOptions{.seed = job.reference.seed};
+    const ProbeRegions regions = classifyProbes(scene, visibility, reference.probes, regionOptions);
+    ErrorRecord record;
+    record.error = meshError(mesh, polygons, reference, regions);
+    record.reference = {reference.probes.size(), reference.rays, reference.seconds, cached};
+    record.edgeBand = regions.edgeBand;
+    record.emitterSamples = regionOptions.emitterSamples;
+    if (job.discretisationLines != 0) {
+      // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's
+      // plug-in bias grows with the leaf pairs per line; on the Cornell box 16 M lines (~7 s)
+      // kept it under 10 % of Ic − Id at 1000 leaves, not at 2000 ("reliable" says which).
+      const std::uint64_t lines = job.discretisationLines > 0
+                                      ? static_cast<std::uint64_t>(job.discretisationLines)
+                                      : std::clamp<std::uint64_t>(8000 * mesh.leafCount(), 1'000'000, 16'000'000);
+      const auto startDelta = std::chrono::steady_clock::now();
+      DiscretisationRecord delta;
+      delta.estimate = estimateDiscretisation(mesh, visibility, lines, job.reference.seed);
+      delta.reliable = delta.estimate.biasBits < 0.1 * (delta.estimate.continuousMI - delta.estimate.discreteMICorrected);
+      delta.seconds = seconds(startDelta);
+      record.discretisation = delta;
+    }
+    result.error = std::move(record);
   }
-  if (job.measureError && job.discretisationLines != 0) {
-    // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's plug-in
-    // bias grows with the leaf pairs per line; on the Cornell box 16 M lines (~7 s) kept it
-    // under 10 % of Ic − Id at 1000 leaves, not at 2000 ("reliable" says which).
-    const std::uint64_t lines = job.discretisationLines > 0
-                                    ? static_cast<std::uint64_t>(job.discretisationLines)
-                                    : std::clamp<std::uint64_t>(8000 * mesh.leafCount(), 1'000'000, 16'000'000);
-    const auto startDelta = std::chrono::steady_clock::now();
-    const DiscretisationEstimate delta = estimateDiscretisation(mesh, visibility, lines, job.reference.seed);
-    const double gap = delta.continuousMI - delta.discreteMICorrected;
-    report["error"]["discretisation"] = {{"delta", delta.error},
-                                         {"reliable", delta.biasBits < 0.1 * gap},
-                                         {"bias_correction_bits", delta.biasBits},
-                                         {"delta_uncorrected", delta.errorUncorrected},
-                                         {"continuous_mi_bits", delta.continuousMI},
-                                         {"discrete_mi_bits", delta.discreteMICorrected},
-                                         {"discrete_mi_plugin_bits", delta.discreteMI},
-                                         {"lines", delta.lines},
-                                         {"segments", delta.segments},
-                                         {"leaf_pairs", delta.leafPairs},
-                                         {"seconds", seconds(startDelta)}};
-  }
+  result.peakResidentBytes = peakResidentBytes();
+  result.seconds.total = seconds(start);
   if (!job.report.empty()) {
     const fs::path path(job.report);
     createParent(path);
     AtomicFile file(path, false);
-    file.stream() << report.dump(2) << '\n';
+    file.stream() << reportJson(result).dump(2) << '\n';
     file.commit();
   }
+  if (requests.keepPolygons) result.polygons = std::move(polygons);
   written.keep = true;
-  return report;
+  return result;
 }
 
-JobCallbacks consoleCallbacks(ProgressLine& progressLine) {
-  JobCallbacks callbacks;
-  callbacks.log = [&progressLine](const std::string& line) {
-    progressLine.finish();
-    std::fprintf(stderr, "radmesh: %s\n", line.c_str());
-  };
-  callbacks.progress = [&progressLine](int it, int planned, std::size_t leaves) {
-    progressLine.update("  iteration " + std::to_string(it) + " (at most " + std::to_string(planned) + "): " +
-                        std::to_string(leaves) + " leaves");
-  };
-  return callbacks;
-}
-
-}  // namespace radmesh::cli
+}  // namespace radmesh::app

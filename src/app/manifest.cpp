@@ -1,5 +1,5 @@
-// Batch manifests and settings: type checks and the manifest reader (see manifest.h).
-#include "manifest.h"
+// Batch manifests: the reader and the settings check (see manifest.h).
+#include "app/manifest.h"
 
 #include <glob.h>
 
@@ -10,87 +10,31 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "count_notation.h"
+#include "app/settings.h"
 
-namespace radmesh::cli {
+namespace radmesh::app {
 
 namespace fs = std::filesystem;
 
-const Setting* findSetting(const std::string& key) {
-  for (const auto& s : kSettings)
-    if (key == s.key) return &s;
-  return nullptr;
-}
-
 std::string allowedKeys(bool sceneKeys) {
   std::string list = sceneKeys ? "scene, name" : "";
-  for (const auto& s : kSettings) list += (list.empty() ? "" : ", ") + std::string(s.key);
+  for (auto key : manifestKeys()) list += (list.empty() ? "" : ", ") + std::string(key);
   return list;
 }
 
-/// Checks a value's type (and the closed sets: oracle names, formats). Empty when fine.
-std::string typeProblem(const Setting& s, const json& v, const std::vector<std::string>& names) {
-  switch (s.kind) {
-    case Kind::Oracle:
-      if (!v.is_string() || (v != "power" && v != "smooth" && v != "mi")) return "must be \"power\", \"smooth\" or \"mi\"";
-      return {};
-    case Kind::Solver:
-      if (!v.is_string() || (v != "hmc" && v != "gather")) return "must be \"hmc\" or \"gather\"";
-      return {};
-    case Kind::OptionalNumber:
-      if (v.is_null()) return {};
-      [[fallthrough]];
-    case Kind::Number:
-      return v.is_number() && std::isfinite(v.get<double>()) ? "" : "must be a number";
-    case Kind::OptionalInteger:
-      if (v.is_null()) return {};
-      [[fallthrough]];
-    case Kind::Integer:
-      return v.is_number_integer() ? "" : "must be an integer";
-    case Kind::OptionalUnsigned:
-      if (v.is_null()) return {};
-      [[fallthrough]];
-    case Kind::Unsigned:
-      return v.is_number_unsigned() || (v.is_number_integer() && v.get<long long>() >= 0) ? "" : "must be an integer >= 0";
-    case Kind::Boolean:
-      return v.is_boolean() ? "" : "must be true or false";
-    case Kind::Formats: {
-      std::string allowed;
-      for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
-      if (!v.is_array() || v.empty()) return "must be a non-empty list of formats (" + allowed + ")";
-      for (const auto& f : v)
-        if (!f.is_string() || std::find(names.begin(), names.end(), f.get<std::string>()) == names.end())
-          return "has " + f.dump() + ", not a format (allowed: " + allowed + ")";
-      return {};
-    }
-  }
-  return {};
-}
-
-/// JSON writes 2e6 as a float; for an integer setting a float that is an exact whole number is
-/// that integer, as the command line's exponent notation is (count_notation.h). Other values unchanged.
-json wholeNumbersAsIntegers(const Setting& s, const json& v) {
-  const bool integerKind = s.kind == Kind::Integer || s.kind == Kind::OptionalInteger || s.kind == Kind::Unsigned ||
-                           s.kind == Kind::OptionalUnsigned;
-  if (!integerKind || !v.is_number_float()) return v;
-  const double x = v.get<double>();
-  return isExactWholeNumber(x) ? json(static_cast<long long>(x)) : v;
-}
-
-/// Checks a JSON object of settings from file (context: where inside it, e.g. "scenes[2]"):
-/// every key must be known, like Mitsuba's unread-property check, and well typed.
-json checkedSettings(const json& object, const std::string& file, const std::string& context, bool sceneKeys,
-                     const std::vector<std::string>& formats) {
+json checkedSettings(const json& object, const std::string& file, const std::string& context, bool sceneKeys) {
   if (!object.is_object()) throw InputError(file, 0, context + " must be a JSON object");
   json settings = json::object();
   for (const auto& [key, value] : object.items()) {
     if (sceneKeys && (key == "scene" || key == "name")) continue;
-    const Setting* s = findSetting(key);
-    if (!s) throw InputError(file, 0, context + ": unknown key '" + key + "' (allowed: " + allowedKeys(sceneKeys) + ")");
-    const json checked = wholeNumbersAsIntegers(*s, value);
-    if (std::string problem = typeProblem(*s, checked, formats); !problem.empty())
-      throw InputError(file, 0, context + ": '" + key + "' " + problem + ", got " + value.dump());
-    settings[key] = checked;
+    bool known = false;
+    for (auto k : manifestKeys()) known = known || k == key;
+    if (!known) throw InputError(file, 0, context + ": unknown key '" + key + "' (allowed: " + allowedKeys(sceneKeys) + ")");
+    try {
+      settings[key] = checkedValue(setting(key), value);
+    } catch (const SettingError& e) {
+      throw InputError(file, 0, context + ": '" + key + "' " + e.problem());
+    }
   }
   return settings;
 }
@@ -119,7 +63,7 @@ bool hasGlobCharacters(const std::string& s) { return s.find_first_of("*?[") != 
 
 }  // namespace
 
-Manifest readManifest(const std::string& argument, const std::vector<std::string>& formats) {
+Manifest readManifest(const std::string& argument) {
   Manifest m;
   m.source = argument;
   std::error_code ec;
@@ -136,11 +80,10 @@ Manifest readManifest(const std::string& argument, const std::vector<std::string
   if (!fs::is_regular_file(path, ec)) throw InputError(argument, 0, "no such manifest file (give a JSON manifest, a list of paths or a quoted glob pattern)");
   std::ifstream in(path, std::ios::binary);
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  return parseManifest(text, argument, path.parent_path(), path.extension() == ".json", formats);
+  return parseManifest(text, argument, path.parent_path(), path.extension() == ".json");
 }
 
-Manifest parseManifest(const std::string& text, const std::string& argument, const fs::path& base, bool asJson,
-                       const std::vector<std::string>& formats) {
+Manifest parseManifest(const std::string& text, const std::string& argument, const fs::path& base, bool asJson) {
   Manifest m;
   m.source = argument;
   const auto first = text.find_first_not_of(" \t\r\n");
@@ -167,7 +110,7 @@ Manifest parseManifest(const std::string& text, const std::string& argument, con
   if (!doc.is_object()) throw InputError(argument, 0, "the manifest must be a JSON object {\"defaults\": {...}, \"scenes\": [...]}");
   for (const auto& [key, value] : doc.items())
     if (key != "defaults" && key != "scenes") throw InputError(argument, 0, "unknown key '" + key + "' (allowed: defaults, scenes)");
-  if (doc.contains("defaults")) m.defaults = checkedSettings(doc["defaults"], argument, "defaults", false, formats);
+  if (doc.contains("defaults")) m.defaults = checkedSettings(doc["defaults"], argument, "defaults", false);
   if (!doc.contains("scenes") || !doc["scenes"].is_array()) throw InputError(argument, 0, "'scenes' must be a list of scene entries");
   for (std::size_t i = 0; i < doc["scenes"].size(); ++i) {
     const json& entry = doc["scenes"][i];
@@ -178,7 +121,7 @@ Manifest parseManifest(const std::string& text, const std::string& argument, con
       scene.scene = sceneArgument(entry.get<std::string>(), base);
       scene.name = defaultName(entry.get<std::string>());
     } else {
-      scene.settings = checkedSettings(entry, argument, context, true, formats);
+      scene.settings = checkedSettings(entry, argument, context, true);
       if (!entry.contains("scene") || !entry["scene"].is_string()) throw InputError(argument, 0, context + ": needs \"scene\": a path or built-in name");
       if (entry.contains("name") && !entry["name"].is_string()) throw InputError(argument, 0, context + ": 'name' must be a string");
       scene.scene = sceneArgument(entry["scene"].get<std::string>(), base);
@@ -191,4 +134,4 @@ Manifest parseManifest(const std::string& text, const std::string& argument, con
 }
 
 
-}  // namespace radmesh::cli
+}  // namespace radmesh::app

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-namespace radmesh::cli {
+namespace radmesh::app {
 
 /// True when x is a whole number a double holds exactly: finite, integral, |x| <= 2^53 (beyond it
 /// not every whole number is a double, so "the integer it names" is no longer one number).
@@ -19,4 +19,4 @@ inline bool isExactWholeNumber(double x) {
 /// integer; "-1" and "20000" are untouched).
 std::string expandCountNotation(const std::string& text);
 
-}  // namespace radmesh::cli
+}  // namespace radmesh::app

@@ -1,12 +1,12 @@
-// Built-in scene lookup for the command line.
-#include "scene_lookup.h"
+// Built-in scene lookup: a SCENE argument as a file path or a built-in name.
+#include "app/scene_lookup.h"
 
 #include <algorithm>
 #include <cstdlib>
 
 #include "core/error.h"
 
-namespace radmesh::cli {
+namespace radmesh::app {
 
 namespace fs = std::filesystem;
 
@@ -40,4 +40,4 @@ fs::path resolveScene(const std::string& argument) {
   throw InputError(argument, 0, "no such scene file, and not a built-in scene (built-in: " + known + ")");
 }
 
-}  // namespace radmesh::cli
+}  // namespace radmesh::app

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace radmesh::cli {
+namespace radmesh::app {
 
 /// Directory of the built-in scenes: $RADMESH_DATA_DIR/scenes, else the source tree's data/.
 std::filesystem::path builtinSceneDirectory();
@@ -15,4 +15,4 @@ std::vector<std::string> builtinSceneNames();
 /// maps to its OBJ. Throws InputError naming the argument and the built-in names otherwise.
 std::filesystem::path resolveScene(const std::string& argument);
 
-}  // namespace radmesh::cli
+}  // namespace radmesh::app

@@ -1,10 +1,10 @@
 // Exponent notation for whole-number options: "2e5" becomes "200000" before CLI11 parses it.
-#include "count_notation.h"
+#include "app/count_notation.h"
 
 #include <charconv>
 #include <cstdio>
 
-namespace radmesh::cli {
+namespace radmesh::app {
 
 std::string expandCountNotation(const std::string& text) {
   if (text.find_first_of("eE") == std::string::npos) return text;
@@ -17,4 +17,4 @@ std::string expandCountNotation(const std::string& text) {
   return digits;
 }
 
-}  // namespace radmesh::cli
+}  // namespace radmesh::app

@@ -1,0 +1,8 @@
+# app: the refine pipeline as a library (typed job and result, JSON report), the settings
+# schema, batch manifests, scene lookup and count notation. tools/radmesh binds it to a
+# command line.
+radmesh_add_library(app
+  SOURCES settings.cpp manifest.cpp pipeline.cpp report.cpp scene_lookup.cpp count_notation.cpp
+  DEPS radmesh::solver radmesh::io radmesh::eval radmesh::lightmap nlohmann_json::nlohmann_json)
+# The built-in scenes: scene_lookup.cpp falls back to the source tree's data/.
+target_compile_definitions(radmesh_app PRIVATE RADMESH_DATA_DIR="${RADMESH_DATA_DIR}")

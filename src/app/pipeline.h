@@ -1,0 +1,133 @@
+// The refine pipeline as a library: scene -> visibility -> solve (with the face-budget driver)
+// -> exposure -> outputs, lightmap, error measures -> a typed result. `refine`, `render SCENE`,
+// `batch`, `compare` and `failures` all run it; report.h turns its result into the JSON report.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/refine_job.h"
+#include "core/cancel.h"
+#include "eval/discretisation.h"
+#include "eval/error.h"
+#include "io/display.h"
+#include "io/export_mesh.h"
+#include "lightmap/lightmap.h"
+#include "mesh/radiosity_mesh.h"
+#include "scene/scene.h"
+
+namespace radmesh::app {
+
+/// Where a run reports as it goes. Any may be empty.
+struct JobCallbacks {
+  std::function<void(const std::string&)> log;  ///< one human-readable line (settings, warnings)
+  ProgressCallback progress;                     ///< solver iterations
+  /// The final refined mesh (radiosity stored on its faces) and the options it was solved with
+  /// (ε resolved), before any output is written; for measures that need the hierarchy.
+  std::function<void(const RadiosityMesh&, const SolverOptions&)> solved;
+  /// When set and cancelled, the run stops at the solver's next check and throws Cancelled;
+  /// no output of the run is left behind.
+  const CancelToken* cancel = nullptr;
+};
+
+/// Output formats, by file extension (lower case, with the dot).
+std::vector<std::string> supportedOutputExtensions();
+
+/// Usage-level checks that need no scene: option ranges (the solver's validate()), output
+/// formats, output paths that cannot become files, settings that need one another. Throws
+/// UsageError / SettingError (usage, exit 2) or InputError (exit 1). Returns the solver
+/// options with epsilon resolved (the oracle's default when unset).
+SolverOptions checkJob(const RefineJob& job);
+
+/// One trial of the face budget's ε search.
+struct FaceBudgetTrialRecord {
+  double epsilon = 0;
+  std::size_t faces = 0;
+};
+
+/// The face budget's search, when RefineJob::maxFaces is set.
+struct FaceBudgetRecord {
+  std::size_t target = 0;
+  double epsilon = 0;  ///< the chosen ε (the best feasible trial's)
+  std::size_t faces = 0;
+  std::vector<FaceBudgetTrialRecord> trials;
+  double seconds = 0;
+};
+
+/// The baked lightmap, when RefineJob::lightmap is set.
+struct LightmapRecord {
+  std::string file;
+  int width = 0, height = 0;
+  double texelSize = 0;
+  bool texelSizeAutomatic = false;
+  int padding = 0;
+  std::size_t charts = 0;
+  std::uint64_t chartTexels = 0, gutterTexels = 0;
+  double seconds = 0;
+};
+
+/// The reference the error was measured against.
+struct ReferenceRecord {
+  std::size_t probes = 0;
+  std::uint64_t rays = 0;
+  double seconds = 0;  ///< to compute it (when it was computed, not when it was cached)
+  bool cached = false;
+};
+
+/// The discretisation error Δ's estimate (eval/discretisation.h) and its cost.
+struct DiscretisationRecord {
+  DiscretisationEstimate estimate;
+  bool reliable = false;  ///< the plug-in bias correction is under 10 % of Ic − Id
+  double seconds = 0;
+};
+
+/// The error against the reference, when RefineJob::measureError is set.
+struct ErrorRecord {
+  MeshError error;
+  ReferenceRecord reference;
+  double edgeBand = 0;      ///< the regions' edge band (world units)
+  int emitterSamples = 0;   ///< the regions' emitter samples
+  std::optional<DiscretisationRecord> discretisation;
+};
+
+/// Wall-clock seconds of the run's phases.
+struct RunTimes {
+  double read = 0, build = 0, write = 0, total = 0;
+};
+
+/// What a run did, typed. reportJson() (report.h) serialises it.
+struct RefineResult {
+  std::filesystem::path scenePath;
+  std::string sceneName;
+  /// The job as run: solver.epsilon is the ε used (with a face budget, the chosen one).
+  RefineJob job;
+  std::size_t patches = 0;
+  SolverStats stats;
+  std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
+  RunTimes seconds;
+  double exposure = 0;           ///< the display exposure of the 8-bit colours
+  long long peakResidentBytes = -1;
+  std::optional<FaceBudgetRecord> faceBudget;
+  std::optional<LightmapRecord> lightmap;
+  std::optional<ErrorRecord> error;
+  /// The leaves as polygons (T-vertices kept), radiosity per face and vertex: the in-memory
+  /// hand-off to render. Filled only when the run was asked to keep it.
+  std::optional<ExportMesh> polygons;
+};
+
+/// Extra requests of a run that are not settings of the job.
+struct RunRequests {
+  bool keepPolygons = false;  ///< fill RefineResult::polygons
+};
+
+/// Runs the job: reads the scene, solves, writes every output atomically (all or nothing),
+/// writes the report, and returns what it did. Throws UsageError, InputError, Cancelled,
+/// std::runtime_error. Library code: prints nothing, reports through callbacks.
+RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const RunRequests& requests = {});
+
+}  // namespace radmesh::app

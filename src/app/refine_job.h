@@ -1,0 +1,54 @@
+// What one refine run is asked to do: the typed form of every refine setting (settings.h is
+// the schema that fills it from a command line, a manifest or a config file).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/reference.h"
+#include "solver/hierarchical_mc.h"
+
+namespace radmesh::app {
+
+/// Everything one refine run needs. Paths are as the user gave them. The defaults here are
+/// the defaults of every front end (the settings schema reads them from a RefineJob{}).
+struct RefineJob {
+  std::string scene;                 ///< OBJ path or built-in scene name
+  /// Mesh files; the format follows the extension. May be empty when the caller takes the
+  /// mesh in memory (RefineRun::keepMesh), e.g. `render SCENE`.
+  std::vector<std::string> outputs;
+  std::string report;                ///< JSON report path, empty for none
+  /// "hmc" (hierarchical Monte Carlo, solver/hierarchical_mc.h) or "gather" (deterministic
+  /// link refinement with Jacobi gathering, solver/gathering.h).
+  std::string solverName = "hmc";
+  std::optional<double> epsilon;     ///< unset: the oracle's default ε (solver.oracle)
+  double exposure = 0;               ///< 0: automatic
+  bool triangulate = false;
+  /// Face budget: when set, ε is searched (starting from epsilon or the oracle's default) so
+  /// that the mesh has at most this many leaves (= polygon faces written; --triangulate writes
+  /// more triangles), as close to it as up to 12 solves get (solver/face_budget.h). The mesh
+  /// written is the best trial's.
+  std::optional<std::size_t> maxFaces;
+  /// Measure the solved mesh against the path-traced reference (eval/), computed once per
+  /// scene content and settings and cached in referenceCache (empty: the default cache
+  /// directory).
+  bool measureError = false;
+  ReferenceOptions reference;
+  std::string referenceCache;
+  /// With measureError: global lines for the discretisation error Δ (eval/discretisation.h);
+  /// 0 skips it, −1 picks 8000 × leaves within [1e6, 1.6e7] (Id's estimate needs many lines
+  /// per leaf pair).
+  std::int64_t discretisationLines = -1;
+  /// EXR atlas path (empty: none); every .obj output then carries its UVs and an MTL beside
+  /// it. texelSize: world units per texel, 0 for automatic (atlas ~1024²).
+  std::string lightmap;
+  double texelSize = 0;
+  /// Solver settings; the oracle is solver.oracle, and solver.epsilon is resolved from
+  /// `epsilon` by checkJob().
+  SolverOptions solver;
+};
+
+}  // namespace radmesh::app

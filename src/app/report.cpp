@@ -1,0 +1,121 @@
+// The JSON report of a refine run (see report.h).
+#include "app/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+#include "app/settings.h"
+
+namespace radmesh::app {
+
+using nlohmann::json;
+
+namespace {
+
+json metricsReport(const ErrorMetrics& m, double noise) {
+  return {{"rel_l2_luminance", m.relativeL2Luminance},
+          {"rel_l2_luminance_noise_corrected", noiseCorrected(m, noise)},
+          {"rel_l2_rgb", {m.relativeL2[0], m.relativeL2[1], m.relativeL2[2]}},
+          {"p95_luminance", m.percentile95}};
+}
+
+/// Per region: probe count, area, the reference noise over it and the flat/Gouraud metrics.
+json regionsReport(const MeshError& e) {
+  json out = json::object();
+  for (const auto& [name, r] : e.regions)
+    out[name] = {{"probes", r.probes},
+                 {"area", r.area},
+                 {"reference_noise", r.referenceNoise},
+                 {"flat", metricsReport(r.flat, r.referenceNoise)},
+                 {"gouraud", metricsReport(r.gouraud, r.referenceNoise)}};
+  return out;
+}
+
+json errorReport(const ErrorRecord& record) {
+  const MeshError& e = record.error;
+  json out = {{"flat", metricsReport(e.flat, e.referenceNoise)},
+              {"gouraud", metricsReport(e.gouraud, e.referenceNoise)},
+              {"reference_noise", e.referenceNoise},
+              {"reference",
+               {{"probes", record.reference.probes},
+                {"rays", record.reference.rays},
+                {"seconds", record.reference.seconds},
+                {"cached", record.reference.cached}}},
+              {"regions", regionsReport(e)},
+              {"regions_settings", {{"edge_band", record.edgeBand}, {"emitter_samples", record.emitterSamples}}}};
+  if (record.discretisation) {
+    const DiscretisationEstimate& d = record.discretisation->estimate;
+    out["discretisation"] = {{"delta", d.error},
+                             {"reliable", record.discretisation->reliable},
+                             {"bias_correction_bits", d.biasBits},
+                             {"delta_uncorrected", d.errorUncorrected},
+                             {"continuous_mi_bits", d.continuousMI},
+                             {"discrete_mi_bits", d.discreteMICorrected},
+                             {"discrete_mi_plugin_bits", d.discreteMI},
+                             {"lines", d.lines},
+                             {"segments", d.segments},
+                             {"leaf_pairs", d.leafPairs},
+                             {"seconds", record.discretisation->seconds}};
+  }
+  return out;
+}
+
+/// The settings every report lists; texel_size and max_faces join when the run used them.
+constexpr std::string_view kReportSettings[] = {"solver",    "oracle", "eps",     "samples",     "rays",    "iterations", "average",
+                                                "min_area", "max_depth", "seed", "threads", "triangulate", "exposure"};
+
+}  // namespace
+
+double noiseCorrected(const ErrorMetrics& m, double noise) {
+  return std::sqrt(std::max(0.0, m.relativeL2Luminance * m.relativeL2Luminance - noise * noise));
+}
+
+json reportJson(const RefineResult& r) {
+  const SolverStats& s = r.stats;
+  json settings = settingsJson(r.job, kReportSettings);
+  if (r.lightmap) settings["texel_size"] = r.job.texelSize;
+  if (r.faceBudget) settings["max_faces"] = *r.job.maxFaces;
+  json report = {
+      {"scene", r.scenePath.string()},
+      {"scene_name", r.sceneName},
+      {"settings", std::move(settings)},
+      {"counts",
+       {{"patches", r.patches}, {"radiosity_rays", s.radiosityRays}, {"oracle_evaluations", s.oracleEvaluations},
+        {"oracle_shadow_rays", s.oracleShadowRays}, {"splits", s.splits}, {"leaves", s.leaves}, {"iterations", s.iterations},
+        {"links", s.links}, {"faces_written", r.facesWritten}, {"bytes_per_leaf", s.bytesPerLeaf}}},
+      {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
+      {"element_budget", {{"max_elements", r.job.solver.maxElements}, {"reached", s.elementBudgetReached}}},
+      {"seconds",
+       {{"read", r.seconds.read}, {"build", r.seconds.build}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},
+        {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", r.seconds.write}, {"total", r.seconds.total}}},
+      {"exposure", r.exposure},
+      {"peak_rss_bytes", r.peakResidentBytes},
+      {"outputs", r.job.outputs}};
+  if (r.lightmap) {
+    const LightmapRecord& l = *r.lightmap;
+    report["lightmap"] = {{"file", l.file},
+                          {"width", l.width},
+                          {"height", l.height},
+                          {"texel_size", l.texelSize},
+                          {"texel_size_automatic", l.texelSizeAutomatic},
+                          {"padding", l.padding},
+                          {"charts", l.charts},
+                          {"chart_texels", l.chartTexels},
+                          {"gutter_texels", l.gutterTexels},
+                          {"seconds", l.seconds}};
+  }
+  if (r.faceBudget) {
+    json trials = json::array();
+    for (const auto& t : r.faceBudget->trials) trials.push_back({{"eps", t.epsilon}, {"faces", t.faces}});
+    report["face_budget"] = {{"target", r.faceBudget->target},
+                             {"eps", r.faceBudget->epsilon},
+                             {"faces", r.faceBudget->faces},
+                             {"trials", std::move(trials)},
+                             {"seconds", r.faceBudget->seconds}};
+  }
+  if (r.error) report["error"] = errorReport(*r.error);
+  return report;
+}
+
+}  // namespace radmesh::app

@@ -1,0 +1,296 @@
+// The settings schema (see settings.h): the table, value checks and text parsing.
+#include "app/settings.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "app/count_notation.h"
+#include "app/pipeline.h"
+#include "core/error.h"
+#include "oracle/oracle.h"
+
+namespace radmesh::app {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+std::string shortNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+std::vector<std::string> oracleChoices() { return {"power", "smooth", "mi"}; }
+std::vector<std::string> solverChoices() { return {"hmc", "gather"}; }
+std::vector<std::string> formatChoices() {
+  std::vector<std::string> names;
+  for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
+  return names;
+}
+
+json optionalJson(const auto& value) { return value ? json(*value) : json(nullptr); }
+
+// The table. Ranges are the solver's (validate() in solver/) and the reference's; help is the
+// command line's. A new setting is one entry here plus the code that uses its value.
+const Setting kSettings[] = {
+    {.key = "oracle", .flag = "--oracle", .type = SettingType::Choice,
+     .help = "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)",
+     .choices = oracleChoices,
+     .get = [](const RefineJob& j) { return json(std::string(oracleName(j.solver.oracle))); },
+     .set = [](RefineJob& j, const json& v) { j.solver.oracle = oracleFromName(v.get<std::string>()); }},
+    {.key = "solver", .flag = "--solver", .type = SettingType::Choice,
+     .help = "Solver: hmc (hierarchical Monte Carlo) or gather (deterministic Hanrahan-style link\n"
+             "refinement with Jacobi gathering; ignores rays, iterations, average)",
+     .choices = solverChoices,
+     .get = [](const RefineJob& j) { return json(j.solverName); },
+     .set = [](RefineJob& j, const json& v) { j.solverName = v.get<std::string>(); }},
+    {.key = "eps", .flag = "--eps", .type = SettingType::Real, .min = 0, .max = kUnbounded, .minExclusive = true,
+     .nullable = true, .nullMeaning = "the oracle's default",
+     .help = "Refine when an interaction's error exceeds eps x the strongest emitter's power (mi, power)\n"
+             "or radiosity (smooth). Default per oracle: mi 1e-4, power 5e-4, smooth 1e-3",
+     .get = [](const RefineJob& j) { return optionalJson(j.epsilon); },
+     .set = [](RefineJob& j, const json& v) { j.epsilon = v.is_null() ? std::nullopt : std::optional(v.get<double>()); }},
+    {.key = "samples", .flag = "--samples", .type = SettingType::Integer, .min = 2, .max = 1024,
+     .help = "Kernel samples (shadow rays) per oracle evaluation (smooth, mi)",
+     .get = [](const RefineJob& j) { return json(j.solver.kernelSamples); },
+     .set = [](RefineJob& j, const json& v) { j.solver.kernelSamples = v.get<int>(); }},
+    {.key = "rays", .flag = "--rays", .type = SettingType::Count, .min = 1, .max = 1e10,
+     .help = "Radiosity rays of the first iteration; later ones scale with the unshot power",
+     .get = [](const RefineJob& j) { return json(j.solver.rays); },
+     .set = [](RefineJob& j, const json& v) { j.solver.rays = v.get<std::uint64_t>(); }},
+    {.key = "iterations", .flag = "--iterations", .type = SettingType::Integer, .min = 1, .max = 1000,
+     .help = "Most incremental (unshot power) iterations",
+     .get = [](const RefineJob& j) { return json(j.solver.iterations); },
+     .set = [](RefineJob& j, const json& v) { j.solver.iterations = v.get<int>(); }},
+    {.key = "average", .flag = "--average", .type = SettingType::Integer, .min = 0, .max = 1000,
+     .help = "Regular Jacobi iterations averaged in after the incremental ones (lower noise)",
+     .get = [](const RefineJob& j) { return json(j.solver.averagingIterations); },
+     .set = [](RefineJob& j, const json& v) { j.solver.averagingIterations = v.get<int>(); }},
+    {.key = "min_area", .flag = "--min-area", .type = SettingType::Real, .min = 1e-8, .max = 1,
+     .unit = "relative to the total scene area",
+     .help = "Smallest element area (an element is split only if its children are at least this large)",
+     .get = [](const RefineJob& j) { return json(j.solver.minArea); },
+     .set = [](RefineJob& j, const json& v) { j.solver.minArea = v.get<double>(); }},
+    {.key = "max_depth", .flag = "--max-depth", .type = SettingType::Integer, .min = 0, .max = 24,
+     .help = "Deepest quadtree level below an input patch",
+     .get = [](const RefineJob& j) { return json(j.solver.maxDepth); },
+     .set = [](RefineJob& j, const json& v) { j.solver.maxDepth = v.get<int>(); }},
+    {.key = "seed", .flag = "--seed", .type = SettingType::Count, .min = 0, .max = kUnbounded,
+     .help = "Random seed; the same seed gives the same output for any thread count",
+     .get = [](const RefineJob& j) { return json(j.solver.seed); },
+     .set = [](RefineJob& j, const json& v) { j.solver.seed = v.get<std::uint64_t>(); }},
+    {.key = "threads", .flag = "--threads", .type = SettingType::Integer, .min = 0, .max = 1024,
+     .nullable = true, .nullMeaning = "batch: max(1, cores / -j)",
+     .help = "Worker threads (0: all cores; more than the cores run on the cores)",
+     .get = [](const RefineJob& j) { return json(j.solver.threads); },
+     .set = [](RefineJob& j, const json& v) { j.solver.threads = v.get<int>(); }},
+    {.key = "exposure", .flag = "--exposure", .type = SettingType::Real, .min = 0, .max = kUnbounded,
+     .help = "Display exposure for 8-bit colours (0: automatic, 95th percentile -> white)",
+     .get = [](const RefineJob& j) { return json(j.exposure); },
+     .set = [](RefineJob& j, const json& v) { j.exposure = v.get<double>(); }},
+    {.key = "triangulate", .flag = "--triangulate", .type = SettingType::Flag,
+     .help = "Write triangles only, keeping T-vertices (crack-free on a GPU)",
+     .get = [](const RefineJob& j) { return json(j.triangulate); },
+     .set = [](RefineJob& j, const json& v) { j.triangulate = v.get<bool>(); }},
+    {.key = "max_faces", .flag = "--max-faces", .type = SettingType::Count, .min = 1, .max = kUnbounded,
+     .nullable = true, .nullMeaning = "no face budget",
+     .help = "Search eps (from --eps or the oracle's default, up to 12 solves) for at most N faces (leaves),\n"
+             "as close to N as it gets; the report's face_budget lists the trials",
+     .get = [](const RefineJob& j) { return optionalJson(j.maxFaces); },
+     .set = [](RefineJob& j, const json& v) {
+       j.maxFaces = v.is_null() ? std::nullopt : std::optional(v.get<std::size_t>());
+     }},
+    {.key = "outputs", .flag = "--outputs", .type = SettingType::Formats,
+     .help = "Output formats, e.g. [\"ply\", \"obj\"] (batch: one file per format)", .choices = formatChoices},
+    {.key = "texel_size", .flag = "--texel-size", .type = SettingType::Real, .min = 0, .max = kUnbounded,
+     .unit = "world units",
+     .help = "Lightmap texel size (0: automatic, the atlas's longer side ~1024 texels)",
+     .get = [](const RefineJob& j) { return json(j.texelSize); },
+     .set = [](RefineJob& j, const json& v) { j.texelSize = v.get<double>(); }},
+    {.key = "reference_probes", .flag = "--reference-probes", .type = SettingType::Count, .min = 1, .max = 1e7,
+     .help = "Reference probe points in the scene",
+     .get = [](const RefineJob& j) { return json(j.reference.probes); },
+     .set = [](RefineJob& j, const json& v) { j.reference.probes = v.get<int>(); }},
+    {.key = "reference_paths", .flag = "--reference-paths", .type = SettingType::Count, .min = 2, .max = 1e6,
+     .help = "Reference random walks per probe",
+     .get = [](const RefineJob& j) { return json(j.reference.pathsPerProbe); },
+     .set = [](RefineJob& j, const json& v) { j.reference.pathsPerProbe = v.get<int>(); }},
+    {.key = "discretisation_lines", .flag = "--discretisation-lines", .type = SettingType::Integer, .min = -1, .max = 1e10,
+     .help = "With --reference: global lines for the discretisation error delta = (Ic - Id)/Ic; 0: skip,\n"
+             "-1: automatic (8000 x leaves, 1e6 to 1.6e7). The report flags delta unreliable when the leaf\n"
+             "pairs are undersampled",
+     .get = [](const RefineJob& j) { return json(j.discretisationLines); },
+     .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
+};
+
+constexpr std::string_view kManifestKeys[] = {"oracle", "solver", "eps",     "samples",  "rays",        "iterations", "average", "min_area",
+                                              "max_depth", "seed", "threads", "exposure", "triangulate", "max_faces",  "outputs"};
+
+std::string rangeText(const Setting& s) {
+  if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);
+  return "between " + shortNumber(s.min) + " and " + shortNumber(s.max);
+}
+
+bool isWholeNumberType(SettingType t) { return t == SettingType::Count || t == SettingType::Integer; }
+
+}  // namespace
+
+std::span<const Setting> allSettings() { return kSettings; }
+
+const Setting* findSetting(std::string_view key) {
+  for (const auto& s : kSettings)
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+const Setting& setting(std::string_view key) {
+  if (const Setting* s = findSetting(key)) return *s;
+  throw std::logic_error("settings schema: no setting '" + std::string(key) + "'");
+}
+
+std::span<const std::string_view> manifestKeys() { return kManifestKeys; }
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+std::string valueProblem(const Setting& s, const json& v) {
+  if (v.is_null()) return s.nullable ? "" : "must not be null";
+  const std::string got = " (got " + v.dump() + ")";
+  switch (s.type) {
+    case SettingType::Choice: {
+      const auto names = s.choices();
+      if (v.is_string())
+        for (const auto& n : names)
+          if (v.get<std::string>() == n) return {};
+      return "must be one of " + joinNames(names) + got;
+    }
+    case SettingType::Flag:
+      return v.is_boolean() ? "" : "must be true or false" + got;
+    case SettingType::Formats: {
+      const auto names = s.choices();
+      if (!v.is_array() || v.empty()) return "must be a non-empty list of formats (" + joinNames(names) + ")" + got;
+      for (const auto& f : v) {
+        bool known = false;
+        for (const auto& n : names) known = known || (f.is_string() && f.get<std::string>() == n);
+        if (!known) return "has " + f.dump() + ", not a format (allowed: " + joinNames(names) + ")";
+      }
+      return {};
+    }
+    case SettingType::Count:
+      if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0)) return "must be an integer >= 0" + got;
+      break;
+    case SettingType::Integer:
+      if (!v.is_number_integer()) return "must be an integer" + got;
+      break;
+    case SettingType::Real:
+      if (!v.is_number() || !std::isfinite(v.get<double>())) return "must be a finite number" + got;
+      break;
+  }
+  const double x = v.get<double>();
+  const bool low = s.minExclusive ? !(x > s.min) : !(x >= s.min);
+  if (low || x > s.max) return "must be " + rangeText(s) + got;
+  return {};
+}
+
+json checkedValue(const Setting& s, const json& value) {
+  json v = value;
+  // JSON writes 2e6 as a float; for a whole-number setting a float that is an exact whole
+  // number is that integer, as the command line's exponent notation is (count_notation.h).
+  if (isWholeNumberType(s.type) && v.is_number_float() && isExactWholeNumber(v.get<double>())) {
+    const double x = v.get<double>();
+    v = x >= 0 ? json(static_cast<std::uint64_t>(x)) : json(static_cast<std::int64_t>(x));
+  }
+  if (std::string problem = valueProblem(s, v); !problem.empty()) throw SettingError(std::string(s.key), problem);
+  return v;
+}
+
+json valueFromText(const Setting& s, const std::string& text) {
+  const std::string quoted = " (got '" + text + "')";
+  switch (s.type) {
+    case SettingType::Choice:
+      return checkedValue(s, json(text));
+    case SettingType::Flag:
+      if (text == "true" || text == "1") return true;
+      if (text == "false" || text == "0") return false;
+      throw SettingError(std::string(s.key), "must be true or false" + quoted);
+    case SettingType::Formats: {
+      json list = json::array();
+      std::size_t start = 0;
+      while (true) {
+        const std::size_t comma = text.find(',', start);
+        const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (item.empty()) throw SettingError(std::string(s.key), "has an empty item" + quoted);
+        list.push_back(item);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+      return checkedValue(s, list);
+    }
+    case SettingType::Count:
+    case SettingType::Integer: {
+      const std::string digits = expandCountNotation(text);  // "2e6" is 2000000
+      const char* end = digits.data() + digits.size();
+      if (s.type == SettingType::Count && !digits.empty() && digits.front() != '-') {
+        std::uint64_t value = 0;
+        const auto [stop, error] = std::from_chars(digits.data(), end, value);
+        if (error == std::errc() && stop == end) return checkedValue(s, json(value));
+      } else {
+        std::int64_t value = 0;
+        const auto [stop, error] = std::from_chars(digits.data(), end, value);
+        if (error == std::errc() && stop == end) return checkedValue(s, json(value));
+      }
+      throw SettingError(std::string(s.key),
+                         std::string(s.type == SettingType::Count ? "must be a whole number >= 0" : "must be a whole number") + ", " +
+                             rangeText(s) + quoted);
+    }
+    case SettingType::Real: {
+      double value = 0;
+      const char* end = text.data() + text.size();
+      const auto [stop, error] = std::from_chars(text.data(), end, value);
+      if (text.empty() || error != std::errc() || stop != end || !std::isfinite(value))
+        throw SettingError(std::string(s.key), "must be a finite number, " + rangeText(s) + quoted);
+      return checkedValue(s, json(value));
+    }
+  }
+  throw std::logic_error("settings schema: unknown type");
+}
+
+void applySetting(RefineJob& job, const Setting& s, const json& value) {
+  if (!s.set) throw std::logic_error("settings schema: '" + std::string(s.key) + "' is not a refine-job field");
+  s.set(job, checkedValue(s, value));
+}
+
+json defaultValue(const Setting& s) {
+  if (s.type == SettingType::Formats) return json::array({"ply"});
+  return s.get(RefineJob{});
+}
+
+std::string helpText(const Setting& s) {
+  std::string text(s.help);
+  if (!s.unit.empty()) text += " (" + std::string(s.unit) + ")";
+  if (s.type == SettingType::Real || isWholeNumberType(s.type)) text += "; " + rangeText(s);
+  if (s.type == SettingType::Choice) text += "; one of " + joinNames(s.choices());
+  const json d = defaultValue(s);
+  if (!d.is_null() && s.type != SettingType::Flag) text += "; default " + (d.is_string() ? d.get<std::string>() : d.dump());
+  return text;
+}
+
+json settingsJson(const RefineJob& job, std::span<const std::string_view> keys) {
+  json out = json::object();
+  for (auto key : keys) {
+    const Setting& s = setting(key);
+    if (s.get) out[std::string(key)] = s.get(job);
+  }
+  return out;
+}
+
+}  // namespace radmesh::app

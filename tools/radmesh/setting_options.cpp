@@ -1,0 +1,106 @@
+// Command-line options from the settings schema (see setting_options.h).
+#include "setting_options.h"
+
+#include "core/error.h"
+
+namespace radmesh::cli {
+
+using nlohmann::json;
+
+void SettingOptions::add(CLI::App* cmd, std::span<const std::string_view> keys, std::string_view helpSuffix) {
+  for (auto key : keys) {
+    auto bound = std::make_unique<Bound>();
+    bound->setting = &app::setting(key);
+    bound->flag = std::string(bound->setting->flag);
+    std::string help = app::helpText(*bound->setting);
+    if (!helpSuffix.empty()) help += " " + std::string(helpSuffix);
+    if (bound->setting->type == app::SettingType::Flag) {
+      bound->option = cmd->add_flag(bound->flag + ",!--no-" + bound->flag.substr(2), bound->flagValue, help);
+    } else {
+      bound->option = cmd->add_option(bound->flag, bound->text, help);
+      bound->option->type_name(bound->setting->type == app::SettingType::Choice ? "NAME"
+                               : bound->setting->type == app::SettingType::Formats ? "LIST"
+                               : bound->setting->type == app::SettingType::Real    ? "NUMBER"
+                                                                                    : "INT");
+    }
+    bound_.push_back(std::move(bound));
+  }
+}
+
+void SettingOptions::addList(CLI::App* cmd, std::string_view key, const std::string& flag, const std::string& help) {
+  auto bound = std::make_unique<Bound>();
+  bound->setting = &app::setting(key);
+  bound->flag = flag;
+  bound->isList = true;
+  bound->option = cmd->add_option(flag, bound->text, help)->type_name("LIST");
+  bound_.push_back(std::move(bound));
+}
+
+namespace {
+
+[[noreturn]] void throwNamed(const std::string& flag, const SettingError& e) { throw UsageError(flag + " " + e.problem()); }
+
+}  // namespace
+
+json SettingOptions::given() const {
+  json values = json::object();
+  for (const auto& b : bound_) {
+    if (b->isList || b->option->count() == 0) continue;
+    const std::string key(b->setting->key);
+    if (b->setting->type == app::SettingType::Flag) {
+      values[key] = b->flagValue;
+      continue;
+    }
+    try {
+      values[key] = app::valueFromText(*b->setting, b->text);
+    } catch (const SettingError& e) {
+      throwNamed(b->flag, e);
+    }
+  }
+  return values;
+}
+
+std::vector<json> SettingOptions::list(std::string_view key) const {
+  for (const auto& b : bound_) {
+    if (!b->isList || b->setting->key != key || b->option->count() == 0) continue;
+    std::vector<json> values;
+    const std::string& text = b->text;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = text.find(',', start);
+      const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      if (item.empty()) throw UsageError(b->flag + ": empty item in '" + text + "'");
+      try {
+        values.push_back(app::valueFromText(*b->setting, item));
+      } catch (const SettingError& e) {
+        throwNamed(b->flag, e);
+      }
+      for (std::size_t k = 0; k + 1 < values.size(); ++k)
+        if (values[k] == values.back()) throw UsageError(b->flag + ": " + item + " is listed twice");
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    return values;
+  }
+  return {};
+}
+
+void SettingOptions::applyTo(app::RefineJob& job) const {
+  const json values = given();  // named: items() refers into it
+  for (const auto& [key, value] : values.items()) app::applySetting(job, app::setting(key), value);
+}
+
+CLI::Option* SettingOptions::option(std::string_view key) const {
+  for (const auto& b : bound_)
+    if (b->setting->key == key) return b->option;
+  return nullptr;
+}
+
+std::vector<std::string> SettingOptions::givenFlags() const {
+  std::vector<std::string> flags;
+  for (const auto& b : bound_)
+    if (b->option->count() > 0) flags.push_back(b->flag);
+  return flags;
+}
+
+}  // namespace radmesh::cli
