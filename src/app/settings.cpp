@@ -20,10 +20,18 @@ namespace {
 
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
+/// %g without its exponent padding, as people write numbers: 1e10, 1e-8, 0.5.
 std::string shortNumber(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", v);
-  return text;
+  std::string s = text;
+  if (const auto e = s.find('e'); e != std::string::npos) {
+    std::size_t digits = e + 1;
+    if (digits < s.size() && s[digits] == '+') s.erase(digits, 1);
+    else if (digits < s.size() && s[digits] == '-') ++digits;
+    while (digits + 1 < s.size() && s[digits] == '0') s.erase(digits, 1);
+  }
+  return s;
 }
 
 std::vector<std::string> oracleChoices() { return {"power", "smooth", "mi"}; }
