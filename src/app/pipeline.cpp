@@ -165,7 +165,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
   const std::size_t target = *job.maxFaces;
   if (target < scene.patches.size())
     throw InputError(scenePath.string(), 0,
-                     "--max-faces " + std::to_string(target) + " is below the scene's " + std::to_string(scene.patches.size()) +
+                     "max_faces " + std::to_string(target) + " is below the scene's " + std::to_string(scene.patches.size()) +
                          " patches: even the unrefined mesh has more faces");
   FaceBudgetOptions budget;
   budget.target = target;
@@ -192,7 +192,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
     std::size_t fewest = result.trials.front().faces;
     for (const auto& t : result.trials) fewest = std::min(fewest, t.faces);
     throw InputError(scenePath.string(), 0,
-                     "--max-faces " + std::to_string(target) + ": no eps up to " + std::to_string(budget.maxEpsilon) +
+                     "max_faces " + std::to_string(target) + ": no eps up to " + std::to_string(budget.maxEpsilon) +
                          " gives that few faces (fewest: " + std::to_string(fewest) + ")");
   }
   options.epsilon = result.trials[*result.best].epsilon;

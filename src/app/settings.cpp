@@ -82,7 +82,7 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.solver.averagingIterations = v.get<int>(); }},
     {.key = "min_area", .flag = "--min-area", .type = SettingType::Real, .min = 1e-8, .max = 1,
      .unit = "relative to the total scene area",
-     .help = "Smallest element area (an element is split only if its children are at least this large)",
+     .help = "Smallest element area: an element is split only if its children are at least this large",
      .get = [](const RefineJob& j) { return json(j.solver.minArea); },
      .set = [](RefineJob& j, const json& v) { j.solver.minArea = v.get<double>(); }},
     {.key = "max_depth", .flag = "--max-depth", .type = SettingType::Integer, .min = 0, .max = 24,
@@ -285,11 +285,16 @@ json defaultValue(const Setting& s) {
 std::string helpText(const Setting& s) {
   std::string text(s.help);
   if (!s.unit.empty()) text += " (" + std::string(s.unit) + ")";
-  if (s.type == SettingType::Real || isWholeNumberType(s.type)) text += "; " + rangeText(s);
-  if (s.type == SettingType::Choice) text += "; one of " + joinNames(s.choices());
+  std::string facts;
+  if (s.type == SettingType::Real || isWholeNumberType(s.type)) facts = rangeText(s);
+  if (s.type == SettingType::Choice) facts = "one of " + joinNames(s.choices());
   const json d = defaultValue(s);
-  if (!d.is_null() && s.type != SettingType::Flag) text += "; default " + (d.is_string() ? d.get<std::string>() : d.dump());
-  return text;
+  if (!d.is_null() && s.type != SettingType::Flag)
+    facts += "; default " + (d.is_string() ? d.get<std::string>() : d.is_number() ? shortNumber(d.get<double>()) : d.dump());
+  if (facts.empty()) return text;
+  // On the help's last line when it fits in a terminal's 100 columns (CLI11 indents by 30).
+  const std::size_t lastLine = text.size() - (text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+  return text + (lastLine + facts.size() + 3 <= 70 ? " [" : "\n[") + facts + "]";
 }
 
 json settingsJson(const RefineJob& job, std::span<const std::string_view> keys) {

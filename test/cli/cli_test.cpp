@@ -448,6 +448,49 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"OutputWithoutExtension", {"refine", "cornell-box", "-o", "out/mesh"}, "out/mesh"}),
     [](const ::testing::TestParamInfo<UsageCase>& p) { return p.param.name; });
 
+// One settings schema: the same bad value is refused with the same words by every front end
+// that takes the setting — refine, render SCENE, compare (as a list item), a batch override and
+// a manifest (which names the key as written there) — each before any work starts.
+TEST(Settings, TheSameBadValueGetsTheSameMessageEverywhere) {
+  struct Case {
+    std::string flag, key, value, problem;
+  };
+  const std::vector<Case> cases{{"--samples", "samples", "1", "must be between 2 and 1024 (got 1)"},
+                                {"--rays", "rays", "0", "must be between 1 and 1e10 (got 0)"},
+                                {"--min-area", "min_area", "2", "must be between 1e-8 and 1 (got 2"},
+                                {"--oracle", "oracle", "foo", "must be one of power, smooth, mi (got \"foo\")"}};
+  for (const auto& c : cases) {
+    Scratch s;
+    const std::string expected = c.flag + " " + c.problem;
+    const std::vector<std::vector<std::string>> commands{
+        {"refine", "cornell-box", "-o", "out/a.ply", c.flag, c.value},
+        {"render", "cornell-box", "-o", "out/a.png", c.flag, c.value},
+        {"batch", "in/m.json", "-o", "out/batch", c.flag, c.value},
+    };
+    writeFile(s.in() / "m.json", R"({"scenes": ["furnace-cube"]})");
+    for (const auto& args : commands) {
+      const RunResult r = run(s, args);
+      EXPECT_EQ(r.exitCode, 2) << describe(r);
+      EXPECT_TRUE(contains(r.err, expected)) << "expected '" << expected << "'\n" << describe(r);
+      EXPECT_TRUE(entries(s.out()).empty()) << describe(r);
+    }
+    // compare takes lists: each item is checked as refine checks the one value.
+    const std::string listFlag = c.flag == "--oracle" ? "--oracles" : c.flag == "--min-area" ? "" : c.flag;
+    if (!listFlag.empty()) {
+      const RunResult r = run(s, {"compare", "cornell-box", "-o", "out/cmp", "--quick", listFlag, c.value});
+      EXPECT_EQ(r.exitCode, 2) << describe(r);
+      EXPECT_TRUE(contains(r.err, listFlag + " " + c.problem)) << describe(r);
+      EXPECT_FALSE(contains(r.err, "reference")) << "the reference was computed before the usage error\n" << describe(r);
+    }
+    // A manifest names the key (and the file and entry): the problem's words are the same.
+    const std::string value = c.key == "oracle" ? "\"" + c.value + "\"" : c.value;
+    writeFile(s.in() / "bad.json", R"({"scenes": [{"scene": "furnace-cube", ")" + c.key + "\": " + value + "}]}");
+    const RunResult m = run(s, {"batch", "in/bad.json", "-o", "out/batch"});
+    EXPECT_EQ(m.exitCode, 1) << describe(m);
+    EXPECT_TRUE(contains(m.err, "in/bad.json: scenes[0]: '" + c.key + "' " + c.problem)) << describe(m);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // A successful run
 

@@ -1,0 +1,149 @@
+// The settings schema: its table is consistent, values parse and are refused the same way from
+// text (command line) and JSON (manifest), and its ranges are the solver's.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <set>
+#include <string>
+
+#include "app/manifest.h"
+#include "app/settings.h"
+#include "core/error.h"
+#include "solver/hierarchical_mc.h"
+
+namespace radmesh::app {
+namespace {
+
+using nlohmann::json;
+
+TEST(SettingsSchema, KeysAndFlagsAreUniqueAndTheFlagSpellsTheKey) {
+  std::set<std::string_view> keys, flags;
+  for (const Setting& s : allSettings()) {
+    EXPECT_TRUE(keys.insert(s.key).second) << s.key;
+    EXPECT_TRUE(flags.insert(s.flag).second) << s.flag;
+    std::string expected = "--" + std::string(s.key);
+    for (char& c : expected) c = c == '_' ? '-' : c;
+    EXPECT_EQ(s.flag, expected) << "a flag is its key with '-': scripts move between the two";
+    EXPECT_FALSE(s.help.empty()) << s.key;
+  }
+  for (auto key : manifestKeys()) EXPECT_NE(findSetting(key), nullptr) << key;
+}
+
+TEST(SettingsSchema, EveryDefaultPassesItsOwnCheckAndRoundTripsThroughAJob) {
+  for (const Setting& s : allSettings()) {
+    const json d = defaultValue(s);
+    EXPECT_EQ(valueProblem(s, d), "") << s.key << " default " << d.dump();
+    if (!s.set || d.is_null()) continue;
+    RefineJob job;
+    applySetting(job, s, d);
+    EXPECT_EQ(s.get(job), d) << s.key;
+  }
+}
+
+TEST(SettingsSchema, TextAndJsonGiveTheSameValueAndTheSameRefusal) {
+  const Setting& rays = setting("rays");
+  EXPECT_EQ(valueFromText(rays, "2e6"), json(2000000));
+  EXPECT_EQ(checkedValue(rays, json(2e6)), json(2000000)) << "JSON writes 2e6 as a float";
+  EXPECT_TRUE(checkedValue(rays, json(2e6)).is_number_integer());
+  for (const char* bad : {"2.5e0", "2e4x", "-1e3", "", "0x10"}) EXPECT_THROW(valueFromText(rays, bad), SettingError) << bad;
+
+  const Setting& samples = setting("samples");
+  std::string fromText, fromJson;
+  try {
+    valueFromText(samples, "1");
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "samples");
+    fromText = e.problem();
+  }
+  try {
+    checkedValue(samples, json(1));
+  } catch (const SettingError& e) {
+    fromJson = e.problem();
+  }
+  EXPECT_EQ(fromText, "must be between 2 and 1024 (got 1)");
+  EXPECT_EQ(fromJson, fromText);
+  EXPECT_THROW(valueFromText(samples, "2.5"), SettingError);
+  EXPECT_THROW(checkedValue(samples, json(2.5)), SettingError);
+
+  const Setting& eps = setting("eps");
+  EXPECT_THROW(valueFromText(eps, "0"), SettingError) << "eps > 0, not >= 0";
+  EXPECT_THROW(valueFromText(eps, "nan"), SettingError);
+  EXPECT_THROW(valueFromText(eps, "inf"), SettingError);
+  EXPECT_EQ(valueFromText(eps, "1e-4"), json(1e-4));
+  EXPECT_EQ(checkedValue(eps, json(nullptr)), json(nullptr)) << "null: the oracle's default";
+  EXPECT_THROW(checkedValue(setting("samples"), json(nullptr)), SettingError);
+
+  EXPECT_EQ(valueFromText(setting("oracle"), "power"), json("power"));
+  EXPECT_THROW(valueFromText(setting("oracle"), "Power"), SettingError) << "names are case-sensitive";
+  EXPECT_EQ(valueFromText(setting("outputs"), "ply,obj"), json::array({"ply", "obj"}));
+  EXPECT_THROW(valueFromText(setting("outputs"), "ply,"), SettingError) << "a trailing comma is an empty item";
+  EXPECT_THROW(valueFromText(setting("outputs"), "stl"), SettingError);
+  EXPECT_EQ(valueFromText(setting("discretisation_lines"), "-1"), json(-1));
+  EXPECT_THROW(valueFromText(setting("discretisation_lines"), "-2"), SettingError);
+}
+
+TEST(SettingsSchema, ApplyingSettingsFillsTheTypedJob) {
+  RefineJob job;
+  applySetting(job, setting("oracle"), "smooth");
+  applySetting(job, setting("samples"), 4);
+  applySetting(job, setting("rays"), json(3e4));
+  applySetting(job, setting("min_area"), 1e-3);
+  applySetting(job, setting("max_faces"), 500);
+  EXPECT_TRUE(std::holds_alternative<SmoothOracle>(job.solver.oracle));
+  EXPECT_EQ(job.solver.kernelSamples, 4);
+  EXPECT_EQ(job.solver.rays, 30000u);
+  EXPECT_EQ(job.solver.minArea, 1e-3);
+  ASSERT_TRUE(job.maxFaces.has_value());
+  EXPECT_EQ(*job.maxFaces, 500u);
+  applySetting(job, setting("max_faces"), nullptr);
+  EXPECT_FALSE(job.maxFaces.has_value());
+}
+
+// The schema refuses exactly what the solver's validate() refuses, at both ends of each range:
+// the two must not drift apart (a value the schema lets through would fail after the reference).
+TEST(SettingsSchema, RangesAreTheSolversRanges) {
+  struct Probe {
+    const char* key;
+    double lowestValid, highestValid, below, above;
+  };
+  for (const Probe& p : {Probe{"samples", 2, 1024, 1, 1025}, Probe{"rays", 1, 1e10, 0, 1e10 + 1}, Probe{"iterations", 1, 1000, 0, 1001},
+                         Probe{"average", 0, 1000, -1, 1001}, Probe{"min_area", 1e-8, 1, 0.99e-8, 1.01}, Probe{"max_depth", 0, 24, -1, 25},
+                         Probe{"threads", 0, 1024, -1, 1025}}) {
+    const Setting& s = setting(p.key);
+    auto solverAccepts = [&](double x) {
+      RefineJob job;
+      if (x < 0 && s.type == SettingType::Count) return false;
+      const json v = s.type == SettingType::Real ? json(x) : json(static_cast<long long>(x));
+      if (!valueProblem(s, v).empty()) return false;
+      s.set(job, v);
+      try {
+        validate(job.solver);
+        return true;
+      } catch (const std::exception&) {
+        return false;
+      }
+    };
+    EXPECT_TRUE(solverAccepts(p.lowestValid)) << p.key;
+    EXPECT_TRUE(solverAccepts(p.highestValid)) << p.key;
+    EXPECT_FALSE(solverAccepts(p.below)) << p.key;
+    EXPECT_FALSE(solverAccepts(p.above)) << p.key;
+    const json below = s.type == SettingType::Real ? json(p.below) : json(static_cast<long long>(p.below));
+    EXPECT_NE(valueProblem(s, below), "") << p.key << ": the schema must refuse it itself";
+  }
+}
+
+TEST(Manifest, ABadValueIsAnInputErrorNamingFileEntryKeyAndTheSchemasProblem) {
+  try {
+    parseManifest(R"({"scenes": [{"scene": "a.obj"}, {"scene": "b.obj", "samples": 1}]})", "m.json", "", true);
+    FAIL() << "accepted samples 1";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: scenes[1]: 'samples' must be between 2 and 1024 (got 1)");
+  }
+  const Manifest m = parseManifest(R"({"defaults": {"rays": 2e4}, "scenes": ["x.obj"]})", "m.json", "", true);
+  EXPECT_TRUE(m.defaults["rays"].is_number_integer());
+  EXPECT_THROW(parseManifest(R"({"defaults": {"texel_size": 0.1}, "scenes": []})", "m.json", "", true), InputError)
+      << "a schema setting that is not a manifest key is still unknown there";
+}
+
+}  // namespace
+}  // namespace radmesh::app
