@@ -14,11 +14,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config  # pkg-config: TBB's CMake package asks for hwloc through it
   libopenmesh-dev libembree-dev libeigen3-dev libopenexr-dev libimath-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev
-  clang libclang-rt-14-dev
+  libgtest-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev
+  clang libclang-rt-14-dev  # the libFuzzer targets (test/fuzz)
   libtinygltf-dev
   libpng-dev
   python3-matplotlib  # `radmesh compare` draws its charts with tools/charts.py
