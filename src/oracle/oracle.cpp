@@ -3,12 +3,12 @@
 #include "oracle/oracle.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
-#include <string>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 namespace radmesh {
@@ -83,18 +83,35 @@ double jensenGapLog2(std::span<const double> kernel) {
   return g.mean * sum / (static_cast<double>(kernel.size()) * std::numbers::ln2);
 }
 
-Oracle oracleFromName(std::string_view name) {
-  if (name == PowerOracle::name) return PowerOracle{};
-  if (name == SmoothOracle::name) return SmoothOracle{};
-  if (name == MiOracle::name) return MiOracle{};
-  throw std::invalid_argument("unknown oracle '" + std::string(name) + "'; allowed: " +
-                              std::string(PowerOracle::name) + ", " +
-                              std::string(SmoothOracle::name) + ", " +
-                              std::string(MiOracle::name));
+namespace {
+// One name per alternative of Oracle, in the variant's order.
+template <std::size_t... I>
+constexpr std::array<std::string_view, sizeof...(I)> namesOf(std::index_sequence<I...>) {
+  return {std::variant_alternative_t<I, Oracle>::name...};
 }
+constexpr auto kOracleNames = namesOf(std::make_index_sequence<std::variant_size_v<Oracle>>{});
+
+template <std::size_t I = 0>
+std::optional<Oracle> oracleAt(std::string_view name) {
+  if constexpr (I == std::variant_size_v<Oracle>) {
+    return std::nullopt;
+  } else {
+    if (name == std::variant_alternative_t<I, Oracle>::name) return Oracle{std::in_place_index<I>};
+    return oracleAt<I + 1>(name);
+  }
+}
+}  // namespace
+
+std::optional<Oracle> oracleFromName(std::string_view name) { return oracleAt(name); }
+
+std::span<const std::string_view> oracleNames() { return kOracleNames; }
 
 std::string_view oracleName(const Oracle& oracle) {
   return std::visit([](const auto& o) { return std::decay_t<decltype(o)>::name; }, oracle);
+}
+
+double defaultEpsilon(const Oracle& oracle) {
+  return std::visit([](const auto& o) { return std::decay_t<decltype(o)>::defaultEpsilon; }, oracle);
 }
 
 Refinement decideRefinement(double error, double threshold, double receiverArea,

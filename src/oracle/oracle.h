@@ -2,6 +2,7 @@
 // from a prepared query (paper eq. 1, 2, 15; DESIGN.md). No mesh, no Embree.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string_view>
 #include <variant>
@@ -23,6 +24,8 @@ struct PowerOracle {
   static constexpr bool needsKernelSamples = false;
   static constexpr bool errorIsRadiosity = false;  ///< a power, compared with ε · Φ_max
   static constexpr std::string_view name = "power";
+  /// ε for this oracle when the user gives none: RenderPark's default.
+  static constexpr double defaultEpsilon = 5e-4;
   double error(const OracleQuery& q) const;
 };
 
@@ -35,6 +38,8 @@ struct SmoothOracle {
   static constexpr bool needsKernelSamples = true;
   static constexpr bool errorIsRadiosity = true;
   static constexpr std::string_view name = "smooth";
+  /// ε for this oracle when the user gives none (its threshold is ε · E_max, a radiosity).
+  static constexpr double defaultEpsilon = 1e-3;
   double error(const OracleQuery& q) const;
 };
 
@@ -44,6 +49,9 @@ struct MiOracle {
   static constexpr bool needsKernelSamples = true;
   static constexpr bool errorIsRadiosity = false;  ///< a power, compared with ε · Φ_max
   static constexpr std::string_view name = "mi";
+  /// ε for this oracle when the user gives none (the MI bracket is smaller than the power
+  /// oracle's form factor, so it needs a smaller ε for a comparable mesh).
+  static constexpr double defaultEpsilon = 1e-4;
   double error(const OracleQuery& q) const;
 };
 
@@ -53,11 +61,18 @@ struct MiOracle {
 /// One of the oracles; the solver dispatches once, outside its hot loop (std::visit).
 using Oracle = std::variant<PowerOracle, SmoothOracle, MiOracle>;
 
-/// Parses "power" | "smooth" | "mi"; throws std::invalid_argument otherwise.
-/// The message names the rejected value and lists the allowed names. Case-sensitive.
-Oracle oracleFromName(std::string_view name);
+/// The oracle called `name` ("power", "smooth" or "mi", case-sensitive); empty for any other.
+std::optional<Oracle> oracleFromName(std::string_view name);
+/// Every name oracleFromName accepts, in the variant's order (power, smooth, mi).
+std::span<const std::string_view> oracleNames();
 /// The name oracleFromName accepts for this oracle ("power", "smooth" or "mi").
 std::string_view oracleName(const Oracle& oracle);
+
+/// Default ε of each oracle (its `defaultEpsilon` member): their errors differ in scale (the MI
+/// bracket is smaller than the power oracle's form factor, the classic error is a radiosity),
+/// so one ε would give very different meshes. The defaults give the Cornell box 750–900 leaves
+/// with the default rays.
+double defaultEpsilon(const Oracle& oracle);
 
 /// Jensen gap of t·log2 t over the samples: (1/N) Σ G_k log2 G_k − Ḡ log2 Ḡ  (≥ 0).
 /// Precondition G_k ≥ 0 and finite; a sample violating it counts as G_k = 0 (occluded).

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "oracle/oracle.h"
+
 namespace radmesh {
 
 /// Settings of the ε search. Defaults suit the hierarchical Monte Carlo solver.
@@ -15,7 +17,7 @@ struct FaceBudgetOptions {
   /// N: the most faces (leaves) allowed. Must be ≥ 1.
   std::size_t target = 0;
   /// First ε tried (e.g. the oracle's default or the user's --eps). Must be in [minEpsilon, maxEpsilon].
-  double initialEpsilon = 1e-4;
+  double initialEpsilon = MiOracle::defaultEpsilon;
   /// The search never leaves [minEpsilon, maxEpsilon]; below it the mesh is limited by
   /// min-area/max-depth anyway, above it nothing refines.
   double minEpsilon = 1e-12;

@@ -15,16 +15,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "core/random.h"
-#include "formfactor/formfactor.h"
+#include "solver/interaction_sampler.h"
 #include "solver/solver_common.h"
 
 namespace radmesh {
 
-using solver_detail::needsKernelSamples;
-using solver_detail::pairKey;
+using solver_detail::InteractionSampler;
+using solver_detail::KernelScratch;
+using solver_detail::RefinementLimits;
 using solver_detail::refinementThreshold;
-using solver_detail::withinSplitLimits;
 using solver_detail::workerThreads;
 namespace {
 
@@ -52,14 +51,14 @@ struct Refined {
 
 class Gatherer {
  public:
-  Gatherer(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
-      : mesh_(mesh), visibility_(visibility), options_(options), arena_(workerThreads(options.threads)) {
+  Gatherer(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options, const CancelToken* cancel)
+      : mesh_(mesh), options_(options), gathering_(options.gathering), cancel_(cancel), arena_(workerThreads(options.threads)),
+        sampler_(mesh, visibility, options), limits_(mesh, options) {
     const Scene& scene = mesh.scene();
-    minArea_ = options.minArea * scene.totalArea();
     // Coplanar patches (a tessellated floor) must not link: their kernel is 0 but rounding
     // puts corners ~1e-16 off the plane. A scene-relative tolerance separates the two.
     planeTolerance_ = 1e-9 * std::sqrt(scene.totalArea());
-    needsKernel_ = needsKernelSamples(options);
+    needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
     stats_.threshold = refinementThreshold(scene, options);
     const std::size_t n = mesh.elementCount();
@@ -74,6 +73,7 @@ class Gatherer {
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
     stats_.links = links_.size();
+    stats_.elementBudgetReached = limits_.budgetReached();
     // Per leaf: the mesh's arrays, the solver's per-element B, and the links.
     stats_.bytesPerLeaf = mesh_.bytesPerLeaf() +
                           static_cast<double>(sizeof(Rgb) * mesh_.elementCount() + sizeof(GatherLink) * links_.size()) /
@@ -92,15 +92,15 @@ class Gatherer {
       for (ElementId j = 0; j < patches; ++j)
         if (i != j && facing(i, j)) candidates.push_back({i, j});
     refineCandidates(std::move(candidates));
-    for (int pass = 0; pass < options_.gatherPasses; ++pass) {
+    for (int pass = 0; pass < gathering_.passes; ++pass) {
       solve();
-      if (progress) progress(pass + 1, options_.gatherPasses, mesh_.leafCount());
-      if (pass + 1 == options_.gatherPasses || !recheckLinks()) break;
+      if (progress) progress(pass + 1, gathering_.passes, mesh_.leafCount());
+      if (pass + 1 == gathering_.passes || !recheckLinks()) break;
     }
   }
 
-  bool splittable(ElementId e) const {
-    return withinSplitLimits(mesh_, e, options_.maxDepth, minArea_);
+  void checkCancel() const {
+    if (cancel_) cancel_->check();
   }
 
   /// Some corner or the centroid of `other` strictly in front of e's plane.
@@ -114,79 +114,41 @@ class Gatherer {
   }
   bool facing(ElementId receiver, ElementId source) const { return inFront(receiver, source) && inFront(source, receiver); }
 
-  /// Per-thread buffers of one evaluation.
-  struct Scratch {
-    std::vector<Segment> segments;
-    std::vector<std::uint8_t> visible;
-    std::vector<double> kernel;
-    std::vector<int> strata;  ///< source stratum of sample k
-  };
+  /// The samples of a link are drawn from one stream for the whole solve: a re-check reuses
+  /// the stored error, and a link evaluated again (after the budget stopped its split) gets
+  /// the same samples.
+  static constexpr std::uint64_t kSampleStream = 0;
 
-  /// N stratified point pairs with one shadow ray each, keyed by the element pair only, so the
-  /// same pair always gets the same samples. The first coordinate is stratified on both sides
-  /// and the source strata are paired by a random permutation (Latin hypercube): every pair is
-  /// then uniform on the product of the two elements, so Ḡ is unbiased. A FIXED pairing (e.g.
-  /// stratum k with N−1−k) only visits N of the N² stratum blocks and biases Ḡ — by +50 % for
-  /// two squares sharing an edge, whose kernel peaks in one block.
-  void sampleKernel(ElementId receiver, ElementId source, Scratch& s) const {
-    const int n = options_.kernelSamples;
-    RandomStream rng(options_.seed ^ 0x67617468657221ull, 0, pairKey(receiver, source));
-    s.segments.resize(n);
-    s.visible.resize(n);
-    s.kernel.resize(n);
-    s.strata.resize(n);
-    for (int k = 0; k < n; ++k) s.strata[k] = k;
-    for (int k = n - 1; k > 0; --k)
-      std::swap(s.strata[k], s.strata[static_cast<int>(rng.nextBits() % static_cast<std::uint64_t>(k + 1))]);
-    const Vec3& nr = mesh_.normal(receiver);
-    const Vec3& ns = mesh_.normal(source);
-    for (int k = 0; k < n; ++k) {
-      const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
-      const Vec3 y = mesh_.samplePoint(source, (s.strata[k] + rng.uniform()) / n, rng.uniform());
-      s.segments[k] = {x, nr, y, ns};
-    }
-    visibility_.visible(s.segments, s.visible);
-    for (int k = 0; k < n; ++k) s.kernel[k] = s.visible[k] ? pointKernel(s.segments[k].from, nr, s.segments[k].to, ns) : 0.0;
-  }
-
-  Evaluation evaluate(const Candidate& c, Scratch& scratch) const {
-    OracleQuery q;
-    q.receiverArea = mesh_.area(c.receiver);
-    q.sourceArea = mesh_.area(c.source);
-    q.receiverReflectance = mesh_.material(c.receiver).reflectance.maxComponent();
-    q.sourceRadiosity = 1;  // every oracle is linear in B_j: the error per unit radiosity
-    const SplitLimits limits{splittable(c.receiver), splittable(c.source)};
+  Evaluation evaluate(const Candidate& c, KernelScratch& scratch) const {
+    OracleQuery q = sampler_.query(c.receiver, c.source, 1);  // every oracle is linear in B_j: the error per unit radiosity
+    const SplitLimits limits = limits_.splitLimits(mesh_, c.receiver, c.source);
     const double sourceRadiosity = radiosity_[c.source].maxComponent();
     Evaluation result;
-    auto formFactor = [&] {
+    auto formFactor = [&](std::span<const double> kernel) {
       double sum = 0;
-      for (const double g : scratch.kernel) sum += g;
+      for (const double g : kernel) sum += g;
       // A form factor is at most 1. The kernel's 1/r² peak along a shared edge has infinite
       // variance, so one sample landing next to the edge can make A_j·Ḡ ≫ 1 for a small
       // element pair; clamping to the physical bound keeps the row sums (and Jacobi) sane.
-      return std::min(1.0, q.sourceArea * sum / static_cast<double>(scratch.kernel.size()));
+      return std::min(1.0, q.sourceArea * sum / static_cast<double>(kernel.size()));
     };
     if (!needsKernel_) {
       // Power oracle: judged on the unoccluded disc estimate; samples only for the transport
       // of a link it keeps (a refined link's samples would be wasted).
-      q.unoccludedFormFactor = discFormFactorEstimate(mesh_.centroid(c.receiver), mesh_.normal(c.receiver),
-                                                      mesh_.centroid(c.source), mesh_.normal(c.source), q.sourceArea);
-      result.errorPerRadiosity = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
+      result.errorPerRadiosity = sampler_.error(q);
       result.decision = decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea,
                                          q.sourceArea, limits);
       if (result.decision != Refinement::Accept) return result;
-      sampleKernel(c.receiver, c.source, scratch);
       result.sampled = true;
-      result.formFactor = formFactor();
+      result.formFactor = formFactor(sampler_.sampleKernel(c.receiver, c.source, kSampleStream, scratch));
       return result;
     }
-    sampleKernel(c.receiver, c.source, scratch);
+    q.kernel = sampler_.sampleKernel(c.receiver, c.source, kSampleStream, scratch);
     result.sampled = true;
-    q.kernel = scratch.kernel;
-    result.errorPerRadiosity = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
+    result.errorPerRadiosity = sampler_.error(q);
     result.decision = decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea,
                                        q.sourceArea, limits);
-    result.formFactor = formFactor();
+    result.formFactor = formFactor(q.kernel);
     return result;
   }
 
@@ -197,10 +159,11 @@ class Gatherer {
     std::vector<Evaluation> evaluations;
     std::vector<Refined> refined;
     while (!candidates.empty()) {
+      checkCancel();
       auto t0 = Clock::now();
       evaluations.resize(candidates.size());
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 16), [&](const auto& range) {
-        Scratch& scratch = scratch_.local();
+        KernelScratch& scratch = scratch_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k) evaluations[k] = evaluate(candidates[k], scratch);
       });
       stats_.secondsOracle += secondsSince(t0);
@@ -223,7 +186,9 @@ class Gatherer {
   }
 
   /// Splits the elements the refined links asked for (serially, in id order; an element split
-  /// earlier keeps its children) and returns the child links, in the order of `refined`.
+  /// earlier keeps its children) and returns the child links, in the order of `refined`. Once
+  /// the element budget stops a split, the refined link itself comes back as a candidate: with
+  /// no element splittable any more its next evaluation (same samples) accepts it.
   std::vector<Candidate> expand(const std::vector<Refined>& refined) {
     std::vector<ElementId> toSplit;
     for (const Refined& r : refined) {
@@ -233,6 +198,7 @@ class Gatherer {
     std::sort(toSplit.begin(), toSplit.end());
     toSplit.erase(std::unique(toSplit.begin(), toSplit.end()), toSplit.end());
     for (const ElementId e : toSplit) {
+      if (!limits_.admitSplit(mesh_)) break;  // serial, in id order: thread-independent
       mesh_.split(e);
       // Children start with their parent's B: the push-down of a uniform element.
       for (int k = 0; k < 4; ++k) radiosity_.push_back(radiosity_[e]);
@@ -242,7 +208,12 @@ class Gatherer {
     children.reserve(4 * refined.size());
     for (const Refined& r : refined) {
       const bool receiverSide = r.decision == Refinement::SplitReceiver;
-      const ElementId first = mesh_.firstChild(receiverSide ? r.link.receiver : r.link.source);
+      const ElementId parent = receiverSide ? r.link.receiver : r.link.source;
+      if (mesh_.isLeaf(parent)) {  // over the element budget
+        children.push_back(r.link);
+        continue;
+      }
+      const ElementId first = mesh_.firstChild(parent);
       for (ElementId k = 0; k < 4; ++k) {
         const Candidate c = receiverSide ? Candidate{first + k, r.link.source} : Candidate{r.link.receiver, first + k};
         if (facing(c.receiver, c.source)) children.push_back(c);
@@ -260,7 +231,7 @@ class Gatherer {
     for (const GatherLink& link : links_) {
       const double error = link.errorPerRadiosity * radiosity_[link.source].maxComponent();
       const Refinement decision = decideRefinement(error, stats_.threshold, mesh_.area(link.receiver), mesh_.area(link.source),
-                                                   {splittable(link.receiver), splittable(link.source)});
+                                                   limits_.splitLimits(mesh_, link.receiver, link.source));
       if (decision == Refinement::Accept)
         links_[kept++] = link;
       else
@@ -289,7 +260,8 @@ class Gatherer {
     const std::size_t runs = runStart.size() - 1;
     const std::size_t n = mesh_.elementCount();
     std::vector<Rgb> gathered(n), pushed(n);
-    for (int it = 0; it < options_.gatherMaxIterations; ++it) {
+    for (int it = 0; it < gathering_.maxIterations; ++it) {
+      checkCancel();
       std::fill(gathered.begin(), gathered.end(), Rgb{});
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs, 64), [&](const auto& range) {
         for (std::size_t r = range.begin(); r != range.end(); ++r) {
@@ -314,7 +286,7 @@ class Gatherer {
       pull();
       ++stats_.iterations;
       stats_.unshotPowerLeft = maxChange * mesh_.scene().totalArea();
-      if (maxChange <= options_.gatherTolerance * maxRadiosity) break;
+      if (maxChange <= gathering_.tolerance * maxRadiosity) break;
     }
     stats_.secondsRefine += secondsSince(t0);
   }
@@ -331,22 +303,24 @@ class Gatherer {
   }
 
   RadiosityMesh& mesh_;
-  const Visibility& visibility_;
   const SolverOptions& options_;
+  const GatheringOptions& gathering_;
+  const CancelToken* cancel_;
   tbb::task_arena arena_;
-  double minArea_ = 0;
+  InteractionSampler sampler_;
+  RefinementLimits limits_;  ///< min area, max depth, element budget
   double planeTolerance_ = 0;
   bool needsKernel_ = false;
   SolverStats stats_;
   std::vector<Rgb> radiosity_;     ///< B per element (leaves authoritative, interiors pulled)
   std::vector<GatherLink> links_;  ///< accepted links
-  tbb::enumerable_thread_specific<Scratch> scratch_;
+  tbb::enumerable_thread_specific<KernelScratch> scratch_;
 };
 
 }  // namespace
 
 Solution solveGathering(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
-                        const ProgressCallback& progress, std::vector<GatherLink>* links) {
+                        const ProgressCallback& progress, const CancelToken* cancel, std::vector<GatherLink>* links) {
   validate(options);
   if (mesh.patchCount() > kMaxGatheringPatches)
     throw std::runtime_error("the gathering solver links every pair of input patches (P² links); this scene has " +
@@ -354,7 +328,7 @@ Solution solveGathering(RadiosityMesh& mesh, const Visibility& visibility, const
                              std::to_string(kMaxGatheringPatches) + ": use --solver hmc");
   if (mesh.elementCount() != mesh.patchCount())
     throw std::invalid_argument("solveGathering needs an unrefined mesh (one element per patch)");
-  Gatherer gatherer(mesh, visibility, options);
+  Gatherer gatherer(mesh, visibility, options, cancel);
   return gatherer.run(progress, links);
 }
 

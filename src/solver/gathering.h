@@ -5,8 +5,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cancel.h"
 #include "mesh/radiosity_mesh.h"
-#include "solver/hierarchical_mc.h"
+#include "solver/options.h"
 #include "visibility/visibility.h"
 
 namespace radmesh {
@@ -31,21 +32,24 @@ inline constexpr std::size_t kMaxGatheringPatches = 20000;
 ///
 /// Links start between every pair of input patches that face each other (a corner or the
 /// centroid of each in front of the other's plane). A new link (i, j) draws N stratified point
-/// pairs from RandomStream(seed, pair) with one shadow ray each (Visibility::visible): the
-/// kernel samples G_k give the oracle's query and the form factor F_ij = A_j·Ḡ. The power
+/// pairs with one shadow ray each (the interaction sampler both solvers share, one sample
+/// stream per pair for the whole solve): the kernel samples G_k give the oracle's query and
+/// the form factor F_ij = A_j·Ḡ. The power
 /// oracle judges with the unoccluded disc estimate F̃ instead, and the samples are drawn only
 /// for links it accepts (they still carry the transport). When the oracle's error exceeds the
 /// threshold (ε·Φ_max; ε·E_max for the smooth oracle), the larger splittable element is split
-/// (same limits as solveHierarchicalMonteCarlo: min area relative to the scene area, max depth)
-/// and the link is replaced by four links to or from its children, recursively.
+/// (same limits as solveHierarchicalMonteCarlo: min area relative to the scene area, max depth,
+/// the element budget maxElements) and the link is replaced by four links to or from its
+/// children, recursively. Once a split would exceed maxElements no element is split any more,
+/// the links are accepted as they are and stats.elementBudgetReached is set.
 /// Then Jacobi gathering: H_i = Σ_links F_ij B_j, pushed down (added along the path), leaf
 /// B = E + ρ·H, area-weighted pull; until max |ΔB| / max B over the leaves (max channel) is at
-/// most options.gatherTolerance, or options.gatherMaxIterations iterations. Refinement passes
-/// (every link re-checked with the current B_j, "BF refinement") and solves alternate, at most
-/// options.gatherPasses times, until a pass refines no link.
+/// most options.gathering.tolerance, or options.gathering.maxIterations iterations. Refinement
+/// passes (every link re-checked with the current B_j, "BF refinement") and solves alternate, at
+/// most options.gathering.passes times, until a pass refines no link.
 ///
-/// Options used: oracle, epsilon, kernelSamples, minArea, maxDepth, seed, threads and the
-/// gather* fields; rays, iterations, unshotFraction and averagingIterations are ignored.
+/// Options used: oracle, epsilon, kernelSamples, minArea, maxDepth, maxElements, seed, threads
+/// and options.gathering; options.monteCarlo is ignored (but validated).
 /// Stats: oracleEvaluations counts fresh link evaluations (a re-check of a stored link's error
 /// against a new B_j costs no ray and is not counted); oracleShadowRays all shadow rays cast
 /// for kernel samples (they also give the form factors: the transport costs no other ray);
@@ -53,15 +57,17 @@ inline constexpr std::size_t kMaxGatheringPatches = 20000;
 /// the end; secondsOracle the kernel sampling (shadow rays); secondsRefine link bookkeeping,
 /// splits, gathering and push-pull; unshotPowerLeft the last iteration's max |ΔB| times the
 /// scene area (a bound on the power still changing). The progress callback is called after
-/// each pass: (pass, gatherPasses, leaves).
+/// each pass: (pass, gathering.passes, leaves). If cancel is not null, it is checked between
+/// refinement rounds and Jacobi iterations (throws Cancelled).
 ///
 /// Deterministic: a pure function of the options (seed included) for any thread count. Link
 /// evaluations run in parallel in rounds over a fixed list, splits are applied serially in
 /// element-id order, and each receiver gathers its links in a fixed order.
-/// Throws std::invalid_argument for settings out of range, std::runtime_error for a scene of
+/// Throws SettingError for settings out of range, std::runtime_error for a scene of
 /// more than kMaxGatheringPatches patches. If links is not null it receives the final links,
 /// sorted by (receiver, source).
 Solution solveGathering(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
-                        const ProgressCallback& progress = {}, std::vector<GatherLink>* links = nullptr);
+                        const ProgressCallback& progress = {}, const CancelToken* cancel = nullptr,
+                        std::vector<GatherLink>* links = nullptr);
 
 }  // namespace radmesh

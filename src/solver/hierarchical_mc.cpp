@@ -6,11 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <numbers>
-#include <stdexcept>
-#include <string>
-#include <thread>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -19,61 +14,18 @@
 
 #include "core/random.h"
 #include "core/sampling.h"
-#include "formfactor/formfactor.h"
-#include "solver/solver_common.h"
 #include "solver/decision_table.h"
+#include "solver/interaction_sampler.h"
+#include "solver/solver_common.h"
 
 namespace radmesh {
 
-using solver_detail::needsKernelSamples;
+using solver_detail::InteractionSampler;
+using solver_detail::KernelScratch;
 using solver_detail::pairKey;
+using solver_detail::RefinementLimits;
 using solver_detail::refinementThreshold;
-using solver_detail::withinSplitLimits;
 using solver_detail::workerThreads;
-
-double defaultEpsilon(const Oracle& oracle) {
-  struct Defaults {
-    double operator()(const PowerOracle&) const { return 5e-4; }
-    double operator()(const MiOracle&) const { return 1e-4; }
-    double operator()(const SmoothOracle&) const { return 1e-3; }
-  };
-  return std::visit(Defaults{}, oracle);
-}
-
-namespace {
-std::string shortNumber(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
-}  // namespace
-
-void validate(const SolverOptions& o) {
-  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (!(o.epsilon > 0) || !std::isfinite(o.epsilon))
-    fail("--eps must be a positive number (got " + shortNumber(o.epsilon) + "); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth)");
-  if (o.kernelSamples < 2 || o.kernelSamples > 1024)
-    fail("--samples must be between 2 and 1024 (got " + std::to_string(o.kernelSamples) + ")");
-  if (o.rays < 1 || o.rays > 10'000'000'000ull)
-    fail("--rays must be between 1 and 1e10 (got " + std::to_string(o.rays) + ")");
-  if (o.iterations < 1 || o.iterations > 1000)
-    fail("--iterations must be between 1 and 1000 (got " + std::to_string(o.iterations) + ")");
-  if (o.averagingIterations < 0 || o.averagingIterations > 1000)
-    fail("--average must be between 0 and 1000 (got " + std::to_string(o.averagingIterations) + ")");
-  // A minimum area bounds the element count: at most 1/minArea leaves (each ≥ minArea of the
-  // total), so 1e-8 means at most 1e8 leaves (≈ 20 GB): refuse anything smaller.
-  if (!(o.minArea >= 1e-8) || !(o.minArea <= 1))
-    fail("--min-area must be between 1e-8 and 1 (relative to the total scene area; got " + shortNumber(o.minArea) + ")");
-  if (o.maxDepth < 0 || o.maxDepth > 24)
-    fail("--max-depth must be between 0 and 24 (got " + std::to_string(o.maxDepth) + ")");
-  if (o.threads < 0 || o.threads > 1024) fail("--threads must be between 0 (all cores) and 1024");
-  // Element ids are 32-bit; the children of a split are 4 consecutive ids.
-  if (o.maxElements < 1 || o.maxElements > 0xFFFFFFF0ull) fail("the element budget must be between 1 and 4294967280");
-  if (!(o.unshotFraction > 0 && o.unshotFraction < 1)) fail("unshot fraction must be in (0, 1)");
-  if (!(o.gatherTolerance > 0 && o.gatherTolerance < 1)) fail("gather tolerance must be in (0, 1)");
-  if (o.gatherMaxIterations < 1 || o.gatherMaxIterations > 100000) fail("gather iterations must be between 1 and 100000");
-  if (o.gatherPasses < 1 || o.gatherPasses > 1000) fail("gather passes must be between 1 and 1000");
-}
 
 namespace {
 
@@ -92,12 +44,11 @@ struct RayState {
 
 class Solver {
  public:
-  Solver(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
-      : mesh_(mesh), visibility_(visibility), options_(options),
-        arena_(workerThreads(options.threads)) {
+  Solver(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options, const CancelToken* cancel)
+      : mesh_(mesh), visibility_(visibility), options_(options), mc_(options.monteCarlo), cancel_(cancel),
+        arena_(workerThreads(options.threads)), sampler_(mesh, visibility, options), limits_(mesh, options) {
     const Scene& scene = mesh.scene();
-    minArea_ = options.minArea * scene.totalArea();
-    needsKernel_ = needsKernelSamples(options);
+    needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
     stats_.threshold = refinementThreshold(scene, options);
     const std::size_t n = mesh.elementCount();
@@ -113,7 +64,7 @@ class Solver {
     arena_.execute([&] { runIterations(progress); });
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
-    stats_.elementBudgetReached = budgetReached_;
+    stats_.elementBudgetReached = limits_.budgetReached();
     // Memory per leaf: the mesh's own arrays plus the solver's per-element radiosity arrays
     // (B, shooting, received), counted over all elements (interior ones included).
     stats_.bytesPerLeaf = mesh_.bytesPerLeaf() + static_cast<double>(3 * sizeof(Rgb) * mesh_.elementCount()) /
@@ -126,11 +77,12 @@ class Solver {
   void runIterations(const ProgressCallback& progress) {
     // Incremental phase: shoot the unshot radiosity until little is left.
     std::vector<Rgb> unshot = radiosity_;
-    const int planned = options_.iterations + options_.averagingIterations;
-    for (int it = 0; it < options_.iterations; ++it) {
+    const int planned = mc_.iterations + mc_.averagingIterations;
+    for (int it = 0; it < mc_.iterations; ++it) {
+      checkCancel();
       const double unshotPower = power(unshot);
-      if (unshotPower <= options_.unshotFraction * stats_.emittedPower || unshotPower <= 0) break;
-      const auto rays = static_cast<std::uint64_t>(std::ceil(static_cast<double>(options_.rays) * unshotPower / stats_.emittedPower));
+      if (unshotPower <= mc_.unshotFraction * stats_.emittedPower || unshotPower <= 0) break;
+      const auto rays = static_cast<std::uint64_t>(std::ceil(static_cast<double>(mc_.rays) * unshotPower / stats_.emittedPower));
       shooting_ = unshot;
       shoot(std::max<std::uint64_t>(rays, 1));
       // ΔB = ρ · H on the leaves; B += ΔB; the next iteration shoots ΔB.
@@ -151,9 +103,10 @@ class Solver {
     // Averaging phase: regular Jacobi steps B' = E + ρ·T(B) from the running average,
     // averaged in; each is an independent estimate, so the noise falls as 1/sqrt(count).
     int estimates = 1;
-    for (int it = 0; it < options_.averagingIterations; ++it) {
+    for (int it = 0; it < mc_.averagingIterations; ++it) {
+      checkCancel();
       shooting_ = radiosity_;
-      shoot(options_.rays);
+      shoot(mc_.rays);
       std::vector<Rgb> gathered = pushReceived();
       ++estimates;
       for (ElementId e = 0; e < mesh_.elementCount(); ++e) {
@@ -165,6 +118,10 @@ class Solver {
       ++stats_.iterations;
       if (progress) progress(stats_.iterations, planned, mesh_.leafCount());
     }
+  }
+
+  void checkCancel() const {
+    if (cancel_) cancel_->check();
   }
 
   double power(const std::vector<Rgb>& b) const {
@@ -211,6 +168,7 @@ class Solver {
     constexpr std::uint64_t kBatch = 1 << 16;
     std::vector<RayState> batch;
     for (std::uint64_t first = 0; first < rays; first += kBatch) {
+      checkCancel();
       const std::uint64_t count = std::min(kBatch, rays - first);
       batch.assign(count, RayState{});
       auto t0 = Clock::now();
@@ -254,70 +212,20 @@ class Solver {
     ray.state = RayState::Descending;
   }
 
-  bool splittable(ElementId e) const {
-    return !budgetReached_ && withinSplitLimits(mesh_, e, options_.maxDepth, minArea_);
-  }
-
   /// Error of the interaction, for oracles that need no kernel samples (inline, cheap).
   Refinement decideWithoutSamples(ElementId receiver, ElementId source) const {
-    const OracleQuery q = baseQuery(receiver, source);
-    const double error = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
-    return decideRefinement(error, stats_.threshold, q.receiverArea, q.sourceArea,
-                            {splittable(receiver), splittable(source)});
+    const OracleQuery q = sampler_.query(receiver, source, shooting_[source].maxComponent());
+    return decideRefinement(sampler_.error(q), stats_.threshold, q.receiverArea, q.sourceArea,
+                            limits_.splitLimits(mesh_, receiver, source));
   }
 
-  OracleQuery baseQuery(ElementId receiver, ElementId source) const {
-    OracleQuery q;
-    q.receiverArea = mesh_.area(receiver);
-    q.sourceArea = mesh_.area(source);
-    q.receiverReflectance = mesh_.material(receiver).reflectance.maxComponent();
-    q.sourceRadiosity = shooting_[source].maxComponent();
-    if (!needsKernel_)
-      q.unoccludedFormFactor = discFormFactorEstimate(mesh_.centroid(receiver), mesh_.normal(receiver), mesh_.centroid(source),
-                                                      mesh_.normal(source), q.sourceArea);
-    return q;
-  }
-
-  /// Per-thread buffers of an oracle evaluation (no allocation once warmed up).
-  struct Scratch {
-    std::vector<Segment> segments;
-    std::vector<std::uint8_t> visible;
-    std::vector<double> kernel;
-    std::vector<int> sourceStratum;
-  };
-
-  /// Oracle evaluation with N kernel samples: stratified point pairs, one shadow ray each.
-  Refinement decideWithSamples(ElementId receiver, ElementId source, Scratch& scratch) const {
-    const int n = options_.kernelSamples;
-    RandomStream rng(options_.seed ^ 0x6F7261636C65ull, iterationSalt_, pairKey(receiver, source));
-    std::vector<Segment>& segments = scratch.segments;
-    std::vector<std::uint8_t>& visible = scratch.visible;
-    std::vector<double>& kernel = scratch.kernel;
-    std::vector<int>& order = scratch.sourceStratum;
-    segments.resize(n);
-    visible.resize(n);
-    kernel.resize(n);
-    order.resize(n);
-    // Latin hypercube pairing: receiver stratum k meets source stratum order[k], a random
-    // permutation, so each pair (x_k, y_k) is uniform over the two elements and Ḡ is unbiased.
-    // (A fixed pairing, e.g. k with N−1−k, samples only N of the N² stratum pairs: biased.)
-    for (int k = 0; k < n; ++k) order[k] = k;
-    for (int k = n - 1; k > 0; --k) std::swap(order[k], order[static_cast<int>(rng.uniform() * (k + 1))]);
-    const Vec3& nr = mesh_.normal(receiver);
-    const Vec3& ns = mesh_.normal(source);
-    for (int k = 0; k < n; ++k) {
-      const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
-      const Vec3 y = mesh_.samplePoint(source, (order[k] + rng.uniform()) / n, rng.uniform());
-      segments[k] = {x, nr, y, ns};
-    }
-    visibility_.visible(segments, visible);
-    for (int k = 0; k < n; ++k)
-      kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
-    OracleQuery q = baseQuery(receiver, source);
+  /// Oracle evaluation with N kernel samples, redrawn every iteration (the stream).
+  Refinement decideWithSamples(ElementId receiver, ElementId source, KernelScratch& scratch) const {
+    const std::span<const double> kernel = sampler_.sampleKernel(receiver, source, iterationSalt_, scratch);
+    OracleQuery q = sampler_.query(receiver, source, shooting_[source].maxComponent());
     q.kernel = kernel;
-    const double error = std::visit([&](const auto& o) { return o.error(q); }, options_.oracle);
-    return decideRefinement(error, stats_.threshold, q.receiverArea, q.sourceArea,
-                            {splittable(receiver), splittable(source)});
+    return decideRefinement(sampler_.error(q), stats_.threshold, q.receiverArea, q.sourceArea,
+                            limits_.splitLimits(mesh_, receiver, source));
   }
 
   /// Moves a ray down both hierarchies as far as known decisions and existing children allow.
@@ -367,7 +275,7 @@ class Solver {
       const Vec3& point = decision == Refinement::SplitReceiver ? ray.hit : ray.origin;
       if (mesh_.isLeaf(side)) {
         // Over the element budget a cached split decision is accepted as it is (no split).
-        if (budgetReached_) {
+        if (limits_.budgetReached()) {
           ray.state = RayState::Accepted;
           return;
         }
@@ -419,7 +327,7 @@ class Solver {
       t0 = Clock::now();
       decisions_.resize(pairs_.size());
       auto evaluate = [&](const tbb::blocked_range<std::size_t>& range) {
-        Scratch& scratch = scratch_.local();
+        KernelScratch& scratch = scratch_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k)
           decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32), static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu), scratch);
       };
@@ -438,10 +346,7 @@ class Solver {
       for (const ElementId e : splits_) {
         splitRequested_[e] = 0;
         // Serial and in id order, so where the budget stops refinement is thread-independent.
-        if (mesh_.elementCount() + 4 > options_.maxElements) {
-          budgetReached_ = true;
-          continue;
-        }
+        if (!limits_.admitSplit(mesh_)) continue;
         mesh_.split(e);
         for (int k = 0; k < 4; ++k) {
           // Children start with their parent's values: the push-down of a uniform element.
@@ -459,10 +364,12 @@ class Solver {
   RadiosityMesh& mesh_;
   const Visibility& visibility_;
   const SolverOptions& options_;
+  const MonteCarloOptions& mc_;
+  const CancelToken* cancel_;
   tbb::task_arena arena_;
-  double minArea_ = 0;
+  InteractionSampler sampler_;
+  RefinementLimits limits_;  ///< min area, max depth, element budget
   bool needsKernel_ = false;
-  bool budgetReached_ = false;  ///< SolverOptions::maxElements reached: no more splits
   std::uint64_t iterationSalt_ = 0;
   SolverStats stats_;
   std::vector<Rgb> radiosity_;  ///< B per element (leaves authoritative, interiors pulled)
@@ -474,16 +381,16 @@ class Solver {
   std::vector<Refinement> decisions_;
   std::vector<ElementId> splits_;          ///< elements to split this round
   std::vector<std::uint8_t> splitRequested_;
-  tbb::enumerable_thread_specific<Scratch> scratch_;
+  tbb::enumerable_thread_specific<KernelScratch> scratch_;
   tbb::enumerable_thread_specific<CheapDecisionCache> cheapCaches_;
 };
 
 }  // namespace
 
 Solution solveHierarchicalMonteCarlo(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
-                                     const ProgressCallback& progress) {
+                                     const ProgressCallback& progress, const CancelToken* cancel) {
   validate(options);
-  Solver solver(mesh, visibility, options);
+  Solver solver(mesh, visibility, options, cancel);
   return solver.run(progress);
 }
 

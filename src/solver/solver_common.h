@@ -1,5 +1,5 @@
 // Pieces both solvers share: thread count, refinement threshold, element-pair keys, the
-// solver-wide split limits. Internal to the solver module.
+// solver-wide split limits (min area, max depth, element budget). Internal to the solver module.
 #pragma once
 
 #include <algorithm>
@@ -8,7 +8,8 @@
 #include <variant>
 
 #include "mesh/radiosity_mesh.h"
-#include "solver/hierarchical_mc.h"
+#include "oracle/oracle.h"
+#include "solver/options.h"
 
 namespace radmesh::solver_detail {
 
@@ -36,10 +37,37 @@ inline std::uint64_t pairKey(ElementId receiver, ElementId source) {
   return (static_cast<std::uint64_t>(receiver) << 32) | source;
 }
 
-/// Solver-wide limit: an element may be split when it is above the maximum depth and its
-/// children would be at least minArea (absolute, world units²).
-inline bool withinSplitLimits(const RadiosityMesh& mesh, ElementId e, int maxDepth, double minArea) {
-  return mesh.depth(e) < maxDepth && mesh.area(e) * 0.25 >= minArea;
-}
+/// The limits that hold for every oracle and both solvers: an element may be split when it is
+/// above the maximum depth, its children would be at least the minimum area (relative to the
+/// scene area, here made absolute), and the four new elements fit the element budget.
+class RefinementLimits {
+ public:
+  RefinementLimits(const RadiosityMesh& mesh, const SolverOptions& options)
+      : minArea_(options.minArea * mesh.scene().totalArea()), maxDepth_(options.maxDepth), maxElements_(options.maxElements) {}
+
+  /// Whether e may be split: false for every element once the budget is reached.
+  bool splittable(const RadiosityMesh& mesh, ElementId e) const {
+    return !budgetReached_ && mesh.depth(e) < maxDepth_ && mesh.area(e) * 0.25 >= minArea_;
+  }
+  /// The oracle's view of the pair's limits (for decideRefinement).
+  SplitLimits splitLimits(const RadiosityMesh& mesh, ElementId receiver, ElementId source) const {
+    return {splittable(mesh, receiver), splittable(mesh, source)};
+  }
+  /// Whether one more split fits the element budget; once one does not, budgetReached() holds
+  /// for the rest of the solve. Call serially, in a fixed (element-id) order, right before each
+  /// split, so where the budget stops refinement does not depend on the threads.
+  bool admitSplit(const RadiosityMesh& mesh) {
+    if (mesh.elementCount() + 4 > maxElements_) budgetReached_ = true;
+    return !budgetReached_;
+  }
+  /// SolverOptions::maxElements stopped a split: no more splits.
+  bool budgetReached() const { return budgetReached_; }
+
+ private:
+  double minArea_;  ///< absolute, world units²
+  int maxDepth_;
+  std::size_t maxElements_;
+  bool budgetReached_ = false;
+};
 
 }  // namespace radmesh::solver_detail

@@ -316,8 +316,8 @@ void BM_SolverPower(benchmark::State& state) {
   SolverOptions o;
   o.oracle = PowerOracle{};
   o.epsilon = 5e-4;
-  o.rays = 200000;
-  o.averagingIterations = 2;
+  o.monteCarlo.rays = 200000;
+  o.monteCarlo.averagingIterations = 2;
   o.threads = static_cast<int>(state.range(0));
   reportSolver(state, runSolves(state, o), false);
 }
@@ -328,8 +328,8 @@ void BM_SolverMi(benchmark::State& state) {
   o.oracle = MiOracle{};
   o.epsilon = 5e-4;
   o.kernelSamples = static_cast<int>(state.range(0));
-  o.rays = 200000;
-  o.averagingIterations = 2;
+  o.monteCarlo.rays = 200000;
+  o.monteCarlo.averagingIterations = 2;
   o.threads = static_cast<int>(state.range(1));
   reportSolver(state, runSolves(state, o), true);
 }
@@ -351,8 +351,8 @@ void BM_SolverMemory(benchmark::State& state) {
   SolverOptions o;
   o.oracle = PowerOracle{};
   o.epsilon = 2e-6;
-  o.rays = 200000;
-  o.averagingIterations = 2;
+  o.monteCarlo.rays = 200000;
+  o.monteCarlo.averagingIterations = 2;
   o.threads = 2;
   cornell();  // load the scene first, so "before" includes it
   const double before = peakRssBytes();

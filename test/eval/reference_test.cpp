@@ -102,7 +102,7 @@ TEST(MeshError, GouraudReproducesVertexValues) {
   SolverOptions so;
   so.oracle = PowerOracle{};
   so.maxDepth = 1;
-  so.averagingIterations = 0;
+  so.monteCarlo.averagingIterations = 0;
   solveHierarchicalMonteCarlo(mesh, visibility, so);
   const ExportMesh exported = mesh.toExportMesh();
   // At a vertex of a leaf, the Gouraud value is that vertex's value.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -280,27 +281,28 @@ TEST(PowerOracle, HandComputedValue) {
 // ---------------------------------------------------------------------------- names
 
 TEST(OracleNames, RoundTrip) {
-  for (std::string_view name : {"power", "smooth", "mi"}) {
-    EXPECT_EQ(oracleName(oracleFromName(name)), name);
+  ASSERT_EQ(oracleNames().size(), 3u);
+  for (std::string_view name : oracleNames()) {
+    const std::optional<Oracle> oracle = oracleFromName(name);
+    ASSERT_TRUE(oracle) << name;
+    EXPECT_EQ(oracleName(*oracle), name);
   }
-  EXPECT_TRUE(std::holds_alternative<MiOracle>(oracleFromName("mi")));
-  EXPECT_TRUE(std::holds_alternative<SmoothOracle>(oracleFromName("smooth")));
-  EXPECT_TRUE(std::holds_alternative<PowerOracle>(oracleFromName("power")));
+  EXPECT_TRUE(std::holds_alternative<MiOracle>(*oracleFromName("mi")));
+  EXPECT_TRUE(std::holds_alternative<SmoothOracle>(*oracleFromName("smooth")));
+  EXPECT_TRUE(std::holds_alternative<PowerOracle>(*oracleFromName("power")));
 }
 
-TEST(OracleNames, InvalidNameListsTheAllowedOnes) {
-  for (std::string_view bad : {"MI", "", "entropy", "mi "}) {
-    try {
-      oracleFromName(bad);
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const std::invalid_argument& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find("'" + std::string(bad) + "'"), std::string::npos) << message;
-      EXPECT_NE(message.find("power"), std::string::npos) << message;
-      EXPECT_NE(message.find("smooth"), std::string::npos) << message;
-      EXPECT_NE(message.find("mi"), std::string::npos) << message;
-    }
-  }
+TEST(OracleNames, InvalidNameIsEmpty) {
+  for (std::string_view bad : {"MI", "", "entropy", "mi "}) EXPECT_FALSE(oracleFromName(bad)) << "accepted '" << bad << "'";
+}
+
+TEST(OracleNames, DefaultEpsilonIsTheMember) {
+  EXPECT_EQ(defaultEpsilon(PowerOracle{}), PowerOracle::defaultEpsilon);
+  EXPECT_EQ(defaultEpsilon(SmoothOracle{}), SmoothOracle::defaultEpsilon);
+  EXPECT_EQ(defaultEpsilon(MiOracle{}), MiOracle::defaultEpsilon);
+  // The three scales differ: power 5e-4 (RenderPark's default), smooth 1e-3, mi 1e-4.
+  EXPECT_LT(MiOracle::defaultEpsilon, PowerOracle::defaultEpsilon);
+  EXPECT_LT(PowerOracle::defaultEpsilon, SmoothOracle::defaultEpsilon);
 }
 
 // ---------------------------------------------------------------------------- decisions

@@ -147,8 +147,8 @@ TEST(FaceBudget, RealSolveOfParallelSquares) {
   const Visibility visibility(scene);
   SolverOptions s;
   s.oracle = MiOracle{};
-  s.rays = 20000;
-  s.averagingIterations = 0;
+  s.monteCarlo.rays = 20000;
+  s.monteCarlo.averagingIterations = 0;
   s.threads = 1;
   auto leavesAt = [&](double eps) {
     RadiosityMesh mesh(scene);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/error.h"
 #include "scene/obj_reader.h"
 
 namespace radmesh {
@@ -28,7 +29,7 @@ std::unique_ptr<Solved> solve(const std::string& name, const SolverOptions& opti
   s->scene = loadScene(name);
   s->mesh = std::make_unique<RadiosityMesh>(s->scene);
   const Visibility visibility(s->scene);
-  s->solution = solveGathering(*s->mesh, visibility, options, {}, &s->links);
+  s->solution = solveGathering(*s->mesh, visibility, options, {}, nullptr, &s->links);
   return s;
 }
 
@@ -262,11 +263,11 @@ TEST(Gathering, RejectsBadOptions) {
   RadiosityMesh mesh(scene);
   const Visibility visibility(scene);
   SolverOptions o;
-  o.gatherTolerance = 0;
-  EXPECT_THROW(solveGathering(mesh, visibility, o), std::invalid_argument);
+  o.gathering.tolerance = 0;
+  EXPECT_THROW(solveGathering(mesh, visibility, o), SettingError);
   o = {};
-  o.gatherPasses = 0;
-  EXPECT_THROW(solveGathering(mesh, visibility, o), std::invalid_argument);
+  o.gathering.passes = 0;
+  EXPECT_THROW(solveGathering(mesh, visibility, o), SettingError);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // factors, determinism across thread counts, option validation.
 #include "solver/hierarchical_mc.h"
 
+#include "core/error.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,8 +45,8 @@ TEST(HierarchicalMonteCarlo, FurnaceGivesEOverOneMinusRhoOnEveryPatch) {
   SolverOptions o;
   o.oracle = PowerOracle{};
   o.maxDepth = 0;  // six patches, no refinement: each patch's noise is easy to bound
-  o.averagingIterations = 0;
-  o.rays = 200000;
+  o.monteCarlo.averagingIterations = 0;
+  o.monteCarlo.rays = 200000;
   const Solved s = solve("furnace_cube", o);
   ASSERT_EQ(s.mesh->leafCount(), 6u);
   // Noise: iteration k shoots R·ρ^k rays, of which a face receives n_k ≈ R·ρ^k/6; its share
@@ -52,7 +54,7 @@ TEST(HierarchicalMonteCarlo, FurnaceGivesEOverOneMinusRhoOnEveryPatch) {
   // sources only lowers it). Var(B) ≤ Σ_k (ρ^k E)² · 6/(R ρ^k) = 6E²/(R(1−ρ)), so
   // σ(B)/B ≤ sqrt(6(1−ρ)/R) = 0.0039 for R = 2e5. Truncation: the incremental phase stops
   // with at most 1e-3 of the emitted power unshot, a bias below 1e-3·ρ/(1−ρ)·... < 0.1 %.
-  const double sigma = std::sqrt(6.0 * 0.5 / static_cast<double>(o.rays));
+  const double sigma = std::sqrt(6.0 * 0.5 / static_cast<double>(o.monteCarlo.rays));
   for (std::uint32_t p = 0; p < 6; ++p) EXPECT_NEAR(patchMean(s, p) / 2.0, 1.0, 5 * sigma + 1e-3) << "patch " << p;
 }
 
@@ -63,8 +65,8 @@ TEST(HierarchicalMonteCarlo, ClosedSceneConservesPowerExactly) {
   // double rounding (≈ 1e-12 relative for ~1e6 additions). A leak or a lost ray breaks it.
   SolverOptions o;
   o.oracle = MiOracle{};
-  o.averagingIterations = 0;
-  o.rays = 100000;
+  o.monteCarlo.averagingIterations = 0;
+  o.monteCarlo.rays = 100000;
   const Solved s = solve("closed_cube_lit", o);
   EXPECT_GT(s.mesh->leafCount(), 6u);  // the MI oracle refined something
   double absorbed = 0, total = 0;
@@ -88,10 +90,10 @@ TEST(HierarchicalMonteCarlo, ParallelSquaresReceiveRhoTimesFormFactor) {
   SolverOptions o;
   o.oracle = PowerOracle{};
   o.maxDepth = 0;
-  o.averagingIterations = 0;
+  o.monteCarlo.averagingIterations = 0;
   const Solved s = solve("parallel_squares", o);
   std::uint32_t receiver = s.scene.materials[s.scene.patches[0].material].isEmitter() ? 1 : 0;
-  const double f = 0.199825, sigma = std::sqrt((1 - f) / (static_cast<double>(o.rays) * f));
+  const double f = 0.199825, sigma = std::sqrt((1 - f) / (static_cast<double>(o.monteCarlo.rays) * f));
   EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
 }
 
@@ -100,10 +102,10 @@ TEST(HierarchicalMonteCarlo, PerpendicularSquaresReceiveRhoTimesFormFactor) {
   SolverOptions o;
   o.oracle = PowerOracle{};
   o.maxDepth = 0;
-  o.averagingIterations = 0;
+  o.monteCarlo.averagingIterations = 0;
   const Solved s = solve("perpendicular_squares", o);
   std::uint32_t receiver = s.scene.materials[s.scene.patches[0].material].isEmitter() ? 1 : 0;
-  const double f = 0.200044, sigma = std::sqrt((1 - f) / (static_cast<double>(o.rays) * f));
+  const double f = 0.200044, sigma = std::sqrt((1 - f) / (static_cast<double>(o.monteCarlo.rays) * f));
   EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
 }
 
@@ -113,7 +115,7 @@ TEST_P(SameSeed, SameResultForAnyThreadCount) {
   for (const Oracle& oracle : {Oracle{MiOracle{}}, Oracle{PowerOracle{}}, Oracle{SmoothOracle{}}}) {
     SolverOptions o;
     o.oracle = oracle;
-    o.rays = 50000;
+    o.monteCarlo.rays = 50000;
     o.threads = 1;
     const Solved one = solve(GetParam(), o);
     o.threads = 2;
@@ -142,7 +144,7 @@ TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   SolverOptions o;
   o.oracle = PowerOracle{};
   o.epsilon = 1e-9;  // asks for refinement everywhere
-  o.rays = 20000;
+  o.monteCarlo.rays = 20000;
   o.maxDepth = 2;
   const Solved s = solve("cornell_box", o);
   for (ElementId e = 0; e < s.mesh->elementCount(); ++e) EXPECT_LE(s.mesh->depth(e), 2);
@@ -158,19 +160,30 @@ TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   EXPECT_LE(t.mesh->leafCount(), static_cast<std::size_t>(1.0 / 1e-3) + t.scene.patches.size());
 }
 
-TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRange) {
-  const auto bad = [](auto change) {
+TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRangeNamingTheKey) {
+  const auto bad = [](const char* key, const std::string& problem, auto change) {
     SolverOptions o;
     change(o);
-    EXPECT_THROW(validate(o), std::invalid_argument);
+    try {
+      validate(o);
+      ADD_FAILURE() << key << " accepted";
+    } catch (const SettingError& e) {
+      EXPECT_EQ(e.key(), key);
+      EXPECT_EQ(e.problem(), problem);
+      EXPECT_EQ(std::string(e.what()), std::string(key) + " " + problem);
+    }
   };
-  bad([](SolverOptions& o) { o.epsilon = 0; });
-  bad([](SolverOptions& o) { o.epsilon = std::nan(""); });
-  bad([](SolverOptions& o) { o.kernelSamples = 1; });
-  bad([](SolverOptions& o) { o.rays = 0; });
-  bad([](SolverOptions& o) { o.minArea = 0; });
-  bad([](SolverOptions& o) { o.maxDepth = 1000; });
-  bad([](SolverOptions& o) { o.threads = -1; });
+  bad("eps", "must be a positive number (got 0); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth)",
+      [](SolverOptions& o) { o.epsilon = 0; });
+  bad("eps", "must be a positive number (got nan); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth)",
+      [](SolverOptions& o) { o.epsilon = std::nan(""); });
+  bad("samples", "must be between 2 and 1024 (got 1)", [](SolverOptions& o) { o.kernelSamples = 1; });
+  bad("rays", "must be between 1 and 1e10 (got 0)", [](SolverOptions& o) { o.monteCarlo.rays = 0; });
+  bad("iterations", "must be between 1 and 1000 (got 0)", [](SolverOptions& o) { o.monteCarlo.iterations = 0; });
+  bad("average", "must be between 0 and 1000 (got -1)", [](SolverOptions& o) { o.monteCarlo.averagingIterations = -1; });
+  bad("min_area", "must be between 1e-8 and 1 (relative to the total scene area; got 0)", [](SolverOptions& o) { o.minArea = 0; });
+  bad("max_depth", "must be between 0 and 24 (got 1000)", [](SolverOptions& o) { o.maxDepth = 1000; });
+  bad("threads", "must be between 0 (all cores) and 1024", [](SolverOptions& o) { o.threads = -1; });
   SolverOptions ok;
   EXPECT_NO_THROW(validate(ok));
 }

@@ -51,8 +51,8 @@ json builtinDefaults() {
   const RefineJob job;
   const SolverOptions& s = job.solver;
   return {{"oracle", job.oracle},         {"solver", job.solverName},  {"eps", nullptr},
-          {"samples", s.kernelSamples},   {"rays", s.rays},
-          {"iterations", s.iterations},   {"average", s.averagingIterations},
+          {"samples", s.kernelSamples},   {"rays", s.monteCarlo.rays},
+          {"iterations", s.monteCarlo.iterations},   {"average", s.monteCarlo.averagingIterations},
           {"min_area", s.minArea},        {"max_depth", s.maxDepth},
           {"seed", s.seed},               {"threads", nullptr},
           {"exposure", job.exposure},     {"triangulate", job.triangulate},
@@ -366,9 +366,9 @@ RefineJob makeJob(const fs::path& obj, const json& s, const std::vector<std::str
   job.triangulate = s["triangulate"].get<bool>();
   if (!s["max_faces"].is_null()) job.maxFaces = s["max_faces"].get<std::size_t>();
   job.solver.kernelSamples = s["samples"].get<int>();
-  job.solver.rays = s["rays"].get<std::uint64_t>();
-  job.solver.iterations = s["iterations"].get<int>();
-  job.solver.averagingIterations = s["average"].get<int>();
+  job.solver.monteCarlo.rays = s["rays"].get<std::uint64_t>();
+  job.solver.monteCarlo.iterations = s["iterations"].get<int>();
+  job.solver.monteCarlo.averagingIterations = s["average"].get<int>();
   job.solver.minArea = s["min_area"].get<double>();
   job.solver.maxDepth = s["max_depth"].get<int>();
   job.solver.seed = s["seed"].get<std::uint64_t>();

@@ -417,7 +417,7 @@ int runCompare(CompareArguments args, const ListOptions& lists) {
     job.discretisationLines = 0;
     job.reference = args.reference;
     job.referenceCache = cache.string();
-    job.solver.rays = r.rays.value_or(args.rays.front());  // gather ignores it
+    job.solver.monteCarlo.rays = r.rays.value_or(args.rays.front());  // gather ignores it
     job.solver.seed = r.seed;
     job.solver.threads = args.threads;
     if (r.samples) job.solver.kernelSamples = *r.samples;

@@ -122,7 +122,7 @@ int runFailures(const FailuresArguments& a) {
         job.scene = s.scene;
         job.oracle = setting.oracle;
         job.outputs = {(dir / "meshes" / (stem + ".ply")).string()};
-        job.solver.rays = a.rays;
+        job.solver.monteCarlo.rays = a.rays;
         job.solver.seed = static_cast<std::uint64_t>(seed);
         job.solver.threads = a.threads;
         job.maxFaces = a.maxFaces;

@@ -89,12 +89,12 @@ CommandRunner addRefineCommand(CLI::App& app) {
                   "or radiosity (smooth). Default per oracle: mi 1e-4, power 5e-4, smooth 1e-3");
   cmd->add_option("--samples", args->job.solver.kernelSamples, "Kernel samples (shadow rays) per oracle evaluation (smooth, mi)")
       ->capture_default_str();
-  cmd->add_option("--rays", args->job.solver.rays, "Radiosity rays of the first iteration; later ones scale with the unshot power")
+  cmd->add_option("--rays", args->job.solver.monteCarlo.rays, "Radiosity rays of the first iteration; later ones scale with the unshot power")
       ->transform(expandCountNotation)
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--iterations", args->job.solver.iterations, "Most incremental (unshot power) iterations")->capture_default_str();
-  cmd->add_option("--average", args->job.solver.averagingIterations,
+  cmd->add_option("--iterations", args->job.solver.monteCarlo.iterations, "Most incremental (unshot power) iterations")->capture_default_str();
+  cmd->add_option("--average", args->job.solver.monteCarlo.averagingIterations,
                   "Regular Jacobi iterations averaged in after the incremental ones (lower noise)")
       ->capture_default_str();
   cmd->add_option("--min-area", args->job.solver.minArea, "Smallest element area, relative to the total scene area")->capture_default_str();

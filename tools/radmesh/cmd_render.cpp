@@ -212,11 +212,11 @@ CommandRunner addRenderCommand(CLI::App& app) {
                      ->capture_default_str());
   only.push_back(cmd->add_option("--eps", args->job.epsilon, "Refinement threshold (see refine --help)"));
   only.push_back(cmd->add_option("--samples", args->job.solver.kernelSamples, "Kernel samples per oracle evaluation")->capture_default_str());
-  only.push_back(cmd->add_option("--rays", args->job.solver.rays, "Radiosity rays of the first iteration")->transform(expandCountNotation)
+  only.push_back(cmd->add_option("--rays", args->job.solver.monteCarlo.rays, "Radiosity rays of the first iteration")->transform(expandCountNotation)
                      ->check(CLI::NonNegativeNumber)
                      ->capture_default_str());
-  only.push_back(cmd->add_option("--iterations", args->job.solver.iterations, "Most incremental iterations")->capture_default_str());
-  only.push_back(cmd->add_option("--average", args->job.solver.averagingIterations, "Averaged Jacobi iterations")->capture_default_str());
+  only.push_back(cmd->add_option("--iterations", args->job.solver.monteCarlo.iterations, "Most incremental iterations")->capture_default_str());
+  only.push_back(cmd->add_option("--average", args->job.solver.monteCarlo.averagingIterations, "Averaged Jacobi iterations")->capture_default_str());
   only.push_back(cmd->add_option("--min-area", args->job.solver.minArea, "Smallest element area, relative")->capture_default_str());
   only.push_back(cmd->add_option("--max-depth", args->job.solver.maxDepth, "Deepest quadtree level")->capture_default_str());
   only.push_back(cmd->add_option("--seed", args->job.solver.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str());

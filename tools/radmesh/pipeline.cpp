@@ -23,7 +23,7 @@
 #include "scene/obj_reader.h"
 #include "scene_lookup.h"
 #include "solver/face_budget.h"
-#include "solver/gathering.h"
+#include "solver/solve.h"
 #include "terminal.h"
 #include "visibility/visibility.h"
 
@@ -157,8 +157,7 @@ void createParent(const fs::path& path) {
 /// One solve with the job's solver (checkJob has checked its name).
 Solution runSolver(const RefineJob& job, RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
                    const ProgressCallback& progress) {
-  if (job.solverName == "gather") return solveGathering(mesh, visibility, options, progress);
-  return solveHierarchicalMonteCarlo(mesh, visibility, options, progress);
+  return solve(*solverFromName(job.solverName), mesh, visibility, options, progress);
 }
 
 /// A solved mesh; with a face budget, the best trial and the search's record.
@@ -233,10 +232,19 @@ std::vector<std::string> supportedOutputExtensions() {
 
 SolverOptions checkJob(const RefineJob& job) {
   SolverOptions options = job.solver;
-  options.oracle = oracleFromName(job.oracle);
+  const std::optional<Oracle> oracle = oracleFromName(job.oracle);
+  if (!oracle) throw std::invalid_argument("--oracle: unknown oracle '" + job.oracle + "'; allowed: power, smooth, mi");
+  options.oracle = *oracle;
   options.epsilon = job.epsilon ? *job.epsilon : defaultEpsilon(options.oracle);
-  validate(options);
-  if (job.solverName != "hmc" && job.solverName != "gather")
+  try {
+    validate(options);
+  } catch (const SettingError& e) {
+    // The library names the schema key (min_area); the command line's flag is --min-area.
+    std::string flag = "--" + e.key();
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    throw std::invalid_argument(flag + " " + e.problem());
+  }
+  if (!solverFromName(job.solverName))
     throw std::invalid_argument("--solver must be hmc or gather (got \"" + job.solverName + "\")");
   if (job.maxFaces && *job.maxFaces < 1) throw std::invalid_argument("--max-faces must be at least 1");
   if (job.outputs.empty()) throw std::invalid_argument("no output: give at least one -o FILE");
@@ -283,7 +291,7 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
                   "  solver %s, oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged,\n"
                   "  min-area %g (relative), max-depth %d, seed %llu, threads %u",
                   scenePath.string().c_str(), scene.patches.size(), job.solverName.c_str(), job.oracle.c_str(), options.epsilon, options.kernelSamples,
-                  static_cast<unsigned long long>(options.rays), options.iterations, options.averagingIterations, options.minArea,
+                  static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations, options.monteCarlo.averagingIterations, options.minArea,
                   options.maxDepth, static_cast<unsigned long long>(options.seed), threads);
     log(text);
   }
@@ -351,8 +359,8 @@ nlohmann::json runJob(const RefineJob& job, const JobCallbacks& callbacks) {
       {"scene", scenePath.string()},
       {"scene_name", scene.name},
       {"settings",
-       {{"solver", job.solverName}, {"oracle", job.oracle}, {"eps", options.epsilon}, {"samples", options.kernelSamples}, {"rays", options.rays},
-        {"iterations", options.iterations}, {"average", options.averagingIterations}, {"min_area", options.minArea},
+       {{"solver", job.solverName}, {"oracle", job.oracle}, {"eps", options.epsilon}, {"samples", options.kernelSamples}, {"rays", options.monteCarlo.rays},
+        {"iterations", options.monteCarlo.iterations}, {"average", options.monteCarlo.averagingIterations}, {"min_area", options.minArea},
         {"max_depth", options.maxDepth}, {"seed", options.seed}, {"threads", options.threads},
         {"triangulate", job.triangulate}, {"exposure", job.exposure}}},
       {"counts",

@@ -1,0 +1,60 @@
+// Oracle queries and kernel samples for element pairs, shared by both solvers.
+#include "solver/interaction_sampler.h"
+
+#include <utility>
+#include <variant>
+
+#include "core/random.h"
+#include "formfactor/formfactor.h"
+#include "solver/solver_common.h"
+
+namespace radmesh::solver_detail {
+
+InteractionSampler::InteractionSampler(const RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
+    : mesh_(mesh), visibility_(visibility), options_(options), needsKernel_(solver_detail::needsKernelSamples(options)) {}
+
+OracleQuery InteractionSampler::query(ElementId receiver, ElementId source, double sourceRadiosity) const {
+  OracleQuery q;
+  q.receiverArea = mesh_.area(receiver);
+  q.sourceArea = mesh_.area(source);
+  q.receiverReflectance = mesh_.material(receiver).reflectance.maxComponent();
+  q.sourceRadiosity = sourceRadiosity;
+  if (!needsKernel_)
+    q.unoccludedFormFactor = discFormFactorEstimate(mesh_.centroid(receiver), mesh_.normal(receiver), mesh_.centroid(source),
+                                                    mesh_.normal(source), q.sourceArea);
+  return q;
+}
+
+std::span<const double> InteractionSampler::sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream,
+                                                         KernelScratch& scratch) const {
+  const int n = options_.kernelSamples;
+  RandomStream rng(options_.seed ^ 0x6F7261636C65ull, stream, pairKey(receiver, source));
+  std::vector<Segment>& segments = scratch.segments;
+  std::vector<std::uint8_t>& visible = scratch.visible;
+  std::vector<double>& kernel = scratch.kernel;
+  std::vector<int>& order = scratch.sourceStratum;
+  segments.resize(n);
+  visible.resize(n);
+  kernel.resize(n);
+  order.resize(n);
+  // Receiver stratum k meets source stratum order[k], a random permutation (Fisher–Yates).
+  for (int k = 0; k < n; ++k) order[k] = k;
+  for (int k = n - 1; k > 0; --k) std::swap(order[k], order[static_cast<int>(rng.uniform() * (k + 1))]);
+  const Vec3& nr = mesh_.normal(receiver);
+  const Vec3& ns = mesh_.normal(source);
+  for (int k = 0; k < n; ++k) {
+    const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
+    const Vec3 y = mesh_.samplePoint(source, (order[k] + rng.uniform()) / n, rng.uniform());
+    segments[k] = {x, nr, y, ns};
+  }
+  visibility_.visible(segments, visible);
+  for (int k = 0; k < n; ++k)
+    kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
+  return kernel;
+}
+
+double InteractionSampler::error(const OracleQuery& query) const {
+  return std::visit([&](const auto& o) { return o.error(query); }, options_.oracle);
+}
+
+}  // namespace radmesh::solver_detail

@@ -1,0 +1,59 @@
+// The one interaction sampler both solvers use: the oracle's query for a (receiver, source)
+// element pair and its N kernel samples (point pairs, shadow rays, G_k). Internal to the solver
+// module.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mesh/radiosity_mesh.h"
+#include "oracle/oracle.h"
+#include "solver/options.h"
+#include "visibility/visibility.h"
+
+namespace radmesh::solver_detail {
+
+/// Per-thread buffers of one kernel sampling (no allocation once warmed up).
+struct KernelScratch {
+  std::vector<Segment> segments;
+  std::vector<std::uint8_t> visible;
+  std::vector<double> kernel;
+  std::vector<int> sourceStratum;  ///< source stratum of sample k
+};
+
+/// Builds oracle queries and draws kernel samples over one mesh, for options.oracle and
+/// options.kernelSamples. Thread-safe (const); the mesh may grow between calls (splits).
+class InteractionSampler {
+ public:
+  InteractionSampler(const RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options);
+
+  /// Whether the oracle needs kernel samples (smooth, mi); the power oracle does not.
+  bool needsKernelSamples() const { return needsKernel_; }
+
+  /// The query without kernel samples: A_i, A_j, ρ_i, B_j = sourceRadiosity (scalar) and, for
+  /// an oracle that needs no samples, the unoccluded disc estimate F̃_ij. Cost: O(1).
+  OracleQuery query(ElementId receiver, ElementId source, double sourceRadiosity) const;
+
+  /// N = options.kernelSamples stratified point pairs, one shadow ray each; returns G_k (0 when
+  /// occluded), held in scratch until its next use. The first coordinate is stratified on both
+  /// sides and the source strata are paired by a random permutation (Latin hypercube): every
+  /// pair is then uniform on the product of the two elements, so Ḡ is unbiased. (A FIXED
+  /// pairing, e.g. stratum k with N−1−k, visits only N of the N² stratum blocks and biases Ḡ —
+  /// by +50 % for two squares sharing an edge, whose kernel peaks in one block.)
+  /// The samples are a pure function of (seed, stream, receiver, source): a solver passes its
+  /// iteration as the stream to redraw them, or a constant to keep them. Cost: N shadow rays.
+  std::span<const double> sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream,
+                                       KernelScratch& scratch) const;
+
+  /// The oracle's error for the query (one dispatch on options.oracle).
+  double error(const OracleQuery& query) const;
+
+ private:
+  const RadiosityMesh& mesh_;
+  const Visibility& visibility_;
+  const SolverOptions& options_;
+  bool needsKernel_ = false;
+};
+
+}  // namespace radmesh::solver_detail
