@@ -24,7 +24,7 @@
 #include "io/writers.h"
 #include "scene/obj_reader.h"
 #include "solver/face_budget.h"
-#include "solver/gathering.h"
+#include "solver/solve.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::app {
@@ -137,11 +137,10 @@ void createParent(const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
 }
 
-/// One solve with the job's solver (checkJob has checked its name).
+/// One solve with the job's solver; the solver checks the run's cancellation token.
 Solution runSolver(const RefineJob& job, RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
-                   const ProgressCallback& progress) {
-  if (job.solverName == "gather") return solveGathering(mesh, visibility, options, progress);
-  return solveHierarchicalMonteCarlo(mesh, visibility, options, progress);
+                   const JobCallbacks& callbacks) {
+  return solve(job.solverKind, mesh, visibility, options, callbacks.progress, callbacks.cancel);
 }
 
 /// A solved mesh; with a face budget, the best trial and the search's record.
@@ -159,7 +158,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
   SolvedMesh best;
   if (!job.maxFaces) {
     best.mesh = std::make_unique<RadiosityMesh>(scene);
-    best.solution = runSolver(job, *best.mesh, visibility, options, callbacks.progress);
+    best.solution = runSolver(job, *best.mesh, visibility, options, callbacks);
     return best;
   }
   const std::size_t target = *job.maxFaces;
@@ -178,7 +177,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
         SolverOptions trial = options;
         trial.epsilon = eps;
         current.mesh = std::make_unique<RadiosityMesh>(scene);
-        current.solution = runSolver(job, *current.mesh, visibility, trial, callbacks.progress);
+        current.solution = runSolver(job, *current.mesh, visibility, trial, callbacks);
         const std::size_t leaves = current.mesh->leafCount();
         if (callbacks.log) {
           char text[160];
@@ -218,8 +217,6 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
   SolverOptions options = job.solver;
   options.epsilon = job.epsilon ? *job.epsilon : defaultEpsilon(options.oracle);
   validate(options);
-  if (job.solverName != "hmc" && job.solverName != "gather")
-    throw SettingError("solver", "must be one of hmc, gather (got \"" + job.solverName + "\")");
   if (job.maxFaces && *job.maxFaces < 1) throw SettingError("max_faces", "must be at least 1");
   if (outputsRequired && job.outputs.empty()) throw UsageError("no output: give at least one -o FILE");
   for (const auto& out : job.outputs) formatOf(out);
@@ -251,20 +248,13 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
 
 SolverOptions checkJob(const RefineJob& job) { return checkJobFor(job, true); }
 
-RefineResult runJob(const RefineJob& job, const JobCallbacks& given, const RunRequests& requests) {
+RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const RunRequests& requests) {
   const auto start = std::chrono::steady_clock::now();
   SolverOptions options = checkJobFor(job, !requests.keepPolygons);  // with a face budget, epsilon becomes the chosen one
-  // The solver checks no token yet: the run checks it between iterations (the solver's
-  // progress points) and between phases.
-  JobCallbacks callbacks = given;
-  if (given.cancel) {
-    callbacks.progress = [&given](int it, int planned, std::size_t leaves) {
-      given.cancel->check();
-      if (given.progress) given.progress(it, planned, leaves);
-    };
-  }
+  // The solvers check the token between iterations and ray batches; the run also checks it
+  // between its phases.
   auto checkCancel = [&] {
-    if (given.cancel) given.cancel->check();
+    if (callbacks.cancel) callbacks.cancel->check();
   };
   auto log = [&](const std::string& line) {
     if (callbacks.log) callbacks.log(line);
@@ -282,9 +272,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& given, const RunRe
                   "refine %s (%zu patches)\n"
                   "  solver %s, oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged,\n"
                   "  min-area %g (relative), max-depth %d, seed %llu, threads %d",
-                  result.scenePath.string().c_str(), scene.patches.size(), job.solverName.c_str(),
+                  result.scenePath.string().c_str(), scene.patches.size(), std::string(solverName(job.solverKind)).c_str(),
                   std::string(oracleName(options.oracle)).c_str(), options.epsilon, options.kernelSamples,
-                  static_cast<unsigned long long>(options.rays), options.iterations, options.averagingIterations, options.minArea,
+                  static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations, options.monteCarlo.averagingIterations, options.minArea,
                   options.maxDepth, static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text);
   }

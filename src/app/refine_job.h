@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "eval/reference.h"
-#include "solver/hierarchical_mc.h"
+#include "solver/options.h"
 
 namespace radmesh::app {
 
@@ -21,9 +21,9 @@ struct RefineJob {
   /// mesh in memory (RefineRun::keepMesh), e.g. `render SCENE`.
   std::vector<std::string> outputs;
   std::string report;                ///< JSON report path, empty for none
-  /// "hmc" (hierarchical Monte Carlo, solver/hierarchical_mc.h) or "gather" (deterministic
-  /// link refinement with Jacobi gathering, solver/gathering.h).
-  std::string solverName = "hmc";
+  /// Hierarchical Monte Carlo ("hmc", solver/hierarchical_mc.h) or deterministic link
+  /// refinement with Jacobi gathering ("gather", solver/gathering.h).
+  SolverKind solverKind = SolverKind::MonteCarlo;
   std::optional<double> epsilon;     ///< unset: the oracle's default ε (solver.oracle)
   double exposure = 0;               ///< 0: automatic
   bool triangulate = false;

@@ -11,6 +11,7 @@
 #include "app/pipeline.h"
 #include "core/error.h"
 #include "oracle/oracle.h"
+#include "solver/options.h"
 
 namespace radmesh::app {
 
@@ -34,8 +35,9 @@ std::string shortNumber(double v) {
   return s;
 }
 
-std::vector<std::string> oracleChoices() { return {"power", "smooth", "mi"}; }
-std::vector<std::string> solverChoices() { return {"hmc", "gather"}; }
+std::vector<std::string> namesOf(std::span<const std::string_view> names) { return {names.begin(), names.end()}; }
+std::vector<std::string> oracleChoices() { return namesOf(oracleNames()); }
+std::vector<std::string> solverChoices() { return namesOf(solverNames()); }
 std::vector<std::string> formatChoices() {
   std::vector<std::string> names;
   for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
@@ -51,41 +53,48 @@ const Setting kSettings[] = {
      .help = "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)",
      .choices = oracleChoices,
      .get = [](const RefineJob& j) { return json(std::string(oracleName(j.solver.oracle))); },
-     .set = [](RefineJob& j, const json& v) { j.solver.oracle = oracleFromName(v.get<std::string>()); }},
+     // The value is checked (one of the choices) before set() is called.
+     .set = [](RefineJob& j, const json& v) { j.solver.oracle = *oracleFromName(v.get<std::string>()); }},
     {.key = "solver", .flag = "--solver", .type = SettingType::Choice,
      .help = "Solver: hmc (hierarchical Monte Carlo) or gather (deterministic Hanrahan-style link\n"
              "refinement with Jacobi gathering; ignores rays, iterations, average)",
      .choices = solverChoices,
-     .get = [](const RefineJob& j) { return json(j.solverName); },
-     .set = [](RefineJob& j, const json& v) { j.solverName = v.get<std::string>(); }},
+     .get = [](const RefineJob& j) { return json(std::string(solverName(j.solverKind))); },
+     .set = [](RefineJob& j, const json& v) { j.solverKind = *solverFromName(v.get<std::string>()); }},
     {.key = "eps", .flag = "--eps", .type = SettingType::Real, .min = 0, .max = kUnbounded, .minExclusive = true,
      .nullable = true, .nullMeaning = "the oracle's default",
      .help = "Refine when an interaction's error exceeds eps x the strongest emitter's power (mi, power)\n"
-             "or radiosity (smooth). Default per oracle: mi 1e-4, power 5e-4, smooth 1e-3",
+             "or radiosity (smooth). Default: the oracle's (report and `radmesh refine --help` say which)",
      .get = [](const RefineJob& j) { return optionalJson(j.epsilon); },
      .set = [](RefineJob& j, const json& v) { j.epsilon = v.is_null() ? std::nullopt : std::optional(v.get<double>()); }},
-    {.key = "samples", .flag = "--samples", .type = SettingType::Integer, .min = 2, .max = 1024,
+    {.key = "samples", .flag = "--samples", .type = SettingType::Integer,
+     .min = solver_limits::kMinKernelSamples, .max = solver_limits::kMaxKernelSamples,
      .help = "Kernel samples (shadow rays) per oracle evaluation (smooth, mi)",
      .get = [](const RefineJob& j) { return json(j.solver.kernelSamples); },
      .set = [](RefineJob& j, const json& v) { j.solver.kernelSamples = v.get<int>(); }},
-    {.key = "rays", .flag = "--rays", .type = SettingType::Count, .min = 1, .max = 1e10,
+    {.key = "rays", .flag = "--rays", .type = SettingType::Count,
+     .min = solver_limits::kMinRays, .max = solver_limits::kMaxRays,
      .help = "Radiosity rays of the first iteration; later ones scale with the unshot power",
-     .get = [](const RefineJob& j) { return json(j.solver.rays); },
-     .set = [](RefineJob& j, const json& v) { j.solver.rays = v.get<std::uint64_t>(); }},
-    {.key = "iterations", .flag = "--iterations", .type = SettingType::Integer, .min = 1, .max = 1000,
+     .get = [](const RefineJob& j) { return json(j.solver.monteCarlo.rays); },
+     .set = [](RefineJob& j, const json& v) { j.solver.monteCarlo.rays = v.get<std::uint64_t>(); }},
+    {.key = "iterations", .flag = "--iterations", .type = SettingType::Integer,
+     .min = solver_limits::kMinIterations, .max = solver_limits::kMaxIterations,
      .help = "Most incremental (unshot power) iterations",
-     .get = [](const RefineJob& j) { return json(j.solver.iterations); },
-     .set = [](RefineJob& j, const json& v) { j.solver.iterations = v.get<int>(); }},
-    {.key = "average", .flag = "--average", .type = SettingType::Integer, .min = 0, .max = 1000,
+     .get = [](const RefineJob& j) { return json(j.solver.monteCarlo.iterations); },
+     .set = [](RefineJob& j, const json& v) { j.solver.monteCarlo.iterations = v.get<int>(); }},
+    {.key = "average", .flag = "--average", .type = SettingType::Integer,
+     .min = solver_limits::kMinAveragingIterations, .max = solver_limits::kMaxAveragingIterations,
      .help = "Regular Jacobi iterations averaged in after the incremental ones (lower noise)",
-     .get = [](const RefineJob& j) { return json(j.solver.averagingIterations); },
-     .set = [](RefineJob& j, const json& v) { j.solver.averagingIterations = v.get<int>(); }},
-    {.key = "min_area", .flag = "--min-area", .type = SettingType::Real, .min = 1e-8, .max = 1,
+     .get = [](const RefineJob& j) { return json(j.solver.monteCarlo.averagingIterations); },
+     .set = [](RefineJob& j, const json& v) { j.solver.monteCarlo.averagingIterations = v.get<int>(); }},
+    {.key = "min_area", .flag = "--min-area", .type = SettingType::Real,
+     .min = solver_limits::kMinMinArea, .max = solver_limits::kMaxMinArea,
      .unit = "relative to the total scene area",
      .help = "Smallest element area: an element is split only if its children are at least this large",
      .get = [](const RefineJob& j) { return json(j.solver.minArea); },
      .set = [](RefineJob& j, const json& v) { j.solver.minArea = v.get<double>(); }},
-    {.key = "max_depth", .flag = "--max-depth", .type = SettingType::Integer, .min = 0, .max = 24,
+    {.key = "max_depth", .flag = "--max-depth", .type = SettingType::Integer,
+     .min = solver_limits::kMinMaxDepth, .max = solver_limits::kMaxMaxDepth,
      .help = "Deepest quadtree level below an input patch",
      .get = [](const RefineJob& j) { return json(j.solver.maxDepth); },
      .set = [](RefineJob& j, const json& v) { j.solver.maxDepth = v.get<int>(); }},
@@ -93,7 +102,8 @@ const Setting kSettings[] = {
      .help = "Random seed; the same seed gives the same output for any thread count",
      .get = [](const RefineJob& j) { return json(j.solver.seed); },
      .set = [](RefineJob& j, const json& v) { j.solver.seed = v.get<std::uint64_t>(); }},
-    {.key = "threads", .flag = "--threads", .type = SettingType::Integer, .min = 0, .max = 1024,
+    {.key = "threads", .flag = "--threads", .type = SettingType::Integer,
+     .min = solver_limits::kMinThreads, .max = solver_limits::kMaxThreads,
      .nullable = true, .nullMeaning = "batch: max(1, cores / -j)",
      .help = "Worker threads (0: all cores; more than the cores run on the cores)",
      .get = [](const RefineJob& j) { return json(j.solver.threads); },

@@ -35,9 +35,9 @@ struct Scratch {
 RefineJob smallJob() {
   RefineJob job;
   job.scene = "furnace-cube";
-  job.solver.rays = 5000;
-  job.solver.averagingIterations = 0;
-  job.solver.iterations = 3;
+  job.solver.monteCarlo.rays = 5000;
+  job.solver.monteCarlo.averagingIterations = 0;
+  job.solver.monteCarlo.iterations = 3;
   return job;
 }
 

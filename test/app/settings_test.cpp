@@ -9,7 +9,7 @@
 #include "app/manifest.h"
 #include "app/settings.h"
 #include "core/error.h"
-#include "solver/hierarchical_mc.h"
+#include "solver/options.h"
 
 namespace radmesh::app {
 namespace {
@@ -91,7 +91,7 @@ TEST(SettingsSchema, ApplyingSettingsFillsTheTypedJob) {
   applySetting(job, setting("max_faces"), 500);
   EXPECT_TRUE(std::holds_alternative<SmoothOracle>(job.solver.oracle));
   EXPECT_EQ(job.solver.kernelSamples, 4);
-  EXPECT_EQ(job.solver.rays, 30000u);
+  EXPECT_EQ(job.solver.monteCarlo.rays, 30000u);
   EXPECT_EQ(job.solver.minArea, 1e-3);
   ASSERT_TRUE(job.maxFaces.has_value());
   EXPECT_EQ(*job.maxFaces, 500u);

@@ -349,11 +349,11 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
     job.discretisationLines = 0;
     job.reference = args.reference;
     job.referenceCache = cache.string();
-    job.solver.rays = r.rays.value_or(args.rays.front());  // gather ignores it
+    job.solver.monteCarlo.rays = r.rays.value_or(args.rays.front());  // gather ignores it
     job.solver.seed = r.seed;
     job.solver.threads = args.threads;
     if (r.samples) job.solver.kernelSamples = *r.samples;
-    job.solverName = r.solver;
+    app::applySetting(job, app::setting("solver"), r.solver);
     const auto t0 = std::chrono::steady_clock::now();
     r.result = app::runJob(job, {});
     r.wallSeconds = since(t0);
