@@ -1,5 +1,5 @@
 include(GoogleTest)
-foreach(module core scene formfactor oracle mesh visibility solver io eval lightmap gltf render cli compare catalogue)
+foreach(module core scene formfactor oracle surface mesh visibility solver io eval lightmap gltf render cli compare catalogue)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

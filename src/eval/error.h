@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "eval/reference.h"
-#include "io/export_mesh.h"
 #include "mesh/radiosity_mesh.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 

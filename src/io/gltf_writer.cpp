@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "io/atomic_file.h"
-#include "io/export_mesh_check.h"
+#include "core/atomic_file.h"
+#include "surface/export_mesh_check.h"
 
 namespace radmesh {
 namespace {

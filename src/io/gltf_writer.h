@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "io/display.h"
-#include "io/export_mesh.h"
+#include "surface/display.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 

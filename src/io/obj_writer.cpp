@@ -6,9 +6,9 @@
 #include <system_error>
 #include <vector>
 
-#include "io/atomic_file.h"
-#include "io/export_mesh_check.h"
+#include "core/atomic_file.h"
 #include "io/writers.h"
+#include "surface/export_mesh_check.h"
 
 namespace radmesh {
 namespace {

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "io/export_mesh.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "io/atomic_file.h"
-#include "io/export_mesh_check.h"
+#include "core/atomic_file.h"
 #include "io/writers.h"
+#include "surface/export_mesh_check.h"
 
 namespace radmesh {
 namespace {

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <string>
 
-#include "io/display.h"
-#include "io/export_mesh.h"
+#include "surface/display.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 
@@ -26,19 +26,6 @@ void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const D
 /// colours with 6 decimals; `f` lines use 1-based indices. Locale-independent. Same error
 /// behaviour as writePly.
 void writeObj(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display);
-
-/// Triangle-only copy of a polygon mesh that keeps every vertex, including T-vertices (a
-/// polygon's collinear vertices where a neighbour was split), so the result stays crack-free.
-/// Triangles are copied. A polygon with n > 3 vertices gets one new vertex at its area
-/// centroid and is fanned into n triangles (centre, v_i, v_{i+1}); for a convex polygon the
-/// centre is strictly inside, so no triangle is degenerate even with collinear vertices (a
-/// fan from a corner would be). All triangles keep the polygon's face radiosity; the centre's
-/// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading
-/// inside the polygon stays a blend of its own vertex colours instead of showing a star
-/// around a centre set to the (differently averaged) face value.
-/// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
-/// throws std::runtime_error otherwise. Cost O(vertices + face corners).
-ExportMesh triangulated(const ExportMesh& mesh);
 
 /// The material file written beside a lightmapped OBJ: the same path with extension ".mtl".
 std::filesystem::path lightmapMtlPath(const std::filesystem::path& objPath);

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "core/vec.h"
-#include "io/export_mesh.h"
 #include "mesh/radiosity_mesh.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 

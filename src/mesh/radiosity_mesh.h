@@ -12,8 +12,8 @@
 
 #include "core/rgb.h"
 #include "core/vec.h"
-#include "io/export_mesh.h"
 #include "scene/scene.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "io/display.h"
-#include "io/export_mesh.h"
 #include "scene/scene.h"
+#include "surface/display.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh {
 

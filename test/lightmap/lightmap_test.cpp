@@ -26,6 +26,7 @@
 #include "io/exr_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
+#include "surface/triangulate.h"
 
 namespace radmesh {
 namespace {

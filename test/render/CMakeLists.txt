@@ -1,4 +1,4 @@
-# render tests: a hand-built scene with a known camera, PNG read back by libpng's reader, PLY reader round trip.
+# render tests: a hand-built scene with a known camera, PNG read back by libpng's reader.
 radmesh_add_test(render
-  SOURCES render_test.cpp ply_reader_test.cpp
-  DEPS radmesh::render radmesh::io PNG::PNG)
+  SOURCES render_test.cpp
+  DEPS radmesh::render PNG::PNG)

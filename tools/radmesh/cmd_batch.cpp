@@ -29,8 +29,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
-#include "io/atomic_file.h"
 #include "manifest.h"
 #include "pipeline.h"
 #include "scene_lookup.h"

@@ -26,10 +26,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "count_notation.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "count_notation.h"
 #include "eval/reference_cache.h"
-#include "io/atomic_file.h"
 #include "pipeline.h"
 #include "scene/obj_reader.h"
 #include "scene_lookup.h"

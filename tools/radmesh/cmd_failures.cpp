@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "commands.h"
-#include "count_notation.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "count_notation.h"
 #include "eval/failure_metrics.h"
-#include "io/atomic_file.h"
 #include "pipeline.h"
 
 namespace radmesh::cli {

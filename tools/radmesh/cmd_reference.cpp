@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "count_notation.h"
 #include "eval/reference_cache.h"
-#include "io/atomic_file.h"
 #include "scene/obj_reader.h"
 #include "scene_lookup.h"
 #include "visibility/visibility.h"

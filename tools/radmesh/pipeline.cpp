@@ -12,11 +12,11 @@
 
 #include <sys/resource.h>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
 #include "eval/reference_cache.h"
-#include "io/atomic_file.h"
 #include "io/exr_writer.h"
 #include "io/gltf_writer.h"
 #include "io/writers.h"
@@ -24,6 +24,7 @@
 #include "scene_lookup.h"
 #include "solver/face_budget.h"
 #include "solver/gathering.h"
+#include "surface/triangulate.h"
 #include "terminal.h"
 #include "visibility/visibility.h"
 

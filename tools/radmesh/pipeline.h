@@ -11,11 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/reference.h"
-#include "io/display.h"
-#include "io/export_mesh.h"
 #include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
 #include "solver/hierarchical_mc.h"
+#include "surface/display.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh::cli {
 

@@ -1,5 +1,5 @@
 // Tests of the display mapping: sRGB curve values, 8-bit rounding, automatic exposure.
-#include "io/display.h"
+#include "surface/display.h"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <tuple>
 #include <vector>
 
-#include "io/writers.h"
+#include "surface/triangulate.h"
 
 namespace radmesh {
 namespace {

@@ -1,5 +1,5 @@
-// Internal to io: ExportMesh consistency check shared by the writers and triangulated().
-#include "io/export_mesh_check.h"
+// ExportMesh consistency check shared by the io writers and triangulated().
+#include "surface/export_mesh_check.h"
 
 #include <stdexcept>
 

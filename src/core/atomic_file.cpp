@@ -1,5 +1,5 @@
 // AtomicFile: temporary file beside the target, renamed over it only after a clean close.
-#include "io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <unistd.h>
 

@@ -1,9 +1,10 @@
 // triangulated(): polygon mesh -> triangles with one centre vertex per polygon, T-vertices kept.
+#include "surface/triangulate.h"
+
 #include <limits>
 #include <stdexcept>
 
-#include "io/export_mesh_check.h"
-#include "io/writers.h"
+#include "surface/export_mesh_check.h"
 
 namespace radmesh {
 

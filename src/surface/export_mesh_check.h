@@ -1,10 +1,10 @@
-// Internal to io: consistency check of an ExportMesh before anything is written or built.
+// checkExportMesh(): the consistency check the io writers and triangulated() run first.
 #pragma once
 
 #include <cstddef>
 #include <string>
 
-#include "io/export_mesh.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh::detail {
 

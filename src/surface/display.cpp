@@ -1,5 +1,5 @@
 // Display mapping: one scene-wide exposure, then the sRGB transfer curve, for 8-bit colours.
-#include "io/display.h"
+#include "surface/display.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
 // Tests of AtomicFile: commit replaces the target, failures leave the old file and no debris.
-#include "io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
+#include "../io/test_dir.h"
 #include "core/error.h"
-#include "test_dir.h"
 
 namespace radmesh {
 namespace {

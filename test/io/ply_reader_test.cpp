@@ -5,9 +5,9 @@
 
 #include <fstream>
 
-#include "../io/test_dir.h"
 #include "core/error.h"
 #include "io/writers.h"
+#include "test_dir.h"
 
 namespace radmesh {
 namespace {

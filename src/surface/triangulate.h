@@ -1,0 +1,22 @@
+// triangulated(): a polygon ExportMesh as triangles, each polygon fanned around one centre
+// vertex, T-vertices kept (for glTF and --triangulate).
+#pragma once
+
+#include "surface/export_mesh.h"
+
+namespace radmesh {
+
+/// Triangle-only copy of a polygon mesh that keeps every vertex, including T-vertices (a
+/// polygon's collinear vertices where a neighbour was split), so the result stays crack-free.
+/// Triangles are copied. A polygon with n > 3 vertices gets one new vertex at its area
+/// centroid and is fanned into n triangles (centre, v_i, v_{i+1}); for a convex polygon the
+/// centre is strictly inside, so no triangle is degenerate even with collinear vertices (a
+/// fan from a corner would be). All triangles keep the polygon's face radiosity; the centre's
+/// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading
+/// inside the polygon stays a blend of its own vertex colours instead of showing a star
+/// around a centre set to the (differently averaged) face value.
+/// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
+/// throws std::runtime_error otherwise. Cost O(vertices + face corners).
+ExportMesh triangulated(const ExportMesh& mesh);
+
+}  // namespace radmesh
