@@ -11,12 +11,11 @@
 #include <tbb/parallel_for.h>
 
 #include "core/random.h"
+#include "surface/polygon_fan.h"
 
 namespace radmesh {
 
 namespace {
-
-Vec3 toVec3(const SurfaceMesh::Point& p) { return {p[0], p[1], p[2]}; }
 
 /// Accumulates the weighted sums behind ErrorMetrics.
 struct Accumulator {
@@ -57,52 +56,9 @@ struct Accumulator {
 
 }  // namespace
 
-Rgb gouraudRadiosity(const RadiosityMesh& mesh, std::span<const Rgb> vertexRadiosity, ElementId leaf, const Vec3& p) {
-  const SurfaceMesh& surface = mesh.surface();
-  const auto face = mesh.face(leaf);
-  std::vector<Vec3> corners;
-  std::vector<Rgb> values;
-  for (auto v : surface.fv_range(face)) {
-    corners.push_back(toVec3(surface.point(v)));
-    values.push_back(vertexRadiosity[v.idx()]);
-  }
-  const std::size_t n = corners.size();
-  if (n == 3) {
-    // Plain barycentric interpolation.
-    const Vec3& nrm = mesh.normal(leaf);
-    const double total = (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(nrm);
-    const double w0 = (corners[1] - p).cross(corners[2] - p).dot(nrm) / total;
-    const double w1 = (corners[2] - p).cross(corners[0] - p).dot(nrm) / total;
-    return values[0] * w0 + values[1] * w1 + values[2] * (1 - w0 - w1);
-  }
-  Vec3 centre = Vec3::Zero();
-  Rgb centreValue;
-  for (std::size_t k = 0; k < n; ++k) {
-    centre += corners[k];
-    centreValue += values[k];
-  }
-  centre /= static_cast<double>(n);
-  centreValue *= 1.0 / static_cast<double>(n);
-  // The fan triangle containing p: the one whose smallest barycentric weight is largest
-  // (exactly the containing one for p inside; the nearest for p on an edge or rounding off).
-  const Vec3& nrm = mesh.normal(leaf);
-  double best = -1e300;
-  Rgb result = centreValue;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3& a = corners[k];
-    const Vec3& b = corners[(k + 1) % n];
-    const double total = (a - centre).cross(b - centre).dot(nrm);
-    if (!(std::abs(total) > 0)) continue;
-    const double wa = (b - p).cross(centre - p).dot(nrm) / total;
-    const double wb = (centre - p).cross(a - p).dot(nrm) / total;
-    const double wc = 1 - wa - wb;
-    const double worst = std::min({wa, wb, wc});
-    if (worst > best) {
-      best = worst;
-      result = values[k] * wa + values[(k + 1) % n] * wb + centreValue * wc;
-    }
-  }
-  return result;
+Rgb gouraudRadiosity(const RadiosityMesh& mesh, const ExportMesh& exported, ElementId leaf, const Vec3& p) {
+  const auto face = static_cast<std::size_t>(mesh.face(leaf).idx());
+  return fanRadiosity(exported, face, fanOf(exported, face), p, mesh.normal(leaf));
 }
 
 namespace {
@@ -175,6 +131,12 @@ std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
 
 MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
                         const ProbeRegions* regions) {
+  if (exported.faceCount() != mesh.surface().n_faces())
+    throw std::invalid_argument("meshError: the export has " + std::to_string(exported.faceCount()) +
+                                " faces, the mesh " + std::to_string(mesh.surface().n_faces()) +
+                                " (pass RadiosityMesh::toExportMesh())");
+  // Every leaf's fan once: the probes of one leaf share it.
+  const std::vector<PolygonFan> fans = fansOf(exported);
   Accumulator flat, gouraud;
   const std::size_t regionCount = regions ? regions->names.size() : 0;
   std::vector<Accumulator> regionFlat(regionCount), regionGouraud(regionCount);
@@ -189,7 +151,8 @@ MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, c
     const ElementId leaf = mesh.leafContaining(mesh.topElement(probe.patch), probe.point);
     const Rgb& ref = reference.radiosity[k];
     const Rgb flatValue = mesh.faceRadiosity(mesh.face(leaf));
-    const Rgb gouraudValue = gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, probe.point);
+    const auto face = static_cast<std::size_t>(mesh.face(leaf).idx());
+    const Rgb gouraudValue = fanRadiosity(exported, face, fans[face], probe.point, mesh.normal(leaf));
     const double se = reference.standardError[k].luminance();
     flat.add(flatValue, ref, probe.area);
     gouraud.add(gouraudValue, ref, probe.area);

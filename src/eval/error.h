@@ -85,14 +85,16 @@ std::vector<double> emitterVisibleFraction(const Scene& scene, const Visibility&
 ProbeRegions classifyProbes(const Scene& scene, const Visibility& visibility, std::span<const Probe> probes,
                             const RegionOptions& options = {});
 
-/// Radiosity of the Gouraud reconstruction at point p of leaf e: the leaf's face polygon
-/// (T-vertices included) fanned from its centroid (value: the mean of its vertices), as
-/// io's triangulated() writes it, interpolated linearly. vertexRadiosity is indexed by
-/// OpenMesh vertex index (RadiosityMesh::toExportMesh order).
-Rgb gouraudRadiosity(const RadiosityMesh& mesh, std::span<const Rgb> vertexRadiosity, ElementId leaf, const Vec3& p);
+/// Radiosity of the Gouraud reconstruction at point p of leaf `leaf`: the leaf's face polygon
+/// (T-vertices included) as its PolygonFan (surface/polygon_fan.h: fanned from its area
+/// centroid, whose value is the mean of its vertices), the surface triangulated() writes,
+/// interpolated linearly. exported is mesh.toExportMesh() (faces and vertices in OpenMesh
+/// index order). Cost O(corners of the leaf).
+Rgb gouraudRadiosity(const RadiosityMesh& mesh, const ExportMesh& exported, ElementId leaf, const Vec3& p);
 
-/// Compares the mesh's stored face radiosity (flat) and exported vertex radiosity (Gouraud)
-/// with the reference at every probe not on an emitter. Cost: O(probes × depth).
+/// Compares the mesh's stored face radiosity (flat) and exported vertex radiosity (Gouraud, as
+/// gouraudRadiosity) with the reference at every probe not on an emitter. exported must be
+/// mesh.toExportMesh() (std::invalid_argument if its face count differs). Cost: O(probes × depth).
 MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference);
 
 /// The same, plus MeshError::regions from a classification of reference.probes (same order

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "surface/polygon_fan.h"
 
 namespace radmesh {
 namespace {
@@ -236,84 +237,6 @@ double distanceToChart(const LightmapChart& chart, const Vec2& q) {
   return best;
 }
 
-/// Barycentric weights of p in triangle (a, b, c) measured along normal n; false if degenerate.
-bool barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& n, std::array<double, 3>& w) {
-  const double total = (b - a).cross(c - a).dot(n);
-  if (!(std::abs(total) > 0)) return false;
-  w[0] = (b - p).cross(c - p).dot(n) / total;
-  w[1] = (c - p).cross(a - p).dot(n) / total;
-  w[2] = 1.0 - w[0] - w[1];
-  return true;
-}
-
-/// Leaf polygons with the fan centre of each polygon (area centroid, mean vertex radiosity),
-/// the same centre triangulated() makes, so the bake and the exported triangles agree.
-struct FaceFans {
-  const ExportMesh& polygons;
-  std::vector<Vec3> centre;
-  std::vector<Rgb> centreRadiosity;
-
-  explicit FaceFans(const ExportMesh& p) : polygons(p), centre(p.faceCount()), centreRadiosity(p.faceCount()) {
-    for (std::size_t f = 0; f < p.faceCount(); ++f) {
-      const std::uint32_t* v = p.faceVertices.data() + p.faceStart[f];
-      const std::size_t n = p.faceStart[f + 1] - p.faceStart[f];
-      Vec3 newell = Vec3::Zero(), mean = Vec3::Zero();
-      Rgb radiosity;
-      for (std::size_t i = 0; i < n; ++i) {
-        newell += p.positions[v[i]].cross(p.positions[v[(i + 1) % n]]);
-        mean += p.positions[v[i]];
-        radiosity += p.vertexRadiosity[v[i]];
-      }
-      mean /= static_cast<double>(n);
-      centre[f] = mean;
-      centreRadiosity[f] = radiosity * (1.0 / static_cast<double>(n));
-      if (newell.norm() > 0) {
-        const Vec3 normal = newell.normalized();
-        Vec3 weighted = Vec3::Zero();
-        double areaSum = 0;
-        for (std::size_t i = 1; i + 1 < n; ++i) {
-          const Vec3 &p0 = p.positions[v[0]], &p1 = p.positions[v[i]], &p2 = p.positions[v[i + 1]];
-          const double a = 0.5 * (p1 - p0).cross(p2 - p0).dot(normal);
-          weighted += a * (p0 + p1 + p2) / 3.0;
-          areaSum += a;
-        }
-        if (areaSum > 0) centre[f] = weighted / areaSum;
-      }
-    }
-  }
-
-  /// Gouraud value at point p of face f (p on or near it; weights clamped to >= 0 so the
-  /// result is a convex blend of the face's vertex values).
-  Rgb interpolate(std::size_t f, const Vec3& p, const Vec3& n) const {
-    const std::uint32_t* v = polygons.faceVertices.data() + polygons.faceStart[f];
-    const std::size_t count = polygons.faceStart[f + 1] - polygons.faceStart[f];
-    const auto blend = [](std::array<double, 3> w, const Rgb& a, const Rgb& b, const Rgb& c) {
-      for (double& x : w) x = std::max(x, 0.0);
-      const double sum = w[0] + w[1] + w[2];
-      if (!(sum > 0)) return a;
-      return (a * w[0] + b * w[1] + c * w[2]) * (1.0 / sum);
-    };
-    const auto& pos = polygons.positions;
-    const auto& rad = polygons.vertexRadiosity;
-    std::array<double, 3> w{};
-    if (count == 3) {
-      if (!barycentric(pos[v[0]], pos[v[1]], pos[v[2]], p, n, w)) return rad[v[0]];
-      return blend(w, rad[v[0]], rad[v[1]], rad[v[2]]);
-    }
-    // The fan triangle (centre, v_i, v_i+1) that contains p: the one whose smallest weight is
-    // largest (exactly one has all weights >= 0 up to rounding).
-    double bestMin = -std::numeric_limits<double>::max();
-    std::size_t best = 0;
-    std::array<double, 3> bestW{1, 0, 0};
-    for (std::size_t i = 0; i < count; ++i) {
-      if (!barycentric(centre[f], pos[v[i]], pos[v[(i + 1) % count]], p, n, w)) continue;
-      const double m = std::min({w[0], w[1], w[2]});
-      if (m > bestMin) bestMin = m, best = i, bestW = w;
-    }
-    return blend(bestW, centreRadiosity[f], rad[v[best]], rad[v[(best + 1) % count]]);
-  }
-};
-
 Vec2 texelPoint(const LightmapChart& chart, const Vec2& st) { return chart.origin + st.x() * chart.uAxis + st.y() * chart.vAxis; }
 
 template <class Body>
@@ -398,10 +321,12 @@ Vec2 chartParameters(const RadiosityMesh& mesh, const LightmapChart& chart, cons
   const ElementId top = mesh.topElement(chart.patch);
   const Vec3& n = mesh.normal(top);
   if (chart.shape == ChartShape::kTriangle) {
+    // The same barycentric weights the bake interpolates with (surface/polygon_fan.h).
+    const FanTriangle t{{mesh.corner(top, chart.triangleCorners[0]), mesh.corner(top, chart.triangleCorners[1]),
+                         mesh.corner(top, chart.triangleCorners[2])},
+                        {}};
     std::array<double, 3> w{};
-    if (!barycentric(mesh.corner(top, chart.triangleCorners[0]), mesh.corner(top, chart.triangleCorners[1]),
-                     mesh.corner(top, chart.triangleCorners[2]), p, n, w))
-      return Vec2::Zero();
+    if (!fanWeights(t, p, n, w)) return Vec2::Zero();
     return {w[1], w[2]};
   }
   // Inverse bilinear map by Gauss-Newton on the 3D residual (the bilinear map of a convex
@@ -489,7 +414,9 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
   const ExportMesh polygons = mesh.toExportMesh();
   if (polygons.faceCount() != mesh.surface().n_faces())
     throw std::logic_error("buildLightmap: export faces are not in OpenMesh index order");
-  const FaceFans fans(polygons);
+  // The leaf polygons' fans, the same triangulated() writes, so the bake and the exported
+  // triangles agree.
+  const std::vector<PolygonFan> fans = fansOf(polygons);
 
   // Bake: each chart texel independently, so rows run in parallel with identical results.
   parallelFor(options.threads, lm.height, [&](int y) {
@@ -501,7 +428,8 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
       const Vec3 p = chartPoint(mesh, chart, st);
       const ElementId top = mesh.topElement(chart.patch);
       const ElementId leaf = mesh.leafContaining(top, p);
-      const Rgb b = fans.interpolate(static_cast<std::size_t>(mesh.face(leaf).idx()), p, mesh.normal(top));
+      const auto f = static_cast<std::size_t>(mesh.face(leaf).idx());
+      const Rgb b = fanRadiosity(polygons, f, fans[f], p, mesh.normal(top));
       lm.texels[3 * i + 0] = static_cast<float>(b.r);
       lm.texels[3 * i + 1] = static_cast<float>(b.g);
       lm.texels[3 * i + 2] = static_cast<float>(b.b);
@@ -566,7 +494,7 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
         addTriangle(id[0], id[1], id[2], polygons.faceRadiosity[f], c);
         continue;
       }
-      const std::uint32_t centre = addVertex(chart, fans.centre[f], fans.centreRadiosity[f]);
+      const std::uint32_t centre = addVertex(chart, fans[f].centre, fans[f].centreRadiosity);
       for (std::size_t k = 0; k < n; ++k) addTriangle(centre, id[k], id[(k + 1) % n], polygons.faceRadiosity[f], c);
     }
   }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "surface/polygon_fan.h"
 #include "visibility/visibility.h"
 
 namespace radmesh {
@@ -34,11 +35,13 @@ void check(const RenderMesh& m, const RenderOptions& o) {
     if (v >= mesh.positions.size()) throw InputError(kWhat, 0, "face vertex index " + std::to_string(v) + " is out of range");
 }
 
-/// The fan triangulation handed to Embree, with the way back to the mesh's faces.
+/// The fan triangulation handed to Embree (surface/polygon_fan.h: the triangles the exported
+/// files hold), with the way back to each fan triangle's face.
 struct FanScene {
   Scene scene;
+  std::vector<PolygonFan> fans;  // per face
   std::vector<std::uint32_t> faceOfTriangle;
-  std::vector<Rgb> centreRadiosity;  // per face: mean of its vertex radiosities
+  std::vector<std::uint32_t> fanTriangleOfTriangle;  // k of fanTriangle(mesh, face, fan, k)
 };
 
 FanScene buildFan(const ExportMesh& mesh) {
@@ -46,33 +49,25 @@ FanScene buildFan(const ExportMesh& mesh) {
   Scene& s = fan.scene;
   s.name = "render mesh";
   s.materials.push_back(Material{"render", Rgb{}, Rgb{}});
-  s.positions = mesh.positions;
-  fan.centreRadiosity.resize(mesh.faceCount());
+  fan.fans = fansOf(mesh);
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
-    const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
-    Vec3 centre = Vec3::Zero();
-    Rgb radiosity;
-    for (std::uint32_t i = begin; i < end; ++i) {
-      centre += mesh.positions[mesh.faceVertices[i]];
-      radiosity += mesh.vertexRadiosity[mesh.faceVertices[i]];
-    }
-    const double n = static_cast<double>(end - begin);
-    fan.centreRadiosity[f] = radiosity * (1.0 / n);
-    const auto c = static_cast<std::uint32_t>(s.positions.size());
-    s.positions.push_back(centre / n);
-    for (std::uint32_t i = begin; i < end; ++i) {
-      const std::uint32_t a = mesh.faceVertices[i], b = mesh.faceVertices[i + 1 < end ? i + 1 : begin];
-      const Vec3 cross = (s.positions[a] - s.positions[c]).cross(s.positions[b] - s.positions[c]);
+    const std::size_t triangles = fanTriangleCount(mesh.faceStart[f + 1] - mesh.faceStart[f]);
+    for (std::size_t k = 0; k < triangles; ++k) {
+      const FanTriangle t = fanTriangle(mesh, f, fan.fans[f], k);
+      const Vec3 cross = (t.position[1] - t.position[0]).cross(t.position[2] - t.position[0]);
       const double norm = cross.norm();
       // A zero-area fan triangle (repeated vertex) covers no pixel; Embree need not see it.
       if (!(norm > 0) || !std::isfinite(norm)) continue;
       Patch p;
-      p.corners = {c, a, b, 0};
+      const auto first = static_cast<std::uint32_t>(s.positions.size());
+      s.positions.insert(s.positions.end(), t.position.begin(), t.position.end());
+      p.corners = {first, first + 1, first + 2, 0};
       p.cornerCount = 3;
       p.normal = cross / norm;
       p.area = 0.5 * norm;
       s.patches.push_back(p);
       fan.faceOfTriangle.push_back(static_cast<std::uint32_t>(f));
+      fan.fanTriangleOfTriangle.push_back(static_cast<std::uint32_t>(k));
     }
   }
   return fan;
@@ -117,20 +112,9 @@ Image render(const RenderMesh& m, const Camera& camera, const RenderOptions& o) 
       const auto& colour = nearest < 0.5 * o.lineWidth * footprintPerDistance * hit.distance ? o.lineColour : m.faceColour[f];
       return {colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0};
     }
-    // Gouraud: barycentric blend over the fan triangle (centre, a, b) of the hit.
-    const Patch& t = fan.scene.patches[hit.patch];
-    const Vec3& c = fan.scene.positions[t.corners[0]];
-    const Vec3& a = fan.scene.positions[t.corners[1]];
-    const Vec3& b = fan.scene.positions[t.corners[2]];
-    const Vec3 normal = (a - c).cross(b - c);
-    const double inverse = 1.0 / normal.squaredNorm();
-    // The hit lies on the plane up to float rounding; clamping keeps the weights a convex blend.
-    double wa = std::max(0.0, (b - hit.point).cross(c - hit.point).dot(normal) * inverse);
-    double wb = std::max(0.0, (c - hit.point).cross(a - hit.point).dot(normal) * inverse);
-    double wc = std::max(0.0, 1.0 - wa - wb);
-    const double sum = wa + wb + wc;
-    wa /= sum, wb /= sum, wc /= sum;
-    const Rgb radiosity = wc * fan.centreRadiosity[f] + wa * mesh.vertexRadiosity[t.corners[1]] + wb * mesh.vertexRadiosity[t.corners[2]];
+    // Gouraud: the exported surface's interpolation in the fan triangle that was hit.
+    const FanTriangle t = fanTriangle(mesh, f, fan.fans[f], fan.fanTriangleOfTriangle[hit.patch]);
+    const Rgb radiosity = interpolate(t, hit.point, fan.scene.patches[hit.patch].normal);
     return m.display.toSrgb(radiosity);
   };
 

@@ -56,9 +56,11 @@ struct RenderOptions {
   int threads = 0;  ///< worker threads over image rows; 0: all cores. The image does not depend on it.
 };
 
-/// Renders the mesh from the camera. Every face is fanned from its vertex mean into triangles
-/// for Embree (convex faces only: the mean is inside, so no fan triangle is degenerate); the
-/// fan centre's radiosity is the mean of the face's vertex radiosities (as io's triangulated()).
+/// Renders the mesh from the camera. Every face is split into its PolygonFan's triangles for
+/// Embree (surface/polygon_fan.h: polygons fanned from their area centroid, whose radiosity is
+/// the mean of the face's vertex radiosities — exactly the triangles triangulated() exports),
+/// and the Gouraud image interpolates within them as the exported files do. Faces must be
+/// convex, so no fan triangle is degenerate.
 /// A ray that escapes gives black; a hit on a face's back side (unlit: radiosity is one-sided)
 /// gives black too. Throws InputError if the mesh is inconsistent (colour or radiosity counts,
 /// indices) or options are out of range. Cost: one Embree build over the fan triangles, then

@@ -1,5 +1,6 @@
-# surface: the hand-off from the solver's mesh to every output — ExportMesh and its check,
-# triangulated(), and the display mapping (exposure, sRGB) the writers and render share.
+# surface: the hand-off from the solver's mesh to every output — ExportMesh and its check, the
+# one polygon fan (the Gouraud reconstruction), triangulated(), and the display mapping
+# (exposure, sRGB) the writers and render share.
 radmesh_add_library(surface
-  SOURCES export_mesh_check.cpp triangulate.cpp display.cpp
+  SOURCES export_mesh_check.cpp polygon_fan.cpp triangulate.cpp display.cpp
   DEPS radmesh::core)

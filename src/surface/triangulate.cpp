@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "surface/export_mesh_check.h"
+#include "surface/polygon_fan.h"
 
 namespace radmesh {
 
@@ -45,40 +46,12 @@ ExportMesh triangulated(const ExportMesh& mesh) {
       addTriangle(corner[0], corner[1], corner[2], faceRadiosity);
       continue;
     }
-    // Area centroid: fan the polygon from corner 0 and weight each triangle's centroid by its
-    // signed area along the Newell normal. Collinear T-vertices give zero-area terms, which is
-    // right: unlike the vertex mean, the area centroid does not drift towards a side that
-    // happens to carry many T-vertices.
-    Vec3 newell = Vec3::Zero();
-    Vec3 vertexMean = Vec3::Zero();
-    Rgb radiositySum;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& p = mesh.positions[corner[i]];
-      newell += p.cross(mesh.positions[corner[(i + 1) % n]]);
-      vertexMean += p;
-      radiositySum += mesh.vertexRadiosity[corner[i]];
-    }
-    vertexMean /= static_cast<double>(n);
-    Vec3 centre = vertexMean;
-    const double newellLength = newell.norm();
-    if (newellLength > 0) {
-      const Vec3 normal = newell / newellLength;
-      const Vec3& p0 = mesh.positions[corner[0]];
-      Vec3 weighted = Vec3::Zero();
-      double areaSum = 0;
-      for (std::size_t i = 1; i + 1 < n; ++i) {
-        const Vec3& p1 = mesh.positions[corner[i]];
-        const Vec3& p2 = mesh.positions[corner[i + 1]];
-        const double area = 0.5 * (p1 - p0).cross(p2 - p0).dot(normal);
-        weighted += area * (p0 + p1 + p2) / 3.0;
-        areaSum += area;
-      }
-      // A degenerate (zero-area) polygon keeps the vertex mean rather than dividing by ~0.
-      if (areaSum > 0) centre = weighted / areaSum;
-    }
+    // The one fan every output shares (surface/polygon_fan.h), so the file is what the
+    // lightmap bakes, render draws and eval measures.
+    const PolygonFan fan = fanOf(mesh, f);
     const auto centreIndex = static_cast<std::uint32_t>(out.positions.size());
-    out.positions.push_back(centre);
-    out.vertexRadiosity.push_back(radiositySum * (1.0 / static_cast<double>(n)));
+    out.positions.push_back(fan.centre);
+    out.vertexRadiosity.push_back(fan.centreRadiosity);
     for (std::size_t i = 0; i < n; ++i) addTriangle(centreIndex, corner[i], corner[(i + 1) % n], faceRadiosity);
   }
   return out;

@@ -9,7 +9,8 @@ namespace radmesh {
 /// Triangle-only copy of a polygon mesh that keeps every vertex, including T-vertices (a
 /// polygon's collinear vertices where a neighbour was split), so the result stays crack-free.
 /// Triangles are copied. A polygon with n > 3 vertices gets one new vertex at its area
-/// centroid and is fanned into n triangles (centre, v_i, v_{i+1}); for a convex polygon the
+/// centroid and is fanned into n triangles (centre, v_i, v_{i+1}) — its PolygonFan
+/// (surface/polygon_fan.h), bit for bit; for a convex polygon the
 /// centre is strictly inside, so no triangle is degenerate even with collinear vertices (a
 /// fan from a corner would be). All triangles keep the polygon's face radiosity; the centre's
 /// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading

@@ -109,7 +109,7 @@ TEST(MeshError, GouraudReproducesVertexValues) {
   for (ElementId leaf : mesh.leaves())
     for (auto v : mesh.surface().fv_range(mesh.face(leaf))) {
       const auto& p = mesh.surface().point(v);
-      const Rgb g = gouraudRadiosity(mesh, exported.vertexRadiosity, leaf, Vec3(p[0], p[1], p[2]));
+      const Rgb g = gouraudRadiosity(mesh, exported, leaf, Vec3(p[0], p[1], p[2]));
       EXPECT_NEAR(g.r, exported.vertexRadiosity[v.idx()].r, 1e-12);
     }
 }

@@ -92,7 +92,7 @@ TEST(Render, CentrePixelShowsTheFacesColourAndBackgroundIsBlack) {
 
 TEST(Render, GouraudInterpolatesLinearVertexRadiosityExactly) {
   // A linear function on a rectangle is reproduced exactly by the centre fan (the vertex mean is
-  // the value at the centroid), so each pixel is toSrgb8 of the radiosity at its hit point. One
+  // the value at the area centroid), so each pixel is toSrgb8 of the radiosity at its hit point. One
   // ray per pixel: the hit is at worldX(px + 0.5). Tolerance 1 byte for rounding at .5 boundaries
   // (float hit points and double radiosity differ by ~1e-7, far below one 8-bit step).
   const RenderMesh mesh = twoQuads();

@@ -1,0 +1,141 @@
+// Tests of PolygonFan: the area-centroid centre, and interpolation that reproduces the vertex
+// values, is linear along edges and stays a convex blend just outside the face.
+#include "surface/polygon_fan.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "surface/triangulate.h"
+
+namespace radmesh {
+namespace {
+
+const Vec3 kUp(0, 0, 1);
+
+void addFace(ExportMesh& mesh, const std::vector<std::uint32_t>& corners, const Rgb& radiosity) {
+  mesh.faceVertices.insert(mesh.faceVertices.end(), corners.begin(), corners.end());
+  mesh.faceStart.push_back(static_cast<std::uint32_t>(mesh.faceVertices.size()));
+  mesh.faceRadiosity.push_back(radiosity);
+}
+
+// A quad with no symmetry, (0,0) (4,0) (3,2) (0,3), with a T-vertex at (2,0) on its bottom
+// side. Shoelace: area 17/2, centroid (83/51, 61/51); the vertex mean (9/5, 1) is elsewhere.
+ExportMesh skewQuad() {
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {3, 2, 0}, {0, 3, 0}};
+  for (int i = 0; i < 5; ++i) mesh.vertexRadiosity.push_back(Rgb(1 + i, 2 * i, 10 - i * i));
+  addFace(mesh, {0, 1, 2, 3, 4}, Rgb::grey(1));
+  return mesh;
+}
+
+void expectNear(const Rgb& a, const Rgb& b, double tolerance) {
+  EXPECT_NEAR(a.r, b.r, tolerance);
+  EXPECT_NEAR(a.g, b.g, tolerance);
+  EXPECT_NEAR(a.b, b.b, tolerance);
+}
+
+TEST(PolygonFan, CentreIsTheAreaCentroidNotTheVertexMean) {
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  EXPECT_NEAR((fan.centre - Vec3(83.0 / 51, 61.0 / 51, 0)).norm(), 0, 1e-14);
+  EXPECT_GT((fan.centre - Vec3(9.0 / 5, 1, 0)).norm(), 0.1);
+  // The centre carries the mean of the vertex values: (1+…+5)/5, (0+2+…+8)/5, (10+9+6+1−6)/5.
+  expectNear(fan.centreRadiosity, Rgb(3, 4, 4), 1e-14);
+}
+
+TEST(PolygonFan, InterpolationAtTheCentreIsTheCentreValue) {
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  expectNear(fanRadiosity(mesh, 0, fan, fan.centre, kUp), fan.centreRadiosity, 1e-12);
+}
+
+TEST(PolygonFan, InterpolationAtAVertexIsTheVertexValue) {
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    expectNear(fanRadiosity(mesh, 0, fan, mesh.positions[v], kUp), mesh.vertexRadiosity[v], 1e-12);
+}
+
+TEST(PolygonFan, InterpolationIsLinearAlongEachEdge) {
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  const std::size_t n = mesh.positions.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k, b = (k + 1) % n;
+    for (double t : {0.1, 0.25, 0.5, 0.9}) {
+      const Vec3 p = (1 - t) * mesh.positions[a] + t * mesh.positions[b];
+      expectNear(fanRadiosity(mesh, 0, fan, p, kUp), mesh.vertexRadiosity[a] * (1 - t) + mesh.vertexRadiosity[b] * t, 1e-12);
+    }
+  }
+}
+
+TEST(PolygonFan, InterpolationIsLinearAlongTheSpokeToTheCentre) {
+  // Inside a fan triangle the value is linear in position, so halfway along the spoke from a
+  // vertex to the centre it is the average of the two values.
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  const Vec3 p = 0.5 * (mesh.positions[3] + fan.centre);
+  expectNear(fanRadiosity(mesh, 0, fan, p, kUp), (mesh.vertexRadiosity[3] + fan.centreRadiosity) * 0.5, 1e-12);
+}
+
+TEST(PolygonFan, TriangleIsItsOwnFanAndInterpolatesLinearly) {
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {3, 0, 0}, {1, 2, 0}};
+  // A linear function of position, B = 1 + x + 2y per channel, is reproduced exactly.
+  for (const Vec3& p : mesh.positions) mesh.vertexRadiosity.push_back(Rgb::grey(1 + p.x() + 2 * p.y()));
+  addFace(mesh, {0, 1, 2}, Rgb::grey(1));
+  const PolygonFan fan = fanOf(mesh, 0);
+  EXPECT_EQ(fanTriangleCount(3), 1u);
+  const FanTriangle t = fanTriangle(mesh, 0, fan, 0);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(t.position[i], mesh.positions[i]);
+  const Vec3 p(1.2, 0.7, 0);
+  EXPECT_NEAR(fanRadiosity(mesh, 0, fan, p, kUp).g, 1 + 1.2 + 1.4, 1e-12);
+  EXPECT_NEAR(interpolate(t, p, kUp).g, 1 + 1.2 + 1.4, 1e-12);
+}
+
+TEST(PolygonFan, PointJustOutsideGivesAConvexBlend) {
+  // Rounding can put a point a hair outside its face; the value must stay within the range
+  // of the corner values instead of extrapolating.
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  const Rgb b = fanRadiosity(mesh, 0, fan, Vec3(1, -0.5, 0), kUp);
+  double lo = fan.centreRadiosity.r, hi = lo;
+  for (const Rgb& v : mesh.vertexRadiosity) lo = std::min(lo, v.r), hi = std::max(hi, v.r);
+  EXPECT_GE(b.r, lo);
+  EXPECT_LE(b.r, hi);
+}
+
+TEST(PolygonFan, DegeneratePolygonFallsBackToTheVertexMean) {
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};  // collinear: zero area
+  for (int i = 0; i < 4; ++i) mesh.vertexRadiosity.push_back(Rgb::grey(i));
+  addFace(mesh, {0, 1, 2, 3}, Rgb::grey(1));
+  const PolygonFan fan = fanOf(mesh, 0);
+  EXPECT_NEAR((fan.centre - Vec3(1.5, 0, 0)).norm(), 0, 1e-15);
+  const Rgb b = fanRadiosity(mesh, 0, fan, Vec3(1, 0, 0), kUp);
+  EXPECT_TRUE(std::isfinite(b.r));
+  EXPECT_EQ(b, fan.centreRadiosity);  // every fan triangle is degenerate: the centre's value
+}
+
+TEST(PolygonFan, TriangulatedWritesTheFanCentreExactly) {
+  // triangulated() and every other user must agree to the bit, so the exported file is what
+  // the lightmap bakes, render draws and eval measures.
+  const ExportMesh mesh = skewQuad();
+  const ExportMesh tri = triangulated(mesh);
+  const PolygonFan fan = fanOf(mesh, 0);
+  ASSERT_EQ(tri.positions.size(), 6u);
+  EXPECT_EQ(tri.positions[5], fan.centre);
+  EXPECT_EQ(tri.vertexRadiosity[5], fan.centreRadiosity);
+  ASSERT_EQ(tri.faceCount(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    const FanTriangle t = fanTriangle(mesh, 0, fan, k);
+    const std::uint32_t* c = tri.faceVertices.data() + tri.faceStart[k];
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(tri.positions[c[i]], t.position[i]) << "triangle " << k << " corner " << i;
+  }
+}
+
+}  // namespace
+}  // namespace radmesh
