@@ -1,22 +1,22 @@
-// Wavefront OBJ + MTL reader: parses text line by line, validates it, and turns polygons into
-// planar patches (splitting non-planar / concave / many-sided ones) with per-surface vertex sharing.
+// The OBJ parser: statements -> validated planar patches (lexer, MTL, geometry, vertex sharing beside it).
 #include "scene/obj_reader.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string_view>
 #include <vector>
 
 #include "core/error.h"
+#include "scene/mtl_reader.h"
+#include "scene/obj_lexer.h"
+#include "scene/polygon_triangulation.h"
+#include "scene/vertex_sharing.h"
 
 namespace radmesh {
 namespace {
@@ -24,258 +24,14 @@ namespace {
 // Tolerances, all relative to the polygon's own diameter d so they do not depend on units.
 constexpr double kPlanarityTolerance = 1e-4;  // max distance from best-fit plane, × d
 constexpr double kDegenerateArea = 1e-12;     // min area, × d²
-constexpr double kSharingCosine = 0.999;      // normals closer than ~2.6° are one smooth surface
-// Range limits that keep every derived quantity finite and representable in the outputs:
 // |coordinate| <= 1e15 keeps areas (<= ~1e31), squared distances and A·E in double range and
-// positions within the PLY's float range (3.4e38, which a scene scaled by 1e40 exceeds). Ke
-// channels <= 1e20 keep radiosity B <= E/(1 - ρ) far inside float range; an emitter's
-// strongest channel >= 1e-20 keeps its radiosity a normal float (not written as 0).
+// positions within the PLY's float range (3.4e38, which a scene scaled by 1e40 exceeds). The
+// emission limits are the MTL reader's (mtl_reader.cpp).
 constexpr double kMaxCoordinate = 1e15;
-constexpr double kMaxEmission = 1e20;
-constexpr double kMinEmission = 1e-20;
 
-// --- text helpers --------------------------------------------------------------------------
-
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
-  while (!s.empty() && isSpace(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> splitWords(std::string_view s) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && isSpace(s[i])) ++i;
-    std::size_t start = i;
-    while (i < s.size() && !isSpace(s[i])) ++i;
-    if (i > start) words.push_back(s.substr(start, i - start));
-  }
-  return words;
-}
-
-// Text after the keyword, trimmed: material names may contain spaces.
-std::string_view restAfterKeyword(std::string_view line, std::string_view keyword) {
-  line = trim(line);
-  return trim(line.substr(keyword.size()));
-}
-
-// Quotes a token for a message. Control bytes (binary junk, a NUL that would cut the message
-// short) are escaped as \xNN; other bytes are kept, so UTF-8 names stay readable. Long tokens
-// are cut. Built by append: GCC 12 gives a false -Wrestrict on "'" + std::string(s) + "'".
-std::string inQuotes(std::string_view s) {
-  constexpr std::size_t kMaxShown = 64;
-  std::string out;
-  out.reserve(std::min(s.size(), kMaxShown) + 2);
-  out.push_back('\'');
-  for (std::size_t i = 0; i < s.size() && i < kMaxShown; ++i) {
-    const auto byte = static_cast<unsigned char>(s[i]);
-    if (byte < 0x20 || byte == 0x7F) {
-      static constexpr char kHex[] = "0123456789ABCDEF";
-      out += "\\x";
-      out.push_back(kHex[byte >> 4]);
-      out.push_back(kHex[byte & 0xF]);
-    } else {
-      out.push_back(s[i]);
-    }
-  }
-  if (s.size() > kMaxShown) out += "...";
-  out.push_back('\'');
-  return out;
-}
-
-// Reads one physical line; strips the CR of CRLF files. Returns false at end of input.
-bool readLine(std::istream& in, std::string& line) {
-  if (!std::getline(in, line)) return false;
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  return true;
-}
-
-// A position in one input file, used to build error messages and warnings.
-struct Where {
-  const std::string* file;
-  std::size_t line;
-  [[noreturn]] void fail(const std::string& message) const { throw InputError(*file, line, message); }
-  std::string str() const { return *file + ":" + std::to_string(line); }
-};
-
-// Parses a decimal floating-point number; `what` names the value in error messages.
-// from_chars is locale-independent (strtod is not) and rejects trailing garbage.
-double parseNumber(std::string_view token, const Where& where, const std::string& what) {
-  std::string_view digits = token;
-  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+') digits.remove_prefix(1);
-  double value = 0;
-  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value,
-                                   std::chars_format::general);
-  if (ec == std::errc::invalid_argument || end != digits.data() + digits.size()) {
-    where.fail("cannot read " + inQuotes(token) + " as a number (" + what +
-               "); expected a decimal number such as 0.5, -2 or 1e-3");
-  }
-  if (ec == std::errc::result_out_of_range) {
-    // from_chars reports both overflow and underflow; underflow to ~0 is harmless, overflow is not.
-    std::string copy(digits);
-    errno = 0;
-    double v = std::strtod(copy.c_str(), nullptr);
-    if (std::isinf(v) || std::fabs(v) > 1e300) {
-      where.fail(what + " " + inQuotes(token) + " overflows a double; numbers must be finite");
-    }
-    value = v;
-  }
-  if (!std::isfinite(value)) {
-    where.fail(what + " " + inQuotes(token) + " is not finite; numbers must be finite (no nan or inf)");
-  }
-  return value;
-}
-
-// --- MTL -----------------------------------------------------------------------------------
-
-struct MtlEntry {
-  Material material;
-  std::string file;
-  std::size_t line = 0;
-};
-
-// Kd / Ke take one grey value or an r g b triple.
-Rgb parseColour(const std::vector<std::string_view>& words, const Where& where, const std::string& key,
-                const std::string& meaning) {
-  std::size_t n = words.size() - 1;
-  if (n >= 1 && (words[1] == "spectral" || words[1] == "xyz")) {
-    where.fail(key + " " + std::string(words[1]) + " is not supported; give " + key + " as r g b numbers");
-  }
-  if (n != 1 && n != 3) {
-    where.fail(key + " (" + meaning + ") needs 1 or 3 numbers (grey, or r g b); got " + std::to_string(n));
-  }
-  double c[3];
-  for (std::size_t i = 0; i < 3; ++i) {
-    c[i] = parseNumber(words[n == 1 ? 1 : 1 + i], where, key + " " + meaning);
-  }
-  return {c[0], c[1], c[2]};
-}
-
-void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string, MtlEntry>& materials) {
-  static const char* kChannel[3] = {"r", "g", "b"};
-  std::string text;
-  Where where{&mtlName, 0};
-  MtlEntry* current = nullptr;
-  while (readLine(in, text)) {
-    ++where.line;
-    std::string_view line = text;
-    if (auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    auto words = splitWords(line);
-    if (words.empty()) continue;
-    std::string_view key = words[0];
-    if (key == "newmtl") {
-      std::string name(restAfterKeyword(line, key));
-      if (name.empty()) where.fail("newmtl needs a material name");
-      if (auto it = materials.find(name); it != materials.end()) {
-        where.fail("material " + inQuotes(name) + " is defined twice (first at " + it->second.file + ":" +
-                   std::to_string(it->second.line) + "); material names must be unique");
-      }
-      MtlEntry& entry = materials[name];
-      entry.material.name = name;
-      entry.file = mtlName;
-      entry.line = where.line;
-      current = &entry;
-    } else if (key == "Kd" || key == "Ke") {
-      if (!current) where.fail(std::string(key) + " before any newmtl; start each material with newmtl <name>");
-      if (key == "Kd") {
-        Rgb rho = parseColour(words, where, "Kd", "diffuse reflectance");
-        const double c[3] = {rho.r, rho.g, rho.b};
-        for (int i = 0; i < 3; ++i) {
-          if (!(c[i] >= 0 && c[i] < 1)) {
-            std::ostringstream msg;
-            msg << "Kd (diffuse reflectance) channel " << kChannel[i] << " = " << c[i]
-                << " is outside [0, 1); reflectance must be >= 0 and below 1 so light is absorbed";
-            where.fail(msg.str());
-          }
-        }
-        current->material.reflectance = rho;
-      } else {
-        Rgb le = parseColour(words, where, "Ke", "emitted radiance");
-        const double c[3] = {le.r, le.g, le.b};
-        for (int i = 0; i < 3; ++i) {
-          if (c[i] < 0) {
-            std::ostringstream msg;
-            msg << "Ke (emitted radiance) channel " << kChannel[i] << " = " << c[i]
-                << " is negative; emission must be >= 0";
-            where.fail(msg.str());
-          }
-        }
-        for (int i = 0; i < 3; ++i) {
-          if (c[i] > kMaxEmission) {
-            std::ostringstream msg;
-            msg << "Ke (emitted radiance) channel " << kChannel[i] << " = " << c[i] << " is above " << kMaxEmission
-                << "; larger emission overflows the radiosity written to the outputs";
-            where.fail(msg.str());
-          }
-        }
-        if (const double strongest = std::max({c[0], c[1], c[2]}); strongest > 0 && strongest < kMinEmission) {
-          std::ostringstream msg;
-          msg << "Ke (emitted radiance) " << strongest << " is below " << kMinEmission
-              << "; an emitter this faint underflows the outputs' float radiosity (use Ke 0 for no emission)";
-          where.fail(msg.str());
-        }
-        // A Lambertian surface of radiance Le has exitance (radiosity) π·Le.
-        current->material.emission = std::numbers::pi * le;
-      }
-    }
-    // All other MTL keys (Ka, Ks, Ns, Ni, d, Tr, illum, map_*, ...) do not affect diffuse radiosity.
-  }
-  if (in.bad()) throw InputError(mtlName, 0, "read error while reading the material library");
-}
-
-// --- geometry ------------------------------------------------------------------------------
-
-// Newell's method: for a planar polygon, |N|/2 is its area and N/|N| its right-hand normal;
-// for a non-planar one it is the normal of the best-fit plane (Sutherland et al. 1974).
-Vec3 newellVector(const std::vector<Vec3>& p) {
-  Vec3 n = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) n += p[i].cross(p[(i + 1) % p.size()]);
-  return n;
-}
-
-double diameter(const std::vector<Vec3>& p) {
-  double d2 = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = i + 1; j < p.size(); ++j) d2 = std::max(d2, (p[i] - p[j]).squaredNorm());
-  return std::sqrt(d2);
-}
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross2(b - a, c - a); }
-
-// Ear clipping (Meisters 1975) of a simple polygon given counter-clockwise in 2D.
-// Returns corner-index triples; empty when no ear exists (self-intersecting input).
-std::vector<std::array<int, 3>> earClip(const std::vector<Vec2>& q, double areaEps) {
-  std::vector<int> ring(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) ring[i] = static_cast<int>(i);
-  std::vector<std::array<int, 3>> tris;
-  while (ring.size() > 3) {
-    bool clipped = false;
-    for (std::size_t k = 0; k < ring.size() && !clipped; ++k) {
-      int a = ring[(k + ring.size() - 1) % ring.size()], b = ring[k], c = ring[(k + 1) % ring.size()];
-      if (orient(q[a], q[b], q[c]) <= areaEps) continue;  // reflex or flat corner: not an ear
-      bool empty = true;
-      for (int p : ring) {
-        if (p == a || p == b || p == c) continue;
-        // Inclusive test: a corner lying on the diagonal a-c also blocks the ear.
-        if (orient(q[a], q[b], q[p]) >= 0 && orient(q[b], q[c], q[p]) >= 0 && orient(q[c], q[a], q[p]) >= 0) {
-          empty = false;
-          break;
-        }
-      }
-      if (!empty) continue;
-      tris.push_back({a, b, c});
-      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(k));
-      clipped = true;
-    }
-    if (!clipped) return {};
-  }
-  tris.push_back({ring[0], ring[1], ring[2]});
-  return tris;
-}
+// The lexer, MTL reader, polygon geometry and vertex sharing (obj_lexer.h, mtl_reader.h,
+// polygon_triangulation.h, vertex_sharing.h).
+using namespace obj;
 
 // --- aggregated warnings -------------------------------------------------------------------
 
@@ -306,13 +62,6 @@ class ObjParser {
   }
 
  private:
-  // One OBJ corner use: which scene position it became, for which material and normal.
-  struct CornerUse {
-    std::uint32_t material;
-    Vec3 normal;
-    std::uint32_t index;
-  };
-
   void statement(const std::string& text) {
     std::string_view line = text;
     std::size_t hash = line.find('#');
@@ -398,8 +147,7 @@ class ObjParser {
       }
     }
     for (std::size_t i = 4; i < words.size(); ++i) parseNumber(words[i], where_, "vertex colour");
-    objPositions_.push_back(p);
-    cornerUses_.emplace_back();
+    vertices_.addObjVertex(p);
   }
 
   // Resolves a 1-based or negative (relative) OBJ index to a 0-based one.
@@ -427,7 +175,7 @@ class ObjParser {
   }
 
   void face(const std::vector<std::string_view>& words) {
-    if (objPositions_.empty()) {
+    if (vertices_.objPositions().empty()) {
       where_.fail("face before any vertex: 'f' may only refer to 'v' lines that come before it");
     }
     if (words.size() - 1 < 3) {
@@ -458,7 +206,7 @@ class ObjParser {
       if (!ok) {
         where_.fail("bad face vertex " + inQuotes(ref) + "; allowed forms are v, v/vt, v//vn and v/vt/vn");
       }
-      idx.push_back(resolveIndex(parts[0], objPositions_.size(), "vertex", "v"));
+      idx.push_back(resolveIndex(parts[0], vertices_.objPositions().size(), "vertex", "v"));
       if (partCount >= 2 && !parts[1].empty()) resolveIndex(parts[1], texCoordCount_, "texture coordinate", "vt");
       if (partCount == 3) resolveIndex(parts[2], normalCount_, "normal", "vn");
     }
@@ -468,7 +216,7 @@ class ObjParser {
   void polygon(const std::vector<std::size_t>& idx) {
     std::vector<Vec3> p;
     p.reserve(idx.size());
-    for (std::size_t i : idx) p.push_back(objPositions_[i]);
+    for (std::size_t i : idx) p.push_back(vertices_.objPositions()[i]);
     for (std::size_t i = 0; i < p.size(); ++i)
       for (std::size_t j = i + 1; j < p.size(); ++j)
         if (p[i] == p[j]) {
@@ -550,20 +298,8 @@ class ObjParser {
     patch.normal = normal;
     patch.area = area;
     patch.sourceLine = static_cast<std::uint32_t>(where_.line);
-    for (int k = 0; k < count; ++k) patch.corners[k] = sceneIndex(idx[which[k]], *material_, normal);
+    for (int k = 0; k < count; ++k) patch.corners[k] = vertices_.sceneIndex(idx[which[k]], *material_, normal);
     patches_.push_back(patch);
-  }
-
-  // Shares a position only within one smooth surface of one material (see obj_reader.h).
-  std::uint32_t sceneIndex(std::size_t objVertex, std::uint32_t material, const Vec3& normal) {
-    auto& uses = cornerUses_[objVertex];
-    for (const CornerUse& use : uses) {
-      if (use.material == material && use.normal.dot(normal) > kSharingCosine) return use.index;
-    }
-    auto index = static_cast<std::uint32_t>(positions_.size());
-    positions_.push_back(objPositions_[objVertex]);
-    uses.push_back({material, normal, index});
-    return index;
   }
 
   void useMaterial(std::string_view nameView) {
@@ -639,7 +375,7 @@ class ObjParser {
     }
     Scene scene;
     scene.name = std::filesystem::path(objName_).stem().string();
-    scene.positions = std::move(positions_);
+    scene.positions = vertices_.takeScenePositions();
     scene.patches = std::move(patches_);
     scene.materials = std::move(materials_);
     scene.cameras = std::move(cameras_);
@@ -651,8 +387,7 @@ class ObjParser {
   const MtlOpener& openMtl_;
   Where where_{};
 
-  std::vector<Vec3> objPositions_;
-  std::vector<std::vector<CornerUse>> cornerUses_;  // per OBJ vertex
+  VertexSharing vertices_;  // the OBJ's vertices and the scene positions made from them
   std::size_t texCoordCount_ = 0, normalCount_ = 0;
 
   std::map<std::string, MtlEntry> library_;
@@ -660,7 +395,6 @@ class ObjParser {
   std::map<std::string, std::uint32_t> usedMaterial_;
   std::optional<std::uint32_t> material_;
 
-  std::vector<Vec3> positions_;
   std::vector<Patch> patches_;
   std::vector<Material> materials_;
   std::vector<Camera> cameras_;

@@ -1,0 +1,29 @@
+// Polygon geometry for the OBJ reader: Newell normals, diameters and ear clipping.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace radmesh::obj {
+
+/// Newell's method: for a planar polygon, |N|/2 is its area and N/|N| its right-hand normal;
+/// for a non-planar one it is the normal of the best-fit plane (Sutherland et al. 1974). O(n).
+Vec3 newellVector(const std::vector<Vec3>& p);
+
+/// Largest distance between two of the points. O(n²).
+double diameter(const std::vector<Vec3>& p);
+
+/// z of the 2D cross product a × b.
+double cross2(const Vec2& a, const Vec2& b);
+/// Twice the signed area of triangle (a, b, c): > 0 when counter-clockwise.
+double orient(const Vec2& a, const Vec2& b, const Vec2& c);
+
+/// Ear clipping (Meisters 1975) of a simple polygon given counter-clockwise in 2D: a corner
+/// is an ear when its triangle's orient() exceeds areaEps and no other corner lies in it or on
+/// its diagonal. Returns corner-index triples; empty when no ear exists (self-intersecting
+/// input). O(n³) worst case.
+std::vector<std::array<int, 3>> earClip(const std::vector<Vec2>& q, double areaEps);
+
+}  // namespace radmesh::obj
