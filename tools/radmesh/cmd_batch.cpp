@@ -37,7 +37,7 @@
 #include "core/cancel.h"
 #include "core/error.h"
 #include "core/threads.h"
-#include "io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "setting_options.h"
 #include "terminal.h"
 

@@ -31,7 +31,7 @@
 #include "commands.h"
 #include "core/error.h"
 #include "eval/reference_cache.h"
-#include "io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/obj_reader.h"
 #include "setting_options.h"
 #include "visibility/visibility.h"

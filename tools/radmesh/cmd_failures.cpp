@@ -16,7 +16,7 @@
 #include "commands.h"
 #include "core/error.h"
 #include "eval/failure_metrics.h"
-#include "io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "setting_options.h"
 
 namespace radmesh::cli {

@@ -10,7 +10,7 @@
 #include "app/count_notation.h"
 #include "app/scene_lookup.h"
 #include "eval/reference_cache.h"
-#include "io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/obj_reader.h"
 #include "visibility/visibility.h"
 
