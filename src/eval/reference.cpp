@@ -14,6 +14,7 @@
 
 #include "core/random.h"
 #include "core/sampling.h"
+#include "core/threads.h"
 #include "formfactor/formfactor.h"
 
 namespace radmesh {
@@ -195,8 +196,7 @@ Reference computeReference(const Scene& scene, const Visibility& visibility, con
   ref.standardError.resize(n);
   std::vector<std::uint64_t> rays(n, 0);
   const PathTracer tracer(scene, visibility, options);
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  tbb::task_arena arena(options.threads > 0 ? std::min(options.threads, cores) : cores);
+  tbb::task_arena arena(workerThreads(options.threads));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const auto& range) {
       for (std::size_t k = range.begin(); k != range.end(); ++k) {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "surface/polygon_fan.h"
 
 namespace radmesh {
@@ -241,7 +242,7 @@ Vec2 texelPoint(const LightmapChart& chart, const Vec2& st) { return chart.origi
 
 template <class Body>
 void parallelFor(int threads, int count, const Body& body) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(workerThreads(threads));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, count), [&](const tbb::blocked_range<int>& r) {
       for (int i = r.begin(); i != r.end(); ++i) body(i);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "surface/polygon_fan.h"
 #include "visibility/visibility.h"
 
@@ -138,9 +139,9 @@ Image render(const RenderMesh& m, const Camera& camera, const RenderOptions& o) 
       }
     }
   };
-  const unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = workerThreads(o.threads);
   std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
   return image;
