@@ -9,8 +9,8 @@
 #include <iterator>
 #include <sstream>
 
-#include "core/error.h"
 #include "app/settings.h"
+#include "core/error.h"
 
 namespace radmesh::app {
 
@@ -77,7 +77,8 @@ Manifest readManifest(const std::string& argument) {
     return m;
   }
   const fs::path path(argument);
-  if (!fs::is_regular_file(path, ec)) throw InputError(argument, 0, "no such manifest file (give a JSON manifest, a list of paths or a quoted glob pattern)");
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(argument, 0, "no such manifest file (give a JSON manifest, a list of paths or a quoted glob pattern)");
   std::ifstream in(path, std::ios::binary);
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   return parseManifest(text, argument, path.parent_path(), path.extension() == ".json");
@@ -107,11 +108,14 @@ Manifest parseManifest(const std::string& text, const std::string& argument, con
     // parse_error, and out_of_range for a number too large for a double (found by the fuzzer).
     throw InputError(argument, 0, std::string("not valid JSON: ") + e.what());
   }
-  if (!doc.is_object()) throw InputError(argument, 0, "the manifest must be a JSON object {\"defaults\": {...}, \"scenes\": [...]}");
+  if (!doc.is_object())
+    throw InputError(argument, 0, "the manifest must be a JSON object {\"defaults\": {...}, \"scenes\": [...]}");
   for (const auto& [key, value] : doc.items())
-    if (key != "defaults" && key != "scenes") throw InputError(argument, 0, "unknown key '" + key + "' (allowed: defaults, scenes)");
+    if (key != "defaults" && key != "scenes")
+      throw InputError(argument, 0, "unknown key '" + key + "' (allowed: defaults, scenes)");
   if (doc.contains("defaults")) m.defaults = checkedSettings(doc["defaults"], argument, "defaults", false);
-  if (!doc.contains("scenes") || !doc["scenes"].is_array()) throw InputError(argument, 0, "'scenes' must be a list of scene entries");
+  if (!doc.contains("scenes") || !doc["scenes"].is_array())
+    throw InputError(argument, 0, "'scenes' must be a list of scene entries");
   for (std::size_t i = 0; i < doc["scenes"].size(); ++i) {
     const json& entry = doc["scenes"][i];
     const std::string context = "scenes[" + std::to_string(i) + "]";
@@ -122,8 +126,10 @@ Manifest parseManifest(const std::string& text, const std::string& argument, con
       scene.name = defaultName(entry.get<std::string>());
     } else {
       scene.settings = checkedSettings(entry, argument, context, true);
-      if (!entry.contains("scene") || !entry["scene"].is_string()) throw InputError(argument, 0, context + ": needs \"scene\": a path or built-in name");
-      if (entry.contains("name") && !entry["name"].is_string()) throw InputError(argument, 0, context + ": 'name' must be a string");
+      if (!entry.contains("scene") || !entry["scene"].is_string())
+        throw InputError(argument, 0, context + ": needs \"scene\": a path or built-in name");
+      if (entry.contains("name") && !entry["name"].is_string())
+        throw InputError(argument, 0, context + ": 'name' must be a string");
       scene.scene = sceneArgument(entry["scene"].get<std::string>(), base);
       scene.name = entry.contains("name") ? entry["name"].get<std::string>() : defaultName(entry["scene"].get<std::string>());
     }
@@ -132,6 +138,5 @@ Manifest parseManifest(const std::string& text, const std::string& argument, con
   }
   return m;
 }
-
 
 }  // namespace radmesh::app

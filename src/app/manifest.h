@@ -24,14 +24,14 @@ json checkedSettings(const json& object, const std::string& file, const std::str
 /// One scene of a manifest.
 struct SceneEntry {
   std::string name;
-  std::string scene;     ///< path (resolved against the manifest's folder) or built-in name
-  json settings;         ///< this entry's own keys
-  std::size_t index = 0; ///< position in the manifest
+  std::string scene;      ///< path (resolved against the manifest's folder) or built-in name
+  json settings;          ///< this entry's own keys
+  std::size_t index = 0;  ///< position in the manifest
 };
 
 /// A parsed manifest: shared defaults and the scenes in manifest order.
 struct Manifest {
-  std::string source;    ///< the argument, for messages
+  std::string source;  ///< the argument, for messages
   json defaults = json::object();
   std::vector<SceneEntry> scenes;
 };

@@ -13,19 +13,19 @@
 
 #include "app/report.h"
 #include "app/scene_lookup.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/threads.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
 #include "eval/reference_cache.h"
-#include "core/atomic_file.h"
 #include "io/exr_writer.h"
 #include "io/gltf_writer.h"
 #include "io/writers.h"
-#include "surface/triangulate.h"
 #include "scene/obj_reader.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
+#include "surface/triangulate.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::app {
@@ -106,10 +106,12 @@ const OutputFormat& formatOf(const std::string& path) {
 void checkOutputPath(const std::string& out) {
   std::error_code ec;
   const fs::path path(out);
-  if (fs::is_directory(path, ec)) throw InputError(out, 0, "output path is a directory; give a file name such as " + out + "/mesh.ply");
+  if (fs::is_directory(path, ec))
+    throw InputError(out, 0, "output path is a directory; give a file name such as " + out + "/mesh.ply");
   for (fs::path parent = path.parent_path(); !parent.empty(); parent = parent.parent_path()) {
     if (fs::exists(parent, ec)) {
-      if (!fs::is_directory(parent, ec)) throw InputError(out, 0, "cannot create the output: '" + parent.string() + "' is not a directory");
+      if (!fs::is_directory(parent, ec))
+        throw InputError(out, 0, "cannot create the output: '" + parent.string() + "' is not a directory");
       break;
     }
     if (parent == parent.parent_path()) break;
@@ -275,8 +277,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   "  min-area %g (relative), max-depth %d, seed %llu, threads %d",
                   result.scenePath.string().c_str(), scene.patches.size(), std::string(solverName(job.solverKind)).c_str(),
                   std::string(oracleName(options.oracle)).c_str(), options.epsilon, options.kernelSamples,
-                  static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations, options.monteCarlo.averagingIterations, options.minArea,
-                  options.maxDepth, static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
+                  static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations,
+                  options.monteCarlo.averagingIterations, options.minArea, options.maxDepth,
+                  static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text);
   }
   result.seconds.read = seconds(start);
@@ -307,8 +310,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   std::size_t faceIndex = 0;
   for (auto fh : mesh.surface().faces()) emitter[faceIndex++] = mesh.material(mesh.elementOfFace(fh)).isEmitter();
   const DisplayMapping display =
-      job.exposure > 0 ? DisplayMapping{job.exposure}
-                       : DisplayMapping::automatic(polygons.faceRadiosity, std::span<const bool>(emitter.get(), polygons.faceCount()));
+      job.exposure > 0
+          ? DisplayMapping{job.exposure}
+          : DisplayMapping::automatic(polygons.faceRadiosity, std::span<const bool>(emitter.get(), polygons.faceCount()));
   result.exposure = display.exposure;
   const ExportMesh triangles = triangulated(polygons);
   result.facesWritten = job.triangulate ? triangles.faceCount() : polygons.faceCount();
@@ -325,16 +329,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     createParent(path);
     writeExr(path, lightmap->width, lightmap->height, lightmap->texels);
     written.paths.push_back(path);
-    result.lightmap = LightmapRecord{job.lightmap,
-                                     lightmap->width,
-                                     lightmap->height,
-                                     lightmap->texelSize,
-                                     job.texelSize == 0,
-                                     lightmap->padding,
-                                     lightmap->charts.size(),
-                                     lightmap->chartTexels,
-                                     lightmap->gutterTexels,
-                                     seconds(tl)};
+    result.lightmap = LightmapRecord{job.lightmap,           lightmap->width,   lightmap->height,        lightmap->texelSize,
+                                     job.texelSize == 0,     lightmap->padding, lightmap->charts.size(), lightmap->chartTexels,
+                                     lightmap->gutterTexels, seconds(tl)};
     char text[256];
     std::snprintf(text, sizeof text, "lightmap %dx%d texels, texel size %g (%s), %zu charts", lightmap->width, lightmap->height,
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
@@ -358,7 +355,8 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     const fs::path cache = job.referenceCache.empty() ? defaultCacheDirectory() : fs::path(job.referenceCache);
     bool cached = false;
     const Reference reference = cachedReference(scene, visibility, job.reference, cache, cached);
-    log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) + " probes");
+    log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) +
+        " probes");
     const RegionOptions regionOptions{.seed = job.reference.seed};
     const ProbeRegions regions = classifyProbes(scene, visibility, reference.probes, regionOptions);
     ErrorRecord record;

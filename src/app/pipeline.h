@@ -15,18 +15,18 @@
 #include "core/cancel.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
-#include "surface/display.h"
-#include "surface/export_mesh.h"
 #include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
 #include "scene/scene.h"
+#include "surface/display.h"
+#include "surface/export_mesh.h"
 
 namespace radmesh::app {
 
 /// Where a run reports as it goes. Any may be empty.
 struct JobCallbacks {
   std::function<void(const std::string&)> log;  ///< one human-readable line (settings, warnings)
-  ProgressCallback progress;                     ///< solver iterations
+  ProgressCallback progress;                    ///< solver iterations
   /// The final refined mesh (radiosity stored on its faces) and the options it was solved with
   /// (ε resolved), before any output is written; for measures that need the hierarchy.
   std::function<void(const RadiosityMesh&, const SolverOptions&)> solved;
@@ -90,8 +90,8 @@ struct DiscretisationRecord {
 struct ErrorRecord {
   MeshError error;
   ReferenceRecord reference;
-  double edgeBand = 0;      ///< the regions' edge band (world units)
-  int emitterSamples = 0;   ///< the regions' emitter samples
+  double edgeBand = 0;     ///< the regions' edge band (world units)
+  int emitterSamples = 0;  ///< the regions' emitter samples
   std::optional<DiscretisationRecord> discretisation;
 };
 
@@ -110,7 +110,7 @@ struct RefineResult {
   SolverStats stats;
   std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
   RunTimes seconds;
-  double exposure = 0;           ///< the display exposure of the 8-bit colours
+  double exposure = 0;  ///< the display exposure of the 8-bit colours
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;

@@ -16,16 +16,16 @@ namespace radmesh::app {
 /// Everything one refine run needs. Paths are as the user gave them. The defaults here are
 /// the defaults of every front end (the settings schema reads them from a RefineJob{}).
 struct RefineJob {
-  std::string scene;                 ///< OBJ path or built-in scene name
+  std::string scene;  ///< OBJ path or built-in scene name
   /// Mesh files; the format follows the extension. May be empty when the caller takes the
   /// mesh in memory (RefineRun::keepMesh), e.g. `render SCENE`.
   std::vector<std::string> outputs;
-  std::string report;                ///< JSON report path, empty for none
+  std::string report;  ///< JSON report path, empty for none
   /// Hierarchical Monte Carlo ("hmc", solver/hierarchical_mc.h) or deterministic link
   /// refinement with Jacobi gathering ("gather", solver/gathering.h).
   SolverKind solverKind = SolverKind::MonteCarlo;
-  std::optional<double> epsilon;     ///< unset: the oracle's default ε (solver.oracle)
-  double exposure = 0;               ///< 0: automatic
+  std::optional<double> epsilon;  ///< unset: the oracle's default ε (solver.oracle)
+  double exposure = 0;            ///< 0: automatic
   bool triangulate = false;
   /// Face budget: when set, ε is searched (starting from epsilon or the oracle's default) so
   /// that the mesh has at most this many leaves (= polygon faces written; --triangulate writes

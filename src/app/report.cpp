@@ -62,8 +62,9 @@ json errorReport(const ErrorRecord& record) {
 }
 
 /// The settings every report lists; texel_size and max_faces join when the run used them.
-constexpr std::string_view kReportSettings[] = {"solver",    "oracle", "eps",     "samples",     "rays",    "iterations", "average",
-                                                "min_area", "max_depth", "seed", "threads", "triangulate", "exposure"};
+constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",   "rays",
+                                                "iterations", "average",     "min_area", "max_depth", "seed",
+                                                "threads",    "triangulate", "exposure"};
 
 }  // namespace
 
@@ -76,22 +77,34 @@ json reportJson(const RefineResult& r) {
   json settings = settingsJson(r.job, kReportSettings);
   if (r.lightmap) settings["texel_size"] = r.job.texelSize;
   if (r.faceBudget) settings["max_faces"] = *r.job.maxFaces;
-  json report = {
-      {"scene", r.scenePath.string()},
-      {"scene_name", r.sceneName},
-      {"settings", std::move(settings)},
-      {"counts",
-       {{"patches", r.patches}, {"radiosity_rays", s.radiosityRays}, {"oracle_evaluations", s.oracleEvaluations},
-        {"oracle_shadow_rays", s.oracleShadowRays}, {"splits", s.splits}, {"leaves", s.leaves}, {"iterations", s.iterations},
-        {"links", s.links}, {"faces_written", r.facesWritten}, {"bytes_per_leaf", s.bytesPerLeaf}}},
-      {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
-      {"element_budget", {{"max_elements", r.job.solver.maxElements}, {"reached", s.elementBudgetReached}}},
-      {"seconds",
-       {{"read", r.seconds.read}, {"build", r.seconds.build}, {"trace", s.secondsTrace}, {"oracle", s.secondsOracle},
-        {"refine", s.secondsRefine}, {"solve", s.secondsTotal}, {"write", r.seconds.write}, {"total", r.seconds.total}}},
-      {"exposure", r.exposure},
-      {"peak_rss_bytes", r.peakResidentBytes},
-      {"outputs", r.job.outputs}};
+  json report = {{"scene", r.scenePath.string()},
+                 {"scene_name", r.sceneName},
+                 {"settings", std::move(settings)},
+                 {"counts",
+                  {{"patches", r.patches},
+                   {"radiosity_rays", s.radiosityRays},
+                   {"oracle_evaluations", s.oracleEvaluations},
+                   {"oracle_shadow_rays", s.oracleShadowRays},
+                   {"splits", s.splits},
+                   {"leaves", s.leaves},
+                   {"iterations", s.iterations},
+                   {"links", s.links},
+                   {"faces_written", r.facesWritten},
+                   {"bytes_per_leaf", s.bytesPerLeaf}}},
+                 {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},
+                 {"element_budget", {{"max_elements", r.job.solver.maxElements}, {"reached", s.elementBudgetReached}}},
+                 {"seconds",
+                  {{"read", r.seconds.read},
+                   {"build", r.seconds.build},
+                   {"trace", s.secondsTrace},
+                   {"oracle", s.secondsOracle},
+                   {"refine", s.secondsRefine},
+                   {"solve", s.secondsTotal},
+                   {"write", r.seconds.write},
+                   {"total", r.seconds.total}}},
+                 {"exposure", r.exposure},
+                 {"peak_rss_bytes", r.peakResidentBytes},
+                 {"outputs", r.job.outputs}};
   if (r.lightmap) {
     const LightmapRecord& l = *r.lightmap;
     report["lightmap"] = {{"file", l.file},

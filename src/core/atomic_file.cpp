@@ -44,21 +44,18 @@ AtomicFile::AtomicFile(std::filesystem::path target, bool binary) : target_(std:
   const std::filesystem::path directory = target_.parent_path().empty() ? "." : target_.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(directory, ec)) {
-    throw InputError(target_.string(), 0,
-                     "cannot create output file: directory '" + directory.string() + "' does not exist");
+    throw InputError(target_.string(), 0, "cannot create output file: directory '" + directory.string() + "' does not exist");
   }
   if (std::filesystem::is_directory(target_, ec)) {
     throw InputError(target_.string(), 0, "cannot create output file: a directory of that name exists");
   }
   temporary_ = temporaryPathFor(target_);
   errno = 0;
-  stream_.open(temporary_, binary ? std::ios::out | std::ios::trunc | std::ios::binary
-                                  : std::ios::out | std::ios::trunc);
+  stream_.open(temporary_, binary ? std::ios::out | std::ios::trunc | std::ios::binary : std::ios::out | std::ios::trunc);
   if (!stream_.is_open()) {
     const int error = errno;
     throw InputError(target_.string(), 0,
-                     "cannot create output file (temporary '" + temporary_.filename().string() +
-                         "'): " + reason(error));
+                     "cannot create output file (temporary '" + temporary_.filename().string() + "'): " + reason(error));
   }
 }
 

@@ -14,9 +14,24 @@ struct Rgb {
   /// Grey triple with all three channels equal to v.
   static constexpr Rgb grey(double v) { return {v, v, v}; }
 
-  constexpr Rgb& operator+=(const Rgb& o) { r += o.r; g += o.g; b += o.b; return *this; }
-  constexpr Rgb& operator-=(const Rgb& o) { r -= o.r; g -= o.g; b -= o.b; return *this; }
-  constexpr Rgb& operator*=(double s) { r *= s; g *= s; b *= s; return *this; }
+  constexpr Rgb& operator+=(const Rgb& o) {
+    r += o.r;
+    g += o.g;
+    b += o.b;
+    return *this;
+  }
+  constexpr Rgb& operator-=(const Rgb& o) {
+    r -= o.r;
+    g -= o.g;
+    b -= o.b;
+    return *this;
+  }
+  constexpr Rgb& operator*=(double s) {
+    r *= s;
+    g *= s;
+    b *= s;
+    return *this;
+  }
   friend constexpr Rgb operator+(Rgb a, const Rgb& o) { return a += o; }
   friend constexpr Rgb operator-(Rgb a, const Rgb& o) { return a -= o; }
   friend constexpr Rgb operator*(Rgb a, double s) { return a *= s; }

@@ -28,9 +28,9 @@ struct DiscretisationEstimate {
   double error = 0;
   /// The same with the raw plug-in Id (biased low: the plug-in Id is biased high).
   double errorUncorrected = 0;
-  std::uint64_t lines = 0;     ///< global lines cast
-  std::uint64_t segments = 0;  ///< surface-to-surface segments seen by two lit sides
-  std::uint64_t leafPairs = 0; ///< distinct leaf pairs those segments joined
+  std::uint64_t lines = 0;      ///< global lines cast
+  std::uint64_t segments = 0;   ///< surface-to-surface segments seen by two lit sides
+  std::uint64_t leafPairs = 0;  ///< distinct leaf pairs those segments joined
 };
 
 /// Estimates Ic, Id and Δ with `lines` uniformly distributed random lines through the scene's

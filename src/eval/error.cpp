@@ -41,7 +41,8 @@ struct Accumulator {
     // Weighted 95th percentile of |ΔL| relative to the scene's mean luminance (relative to the
     // probe's own value would explode in deep shadow, where any error is "infinite").
     std::sort(relative.begin(), relative.end());
-    const double total = std::accumulate(relative.begin(), relative.end(), 0.0, [](double s, const auto& x) { return s + x.second; });
+    const double total =
+        std::accumulate(relative.begin(), relative.end(), 0.0, [](double s, const auto& x) { return s + x.second; });
     double seen = 0;
     for (const auto& [value, weight] : relative) {
       seen += weight;
@@ -118,8 +119,7 @@ std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
         double reach = -1e300;
         for (int j = 0; j < b.cornerCount; ++j) reach = std::max(reach, a.normal.dot(scene.corner(b, j) - mid));
         if (reach <= 1e-3 * d) continue;  // b is not on a's lit side
-        if (pointPatchDistance(scene, b, e0) > d || pointPatchDistance(scene, b, e1) > d ||
-            pointPatchDistance(scene, b, mid) > d)
+        if (pointPatchDistance(scene, b, e0) > d || pointPatchDistance(scene, b, e1) > d || pointPatchDistance(scene, b, mid) > d)
           continue;
         out.emplace_back(e0, e1);
         break;
@@ -132,9 +132,8 @@ std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
 MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
                         const ProbeRegions* regions) {
   if (exported.faceCount() != mesh.surface().n_faces())
-    throw std::invalid_argument("meshError: the export has " + std::to_string(exported.faceCount()) +
-                                " faces, the mesh " + std::to_string(mesh.surface().n_faces()) +
-                                " (pass RadiosityMesh::toExportMesh())");
+    throw std::invalid_argument("meshError: the export has " + std::to_string(exported.faceCount()) + " faces, the mesh " +
+                                std::to_string(mesh.surface().n_faces()) + " (pass RadiosityMesh::toExportMesh())");
   // Every leaf's fan once: the probes of one leaf share it.
   const std::vector<PolygonFan> fans = fansOf(exported);
   Accumulator flat, gouraud;

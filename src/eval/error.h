@@ -31,8 +31,8 @@ struct ErrorMetrics {
 struct RegionError {
   ErrorMetrics flat;
   ErrorMetrics gouraud;
-  std::size_t probes = 0;  ///< non-emitter probes in the region
-  double area = 0;         ///< world units² they stand for
+  std::size_t probes = 0;     ///< non-emitter probes in the region
+  double area = 0;            ///< world units² they stand for
   double referenceNoise = 0;  ///< the reference's own noise over the region (as MeshError's)
 };
 

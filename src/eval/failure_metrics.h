@@ -18,9 +18,9 @@ struct Box {
 
 /// Size of a refined mesh. Emitting leaves are excluded (the oracles refine receivers).
 struct MeshSummary {
-  std::size_t leaves = 0;   ///< non-emitting leaves
-  int maxDepth = 0;         ///< deepest non-emitting leaf
-  double minLeafArea = 0;   ///< world units², smallest non-emitting leaf (0 without any)
+  std::size_t leaves = 0;  ///< non-emitting leaves
+  int maxDepth = 0;        ///< deepest non-emitting leaf
+  double minLeafArea = 0;  ///< world units², smallest non-emitting leaf (0 without any)
 };
 /// O(leaves).
 MeshSummary summarize(const RadiosityMesh& mesh);

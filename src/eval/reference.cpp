@@ -124,9 +124,10 @@ class PathTracer {
   Rgb directByLightSampling(const Vec3& x, const Vec3& n, RandomStream& rng, std::uint64_t& rays) const {
     if (emitters_.total <= 0) return {};
     const double target = rng.uniform() * emitters_.total;
-    const std::size_t k = std::min<std::size_t>(
-        static_cast<std::size_t>(std::upper_bound(emitters_.cdf.begin() + 1, emitters_.cdf.end(), target) - emitters_.cdf.begin() - 1),
-        emitters_.patch.size() - 1);
+    const std::size_t k =
+        std::min<std::size_t>(static_cast<std::size_t>(std::upper_bound(emitters_.cdf.begin() + 1, emitters_.cdf.end(), target) -
+                                                       emitters_.cdf.begin() - 1),
+                              emitters_.patch.size() - 1);
     const Patch& emitter = scene_.patches[emitters_.patch[k]];
     const Vec3 y = samplePatch(scene_, emitter, rng.uniform(), rng.uniform());
     const double g = pointKernel(x, n, y, emitter.normal);

@@ -105,8 +105,7 @@ double pointToPolygonFormFactor(const Vec3& x, const Vec3& n, std::span<const Ve
   return std::clamp(formFactor, 0.0, 1.0);
 }
 
-double discFormFactorEstimate(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny,
-                              double sourceArea) {
+double discFormFactorEstimate(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, double sourceArea) {
   const Vec3 d = y - x;
   const double r2 = d.squaredNorm();
   if (!(r2 > 0) || !(sourceArea > 0)) return 0;
@@ -127,9 +126,8 @@ double parallelRectanglesFormFactor(double a, double b, double c) {
   const double Y2 = Y * Y;
   const double sX = std::sqrt(1 + X2);
   const double sY = std::sqrt(1 + Y2);
-  const double bracket = 0.5 * std::log((1 + X2) * (1 + Y2) / (1 + X2 + Y2)) +
-                         X * sY * std::atan(X / sY) + Y * sX * std::atan(Y / sX) -
-                         X * std::atan(X) - Y * std::atan(Y);
+  const double bracket = 0.5 * std::log((1 + X2) * (1 + Y2) / (1 + X2 + Y2)) + X * sY * std::atan(X / sY) +
+                         Y * sX * std::atan(Y / sX) - X * std::atan(X) - Y * std::atan(Y);
   return 2 / (std::numbers::pi * X * Y) * bracket;
 }
 
@@ -143,12 +141,9 @@ double perpendicularRectanglesFormFactor(double w, double h, double l) {
   const double sWH = std::sqrt(sum2);
   // The logarithm of the product with its W²- and H²-th powers, taken term by term so large
   // aspect ratios cannot overflow the powers.
-  const double logTerm =
-      std::log((1 + W2) * (1 + H2) / (1 + sum2)) +
-      W2 * std::log(W2 * (1 + sum2) / ((1 + W2) * sum2)) +
-      H2 * std::log(H2 * (1 + sum2) / ((1 + H2) * sum2));
-  const double bracket = W * std::atan(1 / W) + H * std::atan(1 / H) -
-                         sWH * std::atan(1 / sWH) + 0.25 * logTerm;
+  const double logTerm = std::log((1 + W2) * (1 + H2) / (1 + sum2)) + W2 * std::log(W2 * (1 + sum2) / ((1 + W2) * sum2)) +
+                         H2 * std::log(H2 * (1 + sum2) / ((1 + H2) * sum2));
+  const double bracket = W * std::atan(1 / W) + H * std::atan(1 / H) - sWH * std::atan(1 / sWH) + 0.25 * logTerm;
   return bracket / (std::numbers::pi * W);
 }
 

@@ -25,8 +25,7 @@ double pointToPolygonFormFactor(const Vec3& x, const Vec3& n, std::span<const Ve
 /// Hanrahan's cheap unoccluded estimate of the form factor from a receiver at x (normal nx)
 /// to a source of area sourceArea centred at y (normal ny):
 ///   F̃ = A_j / (π d² + A_j) · cosθx · cosθy, clamped to [0, 1].
-double discFormFactorEstimate(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny,
-                              double sourceArea);
+double discFormFactorEstimate(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny, double sourceArea);
 
 /// Closed form: parallel, directly opposed a×b rectangles at distance c (FACTS.md).
 double parallelRectanglesFormFactor(double a, double b, double c);

@@ -79,7 +79,8 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   }
   // POSITION min/max and every consumer's bounding box need finite coordinates.
   for (std::size_t v = 0; v < vertices; ++v) {
-    if (!triangles.positions[v].allFinite()) throw std::runtime_error(context + ": vertex " + std::to_string(v) + " is not finite");
+    if (!triangles.positions[v].allFinite())
+      throw std::runtime_error(context + ": vertex " + std::to_string(v) + " is not finite");
   }
   const std::uint64_t bytesPerVertex = 4 * (3 + 3 + 3 + (hasUv ? 2 + 2 : 0));
   const std::uint64_t binaryBytes = bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size();
@@ -173,8 +174,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   begin = bin.size();
   for (std::uint32_t index : triangles.faceVertices) bin.u32(index);
   primitive.indices = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
-                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                                  triangles.faceVertices.size());
+                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, triangles.faceVertices.size());
 
   tinygltf::Buffer buffer;
   buffer.data = std::move(bin.data());
@@ -187,7 +187,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
 
   tinygltf::Material material;
   material.name = "baked radiosity";
-  material.emissiveFactor = {0, 0, 0};  // tinygltf writes a non-default (here: empty) factor
+  material.emissiveFactor = {0, 0, 0};                           // tinygltf writes a non-default (here: empty) factor
   material.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};  // COLOR_0 alone gives the colour
   // Fallback for viewers without KHR_materials_unlit: a rough dielectric (tinygltf's default
   // metallic 1 would render the walls black).

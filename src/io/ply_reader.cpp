@@ -20,10 +20,13 @@ constexpr std::string_view kVertexProperties[] = {
     "property float x",           "property float y",           "property float z",
     "property uchar red",         "property uchar green",       "property uchar blue",
     "property float radiosity_r", "property float radiosity_g", "property float radiosity_b"};
-constexpr std::string_view kFaceProperties[] = {
-    "property list uchar int vertex_indices", "property uchar red",          "property uchar green",
-    "property uchar blue",                    "property float radiosity_r", "property float radiosity_g",
-    "property float radiosity_b"};
+constexpr std::string_view kFaceProperties[] = {"property list uchar int vertex_indices",
+                                                "property uchar red",
+                                                "property uchar green",
+                                                "property uchar blue",
+                                                "property float radiosity_r",
+                                                "property float radiosity_g",
+                                                "property float radiosity_b"};
 constexpr std::string_view kLayout = " (radmesh render reads only the binary PLY that radmesh refine writes)";
 
 // Walks the header line by line, counting lines for the error messages.
@@ -57,23 +60,28 @@ class HeaderReader {
 // Parses "element NAME COUNT" for the given name.
 std::size_t elementCount(HeaderReader& header, std::string_view text, std::string_view name) {
   const std::string prefix = "element " + std::string(name) + " ";
-  if (text.substr(0, prefix.size()) != prefix) header.fail("expected 'element " + std::string(name) + " COUNT', got '" + std::string(text.substr(0, 80)) + "'");
+  if (text.substr(0, prefix.size()) != prefix)
+    header.fail("expected 'element " + std::string(name) + " COUNT', got '" + std::string(text.substr(0, 80)) + "'");
   const std::string_view digits = text.substr(prefix.size());
   std::size_t count = 0;
   const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), count);
   if (error != std::errc() || end != digits.data() + digits.size() || digits.empty())
-    header.fail("element " + std::string(name) + " count '" + std::string(digits.substr(0, 40)) + "' is not a non-negative integer");
+    header.fail("element " + std::string(name) + " count '" + std::string(digits.substr(0, 40)) +
+                "' is not a non-negative integer");
   return count;
 }
 
 // Little-endian reads from the body with bounds checks that name the element being read.
 class BodyReader {
  public:
-  BodyReader(const std::string& file, std::string_view bytes, std::size_t position) : file_(file), bytes_(bytes), position_(position) {}
+  BodyReader(const std::string& file, std::string_view bytes, std::size_t position)
+      : file_(file), bytes_(bytes), position_(position) {}
 
   void need(std::size_t n, const char* element, std::size_t index) {
     if (bytes_.size() - position_ < n)
-      throw InputError(file_, 0, std::string("truncated: the file ends inside ") + element + " " + std::to_string(index) + std::string(kLayout));
+      throw InputError(
+          file_, 0,
+          std::string("truncated: the file ends inside ") + element + " " + std::to_string(index) + std::string(kLayout));
   }
   std::uint8_t u8() { return static_cast<std::uint8_t>(bytes_[position_++]); }
   std::uint32_t u32() {
@@ -134,8 +142,9 @@ PlyMesh readPly(const std::filesystem::path& path) {
   constexpr std::size_t kVertexBytes = 27;
   BodyReader body(file, bytes, header.position());
   if (vertexCount > body.remaining() / kVertexBytes)
-    throw InputError(file, 0, "truncated: the header announces " + std::to_string(vertexCount) + " vertices but the file holds at most " +
-                                  std::to_string(body.remaining() / kVertexBytes) + std::string(kLayout));
+    throw InputError(file, 0,
+                     "truncated: the header announces " + std::to_string(vertexCount) + " vertices but the file holds at most " +
+                         std::to_string(body.remaining() / kVertexBytes) + std::string(kLayout));
   ExportMesh& mesh = result.mesh;
   mesh.positions.resize(vertexCount);
   mesh.vertexRadiosity.resize(vertexCount);
@@ -149,21 +158,24 @@ PlyMesh readPly(const std::filesystem::path& path) {
   }
   // The smallest face is a count byte, 3 indices, 3 colour bytes and 3 floats: 28 bytes.
   if (faceCount > body.remaining() / 28)
-    throw InputError(file, 0, "truncated: the header announces " + std::to_string(faceCount) + " faces but the file holds at most " +
-                                  std::to_string(body.remaining() / 28) + std::string(kLayout));
+    throw InputError(file, 0,
+                     "truncated: the header announces " + std::to_string(faceCount) + " faces but the file holds at most " +
+                         std::to_string(body.remaining() / 28) + std::string(kLayout));
   mesh.faceRadiosity.resize(faceCount);
   result.faceColour.resize(faceCount);
   mesh.faceStart.reserve(faceCount + 1);
   for (std::size_t f = 0; f < faceCount; ++f) {
     body.need(1, "face", f);
     const std::uint8_t n = body.u8();
-    if (n < 3) throw InputError(file, 0, "face " + std::to_string(f) + " has " + std::to_string(n) + " vertices; a face needs at least 3");
+    if (n < 3)
+      throw InputError(file, 0, "face " + std::to_string(f) + " has " + std::to_string(n) + " vertices; a face needs at least 3");
     body.need(4u * n + 3 + 12, "face", f);
     for (int k = 0; k < n; ++k) {
       const std::uint32_t index = body.u32();
       if (index >= vertexCount)
-        throw InputError(file, 0, "face " + std::to_string(f) + " uses vertex " + std::to_string(static_cast<std::int32_t>(index)) +
-                                      "; the file has " + std::to_string(vertexCount) + " vertices");
+        throw InputError(file, 0,
+                         "face " + std::to_string(f) + " uses vertex " + std::to_string(static_cast<std::int32_t>(index)) +
+                             "; the file has " + std::to_string(vertexCount) + " vertices");
       mesh.faceVertices.push_back(index);
     }
     mesh.faceStart.push_back(static_cast<std::uint32_t>(mesh.faceVertices.size()));

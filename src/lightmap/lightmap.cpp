@@ -46,9 +46,8 @@ int texelsFor(double length, double texelSize, int maxSize) {
   const double n = std::ceil(length / texelSize - 1e-9);
   if (!(n <= maxSize)) {
     throw InputError("", 0,
-                     "lightmap: a patch edge of length " + number(length) + " needs " + number(n) +
-                         " texels at texel size " + number(texelSize) +
-                         ", more than the largest atlas side " + std::to_string(maxSize) +
+                     "lightmap: a patch edge of length " + number(length) + " needs " + number(n) + " texels at texel size " +
+                         number(texelSize) + ", more than the largest atlas side " + std::to_string(maxSize) +
                          "; use a larger --texel-size");
   }
   return std::max(1, static_cast<int>(n));
@@ -128,7 +127,9 @@ Layout layOut(const RadiosityMesh& mesh, double texelSize, int padding, int maxS
   // of 2·padding (so each keeps `padding` texels of gutter). Pair only when the cell is
   // smaller than two separate ones (for tiny triangles the gap costs more than it saves).
   std::stable_sort(triangles.begin(), triangles.end(), [&](int l, int r) {
-    const auto key = [&](int p) { return std::make_pair(std::max(sizes[p].width, sizes[p].height), sizes[p].width * sizes[p].height); };
+    const auto key = [&](int p) {
+      return std::make_pair(std::max(sizes[p].width, sizes[p].height), sizes[p].width * sizes[p].height);
+    };
     return key(l) > key(r);
   });
   const int gap = 2 * padding;
@@ -298,7 +299,8 @@ void dilate(Lightmap& lm, int c, std::vector<std::int32_t>& source) {
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       const int j = candidates[k];
       source[j] = chosen[k];
-      for (int ch = 0; ch < 3; ++ch) lm.texels[3 * static_cast<std::size_t>(j) + ch] = lm.texels[3 * static_cast<std::size_t>(chosen[k]) + ch];
+      for (int ch = 0; ch < 3; ++ch)
+        lm.texels[3 * static_cast<std::size_t>(j) + ch] = lm.texels[3 * static_cast<std::size_t>(chosen[k]) + ch];
       lm.kind[j] = TexelKind::kGutter;
     }
     frontier.swap(candidates);
@@ -352,7 +354,8 @@ Vec2 chartParameters(const RadiosityMesh& mesh, const LightmapChart& chart, cons
 
 Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options) {
   if (!(options.texelSize >= 0) || !std::isfinite(options.texelSize))
-    throw InputError("", 0, "lightmap: texel size must be a finite number > 0 (or 0: automatic), got " + number(options.texelSize));
+    throw InputError("", 0,
+                     "lightmap: texel size must be a finite number > 0 (or 0: automatic), got " + number(options.texelSize));
   if (options.padding < 1 || options.padding > 64) throw InputError("", 0, "lightmap: padding must be in [1, 64] texels");
   if (options.targetSize < 16 || options.maxSize < options.targetSize)
     throw InputError("", 0, "lightmap: target size must be >= 16 and at most the largest size");
@@ -381,8 +384,8 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
   if (std::max(layout.width, layout.height) > options.maxSize) {
     throw InputError("", 0,
                      "lightmap: the atlas would be " + std::to_string(layout.width) + "x" + std::to_string(layout.height) +
-                         " texels at texel size " + number(texelSize) + ", larger than " +
-                         std::to_string(options.maxSize) + "; use a larger --texel-size");
+                         " texels at texel size " + number(texelSize) + ", larger than " + std::to_string(options.maxSize) +
+                         "; use a larger --texel-size");
   }
 
   Lightmap lm;
@@ -404,8 +407,7 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
         const Vec2 q(x + 0.5, y + 0.5);
         const std::size_t i = static_cast<std::size_t>(y) * lm.width + x;
         int c = item.charts[0];
-        if (item.charts[1] >= 0 &&
-            distanceToChart(lm.charts[item.charts[1]], q) < distanceToChart(lm.charts[item.charts[0]], q))
+        if (item.charts[1] >= 0 && distanceToChart(lm.charts[item.charts[1]], q) < distanceToChart(lm.charts[item.charts[0]], q))
           c = item.charts[1];
         lm.owner[i] = c;
         if (insideChart(lm.charts[c], frameParameters(lm.charts[c], q))) lm.kind[i] = TexelKind::kChart;

@@ -64,8 +64,8 @@ struct Lightmap {
   /// Linear radiosity (same units as ExportMesh::vertexRadiosity), 3 floats (r, g, b) per
   /// texel, row-major, row 0 = top scanline. Unused texels are 0.
   std::vector<float> texels;
-  std::vector<TexelKind> kind;      ///< per texel
-  std::vector<std::int32_t> owner;  ///< chart index per texel (chart or gutter), -1 if unused
+  std::vector<TexelKind> kind;        ///< per texel
+  std::vector<std::int32_t> owner;    ///< chart index per texel (chart or gutter), -1 if unused
   std::vector<LightmapChart> charts;  ///< one per input patch, in patch order
   /// Triangles of the refined mesh (leaf polygons fanned from their area centroid, T-vertices
   /// kept, as triangulated() does), vertices duplicated per chart, lightmapUv filled:

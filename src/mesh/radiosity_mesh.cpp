@@ -14,9 +14,7 @@ SurfaceMesh::Point toPoint(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 // Midpoint computed the same way from both sides of an edge: IEEE addition is commutative,
 // so (a + b) * 0.5 == (b + a) * 0.5 bit for bit, and neighbours agree on T-vertex positions.
-SurfaceMesh::Point midpoint(const SurfaceMesh::Point& a, const SurfaceMesh::Point& b) {
-  return (a + b) * 0.5;
-}
+SurfaceMesh::Point midpoint(const SurfaceMesh::Point& a, const SurfaceMesh::Point& b) { return (a + b) * 0.5; }
 
 }  // namespace
 
@@ -38,7 +36,8 @@ RadiosityMesh::RadiosityMesh(const Scene& scene) : scene_(&scene) {
     if (!f.is_valid()) {
       // OpenMesh refuses faces that would make the mesh non-manifold (e.g. two patches using
       // one edge in the same direction). Such a patch is its own surface: give it own corners.
-      for (int k = 0; k < patch.cornerCount; ++k) loop[k] = corners[k] = mesh_.add_vertex(toPoint(scene.positions[patch.corners[k]]));
+      for (int k = 0; k < patch.cornerCount; ++k)
+        loop[k] = corners[k] = mesh_.add_vertex(toPoint(scene.positions[patch.corners[k]]));
       f = mesh_.add_face(loop);
       if (!f.is_valid()) throw std::runtime_error("OpenMesh rejected patch " + std::to_string(p));
     }
@@ -50,8 +49,8 @@ RadiosityMesh::RadiosityMesh(const Scene& scene) : scene_(&scene) {
   leafCount_ = patchCount;
 }
 
-ElementId RadiosityMesh::addElement(std::uint32_t patch, ElementId parent, int depth,
-                                    const std::array<VertexHandle, 4>& corners, int cornerCount) {
+ElementId RadiosityMesh::addElement(std::uint32_t patch, ElementId parent, int depth, const std::array<VertexHandle, 4>& corners,
+                                    int cornerCount) {
   const ElementId id = static_cast<ElementId>(patch_.size());
   patch_.push_back(patch);
   parent_.push_back(parent);
@@ -65,8 +64,7 @@ ElementId RadiosityMesh::addElement(std::uint32_t patch, ElementId parent, int d
   return id;
 }
 
-double RadiosityMesh::elementArea(const std::array<VertexHandle, 4>& corners, int cornerCount,
-                                  const Vec3& normal) const {
+double RadiosityMesh::elementArea(const std::array<VertexHandle, 4>& corners, int cornerCount, const Vec3& normal) const {
   // Planar polygon area: half the normal component of the sum of corner cross products.
   Vec3 sum = Vec3::Zero();
   for (int k = 0; k < cornerCount; ++k) sum += point(corners[k]).cross(point(corners[(k + 1) % cornerCount]));
@@ -87,9 +85,7 @@ Vec3 RadiosityMesh::computeCentroid(ElementId e) const {
   return ((a + b + c) * (a1 / 3.0) + (a + c + d) * (a2 / 3.0)) / (a1 + a2);
 }
 
-const Material& RadiosityMesh::material(ElementId e) const {
-  return scene_->materials[scene_->patches[patch_[e]].material];
-}
+const Material& RadiosityMesh::material(ElementId e) const { return scene_->materials[scene_->patches[patch_[e]].material]; }
 
 ElementId RadiosityMesh::childContaining(ElementId e, const Vec3& p) const {
   const ElementId first = firstChild_[e];
@@ -241,9 +237,9 @@ ElementId RadiosityMesh::split(ElementId e) {
     addElement(p, e, d, {m[3], centre, m[2], c[3]}, 4);
   } else {
     // Cut off the corners c0, c1, c2 in turn; what remains of f is the centre triangle.
-    cutFace(f, m[0], m[2]);                       // m0->m2 bounds the c0 corner
-    cutFace(faceOf(m[2], m[0]), m[1], m[0]);      // m1->m0 bounds the c1 corner
-    cutFace(faceOf(m[0], m[1]), m[2], m[1]);      // m2->m1 bounds the c2 corner
+    cutFace(f, m[0], m[2]);                   // m0->m2 bounds the c0 corner
+    cutFace(faceOf(m[2], m[0]), m[1], m[0]);  // m1->m0 bounds the c1 corner
+    cutFace(faceOf(m[0], m[1]), m[2], m[1]);  // m2->m1 bounds the c2 corner
     faces = {faceOf(m[0], m[2]), faceOf(m[1], m[0]), faceOf(m[2], m[1]), faceOf(m[1], m[2])};
     first = addElement(p, e, d, {c[0], m[0], m[2], VertexHandle()}, 3);
     addElement(p, e, d, {m[0], c[1], m[1], VertexHandle()}, 3);
@@ -302,14 +298,13 @@ ExportMesh RadiosityMesh::toExportMesh() const {
 
 double RadiosityMesh::bytesPerLeaf() const {
   const double hierarchy = static_cast<double>(elementCount()) *
-                           (sizeof(std::uint32_t) + 2 * sizeof(ElementId) + sizeof(int) + sizeof(std::array<int, 4>) +
-                            sizeof(std::uint8_t) + sizeof(double) + sizeof(Eigen::Vector3f) + sizeof(double)) +
+                               (sizeof(std::uint32_t) + 2 * sizeof(ElementId) + sizeof(int) + sizeof(std::array<int, 4>) +
+                                sizeof(std::uint8_t) + sizeof(double) + sizeof(Eigen::Vector3f) + sizeof(double)) +
                            static_cast<double>(locators_.size() * sizeof(ChildLocator));
   // OpenMesh ArrayKernel: a vertex holds its point and one halfedge handle, a halfedge its
   // next/prev/vertex/face handles, an edge two halfedges, a face one halfedge, plus status.
   const double openmesh = static_cast<double>(mesh_.n_vertices()) * (sizeof(SurfaceMesh::Point) + 4 + 4) +
-                          static_cast<double>(mesh_.n_halfedges()) * (4 * 4 + 4) +
-                          static_cast<double>(mesh_.n_edges()) * 4 +
+                          static_cast<double>(mesh_.n_halfedges()) * (4 * 4 + 4) + static_cast<double>(mesh_.n_edges()) * 4 +
                           static_cast<double>(mesh_.n_faces()) * (4 + 4 + sizeof(ElementId) + sizeof(Rgb));
   return (hierarchy + openmesh) / static_cast<double>(std::max<std::size_t>(leafCount_, 1));
 }

@@ -103,8 +103,8 @@ class RadiosityMesh {
   using FaceHandle = SurfaceMesh::FaceHandle;
   using HalfedgeHandle = SurfaceMesh::HalfedgeHandle;
 
-  ElementId addElement(std::uint32_t patch, ElementId parent, int depth,
-                       const std::array<VertexHandle, 4>& corners, int cornerCount);
+  ElementId addElement(std::uint32_t patch, ElementId parent, int depth, const std::array<VertexHandle, 4>& corners,
+                       int cornerCount);
   /// Vertex at the midpoint of a→b on face f's boundary, creating it by an edge split if absent.
   VertexHandle midpointOnBoundary(FaceHandle f, VertexHandle a, VertexHandle b);
   HalfedgeHandle halfedgeInto(FaceHandle f, VertexHandle v) const;
@@ -134,7 +134,7 @@ class RadiosityMesh {
   std::vector<std::uint32_t> patch_;
   std::vector<ElementId> parent_;
   std::vector<ElementId> firstChild_;
-  std::vector<int> face_;  ///< OpenMesh face index of a leaf, -1 when split
+  std::vector<int> face_;                    ///< OpenMesh face index of a leaf, -1 when split
   std::vector<std::array<int, 4>> corners_;  ///< OpenMesh vertex indices
   std::vector<std::uint8_t> depth_;
   std::vector<double> area_;

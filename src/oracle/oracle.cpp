@@ -59,8 +59,7 @@ double SmoothOracle::error(const OracleQuery& q) const {
 }
 
 double MiOracle::error(const OracleQuery& q) const {
-  return q.receiverArea * q.receiverReflectance * q.sourceArea * q.sourceRadiosity *
-         jensenGapLog2(q.kernel);
+  return q.receiverArea * q.receiverReflectance * q.sourceArea * q.sourceRadiosity * jensenGapLog2(q.kernel);
 }
 
 double jensenGapLog2(std::span<const double> kernel) {
@@ -114,8 +113,7 @@ double defaultEpsilon(const Oracle& oracle) {
   return std::visit([](const auto& o) { return std::decay_t<decltype(o)>::defaultEpsilon; }, oracle);
 }
 
-Refinement decideRefinement(double error, double threshold, double receiverArea,
-                            double sourceArea, const SplitLimits& limits) {
+Refinement decideRefinement(double error, double threshold, double receiverArea, double sourceArea, const SplitLimits& limits) {
   // "Not greater" rather than "less or equal", so a NaN error is accepted instead of
   // refining forever.
   if (!(error > threshold)) return Refinement::Accept;
@@ -123,10 +121,8 @@ Refinement decideRefinement(double error, double threshold, double receiverArea,
   const bool receiverIsLarger = receiverArea >= sourceArea;
   const Refinement larger = receiverIsLarger ? Refinement::SplitReceiver : Refinement::SplitSource;
   const Refinement smaller = receiverIsLarger ? Refinement::SplitSource : Refinement::SplitReceiver;
-  const bool largerSplittable =
-      receiverIsLarger ? limits.receiverSplittable : limits.sourceSplittable;
-  const bool smallerSplittable =
-      receiverIsLarger ? limits.sourceSplittable : limits.receiverSplittable;
+  const bool largerSplittable = receiverIsLarger ? limits.receiverSplittable : limits.sourceSplittable;
+  const bool smallerSplittable = receiverIsLarger ? limits.sourceSplittable : limits.receiverSplittable;
   if (largerSplittable) return larger;
   if (smallerSplittable) return smaller;
   return Refinement::Accept;

@@ -11,12 +11,12 @@ namespace radmesh {
 
 /// What an oracle needs to know about one interaction. Scalars are the max RGB component.
 struct OracleQuery {
-  double receiverArea = 0;         ///< A_i
-  double sourceArea = 0;           ///< A_j
-  double receiverReflectance = 0;  ///< ρ_i (scalar)
-  double sourceRadiosity = 0;      ///< B_j (scalar) being propagated
-  double unoccludedFormFactor = 0; ///< F̃_ij, used by the power oracle only
-  std::span<const double> kernel;  ///< G_k = G(x_k, y_k)·V for k < N (empty for power)
+  double receiverArea = 0;          ///< A_i
+  double sourceArea = 0;            ///< A_j
+  double receiverReflectance = 0;   ///< ρ_i (scalar)
+  double sourceRadiosity = 0;       ///< B_j (scalar) being propagated
+  double unoccludedFormFactor = 0;  ///< F̃_ij, used by the power oracle only
+  std::span<const double> kernel;   ///< G_k = G(x_k, y_k)·V for k < N (empty for power)
 };
 
 /// Power-based oracle (paper eq. 1): e = ρ_i · A_i · F̃_ij · B_j. Needs no kernel samples.
@@ -91,7 +91,6 @@ struct SplitLimits {
 /// Decision rule: refine when error > threshold (ε · Φ_max); then split the larger element
 /// (by area) if it may be split, else the other one, else accept. Equal areas count the
 /// receiver as the larger; a NaN error is accepted (never refines forever).
-Refinement decideRefinement(double error, double threshold, double receiverArea,
-                            double sourceArea, const SplitLimits& limits);
+Refinement decideRefinement(double error, double threshold, double receiverArea, double sourceArea, const SplitLimits& limits);
 
 }  // namespace radmesh

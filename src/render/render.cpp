@@ -22,7 +22,8 @@ constexpr const char* kWhat = "render";
 void check(const RenderMesh& m, const RenderOptions& o) {
   const ExportMesh& mesh = m.mesh;
   if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
-    throw InputError(kWhat, 0, "image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + " must be 1..16384 on each side");
+    throw InputError(kWhat, 0,
+                     "image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + " must be 1..16384 on each side");
   if (o.supersample < 1 || o.supersample > 8) throw InputError(kWhat, 0, "supersample must be 1..8");
   if (!(o.lineWidth > 0) || !std::isfinite(o.lineWidth)) throw InputError(kWhat, 0, "line width must be a finite number > 0");
   if (mesh.faceStart.empty() || mesh.faceStart.front() != 0 || mesh.faceStart.back() != mesh.faceVertices.size())
@@ -30,7 +31,8 @@ void check(const RenderMesh& m, const RenderOptions& o) {
   if (mesh.vertexRadiosity.size() != mesh.positions.size()) throw InputError(kWhat, 0, "mesh needs one radiosity per vertex");
   if (m.faceColour.size() != mesh.faceCount()) throw InputError(kWhat, 0, "mesh needs one colour per face");
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
-    if (mesh.faceStart[f + 1] < mesh.faceStart[f] + 3) throw InputError(kWhat, 0, "face " + std::to_string(f) + " has fewer than 3 vertices");
+    if (mesh.faceStart[f + 1] < mesh.faceStart[f] + 3)
+      throw InputError(kWhat, 0, "face " + std::to_string(f) + " has fewer than 3 vertices");
   }
   for (std::uint32_t v : mesh.faceVertices)
     if (v >= mesh.positions.size()) throw InputError(kWhat, 0, "face vertex index " + std::to_string(v) + " is out of range");
@@ -133,9 +135,11 @@ Image render(const RenderMesh& m, const Camera& camera, const RenderOptions& o) 
             for (int k = 0; k < 3; ++k) sum[k] += colour[k];
           }
         }
-        const std::size_t pixel = (static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x)) * 3;
+        const std::size_t pixel =
+            (static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x)) * 3;
         for (int k = 0; k < 3; ++k)
-          image.rgb[pixel + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(std::clamp(sum[k] / (n * n), 0.0, 1.0) * 255.0));
+          image.rgb[pixel + static_cast<std::size_t>(k)] =
+              static_cast<std::uint8_t>(std::lround(std::clamp(sum[k] / (n * n), 0.0, 1.0) * 255.0));
       }
     }
   };

@@ -36,9 +36,9 @@ enum class RenderMode {
 /// The mesh to render: a polygon mesh with linear vertex radiosity (for Gouraud) and one
 /// 8-bit sRGB colour per face (for the flat wireframe image).
 struct RenderMesh {
-  ExportMesh mesh;                                       ///< faces convex, counter-clockwise
-  std::vector<std::array<std::uint8_t, 3>> faceColour;   ///< one per face
-  DisplayMapping display;                                ///< exposure for the Gouraud image
+  ExportMesh mesh;                                      ///< faces convex, counter-clockwise
+  std::vector<std::array<std::uint8_t, 3>> faceColour;  ///< one per face
+  DisplayMapping display;                               ///< exposure for the Gouraud image
 };
 
 /// Image settings.

@@ -79,8 +79,7 @@ void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string
         for (int i = 0; i < 3; ++i) {
           if (c[i] < 0) {
             std::ostringstream msg;
-            msg << "Ke (emitted radiance) channel " << kChannel[i] << " = " << c[i]
-                << " is negative; emission must be >= 0";
+            msg << "Ke (emitted radiance) channel " << kChannel[i] << " = " << c[i] << " is negative; emission must be >= 0";
             where.fail(msg.str());
           }
         }

@@ -66,8 +66,7 @@ double parseNumber(std::string_view token, const Where& where, const std::string
   std::string_view digits = token;
   if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+') digits.remove_prefix(1);
   double value = 0;
-  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value,
-                                   std::chars_format::general);
+  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value, std::chars_format::general);
   if (ec == std::errc::invalid_argument || end != digits.data() + digits.size()) {
     where.fail("cannot read " + inQuotes(token) + " as a number (" + what +
                "); expected a decimal number such as 0.5, -2 or 1e-3");

@@ -121,12 +121,11 @@ class ObjParser {
     cameras_.push_back(cam);
   }
 
-  void numbers(const std::vector<std::string_view>& words, std::size_t minCount, std::size_t maxCount,
-               const std::string& what) {
+  void numbers(const std::vector<std::string_view>& words, std::size_t minCount, std::size_t maxCount, const std::string& what) {
     std::size_t n = words.size() - 1;
     if (n < minCount || n > maxCount) {
-      std::string allowed = minCount == maxCount ? std::to_string(minCount)
-                                                 : std::to_string(minCount) + " to " + std::to_string(maxCount);
+      std::string allowed =
+          minCount == maxCount ? std::to_string(minCount) : std::to_string(minCount) + " to " + std::to_string(maxCount);
       where_.fail(what + " needs " + allowed + " numbers; got " + std::to_string(n));
     }
     for (std::size_t i = 1; i < words.size(); ++i) parseNumber(words[i], where_, what);
@@ -135,8 +134,8 @@ class ObjParser {
   void vertex(const std::vector<std::string_view>& words) {
     std::size_t n = words.size() - 1;
     if (n != 3 && n != 6) {
-      where_.fail("vertex needs 3 coordinates (v x y z), optionally followed by an r g b colour; got " +
-                  std::to_string(n) + " numbers");
+      where_.fail("vertex needs 3 coordinates (v x y z), optionally followed by an r g b colour; got " + std::to_string(n) +
+                  " numbers");
     }
     Vec3 p;
     for (int i = 0; i < 3; ++i) p[i] = parseNumber(words[1 + i], where_, "vertex coordinate");
@@ -158,18 +157,19 @@ class ObjParser {
       where_.fail("cannot read " + inQuotes(token) + " as a " + kind + " index; indices are whole numbers");
     }
     if (i == 0) {
-      where_.fail(std::string(kind) + " index 0 is not allowed: OBJ indices start at 1 (or are negative, "
-                  "counting back from the last " + statement + ")");
+      where_.fail(std::string(kind) +
+                  " index 0 is not allowed: OBJ indices start at 1 (or are negative, "
+                  "counting back from the last " +
+                  statement + ")");
     }
     long long n = static_cast<long long>(count);
     if (n == 0) {
-      where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: there are no " +
-                  statement + " statements before this face");
+      where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: there are no " + statement +
+                  " statements before this face");
     }
     if (i > n || i < -n) {
-      where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: " + std::to_string(n) +
-                  " " + statement + " statements so far, so indices must be 1.." + std::to_string(n) +
-                  " or -1..-" + std::to_string(n));
+      where_.fail(std::string(kind) + " index " + std::string(token) + " is out of range: " + std::to_string(n) + " " +
+                  statement + " statements so far, so indices must be 1.." + std::to_string(n) + " or -1..-" + std::to_string(n));
     }
     return static_cast<std::size_t>(i > 0 ? i - 1 : n + i);
   }
@@ -201,8 +201,7 @@ class ObjParser {
         }
       }
       // Allowed: v, v/vt, v//vn, v/vt/vn.
-      bool ok = !tooMany && !parts[0].empty() && (partCount != 2 || !parts[1].empty()) &&
-                (partCount != 3 || !parts[2].empty());
+      bool ok = !tooMany && !parts[0].empty() && (partCount != 2 || !parts[1].empty()) && (partCount != 3 || !parts[2].empty());
       if (!ok) {
         where_.fail("bad face vertex " + inQuotes(ref) + "; allowed forms are v, v/vt, v//vn and v/vt/vn");
       }
@@ -269,8 +268,10 @@ class ObjParser {
     std::vector<std::array<int, 3>> tris;
     if (convex && p.size() == 4) {
       // Non-planar but convex in projection: cut along the shorter diagonal (flatter triangles).
-      if ((p[0] - p[2]).squaredNorm() <= (p[1] - p[3]).squaredNorm()) tris = {{0, 1, 2}, {0, 2, 3}};
-      else tris = {{0, 1, 3}, {1, 2, 3}};
+      if ((p[0] - p[2]).squaredNorm() <= (p[1] - p[3]).squaredNorm())
+        tris = {{0, 1, 2}, {0, 2, 3}};
+      else
+        tris = {{0, 1, 3}, {1, 2, 3}};
     } else if (convex) {
       for (int i = 1; i + 1 < static_cast<int>(p.size()); ++i) tris.push_back({0, i, i + 1});
     } else {
@@ -290,8 +291,7 @@ class ObjParser {
   }
 
   // Adds one patch; corners are OBJ vertex ids picked from idx by `which`.
-  void emit(const std::vector<std::size_t>& idx, std::array<int, 4> which, int count, const Vec3& normal,
-            double area) {
+  void emit(const std::vector<std::size_t>& idx, std::array<int, 4> which, int count, const Vec3& normal, double area) {
     Patch patch;
     patch.cornerCount = static_cast<std::uint8_t>(count);
     patch.material = *material_;
@@ -341,7 +341,8 @@ class ObjParser {
     if (split_.count) {
       warnings.push_back(std::to_string(split_.count) +
                          " polygon(s) split into triangles (non-planar, non-convex or more than 4 sides), "
-                         "first at " + split_.first);
+                         "first at " +
+                         split_.first);
     }
     if (degenerate_.count) {
       warnings.push_back(std::to_string(degenerate_.count) +
@@ -351,7 +352,8 @@ class ObjParser {
     if (untriangulated_.count) {
       warnings.push_back(std::to_string(untriangulated_.count) +
                          " polygon(s) skipped because they could not be triangulated (self-intersecting?), "
-                         "first at " + untriangulated_.first);
+                         "first at " +
+                         untriangulated_.first);
     }
     if (!unknown_.empty()) {
       std::string s = "ignored unsupported statements:";
@@ -366,8 +368,7 @@ class ObjParser {
       std::string why = degenerate_.count || untriangulated_.count ? " (every face was degenerate and skipped)" : "";
       throw InputError(objName_, 0, "scene has no faces" + why + "; it needs 'f' statements with 3 or more vertices");
     }
-    bool lit = std::any_of(patches_.begin(), patches_.end(),
-                           [&](const Patch& p) { return materials_[p.material].isEmitter(); });
+    bool lit = std::any_of(patches_.begin(), patches_.end(), [&](const Patch& p) { return materials_[p.material].isEmitter(); });
     if (!lit) {
       throw InputError(objName_, 0,
                        "scene has no emitter: no face uses a material with positive Ke (emitted radiance); "

@@ -45,12 +45,12 @@ struct Camera {
 
 /// A whole scene, ready for meshing.
 struct Scene {
-  std::string name;                  ///< file stem or built-in name
+  std::string name;  ///< file stem or built-in name
   std::vector<Vec3> positions;
   std::vector<Patch> patches;
   std::vector<Material> materials;
-  std::vector<Camera> cameras;       ///< from `# radmesh camera` lines; may be empty
-  std::vector<std::string> warnings; ///< aggregated reader warnings (one line each)
+  std::vector<Camera> cameras;        ///< from `# radmesh camera` lines; may be empty
+  std::vector<std::string> warnings;  ///< aggregated reader warnings (one line each)
 
   /// Sum of the patch areas, world units². Cost O(patches).
   double totalArea() const;

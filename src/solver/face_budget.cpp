@@ -14,8 +14,8 @@ namespace {
 double powerLawSlope(const FaceBudgetTrial& a, const FaceBudgetTrial& b) {
   const double dx = std::log(b.epsilon) - std::log(a.epsilon);
   if (std::abs(dx) < 1e-12) return 0;
-  const double dy = std::log(std::max<double>(1, static_cast<double>(b.faces))) -
-                    std::log(std::max<double>(1, static_cast<double>(a.faces)));
+  const double dy =
+      std::log(std::max<double>(1, static_cast<double>(b.faces))) - std::log(std::max<double>(1, static_cast<double>(a.faces)));
   const double alpha = -dy / dx;
   // Outside this range the fit is noise (flat) or a jump; bisection/fixed steps are safer.
   return alpha >= 0.05 && alpha <= 5 ? alpha : 0;

@@ -51,8 +51,13 @@ struct Refined {
 class Gatherer {
  public:
   Gatherer(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options, const CancelToken* cancel)
-      : mesh_(mesh), options_(options), gathering_(options.gathering), cancel_(cancel), arena_(workerThreads(options.threads)),
-        sampler_(mesh, visibility, options), limits_(mesh, options) {
+      : mesh_(mesh),
+        options_(options),
+        gathering_(options.gathering),
+        cancel_(cancel),
+        arena_(workerThreads(options.threads)),
+        sampler_(mesh, visibility, options),
+        limits_(mesh, options) {
     const Scene& scene = mesh.scene();
     // Coplanar patches (a tessellated floor) must not link: their kernel is 0 but rounding
     // puts corners ~1e-16 off the plane. A scene-relative tolerance separates the two.
@@ -74,9 +79,9 @@ class Gatherer {
     stats_.links = links_.size();
     stats_.elementBudgetReached = limits_.budgetReached();
     // Per leaf: the mesh's arrays, the solver's per-element B, and the links.
-    stats_.bytesPerLeaf = mesh_.bytesPerLeaf() +
-                          static_cast<double>(sizeof(Rgb) * mesh_.elementCount() + sizeof(GatherLink) * links_.size()) /
-                              static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
+    stats_.bytesPerLeaf =
+        mesh_.bytesPerLeaf() + static_cast<double>(sizeof(Rgb) * mesh_.elementCount() + sizeof(GatherLink) * links_.size()) /
+                                   static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
     mesh_.storeRadiosity(radiosity_);
     if (linksOut) *linksOut = links_;
     return {std::move(radiosity_), stats_};
@@ -135,8 +140,8 @@ class Gatherer {
       // Power oracle: judged on the unoccluded disc estimate; samples only for the transport
       // of a link it keeps (a refined link's samples would be wasted).
       result.errorPerRadiosity = sampler_.error(q);
-      result.decision = decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea,
-                                         q.sourceArea, limits);
+      result.decision =
+          decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea, q.sourceArea, limits);
       if (result.decision != Refinement::Accept) return result;
       result.sampled = true;
       result.formFactor = formFactor(sampler_.sampleKernel(c.receiver, c.source, kSampleStream, scratch));
@@ -145,8 +150,8 @@ class Gatherer {
     q.kernel = sampler_.sampleKernel(c.receiver, c.source, kSampleStream, scratch);
     result.sampled = true;
     result.errorPerRadiosity = sampler_.error(q);
-    result.decision = decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea,
-                                       q.sourceArea, limits);
+    result.decision =
+        decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea, q.sourceArea, limits);
     result.formFactor = formFactor(q.kernel);
     return result;
   }

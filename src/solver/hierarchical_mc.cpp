@@ -44,8 +44,14 @@ struct RayState {
 class Solver {
  public:
   Solver(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options, const CancelToken* cancel)
-      : mesh_(mesh), visibility_(visibility), options_(options), mc_(options.monteCarlo), cancel_(cancel),
-        arena_(workerThreads(options.threads)), sampler_(mesh, visibility, options), limits_(mesh, options) {
+      : mesh_(mesh),
+        visibility_(visibility),
+        options_(options),
+        mc_(options.monteCarlo),
+        cancel_(cancel),
+        arena_(workerThreads(options.threads)),
+        sampler_(mesh, visibility, options),
+        limits_(mesh, options) {
     const Scene& scene = mesh.scene();
     needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
@@ -172,8 +178,7 @@ class Solver {
       batch.assign(count, RayState{});
       auto t0 = Clock::now();
       tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, count, 256), [&](const auto& range) {
-        for (std::uint64_t k = range.begin(); k != range.end(); ++k)
-          traceRay(first + k, rays, leaves, cdf, batch[k]);
+        for (std::uint64_t k = range.begin(); k != range.end(); ++k) traceRay(first + k, rays, leaves, cdf, batch[k]);
       });
       stats_.secondsTrace += secondsSince(t0);
       stats_.radiosityRays += count;
@@ -185,8 +190,8 @@ class Solver {
     }
   }
 
-  void traceRay(std::uint64_t index, std::uint64_t rays, const std::vector<ElementId>& leaves,
-                const std::vector<double>& cdf, RayState& ray) const {
+  void traceRay(std::uint64_t index, std::uint64_t rays, const std::vector<ElementId>& leaves, const std::vector<double>& cdf,
+                RayState& ray) const {
     RandomStream rng(options_.seed, iterationSalt_, index);
     // Stratified choice of the source leaf: ray `index` samples the index-th slice of the CDF.
     const double total = cdf.back();
@@ -301,8 +306,10 @@ class Solver {
       };
       // Late rounds move only a few rays: not worth waking the other workers.
       constexpr std::size_t kParallelRays = 2048;
-      if (active_.size() < kParallelRays) descend(tbb::blocked_range<std::size_t>(0, active_.size()));
-      else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_.size(), 512), descend);
+      if (active_.size() < kParallelRays)
+        descend(tbb::blocked_range<std::size_t>(0, active_.size()));
+      else
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, active_.size(), 512), descend);
       pairs_.clear();
       splits_.clear();
       splitRequested_.resize(mesh_.elementCount(), 0);
@@ -328,13 +335,16 @@ class Solver {
       auto evaluate = [&](const tbb::blocked_range<std::size_t>& range) {
         KernelScratch& scratch = scratch_.local();
         for (std::size_t k = range.begin(); k != range.end(); ++k)
-          decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32), static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu), scratch);
+          decisions_[k] = decideWithSamples(static_cast<ElementId>(pairs_[k] >> 32),
+                                            static_cast<ElementId>(pairs_[k] & 0xFFFFFFFFu), scratch);
       };
       // Many rounds ask for only a few pairs; waking the other workers for those costs more
       // than it saves (measured: the oracle phase ran slower on 2 threads than on 1).
       constexpr std::size_t kParallelPairs = 64;
-      if (pairs_.size() < kParallelPairs) evaluate(tbb::blocked_range<std::size_t>(0, pairs_.size()));
-      else tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs_.size(), 8), evaluate);
+      if (pairs_.size() < kParallelPairs)
+        evaluate(tbb::blocked_range<std::size_t>(0, pairs_.size()));
+      else
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs_.size(), 8), evaluate);
       for (std::size_t k = 0; k < pairs_.size(); ++k) table_.assign(pairs_[k], decisions_[k]);
       stats_.oracleEvaluations += pairs_.size();
       stats_.oracleShadowRays += pairs_.size() * static_cast<std::uint64_t>(options_.kernelSamples);
@@ -359,7 +369,6 @@ class Solver {
     }
   }
 
-
   RadiosityMesh& mesh_;
   const Visibility& visibility_;
   const SolverOptions& options_;
@@ -371,14 +380,14 @@ class Solver {
   bool needsKernel_ = false;
   std::uint64_t iterationSalt_ = 0;
   SolverStats stats_;
-  std::vector<Rgb> radiosity_;  ///< B per element (leaves authoritative, interiors pulled)
-  std::vector<Rgb> shooting_;   ///< radiosity propagated in the current iteration
-  std::vector<Rgb> received_;   ///< irradiance deposited per element in this iteration
-  DecisionTable table_;                    ///< oracle decisions of this iteration
-  std::vector<std::uint32_t> active_;      ///< rays of the batch still descending
-  std::vector<std::uint64_t> pairs_;       ///< pairs to evaluate this round
+  std::vector<Rgb> radiosity_;         ///< B per element (leaves authoritative, interiors pulled)
+  std::vector<Rgb> shooting_;          ///< radiosity propagated in the current iteration
+  std::vector<Rgb> received_;          ///< irradiance deposited per element in this iteration
+  DecisionTable table_;                ///< oracle decisions of this iteration
+  std::vector<std::uint32_t> active_;  ///< rays of the batch still descending
+  std::vector<std::uint64_t> pairs_;   ///< pairs to evaluate this round
   std::vector<Refinement> decisions_;
-  std::vector<ElementId> splits_;          ///< elements to split this round
+  std::vector<ElementId> splits_;  ///< elements to split this round
   std::vector<std::uint8_t> splitRequested_;
   tbb::enumerable_thread_specific<KernelScratch> scratch_;
   tbb::enumerable_thread_specific<CheapDecisionCache> cheapCaches_;

@@ -48,8 +48,7 @@ std::span<const double> InteractionSampler::sampleKernel(ElementId receiver, Ele
     segments[k] = {x, nr, y, ns};
   }
   visibility_.visible(segments, visible);
-  for (int k = 0; k < n; ++k)
-    kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
+  for (int k = 0; k < n; ++k) kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
   return kernel;
 }
 

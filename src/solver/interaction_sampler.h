@@ -43,8 +43,7 @@ class InteractionSampler {
   /// by +50 % for two squares sharing an edge, whose kernel peaks in one block.)
   /// The samples are a pure function of (seed, stream, receiver, source): a solver passes its
   /// iteration as the stream to redraw them, or a constant to keep them. Cost: N shadow rays.
-  std::span<const double> sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream,
-                                       KernelScratch& scratch) const;
+  std::span<const double> sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream, KernelScratch& scratch) const;
 
   /// The oracle's error for the query (one dispatch on options.oracle).
   double error(const OracleQuery& query) const;

@@ -61,8 +61,10 @@ std::string compactNumber(double v) {
 
 template <typename T>
 std::string range(T low, T high) {
-  if constexpr (std::is_floating_point_v<T>) return compactNumber(low) + " and " + compactNumber(high);
-  else return std::to_string(low) + " and " + std::to_string(high);
+  if constexpr (std::is_floating_point_v<T>)
+    return compactNumber(low) + " and " + compactNumber(high);
+  else
+    return std::to_string(low) + " and " + std::to_string(high);
 }
 
 }  // namespace
@@ -80,23 +82,24 @@ void validate(const SolverOptions& o) {
                         std::to_string(o.kernelSamples) + ")");
   const MonteCarloOptions& mc = o.monteCarlo;
   if (!within(mc.rays, L::kMinRays, L::kMaxRays))
-    fail("rays", "must be between " + std::to_string(L::kMinRays) + " and " + compactNumber(static_cast<double>(L::kMaxRays)) + " (got " + std::to_string(mc.rays) + ")");
+    fail("rays", "must be between " + std::to_string(L::kMinRays) + " and " + compactNumber(static_cast<double>(L::kMaxRays)) +
+                     " (got " + std::to_string(mc.rays) + ")");
   if (!within(mc.iterations, L::kMinIterations, L::kMaxIterations))
-    fail("iterations", "must be between " + range(L::kMinIterations, L::kMaxIterations) + " (got " +
-                           std::to_string(mc.iterations) + ")");
+    fail("iterations",
+         "must be between " + range(L::kMinIterations, L::kMaxIterations) + " (got " + std::to_string(mc.iterations) + ")");
   if (!within(mc.averagingIterations, L::kMinAveragingIterations, L::kMaxAveragingIterations))
     fail("average", "must be between " + range(L::kMinAveragingIterations, L::kMaxAveragingIterations) + " (got " +
                         std::to_string(mc.averagingIterations) + ")");
   if (!within(o.minArea, L::kMinMinArea, L::kMaxMinArea))  // false for NaN too
-    fail("min_area", "must be between " + range(L::kMinMinArea, L::kMaxMinArea) +
-                         " (relative to the total scene area; got " + shortNumber(o.minArea) + ")");
+    fail("min_area", "must be between " + range(L::kMinMinArea, L::kMaxMinArea) + " (relative to the total scene area; got " +
+                         shortNumber(o.minArea) + ")");
   if (!within(o.maxDepth, L::kMinMaxDepth, L::kMaxMaxDepth))
     fail("max_depth", "must be between " + range(L::kMinMaxDepth, L::kMaxMaxDepth) + " (got " + std::to_string(o.maxDepth) + ")");
   if (!within(o.threads, L::kMinThreads, L::kMaxThreads))
     fail("threads", "must be between " + std::to_string(L::kMinThreads) + " (all cores) and " + std::to_string(L::kMaxThreads));
   if (!within(o.maxElements, L::kMinMaxElements, L::kMaxMaxElements))
-    fail("max_elements", "must be between " + std::to_string(L::kMinMaxElements) + " and " +
-                             std::to_string(L::kMaxMaxElements) + " (the element budget)");
+    fail("max_elements", "must be between " + std::to_string(L::kMinMaxElements) + " and " + std::to_string(L::kMaxMaxElements) +
+                             " (the element budget)");
   if (!(mc.unshotFraction > 0 && mc.unshotFraction < 1)) fail("unshot_fraction", "must be in (0, 1)");
   const GatheringOptions& g = o.gathering;
   if (!(g.tolerance > 0 && g.tolerance < 1)) fail("gather_tolerance", "must be in (0, 1)");

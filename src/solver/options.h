@@ -120,18 +120,18 @@ struct SolverStats {
   std::uint64_t oracleShadowRays = 0;
   std::uint64_t splits = 0;
   std::uint64_t leaves = 0;
-  double bytesPerLeaf = 0;    ///< mesh + solver arrays per leaf element (excludes transient buffers)
+  double bytesPerLeaf = 0;  ///< mesh + solver arrays per leaf element (excludes transient buffers)
   int iterations = 0;
-  double threshold = 0;       ///< ε · Φ_max (a power), or ε · E_max for the radiosity-valued smooth oracle
-  int threads = 0;            ///< worker threads used
-  double secondsTrace = 0;    ///< radiosity rays (Embree closest hits)
-  double secondsOracle = 0;   ///< oracle evaluations (kernel samples, shadow rays)
-  double secondsRefine = 0;   ///< descent, splits, deposits, push-pull
+  double threshold = 0;      ///< ε · Φ_max (a power), or ε · E_max for the radiosity-valued smooth oracle
+  int threads = 0;           ///< worker threads used
+  double secondsTrace = 0;   ///< radiosity rays (Embree closest hits)
+  double secondsOracle = 0;  ///< oracle evaluations (kernel samples, shadow rays)
+  double secondsRefine = 0;  ///< descent, splits, deposits, push-pull
   double secondsTotal = 0;
-  double emittedPower = 0;    ///< Σ A·E (max channel)
-  double unshotPowerLeft = 0; ///< unshot power left at the end of the incremental phase
+  double emittedPower = 0;            ///< Σ A·E (max channel)
+  double unshotPowerLeft = 0;         ///< unshot power left at the end of the incremental phase
   bool elementBudgetReached = false;  ///< refinement stopped at SolverOptions::maxElements
-  std::uint64_t links = 0;    ///< gathering solver: accepted links at the end (0 for Monte Carlo)
+  std::uint64_t links = 0;            ///< gathering solver: accepted links at the end (0 for Monte Carlo)
 };
 
 /// Progress report: (iteration done, iterations planned at most, leaves so far).

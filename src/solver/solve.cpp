@@ -9,8 +9,10 @@ namespace radmesh {
 Solution solve(SolverKind kind, RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,
                const ProgressCallback& progress, const CancelToken* cancel) {
   switch (kind) {
-    case SolverKind::Gathering: return solveGathering(mesh, visibility, options, progress, cancel);
-    case SolverKind::MonteCarlo: break;
+    case SolverKind::Gathering:
+      return solveGathering(mesh, visibility, options, progress, cancel);
+    case SolverKind::MonteCarlo:
+      break;
   }
   return solveHierarchicalMonteCarlo(mesh, visibility, options, progress, cancel);
 }

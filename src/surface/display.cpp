@@ -25,8 +25,7 @@ double srgbEncode(double linear) {
 std::array<double, 3> DisplayMapping::toSrgb(const Rgb& radiosity) const {
   // Lambertian surface: radiance L = B / π in every direction.
   const double scale = exposure / std::numbers::pi;
-  return {srgbEncode(scale * radiosity.r), srgbEncode(scale * radiosity.g),
-          srgbEncode(scale * radiosity.b)};
+  return {srgbEncode(scale * radiosity.r), srgbEncode(scale * radiosity.g), srgbEncode(scale * radiosity.b)};
 }
 
 std::array<std::uint8_t, 3> DisplayMapping::toSrgb8(const Rgb& radiosity) const {
@@ -39,15 +38,13 @@ std::array<std::uint8_t, 3> DisplayMapping::toSrgb8(const Rgb& radiosity) const 
   return bytes;
 }
 
-DisplayMapping DisplayMapping::automatic(std::span<const Rgb> radiosity, std::span<const bool> isEmitter,
-                                         double percentile) {
+DisplayMapping DisplayMapping::automatic(std::span<const Rgb> radiosity, std::span<const bool> isEmitter, double percentile) {
   if (!(percentile >= 0 && percentile <= 1)) {
-    throw InputError("", 0,
-                     "automatic exposure percentile must be between 0 and 1, got " + std::to_string(percentile));
+    throw InputError("", 0, "automatic exposure percentile must be between 0 and 1, got " + std::to_string(percentile));
   }
   if (!isEmitter.empty() && isEmitter.size() != radiosity.size()) {
-    throw std::invalid_argument("DisplayMapping::automatic: " + std::to_string(isEmitter.size()) +
-                                " emitter flags for " + std::to_string(radiosity.size()) + " faces");
+    throw std::invalid_argument("DisplayMapping::automatic: " + std::to_string(isEmitter.size()) + " emitter flags for " +
+                                std::to_string(radiosity.size()) + " faces");
   }
   std::vector<double> luminance;
   luminance.reserve(radiosity.size());

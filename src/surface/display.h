@@ -20,8 +20,7 @@ struct DisplayMapping {
   /// per face (std::invalid_argument if not). If the percentile luminance is 0 the brightest
   /// non-emitter face is used instead; with nothing positive (empty, all black) exposure is 1.
   /// The result is always finite. Throws InputError if percentile is outside [0, 1]. O(n).
-  static DisplayMapping automatic(std::span<const Rgb> radiosity, std::span<const bool> isEmitter,
-                                  double percentile = 0.95);
+  static DisplayMapping automatic(std::span<const Rgb> radiosity, std::span<const bool> isEmitter, double percentile = 0.95);
 
   /// sRGB-encoded 8-bit colour of a linear radiosity: round(255 · srgbEncode(exposure · B/π))
   /// per channel. Negative or NaN channels give 0, values above display 1 give 255.

@@ -14,10 +14,10 @@ namespace radmesh {
 /// faceVertices[faceStart[f] .. faceStart[f+1]), counter-clockwise seen from the lit side.
 struct ExportMesh {
   std::vector<Vec3> positions;
-  std::vector<Rgb> vertexRadiosity;   ///< linear, one per position
+  std::vector<Rgb> vertexRadiosity;  ///< linear, one per position
   std::vector<std::uint32_t> faceStart{0};
   std::vector<std::uint32_t> faceVertices;
-  std::vector<Rgb> faceRadiosity;     ///< linear, one per face
+  std::vector<Rgb> faceRadiosity;  ///< linear, one per face
   /// Lightmap texture coordinates in [0,1]², one per position; empty when there is no
   /// lightmap. (A mesh with a lightmap has its vertices split per chart.)
   std::vector<Vec2> lightmapUv;

@@ -8,8 +8,8 @@ namespace radmesh::detail {
 void checkExportMesh(const ExportMesh& mesh, const std::string& context, std::size_t maxFaceVertices) {
   auto fail = [&](const std::string& what) { throw std::runtime_error(context + ": " + what); };
   if (mesh.vertexRadiosity.size() != mesh.positions.size()) {
-    fail(std::to_string(mesh.vertexRadiosity.size()) + " vertex radiosities for " +
-         std::to_string(mesh.positions.size()) + " vertices");
+    fail(std::to_string(mesh.vertexRadiosity.size()) + " vertex radiosities for " + std::to_string(mesh.positions.size()) +
+         " vertices");
   }
   if (mesh.faceStart.empty() || mesh.faceStart.front() != 0 || mesh.faceStart.back() != mesh.faceVertices.size()) {
     fail("face offsets do not start at 0 and end at the number of face corners");
@@ -29,8 +29,8 @@ void checkExportMesh(const ExportMesh& mesh, const std::string& context, std::si
   const std::size_t vertices = mesh.positions.size();
   for (std::size_t i = 0; i < mesh.faceVertices.size(); ++i) {
     if (mesh.faceVertices[i] >= vertices) {
-      fail("face corner " + std::to_string(i) + " refers to vertex " + std::to_string(mesh.faceVertices[i]) +
-           " of " + std::to_string(vertices));
+      fail("face corner " + std::to_string(i) + " refers to vertex " + std::to_string(mesh.faceVertices[i]) + " of " +
+           std::to_string(vertices));
     }
   }
 }

@@ -58,8 +58,7 @@ struct Visibility::Impl {
   void check(const char* what) {
     const RTCError code = rtcGetDeviceError(device);
     if (code == RTC_ERROR_NONE) return;
-    std::string message = std::string("Embree error during ") + what + " (code " +
-                          std::to_string(static_cast<int>(code)) + ")";
+    std::string message = std::string("Embree error during ") + what + " (code " + std::to_string(static_cast<int>(code)) + ")";
     if (!firstError.empty()) message += ": " + firstError;
     throw std::runtime_error(message);
   }
@@ -82,17 +81,14 @@ Visibility::Visibility(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   for (const Patch& p : scene.patches) {
     if (p.cornerCount != 3 && p.cornerCount != 4)
       throw InputError(file, p.sourceLine,
-                       "patch has " + std::to_string(p.cornerCount) +
-                           " corners; only triangles (3) and quads (4) are allowed");
+                       "patch has " + std::to_string(p.cornerCount) + " corners; only triangles (3) and quads (4) are allowed");
     for (int k = 0; k < p.cornerCount; ++k) {
       if (p.corners[k] >= scene.positions.size())
         throw InputError(file, p.sourceLine,
-                         "patch corner index " + std::to_string(p.corners[k]) +
-                             " is out of range (scene has " +
+                         "patch corner index " + std::to_string(p.corners[k]) + " is out of range (scene has " +
                              std::to_string(scene.positions.size()) + " vertices)");
       const Vec3& x = scene.positions[p.corners[k]];
-      if (!x.allFinite())
-        throw InputError(file, p.sourceLine, "patch corner has a non-finite coordinate");
+      if (!x.allFinite()) throw InputError(file, p.sourceLine, "patch corner has a non-finite coordinate");
       bounds.extend(x);
     }
     triangles += p.cornerCount == 4 ? 2 : 1;
@@ -102,10 +98,8 @@ Visibility::Visibility(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     epsilon_ = std::numeric_limits<double>::min();
   } else {
     const double diagonal = bounds.diagonal().norm();
-    const double magnitude = std::max(bounds.min().cwiseAbs().maxCoeff(),
-                                      bounds.max().cwiseAbs().maxCoeff());
-    epsilon_ = std::max({kRelativeEpsilon * diagonal, kFloatUlpsOfMagnitude * magnitude,
-                         std::numeric_limits<double>::min()});
+    const double magnitude = std::max(bounds.min().cwiseAbs().maxCoeff(), bounds.max().cwiseAbs().maxCoeff());
+    epsilon_ = std::max({kRelativeEpsilon * diagonal, kFloatUlpsOfMagnitude * magnitude, std::numeric_limits<double>::min()});
   }
 
   im.device = rtcNewDevice(nullptr);
@@ -141,11 +135,11 @@ Visibility::Visibility(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     // One shared vertex buffer, indexed exactly as the scene is: triangles that share an edge
     // in the scene share the same float vertices, which Embree's edge tests need to be
     // watertight.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        std::max<std::size_t>(scene.positions.size(), 1)));
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
+    auto* vertices =
+        static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                    std::max<std::size_t>(scene.positions.size(), 1)));
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
     if (!vertices || !indices) {
       rtcReleaseGeometry(geometry);
       im.check("buffer allocation");
@@ -188,8 +182,7 @@ Visibility::~Visibility() = default;
 
 std::size_t Visibility::triangleCount() const { return impl_->patchOfTriangle.size(); }
 
-SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal,
-                                  const Vec3& direction) const {
+SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal, const Vec3& direction) const {
   // Lift the origin to the side of its surface the ray leaves into, so that even a grazing ray
   // runs at height ε above its own patch and cannot hit it. A direction within kTangent of the
   // plane (rounding of a direction meant to be tangent, e.g. toward a point on the same
@@ -234,8 +227,7 @@ SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal,
 }
 
 void Visibility::visible(std::span<const Segment> segments, std::span<std::uint8_t> out) const {
-  if (out.size() != segments.size())
-    throw std::invalid_argument("Visibility::visible: out.size() must equal segments.size()");
+  if (out.size() != segments.size()) throw std::invalid_argument("Visibility::visible: out.size() must equal segments.size()");
 
   constexpr std::size_t kPacket = 16;
   RTCIntersectContext context;
@@ -256,8 +248,7 @@ void Visibility::visible(std::span<const Segment> segments, std::span<std::uint8
       // within ε of the other's plane (e.g. both on one patch) counts as on the lit side: with
       // a strict sign test, rounding could lift the two ends to opposite sides of a shared
       // plane and the segment would cross its own patch.
-      const Vec3 from =
-          s.from + (d.dot(s.fromNormal) >= -epsilon_ ? epsilon_ : -epsilon_) * s.fromNormal;
+      const Vec3 from = s.from + (d.dot(s.fromNormal) >= -epsilon_ ? epsilon_ : -epsilon_) * s.fromNormal;
       const Vec3 to = s.to + (d.dot(s.toNormal) <= epsilon_ ? epsilon_ : -epsilon_) * s.toNormal;
       Vec3 dir = to - from;
       const double length = dir.norm();

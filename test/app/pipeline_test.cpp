@@ -2,10 +2,10 @@
 // all or nothing, cancellation, and the in-memory hand-off render uses.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "app/pipeline.h"
 #include "app/report.h"

@@ -37,8 +37,8 @@ Vec3 randomPointOn(const Scene& s, const Patch& p, RandomStream& rng) {
     const double r = std::sqrt(u);
     return (1 - r) * s.corner(p, 0) + r * (1 - v) * s.corner(p, 1) + r * v * s.corner(p, 2);
   }
-  return (1 - u) * (1 - v) * s.corner(p, 0) + u * (1 - v) * s.corner(p, 1) +
-         u * v * s.corner(p, 2) + (1 - u) * v * s.corner(p, 3);
+  return (1 - u) * (1 - v) * s.corner(p, 0) + u * (1 - v) * s.corner(p, 1) + u * v * s.corner(p, 2) +
+         (1 - u) * v * s.corner(p, 3);
 }
 
 // The loaded Cornell box, its Visibility (shared by all solves: it is immutable and the solver
@@ -47,9 +47,9 @@ Vec3 randomPointOn(const Scene& s, const Patch& p, RandomStream& rng) {
 struct CornellWorkload {
   Scene scene = readObj(std::string(RADMESH_DATA_DIR) + "/scenes/cornell_box.obj");
   Visibility visibility{scene};
-  std::vector<Segment> segments;   // the unlifted segments (Visibility lifts them itself)
-  std::vector<RTCRay> shadowRays;  // the same, ends lifted by ε exactly as Visibility does
-  std::vector<RTCRay> closestRays; // same origins and directions, tfar = ∞
+  std::vector<Segment> segments;    // the unlifted segments (Visibility lifts them itself)
+  std::vector<RTCRay> shadowRays;   // the same, ends lifted by ε exactly as Visibility does
+  std::vector<RTCRay> closestRays;  // same origins and directions, tfar = ∞
   RTCDevice device = nullptr;
   RTCScene rawScene = nullptr;
 
@@ -96,10 +96,10 @@ struct CornellWorkload {
       if (p.cornerCount == 4) triangles.insert(triangles.end(), {p.corners[0], p.corners[2], p.corners[3]});
     }
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, scene.positions.size()));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, triangles.size() / 3));
+    auto* v =
+        static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, scene.positions.size()));
+    auto* idx =
+        static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, triangles.size() / 3));
     for (std::size_t i = 0; i < scene.positions.size(); ++i)
       for (int c = 0; c < 3; ++c) v[3 * i + c] = float(scene.positions[i][c]);
     std::copy(triangles.begin(), triangles.end(), idx);
@@ -107,8 +107,7 @@ struct CornellWorkload {
     rtcAttachGeometry(rawScene, g);
     rtcReleaseGeometry(g);
     rtcCommitScene(rawScene);
-    if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
-      throw std::runtime_error("bench: Embree Cornell scene build failed");
+    if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("bench: Embree Cornell scene build failed");
   }
 };
 
@@ -129,8 +128,7 @@ double processCpuSeconds() {
 
 // Traces rays[begin, end) with rtcOccluded1 (closest = false) or rtcIntersect1; returns the
 // number of occluded (resp. escaped) rays, so the work cannot be optimised away.
-std::size_t traceRange(RTCScene scene, const std::vector<RTCRay>& rays, std::size_t begin,
-                       std::size_t end, bool closest) {
+std::size_t traceRange(RTCScene scene, const std::vector<RTCRay>& rays, std::size_t begin, std::size_t end, bool closest) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   std::size_t counted = 0;
@@ -233,8 +231,7 @@ void BM_OracleBodyCornell(benchmark::State& state) {
         segments[k] = {mesh.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform()), nr,
                        mesh.samplePoint(source, (n - 1 - k + rng.uniform()) / n, rng.uniform()), ns};
       w.visibility.visible(segments, visible);
-      for (int k = 0; k < n; ++k)
-        kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
+      for (int k = 0; k < n; ++k) kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
       OracleQuery q;
       q.receiverArea = mesh.area(receiver), q.sourceArea = mesh.area(source);
       q.receiverReflectance = mesh.material(receiver).reflectance.maxComponent();
@@ -279,7 +276,7 @@ void reportSolver(benchmark::State& state, const StatsSum& s, bool withOracle) {
   state.counters["leaves"] = s.leaves / n;
   state.counters["solver_iterations"] = s.solverIterations / n;
   state.counters["splits"] = s.splits / n;
-  state.counters["bytes_per_leaf"] = s.bytesPerLeaf / n;  // mesh.bytesPerLeaf(): mesh only
+  state.counters["bytes_per_leaf"] = s.bytesPerLeaf / n;               // mesh.bytesPerLeaf(): mesh only
   state.counters["solver_bytes_per_leaf"] = s.solverBytesPerLeaf / n;  // stats: mesh + solver arrays
   state.counters["s_total"] = s.total / n;
   state.counters["s_trace"] = s.trace / n;
@@ -333,8 +330,12 @@ void BM_SolverMi(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(1));
   reportSolver(state, runSolves(state, o), true);
 }
-BENCHMARK(BM_SolverMi)->ArgNames({"samples", "threads"})->ArgsProduct({{10, 4}, {1, 2}})
-    ->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolverMi)
+    ->ArgNames({"samples", "threads"})
+    ->ArgsProduct({{10, 4}, {1, 2}})
+    ->Iterations(3)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Peak resident set size of the process so far (Linux ru_maxrss is in KiB), in bytes.
 double peakRssBytes() {

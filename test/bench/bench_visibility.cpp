@@ -57,12 +57,12 @@ Scene cornellBox() {
   Scene s;
   s.name = "cornell-bench";
   const double W = 556, H = 548.8, D = 559.2;
-  addWall(s, {0, 0, 0}, {W, 0, 0}, {0, 0, D}, Vec3::UnitY());      // floor
-  addWall(s, {0, H, 0}, {W, 0, 0}, {0, 0, D}, -Vec3::UnitY());     // ceiling
-  addWall(s, {0, 0, D}, {W, 0, 0}, {0, H, 0}, -Vec3::UnitZ());     // back
-  addWall(s, {0, 0, 0}, {W, 0, 0}, {0, H, 0}, Vec3::UnitZ());      // front (closes the box)
-  addWall(s, {0, 0, 0}, {0, 0, D}, {0, H, 0}, Vec3::UnitX());      // green, x = 0
-  addWall(s, {W, 0, 0}, {0, 0, D}, {0, H, 0}, -Vec3::UnitX());     // red, x = W
+  addWall(s, {0, 0, 0}, {W, 0, 0}, {0, 0, D}, Vec3::UnitY());   // floor
+  addWall(s, {0, H, 0}, {W, 0, 0}, {0, 0, D}, -Vec3::UnitY());  // ceiling
+  addWall(s, {0, 0, D}, {W, 0, 0}, {0, H, 0}, -Vec3::UnitZ());  // back
+  addWall(s, {0, 0, 0}, {W, 0, 0}, {0, H, 0}, Vec3::UnitZ());   // front (closes the box)
+  addWall(s, {0, 0, 0}, {0, 0, D}, {0, H, 0}, Vec3::UnitX());   // green, x = 0
+  addWall(s, {W, 0, 0}, {0, 0, D}, {0, H, 0}, -Vec3::UnitX());  // red, x = W
   const double y = H - 0.5;
   addQuad(s, {343, y, 227}, {343, y, 332}, {213, y, 332}, {213, y, 227}, -Vec3::UnitY());
   const Vec3 shortTop[4] = {{130, 165, 65}, {82, 165, 225}, {240, 165, 272}, {290, 165, 114}};
@@ -75,8 +75,8 @@ Scene cornellBox() {
 Vec3 randomPointOn(const Scene& s, const Patch& p, RandomStream& rng) {
   // Bilinear map of the unit square: uniform enough for rectangles and near-parallelograms.
   const double u = rng.uniform(), v = rng.uniform();
-  return (1 - u) * (1 - v) * s.corner(p, 0) + u * (1 - v) * s.corner(p, 1) +
-         u * v * s.corner(p, 2) + (1 - u) * v * s.corner(p, 3);
+  return (1 - u) * (1 - v) * s.corner(p, 0) + u * (1 - v) * s.corner(p, 1) + u * v * s.corner(p, 2) +
+         (1 - u) * v * s.corner(p, 3);
 }
 
 // Random segments between random points on random patches, fixed once for all benchmarks.
@@ -95,8 +95,7 @@ struct Workload {
       RandomStream rng(2024, i);
       const Patch& a = scene.patches[rng.nextBits() % scene.patches.size()];
       const Patch& b = scene.patches[rng.nextBits() % scene.patches.size()];
-      segments.push_back({randomPointOn(scene, a, rng), a.normal, randomPointOn(scene, b, rng),
-                          b.normal});
+      segments.push_back({randomPointOn(scene, a, rng), a.normal, randomPointOn(scene, b, rng), b.normal});
     }
     const double eps = visibility.epsilon();
     for (std::size_t i = 0; i < kSegments; ++i) {
@@ -136,16 +135,15 @@ struct Workload {
     rtcSetSceneFlags(rawScene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(rawScene, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, scene.positions.size()));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2 * scene.patches.size()));
+    auto* v =
+        static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, scene.positions.size()));
+    auto* idx = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2 * scene.patches.size()));
     for (std::size_t i = 0; i < scene.positions.size(); ++i)
       for (int c = 0; c < 3; ++c) v[3 * i + c] = float(scene.positions[i][c]);
     std::size_t t = 0;
     for (const Patch& p : scene.patches) {
-      const unsigned tri[2][3] = {{p.corners[0], p.corners[1], p.corners[2]},
-                                  {p.corners[0], p.corners[2], p.corners[3]}};
+      const unsigned tri[2][3] = {{p.corners[0], p.corners[1], p.corners[2]}, {p.corners[0], p.corners[2], p.corners[3]}};
       for (const auto& tr : tri)
         for (int c = 0; c < 3; ++c) idx[t++] = tr[c];
     }
@@ -153,8 +151,7 @@ struct Workload {
     rtcAttachGeometry(rawScene, g);
     rtcReleaseGeometry(g);
     rtcCommitScene(rawScene);
-    if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
-      throw std::runtime_error("bench: Embree scene build failed");
+    if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("bench: Embree scene build failed");
   }
 };
 
@@ -225,8 +222,7 @@ void BM_VisibilityClosestHit(benchmark::State& state) {
   std::size_t escaped = 0;
   for (auto _ : state) {
     for (const Segment& s : w.segments) {
-      const SurfaceHit hit = w.visibility.closestHit(s.from, s.fromNormal,
-                                                     (s.to - s.from).normalized());
+      const SurfaceHit hit = w.visibility.closestHit(s.from, s.fromNormal, (s.to - s.from).normalized());
       escaped += !hit.valid();
     }
     benchmark::DoNotOptimize(escaped);

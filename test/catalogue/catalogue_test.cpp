@@ -67,8 +67,11 @@ std::vector<Case> loadCases() {
         c.args = row.at("args").get<std::vector<std::string>>();
       } else {
         // Few rays keep a successful case well under a second (0.05 s for the Cornell box).
-        c.args = {"refine", row.at("scene").get<std::string>(), "-o", "out/a.ply", "-o", "out/a.obj", "--report",
-                  "out/r.json", "--rays", "20000"};
+        c.args = {"refine",   row.at("scene").get<std::string>(),
+                  "-o",       "out/a.ply",
+                  "-o",       "out/a.obj",
+                  "--report", "out/r.json",
+                  "--rays",   "20000"};
         for (const auto& a : row.value("extra_args", std::vector<std::string>{})) c.args.push_back(a);
       }
       c.exit = row.at("exit").get<int>();
@@ -233,19 +236,23 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
                         std::to_string(c.timeoutSeconds) + " " + quote(RADMESH_EXE);
   for (const auto& a : c.args) command.append(" ").append(quote(a));
   const fs::path outFile = root / "capture" / "stdout", errFile = root / "capture" / "stderr";
-  const int status = std::system((command + " >" + quote(outFile.string()) + " 2>" + quote(errFile.string()) + " </dev/null").c_str());
+  const int status =
+      std::system((command + " >" + quote(outFile.string()) + " 2>" + quote(errFile.string()) + " </dev/null").c_str());
   ASSERT_NE(status, -1) << "std::system failed";
   ASSERT_TRUE(WIFEXITED(status)) << "the shell itself died";
   const int exitCode = WEXITSTATUS(status);  // the shell reports a signal-killed child as 128 + signal
   const std::string out = readFile(outFile), err = readFile(errFile);
-  const std::string described = "case " + c.name + " (" + c.why + ")\ncommand: " + command + "\nexit code: " +
-                                std::to_string(exitCode) + "\n--- stdout ---\n" + out + "\n--- stderr ---\n" + err;
+  const std::string described = "case " + c.name + " (" + c.why + ")\ncommand: " + command +
+                                "\nexit code: " + std::to_string(exitCode) + "\n--- stdout ---\n" + out + "\n--- stderr ---\n" +
+                                err;
 
   ASSERT_NE(exitCode, 124) << "timed out after " << c.timeoutSeconds << " s (a hang)\n" << described;
   ASSERT_LT(exitCode, 128) << "crashed (killed by signal " << exitCode - 128 << ")\n" << described;
   EXPECT_EQ(exitCode, c.exit) << described;
-  for (const auto& part : c.stderrHas) EXPECT_TRUE(contains(err, part)) << "stderr should contain '" << part << "'\n" << described;
-  for (const auto& part : c.stderrLacks) EXPECT_FALSE(contains(err, part)) << "stderr must not contain '" << part << "'\n" << described;
+  for (const auto& part : c.stderrHas)
+    EXPECT_TRUE(contains(err, part)) << "stderr should contain '" << part << "'\n" << described;
+  for (const auto& part : c.stderrLacks)
+    EXPECT_FALSE(contains(err, part)) << "stderr must not contain '" << part << "'\n" << described;
   EXPECT_TRUE(isPrintable(err)) << "raw control bytes on stderr\n" << described;
   EXPECT_EQ(tree(root / "in"), inputsBefore) << "radmesh changed or left files among its inputs\n" << described;
 
@@ -266,7 +273,8 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
     ASSERT_FALSE(radiosity.empty()) << name << " has no radiosity properties";
     const auto bad = std::count_if(radiosity.begin(), radiosity.end(), [](double v) { return !std::isfinite(v) || v < 0; });
     EXPECT_EQ(bad, 0) << bad << " of " << radiosity.size() << " radiosity values in " << name
-                      << " are NaN, infinite or negative\n" << described;
+                      << " are NaN, infinite or negative\n"
+                      << described;
   }
 }
 
@@ -309,12 +317,12 @@ TEST(Watertight, ClosedBoxLitFromOutsideReceivesExactlyNothing) {
            "v -0.5 1.5 -0.5\nv 1.5 1.5 -0.5\nv 1.5 1.5 1.5\nv -0.5 1.5 1.5\n"
            "usemtl grey\n"
            // Box faces counter-clockwise seen from inside (normals inward).
-           "f 1 2 3 4\n"   // z = 0, normal +z
-           "f 5 8 7 6\n"   // z = 1, normal -z
-           "f 1 4 8 5\n"   // x = 0, normal +x
-           "f 2 6 7 3\n"   // x = 1, normal -x
-           "f 1 5 6 2\n"   // y = 0, normal +y
-           "f 4 3 7 8\n"   // y = 1, normal -y
+           "f 1 2 3 4\n"  // z = 0, normal +z
+           "f 5 8 7 6\n"  // z = 1, normal -z
+           "f 1 4 8 5\n"  // x = 0, normal +x
+           "f 2 6 7 3\n"  // x = 1, normal -x
+           "f 1 5 6 2\n"  // y = 0, normal +y
+           "f 4 3 7 8\n"  // y = 1, normal -y
            "usemtl light\n"
            "f 9 10 11 12\n";  // normal -y: faces the box top
   }

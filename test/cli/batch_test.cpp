@@ -73,7 +73,8 @@ pid_t start(const Scratch& s, const std::vector<std::string>& args) {
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     if (::chdir(s.root().c_str()) != 0) ::_exit(127);
-    const int o = ::open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int o = ::open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+              e = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int n = ::open("/dev/null", O_RDONLY);
     ::dup2(o, 1);
     ::dup2(e, 2);
@@ -104,8 +105,8 @@ RunResult finish(const Scratch& s, pid_t pid, const std::vector<std::string>& ar
 RunResult run(const Scratch& s, const std::vector<std::string>& args) { return finish(s, start(s, args), args); }
 
 std::string describe(const RunResult& r) {
-  return "command: " + r.command + " (in the scratch root)\nexit code: " + std::to_string(r.exitCode) + "\n--- stdout ---\n" + r.out +
-         "\n--- stderr ---\n" + r.err;
+  return "command: " + r.command + " (in the scratch root)\nexit code: " + std::to_string(r.exitCode) + "\n--- stdout ---\n" +
+         r.out + "\n--- stderr ---\n" + r.err;
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
@@ -155,7 +156,8 @@ TEST(Batch, BrokenSceneFailsAloneRerunSkipsAndAnEditReruns) {
   Scratch s;
   copySquares(s.in(), "squares");
   writeFile(s.in() / "broken.obj", "v 0 0 0\nv 1 0 0\nf 1 2 7\n");  // index 7 does not exist
-  json manifest = {{"defaults", kFast}, {"scenes", {{{"scene", "squares.obj"}}, {{"scene", "furnace-cube"}}, {{"scene", "broken.obj"}}}}};
+  json manifest = {{"defaults", kFast},
+                   {"scenes", {{{"scene", "squares.obj"}}, {{"scene", "furnace-cube"}}, {{"scene", "broken.obj"}}}}};
   writeFile(s.in() / "m.json", manifest.dump());
   const std::vector<std::string> args = {"batch", "in/m.json", "-o", "out/b"};
 
@@ -202,7 +204,8 @@ TEST(Batch, ManifestErrorsExitOneNamingFileAndKey) {
   writeFile(s.in() / "scene_typo.json", json({{"scenes", {{{"scene", "furnace-cube"}, {"outptus", {"ply"}}}}}}).dump());
   r = run(s, {"batch", "in/scene_typo.json", "-o", "out/b"});
   EXPECT_EQ(r.exitCode, 1) << describe(r);
-  EXPECT_TRUE(contains(r.err, "in/scene_typo.json") && contains(r.err, "scenes[0]") && contains(r.err, "'outptus'")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "in/scene_typo.json") && contains(r.err, "scenes[0]") && contains(r.err, "'outptus'"))
+      << describe(r);
 
   writeFile(s.in() / "type.json", json({{"scenes", {{{"scene", "furnace-cube"}, {"rays", "many"}}}}}).dump());
   r = run(s, {"batch", "in/type.json", "-o", "out/b"});
@@ -246,7 +249,8 @@ TEST(Batch, ShardTakesEveryNthSceneFromAPlainList) {
   // A text manifest: built-in names and paths relative to the list's folder, # comments.
   for (const char* stem : {"a", "b", "c", "d", "e"}) copySquares(s.in() / "scenes", stem);
   writeFile(s.in() / "scenes/list.txt", "# five copies\na.obj\nb.obj\n\n  c.obj\nd.obj\ne.obj\n");
-  const RunResult r = run(s, {"batch", "in/scenes/list.txt", "-o", "out/b", "--shard", "1/2", "--rays", "2000", "--average", "0"});
+  const RunResult r =
+      run(s, {"batch", "in/scenes/list.txt", "-o", "out/b", "--shard", "1/2", "--rays", "2000", "--average", "0"});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   std::set<std::string> made;
   for (const auto& e : fs::directory_iterator(s.out() / "b")) made.insert(e.path().filename().string());
@@ -263,8 +267,10 @@ TEST(Batch, ParallelJobsWriteTheSameBytesAsOne) {
   Scratch s;
   json defaults = kFast;
   defaults["outputs"] = {"ply", "obj"};
-  const json manifest = {{"defaults", defaults},
-                         {"scenes", {"parallel-squares", "furnace-cube", "perpendicular-squares", {{"scene", "closed-cube-lit"}, {"oracle", "power"}}}}};
+  const json manifest = {
+      {"defaults", defaults},
+      {"scenes",
+       {"parallel-squares", "furnace-cube", "perpendicular-squares", {{"scene", "closed-cube-lit"}, {"oracle", "power"}}}}};
   writeFile(s.in() / "m.json", manifest.dump());
   const RunResult one = run(s, {"batch", "in/m.json", "-o", "out/j1", "-j", "1"});
   const RunResult two = run(s, {"batch", "in/m.json", "-o", "out/j2", "-j", "2"});
@@ -291,7 +297,8 @@ TEST(Batch, InterruptStopsCleanlyWithExit130) {
   const pid_t pid = start(s, args);
   // Wait until the first scene is done (its JSON line), then a moment so a slow one is solving.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!contains(readFile(s.root() / "capture" / "stderr"), "\"event\":\"done\"") && std::chrono::steady_clock::now() < deadline)
+  while (!contains(readFile(s.root() / "capture" / "stderr"), "\"event\":\"done\"") &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(pid, SIGINT);
@@ -319,8 +326,9 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const json config = json::parse(r.out);
   // The solver key was added with the gathering solver (a batch must be able to choose it).
-  const std::vector<std::string> keys = {"oracle",    "solver",  "eps",     "samples",  "rays",        "iterations", "average",   "min_area",
-                                         "max_depth", "seed",    "threads",  "exposure",    "triangulate", "max_faces", "outputs"};
+  const std::vector<std::string> keys = {"oracle",     "solver",   "eps",         "samples",   "rays",
+                                         "iterations", "average",  "min_area",    "max_depth", "seed",
+                                         "threads",    "exposure", "triangulate", "max_faces", "outputs"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;
@@ -341,8 +349,9 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
 
 TEST(Batch, PrecedenceSceneOverDefaultsCommandLineOverAll) {
   Scratch s;
-  json manifest = {{"defaults", {{"rays", 2000}, {"average", 0}, {"seed", 3}}},
-                   {"scenes", {{{"scene", "furnace-cube"}, {"seed", 4}, {"name", "f"}}, {{"scene", "furnace-cube"}, {"name", "g"}}}}};
+  json manifest = {
+      {"defaults", {{"rays", 2000}, {"average", 0}, {"seed", 3}}},
+      {"scenes", {{{"scene", "furnace-cube"}, {"seed", 4}, {"name", "f"}}, {{"scene", "furnace-cube"}, {"name", "g"}}}}};
   writeFile(s.in() / "m.json", manifest.dump());
   writeFile(s.in() / "c.json", json({{"seed", 2}, {"max_depth", 1}}).dump());
   const RunResult r = run(s, {"batch", "in/m.json", "-o", "out/b", "--config", "in/c.json", "--samples", "4"});
@@ -359,7 +368,8 @@ TEST(Batch, PrecedenceSceneOverDefaultsCommandLineOverAll) {
 // 2000, as `--rays 2e3` is on the command line; a fractional one is still refused.
 TEST(Batch, WholeFloatCountsAreIntegersAndFractionalOnesAreRefused) {
   Scratch s;
-  writeFile(s.in() / "m.json", R"({"defaults": {"rays": 2e3, "average": 0}, "scenes": [{"scene": "furnace-cube", "name": "f"}]})");
+  writeFile(s.in() / "m.json",
+            R"({"defaults": {"rays": 2e3, "average": 0}, "scenes": [{"scene": "furnace-cube", "name": "f"}]})");
   const RunResult r = run(s, {"batch", "in/m.json", "-o", "out/b"});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   EXPECT_EQ(json::parse(readFile(s.out() / "b/f/report.json"))["settings"]["rays"], 2000);
@@ -373,8 +383,8 @@ TEST(Batch, WholeFloatCountsAreIntegersAndFractionalOnesAreRefused) {
 
 TEST(RefineMaxFaces, StaysWithinTheBudgetAndReportsTheTrials) {
   Scratch s;
-  const RunResult r = run(s, {"refine", "cornell-box", "--max-faces", "300", "--rays", "20000", "--average", "0", "-o", "out/c.ply",
-                              "--report", "out/c.json"});
+  const RunResult r = run(s, {"refine", "cornell-box", "--max-faces", "300", "--rays", "20000", "--average", "0", "-o",
+                              "out/c.ply", "--report", "out/c.json"});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const json report = json::parse(readFile(s.out() / "c.json"));
   const json& budget = report.at("face_budget");

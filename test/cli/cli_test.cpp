@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -108,8 +108,10 @@ RunResult run(const Scratch& scratch, const std::vector<std::string>& args, cons
   const std::string full = r.command + " >" + quote(outFile.string()) + " 2>" + quote(errFile.string()) + " </dev/null";
   const int status = std::system(full.c_str());
   if (status == -1) throw std::runtime_error("std::system failed for: " + full);
-  if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) r.exitCode = 128 + WTERMSIG(status);
+  if (WIFEXITED(status))
+    r.exitCode = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    r.exitCode = 128 + WTERMSIG(status);
   r.out = readFile(outFile);
   r.err = readFile(errFile);
   return r;
@@ -165,9 +167,8 @@ struct Ply {
 
 std::size_t plySize(const std::string& type) {
   static const std::map<std::string, std::size_t> sizes = {
-      {"char", 1},  {"uchar", 1}, {"int8", 1},   {"uint8", 1},  {"short", 2},  {"ushort", 2}, {"int16", 2},
-      {"uint16", 2}, {"int", 4},  {"uint", 4},   {"int32", 4},  {"uint32", 4}, {"float", 4},  {"float32", 4},
-      {"double", 8}, {"float64", 8}};
+      {"char", 1}, {"uchar", 1}, {"int8", 1},  {"uint8", 1},  {"short", 2}, {"ushort", 2},  {"int16", 2},  {"uint16", 2},
+      {"int", 4},  {"uint", 4},  {"int32", 4}, {"uint32", 4}, {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = sizes.find(type);
   if (it == sizes.end()) throw std::runtime_error("PLY: unknown type " + type);
   return it->second;
@@ -180,7 +181,10 @@ double plyValue(const std::string& bytes, std::size_t& at, const std::string& ty
   if (at + n > bytes.size()) throw std::runtime_error("PLY: body ends early");
   const char* p = bytes.data() + at;
   at += n;
-  auto load = [p](auto v) { std::memcpy(&v, p, sizeof v); return v; };
+  auto load = [p](auto v) {
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
   if (type == "char" || type == "int8") return load(std::int8_t{});
   if (type == "uchar" || type == "uint8") return load(std::uint8_t{});
   if (type == "short" || type == "int16") return load(std::int16_t{});
@@ -350,10 +354,10 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 // Help, version, usage errors
 
 // Every option `refine` accepts; --help must document each.
-const std::vector<std::string> kRefineOptions = {"-o",         "--output",      "--oracle",  "--eps",     "--samples",
-                                                 "--rays",     "--iterations",  "--average", "--min-area", "--max-depth",
-                                                 "--seed",     "--threads",     "--exposure", "--triangulate", "--report",
-                                                 "-q",         "--quiet",       "--solver",  "SCENE"};
+const std::vector<std::string> kRefineOptions = {"-o",     "--output",     "--oracle",   "--eps",         "--samples",
+                                                 "--rays", "--iterations", "--average",  "--min-area",    "--max-depth",
+                                                 "--seed", "--threads",    "--exposure", "--triangulate", "--report",
+                                                 "-q",     "--quiet",      "--solver",   "SCENE"};
 
 TEST(Help, TopLevelHelpExitsZeroAndNamesTheSubcommandAndExitCodes) {
   Scratch s;
@@ -404,8 +408,7 @@ TEST_P(UsageError, ExitsTwoNamingTheOptionAndWritesNothing) {
   EXPECT_EQ(r.out, "") << describe(r);
   // "  iteration N (at most M)" is the solver's progress line.
   EXPECT_FALSE(contains(r.err, "  iteration ")) << "work started before the usage error\n" << describe(r);
-  EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n"
-                                        << describe(r);
+  EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n" << describe(r);
 }
 
 std::vector<std::string> refineWith(const std::vector<std::string>& extra) {
@@ -414,38 +417,37 @@ std::vector<std::string> refineWith(const std::vector<std::string>& extra) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cli, UsageError,
-    ::testing::Values(
-        UsageCase{"NoSubcommand", {}, "subcommand"},
-        UsageCase{"UnknownSubcommand", {"frobnicate"}, "frobnicate"},
-        UsageCase{"UnknownOption", refineWith({"--bogus"}), "--bogus"},
-        UsageCase{"MissingOutput", {"refine", "cornell-box"}, "--output"},
-        UsageCase{"MissingScene", {"refine", "-o", "out/a.ply"}, "SCENE"},
-        UsageCase{"UnknownOracle", refineWith({"--oracle", "foo"}), "--oracle"},
-        UsageCase{"UnknownSolver", refineWith({"--solver", "foo"}), "--solver"},
-        UsageCase{"EpsNotANumber", refineWith({"--eps", "abc"}), "--eps"},
-        UsageCase{"EpsZero", refineWith({"--eps", "0"}), "--eps"},
-        UsageCase{"EpsNaN", refineWith({"--eps", "nan"}), "--eps"},
-        UsageCase{"SamplesOne", refineWith({"--samples", "1"}), "--samples"},
-        UsageCase{"SamplesNotInteger", refineWith({"--samples", "2.5"}), "--samples"},
-        UsageCase{"MinAreaZero", refineWith({"--min-area", "0"}), "--min-area"},
-        UsageCase{"RaysZero", refineWith({"--rays", "0"}), "--rays"},
-        UsageCase{"RaysNegative", refineWith({"--rays", "-5"}), "--rays"},
-        // Exponent notation is accepted for counts only when it names a whole number.
-        UsageCase{"RaysFractionalExponent", refineWith({"--rays", "2.5e0"}), "--rays"},
-        UsageCase{"RaysExponentGarbage", refineWith({"--rays", "2e4x"}), "--rays"},
-        UsageCase{"MaxFacesNegativeExponent", refineWith({"--max-faces", "-1e3"}), "--max-faces"},
-        UsageCase{"IterationsZero", refineWith({"--iterations", "0"}), "--iterations"},
-        UsageCase{"AverageNegative", refineWith({"--average", "-1"}), "--average"},
-        UsageCase{"MaxDepthTooDeep", refineWith({"--max-depth", "25"}), "--max-depth"},
-        UsageCase{"ThreadsNegative", refineWith({"--threads", "-1"}), "--threads"},
-        // A negative seed must not silently wrap to 2^64 - 1 (the help says UINT).
-        UsageCase{"SeedNegative", refineWith({"--seed", "-1"}), "--seed"},
-        // Exposure is a positive scale or 0 (automatic); a negative or NaN one is meaningless.
-        UsageCase{"ExposureNegative", refineWith({"--exposure", "-1"}), "--exposure"},
-        UsageCase{"ExposureNaN", refineWith({"--exposure", "nan"}), "--exposure"},
-        // The format comes from the extension; an unknown one is refused before the solve.
-        UsageCase{"UnknownOutputExtension", {"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/b.stl"}, ".stl"},
-        UsageCase{"OutputWithoutExtension", {"refine", "cornell-box", "-o", "out/mesh"}, "out/mesh"}),
+    ::testing::Values(UsageCase{"NoSubcommand", {}, "subcommand"}, UsageCase{"UnknownSubcommand", {"frobnicate"}, "frobnicate"},
+                      UsageCase{"UnknownOption", refineWith({"--bogus"}), "--bogus"},
+                      UsageCase{"MissingOutput", {"refine", "cornell-box"}, "--output"},
+                      UsageCase{"MissingScene", {"refine", "-o", "out/a.ply"}, "SCENE"},
+                      UsageCase{"UnknownOracle", refineWith({"--oracle", "foo"}), "--oracle"},
+                      UsageCase{"UnknownSolver", refineWith({"--solver", "foo"}), "--solver"},
+                      UsageCase{"EpsNotANumber", refineWith({"--eps", "abc"}), "--eps"},
+                      UsageCase{"EpsZero", refineWith({"--eps", "0"}), "--eps"},
+                      UsageCase{"EpsNaN", refineWith({"--eps", "nan"}), "--eps"},
+                      UsageCase{"SamplesOne", refineWith({"--samples", "1"}), "--samples"},
+                      UsageCase{"SamplesNotInteger", refineWith({"--samples", "2.5"}), "--samples"},
+                      UsageCase{"MinAreaZero", refineWith({"--min-area", "0"}), "--min-area"},
+                      UsageCase{"RaysZero", refineWith({"--rays", "0"}), "--rays"},
+                      UsageCase{"RaysNegative", refineWith({"--rays", "-5"}), "--rays"},
+                      // Exponent notation is accepted for counts only when it names a whole number.
+                      UsageCase{"RaysFractionalExponent", refineWith({"--rays", "2.5e0"}), "--rays"},
+                      UsageCase{"RaysExponentGarbage", refineWith({"--rays", "2e4x"}), "--rays"},
+                      UsageCase{"MaxFacesNegativeExponent", refineWith({"--max-faces", "-1e3"}), "--max-faces"},
+                      UsageCase{"IterationsZero", refineWith({"--iterations", "0"}), "--iterations"},
+                      UsageCase{"AverageNegative", refineWith({"--average", "-1"}), "--average"},
+                      UsageCase{"MaxDepthTooDeep", refineWith({"--max-depth", "25"}), "--max-depth"},
+                      UsageCase{"ThreadsNegative", refineWith({"--threads", "-1"}), "--threads"},
+                      // A negative seed must not silently wrap to 2^64 - 1 (the help says UINT).
+                      UsageCase{"SeedNegative", refineWith({"--seed", "-1"}), "--seed"},
+                      // Exposure is a positive scale or 0 (automatic); a negative or NaN one is meaningless.
+                      UsageCase{"ExposureNegative", refineWith({"--exposure", "-1"}), "--exposure"},
+                      UsageCase{"ExposureNaN", refineWith({"--exposure", "nan"}), "--exposure"},
+                      // The format comes from the extension; an unknown one is refused before the solve.
+                      UsageCase{
+                          "UnknownOutputExtension", {"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/b.stl"}, ".stl"},
+                      UsageCase{"OutputWithoutExtension", {"refine", "cornell-box", "-o", "out/mesh"}, "out/mesh"}),
     [](const ::testing::TestParamInfo<UsageCase>& p) { return p.param.name; });
 
 // One settings schema: the same bad value is refused with the same words by every front end
@@ -645,7 +647,8 @@ TEST(Refine, GlbHoldsTheTriangulatedMeshAndTinygltfLoadsIt) {
   const Ply ply = parsePly(readFile(s.out() / "t.ply"));  // same seed: the same mesh
   for (const char* name : {"POSITION", "NORMAL", "COLOR_0"}) {
     ASSERT_EQ(primitive.attributes.count(name), 1u) << name;
-    EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.attributes.at(name))).count, ply.vertexRadiosity.size()) << name;
+    EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.attributes.at(name))).count, ply.vertexRadiosity.size())
+        << name;
   }
   ASSERT_GE(primitive.indices, 0);
   EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.indices)).count, 3 * ply.faces.size());
@@ -665,8 +668,7 @@ TEST(Determinism, SameSeedGivesIdenticalBytesForAnyThreadCountAndAnotherSeedDiff
   ASSERT_EQ(other.exitCode, 0) << describe(other);
   const std::string a = readFile(s.out() / "one.ply"), b = readFile(s.out() / "two.ply"), c = readFile(s.out() / "other.ply");
   ASSERT_FALSE(a.empty());
-  EXPECT_TRUE(a == b) << "--threads 1 and --threads 2 with the same seed differ (" << a.size() << " vs " << b.size()
-                      << " bytes)";
+  EXPECT_TRUE(a == b) << "--threads 1 and --threads 2 with the same seed differ (" << a.size() << " vs " << b.size() << " bytes)";
   // Monte Carlo radiosity with 20000+ rays: another seed changes the float radiosities (the
   // chance that every float is bit-identical under different rays is nil).
   EXPECT_TRUE(a != c) << "--seed 7 and --seed 8 gave the same file";
@@ -677,9 +679,8 @@ TEST(Determinism, SameSeedGivesIdenticalBytesForAnyThreadCountAndAnotherSeedDiff
 
 TEST(Output, MissingDirectoriesAreCreated) {
   Scratch s;
-  const RunResult r = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/new/deeper/a.ply", "--report",
-                                     "out/reports/r.json"},
-                                    kFast));
+  const RunResult r =
+      run(s, concat({"refine", "cornell-box", "-q", "-o", "out/new/deeper/a.ply", "--report", "out/reports/r.json"}, kFast));
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   EXPECT_TRUE(fs::is_regular_file(s.out() / "new" / "deeper" / "a.ply"));
   EXPECT_TRUE(fs::is_regular_file(s.out() / "reports" / "r.json"));
@@ -703,9 +704,8 @@ TEST(Output, AnOutputPathThatIsADirectoryFailsWithExitOne) {
 TEST(Output, AFailedOutputLeavesNoOtherOutputBehind) {
   Scratch s;
   fs::create_directories(s.out() / "d.ply");
-  const RunResult r = run(s, concat({"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/d.ply", "--report",
-                                     "out/r.json"},
-                                    kFast));
+  const RunResult r =
+      run(s, concat({"refine", "cornell-box", "-o", "out/a.ply", "-o", "out/d.ply", "--report", "out/r.json"}, kFast));
   EXPECT_EQ(r.exitCode, 1) << describe(r);
   EXPECT_TRUE(contains(r.err, "out/d.ply")) << describe(r);
   EXPECT_EQ(entries(s.out()), std::vector<std::string>{"d.ply"}) << describe(r);
@@ -730,16 +730,14 @@ class SceneError : public ::testing::TestWithParam<SceneErrorCase> {};
 TEST_P(SceneError, ExitsOneWithFileAndLineAndLeavesNothing) {
   Scratch s;
   for (const auto& [name, bytes] : GetParam().files) writeFile(s.in() / name, bytes);
-  const RunResult r = run(s, concat({"refine", GetParam().scene, "-o", "out/a.ply", "-o", "out/a.obj", "--report",
-                                     "out/r.json"},
-                                    kFast));
+  const RunResult r =
+      run(s, concat({"refine", GetParam().scene, "-o", "out/a.ply", "-o", "out/a.obj", "--report", "out/r.json"}, kFast));
   EXPECT_EQ(r.exitCode, 1) << describe(r);
   EXPECT_TRUE(contains(r.err, "radmesh: error: ")) << describe(r);
   for (const auto& part : GetParam().mentions) EXPECT_TRUE(contains(r.err, part)) << "expected '" << part << "'\n" << describe(r);
   EXPECT_TRUE(isPrintable(r.err)) << "raw control bytes in the message\n" << describe(r);
   EXPECT_EQ(r.out, "") << describe(r);
-  EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n"
-                                        << describe(r);
+  EXPECT_TRUE(entries(s.out()).empty()) << "left in out/: " << ::testing::PrintToString(entries(s.out())) << "\n" << describe(r);
 }
 
 std::map<std::string, std::string> squaresWith(const std::string& obj, const std::string& mtl = kSquaresMtl) {
@@ -756,59 +754,62 @@ std::string binaryJunk() {
 
 INSTANTIATE_TEST_SUITE_P(
     Cli, SceneError,
-    ::testing::Values(
-        SceneErrorCase{"MissingSceneFile", {}, "in/nothere.obj", {"in/nothere.obj", "no such"}},
-        SceneErrorCase{"UnknownBuiltinNameListsTheBuiltins", {}, "cornell-boxx", {"cornell-boxx", "cornell-box,"}},
-        SceneErrorCase{"UnreadableNumber",
-                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 x\n")),
-                       "in/scene.obj",
-                       {"scene.obj:4:", "'x'"}},
-        SceneErrorCase{"IndexOutOfRange",
-                       squaresWith(replaced(twoSquaresObj(), "f 1 2 3 4\n", "f 1 2 3 9\n")),
-                       "in/scene.obj",
-                       {"scene.obj:11:", "9"}},
-        SceneErrorCase{"UnknownMaterial",
-                       squaresWith(replaced(twoSquaresObj(), "usemtl white\n", "usemtl nosuch\n")),
-                       "in/scene.obj",
-                       {"scene.obj:10:", "nosuch"}},
-        SceneErrorCase{"MissingMaterialLibrary",
-                       {{"scene.obj", twoSquaresObj("missing.mtl")}},
-                       "in/scene.obj",
-                       {"scene.obj:1:", "missing.mtl"}},
-        SceneErrorCase{"ReflectanceOne",
-                       squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Kd 0.5 0.5 0.5\n", "Kd 1 0.5 0.5\n")),
-                       "in/scene.obj",
-                       {"squares.mtl:2:", "Kd"}},
-        SceneErrorCase{"ReflectanceAboveOne",
-                       squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Kd 0.5 0.5 0.5\n", "Kd 0.5 1.5 0.5\n")),
-                       "in/scene.obj",
-                       {"squares.mtl:2:", "Kd"}},
-        SceneErrorCase{"NegativeEmission",
-                       squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Ke 1 1 1\n", "Ke 1 -1 1\n")),
-                       "in/scene.obj",
-                       {"squares.mtl:5:", "Ke"}},
-        SceneErrorCase{"NaNCoordinate",
-                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 nan\n")),
-                       "in/scene.obj",
-                       {"scene.obj:4:", "nan"}},
-        SceneErrorCase{"OverflowingCoordinate",
-                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 1e999\n")),
-                       "in/scene.obj",
-                       {"scene.obj:4:", "1e999"}},
-        SceneErrorCase{"NoEmitter",
-                       squaresWith(replaced(twoSquaresObj(), "usemtl light\n", "usemtl white\n")),
-                       "in/scene.obj",
-                       {"scene.obj", "emitter"}},
-        SceneErrorCase{"EmptyFile", {{"scene.obj", ""}}, "in/scene.obj", {"scene.obj", "no faces"}},
-        SceneErrorCase{"CommentsOnly", {{"scene.obj", "# nothing here\n\n   \n"}}, "in/scene.obj", {"scene.obj", "no faces"}},
-        SceneErrorCase{"BinaryJunk", {{"scene.obj", binaryJunk()}}, "in/scene.obj", {"scene.obj"}},
-        // The offending token holds a NUL and a 0xff byte: the message must still be whole
-        // (a raw NUL cuts it off in printf) and printable.
-        SceneErrorCase{"NulByteInNumber",
-                       squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", std::string("v 1 0 \0\xff" "1\n", 10))),
-                       "in/scene.obj",
-                       {"scene.obj:4:", "number"}},
-        SceneErrorCase{"SceneIsADirectory", {{"dir.obj/x", "x"}}, "in/dir.obj", {"in/dir.obj"}}),
+    ::testing::Values(SceneErrorCase{"MissingSceneFile", {}, "in/nothere.obj", {"in/nothere.obj", "no such"}},
+                      SceneErrorCase{"UnknownBuiltinNameListsTheBuiltins", {}, "cornell-boxx", {"cornell-boxx", "cornell-box,"}},
+                      SceneErrorCase{"UnreadableNumber",
+                                     squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 x\n")),
+                                     "in/scene.obj",
+                                     {"scene.obj:4:", "'x'"}},
+                      SceneErrorCase{"IndexOutOfRange",
+                                     squaresWith(replaced(twoSquaresObj(), "f 1 2 3 4\n", "f 1 2 3 9\n")),
+                                     "in/scene.obj",
+                                     {"scene.obj:11:", "9"}},
+                      SceneErrorCase{"UnknownMaterial",
+                                     squaresWith(replaced(twoSquaresObj(), "usemtl white\n", "usemtl nosuch\n")),
+                                     "in/scene.obj",
+                                     {"scene.obj:10:", "nosuch"}},
+                      SceneErrorCase{"MissingMaterialLibrary",
+                                     {{"scene.obj", twoSquaresObj("missing.mtl")}},
+                                     "in/scene.obj",
+                                     {"scene.obj:1:", "missing.mtl"}},
+                      SceneErrorCase{"ReflectanceOne",
+                                     squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Kd 0.5 0.5 0.5\n", "Kd 1 0.5 0.5\n")),
+                                     "in/scene.obj",
+                                     {"squares.mtl:2:", "Kd"}},
+                      SceneErrorCase{"ReflectanceAboveOne",
+                                     squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Kd 0.5 0.5 0.5\n", "Kd 0.5 1.5 0.5\n")),
+                                     "in/scene.obj",
+                                     {"squares.mtl:2:", "Kd"}},
+                      SceneErrorCase{"NegativeEmission",
+                                     squaresWith(twoSquaresObj(), replaced(kSquaresMtl, "Ke 1 1 1\n", "Ke 1 -1 1\n")),
+                                     "in/scene.obj",
+                                     {"squares.mtl:5:", "Ke"}},
+                      SceneErrorCase{"NaNCoordinate",
+                                     squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 nan\n")),
+                                     "in/scene.obj",
+                                     {"scene.obj:4:", "nan"}},
+                      SceneErrorCase{"OverflowingCoordinate",
+                                     squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n", "v 1 0 1e999\n")),
+                                     "in/scene.obj",
+                                     {"scene.obj:4:", "1e999"}},
+                      SceneErrorCase{"NoEmitter",
+                                     squaresWith(replaced(twoSquaresObj(), "usemtl light\n", "usemtl white\n")),
+                                     "in/scene.obj",
+                                     {"scene.obj", "emitter"}},
+                      SceneErrorCase{"EmptyFile", {{"scene.obj", ""}}, "in/scene.obj", {"scene.obj", "no faces"}},
+                      SceneErrorCase{
+                          "CommentsOnly", {{"scene.obj", "# nothing here\n\n   \n"}}, "in/scene.obj", {"scene.obj", "no faces"}},
+                      SceneErrorCase{"BinaryJunk", {{"scene.obj", binaryJunk()}}, "in/scene.obj", {"scene.obj"}},
+                      // The offending token holds a NUL and a 0xff byte: the message must still be whole
+                      // (a raw NUL cuts it off in printf) and printable.
+                      SceneErrorCase{"NulByteInNumber",
+                                     squaresWith(replaced(twoSquaresObj(), "v 1 0 1\n",
+                                                          std::string("v 1 0 \0\xff"
+                                                                      "1\n",
+                                                                      10))),
+                                     "in/scene.obj",
+                                     {"scene.obj:4:", "number"}},
+                      SceneErrorCase{"SceneIsADirectory", {{"dir.obj/x", "x"}}, "in/dir.obj", {"in/dir.obj"}}),
     [](const ::testing::TestParamInfo<SceneErrorCase>& p) { return p.param.name; });
 
 // ---------------------------------------------------------------------------------------------
@@ -919,11 +920,11 @@ TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
 
 TEST(Lightmap, BadLightmapOptionsAreUsageErrorsAndWriteNothing) {
   Scratch s;
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"--lightmap", "out/c.png"},                                  // not an EXR
-           {"--texel-size", "2"},                                        // no --lightmap
-           {"--lightmap", "out/c.exr", "--texel-size", "-1"},            // negative
-           {"--lightmap", "out/c.exr", "-o", "out/c.mtl"}}) {            // .mtl is no mesh format
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"--lightmap", "out/c.png"},                        // not an EXR
+                                             {"--texel-size", "2"},                              // no --lightmap
+                                             {"--lightmap", "out/c.exr", "--texel-size", "-1"},  // negative
+                                             {"--lightmap", "out/c.exr", "-o", "out/c.mtl"}}) {  // .mtl is no mesh format
     const RunResult r = run(s, concat(concat({"refine", "cornell-box", "-o", "out/c.obj"}, args), kFast));
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_TRUE(entries(s.out()).empty()) << describe(r);
@@ -943,12 +944,12 @@ TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
   // A tiny reference (cached under the scratch root, not in out/) keeps this fast; the
   // numbers' meaning is tested in test/eval, here that they reach the report consistently.
   Scratch s;
-  const std::vector<std::string> reference = {"--reference", "--reference-probes", "600", "--reference-paths", "8",
-                                              "--reference-cache", "cache"};
+  const std::vector<std::string> reference = {"--reference", "--reference-probes", "600",  "--reference-paths",
+                                              "8",           "--reference-cache",  "cache"};
   // --max-depth 1: at most 96 leaves, so 100k lines sample every leaf pair many times and Δ
   // is well inside (0, 1) (fine meshes need far more lines; the report says "reliable").
-  RunResult r = run(s, concat(concat({"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json",
-                                      "--max-depth", "1", "--discretisation-lines", "100000"},
+  RunResult r = run(s, concat(concat({"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json", "--max-depth",
+                                      "1", "--discretisation-lines", "100000"},
                                      kFast),
                               reference));
   ASSERT_EQ(r.exitCode, 0) << describe(r);
@@ -971,10 +972,11 @@ TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
 
   // 0 lines: no discretisation entry, the rest unchanged.
   fs::remove(s.out() / "r.json");
-  r = run(s, concat(concat({"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json",
-                            "--discretisation-lines", "0"},
-                           kFast),
-                    reference));
+  r = run(
+      s,
+      concat(concat({"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json", "--discretisation-lines", "0"},
+                    kFast),
+             reference));
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   error = readJson(s.out() / "r.json").at("error");
   EXPECT_FALSE(error.contains("discretisation"));

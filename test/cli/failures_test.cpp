@@ -21,9 +21,12 @@ std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> fields(1);
   bool quoted = false;
   for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) fields.emplace_back();
-    else fields.back() += c;
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      fields.emplace_back();
+    else
+      fields.back() += c;
   }
   return fields;
 }
@@ -32,7 +35,8 @@ TEST(Failures, QuickRunWritesEveryRowAndMeshes) {
   const fs::path dir = fs::temp_directory_path() / ("radmesh-failures-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string stdoutPath = (dir.string() + ".md");
-  const std::string command = std::string("'") + RADMESH_EXE + "' failures --quick -q -o '" + dir.string() + "' > '" + stdoutPath + "'";
+  const std::string command =
+      std::string("'") + RADMESH_EXE + "' failures --quick -q -o '" + dir.string() + "' > '" + stdoutPath + "'";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
 
   std::ifstream csv(dir / "failures.csv");
@@ -41,7 +45,8 @@ TEST(Failures, QuickRunWritesEveryRowAndMeshes) {
   const std::vector<std::string> header = splitCsv(line);
   std::map<std::string, std::size_t> column;
   for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  for (const char* name : {"scene", "oracle", "samples", "seed", "leaves", "verdict", "value", "mesh"}) ASSERT_TRUE(column.count(name)) << name;
+  for (const char* name : {"scene", "oracle", "samples", "seed", "leaves", "verdict", "value", "mesh"})
+    ASSERT_TRUE(column.count(name)) << name;
 
   // 4 scenes x (mi 4, mi 10, power, smooth 4, smooth 10) x 2 seeds (--quick).
   std::set<std::string> keys;

@@ -55,7 +55,8 @@ RunResult run(const fs::path& dir, const std::vector<std::string>& args) {
 }
 
 std::string describe(const RunResult& r) {
-  return "command: " + r.command + "\nexit " + std::to_string(r.exitCode) + "\n--- stdout ---\n" + r.out + "\n--- stderr ---\n" + r.err;
+  return "command: " + r.command + "\nexit " + std::to_string(r.exitCode) + "\n--- stdout ---\n" + r.out + "\n--- stderr ---\n" +
+         r.err;
 }
 
 /// A minimal CSV reader (no quoted fields: compare writes none for the built-in scenes), written
@@ -111,22 +112,57 @@ void expectValidPng(const fs::path& path) {
   EXPECT_GT(be32(20), 100u) << path << " height";
 }
 
-const std::vector<std::string> kHeader{
-    "scene", "solver", "oracle", "samples", "budget", "seed", "rays_setting", "eps", "faces", "within_tolerance", "trials",
-    "radiosity_rays", "oracle_rays", "oracle_evaluations", "total_rays", "seconds_trace", "seconds_oracle", "seconds_refine",
-    "seconds_solve", "seconds_search", "bytes_per_leaf", "mesh_bytes", "max_rss_bytes", "flat_rel_l2_luminance",
-    "flat_rel_l2_luminance_noise_corrected", "flat_rel_l2_r", "flat_rel_l2_g", "flat_rel_l2_b", "flat_p95_luminance",
-    "gouraud_rel_l2_luminance", "gouraud_rel_l2_luminance_noise_corrected", "gouraud_rel_l2_r", "gouraud_rel_l2_g",
-    "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise",
-    "penumbra_probes", "penumbra_flat_rel_l2_luminance", "penumbra_gouraud_rel_l2_luminance",
-    "concave_edges_probes", "concave_edges_flat_rel_l2_luminance", "concave_edges_gouraud_rel_l2_luminance",
-    "open_lit_floor_probes", "open_lit_floor_flat_rel_l2_luminance", "open_lit_floor_gouraud_rel_l2_luminance"};
+const std::vector<std::string> kHeader{"scene",
+                                       "solver",
+                                       "oracle",
+                                       "samples",
+                                       "budget",
+                                       "seed",
+                                       "rays_setting",
+                                       "eps",
+                                       "faces",
+                                       "within_tolerance",
+                                       "trials",
+                                       "radiosity_rays",
+                                       "oracle_rays",
+                                       "oracle_evaluations",
+                                       "total_rays",
+                                       "seconds_trace",
+                                       "seconds_oracle",
+                                       "seconds_refine",
+                                       "seconds_solve",
+                                       "seconds_search",
+                                       "bytes_per_leaf",
+                                       "mesh_bytes",
+                                       "max_rss_bytes",
+                                       "flat_rel_l2_luminance",
+                                       "flat_rel_l2_luminance_noise_corrected",
+                                       "flat_rel_l2_r",
+                                       "flat_rel_l2_g",
+                                       "flat_rel_l2_b",
+                                       "flat_p95_luminance",
+                                       "gouraud_rel_l2_luminance",
+                                       "gouraud_rel_l2_luminance_noise_corrected",
+                                       "gouraud_rel_l2_r",
+                                       "gouraud_rel_l2_g",
+                                       "gouraud_rel_l2_b",
+                                       "gouraud_p95_luminance",
+                                       "reference_noise",
+                                       "penumbra_probes",
+                                       "penumbra_flat_rel_l2_luminance",
+                                       "penumbra_gouraud_rel_l2_luminance",
+                                       "concave_edges_probes",
+                                       "concave_edges_flat_rel_l2_luminance",
+                                       "concave_edges_gouraud_rel_l2_luminance",
+                                       "open_lit_floor_probes",
+                                       "open_lit_floor_flat_rel_l2_luminance",
+                                       "open_lit_floor_gouraud_rel_l2_luminance"};
 
 TEST(Compare, QuickRunWritesConsistentResults) {
   Scratch scratch;
   const fs::path out = scratch.root() / "out";
   const RunResult r = run(scratch.root(), {"compare", "cornell-box", "-o", out.string(), "--quick", "--reference-cache",
-                                     (scratch.root() / "cache").string()});
+                                           (scratch.root() / "cache").string()});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
 
   const auto csv = readCsv(out / "results.csv");
@@ -142,8 +178,7 @@ TEST(Compare, QuickRunWritesConsistentResults) {
   for (const char* solver : {"hmc", "gather"})
     for (const auto& [oracle, samples] : std::vector<std::pair<std::string, std::string>>{
              {"mi", "4"}, {"mi", "10"}, {"power", "4"}, {"power", "10"}, {"smooth", "4"}, {"smooth", "10"}})
-      if (!(std::string(solver) == "hmc" && oracle == "power"))
-        expected.insert({solver, oracle, samples, "300", "1"});
+      if (!(std::string(solver) == "hmc" && oracle == "power")) expected.insert({solver, oracle, samples, "300", "1"});
   expected.insert({"hmc", "power", "n/a", "300", "1"});
   std::set<std::tuple<std::string, std::string, std::string, std::string, std::string>> seen;
   int flagged = 0;
@@ -152,7 +187,8 @@ TEST(Compare, QuickRunWritesConsistentResults) {
     ASSERT_EQ(row.size(), kHeader.size()) << "row " << i;
     auto at = [&](const char* name) { return row[column.at(name)]; };
     auto num = [&](const char* name) { return std::stod(at(name)); };
-    EXPECT_TRUE(seen.insert({at("solver"), at("oracle"), at("samples"), at("budget"), at("seed")}).second) << "duplicate row " << i;
+    EXPECT_TRUE(seen.insert({at("solver"), at("oracle"), at("samples"), at("budget"), at("seed")}).second)
+        << "duplicate row " << i;
     // The search never returns an infeasible mesh: faces ≤ budget always; within 2 % below it
     // unless the search hit its noise floor, which the row must flag.
     const double faces = num("faces"), budget = num("budget");
@@ -161,15 +197,18 @@ TEST(Compare, QuickRunWritesConsistentResults) {
     EXPECT_EQ(at("within_tolerance"), within ? "1" : "0") << "row " << i;
     if (!within) {
       ++flagged;
-      std::printf("note: %s samples %s got %g faces for budget %g (flagged)\n", at("oracle").c_str(), at("samples").c_str(), faces, budget);
+      std::printf("note: %s samples %s got %g faces for budget %g (flagged)\n", at("oracle").c_str(), at("samples").c_str(),
+                  faces, budget);
     }
     EXPECT_GT(num("eps"), 0) << "row " << i;
     EXPECT_DOUBLE_EQ(num("total_rays"), num("radiosity_rays") + num("oracle_rays"));
     if (at("solver") == "hmc") {
       EXPECT_GT(num("radiosity_rays"), 0) << "row " << i;
       // hmc's power oracle traces no shadow rays; mi and smooth trace samples per evaluation.
-      if (at("oracle") == "power") EXPECT_EQ(num("oracle_rays"), 0) << "row " << i;
-      else EXPECT_DOUBLE_EQ(num("oracle_rays"), num("oracle_evaluations") * std::stod(at("samples"))) << "row " << i;
+      if (at("oracle") == "power")
+        EXPECT_EQ(num("oracle_rays"), 0) << "row " << i;
+      else
+        EXPECT_DOUBLE_EQ(num("oracle_rays"), num("oracle_evaluations") * std::stod(at("samples"))) << "row " << i;
     } else {
       // gather shoots no radiosity rays: all its rays are kernel samples (they give the form factors).
       EXPECT_EQ(num("radiosity_rays"), 0) << "row " << i;
@@ -240,7 +279,8 @@ TEST(Compare, QuickRunWritesConsistentResults) {
     f << before;
   }
   const std::string script = std::string(RADMESH_TOOLS_DIR) + "/results_section.py";
-  const std::string command = "/usr/bin/python3 '" + script + "' --readme '" + readme.string() + "' '" + (out / "results.csv").string() + "'";
+  const std::string command =
+      "/usr/bin/python3 '" + script + "' --readme '" + readme.string() + "' '" + (out / "results.csv").string() + "'";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const std::string after = readFile(readme);
   EXPECT_EQ(after.find("stale text"), std::string::npos) << after;
@@ -252,7 +292,8 @@ TEST(Compare, QuickRunWritesConsistentResults) {
   for (std::string line; std::getline(lines, line);)
     if (line.rfind("| hmc | ", 0) == 0 || line.rfind("| gather | ", 0) == 0) ++rows;
   EXPECT_EQ(rows, csv.size() - 1) << after;  // one seed: a row per run
-  for (const char* finding : {"**hmc, 300 faces**", "**gather, 300 faces**"}) EXPECT_NE(after.find(finding), std::string::npos) << finding;
+  for (const char* finding : {"**hmc, 300 faces**", "**gather, 300 faces**"})
+    EXPECT_NE(after.find(finding), std::string::npos) << finding;
 
   // A --failures table (caption line + `radmesh failures` Markdown) is included as it is, with a
   // blank line after the caption so that Markdown sees a table.
@@ -284,8 +325,9 @@ TEST(Compare, QuickRunWritesConsistentResults) {
 TEST(Compare, SeveralRayCountsRunHmcPerCountAndGatherOnce) {
   Scratch scratch;
   const fs::path out = scratch.root() / "out";
-  const RunResult r = run(scratch.root(), {"compare", "cornell-box", "-o", out.string(), "--quick", "--oracles", "power", "--samples",
-                                     "4", "--rays", "2e4,40000", "--no-charts", "--reference-cache", (scratch.root() / "cache").string()});
+  const RunResult r =
+      run(scratch.root(), {"compare", "cornell-box", "-o", out.string(), "--quick", "--oracles", "power", "--samples", "4",
+                           "--rays", "2e4,40000", "--no-charts", "--reference-cache", (scratch.root() / "cache").string()});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const auto csv = readCsv(out / "results.csv");
   ASSERT_EQ(csv.size(), 4u) << "header + hmc power at 2 ray counts + gather power once";
@@ -320,10 +362,17 @@ TEST(Compare, SeveralRayCountsRunHmcPerCountAndGatherOnce) {
 
 TEST(Compare, BadListsAreUsageErrors) {
   Scratch scratch;
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--oracles", "mi,bogus"}, {"--samples", "4,x"}, {"--budgets", "0"}, {"--budgets", "2.5e0"}, {"--rays", "0"}, {"--rays", "1000,"},
-        // Listed twice (2e4 is 20000): the runs would overwrite each other's meshes.
-        {"--rays", "2e4,20000"}, {"--budgets", "300,300"}, {"--oracles", "mi,mi"}, {"--solvers", "nope"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--oracles", "mi,bogus"},
+                                               {"--samples", "4,x"},
+                                               {"--budgets", "0"},
+                                               {"--budgets", "2.5e0"},
+                                               {"--rays", "0"},
+                                               {"--rays", "1000,"},
+                                               // Listed twice (2e4 is 20000): the runs would overwrite each other's meshes.
+                                               {"--rays", "2e4,20000"},
+                                               {"--budgets", "300,300"},
+                                               {"--oracles", "mi,mi"},
+                                               {"--solvers", "nope"}}) {
     std::vector<std::string> all{"compare", "cornell-box", "-o", (scratch.root() / "out").string()};
     all.insert(all.end(), args.begin(), args.end());
     const RunResult r = run(scratch.root(), all);

@@ -24,10 +24,9 @@ Scene geodesicSphere(int levels) {
   for (const auto& v : {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0), Vec3(0, -1, t), Vec3(0, 1, t),
                         Vec3(0, -1, -t), Vec3(0, 1, -t), Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)})
     scene.positions.push_back(v.normalized());
-  std::vector<std::array<std::uint32_t, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                                     {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                                     {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<std::array<std::uint32_t, 3>> faces = {
+      {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+      {3, 9, 4},  {3, 4, 2}, {3, 2, 6}, {3, 6, 8},  {3, 8, 9},   {4, 9, 5}, {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
     auto mid = [&](std::uint32_t a, std::uint32_t b) {
@@ -99,8 +98,8 @@ TEST(Discretisation, CubeFacesMatchTheClosedFormDiscreteMI) {
   // Closed forms (FACTS.md), a_j = 1/6: Id = F_opp log2(6 F_opp) + 4 F_adj log2(6 F_adj).
   const double fOpp = 0.199825, fAdj = 0.200044;
   const double exact = fOpp * std::log2(6 * fOpp) + 4 * fAdj * std::log2(6 * fAdj);
-  std::printf("cube faces: Id %.6f (corrected %.6f), exact %.6f, Ic %.6f, segments %llu\n", d.discreteMI,
-              d.discreteMICorrected, exact, d.continuousMI, static_cast<unsigned long long>(d.segments));
+  std::printf("cube faces: Id %.6f (corrected %.6f), exact %.6f, Ic %.6f, segments %llu\n", d.discreteMI, d.discreteMICorrected,
+              exact, d.continuousMI, static_cast<unsigned long long>(d.segments));
   // Tolerance: ~62 % of the 200k lines cross the cube (mean projected area A/4 = 1.5 over the
   // disc π·0.875²), giving N_i ≈ 4e4 ends per face. Since Σ_j δF_ij = 0 in a closed scene, the
   // first-order error is Σ_j δF_ij (log2(6F_ij) − mean) with log2 spread 1.6e-3 and
@@ -123,9 +122,9 @@ TEST(Discretisation, ErrorFallsAsTheCubeIsRefined) {
   double previousError = 2, previousIc = 0;
   for (int depth = 0; depth <= 2; ++depth) {
     const DiscretisationEstimate d = estimateDiscretisation(mesh, visibility, 400000, 2);
-    std::printf("depth %d, %zu leaves: Ic %.5f Id %.5f (corrected %.5f) delta %.4f (uncorrected %.4f) pairs %llu\n",
-                depth, mesh.leafCount(), d.continuousMI, d.discreteMI, d.discreteMICorrected, d.error,
-                d.errorUncorrected, static_cast<unsigned long long>(d.leafPairs));
+    std::printf("depth %d, %zu leaves: Ic %.5f Id %.5f (corrected %.5f) delta %.4f (uncorrected %.4f) pairs %llu\n", depth,
+                mesh.leafCount(), d.continuousMI, d.discreteMI, d.discreteMICorrected, d.error, d.errorUncorrected,
+                static_cast<unsigned long long>(d.leafPairs));
     EXPECT_GE(d.error, 0.0);
     EXPECT_LE(d.error, 1.0);
     EXPECT_LT(d.error, previousError);

@@ -21,10 +21,10 @@ TEST(ProbeRegions, CornellPointsLandInTheRightRegions) {
   ASSERT_GT(scene.patches[19].normal.y(), 0.99);
   ASSERT_NEAR(scene.corner(scene.patches[19], 0).y(), 330, 1e-9);
   const std::vector<Probe> probes = {
-      {0, Vec3(500, 0, 60), 1},       // open floor: the segments to the light pass beside both blocks
-      {0, Vec3(180, 0, 170), 1},      // under the short block: umbra
-      {0, Vec3(400, 0, 554), 1},      // 5 mm from the back wall: concave crease
-      {0, Vec3(211.5, 0, 84.7), 1},   // 5 mm in front of a short-block side, on the floor
+      {0, Vec3(500, 0, 60), 1},          // open floor: the segments to the light pass beside both blocks
+      {0, Vec3(180, 0, 170), 1},         // under the short block: umbra
+      {0, Vec3(400, 0, 554), 1},         // 5 mm from the back wall: concave crease
+      {0, Vec3(211.5, 0, 84.7), 1},      // 5 mm in front of a short-block side, on the floor
       {19, Vec3(345.5, 330, 276.3), 1},  // 5 mm inside a convex edge of the tall block's top
   };
   const ProbeRegions r = classifyProbes(scene, visibility, probes);

@@ -39,8 +39,7 @@ TEST(ClosedForms, PerpendicularRectanglesReproduceFactsTable) {
   EXPECT_NEAR(perpendicularRectanglesFormFactor(1, 1, 1), 0.200044, kSixDecimals);
   EXPECT_NEAR(perpendicularRectanglesFormFactor(1, 2, 1), 0.232853, kSixDecimals);
   EXPECT_NEAR(perpendicularRectanglesFormFactor(2, 1, 1), 0.116426, kSixDecimals);
-  EXPECT_NEAR(perpendicularRectanglesFormFactor(5, 10, 5), perpendicularRectanglesFormFactor(1, 2, 1),
-              1e-14);
+  EXPECT_NEAR(perpendicularRectanglesFormFactor(5, 10, 5), perpendicularRectanglesFormFactor(1, 2, 1), 1e-14);
 }
 
 TEST(ClosedForms, PerpendicularRectanglesAreReciprocal) {
@@ -49,8 +48,7 @@ TEST(ClosedForms, PerpendicularRectanglesAreReciprocal) {
   for (double w : {0.1, 0.5, 1.0, 2.0, 7.0}) {
     for (double h : {0.2, 1.0, 3.0, 11.0}) {
       const double l = 1.3;
-      EXPECT_NEAR(w * perpendicularRectanglesFormFactor(w, h, l),
-                  h * perpendicularRectanglesFormFactor(h, w, l), 1e-13)
+      EXPECT_NEAR(w * perpendicularRectanglesFormFactor(w, h, l), h * perpendicularRectanglesFormFactor(h, w, l), 1e-13)
           << "w=" << w << " h=" << h;
     }
   }
@@ -58,12 +56,10 @@ TEST(ClosedForms, PerpendicularRectanglesAreReciprocal) {
 
 TEST(ClosedForms, UnitCubeClosure) {
   // Closure inside a cube is an exact identity: opposite face + four adjacent faces = 1.
-  const double closure =
-      parallelRectanglesFormFactor(1, 1, 1) + 4 * perpendicularRectanglesFormFactor(1, 1, 1);
+  const double closure = parallelRectanglesFormFactor(1, 1, 1) + 4 * perpendicularRectanglesFormFactor(1, 1, 1);
   EXPECT_NEAR(closure, 1.0, 1e-13);
   // Same for a 2×1×1 box seen from a 1×1 end: opposite 1×1 at distance 2, four 1×2 sides.
-  const double boxClosure =
-      parallelRectanglesFormFactor(1, 1, 2) + 4 * perpendicularRectanglesFormFactor(1, 2, 1);
+  const double boxClosure = parallelRectanglesFormFactor(1, 1, 2) + 4 * perpendicularRectanglesFormFactor(1, 2, 1);
   EXPECT_NEAR(boxClosure, 1.0, 1e-13);
 }
 
@@ -82,8 +78,7 @@ TEST(PointKernel, HandComputedValue) {
   EXPECT_NEAR(g, 1 / (4 * kPi), 1e-16);
   // Off axis: y = (1, 0, 1), r² = 2, cosθx = 1/√2, source tilted to face x exactly: cosθy = 1.
   const Vec3 ny = Vec3(-1, 0, -1).normalized();
-  EXPECT_NEAR(pointKernel({0, 0, 0}, {0, 0, 1}, {1, 0, 1}, ny), (1 / std::sqrt(2.0)) / (2 * kPi),
-              1e-16);
+  EXPECT_NEAR(pointKernel({0, 0, 0}, {0, 0, 1}, {1, 0, 1}, ny), (1 / std::sqrt(2.0)) / (2 * kPi), 1e-16);
 }
 
 TEST(PointKernel, ZeroWhenEitherFacesAwayOrPointsCoincide) {
@@ -139,8 +134,8 @@ TEST(PointToPolygon, OneSidedLikeTheKernel) {
   EXPECT_EQ(pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, reversed), 0);
   // Starting the same winding at a different corner changes nothing.
   std::vector<Vec3> rotated = {square[2], square[3], square[0], square[1]};
-  EXPECT_NEAR(pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, rotated),
-              pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, square), 1e-15);
+  EXPECT_NEAR(pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, rotated), pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, square),
+              1e-15);
 }
 
 TEST(PointToPolygon, OnAxisDiscAsRegular256Gon) {
@@ -159,8 +154,7 @@ TEST(PointToPolygon, OnAxisDiscAsRegular256Gon) {
     const double fDisc = R * R / (R * R + h * h);
     const double polygonArea = 0.5 * n * R * R * std::sin(2 * kPi / n);
     const double rInner = R * std::cos(kPi / n);
-    const double bound = (kPi * R * R - polygonArea) * h * h /
-                         (kPi * (rInner * rInner + h * h) * (rInner * rInner + h * h));
+    const double bound = (kPi * R * R - polygonArea) * h * h / (kPi * (rInner * rInner + h * h) * (rInner * rInner + h * h));
     const double f = pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, polygon);
     // 256 edge terms each rounded to ~1e-16: 1e-13 of slack for arithmetic.
     EXPECT_LE(f, fDisc + 1e-13) << "R=" << R << " h=" << h;
@@ -180,8 +174,7 @@ TEST(PointToPolygon, EntirelyBehindTangentPlaneGivesZero) {
 
 // Midpoint-rule integral of pointKernel over a planar parallelogram corner + s·e1 + t·e2,
 // s, t ∈ [0,1], with m×m cells: the form factor from the differential area at x to it.
-double kernelQuadrature(const Vec3& x, const Vec3& n, const Vec3& corner, const Vec3& e1,
-                        const Vec3& e2, int m) {
+double kernelQuadrature(const Vec3& x, const Vec3& n, const Vec3& corner, const Vec3& e1, const Vec3& e2, int m) {
   const Vec3 normal = e1.cross(e2);
   const double cellArea = normal.norm() / (m * m);
   const Vec3 ny = normal.normalized();
@@ -229,8 +222,7 @@ TEST(PointToPolygon, StraddlingPolygonEqualsItsClippedPart) {
 // Form factor from element i to element j by the midpoint rule over i's area of Lambert's
 // point-to-polygon form factor: F_ij = (1/A_i) ∫_i F(x → j) dA_x. Receiver is the unit
 // square [0,1]² (times the given sizes) at z = 0 facing +z.
-double areaIntegral(double w, double l, const Vec3& nx, std::span<const Vec3> source, int m,
-                    bool receiverInXZ) {
+double areaIntegral(double w, double l, const Vec3& nx, std::span<const Vec3> source, int m, bool receiverInXZ) {
   double sum = 0;
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < m; ++j) {
@@ -314,8 +306,7 @@ TEST(DiscEstimate, ExactOnAxisForADisc) {
 TEST(DiscEstimate, CosinesBackFacingAndClamp) {
   // Off axis: d² = 2, cosθx = 1/√2, source facing x exactly (cosθy = 1), area 1.
   const Vec3 ny = Vec3(-1, 0, -1).normalized();
-  EXPECT_NEAR(discFormFactorEstimate({0, 0, 0}, {0, 0, 1}, {1, 0, 1}, ny, 1.0),
-              1.0 / (2 * kPi + 1) / std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(discFormFactorEstimate({0, 0, 0}, {0, 0, 1}, {1, 0, 1}, ny, 1.0), 1.0 / (2 * kPi + 1) / std::sqrt(2.0), 1e-15);
   EXPECT_EQ(discFormFactorEstimate({0, 0, 0}, {0, 0, -1}, {0, 0, 1}, {0, 0, -1}, 1.0), 0);
   EXPECT_EQ(discFormFactorEstimate({0, 0, 0}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, 1.0), 0);
   EXPECT_EQ(discFormFactorEstimate({0, 0, 0}, {0, 0, 1}, {0, 0, 0}, {0, 0, -1}, 1.0), 0);

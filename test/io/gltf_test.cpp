@@ -34,11 +34,11 @@ constexpr double kFloatTolerance = 6e-8;
 // clamps: display value exposure·B/π above 1, below 0, NaN, and ordinary values in between.
 ExportMesh twoSurfaces() {
   ExportMesh m;
-  m.positions = {Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(1, 1, 1), Vec3(0, 1, 1),
+  m.positions = {Vec3(0, 0, 1),     Vec3(1, 0, 1),     Vec3(1, 1, 1),    Vec3(0, 1, 1),
                  Vec3(2, 0.1, 0.2), Vec3(2, 0.9, 0.2), Vec3(2, 0.5, 0.8)};
   const double nan = std::numeric_limits<double>::quiet_NaN();
   m.vertexRadiosity = {Rgb(0.2, 0.4, 0.6), Rgb(1.0, 0.5, 0.25), Rgb(10, 0.01, 0), Rgb(-1, nan, 0.3),
-                       Rgb(0.7, 0.7, 0.7), Rgb(0.1, 0.2, 0.3), Rgb(2, 1, 0.5)};
+                       Rgb(0.7, 0.7, 0.7), Rgb(0.1, 0.2, 0.3),  Rgb(2, 1, 0.5)};
   m.faceVertices = {0, 1, 2, 0, 2, 3, 4, 5, 6};
   m.faceStart = {0, 3, 6, 9};
   m.faceRadiosity = {Rgb(0.5, 0.5, 0.5), Rgb(0.4, 0.4, 0.4), Rgb(0.3, 0.3, 0.3)};
@@ -170,8 +170,8 @@ TEST(Glb, TinygltfReadsBackStructurePositionsLinearColoursNormalsAndIndices) {
   }
   // Linear, not sRGB: B = 0.2 at exposure 2.5 is 0.159; its sRGB encoding would be 0.44.
   EXPECT_NEAR(c[0], 0.5 / std::numbers::pi, kFloatTolerance);
-  EXPECT_EQ(c[6], 1.0);  // 2.5·10/π clamps to 1
-  EXPECT_EQ(c[9], 0.0);  // negative
+  EXPECT_EQ(c[6], 1.0);   // 2.5·10/π clamps to 1
+  EXPECT_EQ(c[9], 0.0);   // negative
   EXPECT_EQ(c[10], 0.0);  // NaN
 
   // Normals: +z on the square (all four vertices), +x on the triangle in x = 2.
@@ -251,8 +251,8 @@ TEST(Glb, LightmapUvsBecomeTexcoord1AndTexcoord0AndRoundTrip) {
   ScratchDirectory dir;
   const auto path = dir.path() / "m.glb";
   ExportMesh mesh = twoSurfaces();
-  mesh.lightmapUv = {Vec2(0.01, 0.02), Vec2(0.49, 0.02), Vec2(0.49, 0.48), Vec2(0.01, 0.48),
-                     Vec2(0.6, 0.1), Vec2(0.9, 0.1), Vec2(0.75, 1.0 / 3)};
+  mesh.lightmapUv = {Vec2(0.01, 0.02), Vec2(0.49, 0.02), Vec2(0.49, 0.48),   Vec2(0.01, 0.48),
+                     Vec2(0.6, 0.1),   Vec2(0.9, 0.1),   Vec2(0.75, 1.0 / 3)};
   writeGlb(path, mesh, DisplayMapping{1});
   const tinygltf::Model model = load(path);
   // glTF needs TEXCOORD_0 before TEXCOORD_1; it carries the same UVs.

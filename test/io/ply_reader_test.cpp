@@ -23,9 +23,7 @@ ExportMesh sample() {
   return m;
 }
 
-void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
+void writeBytes(const std::filesystem::path& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 // The InputError message of reading path (empty if it did not throw).
 std::string readError(const std::filesystem::path& path) {

@@ -63,9 +63,7 @@ struct PlyFile {
 std::size_t plyTypeSize(const std::string& type) {
   if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
   if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
-  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
-      type == "float32")
-    return 4;
+  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" || type == "float32") return 4;
   if (type == "double" || type == "float64") return 8;
   throw std::runtime_error("unknown PLY type " + type);
 }
@@ -193,7 +191,7 @@ ExportMesh smallMesh() {
   ExportMesh mesh;
   mesh.positions = {{0, 0, 0}, {1.1, 0, 0}, {1.1, 2.2, 0}, {0, 2.2, 0}, {2.3, 0, -0.3}, {2.3, 2.2, 1e-7}};
   mesh.vertexRadiosity = {{0.0, 0.001, 0.5}, {1.0, 2.0, 0.25}, {0.3, 0.3, 0.3},
-                          {0.01, 0.1, 0.9}, {5.0, 0.0, 0.0},  {0.7, 0.2, 0.05}};
+                          {0.01, 0.1, 0.9},  {5.0, 0.0, 0.0},  {0.7, 0.2, 0.05}};
   addFace(mesh, {0, 1, 2, 3}, {0.4, 0.5, 0.6});
   addFace(mesh, {1, 4, 5, 2}, {1.5, 0.002, 0.0});
   addFace(mesh, {3, 2, 5}, {0.0, 0.0, 0.123});
@@ -270,24 +268,11 @@ TEST(WritePly, HeaderIsExactlyTheDocumentedLayout) {
   for (const auto& line : h)
     if (line.rfind("element", 0) == 0 || line.rfind("property", 0) == 0) structure.push_back(line);
   const std::vector<std::string> expected{
-      "element vertex 6",
-      "property float x",
-      "property float y",
-      "property float z",
-      "property uchar red",
-      "property uchar green",
-      "property uchar blue",
-      "property float radiosity_r",
-      "property float radiosity_g",
-      "property float radiosity_b",
-      "element face 3",
-      "property list uchar int vertex_indices",
-      "property uchar red",
-      "property uchar green",
-      "property uchar blue",
-      "property float radiosity_r",
-      "property float radiosity_g",
-      "property float radiosity_b",
+      "element vertex 6",           "property float x",           "property float y",    "property float z",
+      "property uchar red",         "property uchar green",       "property uchar blue", "property float radiosity_r",
+      "property float radiosity_g", "property float radiosity_b", "element face 3",      "property list uchar int vertex_indices",
+      "property uchar red",         "property uchar green",       "property uchar blue", "property float radiosity_r",
+      "property float radiosity_g", "property float radiosity_b",
   };
   EXPECT_EQ(structure, expected);
 }

@@ -11,8 +11,8 @@
 #include <OpenEXR/ImfRgbaFile.h>
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -53,8 +53,8 @@ Scene makeMixedScene() {
   Scene s;
   s.name = "mixed";
   s.materials.push_back({"white", Rgb::grey(0.5), Rgb{}});
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 0, -1}, {1, 0, -1}, {2, 0, -1}, {3, 0, -0.5},
-                 {0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}};
+  s.positions = {{0, 0, 0},    {1, 0, 0}, {2, 0, 0}, {0, 0, -1}, {1, 0, -1}, {2, 0, -1},
+                 {3, 0, -0.5}, {0, 0, 0}, {2, 0, 0}, {2, 1, 0},  {0, 1, 0}};
   s.patches.push_back(makePatch(s, {0, 1, 4, 3}));
   s.patches.push_back(makePatch(s, {1, 2, 5, 4}));
   s.patches.push_back(makePatch(s, {2, 6, 5}));
@@ -66,16 +66,18 @@ Scene makeMixedScene() {
       s.positions.push_back(c);
     }
     Patch p;
-    if (ids.size() == 3) p = makePatch(s, {ids[0], ids[1], ids[2]});
-    else p = makePatch(s, {ids[0], ids[1], ids[2], ids[3]});
+    if (ids.size() == 3)
+      p = makePatch(s, {ids[0], ids[1], ids[2]});
+    else
+      p = makePatch(s, {ids[0], ids[1], ids[2], ids[3]});
     s.patches.push_back(p);
   };
   add({{0, 3, 0}, {1.5, 3, 0}, {1.2, 4, 0}, {0.1, 3.7, 0}});  // skewed quad: bilinear, not affine
   add({{5, 0, 0}, {6, 0, 0}, {5, 1, 0}});
   add({{7, 0, 0}, {8.2, 0, 0}, {7.3, 0.9, 0}});
-  add({{5, 2, 0}, {5.5, 2, 0}, {5.2, 2.1, 0}});   // thin sliver
-  add({{7, 2, 0}, {7.1, 2, 0}, {7, 2.1, 0}});     // tiny
-  add({{5, 4, 1}, {6.5, 4, 0}, {5, 5.5, 0.5}});   // tilted
+  add({{5, 2, 0}, {5.5, 2, 0}, {5.2, 2.1, 0}});  // thin sliver
+  add({{7, 2, 0}, {7.1, 2, 0}, {7, 2.1, 0}});    // tiny
+  add({{5, 4, 1}, {6.5, 4, 0}, {5, 5.5, 0.5}});  // tilted
   return s;
 }
 
@@ -152,7 +154,8 @@ TEST(Lightmap, ChartsDoNotOverlapAndKeepAGutterOfPaddingTexels) {
       for (int x = 0; x < lm.width; ++x) {
         if (!insideShape(chart, Vec2(x + 0.5, y + 0.5), 1e-9)) continue;
         ++inside;
-        EXPECT_EQ(claimed[at(lm, x, y)], -1) << "texel " << x << "," << y << " in charts " << claimed[at(lm, x, y)] << " and " << c;
+        EXPECT_EQ(claimed[at(lm, x, y)], -1)
+            << "texel " << x << "," << y << " in charts " << claimed[at(lm, x, y)] << " and " << c;
         claimed[at(lm, x, y)] = static_cast<int>(c);
         EXPECT_EQ(lm.kind[at(lm, x, y)], TexelKind::kChart);
         EXPECT_EQ(lm.owner[at(lm, x, y)], static_cast<int>(c));
@@ -306,7 +309,10 @@ TEST(Lightmap, TexelsOnBothSidesOfASharedEdgeAgree) {
     // Gradient of the linear interpolant of each channel on the triangle.
     const Vec3 e1 = b - a, e2 = c - a, n = e1.cross(e2);
     for (int ch = 0; ch < 3; ++ch) {
-      auto val = [&](std::uint32_t i) { const Rgb& x = m.vertexRadiosity[i]; return ch == 0 ? x.r : ch == 1 ? x.g : x.b; };
+      auto val = [&](std::uint32_t i) {
+        const Rgb& x = m.vertexRadiosity[i];
+        return ch == 0 ? x.r : ch == 1 ? x.g : x.b;
+      };
       const double d1 = val(v[1]) - val(v[0]), d2 = val(v[2]) - val(v[0]);
       const Vec3 g = (d1 * e2.cross(n) - d2 * e1.cross(n)) / n.squaredNorm();
       steepest = std::max(steepest, g.norm());
@@ -323,8 +329,8 @@ TEST(Lightmap, TexelsOnBothSidesOfASharedEdgeAgree) {
         const std::size_t i = at(lm, x, y);
         if (lm.kind[i] != TexelKind::kChart || lm.owner[i] != c) continue;
         const Vec2 q(x + 0.5, y + 0.5);
-        const Vec3 p = chartPoint(r.mesh, chart,
-                                  Vec2((q.x() - chart.origin.x()) / chart.uAxis.x(), (q.y() - chart.origin.y()) / chart.vAxis.y()));
+        const Vec3 p = chartPoint(
+            r.mesh, chart, Vec2((q.x() - chart.origin.x()) / chart.uAxis.x(), (q.y() - chart.origin.y()) / chart.vAxis.y()));
         if (std::abs(p.x() - 1) <= 0.5 * options.texelSize + 1e-9) out.emplace_back(p, texel(lm, i));
       }
     return out;
@@ -333,9 +339,8 @@ TEST(Lightmap, TexelsOnBothSidesOfASharedEdgeAgree) {
   ASSERT_EQ(left.size(), 32u);
   ASSERT_EQ(right.size(), 32u);
   for (const auto& [p, b] : left) {
-    const auto nearest = std::min_element(right.begin(), right.end(), [&](const auto& u, const auto& w) {
-      return (u.first - p).norm() < (w.first - p).norm();
-    });
+    const auto nearest = std::min_element(
+        right.begin(), right.end(), [&](const auto& u, const auto& w) { return (u.first - p).norm() < (w.first - p).norm(); });
     EXPECT_LE((nearest->first - p).norm(), options.texelSize * std::sqrt(1.25) + 1e-9);
     EXPECT_NEAR(b.r, nearest->second.r, bound);
     EXPECT_NEAR(b.g, nearest->second.g, bound);
@@ -448,8 +453,8 @@ TEST(Lightmap, AutomaticTexelSizeAimsAtTheTargetAndIsThreadIndependent) {
   // lands close to the target; 0.8 leaves room for the shelf packer's coarse steps.
   EXPECT_GE(side, 0.8 * 1024);
   RecordProperty("bake_seconds_1_thread", std::to_string(seconds));
-  std::printf("cornell box %dx%d atlas, texel %g, %zu chart texels: %.3f s on 1 thread\n", one.width, one.height,
-              one.texelSize, one.chartTexels, seconds);
+  std::printf("cornell box %dx%d atlas, texel %g, %zu chart texels: %.3f s on 1 thread\n", one.width, one.height, one.texelSize,
+              one.chartTexels, seconds);
   options.threads = 2;
   const Lightmap two = buildLightmap(mesh, options);
   EXPECT_EQ(one.texels, two.texels);
@@ -611,8 +616,10 @@ TEST(LightmapFiles, ObjHasOneVtPerVertexAndTheMtlNamesTheExr) {
     std::string key, rest;
     ls >> key;
     std::getline(ls >> std::ws, rest);
-    if (key == "newmtl") current = rest;
-    else if (!key.empty() && key[0] != '#') keys[current + "." + key] = rest;
+    if (key == "newmtl")
+      current = rest;
+    else if (!key.empty() && key[0] != '#')
+      keys[current + "." + key] = rest;
   }
   EXPECT_EQ(keys[usemtl + ".map_Kd"], "lit.exr");
   EXPECT_EQ(keys[usemtl + ".Kd"], "1 1 1");

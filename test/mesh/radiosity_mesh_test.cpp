@@ -31,8 +31,8 @@ Patch makePatch(const Scene& s, std::initializer_list<std::uint32_t> corners, st
 Scene makeScene() {
   Scene s;
   s.materials.push_back({"white", Rgb::grey(0.5), Rgb{}});
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 0, -1}, {1, 0, -1}, {2, 0, -1}, {3, 0, -0.5},
-                 {0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}};
+  s.positions = {{0, 0, 0},    {1, 0, 0}, {2, 0, 0}, {0, 0, -1}, {1, 0, -1}, {2, 0, -1},
+                 {3, 0, -0.5}, {0, 0, 0}, {2, 0, 0}, {2, 1, 0},  {0, 1, 0}};
   // Floor normals +y: counter-clockwise seen from above (+y) is (x, -z) order.
   s.patches.push_back(makePatch(s, {0, 1, 4, 3}));
   s.patches.push_back(makePatch(s, {1, 2, 5, 4}));
@@ -156,7 +156,9 @@ TEST(RadiosityMesh, ThousandsOfRandomSplitsKeepTheMeshValidAndCrackFree) {
   }
   ASSERT_GT(mesh.leafCount(), 3000u);
   std::ostringstream log;
-  EXPECT_TRUE(OpenMesh::Utils::MeshCheckerT<SurfaceMesh>(mesh.surface()).check(OpenMesh::Utils::MeshCheckerT<SurfaceMesh>::CHECK_ALL, log)) << log.str();
+  EXPECT_TRUE(OpenMesh::Utils::MeshCheckerT<SurfaceMesh>(mesh.surface())
+                  .check(OpenMesh::Utils::MeshCheckerT<SurfaceMesh>::CHECK_ALL, log))
+      << log.str();
   // Crack-free: a crack would add boundary; in-place splits keep the boundary as it was.
   EXPECT_NEAR(boundaryLength(mesh.surface()), boundaryBefore, 1e-9 * boundaryBefore);
   EXPECT_EQ(mesh.surface().n_faces(), mesh.leafCount());
@@ -180,7 +182,8 @@ TEST(RadiosityMesh, ThousandsOfRandomSplitsKeepTheMeshValidAndCrackFree) {
   // Every face polygon's area (T-vertices included) equals its element's area.
   for (auto f : mesh.surface().faces()) {
     OpenMesh::Vec3d sum(0, 0, 0);
-    for (auto h : mesh.surface().fh_range(f)) sum += OpenMesh::cross(mesh.surface().point(h.from()), mesh.surface().point(h.to()));
+    for (auto h : mesh.surface().fh_range(f))
+      sum += OpenMesh::cross(mesh.surface().point(h.from()), mesh.surface().point(h.to()));
     EXPECT_NEAR(0.5 * sum.norm(), mesh.area(mesh.elementOfFace(f)), 1e-12);
   }
 

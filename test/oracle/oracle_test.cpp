@@ -22,8 +22,8 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-OracleQuery makeQuery(std::span<const double> kernel, double receiverArea = 2,
-                      double sourceArea = 3, double reflectance = 0.5, double radiosity = 4) {
+OracleQuery makeQuery(std::span<const double> kernel, double receiverArea = 2, double sourceArea = 3, double reflectance = 0.5,
+                      double radiosity = 4) {
   OracleQuery q;
   q.receiverArea = receiverArea;
   q.sourceArea = sourceArea;
@@ -78,8 +78,8 @@ TEST(JensenGap, InvalidSamplesCountAsOccluded) {
   // Precondition G ≥ 0 finite; violations behave like G = 0 instead of producing NaN.
   const std::array<double, 2> reference{0, 4};
   const double expected = jensenGapLog2(reference);
-  for (double bad : {-1.0, -0.0, std::nan(""), std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {-1.0, -0.0, std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     const std::array<double, 2> kernel{bad, 4};
     EXPECT_EQ(jensenGapLog2(kernel), expected) << bad;
     EXPECT_TRUE(std::isfinite(SmoothOracle{}.error(makeQuery(kernel)))) << bad;
@@ -94,10 +94,18 @@ std::vector<double> randomKernel(RandomStream& random) {
   std::vector<double> kernel(n);
   for (double& g : kernel) {
     switch (kind) {
-      case 0: g = random.uniform(); break;
-      case 1: g = std::exp(60 * random.uniform() - 30); break;
-      case 2: g = random.uniform() < 0.4 ? 0.0 : 5 * random.uniform(); break;
-      default: g = 2.5 * (1 + 1e-9 * random.uniform()); break;
+      case 0:
+        g = random.uniform();
+        break;
+      case 1:
+        g = std::exp(60 * random.uniform() - 30);
+        break;
+      case 2:
+        g = random.uniform() < 0.4 ? 0.0 : 5 * random.uniform();
+        break;
+      default:
+        g = 2.5 * (1 + 1e-9 * random.uniform());
+        break;
     }
   }
   return kernel;
@@ -128,8 +136,7 @@ TEST(MiOracle, NeverNegative) {
   RandomStream random(12, 0);
   for (int trial = 0; trial < 20000; ++trial) {
     const std::vector<double> kernel = randomKernel(random);
-    const OracleQuery q = makeQuery(kernel, random.uniform(), random.uniform(), random.uniform(),
-                                    10 * random.uniform());
+    const OracleQuery q = makeQuery(kernel, random.uniform(), random.uniform(), random.uniform(), 10 * random.uniform());
     ASSERT_GE(MiOracle{}.error(q), 0.0) << "trial " << trial;
     ASSERT_GE(SmoothOracle{}.error(q), 0.0) << "trial " << trial;
   }
@@ -236,8 +243,7 @@ TEST(JensenGap, SmallSampleBiasMatchesTheory) {
     // DESIGN's approximation, with the first-order residual as the allowed deviation.
     const double ratio = mean / trueGap;
     const double expectedRatio = (n - 1.0) / n;
-    EXPECT_NEAR(ratio, expectedRatio, residual / (n * trueGap) + 5 * standardError / trueGap)
-        << "N=" << n;
+    EXPECT_NEAR(ratio, expectedRatio, residual / (n * trueGap) + 5 * standardError / trueGap) << "N=" << n;
     EXPECT_LT(ratio, 1.0) << "biased low";
   }
 }
@@ -342,9 +348,7 @@ TEST(DecideRefinement, DecisionTable) {
   for (std::size_t k = 0; k < std::size(table); ++k) {
     const Row& row = table[k];
     const SplitLimits limits{row.receiverSplittable, row.sourceSplittable};
-    EXPECT_EQ(decideRefinement(row.error, row.threshold, row.receiverArea, row.sourceArea, limits),
-              row.expected)
-        << "row " << k;
+    EXPECT_EQ(decideRefinement(row.error, row.threshold, row.receiverArea, row.sourceArea, limits), row.expected) << "row " << k;
   }
 }
 

@@ -89,12 +89,12 @@ TEST(CornellBox, TotalAreaMatchesMeasuredCoordinates) {
   // From FACTS.md: light + ceiling-with-hole = the whole ceiling; red wall as its two triangles
   // along the shorter diagonal (0-2); blocks without bottoms.
   const Vec3 r0(552.8, 0, 0), r1(549.6, 0, 559.2), r2(556, 548.8, 559.2), r3(556, 548.8, 0);
-  double expected = polygonArea({Vec3(552.8, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 559.2), Vec3(549.6, 0, 559.2)}) +
-                    556.0 * 559.2 +                                                         // ceiling + light
-                    polygonArea({Vec3(549.6, 0, 559.2), Vec3(0, 0, 559.2), Vec3(0, 548.8, 559.2),
-                                 Vec3(556, 548.8, 559.2)}) +                                // back wall
-                    548.8 * 559.2 +                                                         // green wall
-                    polygonArea({r0, r1, r2}) + polygonArea({r0, r2, r3}) + blockArea(kShort) + blockArea(kTall);
+  double expected =
+      polygonArea({Vec3(552.8, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 559.2), Vec3(549.6, 0, 559.2)}) +
+      556.0 * 559.2 +  // ceiling + light
+      polygonArea({Vec3(549.6, 0, 559.2), Vec3(0, 0, 559.2), Vec3(0, 548.8, 559.2), Vec3(556, 548.8, 559.2)}) +  // back wall
+      548.8 * 559.2 +                                                                                            // green wall
+      polygonArea({r0, r1, r2}) + polygonArea({r0, r2, r3}) + blockArea(kShort) + blockArea(kTall);
   EXPECT_NEAR(s.totalArea(), expected, kAreaRel * expected);
   // Each patch's stored area agrees with its corners (quads are planar, so the fan is exact).
   for (const Patch& p : s.patches) {
@@ -201,8 +201,8 @@ TEST(CubeRoom, ShellFacesInwardAndTwoPanelsLightIt) {
     }
   }
   EXPECT_EQ(lights, 2);
-  EXPECT_EQ(shell, 36 + 36 + 4 * 18);                        // 1 m tiles; lights are part of the ceiling
-  EXPECT_NEAR(shellArea, 2 * 36 + 4 * 18, 1e-12 * 144);     // closed 6×6×3 room
+  EXPECT_EQ(shell, 36 + 36 + 4 * 18);                    // 1 m tiles; lights are part of the ceiling
+  EXPECT_NEAR(shellArea, 2 * 36 + 4 * 18, 1e-12 * 144);  // closed 6×6×3 room
   EXPECT_NEAR(s.strongestEmitterPower(), 10 * std::numbers::pi, 1e-12);
   // Two views of the room (issue: "two views of the cube room"), both from inside it.
   ASSERT_EQ(s.cameras.size(), 2u);

@@ -60,13 +60,13 @@ Failure failure(const std::string& obj, Files mtl = {{"m.mtl", kMtl}}) {
 
 // Header shared by the small scenes below: library on line 1, a lit unit square on lines 2-7.
 const std::string kLitSquare =
-    "mtllib m.mtl\n"          // 1
-    "v 0 0 0\n"               // 2
-    "v 1 0 0\n"               // 3
-    "v 1 1 0\n"               // 4
-    "v 0 1 0\n"               // 5
-    "usemtl light\n"          // 6
-    "f 1 2 3 4\n";            // 7
+    "mtllib m.mtl\n"  // 1
+    "v 0 0 0\n"       // 2
+    "v 1 0 0\n"       // 3
+    "v 1 1 0\n"       // 4
+    "v 0 1 0\n"       // 5
+    "usemtl light\n"  // 6
+    "f 1 2 3 4\n";    // 7
 
 #define EXPECT_HAS(haystack, needle) EXPECT_NE((haystack).find(needle), std::string::npos) << (haystack)
 
@@ -115,9 +115,10 @@ TEST(ObjReader, MaterialsHoldReflectanceAndPiTimesKe) {
 TEST(ObjReader, StrongestEmitterPowerIsMaxOverPatchesOfMaxChannel) {
   // A 2×1 patch of Ke (1,2,3) → max channel 3π·2; a unit patch of Ke 5 grey → 5π.
   Files mtl{{"m.mtl", std::string(kMtl) + "newmtl bright\nKe 5\n"}};
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
-                  "usemtl light\nf 1 2 3 4\nusemtl bright\nf 5 6 7 8\n",
-                  mtl);
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+      "usemtl light\nf 1 2 3 4\nusemtl bright\nf 5 6 7 8\n",
+      mtl);
   EXPECT_DOUBLE_EQ(s.strongestEmitterPower(), 6 * std::numbers::pi);
   EXPECT_EQ(s.materials[1].emission, Rgb::grey(5 * std::numbers::pi));
   EXPECT_EQ(s.materials[1].reflectance, Rgb());  // no Kd: black
@@ -127,8 +128,7 @@ TEST(ObjReader, StrongestEmitterPowerIsMaxOverPatchesOfMaxChannel) {
 // --- syntax --------------------------------------------------------------------------------
 
 TEST(ObjReader, AllFaceIndexFormsGiveTheSamePatch) {
-  const std::string head =
-      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1 0\nvn 0 0 1\nusemtl light\n";
+  const std::string head = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1 0\nvn 0 0 1\nusemtl light\n";
   for (const char* f : {"f 1 2 3", "f 1/1 2/2 3/3", "f 1//1 2//1 3//1", "f 1/1/1 2/2/1 3/3/1", "f 1 2/2 3//1"}) {
     Scene s = parse(head + f + "\n");
     ASSERT_EQ(s.patches.size(), 1u) << f;
@@ -188,8 +188,9 @@ TEST(ObjReader, SeveralLibrariesInOneMtllib) {
 }
 
 TEST(ObjReader, MtlToleratesOtherKeysCrlfAndGreyKd) {
-  Files mtl{{"m.mtl", "newmtl light\r\nKa 1 1 1\r\nKs 0.9 0.9 0.9\r\nNs 10\r\nillum 2\r\nmap_Kd tex.png\r\n"
-                      "Kd 0.25\r\nKe 0 0 1\r\n"}};
+  Files mtl{{"m.mtl",
+             "newmtl light\r\nKa 1 1 1\r\nKs 0.9 0.9 0.9\r\nNs 10\r\nillum 2\r\nmap_Kd tex.png\r\n"
+             "Kd 0.25\r\nKe 0 0 1\r\n"}};
   Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 3\n", mtl);
   EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.25));
   EXPECT_EQ(s.materials[0].emission, Rgb(0, 0, std::numbers::pi));
@@ -333,8 +334,7 @@ TEST(ObjReaderErrors, SceneWithoutEmitter) {
   EXPECT_EQ(f.message.rfind("m.obj: ", 0), 0u) << f.message;
   EXPECT_HAS(f.message, "no emitter");
   // An emitting material that is defined but unused does not light the scene.
-  EXPECT_HAS(failure("mtllib m.mtl\nusemtl light\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n").message,
-             "no emitter");
+  EXPECT_HAS(failure("mtllib m.mtl\nusemtl light\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n").message, "no emitter");
 }
 
 TEST(ObjReaderErrors, SceneWithoutFaces) {
@@ -379,9 +379,8 @@ TEST(ObjReaderErrors, ReadObjNamesMissingFile) {
 class ObjReaderDisk : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("radmesh_scene_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("radmesh_scene_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_ / "sub");
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -433,16 +432,18 @@ std::size_t sharedCorners(const Scene& s, const Patch& a, const Patch& b) {
 
 TEST(ObjReaderSharing, SameSurfaceSameMaterialShares) {
   // Two coplanar quads sharing the OBJ edge 2-3.
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
-                  "usemtl light\nf 1 2 3 4\nf 2 5 6 3\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+      "usemtl light\nf 1 2 3 4\nf 2 5 6 3\n");
   ASSERT_EQ(s.patches.size(), 2u);
   EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 2u);
   EXPECT_EQ(s.positions.size(), 6u);
 }
 
 TEST(ObjReaderSharing, DifferentMaterialsDoNotShare) {
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
-                  "usemtl light\nf 1 2 3 4\nusemtl white\nf 2 5 6 3\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+      "usemtl light\nf 1 2 3 4\nusemtl white\nf 2 5 6 3\n");
   EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 0u);
   EXPECT_EQ(s.positions.size(), 8u);
   EXPECT_EQ(s.corner(s.patches[1], 0), Vec3(1, 0, 0));  // duplicated position, new index
@@ -468,15 +469,17 @@ TEST(ObjReaderSharing, CreaseDoesNotShareButGentleBendDoes) {
 }
 
 TEST(ObjReaderSharing, DistinctObjVerticesAtOnePositionAreNotMerged) {
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\n"
-                  "usemtl light\nf 1 2 3 4\nf 5 6 7 8\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\n"
+      "usemtl light\nf 1 2 3 4\nf 5 6 7 8\n");
   EXPECT_EQ(sharedCorners(s, s.patches[0], s.patches[1]), 0u);
 }
 
 TEST(ObjReaderSharing, ClosedCubeWithEightVerticesGetsTwentyFourCorners) {
   // Every cube corner is used by three faces with mutually perpendicular normals.
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nv 0 1 0\nv 0 1 1\nv 1 1 1\nv 1 1 0\n"
-                  "usemtl light\nf 1 2 3 4\nf 1 5 6 2\nf 4 3 7 8\nf 1 4 8 5\nf 2 6 7 3\nf 5 8 7 6\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nv 0 1 0\nv 0 1 1\nv 1 1 1\nv 1 1 0\n"
+      "usemtl light\nf 1 2 3 4\nf 1 5 6 2\nf 4 3 7 8\nf 1 4 8 5\nf 2 6 7 3\nf 5 8 7 6\n");
   EXPECT_EQ(s.patches.size(), 6u);
   EXPECT_EQ(s.positions.size(), 24u);
 }
@@ -490,8 +493,9 @@ double triangleArea(const Scene& s, const Patch& p) {
 TEST(ObjReaderSplit, NonPlanarQuadsBecomeTrianglesWithOneWarning) {
   // Unit square with one corner lifted by 0.01: its corners are ~0.0025 from the best-fit
   // plane, far above 1e-4 × diameter (√2·1e-4 ≈ 1.4e-4), so both quads are split.
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0.01\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1.01\nv 0 1 1\n"
-                  "usemtl light\nf 1 2 3 4\nf 5 6 7 8\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0.01\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1.01\nv 0 1 1\n"
+      "usemtl light\nf 1 2 3 4\nf 5 6 7 8\n");
   ASSERT_EQ(s.patches.size(), 4u);
   for (const Patch& p : s.patches) {
     EXPECT_EQ(p.cornerCount, 3);
@@ -508,8 +512,9 @@ TEST(ObjReaderSplit, NonPlanarQuadsBecomeTrianglesWithOneWarning) {
 TEST(ObjReaderSplit, MeasuredCornellRedWallQuadIsSplit) {
   // FACTS.md: the measured red wall is non-planar by 3.2 mm over a ~780 mm diagonal, i.e. its
   // corners are ~0.8 mm ≈ 1e-3 × diameter from the best-fit plane, ten times the tolerance.
-  Scene s = parse("mtllib m.mtl\nv 552.8 0 0\nv 549.6 0 559.2\nv 556 548.8 559.2\nv 556 548.8 0\n"
-                  "usemtl light\nf 1 2 3 4\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 552.8 0 0\nv 549.6 0 559.2\nv 556 548.8 559.2\nv 556 548.8 0\n"
+      "usemtl light\nf 1 2 3 4\n");
   EXPECT_EQ(s.patches.size(), 2u);
   EXPECT_EQ(s.warnings.size(), 1u);
   // Cut along the shorter diagonal 1-3 (3.2 mm of x offset against 6.4 mm for 2-4).
@@ -537,8 +542,9 @@ TEST(ObjReaderSplit, ConvexPentagonIsFanned) {
 
 TEST(ObjReaderSplit, ConcaveLShapeIsEarClipped) {
   // L of three unit squares: (0,0) (2,0) (2,1) (1,1) (1,2) (0,2); area 3, reflex corner (1,1).
-  Scene s = parse("mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nusemtl light\n"
-                  "f 1 2 3 4 5 6\n");
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nusemtl light\n"
+      "f 1 2 3 4 5 6\n");
   ASSERT_EQ(s.patches.size(), 4u);  // n − 2 triangles
   EXPECT_NEAR(s.totalArea(), 3.0, 1e-14);
   for (const Patch& p : s.patches) {
@@ -559,11 +565,11 @@ TEST(ObjReaderSplit, ConcaveQuadIsCutThroughItsReflexCorner) {
 
 TEST(ObjReaderSplit, DegenerateFacesAreSkippedWithOneWarning) {
   Scene s = parse(kLitSquare +
-                  "v 2 0 0\n"         // 8 (index 5), collinear with 1 and 2
-                  "f 1 2 2 3\n"       // 9: repeated vertex
-                  "f 1 2 5\n"         // 10: collinear
-                  "v 1 0 1e-9\n"      // 11 (index 6)
-                  "f 1 2 6\n");       // 12: thin but real, kept
+                  "v 2 0 0\n"     // 8 (index 5), collinear with 1 and 2
+                  "f 1 2 2 3\n"   // 9: repeated vertex
+                  "f 1 2 5\n"     // 10: collinear
+                  "v 1 0 1e-9\n"  // 11 (index 6)
+                  "f 1 2 6\n");   // 12: thin but real, kept
   // Face 12 has area ½·1·1e-9 = 5e-10 ≫ 1e-12 · diameter² = 1e-12, so it is not degenerate.
   ASSERT_EQ(s.patches.size(), 2u);
   ASSERT_EQ(s.warnings.size(), 1u);
@@ -598,9 +604,12 @@ TEST(ObjReaderRobustness, MutatedInputEitherParsesOrThrowsInputError) {
       auto at = static_cast<std::size_t>(rng.uniform() * static_cast<double>(target.size()));
       char c = alphabet[static_cast<std::size_t>(rng.uniform() * static_cast<double>(alphabet.size()))];
       double kind = rng.uniform();
-      if (kind < 0.4) target[at] = c;
-      else if (kind < 0.7) target.insert(target.begin() + static_cast<std::ptrdiff_t>(at), c);
-      else target.erase(at, 1);
+      if (kind < 0.4)
+        target[at] = c;
+      else if (kind < 0.7)
+        target.insert(target.begin() + static_cast<std::ptrdiff_t>(at), c);
+      else
+        target.erase(at, 1);
     }
     try {
       Scene s = parse(o, {{"m.mtl", m}});

@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "mesh/radiosity_mesh.h"
 #include "scene/obj_reader.h"
-#include "core/error.h"
 #include "solver/gathering.h"
 #include "solver/hierarchical_mc.h"
 #include "visibility/visibility.h"

@@ -133,7 +133,8 @@ TEST_P(SameSeed, SameResultForAnyThreadCount) {
     o.seed = 2;
     const Solved other = solve(GetParam(), o);
     bool differs = other.mesh->elementCount() != one.mesh->elementCount();
-    for (ElementId e = 0; !differs && e < one.mesh->elementCount(); ++e) differs = other.solution.radiosity[e] != one.solution.radiosity[e];
+    for (ElementId e = 0; !differs && e < one.mesh->elementCount(); ++e)
+      differs = other.solution.radiosity[e] != one.solution.radiosity[e];
     EXPECT_TRUE(differs) << "another seed must give other random numbers";
   }
 }
@@ -181,7 +182,8 @@ TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRangeNamingTheKey) {
   bad("rays", "must be between 1 and 1e10 (got 0)", [](SolverOptions& o) { o.monteCarlo.rays = 0; });
   bad("iterations", "must be between 1 and 1000 (got 0)", [](SolverOptions& o) { o.monteCarlo.iterations = 0; });
   bad("average", "must be between 0 and 1000 (got -1)", [](SolverOptions& o) { o.monteCarlo.averagingIterations = -1; });
-  bad("min_area", "must be between 1e-8 and 1 (relative to the total scene area; got 0)", [](SolverOptions& o) { o.minArea = 0; });
+  bad("min_area", "must be between 1e-8 and 1 (relative to the total scene area; got 0)",
+      [](SolverOptions& o) { o.minArea = 0; });
   bad("max_depth", "must be between 0 and 24 (got 1000)", [](SolverOptions& o) { o.maxDepth = 1000; });
   bad("threads", "must be between 0 (all cores) and 1024", [](SolverOptions& o) { o.threads = -1; });
   SolverOptions ok;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <span>
 #include <string>
-#include <numbers>
 #include <vector>
 
 #include "core/error.h"
@@ -19,9 +19,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // Inverse sRGB curve written here from the standard, independent of the code under test.
-double srgbDecode(double encoded) {
-  return encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
-}
+double srgbDecode(double encoded) { return encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4); }
 
 TEST(SrgbEncode, KnownValues) {
   EXPECT_EQ(srgbEncode(0.0), 0.0);

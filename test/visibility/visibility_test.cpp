@@ -57,8 +57,7 @@ struct SceneBuilder {
     return static_cast<std::uint32_t>(scene.patches.size() - 1);
   }
   // Quad with the given corner cycle, wound so its normal points along `towards`.
-  std::uint32_t orientedQuad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                             const Vec3& towards) {
+  std::uint32_t orientedQuad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& towards) {
     if ((c - a).cross(d - b).dot(towards) >= 0) return quad(a, b, c, d);
     return quad(a, d, c, b);
   }
@@ -136,8 +135,10 @@ double segmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec
       const double b = d1.dot(d2), denom = a * e - b * b;
       s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
       t = (b * s + f) / e;
-      if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
-      else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
+      if (t < 0)
+        t = 0, s = std::clamp(-c / a, 0.0, 1.0);
+      else if (t > 1)
+        t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
     }
   }
   return ((p0 + s * d1) - (q0 + t * d2)).norm();
@@ -148,8 +149,7 @@ double distanceToNearestEdge(const Scene& s, const Vec3& a, const Vec3& b) {
   double best = INFINITY;
   for (const Patch& p : s.patches)
     for (int k = 0; k < p.cornerCount; ++k)
-      best = std::min(best, segmentDistance(a, b, s.corner(p, k),
-                                            s.corner(p, (k + 1) % p.cornerCount)));
+      best = std::min(best, segmentDistance(a, b, s.corner(p, k), s.corner(p, (k + 1) % p.cornerCount)));
   return best;
 }
 
@@ -214,8 +214,7 @@ TEST(Visibility, GrazingRayNeverHitsItsOwnPatch) {
   // double-precision plane: the case the ε offset exists for. It is the only geometry, so
   // any hit at all would be a self-hit.
   SceneBuilder b;
-  const Eigen::Matrix3d rot =
-      Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
   const Vec3 centre(3.1, -1.7, 2.3);
   auto place = [&](double x, double y) { return Vec3(centre + rot * Vec3(x, y, 0)); };
   b.quad(place(-1, -1), place(1, -1), place(1.2, 0.9), place(-0.8, 1.1));
@@ -284,8 +283,7 @@ TEST(Visibility, OccluderBlocksSegmentsThroughItAndNotBeside) {
     const Vec3 to(4 * rng.uniform(), 4 * rng.uniform(), 2);
     const Vec3 mid = 0.5 * (from + to);  // where the segment crosses z = 1
     // Keep clear of the occluder's border by far more than ε so the answer is unambiguous.
-    const double border = std::min({std::abs(mid.x() - 1), std::abs(mid.x() - 3),
-                                    std::abs(mid.y() - 1), std::abs(mid.y() - 3)});
+    const double border = std::min({std::abs(mid.x() - 1), std::abs(mid.x() - 3), std::abs(mid.y() - 1), std::abs(mid.y() - 3)});
     if (border < 1e-3) continue;
     const bool inside = mid.x() > 1 && mid.x() < 3 && mid.y() > 1 && mid.y() < 3;
     segs.push_back({from, Vec3::UnitZ(), to, -Vec3::UnitZ()});
@@ -342,9 +340,7 @@ void expectFloorIsWatertight(double origin, double size) {
   // Only interior points have a neighbouring triangle on the far side of the edge; rays at
   // the floor's outer border may legitimately slip past it.
   const double lo = origin, hi = origin + 2 * size;
-  std::erase_if(targets, [&](const Vec3& t) {
-    return std::min({t.x() - lo, hi - t.x(), t.y() - lo, hi - t.y()}) < 1e-9;
-  });
+  std::erase_if(targets, [&](const Vec3& t) { return std::min({t.x() - lo, hi - t.x(), t.y() - lo, hi - t.y()}) < 1e-9; });
   ASSERT_GT(targets.size(), 1500u);
 
   std::vector<Segment> segs;
@@ -384,16 +380,17 @@ TEST(Visibility, ClosedCubeHasNoLeaks) {
   auto shoot = [&](const Vec3& origin, const Vec3& dir) {
     ++total;
     const SurfaceHit hit = vis.closestHit(origin, dir, dir);  // origin not on a surface
-    if (!hit.valid()) { ++missed; return; }
+    if (!hit.valid()) {
+      ++missed;
+      return;
+    }
     if (!hit.frontFacing) ++backFacing;
     if (std::abs(hit.point.cwiseAbs().maxCoeff() - 1) > tol) ++offSurface;
   };
-  const Vec3 corners[8] = {{-1, -1, -1}, {1, -1, -1}, {-1, 1, -1}, {1, 1, -1},
-                           {-1, -1, 1},  {1, -1, 1},  {-1, 1, 1},  {1, 1, 1}};
+  const Vec3 corners[8] = {{-1, -1, -1}, {1, -1, -1}, {-1, 1, -1}, {1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}};
   for (std::uint64_t i = 0; i < 4000; ++i) {
     RandomStream rng(5, i);
-    const Vec3 origin(1.998 * rng.uniform() - 0.999, 1.998 * rng.uniform() - 0.999,
-                      1.998 * rng.uniform() - 0.999);
+    const Vec3 origin(1.998 * rng.uniform() - 0.999, 1.998 * rng.uniform() - 0.999, 1.998 * rng.uniform() - 0.999);
     shoot(origin, randomDirection(rng));
     // Aimed exactly at a corner and at a point on an edge: the seams between faces that share
     // coincident but not identical vertices.
@@ -447,8 +444,7 @@ Scene furnishedRoom() {
   b.box({0.8, 0.3, 1.0}, {2.0, 1.2, 2.2}, /*inward=*/false);
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.6, Vec3(1, 1, 0).normalized()).toRotationMatrix();
   const Vec3 c(2.6, 1.8, 3.2);
-  b.quad(c + rot * Vec3(-0.7, -0.6, 0), c + rot * Vec3(0.7, -0.6, 0), c + rot * Vec3(0.7, 0.6, 0),
-         c + rot * Vec3(-0.7, 0.6, 0));
+  b.quad(c + rot * Vec3(-0.7, -0.6, 0), c + rot * Vec3(0.7, -0.6, 0), c + rot * Vec3(0.7, 0.6, 0), c + rot * Vec3(-0.7, 0.6, 0));
   return b.scene;
 }
 
@@ -469,8 +465,7 @@ TEST(Visibility, VisibleAgreesWithClosestHit) {
     // Unblocked means the first hit is the end point's own patch, or nothing before the end.
     // (The hit distance alone is not enough: the lifted ray meets a target plane seen at
     // grazing angle θ up to ε/cosθ away from the end point.)
-    const std::uint8_t byHit =
-        (!hit.valid() || hit.patch == target[k] || hit.distance >= length) ? 1 : 0;
+    const std::uint8_t byHit = (!hit.valid() || hit.patch == target[k] || hit.distance >= length) ? 1 : 0;
     blocked += out[k] == 0;
     if (byHit == out[k]) continue;
     // The two queries differ by the end lift (≤ ε), so they may disagree only for segments
@@ -491,8 +486,7 @@ TEST(Visibility, TwoThreadsGiveSameResultsAsOne) {
   std::vector<SurfaceHit> hitsSingle(segs.size()), hitsMulti(segs.size());
   auto hitsFor = [&](std::vector<SurfaceHit>& hits, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k)
-      hits[k] = vis.closestHit(segs[k].from, segs[k].fromNormal,
-                               (segs[k].to - segs[k].from).normalized());
+      hits[k] = vis.closestHit(segs[k].from, segs[k].fromNormal, (segs[k].to - segs[k].from).normalized());
   };
   vis.visible(segs, single);
   hitsFor(hitsSingle, 0, segs.size());
@@ -514,8 +508,7 @@ TEST(Visibility, TwoThreadsGiveSameResultsAsOne) {
   EXPECT_EQ(single, multi);
   int differing = 0;
   for (std::size_t k = 0; k < segs.size(); ++k)
-    differing += hitsSingle[k].patch != hitsMulti[k].patch ||
-                 hitsSingle[k].point != hitsMulti[k].point ||
+    differing += hitsSingle[k].patch != hitsMulti[k].patch || hitsSingle[k].point != hitsMulti[k].point ||
                  hitsSingle[k].frontFacing != hitsMulti[k].frontFacing;
   EXPECT_EQ(differing, 0);
 }

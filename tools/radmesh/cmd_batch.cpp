@@ -34,10 +34,10 @@
 #include "app/scene_lookup.h"
 #include "app/settings.h"
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "core/cancel.h"
 #include "core/error.h"
 #include "core/threads.h"
-#include "core/atomic_file.h"
 #include "setting_options.h"
 #include "terminal.h"
 
@@ -46,9 +46,9 @@ namespace radmesh::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using app::Manifest;
 using app::SceneEntry;
+using nlohmann::json;
 
 // ---------------------------------------------------------------------------------------------
 // Settings: one table for the manifest keys, the config file and the command-line overrides
@@ -206,8 +206,7 @@ Shard parseShard(const std::string& text) {
   if (slash == std::string::npos) throw UsageError("--shard " + text + ": expected i/n, e.g. 0/4");
   shard.index = number(text.substr(0, slash));
   shard.count = number(text.substr(slash + 1));
-  if (shard.count < 1 || shard.index >= shard.count)
-    throw UsageError("--shard " + text + ": need 0 <= i < n (i is 0-based)");
+  if (shard.count < 1 || shard.index >= shard.count) throw UsageError("--shard " + text + ": need 0 <= i < n (i is 0-based)");
   return shard;
 }
 
@@ -215,11 +214,16 @@ enum class Status { Pending, Done, Skipped, Failed, Interrupted };
 
 const char* statusName(Status s) {
   switch (s) {
-    case Status::Pending: return "not run";
-    case Status::Done: return "done";
-    case Status::Skipped: return "skipped";
-    case Status::Failed: return "failed";
-    case Status::Interrupted: return "interrupted";
+    case Status::Pending:
+      return "not run";
+    case Status::Done:
+      return "done";
+    case Status::Skipped:
+      return "skipped";
+    case Status::Failed:
+      return "failed";
+    case Status::Interrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -273,7 +277,8 @@ class Progress {
       std::snprintf(buffer, sizeof buffer, ", ETA %dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
       eta = buffer;
     }
-    std::snprintf(text, sizeof text, "batch: %zu/%zu done, %zu failed, %zu running%s", finished_, total_, failed_, running_, eta.c_str());
+    std::snprintf(text, sizeof text, "batch: %zu/%zu done, %zu failed, %zu running%s", finished_, total_, failed_, running_,
+                  eta.c_str());
     line_.update(text);
   }
   void warning(const std::string& scene, const std::string& message) {
@@ -350,7 +355,8 @@ int runBatch(BatchArguments& args) {
       sourceOf[key] = source;
     }
   };
-  if (!args.config.empty()) apply(base, app::checkedSettings(readJsonFile(args.config), args.config, "config", false), "config " + args.config);
+  if (!args.config.empty())
+    apply(base, app::checkedSettings(readJsonFile(args.config), args.config, "config", false), "config " + args.config);
   const json commandLine = args.overrides.given();
 
   std::optional<Manifest> manifest;
@@ -363,7 +369,10 @@ int runBatch(BatchArguments& args) {
     json settings = json::object();
     for (auto key : app::manifestKeys()) {
       const std::string k(key);
-      settings[k] = {{"default", defaults[k]}, {"value", effective[k]}, {"source", sourceOf[k]}, {"help", std::string(app::setting(key).help)}};
+      settings[k] = {{"default", defaults[k]},
+                     {"value", effective[k]},
+                     {"source", sourceOf[k]},
+                     {"help", std::string(app::setting(key).help)}};
     }
     const json out = {{"settings", settings},
                       {"batch",
@@ -384,8 +393,9 @@ int runBatch(BatchArguments& args) {
     std::map<std::string, std::size_t> seen;
     for (const auto& scene : manifest->scenes)
       if (auto [it, fresh] = seen.emplace(scene.name, scene.index); !fresh)
-        throw InputError(args.manifest, 0, "scenes[" + std::to_string(it->second) + "] and scenes[" + std::to_string(scene.index) +
-                                               "] are both named '" + scene.name + "'; give one a \"name\"");
+        throw InputError(args.manifest, 0,
+                         "scenes[" + std::to_string(it->second) + "] and scenes[" + std::to_string(scene.index) +
+                             "] are both named '" + scene.name + "'; give one a \"name\"");
   }
   std::vector<SceneEntry> selected;
   for (const auto& scene : manifest->scenes)
@@ -417,7 +427,8 @@ int runBatch(BatchArguments& args) {
       const fs::path obj = app::resolveScene(entry.scene);
       const std::string print = fingerprint(obj, settings);
       std::vector<std::string> outputs;
-      for (const auto& format : settings["outputs"]) outputs.push_back((dir / (entry.name + "." + format.get<std::string>())).string());
+      for (const auto& format : settings["outputs"])
+        outputs.push_back((dir / (entry.name + "." + format.get<std::string>())).string());
       const fs::path reportPath = dir / "report.json";
       if (auto faces = args.force ? std::nullopt : upToDate(reportPath, print, outputs)) {
         outcome.status = Status::Skipped;
@@ -432,7 +443,10 @@ int runBatch(BatchArguments& args) {
         callbacks.cancel = &stop;
         const app::RefineResult result = app::runJob(job, callbacks);
         json report = app::reportJson(result);
-        report["batch"] = {{"fingerprint", print}, {"name", entry.name}, {"manifest", args.manifest}, {"version", RADMESH_VERSION},
+        report["batch"] = {{"fingerprint", print},
+                           {"name", entry.name},
+                           {"manifest", args.manifest},
+                           {"version", RADMESH_VERSION},
                            {"effective_settings", settings}};
         // The report comes last: its presence (with the fingerprint) says the outputs are complete.
         writeText(reportPath, report.dump(2) + "\n");
@@ -482,7 +496,8 @@ int runBatch(BatchArguments& args) {
     const Outcome& o = outcomes[i];
     ++counts[static_cast<int>(o.status)];
     const std::string faces = o.faces ? std::to_string(*o.faces) : "-";
-    std::printf("%-*s  %-11s  %9s  %9.2f\n", static_cast<int>(width), selected[i].name.c_str(), statusName(o.status), faces.c_str(), o.seconds);
+    std::printf("%-*s  %-11s  %9s  %9.2f\n", static_cast<int>(width), selected[i].name.c_str(), statusName(o.status),
+                faces.c_str(), o.seconds);
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - runStart).count();
   std::printf("%zu scenes: %zu done, %zu skipped, %zu failed", selected.size(), counts[1], counts[2], counts[3]);
@@ -518,7 +533,8 @@ CommandRunner addBatchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "i/n: only scenes i, i+n, i+2n, ... (0-based), to spread a manifest over machines");
   cmd->add_option("--config", args->config, "JSON file of default settings (the manifest's \"defaults\" keys)");
-  cmd->add_flag("--print-config", args->printConfig, "Print every setting with its default and effective value as JSON, then exit");
+  cmd->add_flag("--print-config", args->printConfig,
+                "Print every setting with its default and effective value as JSON, then exit");
   cmd->add_flag("--force", args->force, "Solve every scene, even up-to-date ones");
   args->overrides.add(cmd, app::manifestKeys(), "(overrides the manifest)");
   return [args] { return runBatch(*args); };

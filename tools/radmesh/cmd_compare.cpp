@@ -29,9 +29,9 @@
 #include "app/report.h"
 #include "app/scene_lookup.h"
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/reference_cache.h"
-#include "core/atomic_file.h"
 #include "scene/obj_reader.h"
 #include "setting_options.h"
 #include "visibility/visibility.h"
@@ -71,7 +71,7 @@ struct CompareArguments {
 /// What one run measured, flattened for the CSV (and kept whole for the JSON).
 struct RunRecord {
   std::string solver, oracle;
-  std::optional<int> samples;  ///< empty for power (it takes no kernel samples)
+  std::optional<int> samples;         ///< empty for power (it takes no kernel samples)
   std::optional<std::uint64_t> rays;  ///< hmc's first-iteration rays; empty for gather (it shoots none)
   std::size_t budget = 0;
   std::uint64_t seed = 0;
@@ -113,16 +113,51 @@ constexpr const char* kRegionColumns[] = {"penumbra", "concave_edges", "open_lit
 
 /// The CSV columns, in order; values come from row().
 const std::vector<std::string>& csvHeader() {
-  static const std::vector<std::string> header{
-      "scene", "solver", "oracle", "samples", "budget", "seed", "rays_setting", "eps", "faces", "within_tolerance", "trials",
-      "radiosity_rays", "oracle_rays", "oracle_evaluations", "total_rays", "seconds_trace", "seconds_oracle", "seconds_refine",
-      "seconds_solve", "seconds_search", "bytes_per_leaf", "mesh_bytes", "max_rss_bytes", "flat_rel_l2_luminance",
-      "flat_rel_l2_luminance_noise_corrected", "flat_rel_l2_r", "flat_rel_l2_g", "flat_rel_l2_b", "flat_p95_luminance",
-      "gouraud_rel_l2_luminance", "gouraud_rel_l2_luminance_noise_corrected", "gouraud_rel_l2_r", "gouraud_rel_l2_g",
-      "gouraud_rel_l2_b", "gouraud_p95_luminance", "reference_noise",
-      "penumbra_probes", "penumbra_flat_rel_l2_luminance", "penumbra_gouraud_rel_l2_luminance",
-      "concave_edges_probes", "concave_edges_flat_rel_l2_luminance", "concave_edges_gouraud_rel_l2_luminance",
-      "open_lit_floor_probes", "open_lit_floor_flat_rel_l2_luminance", "open_lit_floor_gouraud_rel_l2_luminance"};
+  static const std::vector<std::string> header{"scene",
+                                               "solver",
+                                               "oracle",
+                                               "samples",
+                                               "budget",
+                                               "seed",
+                                               "rays_setting",
+                                               "eps",
+                                               "faces",
+                                               "within_tolerance",
+                                               "trials",
+                                               "radiosity_rays",
+                                               "oracle_rays",
+                                               "oracle_evaluations",
+                                               "total_rays",
+                                               "seconds_trace",
+                                               "seconds_oracle",
+                                               "seconds_refine",
+                                               "seconds_solve",
+                                               "seconds_search",
+                                               "bytes_per_leaf",
+                                               "mesh_bytes",
+                                               "max_rss_bytes",
+                                               "flat_rel_l2_luminance",
+                                               "flat_rel_l2_luminance_noise_corrected",
+                                               "flat_rel_l2_r",
+                                               "flat_rel_l2_g",
+                                               "flat_rel_l2_b",
+                                               "flat_p95_luminance",
+                                               "gouraud_rel_l2_luminance",
+                                               "gouraud_rel_l2_luminance_noise_corrected",
+                                               "gouraud_rel_l2_r",
+                                               "gouraud_rel_l2_g",
+                                               "gouraud_rel_l2_b",
+                                               "gouraud_p95_luminance",
+                                               "reference_noise",
+                                               "penumbra_probes",
+                                               "penumbra_flat_rel_l2_luminance",
+                                               "penumbra_gouraud_rel_l2_luminance",
+                                               "concave_edges_probes",
+                                               "concave_edges_flat_rel_l2_luminance",
+                                               "concave_edges_gouraud_rel_l2_luminance",
+                                               "open_lit_floor_probes",
+                                               "open_lit_floor_flat_rel_l2_luminance",
+                                               "open_lit_floor_gouraud_rel_l2_luminance"};
   return header;
 }
 
@@ -361,11 +396,12 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
     if (!args.quiet) {
       const auto faces = static_cast<std::size_t>(r.result.stats.leaves);
       const std::string rays = r.rays && severalRayCounts ? " rays " + std::to_string(*r.rays) : "";
-      std::fprintf(stderr, "radmesh: [%zu/%zu] %s %s samples %s%s budget %zu seed %llu: eps %.4g, %zu faces%s, gouraud %.4f, %.2f s\n",
+      std::fprintf(stderr,
+                   "radmesh: [%zu/%zu] %s %s samples %s%s budget %zu seed %llu: eps %.4g, %zu faces%s, gouraud %.4f, %.2f s\n",
                    i + 1, plan.size(), r.solver.c_str(), r.oracle.c_str(), r.samples ? std::to_string(*r.samples).c_str() : "n/a",
                    rays.c_str(), r.budget, static_cast<unsigned long long>(r.seed), r.result.job.solver.epsilon, faces,
-                   withinTolerance(faces, r.budget) ? "" : " (not within 2 %)",
-                   r.result.error->error.gouraud.relativeL2Luminance, r.wallSeconds);
+                   withinTolerance(faces, r.budget) ? "" : " (not within 2 %)", r.result.error->error.gouraud.relativeL2Luminance,
+                   r.wallSeconds);
     }
     runs.push_back(std::move(r));
   }
@@ -377,15 +413,12 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   json["scene"] = scenePath.string();
   json["scene_name"] = sceneName;
   json["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpuModel()}};
-  json["settings"] = {{"quick", args.quick},     {"oracles", args.oracles}, {"samples", args.samples}, {"budgets", args.budgets},
-                      {"seeds", args.seeds},     {"solvers", args.solvers}, {"rays", args.rays},       {"threads", args.threads},
-                      {"tolerance", 0.02}};
-  json["reference"] = {{"probes", reference.probes.size()},
-                       {"paths_per_probe", args.reference.pathsPerProbe},
-                       {"seed", args.reference.seed},
-                       {"rays", reference.rays},
-                       {"seconds", reference.seconds},
-                       {"cached", cached},
+  json["settings"] = {{"quick", args.quick},     {"oracles", args.oracles}, {"samples", args.samples},
+                      {"budgets", args.budgets}, {"seeds", args.seeds},     {"solvers", args.solvers},
+                      {"rays", args.rays},       {"threads", args.threads}, {"tolerance", 0.02}};
+  json["reference"] = {{"probes", reference.probes.size()},   {"paths_per_probe", args.reference.pathsPerProbe},
+                       {"seed", args.reference.seed},         {"rays", reference.rays},
+                       {"seconds", reference.seconds},        {"cached", cached},
                        {"load_seconds", referenceLoadSeconds}};
   nlohmann::json list = nlohmann::json::array();
   bool allWithin = true, noiseBelow = true;
@@ -428,7 +461,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   if (args.noCharts) {
     chartsNote = "charts skipped (--no-charts); draw them with: " + manual;
   } else if (!fs::exists(python, ec) || runProgram({python, "-c", "import matplotlib"}, true) != 0) {
-    chartsNote = "no charts: /usr/bin/python3 with matplotlib is missing (apt-get install python3-matplotlib), then run: " + manual;
+    chartsNote =
+        "no charts: /usr/bin/python3 with matplotlib is missing (apt-get install python3-matplotlib), then run: " + manual;
   } else if (!fs::exists(script, ec)) {
     chartsNote = "no charts: " + script.string() + " is missing";
   } else if (runProgram({python, script.string(), (dir / "results.csv").string(), dir.string()}, args.quiet) != 0) {
@@ -443,8 +477,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
     for (const auto& r : runs) groups[{r.solver, r.oracle, r.samples.value_or(0), r.budget, r.rays.value_or(0)}].push_back(&r);
     std::printf("%s: %zu runs in %.1f s (reference %s, %.2f s to compute)\n", sceneName.c_str(), runs.size(), totalSeconds,
                 cached ? "cached" : "computed", reference.seconds);
-    std::printf("%-7s %-7s %7s %10s %7s %11s %7s %9s %8s\n", "solver", "oracle", "samples", "rays", "budget", "median eps", "faces",
-                "gouraud", "time s");
+    std::printf("%-7s %-7s %7s %10s %7s %11s %7s %9s %8s\n", "solver", "oracle", "samples", "rays", "budget", "median eps",
+                "faces", "gouraud", "time s");
     for (const auto& [key, members] : groups) {
       std::vector<double> eps, faces, error, time;
       for (const RunRecord* r : members) {
@@ -456,8 +490,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
       const int samples = std::get<2>(key);
       const std::uint64_t rays = std::get<4>(key);
       std::printf("%-7s %-7s %7s %10s %7zu %11.4g %7.0f %9.4f %8.3f\n", std::get<0>(key).c_str(), std::get<1>(key).c_str(),
-                  samples ? std::to_string(samples).c_str() : "n/a", rays ? std::to_string(rays).c_str() : "n/a", std::get<3>(key),
-                  median(eps), median(faces), median(error), median(time));
+                  samples ? std::to_string(samples).c_str() : "n/a", rays ? std::to_string(rays).c_str() : "n/a",
+                  std::get<3>(key), median(eps), median(faces), median(error), median(time));
     }
     std::printf("  (medians over %d seed%s; gouraud: relative L2 of luminance against the reference; time: the final solve)\n",
                 args.seeds, args.seeds == 1 ? "" : "s");
@@ -476,11 +510,11 @@ CommandRunner addCompareCommand(CLI::App& app) {
   auto args = std::make_shared<CompareArguments>();
   auto options = std::make_shared<SettingOptions>();
   auto seeds = std::make_shared<std::optional<int>>();
-  CLI::App* cmd = app.add_subcommand(
-      "compare",
-      "Compare the refinement oracles at matched face counts: for every oracle x kernel samples x face\n"
-      "budget x seed, search eps for the budget, solve, and measure against a cached path-traced\n"
-      "reference. Writes DIR/results.csv, DIR/results.json, DIR/meshes/ and the charts DIR/*.png.");
+  CLI::App* cmd =
+      app.add_subcommand("compare",
+                         "Compare the refinement oracles at matched face counts: for every oracle x kernel samples x face\n"
+                         "budget x seed, search eps for the budget, solve, and measure against a cached path-traced\n"
+                         "reference. Writes DIR/results.csv, DIR/results.json, DIR/meshes/ and the charts DIR/*.png.");
   cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->required();
   cmd->add_flag("--quick", args->quick,
@@ -488,9 +522,11 @@ CommandRunner addCompareCommand(CLI::App& app) {
                 "(explicit options still win)");
   // Lists of schema settings: each item is checked as refine checks the one value.
   options->addList(cmd, "oracle", "--oracles", "Oracles, comma-separated (default mi,power,smooth)");
-  options->addList(cmd, "samples", "--samples", "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
+  options->addList(cmd, "samples", "--samples",
+                   "Kernel samples per evaluation, comma-separated (default 4,10; power takes none)");
   options->addList(cmd, "max_faces", "--budgets", "Face budgets, comma-separated (default 1050,2000)");
-  cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--seeds", *seeds, "Seeds 1..N per setting, the same across oracles (default 3; --quick 1)")
+      ->check(CLI::Range(1, 1000));
   options->addList(cmd, "solver", "--solvers", "Solvers, comma-separated: hmc, gather (default hmc,gather)");
   options->addList(cmd, "rays", "--rays",
                    "hmc's radiosity rays of the first iteration, comma-separated, one run per value (default 200000;\n"

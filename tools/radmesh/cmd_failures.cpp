@@ -14,9 +14,9 @@
 
 #include "app/pipeline.h"
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/failure_metrics.h"
-#include "core/atomic_file.h"
 #include "setting_options.h"
 
 namespace radmesh::cli {
@@ -117,7 +117,8 @@ int runFailures(const FailuresArguments& a) {
     for (const auto& setting : settings) {
       for (int seed = 1; seed <= a.seeds; ++seed) {
         const std::string samples = setting.samples ? std::to_string(setting.samples) : "-";
-        const std::string stem = std::string(s.scene) + "_" + setting.oracle + (setting.samples ? "_n" + samples : "") + "_s" + std::to_string(seed);
+        const std::string stem =
+            std::string(s.scene) + "_" + setting.oracle + (setting.samples ? "_n" + samples : "") + "_s" + std::to_string(seed);
         app::RefineJob job;
         job.scene = s.scene;
         app::applySetting(job, app::setting("oracle"), setting.oracle);
@@ -138,8 +139,8 @@ int runFailures(const FailuresArguments& a) {
         app::runJob(job, callbacks);
         run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!a.quiet)
-          std::fprintf(stderr, "%s: %s %zu leaves, %s = %s (%s)\n", stem.c_str(), s.criterion, run.summary.leaves,
-                       "metric", number(run.result.value).c_str(), run.result.yes ? "yes" : "no");
+          std::fprintf(stderr, "%s: %s %zu leaves, %s = %s (%s)\n", stem.c_str(), s.criterion, run.summary.leaves, "metric",
+                       number(run.result.value).c_str(), run.result.yes ? "yes" : "no");
         runs.push_back(std::move(run));
       }
     }
@@ -153,10 +154,10 @@ int runFailures(const FailuresArguments& a) {
       const FailureScene* s = nullptr;
       for (const auto& candidate : kScenes)
         if (r.scene == candidate.scene) s = &candidate;
-      out << r.scene << ',' << r.oracle << ',' << r.samples << ',' << r.seed << ',' << number(r.epsilon) << ',' << r.summary.leaves << ','
-          << r.summary.maxDepth << ',' << number(r.summary.minLeafArea) << ',' << s->criterion << ",\"" << s->metric << "\","
-          << number(r.result.value) << ',' << (r.result.yes ? "yes" : "no") << ',' << fs::path(r.mesh).lexically_relative(dir).generic_string()
-          << ',' << number(r.seconds) << '\n';
+      out << r.scene << ',' << r.oracle << ',' << r.samples << ',' << r.seed << ',' << number(r.epsilon) << ','
+          << r.summary.leaves << ',' << r.summary.maxDepth << ',' << number(r.summary.minLeafArea) << ',' << s->criterion << ",\""
+          << s->metric << "\"," << number(r.result.value) << ',' << (r.result.yes ? "yes" : "no") << ','
+          << fs::path(r.mesh).lexically_relative(dir).generic_string() << ',' << number(r.seconds) << '\n';
     }
     file.commit();
   }
@@ -167,7 +168,8 @@ int runFailures(const FailuresArguments& a) {
   for (std::size_t i = 0; i < runs.size();) {
     std::size_t j = i, yes = 0;
     double value = 0, leaves = 0;
-    while (j < runs.size() && runs[j].scene == runs[i].scene && runs[j].oracle == runs[i].oracle && runs[j].samples == runs[i].samples) {
+    while (j < runs.size() && runs[j].scene == runs[i].scene && runs[j].oracle == runs[i].oracle &&
+           runs[j].samples == runs[i].samples) {
       yes += runs[j].result.yes;
       value += runs[j].result.value;
       leaves += double(runs[j].summary.leaves);
@@ -177,8 +179,8 @@ int runFailures(const FailuresArguments& a) {
     const char* criterion = "";
     for (const auto& s : kScenes)
       if (runs[i].scene == s.scene) criterion = s.criterion;
-    std::cout << "| " << runs[i].scene << " | " << runs[i].oracle << " | " << runs[i].samples << " | " << criterion << " | " << yes
-              << " | " << (j - i - yes) << " | " << number(value / n) << " | " << number(leaves / n) << " |\n";
+    std::cout << "| " << runs[i].scene << " | " << runs[i].oracle << " | " << runs[i].samples << " | " << criterion << " | "
+              << yes << " | " << (j - i - yes) << " | " << number(value / n) << " | " << number(leaves / n) << " |\n";
     i = j;
   }
   return 0;

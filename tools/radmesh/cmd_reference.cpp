@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands.h"
 #include "app/count_notation.h"
 #include "app/scene_lookup.h"
-#include "eval/reference_cache.h"
+#include "commands.h"
 #include "core/atomic_file.h"
+#include "eval/reference_cache.h"
 #include "scene/obj_reader.h"
 #include "visibility/visibility.h"
 
@@ -68,21 +68,30 @@ int runReference(const ReferenceArguments& args) {
 
 CommandRunner addReferenceCommand(CLI::App& app) {
   auto args = std::make_shared<ReferenceArguments>();
-  CLI::App* cmd = app.add_subcommand(
-      "reference",
-      "Path-trace reference radiosity at stratified probe points on every surface (independent of any\n"
-      "mesh; diffuse random walk with next-event estimation and MIS), with each probe's standard error.\n"
-      "Cached by the scene's content and these settings; `refine --reference` uses the same cache.");
+  CLI::App* cmd =
+      app.add_subcommand("reference",
+                         "Path-trace reference radiosity at stratified probe points on every surface (independent of any\n"
+                         "mesh; diffuse random walk with next-event estimation and MIS), with each probe's standard error.\n"
+                         "Cached by the scene's content and these settings; `refine --reference` uses the same cache.");
   cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
   cmd->add_option("-o,--output", args->output, "Also write the probes as CSV (patch,x,y,z,area,r,g,b,se_r,se_g,se_b)");
-  cmd->add_option("--probes", args->options.probes, "Probe points in the scene, by area")->transform(app::expandCountNotation)->check(CLI::Range(1, 10'000'000))->capture_default_str();
+  cmd->add_option("--probes", args->options.probes, "Probe points in the scene, by area")
+      ->transform(app::expandCountNotation)
+      ->check(CLI::Range(1, 10'000'000))
+      ->capture_default_str();
   cmd->add_option("--min-per-patch", args->options.minProbesPerPatch, "At least this many probes on every patch")
       ->check(CLI::Range(1, 1'000'000))
       ->capture_default_str();
-  cmd->add_option("--paths", args->options.pathsPerProbe, "Random walks per probe")->transform(app::expandCountNotation)->check(CLI::Range(2, 1'000'000))->capture_default_str();
+  cmd->add_option("--paths", args->options.pathsPerProbe, "Random walks per probe")
+      ->transform(app::expandCountNotation)
+      ->check(CLI::Range(2, 1'000'000))
+      ->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--threads", args->options.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
-  cmd->add_option("--cache-dir", args->cache, "Cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
+  cmd->add_option("--threads", args->options.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  cmd->add_option("--cache-dir", args->cache,
+                  "Cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runReference(*args); };
 }

@@ -33,22 +33,23 @@ int runRefine(RefineArguments& args) {
   std::printf("  radiosity rays %llu, oracle evaluations %llu, oracle shadow rays %llu, iterations %d\n",
               static_cast<unsigned long long>(s.radiosityRays), static_cast<unsigned long long>(s.oracleEvaluations),
               static_cast<unsigned long long>(s.oracleShadowRays), s.iterations);
-  std::printf("  time: read %.3f s, build %.3f s, solve %.3f s (trace %.3f, oracle %.3f, refine %.3f), write %.3f s\n", r.seconds.read,
-              r.seconds.build, solve, s.secondsTrace, s.secondsOracle, s.secondsRefine, r.seconds.write);
+  std::printf("  time: read %.3f s, build %.3f s, solve %.3f s (trace %.3f, oracle %.3f, refine %.3f), write %.3f s\n",
+              r.seconds.read, r.seconds.build, solve, s.secondsTrace, s.secondsOracle, s.secondsRefine, r.seconds.write);
   if (s.links > 0)  // gathering: no radiosity rays, links instead
     std::printf("  %llu links; %.0f bytes per leaf\n", static_cast<unsigned long long>(s.links), s.bytesPerLeaf);
   else
     std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
                 solve > 0 ? static_cast<double>(s.radiosityRays) / solve * 1e-6 : 0.0, s.bytesPerLeaf);
   if (r.faceBudget)
-    std::printf("  face budget %zu: eps %.6g gives %zu faces (%zu trial solves, %.3f s)\n", r.faceBudget->target, r.faceBudget->epsilon,
-                r.faceBudget->faces, r.faceBudget->trials.size(), r.faceBudget->seconds);
+    std::printf("  face budget %zu: eps %.6g gives %zu faces (%zu trial solves, %.3f s)\n", r.faceBudget->target,
+                r.faceBudget->epsilon, r.faceBudget->faces, r.faceBudget->trials.size(), r.faceBudget->seconds);
   if (r.error)
     std::printf("  error vs reference (rel. L2 of luminance): flat %.4f, gouraud %.4f; reference noise %.4f\n",
-                r.error->error.flat.relativeL2Luminance, r.error->error.gouraud.relativeL2Luminance, r.error->error.referenceNoise);
+                r.error->error.flat.relativeL2Luminance, r.error->error.gouraud.relativeL2Luminance,
+                r.error->error.referenceNoise);
   if (r.lightmap)
-    std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height, r.lightmap->texelSize,
-                r.lightmap->charts, r.lightmap->seconds);
+    std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
+                r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
   for (const auto& out : args.job.outputs) std::printf("  wrote %s\n", out.c_str());
   if (!args.job.lightmap.empty()) std::printf("  wrote %s\n", args.job.lightmap.c_str());
   return 0;
@@ -58,20 +59,21 @@ int runRefine(RefineArguments& args) {
 
 CommandRunner addRefineCommand(CLI::App& app) {
   auto args = std::make_shared<RefineArguments>();
-  CLI::App* cmd = app.add_subcommand("refine",
-                                     "Solve the scene's radiosity, refining its surfaces with an oracle, and write the lit mesh.\n"
-                                     "SCENE is an OBJ file (with its MTL; Kd = reflectance, Ke = emitted radiance) or a built-in\n"
-                                     "scene name: cornell-box, cube-room, ...");
+  CLI::App* cmd =
+      app.add_subcommand("refine",
+                         "Solve the scene's radiosity, refining its surfaces with an oracle, and write the lit mesh.\n"
+                         "SCENE is an OBJ file (with its MTL; Kd = reflectance, Ke = emitted radiance) or a built-in\n"
+                         "scene name: cornell-box, cube-room, ...");
   cmd->add_option("SCENE", args->job.scene, "OBJ file or built-in scene name")->required();
-  cmd->add_option("-o,--output", args->job.outputs, "Output mesh; format from the extension: .ply (binary, uchar colours +\n"
-                                                    "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0\n"
-                                                    "binary: crack-free triangles, linear vertex colours, unlit material).\n"
-                                                    "Repeat for several.")
+  cmd->add_option("-o,--output", args->job.outputs,
+                  "Output mesh; format from the extension: .ply (binary, uchar colours +\n"
+                  "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0\n"
+                  "binary: crack-free triangles, linear vertex colours, unlit material).\n"
+                  "Repeat for several.")
       ->required();
   args->settings = std::make_unique<SettingOptions>();
-  args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area",
-                                                   "max_depth", "seed",
-                           "threads", "exposure", "max_faces", "triangulate"});
+  args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth",
+                            "seed", "threads", "exposure", "max_faces", "triangulate"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
                   "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");

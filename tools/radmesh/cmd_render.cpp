@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderArguments {
-  std::string input;          ///< .ply from refine, or a scene
+  std::string input;  ///< .ply from refine, or a scene
   std::string output;
   int view = 0;
   int width = 512, height = 512;
@@ -35,9 +35,9 @@ struct RenderArguments {
   std::vector<double> camera;  ///< 10 numbers, or empty
   std::string cameraScene;     ///< --scene: take the camera from this scene
   int supersample = 2;
-  app::RefineJob job;          ///< refine settings for a scene input
-  SettingOptions shared;       ///< exposure, threads: for either input
-  SettingOptions refineOnly;   ///< refine settings: a SCENE input only
+  app::RefineJob job;         ///< refine settings for a scene input
+  SettingOptions shared;      ///< exposure, threads: for either input
+  SettingOptions refineOnly;  ///< refine settings: a SCENE input only
   bool quiet = false;
 };
 
@@ -117,7 +117,8 @@ int runRender(RenderArguments& args) {
     app::RefineJob job = args.job;
     job.scene = args.input;
     job.outputs.clear();
-    app::RefineResult result = app::runJob(job, args.quiet ? app::JobCallbacks{} : consoleCallbacks(progressLine), {.keepPolygons = true});
+    app::RefineResult result =
+        app::runJob(job, args.quiet ? app::JobCallbacks{} : consoleCallbacks(progressLine), {.keepPolygons = true});
     progressLine.finish();
     mesh.display.exposure = result.exposure;
     mesh.mesh = std::move(*result.polygons);
@@ -141,8 +142,10 @@ int runRender(RenderArguments& args) {
     const std::size_t row = static_cast<std::size_t>(args.width) * 3;
     for (int y = 0; y < args.height; ++y) {
       const std::size_t at = static_cast<std::size_t>(y) * row;
-      std::copy_n(left.rgb.begin() + static_cast<std::ptrdiff_t>(at), row, image.rgb.begin() + static_cast<std::ptrdiff_t>(2 * at));
-      std::copy_n(right.rgb.begin() + static_cast<std::ptrdiff_t>(at), row, image.rgb.begin() + static_cast<std::ptrdiff_t>(2 * at + row));
+      std::copy_n(left.rgb.begin() + static_cast<std::ptrdiff_t>(at), row,
+                  image.rgb.begin() + static_cast<std::ptrdiff_t>(2 * at));
+      std::copy_n(right.rgb.begin() + static_cast<std::ptrdiff_t>(at), row,
+                  image.rgb.begin() + static_cast<std::ptrdiff_t>(2 * at + row));
     }
   } else {
     options.mode = args.mode == "wireframe" ? RenderMode::Wireframe : RenderMode::Gouraud;
@@ -152,8 +155,8 @@ int runRender(RenderArguments& args) {
   if (output.has_parent_path()) fs::create_directories(output.parent_path());
   writePng(output, image);
   if (!args.quiet)
-    std::printf("rendered %zu faces (%s, %dx%d, exposure %g) -> wrote %s\n", mesh.mesh.faceCount(), args.mode.c_str(), image.width,
-                image.height, mesh.display.exposure, args.output.c_str());
+    std::printf("rendered %zu faces (%s, %dx%d, exposure %g) -> wrote %s\n", mesh.mesh.faceCount(), args.mode.c_str(),
+                image.width, image.height, mesh.display.exposure, args.output.c_str());
   return 0;
 }
 
@@ -161,30 +164,35 @@ int runRender(RenderArguments& args) {
 
 CommandRunner addRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArguments>();
-  CLI::App* cmd = app.add_subcommand(
-      "render",
-      "Ray-cast a refined mesh to a PNG, as in the paper's figures: the mesh's leaf faces as a wireframe\n"
-      "(T-vertices included) over their flat colours, and the Gouraud-shaded radiosity. INPUT is a .ply\n"
-      "written by `radmesh refine` (camera from --camera or --scene), or a SCENE, refined first with the\n"
-      "refine settings below and seen from its own camera.");
+  CLI::App* cmd =
+      app.add_subcommand("render",
+                         "Ray-cast a refined mesh to a PNG, as in the paper's figures: the mesh's leaf faces as a wireframe\n"
+                         "(T-vertices included) over their flat colours, and the Gouraud-shaded radiosity. INPUT is a .ply\n"
+                         "written by `radmesh refine` (camera from --camera or --scene), or a SCENE, refined first with the\n"
+                         "refine settings below and seen from its own camera.");
   cmd->add_option("INPUT", args->input, "PLY mesh from `radmesh refine`, or an OBJ file / built-in scene name")->required();
   cmd->add_option("-o,--output", args->output, "PNG image to write")->required();
   cmd->add_option("--mode", args->mode, "wireframe (flat colours + edges), gouraud, or both side by side (2W x H)")
       ->check(CLI::IsMember({"wireframe", "gouraud", "both"}))
       ->capture_default_str();
-  cmd->add_option("--view", args->view, "Which of the scene's '# radmesh camera' lines (from 0)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--view", args->view, "Which of the scene's '# radmesh camera' lines (from 0)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--width", args->width, "Image width in pixels (per view)")->check(CLI::Range(1, 16384))->capture_default_str();
   cmd->add_option("--height", args->height, "Image height in pixels")->check(CLI::Range(1, 16384))->capture_default_str();
   cmd->add_option("--camera", args->camera, "Camera: position, view direction, up, vertical field of view in degrees")
       ->expected(10)
       ->type_name("PX PY PZ DX DY DZ UX UY UZ FOV");
   cmd->add_option("--scene", args->cameraScene, "For a PLY input: use this scene's camera (--view picks which)");
-  cmd->add_option("--supersample", args->supersample, "n x n rays per pixel (smooth lines)")->check(CLI::Range(1, 8))->capture_default_str();
+  cmd->add_option("--supersample", args->supersample, "n x n rays per pixel (smooth lines)")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
   // Display settings for either input; refine settings for a SCENE input only, with the same
   // meaning, defaults and checks as `radmesh refine`.
   args->shared.add(cmd, {"exposure", "threads"});
-  args->refineOnly.add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed", "max_faces"},
-                       "(SCENE input)");
+  args->refineOnly.add(
+      cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed", "max_faces"},
+      "(SCENE input)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
 }

@@ -13,8 +13,8 @@ app::JobCallbacks consoleCallbacks(ProgressLine& progressLine) {
     std::fprintf(stderr, "radmesh: %s\n", line.c_str());
   };
   callbacks.progress = [&progressLine](int it, int planned, std::size_t leaves) {
-    progressLine.update("  iteration " + std::to_string(it) + " (at most " + std::to_string(planned) + "): " +
-                        std::to_string(leaves) + " leaves");
+    progressLine.update("  iteration " + std::to_string(it) + " (at most " + std::to_string(planned) +
+                        "): " + std::to_string(leaves) + " leaves");
   };
   return callbacks;
 }

@@ -7,8 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <OpenMesh/Core/System/omstream.hh>
 
-#include "commands.h"
 #include "app/settings.h"
+#include "commands.h"
 #include "core/cancel.h"
 #include "core/error.h"
 
@@ -45,10 +45,11 @@ int main(int argc, char** argv) {
   // error stream; RadiosityMesh handles that case itself, and our logs go through callbacks.
   // Muted once here, before any thread starts (toggling it per mesh raced in `batch -j`).
   ::omerr().disable();
-  CLI::App app{"radmesh: meshes the surfaces of a diffuse scene for its lighting (hierarchical radiosity with\n"
-               "pluggable refinement oracles) and writes the lit, refined mesh.\n\n"
-               "Exit codes: 0 success, 1 input or runtime error, 2 usage error.",
-               "radmesh"};
+  CLI::App app{
+      "radmesh: meshes the surfaces of a diffuse scene for its lighting (hierarchical radiosity with\n"
+      "pluggable refinement oracles) and writes the lit, refined mesh.\n\n"
+      "Exit codes: 0 success, 1 input or runtime error, 2 usage error.",
+      "radmesh"};
   app.set_version_flag("--version", std::string("radmesh ") + RADMESH_VERSION);
   app.require_subcommand(1);
   const radmesh::cli::CommandRunner refine = radmesh::cli::addRefineCommand(app);
@@ -66,8 +67,8 @@ int main(int argc, char** argv) {
       found = found || sub->get_name() == argv[1];
     }
     if (!found) {
-      std::fprintf(stderr, "radmesh: error: unknown subcommand '%s' (known: %s); see radmesh --help\n", printable(argv[1]).c_str(),
-                   known.c_str());
+      std::fprintf(stderr, "radmesh: error: unknown subcommand '%s' (known: %s); see radmesh --help\n",
+                   printable(argv[1]).c_str(), known.c_str());
       return 2;
     }
   }

@@ -18,10 +18,10 @@ void SettingOptions::add(CLI::App* cmd, std::span<const std::string_view> keys, 
       bound->option = cmd->add_flag(bound->flag + ",!--no-" + bound->flag.substr(2), bound->flagValue, help);
     } else {
       bound->option = cmd->add_option(bound->flag, bound->text, help);
-      bound->option->type_name(bound->setting->type == app::SettingType::Choice ? "NAME"
+      bound->option->type_name(bound->setting->type == app::SettingType::Choice    ? "NAME"
                                : bound->setting->type == app::SettingType::Formats ? "LIST"
                                : bound->setting->type == app::SettingType::Real    ? "NUMBER"
-                                                                                    : "INT");
+                                                                                   : "INT");
     }
     bound_.push_back(std::move(bound));
   }
