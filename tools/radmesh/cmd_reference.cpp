@@ -6,12 +6,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/count_notation.h"
+#include "app/pipeline.h"
 #include "app/scene_lookup.h"
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "eval/reference_cache.h"
 #include "scene/obj_reader.h"
+#include "setting_options.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::cli {
@@ -24,9 +25,16 @@ struct ReferenceArguments {
   std::string cache;
   ReferenceOptions options;
   bool quiet = false;
+  SettingOptions settings;  ///< probes, paths and threads, checked by the settings schema
 };
 
-int runReference(const ReferenceArguments& args) {
+int runReference(ReferenceArguments& args) {
+  app::RefineJob job;
+  job.reference = args.options;
+  job.solver.threads = args.options.threads;
+  args.settings.applyTo(job);
+  args.options = job.reference;
+  args.options.threads = job.solver.threads;  // the run's threads: the reference's too
   const std::filesystem::path scenePath = app::resolveScene(args.scene);
   const Scene scene = readObj(scenePath);
   const Visibility visibility(scene);
@@ -75,21 +83,15 @@ CommandRunner addReferenceCommand(CLI::App& app) {
                          "Cached by the scene's content and these settings; `refine --reference` uses the same cache.");
   cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
   cmd->add_option("-o,--output", args->output, "Also write the probes as CSV (patch,x,y,z,area,r,g,b,se_r,se_g,se_b)");
-  cmd->add_option("--probes", args->options.probes, "Probe points in the scene, by area")
-      ->transform(app::expandCountNotation)
-      ->check(CLI::Range(1, 10'000'000))
-      ->capture_default_str();
+  args->settings.addAlias(cmd, "reference_probes", "--probes");
   cmd->add_option("--min-per-patch", args->options.minProbesPerPatch, "At least this many probes on every patch")
       ->check(CLI::Range(1, 1'000'000))
       ->capture_default_str();
-  cmd->add_option("--paths", args->options.pathsPerProbe, "Random walks per probe")
-      ->transform(app::expandCountNotation)
-      ->check(CLI::Range(2, 1'000'000))
+  args->settings.addAlias(cmd, "reference_paths", "--paths");
+  cmd->add_option("--seed", args->options.seed, "Random seed of the reference's paths")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--seed", args->options.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--threads", args->options.threads, "Worker threads (0: all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+  args->settings.add(cmd, {"threads"});
   cmd->add_option("--cache-dir", args->cache,
                   "Cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

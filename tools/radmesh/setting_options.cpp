@@ -7,6 +7,24 @@ namespace radmesh::cli {
 
 using nlohmann::json;
 
+namespace {
+
+/// The value's kind in --help.
+std::string typeName(const app::Setting& s) {
+  switch (s.type) {
+    case app::SettingType::Choice:
+      return "NAME";
+    case app::SettingType::Formats:
+      return "LIST";
+    case app::SettingType::Real:
+      return "NUMBER";
+    default:
+      return "INT";
+  }
+}
+
+}  // namespace
+
 void SettingOptions::add(CLI::App* cmd, std::span<const std::string_view> keys, std::string_view helpSuffix) {
   for (auto key : keys) {
     auto bound = std::make_unique<Bound>();
@@ -25,6 +43,15 @@ void SettingOptions::add(CLI::App* cmd, std::span<const std::string_view> keys, 
     }
     bound_.push_back(std::move(bound));
   }
+}
+
+void SettingOptions::addAlias(CLI::App* cmd, std::string_view key, const std::string& flag, const std::string& help) {
+  auto bound = std::make_unique<Bound>();
+  bound->setting = &app::setting(key);
+  bound->flag = flag;
+  bound->option = cmd->add_option(flag, bound->text, help.empty() ? app::helpText(*bound->setting) : help)
+                      ->type_name(typeName(*bound->setting));
+  bound_.push_back(std::move(bound));
 }
 
 void SettingOptions::addList(CLI::App* cmd, std::string_view key, const std::string& flag, const std::string& help) {

@@ -30,6 +30,10 @@ class SettingOptions {
     add(cmd, std::span<const std::string_view>(keys.begin(), keys.size()), helpSuffix);
   }
 
+  /// Adds one schema setting under another flag (`reference --probes` is reference_probes);
+  /// the help is the schema's unless help is given.
+  void addAlias(CLI::App* cmd, std::string_view key, const std::string& flag, const std::string& help = {});
+
   /// Adds an option whose value is a comma-separated list of the setting's values (compare's
   /// --samples 4,10), under its own flag (e.g. "--oracles"). Items are checked one by one;
   /// an empty item or a value given twice is refused.
