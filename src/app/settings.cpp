@@ -46,6 +46,13 @@ std::vector<std::string> formatChoices() {
   return names;
 }
 
+/// eps's default: the oracle's own, from each oracle's defaultEpsilon.
+std::string oracleDefaults() {
+  std::string text = "the oracle's:";
+  for (auto name : oracleNames()) text += " " + std::string(name) + " " + shortNumber(defaultEpsilon(*oracleFromName(name)));
+  return text;
+}
+
 json optionalJson(const auto& value) { return value ? json(*value) : json(nullptr); }
 
 // The table. Ranges are the solver's (validate() in solver/) and the reference's; help is the
@@ -74,9 +81,9 @@ const Setting kSettings[] = {
      .max = kUnbounded,
      .minExclusive = true,
      .nullable = true,
-     .nullMeaning = "the oracle's default",
+     .nullMeaning = oracleDefaults,
      .help = "Refine when an interaction's error exceeds eps x the strongest emitter's power (mi, power)\n"
-             "or radiosity (smooth). Default: the oracle's (report and `radmesh refine --help` say which)",
+             "or radiosity (smooth)",
      .get = [](const RefineJob& j) { return optionalJson(j.epsilon); },
      .set = [](RefineJob& j, const json& v) { j.epsilon = v.is_null() ? std::nullopt : std::optional(v.get<double>()); }},
     {.key = "samples",
@@ -142,7 +149,7 @@ const Setting kSettings[] = {
      .min = solver_limits::kMinThreads,
      .max = solver_limits::kMaxThreads,
      .nullable = true,
-     .nullMeaning = "batch: max(1, cores / -j)",
+     .nullMeaning = [] { return std::string("batch: max(1, cores / -j)"); },
      .help = "Worker threads (0: all cores; more than the cores run on the cores)",
      .get = [](const RefineJob& j) { return json(j.solver.threads); },
      .set = [](RefineJob& j, const json& v) { j.solver.threads = v.get<int>(); }},
@@ -166,7 +173,7 @@ const Setting kSettings[] = {
      .min = 1,
      .max = kUnbounded,
      .nullable = true,
-     .nullMeaning = "no face budget",
+     .nullMeaning = [] { return std::string("none"); },
      .help = "Search eps (from --eps or the oracle's default, up to 12 solves) for at most N faces (leaves),\n"
              "as close to N as it gets; the report's face_budget lists the trials",
      .get = [](const RefineJob& j) { return optionalJson(j.maxFaces); },
@@ -366,7 +373,9 @@ std::string helpText(const Setting& s) {
   if (s.type == SettingType::Real || isWholeNumberType(s.type)) facts = rangeText(s);
   if (s.type == SettingType::Choice) facts = "one of " + joinNames(s.choices());
   const json d = defaultValue(s);
-  if (!d.is_null() && s.type != SettingType::Flag)
+  if (d.is_null() && s.nullMeaning)
+    facts += "; default " + s.nullMeaning();
+  else if (!d.is_null() && s.type != SettingType::Flag)
     facts += "; default " + (d.is_string() ? d.get<std::string>() : d.is_number() ? shortNumber(d.get<double>()) : d.dump());
   if (facts.empty()) return text;
   // On the help's last line when it fits in a terminal's 100 columns (CLI11 indents by 30).

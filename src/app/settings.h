@@ -35,9 +35,10 @@ struct Setting {
   double min = 0;
   double max = 0;
   bool minExclusive = false;
-  /// null is allowed and means what nullMeaning says (e.g. eps: the oracle's default).
+  /// null is allowed and means what nullMeaning() says (e.g. eps: the oracle's default); --help
+  /// shows it as the default when the default is null.
   bool nullable = false;
-  std::string_view nullMeaning;
+  std::string (*nullMeaning)() = nullptr;
   std::string_view unit;  ///< "" when dimensionless
   std::string_view help;  ///< one or more lines, without the default (helpText() adds it)
   /// Choice and Formats: the allowed names.
