@@ -160,7 +160,8 @@ class Solver {
   }
 
   /// Shoots `rays` rays from the leaves in proportion to their shooting power A·B (max
-  /// channel), stratified over the cumulative distribution; deposits on accepted receivers.
+  /// channel), stratified over the cumulative distribution; each ray deposits on the leaf of
+  /// its accepted receiver that contains its hit point.
   void shoot(std::uint64_t rays) {
     const std::vector<ElementId> leaves = mesh_.leaves();
     std::vector<double> cdf(leaves.size() + 1, 0.0);
@@ -184,6 +185,18 @@ class Solver {
       stats_.radiosityRays += count;
       refineBatch(batch);
       t0 = Clock::now();
+      // The power goes to the current leaf below the accepted receiver that holds the hit
+      // point, not to the accepted element: a coarse deposit would be pushed evenly over its
+      // leaves, flattening the variation inside it (the largest error of adaptive meshes,
+      // issue 9), and in Monte Carlo a ray costs the same at any level. The lookups are
+      // independent (the mesh does not change here), so they run in parallel; the deposits
+      // are then summed in ray order, so the sums do not depend on the thread count.
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 1024), [&](const auto& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+          RayState& ray = batch[k];
+          if (ray.state == RayState::Accepted) ray.receiver = mesh_.leafContaining(ray.receiver, ray.hit);
+        }
+      });
       for (const RayState& ray : batch)
         if (ray.state == RayState::Accepted) received_[ray.receiver] += ray.power * (1.0 / mesh_.area(ray.receiver));
       stats_.secondsRefine += secondsSince(t0);
