@@ -54,7 +54,8 @@ const Setting kSettings[] = {
     {.key = "oracle",
      .flag = "--oracle",
      .type = SettingType::Choice,
-     .help = "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)",
+     .help = "Refinement oracle: power (eq. 1), smooth (eq. 2), mi (mutual information, eq. 15) or\n"
+             "uniform (the baseline: every element split to at most eps of the scene area)",
      .choices = oracleChoices,
      .get = [](const RefineJob& j) { return json(std::string(oracleName(j.solver.oracle))); },
      // The value is checked (one of the choices) before set() is called.
@@ -76,7 +77,8 @@ const Setting kSettings[] = {
      .nullable = true,
      .nullMeaning = "the oracle's default",
      .help = "Refine when an interaction's error exceeds eps x the strongest emitter's power (mi, power)\n"
-             "or radiosity (smooth). Default: the oracle's (report and `radmesh refine --help` say which)",
+             "or radiosity (smooth); uniform: split elements larger than eps x the scene area.\n"
+             "Default: the oracle's (report and `radmesh refine --help` say which)",
      .get = [](const RefineJob& j) { return optionalJson(j.epsilon); },
      .set = [](RefineJob& j, const json& v) { j.epsilon = v.is_null() ? std::nullopt : std::optional(v.get<double>()); }},
     {.key = "samples",

@@ -62,6 +62,8 @@ double MiOracle::error(const OracleQuery& q) const {
   return q.receiverArea * q.receiverReflectance * q.sourceArea * q.sourceRadiosity * jensenGapLog2(q.kernel);
 }
 
+double UniformOracle::error(const OracleQuery& q) const { return std::max(q.receiverArea, q.sourceArea); }
+
 double jensenGapLog2(std::span<const double> kernel) {
   const KernelStats g = kernelStats(kernel);
   // Empty, fully occluded and constant kernels: every sample equals the mean, so the gap is 0

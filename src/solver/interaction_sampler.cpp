@@ -19,7 +19,8 @@ OracleQuery InteractionSampler::query(ElementId receiver, ElementId source, doub
   q.sourceArea = mesh_.area(source);
   q.receiverReflectance = mesh_.material(receiver).reflectance.maxComponent();
   q.sourceRadiosity = sourceRadiosity;
-  if (!needsKernel_)
+  // Only the power oracle reads F̃ (the uniform one needs the areas alone).
+  if (std::holds_alternative<PowerOracle>(options_.oracle))
     q.unoccludedFormFactor = discFormFactorEstimate(mesh_.centroid(receiver), mesh_.normal(receiver), mesh_.centroid(source),
                                                     mesh_.normal(source), q.sourceArea);
   return q;

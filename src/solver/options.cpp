@@ -76,7 +76,8 @@ void validate(const SolverOptions& o) {
   if (!(o.epsilon > 0) || !std::isfinite(o.epsilon))
     fail("eps", "must be a positive number (got " + shortNumber(o.epsilon) + "); the defaults are " +
                     compactNumber(MiOracle::defaultEpsilon) + " (mi), " + compactNumber(PowerOracle::defaultEpsilon) +
-                    " (power), " + compactNumber(SmoothOracle::defaultEpsilon) + " (smooth)");
+                    " (power), " + compactNumber(SmoothOracle::defaultEpsilon) + " (smooth), " +
+                    compactNumber(UniformOracle::defaultEpsilon) + " (uniform)");
   if (!within(o.kernelSamples, L::kMinKernelSamples, L::kMaxKernelSamples))
     fail("samples", "must be between " + range(L::kMinKernelSamples, L::kMaxKernelSamples) + " (got " +
                         std::to_string(o.kernelSamples) + ")");

@@ -14,10 +14,15 @@
 namespace radmesh::solver_detail {
 
 /// ε·Φ_max for the power-valued oracles (power, mi); ε·E_max, the radiosity of that same
-/// strongest emitter, for the classic oracle, whose error is a radiosity.
+/// strongest emitter, for the classic oracle, whose error is a radiosity; ε·(total scene area)
+/// for the uniform baseline, whose error is an element area.
 inline double refinementThreshold(const Scene& scene, const SolverOptions& options) {
-  const bool errorIsRadiosity = std::visit([](const auto& o) { return o.errorIsRadiosity; }, options.oracle);
-  return options.epsilon * (errorIsRadiosity ? scene.strongestEmitterRadiosity() : scene.strongestEmitterPower());
+  switch (std::visit([](const auto& o) { return o.errorUnit; }, options.oracle)) {
+    case ErrorUnit::Radiosity: return options.epsilon * scene.strongestEmitterRadiosity();
+    case ErrorUnit::Area: return options.epsilon * scene.totalArea();
+    case ErrorUnit::Power: break;
+  }
+  return options.epsilon * scene.strongestEmitterPower();
 }
 
 /// Whether the oracle needs kernel samples (shadow rays) per evaluation.

@@ -460,7 +460,7 @@ TEST(Settings, TheSameBadValueGetsTheSameMessageEverywhere) {
   const std::vector<Case> cases{{"--samples", "samples", "1", "must be between 2 and 1024 (got 1)"},
                                 {"--rays", "rays", "0", "must be between 1 and 1e10 (got 0)"},
                                 {"--min-area", "min_area", "2", "must be between 1e-8 and 1 (got 2"},
-                                {"--oracle", "oracle", "foo", "must be one of power, smooth, mi (got \"foo\")"}};
+                                {"--oracle", "oracle", "foo", "must be one of power, smooth, mi, uniform (got \"foo\")"}};
   for (const auto& c : cases) {
     Scratch s;
     const std::string expected = c.flag + " " + c.problem;

@@ -287,7 +287,7 @@ TEST(PowerOracle, HandComputedValue) {
 // ---------------------------------------------------------------------------- names
 
 TEST(OracleNames, RoundTrip) {
-  ASSERT_EQ(oracleNames().size(), 3u);
+  ASSERT_EQ(oracleNames().size(), 4u);
   for (std::string_view name : oracleNames()) {
     const std::optional<Oracle> oracle = oracleFromName(name);
     ASSERT_TRUE(oracle) << name;
@@ -296,6 +296,25 @@ TEST(OracleNames, RoundTrip) {
   EXPECT_TRUE(std::holds_alternative<MiOracle>(*oracleFromName("mi")));
   EXPECT_TRUE(std::holds_alternative<SmoothOracle>(*oracleFromName("smooth")));
   EXPECT_TRUE(std::holds_alternative<PowerOracle>(*oracleFromName("power")));
+  EXPECT_TRUE(std::holds_alternative<UniformOracle>(*oracleFromName("uniform")));
+}
+
+TEST(UniformOracle, ErrorIsTheLargerAreaWhateverTheLighting) {
+  // The baseline ignores the light: only the areas decide, so the larger element is split
+  // until both are at most the threshold (ε · scene area in the solvers).
+  OracleQuery q;
+  q.receiverArea = 2;
+  q.sourceArea = 3;
+  q.receiverReflectance = 0.5;
+  q.sourceRadiosity = 0;  // nothing to propagate: power and mi would accept
+  EXPECT_EQ(UniformOracle{}.error(q), 3.0);
+  q.sourceRadiosity = 7;
+  q.unoccludedFormFactor = 0.25;
+  EXPECT_EQ(UniformOracle{}.error(q), 3.0);
+  EXPECT_FALSE(UniformOracle::needsKernelSamples);
+  EXPECT_EQ(UniformOracle::errorUnit, ErrorUnit::Area);
+  EXPECT_EQ(decideRefinement(UniformOracle{}.error(q), 2.5, q.receiverArea, q.sourceArea, {}), Refinement::SplitSource);
+  EXPECT_EQ(decideRefinement(UniformOracle{}.error(q), 3.0, q.receiverArea, q.sourceArea, {}), Refinement::Accept);
 }
 
 TEST(OracleNames, InvalidNameIsEmpty) {

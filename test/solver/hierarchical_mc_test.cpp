@@ -161,6 +161,40 @@ TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   EXPECT_LE(t.mesh->leafCount(), static_cast<std::size_t>(1.0 / 1e-3) + t.scene.patches.size());
 }
 
+TEST(HierarchicalMonteCarlo, UniformOracleSplitsEveryLitPatchToOneSize) {
+  // The uniform baseline splits every element a ray reaches while it is larger than ε of the
+  // scene area: each leaf is then at most ε·A and its parent was above it, so the leaves lie in
+  // (ε/4, ε]·A, the quadtree's factor of 4 (exactly ¼ of the parent for a parallelogram). Only
+  // the floor has area no ray reaches (under the blocks), where elements stay coarse; the walls,
+  // ceiling, light and blocks are reached by ~100 rays per target-sized element and iteration.
+  SolverOptions o;
+  o.oracle = UniformOracle{};
+  o.epsilon = 1e-3;
+  o.monteCarlo.rays = 100000;
+  o.monteCarlo.averagingIterations = 0;
+  const Solved s = solve("cornell_box", o);
+  const double target = o.epsilon * s.scene.totalArea();
+  // The floor: facing up (+y) at the lowest height (y = 0; the block tops face up higher).
+  const auto isFloor = [&](std::uint32_t p) {
+    const ElementId top = s.mesh->topElement(p);
+    return s.mesh->normal(top).y() > 0.99 && s.mesh->centroid(top).y() < 1;
+  };
+  std::size_t checked = 0;
+  double smallest = target, largest = 0;
+  for (ElementId e : s.mesh->leaves()) {
+    if (isFloor(s.mesh->patch(e))) continue;
+    EXPECT_LE(s.mesh->area(e), target * (1 + 1e-12)) << "leaf " << e;
+    if (s.mesh->depth(e) > 0) EXPECT_GT(s.mesh->area(s.mesh->parent(e)), target) << "leaf " << e;
+    smallest = std::min(smallest, s.mesh->area(e));
+    largest = std::max(largest, s.mesh->area(e));
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000u);  // ~1 scene area / ε leaves off the floor
+  // Every leaf in (ε/4, ε]: the largest is at most 4× the smallest (1 % for the quads' small
+  // departures from parallelograms: the Cornell box's walls are off square by ≤ 3.2 mm in 556).
+  EXPECT_LE(largest, 4 * 1.01 * smallest);
+}
+
 TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRangeNamingTheKey) {
   const auto bad = [](const char* key, const std::string& problem, auto change) {
     SolverOptions o;
@@ -174,9 +208,9 @@ TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRangeNamingTheKey) {
       EXPECT_EQ(std::string(e.what()), std::string(key) + " " + problem);
     }
   };
-  bad("eps", "must be a positive number (got 0); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth)",
+  bad("eps", "must be a positive number (got 0); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth), 1e-3 (uniform)",
       [](SolverOptions& o) { o.epsilon = 0; });
-  bad("eps", "must be a positive number (got nan); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth)",
+  bad("eps", "must be a positive number (got nan); the defaults are 1e-4 (mi), 5e-4 (power), 1e-3 (smooth), 1e-3 (uniform)",
       [](SolverOptions& o) { o.epsilon = std::nan(""); });
   bad("samples", "must be between 2 and 1024 (got 1)", [](SolverOptions& o) { o.kernelSamples = 1; });
   bad("rays", "must be between 1 and 1e10 (got 0)", [](SolverOptions& o) { o.monteCarlo.rays = 0; });
