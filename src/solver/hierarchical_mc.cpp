@@ -169,7 +169,10 @@ class Solver {
       cdf[i + 1] = cdf[i] + (shooting_[leaves[i]] * mesh_.area(leaves[i])).maxComponent();
     const double total = cdf.back();
     if (!(total > 0)) return;
-    table_.clear();
+    // The decision table is NOT cleared: one decision per element pair for the whole solve.
+    // Redrawn every iteration, a pair split as soon as any one of its noisy draws exceeded ε,
+    // so the mesh grew with the iteration count (mi on the Cornell box: 810 leaves at
+    // --average 1, 1161 at 16; issue 9).
     ++iterationSalt_;
     constexpr std::uint64_t kBatch = 1 << 16;
     std::vector<RayState> batch;
@@ -236,9 +239,11 @@ class Solver {
                             limits_.splitLimits(mesh_, receiver, source));
   }
 
-  /// Oracle evaluation with N kernel samples, redrawn every iteration (the stream).
+  /// Oracle evaluation with N kernel samples, made once per pair for the whole solve (the
+  /// table keeps it), with samples that depend only on (seed, pair), not on the iteration.
   Refinement decideWithSamples(ElementId receiver, ElementId source, KernelScratch& scratch) const {
-    const std::span<const double> kernel = sampler_.sampleKernel(receiver, source, iterationSalt_, scratch);
+    constexpr std::uint64_t kDecisionStream = 0;
+    const std::span<const double> kernel = sampler_.sampleKernel(receiver, source, kDecisionStream, scratch);
     OracleQuery q = sampler_.query(receiver, source, shooting_[source].maxComponent());
     q.kernel = kernel;
     return decideRefinement(sampler_.error(q), stats_.threshold, q.receiverArea, q.sourceArea,
@@ -396,7 +401,7 @@ class Solver {
   std::vector<Rgb> radiosity_;         ///< B per element (leaves authoritative, interiors pulled)
   std::vector<Rgb> shooting_;          ///< radiosity propagated in the current iteration
   std::vector<Rgb> received_;          ///< irradiance deposited per element in this iteration
-  DecisionTable table_;                ///< oracle decisions of this iteration
+  DecisionTable table_;                ///< oracle decisions, kept for the whole solve
   std::vector<std::uint32_t> active_;  ///< rays of the batch still descending
   std::vector<std::uint64_t> pairs_;   ///< pairs to evaluate this round
   std::vector<Refinement> decisions_;

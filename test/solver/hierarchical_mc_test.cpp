@@ -195,6 +195,23 @@ TEST(HierarchicalMonteCarlo, UniformOracleSplitsEveryLitPatchToOneSize) {
   EXPECT_LE(largest, 4 * 1.01 * smallest);
 }
 
+TEST(HierarchicalMonteCarlo, LeavesDoNotGrowWithTheAveragingIterations) {
+  // One oracle decision per element pair for the whole solve: the mesh is a function of the
+  // scene, oracle, ε, N and seed, not of how often a pair was asked. Redrawn decisions split a
+  // pair as soon as one of K noisy draws exceeded ε (issue 9: mi, 810 leaves at --average 1,
+  // 1161 at 16). What may still differ: pairs that only the extra iterations' rays reach.
+  SolverOptions o;
+  o.oracle = MiOracle{};
+  o.monteCarlo.rays = 100000;
+  o.monteCarlo.averagingIterations = 1;
+  const Solved one = solve("cornell_box", o);
+  o.monteCarlo.averagingIterations = 16;
+  const Solved sixteen = solve("cornell_box", o);
+  const double a = static_cast<double>(one.mesh->leafCount()), b = static_cast<double>(sixteen.mesh->leafCount());
+  EXPECT_GT(a, 300);  // the oracle refined (24 patches)
+  EXPECT_LE(std::abs(b - a), 0.02 * a) << a << " leaves at 1 averaged iteration, " << b << " at 16";
+}
+
 TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRangeNamingTheKey) {
   const auto bad = [](const char* key, const std::string& problem, auto change) {
     SolverOptions o;
