@@ -18,9 +18,12 @@ namespace radmesh::solver_detail {
 /// for the uniform baseline, whose error is an element area.
 inline double refinementThreshold(const Scene& scene, const SolverOptions& options) {
   switch (std::visit([](const auto& o) { return o.errorUnit; }, options.oracle)) {
-    case ErrorUnit::Radiosity: return options.epsilon * scene.strongestEmitterRadiosity();
-    case ErrorUnit::Area: return options.epsilon * scene.totalArea();
-    case ErrorUnit::Power: break;
+    case ErrorUnit::Radiosity:
+      return options.epsilon * scene.strongestEmitterRadiosity();
+    case ErrorUnit::Area:
+      return options.epsilon * scene.totalArea();
+    case ErrorUnit::Power:
+      break;
   }
   return options.epsilon * scene.strongestEmitterPower();
 }
