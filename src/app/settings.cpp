@@ -61,7 +61,8 @@ const Setting kSettings[] = {
     {.key = "oracle",
      .flag = "--oracle",
      .type = SettingType::Choice,
-     .help = "Refinement oracle: power (eq. 1), smooth (eq. 2) or mi (mutual information, eq. 15)",
+     .help = "Refinement oracle: power (eq. 1), smooth (eq. 2), mi (mutual information, eq. 15) or\n"
+             "uniform (the baseline: every element split to at most eps of the scene area)",
      .choices = oracleChoices,
      .get = [](const RefineJob& j) { return json(std::string(oracleName(j.solver.oracle))); },
      // The value is checked (one of the choices) before set() is called.
@@ -83,7 +84,7 @@ const Setting kSettings[] = {
      .nullable = true,
      .nullMeaning = oracleDefaults,
      .help = "Refine when an interaction's error exceeds eps x the strongest emitter's power (mi, power)\n"
-             "or radiosity (smooth)",
+             "or radiosity (smooth); uniform: split elements larger than eps x the scene area",
      .get = [](const RefineJob& j) { return optionalJson(j.epsilon); },
      .set = [](RefineJob& j, const json& v) { j.epsilon = v.is_null() ? std::nullopt : std::optional(v.get<double>()); }},
     {.key = "samples",

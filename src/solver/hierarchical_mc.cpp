@@ -160,7 +160,8 @@ class Solver {
   }
 
   /// Shoots `rays` rays from the leaves in proportion to their shooting power A·B (max
-  /// channel), stratified over the cumulative distribution; deposits on accepted receivers.
+  /// channel), stratified over the cumulative distribution; each ray deposits on the leaf of
+  /// its accepted receiver that contains its hit point.
   void shoot(std::uint64_t rays) {
     const std::vector<ElementId> leaves = mesh_.leaves();
     std::vector<double> cdf(leaves.size() + 1, 0.0);
@@ -168,7 +169,10 @@ class Solver {
       cdf[i + 1] = cdf[i] + (shooting_[leaves[i]] * mesh_.area(leaves[i])).maxComponent();
     const double total = cdf.back();
     if (!(total > 0)) return;
-    table_.clear();
+    // The decision table is NOT cleared: one decision per element pair for the whole solve.
+    // Redrawn every iteration, a pair split as soon as any one of its noisy draws exceeded ε,
+    // so the mesh grew with the iteration count (mi on the Cornell box: 810 leaves at
+    // --average 1, 1161 at 16; issue 9).
     ++iterationSalt_;
     constexpr std::uint64_t kBatch = 1 << 16;
     std::vector<RayState> batch;
@@ -184,6 +188,18 @@ class Solver {
       stats_.radiosityRays += count;
       refineBatch(batch);
       t0 = Clock::now();
+      // The power goes to the current leaf below the accepted receiver that holds the hit
+      // point, not to the accepted element: a coarse deposit would be pushed evenly over its
+      // leaves, flattening the variation inside it (the largest error of adaptive meshes,
+      // issue 9), and in Monte Carlo a ray costs the same at any level. The lookups are
+      // independent (the mesh does not change here), so they run in parallel; the deposits
+      // are then summed in ray order, so the sums do not depend on the thread count.
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 1024), [&](const auto& range) {
+        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+          RayState& ray = batch[k];
+          if (ray.state == RayState::Accepted) ray.receiver = mesh_.leafContaining(ray.receiver, ray.hit);
+        }
+      });
       for (const RayState& ray : batch)
         if (ray.state == RayState::Accepted) received_[ray.receiver] += ray.power * (1.0 / mesh_.area(ray.receiver));
       stats_.secondsRefine += secondsSince(t0);
@@ -223,9 +239,11 @@ class Solver {
                             limits_.splitLimits(mesh_, receiver, source));
   }
 
-  /// Oracle evaluation with N kernel samples, redrawn every iteration (the stream).
+  /// Oracle evaluation with N kernel samples, made once per pair for the whole solve (the
+  /// table keeps it), with samples that depend only on (seed, pair), not on the iteration.
   Refinement decideWithSamples(ElementId receiver, ElementId source, KernelScratch& scratch) const {
-    const std::span<const double> kernel = sampler_.sampleKernel(receiver, source, iterationSalt_, scratch);
+    constexpr std::uint64_t kDecisionStream = 0;
+    const std::span<const double> kernel = sampler_.sampleKernel(receiver, source, kDecisionStream, scratch);
     OracleQuery q = sampler_.query(receiver, source, shooting_[source].maxComponent());
     q.kernel = kernel;
     return decideRefinement(sampler_.error(q), stats_.threshold, q.receiverArea, q.sourceArea,
@@ -383,7 +401,7 @@ class Solver {
   std::vector<Rgb> radiosity_;         ///< B per element (leaves authoritative, interiors pulled)
   std::vector<Rgb> shooting_;          ///< radiosity propagated in the current iteration
   std::vector<Rgb> received_;          ///< irradiance deposited per element in this iteration
-  DecisionTable table_;                ///< oracle decisions of this iteration
+  DecisionTable table_;                ///< oracle decisions, kept for the whole solve
   std::vector<std::uint32_t> active_;  ///< rays of the batch still descending
   std::vector<std::uint64_t> pairs_;   ///< pairs to evaluate this round
   std::vector<Refinement> decisions_;
