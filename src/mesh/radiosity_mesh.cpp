@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "surface/conformity.h"
+
 namespace radmesh {
 
 namespace {
@@ -293,7 +295,9 @@ ExportMesh RadiosityMesh::toExportMesh() const {
   out.vertexRadiosity.resize(mesh_.n_vertices());
   for (std::size_t v = 0; v < weight.size(); ++v)
     out.vertexRadiosity[v] = weight[v] > 0 ? weighted[v] * (1.0 / weight[v]) : Rgb{};
-  return out;
+  // Surfaces share no vertices, so a crease or material boundary is split at different points
+  // on its two sides; give each side the other's points (colours interpolated on its own side).
+  return conformed(out);
 }
 
 double RadiosityMesh::bytesPerLeaf() const {

@@ -91,8 +91,12 @@ class RadiosityMesh {
   /// The leaf radiosity stored on face f.
   const Rgb& faceRadiosity(SurfaceMesh::FaceHandle f) const { return mesh_.property(faceRadiosity_, f); }
 
-  /// Polygon mesh of the leaves with their stored radiosity; vertex radiosity is the
-  /// area-weighted average of the leaf faces around the vertex (all on one surface).
+  /// Polygon mesh of the leaves with their stored radiosity, faces in OpenMesh face order and
+  /// the OpenMesh vertices first, in index order. Vertex radiosity is the area-weighted average
+  /// of the leaf faces around the vertex (all on one surface). Conforming across surfaces
+  /// (surface/conformity.h): every vertex position of another surface that lies on a face's
+  /// edge is also a vertex of that face (appended after the OpenMesh vertices, radiosity
+  /// interpolated along the edge on the face's own side), so no triangulation has a T-junction.
   ExportMesh toExportMesh() const;
 
   /// Approximate bytes held per leaf element (hierarchy arrays + OpenMesh), for the report.

@@ -1,6 +1,6 @@
 # End-to-end tests of the radmesh command line: runs the built executable in scratch directories.
 radmesh_add_test(cli
-  SOURCES cli_test.cpp batch_test.cpp failures_test.cpp
+  SOURCES cli_test.cpp batch_test.cpp failures_test.cpp conformity_test.cpp
   DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)  # tinygltf reads .glb outputs back
 target_compile_definitions(test_cli PRIVATE
   RADMESH_EXE="$<TARGET_FILE:radmesh>" RADMESH_EXPECTED_VERSION="${PROJECT_VERSION}")
