@@ -2,5 +2,5 @@
 # one polygon fan (the Gouraud reconstruction), triangulated(), and the display mapping
 # (exposure, sRGB) the writers and render share.
 radmesh_add_library(surface
-  SOURCES export_mesh_check.cpp polygon_fan.cpp triangulate.cpp conformity.cpp display.cpp
+  SOURCES export_mesh_check.cpp polygon_fan.cpp triangulate.cpp segment_points.cpp conformity.cpp display.cpp
   DEPS radmesh::core)

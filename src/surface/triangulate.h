@@ -16,6 +16,11 @@ namespace radmesh {
 /// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading
 /// inside the polygon stays a blend of its own vertex colours instead of showing a star
 /// around a centre set to the (differently averaged) face value.
+/// Every other vertex position of the mesh lying inside an edge between two fan triangles
+/// (another surface's vertex on this face, e.g. a chair leg's corner on a floor's spoke) is
+/// inserted, the two triangles split in two each, with radiosity interpolated along the edge:
+/// the Gouraud surface is the fan's, and with conformed() for the face edges no T-junction
+/// remains. Points strictly inside a triangle are left alone. Tolerances as ConformityOptions'.
 /// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
 /// throws std::runtime_error otherwise. Cost O(vertices + face corners).
 ExportMesh triangulated(const ExportMesh& mesh);
