@@ -177,5 +177,33 @@ TEST(Conformed, LightmapUvsAreInterpolatedAndAMismatchThrows) {
   EXPECT_THROW(conformed(m), std::runtime_error);
 }
 
+TEST(Triangulated, AnotherSurfacesVertexOnASpokeSplitsTheTwoFanTrianglesAndOneInsideATriangleIsLeftAlone) {
+  // A floor square fanned from (1, 1, 0); a leg (a vertical triangle) stands with one corner on
+  // the spoke to (2, 2, 0), another strictly inside the fan triangle below it.
+  ExportMesh m;
+  const std::uint32_t a = addVertex(m, {0, 0, 0}, {0, 0, 0}), b = addVertex(m, {2, 0, 0}, {2, 0, 0});
+  const std::uint32_t c = addVertex(m, {2, 2, 0}, {4, 0, 0}), d = addVertex(m, {0, 2, 0}, {2, 0, 0});
+  addFace(m, {a, b, c, d}, {2, 0, 0});
+  const std::uint32_t onSpoke = addVertex(m, {1.5, 1.5, 0}, {0, 9, 0}), inside = addVertex(m, {1.5, 1.2, 0}, {0, 9, 0});
+  const std::uint32_t top = addVertex(m, {1.5, 1.5, 1}, {0, 9, 0});
+  addFace(m, {onSpoke, inside, top}, {0, 9, 0});
+  const ExportMesh tri = triangulated(m);
+  // Fan: 4 triangles; the spoke point splits two of them: 6, plus the leg.
+  EXPECT_EQ(tri.faceCount(), 7u);
+  ASSERT_EQ(tri.positions.size(), m.positions.size() + 2);  // the centre and the spoke point
+  EXPECT_EQ(tri.positions.back(), Vec3(1.5, 1.5, 0));
+  // Halfway along the spoke from the centre (mean of the corners: 2) to corner c (4).
+  EXPECT_DOUBLE_EQ(tri.vertexRadiosity.back().r, 3.0);
+  EXPECT_EQ(tri.vertexRadiosity.back().g, 0.0);
+  EXPECT_EQ(bruteForceTJunctions(tri, 1e-9), 0u);
+  // The floor's triangles still cover the square exactly.
+  double area = 0;
+  for (std::size_t f = 0; f + 1 < tri.faceCount(); ++f) {
+    const std::vector<std::uint32_t> t = faceOf(tri, f);
+    area += 0.5 * (tri.positions[t[1]] - tri.positions[t[0]]).cross(tri.positions[t[2]] - tri.positions[t[0]]).z();
+  }
+  EXPECT_NEAR(area, 4.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace radmesh
