@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/threads.h"
 #include "surface/polygon_fan.h"
+#include "surface/triangulate.h"
 
 namespace radmesh {
 namespace {
@@ -452,7 +453,9 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
   // Mesh: per chart, its leaves' polygons with vertices local to the chart, fanned like
   // triangulated(); UVs from each vertex's chart parameters.
   ExportMesh& out = lm.mesh;
-  std::vector<std::uint32_t> local(polygons.positions.size(), std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> triangleStart;
+  const ExportMesh triangles = triangulated(polygons, &triangleStart);
+  std::vector<std::uint32_t> local(triangles.positions.size(), std::numeric_limits<std::uint32_t>::max());
   std::vector<std::uint32_t> touched;
   std::vector<ElementId> stack;
   const Vec2 scale(1.0 / lm.width, 1.0 / lm.height);
@@ -483,22 +486,28 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
       const auto f = static_cast<std::size_t>(mesh.face(e).idx());
       const std::uint32_t* v = polygons.faceVertices.data() + polygons.faceStart[f];
       const std::size_t n = polygons.faceStart[f + 1] - polygons.faceStart[f];
-      std::array<std::uint32_t, 64> ids{};
-      std::vector<std::uint32_t> many;
-      std::uint32_t* id = n <= ids.size() ? ids.data() : (many.resize(n), many.data());
+      // The polygon's own vertices first, in its order (shared within the chart).
       for (std::size_t k = 0; k < n; ++k) {
         if (local[v[k]] == std::numeric_limits<std::uint32_t>::max()) {
           local[v[k]] = addVertex(chart, polygons.positions[v[k]], polygons.vertexRadiosity[v[k]]);
           touched.push_back(v[k]);
         }
-        id[k] = local[v[k]];
       }
-      if (n == 3) {
-        addTriangle(id[0], id[1], id[2], polygons.faceRadiosity[f], c);
-        continue;
+      // The face's triangles as triangulated() writes them (its fan, plus other surfaces'
+      // vertices on fan edges inside it), so the lightmapped mesh has no T-junction either.
+      // Vertices past the polygons' own (centre, inserted points) belong to this face only.
+      for (std::uint32_t t = triangleStart[f]; t < triangleStart[f + 1]; ++t) {
+        std::array<std::uint32_t, 3> corner{};
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t u = triangles.faceVertices[3 * t + k];
+          if (u >= polygons.positions.size() && local[u] == std::numeric_limits<std::uint32_t>::max()) {
+            local[u] = addVertex(chart, triangles.positions[u], triangles.vertexRadiosity[u]);
+            touched.push_back(u);
+          }
+          corner[k] = local[u];
+        }
+        addTriangle(corner[0], corner[1], corner[2], polygons.faceRadiosity[f], c);
       }
-      const std::uint32_t centre = addVertex(chart, fans[f].centre, fans[f].centreRadiosity);
-      for (std::size_t k = 0; k < n; ++k) addTriangle(centre, id[k], id[(k + 1) % n], polygons.faceRadiosity[f], c);
     }
   }
   return lm;

@@ -67,8 +67,9 @@ struct Lightmap {
   std::vector<TexelKind> kind;        ///< per texel
   std::vector<std::int32_t> owner;    ///< chart index per texel (chart or gutter), -1 if unused
   std::vector<LightmapChart> charts;  ///< one per input patch, in patch order
-  /// Triangles of the refined mesh (leaf polygons fanned from their area centroid, T-vertices
-  /// kept, as triangulated() does), vertices duplicated per chart, lightmapUv filled:
+  /// Triangles of the refined mesh, each leaf's exactly as triangulated() writes them (its
+  /// polygon fanned from the area centroid, T-vertices kept, other surfaces' vertices on fan
+  /// edges inserted), vertices duplicated per chart, lightmapUv filled:
   /// uv = texel-space point / (width, height), so (0,0) is the top-left corner of the image
   /// (the glTF convention; OBJ's vt flips v).
   ExportMesh mesh;

@@ -16,7 +16,7 @@
 
 namespace radmesh {
 
-ExportMesh triangulated(const ExportMesh& mesh) {
+ExportMesh triangulated(const ExportMesh& mesh, std::vector<std::uint32_t>* faceTriangleStart) {
   detail::checkExportMesh(mesh, "triangulated", std::numeric_limits<std::uint32_t>::max());
 
   // Sizes first, so every vector is allocated once.
@@ -90,12 +90,14 @@ ExportMesh triangulated(const ExportMesh& mesh) {
     out.faceRadiosity.push_back(radiosity);
   };
 
+  if (faceTriangleStart) faceTriangleStart->assign(1, 0);
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
     const std::uint32_t* corner = mesh.faceVertices.data() + mesh.faceStart[f];
     const std::size_t n = mesh.faceStart[f + 1] - mesh.faceStart[f];
     const Rgb& faceRadiosity = mesh.faceRadiosity[f];
     if (n == 3) {
       addTriangle(corner[0], corner[1], corner[2], faceRadiosity);
+      if (faceTriangleStart) faceTriangleStart->push_back(static_cast<std::uint32_t>(out.faceCount()));
       continue;
     }
     // The one fan every output shares (surface/polygon_fan.h), so the file is what the
@@ -138,6 +140,7 @@ ExportMesh triangulated(const ExportMesh& mesh) {
       }
     }
     for (const auto& t : local) addTriangle(t[0], t[1], t[2], faceRadiosity);
+    if (faceTriangleStart) faceTriangleStart->push_back(static_cast<std::uint32_t>(out.faceCount()));
   }
   if (out.positions.size() > std::numeric_limits<std::uint32_t>::max())
     throw std::runtime_error("triangulated: too many vertices for 32-bit indices");

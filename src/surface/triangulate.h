@@ -2,6 +2,9 @@
 // vertex, T-vertices kept (for glTF and --triangulate).
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "surface/export_mesh.h"
 
 namespace radmesh {
@@ -23,6 +26,9 @@ namespace radmesh {
 /// remains. Points strictly inside a triangle are left alone. Tolerances as ConformityOptions'.
 /// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
 /// throws std::runtime_error otherwise. Cost O(vertices + face corners).
-ExportMesh triangulated(const ExportMesh& mesh);
+/// With faceTriangleStart, it receives faceCount() + 1 offsets: face f's triangles are
+/// [start[f], start[f+1]) of the result, in face order; vertices below mesh.positions.size()
+/// are the input's, the rest (fan centres, inserted points) belong to one face each.
+ExportMesh triangulated(const ExportMesh& mesh, std::vector<std::uint32_t>* faceTriangleStart = nullptr);
 
 }  // namespace radmesh
