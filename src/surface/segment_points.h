@@ -37,7 +37,7 @@ class SegmentPoints {
  private:
   std::array<std::int64_t, 3> cellOf(const Vec3& p) const;
 
-  std::vector<Vec3> points_;          ///< distinct positions, sorted by cell
+  std::vector<Vec3> points_;                                                          ///< distinct positions, sorted by cell
   std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;  ///< cell -> range
   Vec3 lo_ = Vec3::Zero();
   double cell_ = 0, onEdge_ = 0, atEnd_ = 0;

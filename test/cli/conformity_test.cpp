@@ -197,13 +197,14 @@ std::size_t countTJunctions(const Triangles& mesh, double relativeTolerance, std
   Point lo = points[0], hi = points[0];
   for (const Point& p : points)
     for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
-  const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                    (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double diagonal =
+      std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
   const double tol = relativeTolerance * diagonal;
   const double cell = std::max(diagonal / std::sqrt(static_cast<double>(points.size())), diagonal * 1e-5);
   using Cell = std::array<long long, 3>;
   auto cellOf = [&](const Point& p) {
-    return Cell{static_cast<long long>(std::floor((p[0] - lo[0]) / cell)), static_cast<long long>(std::floor((p[1] - lo[1]) / cell)),
+    return Cell{static_cast<long long>(std::floor((p[0] - lo[0]) / cell)),
+                static_cast<long long>(std::floor((p[1] - lo[1]) / cell)),
                 static_cast<long long>(std::floor((p[2] - lo[2]) / cell))};
   };
   std::map<Cell, std::vector<std::size_t>> grid;
@@ -272,7 +273,7 @@ TEST(TJunctionCounter, FindsAVertexInsideAnotherTrianglesEdgeAndNothingInAConfor
 
 class BuiltinSceneConformity : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(BuiltinSceneConformity, GlbAndTriangulatedPlyAndObjHaveNoTJunction) {
+TEST_P(BuiltinSceneConformity, GlbTriangulatedPlyAndObjAndLightmappedGlbHaveNoTJunction) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info->name();
   std::replace(name.begin(), name.end(), '/', '_');
@@ -282,7 +283,8 @@ TEST_P(BuiltinSceneConformity, GlbAndTriangulatedPlyAndObjHaveNoTJunction) {
   std::string err;
   // The default solver settings, as a user runs them; --rays only bounds the test's run time.
   ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "-o", "m.glb"}, err), 0) << err;
-  ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "--triangulate", "-o", "t.ply", "-o", "t.obj"}, err), 0)
+  ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "--triangulate", "-o", "t.ply", "-o", "t.obj"}, err),
+            0)
       << err;
   std::string example;
   const Triangles glb = readGlbTriangles(dir / "m.glb");
@@ -292,14 +294,18 @@ TEST_P(BuiltinSceneConformity, GlbAndTriangulatedPlyAndObjHaveNoTJunction) {
   EXPECT_EQ(countTJunctions(glb, kRelativeTolerance, example), 0u) << "glb, e.g. " << example;
   EXPECT_EQ(countTJunctions(ply, kRelativeTolerance, example), 0u) << "triangulated PLY, e.g. " << example;
   EXPECT_EQ(countTJunctions(obj, kRelativeTolerance, example), 0u) << "triangulated OBJ, e.g. " << example;
+  // The lightmapped glb holds the lightmap's chart-split triangles: conforming as well.
+  ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "--lightmap", "l.exr", "-o", "l.glb"}, err), 0)
+      << err;
+  EXPECT_EQ(countTJunctions(readGlbTriangles(dir / "l.glb"), kRelativeTolerance, example), 0u)
+      << "lightmapped glb, e.g. " << example;
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, BuiltinSceneConformity, ::testing::Values("cornell-box", "cube-room"),
-                         [](const auto& param) {
-                           std::string n = param.param;
-                           std::replace(n.begin(), n.end(), '-', '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Scenes, BuiltinSceneConformity, ::testing::Values("cornell-box", "cube-room"), [](const auto& param) {
+  std::string n = param.param;
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+});
 
 }  // namespace

@@ -172,7 +172,8 @@ TEST(Conformed, LightmapUvsAreInterpolatedAndAMismatchThrows) {
   for (const Vec3& p : m.positions) m.lightmapUv.push_back({p.x() / 2, p.y()});
   const ExportMesh out = conformed(m);
   ASSERT_EQ(out.lightmapUv.size(), out.positions.size());
-  for (std::size_t v = 0; v < out.positions.size(); ++v) EXPECT_EQ(out.lightmapUv[v], Vec2(out.positions[v].x() / 2, out.positions[v].y()));
+  for (std::size_t v = 0; v < out.positions.size(); ++v)
+    EXPECT_EQ(out.lightmapUv[v], Vec2(out.positions[v].x() / 2, out.positions[v].y()));
   m.lightmapUv.pop_back();
   EXPECT_THROW(conformed(m), std::runtime_error);
 }
