@@ -2,6 +2,9 @@
 // vertex, T-vertices kept (for glTF and --triangulate).
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "surface/export_mesh.h"
 
 namespace radmesh {
@@ -16,8 +19,16 @@ namespace radmesh {
 /// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading
 /// inside the polygon stays a blend of its own vertex colours instead of showing a star
 /// around a centre set to the (differently averaged) face value.
+/// Every other vertex position of the mesh lying inside an edge between two fan triangles
+/// (another surface's vertex on this face, e.g. a chair leg's corner on a floor's spoke) is
+/// inserted, the two triangles split in two each, with radiosity interpolated along the edge:
+/// the Gouraud surface is the fan's, and with conformed() for the face edges no T-junction
+/// remains. Points strictly inside a triangle are left alone. Tolerances as ConformityOptions'.
 /// Preconditions as for the writers (valid indices, one radiosity per vertex and per face);
 /// throws std::runtime_error otherwise. Cost O(vertices + face corners).
-ExportMesh triangulated(const ExportMesh& mesh);
+/// With faceTriangleStart, it receives faceCount() + 1 offsets: face f's triangles are
+/// [start[f], start[f+1]) of the result, in face order; vertices below mesh.positions.size()
+/// are the input's, the rest (fan centres, inserted points) belong to one face each.
+ExportMesh triangulated(const ExportMesh& mesh, std::vector<std::uint32_t>* faceTriangleStart = nullptr);
 
 }  // namespace radmesh
