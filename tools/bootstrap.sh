@@ -21,6 +21,8 @@ packages=(
   clang libclang-rt-14-dev  # the libFuzzer targets (test/fuzz)
   libtinygltf-dev
   libpng-dev
+  libstb-dev  # stb_image: the mean colour of map_Kd textures (src/scene/texture_mean.cpp)
+  assimp-testmodels  # real exporters' OBJ files for the corpus test (test/catalogue/assimp_corpus_test.cpp)
   python3-matplotlib  # `radmesh compare` draws its charts with tools/charts.py
 )
 

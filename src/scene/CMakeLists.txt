@@ -1,2 +1,10 @@
 # Scene module: OBJ/MTL reading into planar patches and materials.
-radmesh_add_library(scene SOURCES scene.cpp obj_reader.cpp obj_lexer.cpp mtl_reader.cpp polygon_triangulation.cpp vertex_sharing.cpp DEPS radmesh::core)
+# stb_image (Debian libstb-dev: a shared libstb and /usr/include/stb) reads map_Kd textures.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+add_library(radmesh_stb INTERFACE IMPORTED)
+target_include_directories(radmesh_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
+target_link_libraries(radmesh_stb INTERFACE ${STB_LIBRARY})
+radmesh_add_library(scene SOURCES scene.cpp obj_reader.cpp obj_lexer.cpp mtl_reader.cpp polygon_triangulation.cpp vertex_sharing.cpp
+  texture_mean.cpp DEPS radmesh::core)
+target_link_libraries(radmesh_scene PRIVATE radmesh_stb)

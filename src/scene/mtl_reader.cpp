@@ -2,6 +2,7 @@
 #include "scene/mtl_reader.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -48,8 +49,9 @@ void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string
     if (words.empty()) continue;
     std::string_view key = words[0];
     if (key == "newmtl") {
+      // An empty name is what Blender writes for an unnamed material; `usemtl` with nothing
+      // after it selects it.
       std::string name(restAfterKeyword(line, key));
-      if (name.empty()) where.fail("newmtl needs a material name");
       if (auto it = materials.find(name); it != materials.end()) {
         where.fail("material " + inQuotes(name) + " is defined twice (first at " + it->second.file + ":" +
                    std::to_string(it->second.line) + "); material names must be unique");
@@ -59,20 +61,30 @@ void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string
       entry.file = mtlName;
       entry.line = where.line;
       current = &entry;
+    } else if (key == "map_Kd") {
+      if (!current) where.fail("map_Kd before any newmtl; start each material with newmtl <name>");
+      // Options (-s u v w, -o ..., -bm b, ...) come before the file name; without options the
+      // rest of the line is the name, which may hold spaces.
+      std::string file(words.size() >= 2 && words[1].front() == '-' ? words.back() : restAfterKeyword(line, key));
+      if (file.empty()) where.fail("map_Kd needs a texture file name");
+      std::replace(file.begin(), file.end(), '\\', '/');  // Windows exporters write .\tex.jpg
+      current->texture = std::filesystem::path(file).lexically_normal().generic_string();
+      current->textureLine = where.line;
     } else if (key == "Kd" || key == "Ke") {
       if (!current) where.fail(std::string(key) + " before any newmtl; start each material with newmtl <name>");
       if (key == "Kd") {
         Rgb rho = parseColour(words, where, "Kd", "diffuse reflectance");
         const double c[3] = {rho.r, rho.g, rho.b};
         for (int i = 0; i < 3; ++i) {
-          if (!(c[i] >= 0 && c[i] < 1)) {
+          if (!(c[i] >= 0)) {
             std::ostringstream msg;
             msg << "Kd (diffuse reflectance) channel " << kChannel[i] << " = " << c[i]
-                << " is outside [0, 1); reflectance must be >= 0 and below 1 so light is absorbed";
+                << " is negative; reflectance must be >= 0 (values >= 1 are clamped below 1)";
             where.fail(msg.str());
           }
         }
         current->material.reflectance = rho;
+        current->hasKd = true;
       } else {
         Rgb le = parseColour(words, where, "Ke", "emitted radiance");
         const double c[3] = {le.r, le.g, le.b};
@@ -101,7 +113,8 @@ void parseMtl(std::istream& in, const std::string& mtlName, std::map<std::string
         current->material.emission = std::numbers::pi * le;
       }
     }
-    // All other MTL keys (Ka, Ks, Ns, Ni, d, Tr, illum, map_*, ...) do not affect diffuse radiosity.
+    // All other MTL keys (Ka, Ks, Ns, Ni, d, Tr, illum, Tf, map_* but map_Kd, ...) do not affect
+    // diffuse radiosity.
   }
   if (in.bad()) throw InputError(mtlName, 0, "read error while reading the material library");
 }

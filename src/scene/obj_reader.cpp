@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "scene/mtl_reader.h"
 #include "scene/obj_lexer.h"
 #include "scene/polygon_triangulation.h"
+#include "scene/texture_mean.h"
 #include "scene/vertex_sharing.h"
 
 namespace radmesh {
@@ -28,6 +30,17 @@ constexpr double kDegenerateArea = 1e-12;     // min area, × d²
 // positions within the PLY's float range (3.4e38, which a scene scaled by 1e40 exceeds). The
 // emission limits are the MTL reader's (mtl_reader.cpp).
 constexpr double kMaxCoordinate = 1e15;
+
+// Faces without a usable material (no usemtl before them, or a name no library defines) get
+// this mid grey: it neither darkens nor brightens the interreflection much, so the lighting of
+// an unfinished model still looks plausible.
+constexpr double kDefaultReflectance = 0.5;
+constexpr const char* kDefaultMaterialName = "radmesh-default";
+// Exporters write white as Kd 1 1 1, which would not absorb: the solution of B = E + ρ·F·B
+// diverges for ρ = 1 in a closed scene. Channels >= 1 become 0.95, a bright white paint's
+// reflectance, which bounds the interreflection gain 1/(1 - ρ) by 20. Values in [0.95, 1) were
+// always accepted and stay as written.
+constexpr double kMaxReflectance = 0.95;
 
 // The lexer, MTL reader, polygon geometry and vertex sharing (obj_lexer.h, mtl_reader.h,
 // polygon_triangulation.h, vertex_sharing.h).
@@ -55,6 +68,11 @@ class ObjParser {
     std::string text;
     while (readLine(in, text)) {
       ++where_.line;
+      if (!encodingChecked_ && !text.empty()) {
+        checkEncoding(text);
+        encodingChecked_ = true;
+        if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte-order mark (Windows tools)
+      }
       statement(text);
     }
     if (in.bad()) throw InputError(objName_, 0, "read error while reading the scene file");
@@ -62,6 +80,29 @@ class ObjParser {
   }
 
  private:
+  // OBJ is ASCII/UTF-8 text. A UTF-16/32 file would otherwise read as NUL-riddled unknown
+  // statements and end in a puzzling "no faces"; its byte-order mark, or the NUL bytes beside
+  // the first characters of its first non-empty line (every OBJ line starts with an ASCII
+  // keyword or '#'), give it away.
+  void checkEncoding(const std::string& first) const {
+    auto at = [&](std::size_t i) { return i < first.size() ? static_cast<unsigned char>(first[i]) : 0x100u; };
+    const char* encoding = nullptr;
+    if ((at(0) == 0xFF && at(1) == 0xFE && at(2) == 0 && at(3) == 0) || (at(0) == 0 && at(1) == 0 && at(2) == 0xFE && at(3) == 0xFF))
+      encoding = "UTF-32";
+    else if ((at(0) == 0xFF && at(1) == 0xFE) || (at(0) == 0xFE && at(1) == 0xFF))
+      encoding = "UTF-16";
+    else if (at(0) != 0 && at(0) < 0x80 && at(1) == 0 && at(2) == 0 && at(3) == 0)
+      encoding = "UTF-32";  // little-endian without a byte-order mark
+    else if (at(0) == 0 && at(1) == 0 && at(2) == 0 && at(3) != 0 && at(3) < 0x80)
+      encoding = "UTF-32";  // big-endian without a byte-order mark
+    else if ((at(0) != 0 && at(0) < 0x80 && at(1) == 0 && at(2) != 0 && at(3) == 0) || (at(0) == 0 && at(1) != 0 && at(1) < 0x80 && at(2) == 0))
+      encoding = "UTF-16";
+    if (encoding) {
+      where_.fail(std::string("the file is ") + encoding +
+                  " encoded text; OBJ files must be ASCII or UTF-8 (convert it, e.g. iconv -f " + encoding + " -t UTF-8)");
+    }
+  }
+
   void statement(const std::string& text) {
     std::string_view line = text;
     std::size_t hash = line.find('#');
@@ -181,7 +222,13 @@ class ObjParser {
     if (words.size() - 1 < 3) {
       where_.fail("face has " + std::to_string(words.size() - 1) + " vertices; a face needs at least 3");
     }
-    if (!material_) where_.fail("face has no material; add 'usemtl <name>' before it");
+    if (material_) {
+      faceMaterial_ = *material_;
+    } else {
+      // Exporters write faces without usemtl for an untextured model: give them the default.
+      noMaterial_.add(where_);
+      faceMaterial_ = materialIndex(kDefaultMaterialName, true);
+    }
     std::vector<std::size_t> idx;
     idx.reserve(words.size() - 1);
     for (std::size_t k = 1; k < words.size(); ++k) {
@@ -212,16 +259,28 @@ class ObjParser {
     polygon(idx);
   }
 
-  void polygon(const std::vector<std::size_t>& idx) {
+  void polygon(std::vector<std::size_t> idx) {
+    // A corner at the same point as the one before it adds a zero-length edge: drop it. A point
+    // repeated further apart is kept: a keyhole polygon walks its bridge edge twice.
     std::vector<Vec3> p;
+    std::vector<std::size_t> kept;
     p.reserve(idx.size());
-    for (std::size_t i : idx) p.push_back(vertices_.objPositions()[i]);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (std::size_t j = i + 1; j < p.size(); ++j)
-        if (p[i] == p[j]) {
-          degenerate_.add(where_);
-          return;
-        }
+    for (std::size_t i : idx) {
+      const Vec3& x = vertices_.objPositions()[i];
+      if (!p.empty() && p.back() == x) continue;
+      p.push_back(x);
+      kept.push_back(i);
+    }
+    while (p.size() > 1 && p.front() == p.back()) {
+      p.pop_back();
+      kept.pop_back();
+    }
+    if (kept.size() != idx.size()) repeatedCorner_.add(where_);
+    if (p.size() < 3) {
+      degenerate_.add(where_);
+      return;
+    }
+    idx = std::move(kept);
     const double d = diameter(p);
     const Vec3 newell = newellVector(p);
     const double area = 0.5 * newell.norm();
@@ -294,34 +353,100 @@ class ObjParser {
   void emit(const std::vector<std::size_t>& idx, std::array<int, 4> which, int count, const Vec3& normal, double area) {
     Patch patch;
     patch.cornerCount = static_cast<std::uint8_t>(count);
-    patch.material = *material_;
+    patch.material = faceMaterial_;
     patch.normal = normal;
     patch.area = area;
     patch.sourceLine = static_cast<std::uint32_t>(where_.line);
-    for (int k = 0; k < count; ++k) patch.corners[k] = vertices_.sceneIndex(idx[which[k]], *material_, normal);
+    for (int k = 0; k < count; ++k) patch.corners[k] = vertices_.sceneIndex(idx[which[k]], faceMaterial_, normal);
     patches_.push_back(patch);
   }
 
+  // usemtl selects a material by name; what the name means (Kd, Ke, texture, or the default for
+  // a name no library defines) is settled in finish(), so an mtllib after the usemtl that
+  // needs it (as some exporters write) still counts.
   void useMaterial(std::string_view nameView) {
-    std::string name(nameView);
-    if (name.empty()) where_.fail("usemtl needs a material name");
-    auto used = usedMaterial_.find(name);
-    if (used != usedMaterial_.end()) {
-      material_ = used->second;
-      return;
+    // An empty name selects the material "": Blender writes `newmtl ` and `usemtl ` for an
+    // unnamed material.
+    material_ = materialIndex(std::string(nameView), false);
+  }
+
+  // The index of material `name` in Scene::materials, added on first use. The default material
+  // has its own slot, so a library material called the same is not confused with it.
+  std::uint32_t materialIndex(const std::string& name, bool isDefault) {
+    auto& slot = isDefault ? defaultMaterial_ : usedMaterial_[name];
+    if (!slot) {
+      slot = static_cast<std::uint32_t>(materials_.size());
+      Material m;
+      m.name = name;
+      materials_.push_back(m);
+      materialUse_.push_back({isDefault, where_.str()});
     }
-    auto it = library_.find(name);
-    if (it == library_.end()) {
+    return *slot;
+  }
+
+  // Kd (times the map_Kd texture's mean, clamped) and Ke of every used material.
+  void resolveMaterials(std::vector<std::string>& warnings) {
+    std::string unknownNames, clampedNames, badTextures;
+    std::size_t clamped = 0, textureFailures = 0;
+    for (std::size_t i = 0; i < materials_.size(); ++i) {
+      Material& m = materials_[i];
+      if (materialUse_[i].isDefault) {
+        m.reflectance = Rgb::grey(kDefaultReflectance);
+        continue;
+      }
+      auto it = library_.find(m.name);
+      if (it == library_.end()) {
+        m.reflectance = Rgb::grey(kDefaultReflectance);
+        unknownNames += (unknownNames.empty() ? "" : ", ") + inQuotes(m.name) + " (first at " + materialUse_[i].first + ")";
+        unknownMaterials_ += (unknownMaterials_.empty() ? "" : ", ") + inQuotes(m.name);
+        continue;
+      }
+      const MtlEntry& e = it->second;
+      m.emission = e.material.emission;
+      Rgb rho = e.material.reflectance;
+      if (!e.texture.empty()) {
+        std::string why = "cannot open it";
+        std::optional<Rgb> mean;
+        if (auto in = openMtl_ ? openMtl_(e.texture) : nullptr; in && *in) mean = meanImageColour(*in, why);
+        if (mean) {
+          // Without Kd the texture alone gives the colour (Kd 1), as renderers read it.
+          rho = (e.hasKd ? rho : Rgb::grey(1)) * *mean;
+        } else if (textureFailures++ == 0) {
+          badTextures = inQuotes(e.texture) + " (" + e.file + ":" + std::to_string(e.textureLine) + ": " + why + ")";
+        }
+      }
+      if (rho.maxComponent() >= 1) {
+        if (clamped++ < 3) clampedNames += (clampedNames.empty() ? "" : ", ") + inQuotes(m.name) + " (" + e.file + ":" + std::to_string(e.line) + ")";
+        auto clamp = [](double c) { return c >= 1 ? kMaxReflectance : c; };
+        rho = {clamp(rho.r), clamp(rho.g), clamp(rho.b)};
+      }
+      m.reflectance = rho;
+    }
+    auto grey = [](double v) {
+      std::ostringstream o;
+      o << v;
+      return o.str();
+    };
+    if (noMaterial_.count) {
+      warnings.push_back(std::to_string(noMaterial_.count) + " face(s) have no usemtl before them, first at " + noMaterial_.first +
+                         ": they get the default diffuse material " + inQuotes(kDefaultMaterialName) + " (reflectance " +
+                         grey(kDefaultReflectance) + " grey, no emission)");
+    }
+    if (!unknownNames.empty()) {
       std::string known;
-      for (const auto& [k, entry] : library_) known += (known.empty() ? "" : ", ") + k;
-      where_.fail("unknown material " + inQuotes(name) + " in usemtl; " +
-                  (known.empty() ? std::string("no material library has been loaded (mtllib must come first)")
-                                 : "materials defined by earlier mtllib files: " + known));
+      for (const auto& [k, entry] : library_) known += (known.empty() ? "" : ", ") + inQuotes(k);
+      warnings.push_back("usemtl names material(s) no material library defines: " + unknownNames + "; their faces get reflectance " +
+                         grey(kDefaultReflectance) + " grey, no emission (" +
+                         (known.empty() ? std::string("no material library was loaded") : "the libraries define " + known) + ")");
     }
-    auto index = static_cast<std::uint32_t>(materials_.size());
-    materials_.push_back(it->second.material);
-    usedMaterial_[name] = index;
-    material_ = index;
+    if (clamped) {
+      warnings.push_back(std::to_string(clamped) + " material(s) have a reflectance channel >= 1 (Kd, times the map_Kd mean if any), " +
+                         "clamped to " + grey(kMaxReflectance) + " so light is absorbed: " + clampedNames + (clamped > 3 ? ", ..." : ""));
+    }
+    if (textureFailures) {
+      warnings.push_back(std::to_string(textureFailures) + " map_Kd texture(s) could not be read, Kd used without them: first " +
+                         badTextures);
+    }
   }
 
   void loadLibrary(std::string_view name) {
@@ -330,6 +455,24 @@ class ObjParser {
     std::filesystem::path shown = std::filesystem::path(objName_).parent_path() / lib;
     std::unique_ptr<std::istream> in = openMtl_ ? openMtl_(lib) : nullptr;
     if (!in || !*in) {
+      // Exporters sometimes name the library with another extension or after an old file
+      // name; a .mtl of the same name beside the OBJ is then almost surely the one meant.
+      std::vector<std::string> candidates;
+      if (std::filesystem::path(lib).extension() != ".mtl") candidates.push_back(std::filesystem::path(lib).replace_extension(".mtl").string());
+      candidates.push_back(std::filesystem::path(objName_).stem().string() + ".mtl");
+      for (const std::string& other : candidates) {
+        if (other == lib || loadedLibraries_.count(other)) continue;
+        in = openMtl_ ? openMtl_(other) : nullptr;
+        if (in && *in) {
+          warnings_.push_back("material library " + inQuotes(lib) + " not found (" + where_.str() + "); read " + inQuotes(other) +
+                              " beside the OBJ instead");
+          loadedLibraries_.insert(other);
+          shown = std::filesystem::path(objName_).parent_path() / other;
+          break;
+        }
+      }
+    }
+    if (!in || !*in) {
       where_.fail("cannot open material library " + inQuotes(lib) + " (looked for " + shown.string() +
                   "); mtllib names are relative to the OBJ file's folder");
     }
@@ -337,12 +480,18 @@ class ObjParser {
   }
 
   Scene finish() {
-    std::vector<std::string> warnings;
+    std::vector<std::string> warnings = std::move(warnings_);
+    resolveMaterials(warnings);
     if (split_.count) {
       warnings.push_back(std::to_string(split_.count) +
                          " polygon(s) split into triangles (non-planar, non-convex or more than 4 sides), "
                          "first at " +
                          split_.first);
+    }
+    if (repeatedCorner_.count) {
+      warnings.push_back(std::to_string(repeatedCorner_.count) +
+                         " polygon(s) name a corner twice in a row (a zero-length edge); the repeat was dropped, first at " +
+                         repeatedCorner_.first);
     }
     if (degenerate_.count) {
       warnings.push_back(std::to_string(degenerate_.count) +
@@ -366,13 +515,19 @@ class ObjParser {
     }
     if (patches_.empty()) {
       std::string why = degenerate_.count || untriangulated_.count ? " (every face was degenerate and skipped)" : "";
+      if (why.empty() && (unknown_.count("l") || unknown_.count("p"))) {
+        why = " (it holds only points 'p' or lines 'l', which have no area)";
+      }
       throw InputError(objName_, 0, "scene has no faces" + why + "; it needs 'f' statements with 3 or more vertices");
     }
     bool lit = std::any_of(patches_.begin(), patches_.end(), [&](const Patch& p) { return materials_[p.material].isEmitter(); });
     if (!lit) {
       throw InputError(objName_, 0,
                        "scene has no emitter: no face uses a material with positive Ke (emitted radiance); "
-                       "add 'Ke r g b' to a material used by some faces");
+                       "add 'Ke r g b' to a material used by some faces" +
+                           (unknownMaterials_.empty() ? std::string()
+                                                      : " (no material library defines " + unknownMaterials_ + ", used by some faces)") +
+                           (noMaterial_.count ? " (" + std::to_string(noMaterial_.count) + " face(s) have no usemtl)" : std::string()));
     }
     Scene scene;
     scene.name = std::filesystem::path(objName_).stem().string();
@@ -393,14 +548,24 @@ class ObjParser {
 
   std::map<std::string, MtlEntry> library_;
   std::set<std::string> loadedLibraries_;
-  std::map<std::string, std::uint32_t> usedMaterial_;
-  std::optional<std::uint32_t> material_;
+  std::map<std::string, std::optional<std::uint32_t>> usedMaterial_;
+  std::optional<std::uint32_t> defaultMaterial_;
+  std::optional<std::uint32_t> material_;  // selected by the last usemtl
+  std::uint32_t faceMaterial_ = 0;         // the material of the face being read
+  struct MaterialUse {
+    bool isDefault;
+    std::string first;  // file:line of its first use
+  };
+  std::vector<MaterialUse> materialUse_;  // parallel to materials_
+  std::vector<std::string> warnings_;     // warnings raised while reading (before finish)
+  bool encodingChecked_ = false;          // the first non-empty line has been looked at
+  std::string unknownMaterials_;          // quoted usemtl names no library defines, for the no-emitter error
 
   std::vector<Patch> patches_;
   std::vector<Material> materials_;
   std::vector<Camera> cameras_;
 
-  Aggregate split_, degenerate_, untriangulated_;
+  Aggregate split_, degenerate_, untriangulated_, noMaterial_, repeatedCorner_;
   std::map<std::string, Aggregate> unknown_;
 };
 

@@ -20,10 +20,14 @@ double cross2(const Vec2& a, const Vec2& b);
 /// Twice the signed area of triangle (a, b, c): > 0 when counter-clockwise.
 double orient(const Vec2& a, const Vec2& b, const Vec2& c);
 
-/// Ear clipping (Meisters 1975) of a simple polygon given counter-clockwise in 2D: a corner
-/// is an ear when its triangle's orient() exceeds areaEps and no other corner lies in it or on
-/// its diagonal. Returns corner-index triples; empty when no ear exists (self-intersecting
-/// input). O(n³) worst case.
+/// Ear clipping (Meisters 1975) of a weakly simple polygon given counter-clockwise in 2D: a
+/// simple polygon, concave or not, or a "keyhole" polygon whose hole is joined to the outline
+/// by a bridge edge walked twice (as LightWave writes polygons with holes). A corner is an ear
+/// when its triangle's orient() exceeds areaEps and the diagonal closing it is a true diagonal
+/// (inside at both ends, crossing no edge; O'Rourke 1998, section 1.6) with no corner inside
+/// the triangle; corners at the same point as the ear's (the bridge's twin ends) do not block
+/// it. Flat corners are dropped when no ear is left. Returns corner-index triples; empty when
+/// the polygon self-intersects. O(n³) worst case.
 std::vector<std::array<int, 3>> earClip(const std::vector<Vec2>& q, double areaEps);
 
 }  // namespace radmesh::obj

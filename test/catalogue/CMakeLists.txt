@@ -1,6 +1,7 @@
-# The malformed-input catalogue (cases.json + inputs/): runs the built radmesh on each case.
+# The malformed-input catalogue (cases.json + inputs/) and the assimp-testmodels OBJ corpus: run
+# the built radmesh on each case.
 radmesh_add_test(catalogue
-  SOURCES catalogue_test.cpp
+  SOURCES catalogue_test.cpp assimp_corpus_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_catalogue PRIVATE RADMESH_EXE="$<TARGET_FILE:radmesh>")
 add_dependencies(test_catalogue radmesh)

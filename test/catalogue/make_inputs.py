@@ -42,6 +42,7 @@ files["junk.obj"] = bytes(rng.randrange(256) for _ in range(8192))
 files["junk.mtl"] = bytes(rng.randrange(256) for _ in range(4096))
 files["junk_mtl.obj"] = squares("junk.mtl")
 files["utf16.obj"] = "\ufeff".encode("utf-16-le") + squares().encode("utf-16-le")
+files["utf32.obj"] = squares().encode("utf-32-le")  # no byte-order mark: found by its NUL pattern
 files["nul_in_keyword.obj"] = squares().replace("usemtl light", "usemtl\0light").encode()
 files["gzip_header.obj"] = b"\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03" + bytes(rng.randrange(256) for _ in range(512))
 
@@ -103,7 +104,21 @@ files["missing_mtl.obj"] = squares("nothere.mtl")
 files["mtl_is_directory.obj"] = squares("library.mtl")
 files["unknown_material.obj"] = squares(white="chalk")
 files["usemtl_before_mtllib.obj"] = "usemtl white\n" + squares()
-files["no_material.obj"] = "mtllib squares.mtl\n" + "\n".join(V) + "\nf 1 2 3 4\n"
+# Line 10: a face before any usemtl (the default material), then the light.
+files["no_material.obj"] = "mtllib squares.mtl\n" + "\n".join(V) + "\nf 1 2 3 4\nusemtl light\nf 5 6 7 8\n"
+files["lines_only.obj"] = "mtllib squares.mtl\n" + "\n".join(V) + "\nusemtl light\nl 1 2 3\nl 5 6\np 7 8\n"
+files["map_kd_before_newmtl.mtl"] = "map_Kd tex.png\n" + MTL
+files["map_kd_before_newmtl.obj"] = squares("map_kd_before_newmtl.mtl")
+files["mtllib_wrong_ext.mtl"] = MTL
+files["mtllib_wrong_ext.obj"] = squares("mtllib_wrong_ext.mat")
+files["missing_texture.mtl"] = MTL.replace("Kd 0.5 0.5 0.5", "Kd 0.5 0.5 0.5\nmap_Kd .\\textures\\nothere.png")
+files["missing_texture.obj"] = squares("missing_texture.mtl")
+# A 4x4 floor (y = 0, facing up) with a 2x2 hole joined by a bridge edge walked twice, as
+# LightWave writes polygons with holes, under the light square.
+files["keyhole.obj"] = "\n".join(["mtllib squares.mtl"] + V + [
+    "v -1.5 0 -1.5", "v -1.5 0 2.5", "v 2.5 0 2.5", "v 2.5 0 -1.5",
+    "v -0.5 0 -0.5", "v 1.5 0 -0.5", "v 1.5 0 1.5", "v -0.5 0 1.5",
+    "usemtl white", "f 9 10 11 12 9 13 14 15 16 13", "usemtl light", "f 5 6 7 8"]) + "\n"
 files["kd_one.mtl"] = MTL.replace("Kd 0.5 0.5 0.5", "Kd 1")
 files["kd_one.obj"] = squares("kd_one.mtl")
 files["kd_above_one.mtl"] = MTL.replace("Kd 0.5 0.5 0.5", "Kd 0.5 0.5 7")

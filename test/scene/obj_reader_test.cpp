@@ -213,6 +213,257 @@ TEST(ObjReader, UnderflowingNumberIsAcceptedAsTiny) {
   EXPECT_LT(std::fabs(s.corner(s.patches[0], 0).x()), 1e-300);
 }
 
+// --- OBJ/MTL as exporters write it ------------------------------------------------------
+
+const std::string kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+TEST(ObjReaderExporters, FacesWithoutUsemtlGetTheDefaultGreyWithOneWarning) {
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "f 1 2 3\nf 1 3 2\nusemtl light\nf 1 2 3\n");
+  ASSERT_EQ(s.patches.size(), 3u);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[0].name, "radmesh-default");
+  EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.5));
+  EXPECT_FALSE(s.materials[0].isEmitter());
+  EXPECT_EQ(s.patches[1].material, 0u);
+  EXPECT_EQ(s.patches[2].material, 1u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "2 face(s) have no usemtl");
+  EXPECT_HAS(s.warnings[0], "first at m.obj:5");
+  EXPECT_HAS(s.warnings[0], "reflectance 0.5 grey");
+}
+
+TEST(ObjReaderExporters, UnknownUsemtlNamesGetTheDefaultGreyInOneWarning) {
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "usemtl Default\nf 1 2 3\nusemtl chalk\nf 1 3 2\nusemtl Default\nf 1 3 2\n" +
+                  "usemtl light\nf 1 2 3\n");
+  ASSERT_EQ(s.materials.size(), 3u);
+  EXPECT_EQ(s.materials[0].name, "Default");  // the name is kept, e.g. for --emission
+  EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.5));
+  EXPECT_EQ(s.materials[1].reflectance, Rgb::grey(0.5));
+  EXPECT_EQ(s.patches[2].material, 0u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "'Default' (first at m.obj:5), 'chalk' (first at m.obj:7)");
+  EXPECT_HAS(s.warnings[0], "'light', 'white'");
+  // Without any library the warning says so.
+  Scene t = parse(kTriangle + "usemtl Default\nf 1 2 3\n" + "mtllib m.mtl\nusemtl light\nf 1 3 2\n", {{"m.mtl", "newmtl light\nKe 1\n"}});
+  ASSERT_EQ(t.warnings.size(), 1u);
+  EXPECT_HAS(t.warnings[0], "'Default' (first at m.obj:4)");
+}
+
+TEST(ObjReaderExporters, UsemtlBeforeItsMtllibStillFindsTheMaterial) {
+  // Some exporters write mtllib after the first group (cube_mtllib_after_g.obj).
+  Scene s = parse(kTriangle + "g cube\nusemtl light\nmtllib m.mtl\nf 1 2 3\n");
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_TRUE(s.materials[0].isEmitter());
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(ObjReaderExporters, ReflectanceAtLeastOneIsClampedWithOneWarning) {
+  Files mtl{{"m.mtl", "newmtl a\nKd 1 0.5 0.97\nKe 1\nnewmtl b\nKd 7\nnewmtl unused\nKd 2\n"}};
+  Scene s = parse(kTriangle + "mtllib m.mtl\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n", mtl);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[0].reflectance, Rgb(0.95, 0.5, 0.97));  // only channels >= 1 change
+  EXPECT_EQ(s.materials[1].reflectance, Rgb::grey(0.95));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "2 material(s) have a reflectance channel >= 1");
+  EXPECT_HAS(s.warnings[0], "clamped to 0.95");
+  EXPECT_HAS(s.warnings[0], "'a' (m.mtl:1), 'b' (m.mtl:4)");
+}
+
+TEST(ObjReaderExporters, BlenderUnnamedMaterial) {
+  // Blender 2.6 writes `newmtl ` and `usemtl ` for a material without a name (empty_mat.obj).
+  Files mtl{{"m.mtl", "newmtl \nKd 0.8 0.8 0.8\nKe 1\n"}};
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "usemtl \nf 1 2 3\n", mtl);
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].name, "");
+  EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.8));
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(ObjReaderExporters, IgnoredMtlKeysGiveNoWarning) {
+  Files mtl{{"m.mtl",
+             "newmtl light\nKa 0.2 0.2 0.2\nKs 0.9 0.9 0.9\nNs 400\nNi 1.5\nd 0.5\nTr 0.5\nillum 2\nTf 1 1 1\n"
+             "map_Ks spec.png\nmap_Bump -bm 2 bump.png\nbump b.png\nmap_d a.png\nKd 0.3\nKe 1\n"}};
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "usemtl light\nf 1 2 3\n", mtl);
+  EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.3));
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+// An uncompressed 24-bit TGA of w×1 pixels given as (r, g, b) bytes.
+std::string tga(const std::vector<std::array<unsigned char, 3>>& pixels) {
+  std::string t(18, '\0');
+  t[2] = 2;  // uncompressed true-colour
+  t[12] = static_cast<char>(pixels.size());
+  t[14] = 1;
+  t[16] = 24;
+  for (const auto& p : pixels) t += {static_cast<char>(p[2]), static_cast<char>(p[1]), static_cast<char>(p[0])};  // BGR
+  return t;
+}
+
+TEST(ObjReaderExporters, MapKdMultipliesKdByTheTexturesLinearMean) {
+  // Black and white average to 0.5 in linear light; sRGB 128 decodes to ((128/255 + 0.055) /
+  // 1.055)^2.4 = 0.21586. Without Kd the texture alone gives ρ, and a red channel of 1 is
+  // clamped like Kd 1 is.
+  const double srgb128 = std::pow((128 / 255.0 + 0.055) / 1.055, 2.4);
+  Files files{{"m.mtl", "newmtl a\nKd 0.8 0.8 0.8\nKe 1\nmap_Kd -s 1 1 1 .\\tex\\bw.tga\nnewmtl b\nmap_Kd c.tga\n"},
+              {"tex/bw.tga", tga({{255, 255, 255}, {0, 0, 0}})},
+              {"c.tga", tga({{255, 0, 128}})}};
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n", files);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_NEAR(s.materials[0].reflectance.r, 0.4, 1e-15);
+  EXPECT_NEAR(s.materials[0].reflectance.b, 0.4, 1e-15);
+  EXPECT_EQ(s.materials[1].reflectance.r, 0.95);
+  EXPECT_EQ(s.materials[1].reflectance.g, 0);
+  EXPECT_NEAR(s.materials[1].reflectance.b, srgb128, 1e-15);
+  ASSERT_EQ(s.warnings.size(), 1u);  // the clamp
+  EXPECT_HAS(s.warnings[0], "'b'");
+}
+
+TEST(ObjReaderExporters, MissingOrBrokenTexturesAreOneWarning) {
+  Files files{{"m.mtl", "newmtl a\nKd 0.5\nKe 1\nmap_Kd gone.png\nnewmtl b\nKd 0.25\nmap_Kd junk.png\n"},
+              {"junk.png", "not an image at all"}};
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n", files);
+  EXPECT_EQ(s.materials[0].reflectance, Rgb::grey(0.5));  // Kd alone
+  EXPECT_EQ(s.materials[1].reflectance, Rgb::grey(0.25));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "2 map_Kd texture(s) could not be read");
+  EXPECT_HAS(s.warnings[0], "'gone.png' (m.mtl:4: cannot open it)");
+}
+
+TEST(ObjReaderExporters, MissingMtllibFallsBackToTheSameNamedMtlWithAWarning) {
+  Files mtl{{"m.mtl", kMtl}};
+  Scene s = parse("mtllib m.mat\n" + kTriangle + "usemtl light\nf 1 2 3\n", mtl);
+  EXPECT_TRUE(s.materials[0].isEmitter());
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "material library 'm.mat' not found (m.obj:1); read 'm.mtl'");
+  // The library named after the OBJ is also found when the mtllib name is another one.
+  Scene t = parse("mtllib old_name.mtl\n" + kTriangle + "usemtl light\nf 1 2 3\n", mtl);
+  EXPECT_HAS(t.warnings.at(0), "read 'm.mtl'");
+}
+
+// Counts the patches of s (all in the z = 0 plane) that contain (x, y) strictly.
+int coverage(const Scene& s, double x, double y) {
+  int n = 0;
+  for (const Patch& p : s.patches) {
+    bool inside = true;
+    for (int k = 0; k < p.cornerCount; ++k) {
+      const Vec3 &a = s.corner(p, k), &b = s.corner(p, (k + 1) % p.cornerCount);
+      if ((b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x()) <= 0) inside = false;
+    }
+    n += inside;
+  }
+  return n;
+}
+
+TEST(ObjReaderTriangulation, KeyholePolygonWithBridgeEdgeCoversOutlineMinusHole) {
+  // A 4×4 square with a 2×2 hole, joined by the bridge (0,0)-(1,1) walked both ways, as
+  // LightWave writes holes (concave_polygon.obj): 10 corners, 2 of them repeated.
+  Scene s = parse(
+      "mtllib m.mtl\nv 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nv 1 1 0\nv 1 3 0\nv 3 3 0\nv 3 1 0\nusemtl light\n"
+      "f 1 2 3 4 1 5 6 7 8 5\n");
+  ASSERT_EQ(s.patches.size(), 8u);  // n - 2 triangles of the 10-corner ring
+  double area = 0;
+  for (const Patch& p : s.patches) {
+    area += p.area;
+    EXPECT_NEAR((p.normal - Vec3(0, 0, 1)).norm(), 0, 1e-15);
+  }
+  EXPECT_NEAR(area, 12, 1e-12);
+  // Exactly one triangle covers each point of the ring, none covers the hole or the outside
+  // (grid points off every edge and diagonal of this polygon: quarter-integer offsets).
+  for (double x = -0.375; x < 4.5; x += 0.25)
+    for (double y = -0.3125; y < 4.5; y += 0.25) {
+      const bool inOutline = x > 0 && x < 4 && y > 0 && y < 4, inHole = x > 1 && x < 3 && y > 1 && y < 3;
+      EXPECT_EQ(coverage(s, x, y), inOutline && !inHole ? 1 : 0) << x << ", " << y;
+    }
+  EXPECT_HAS(s.warnings.at(0), "split into triangles");
+}
+
+TEST(ObjReaderTriangulation, RandomStarShapedPolygonsAreCoveredOnce) {
+  // Star-shaped polygons (random radius per corner at increasing angles) are simple and
+  // mostly concave. The triangles must tile them: areas sum to the shoelace area and every
+  // sample point inside is covered once, outside not at all.
+  for (std::uint64_t trial = 0; trial < 40; ++trial) {
+    RandomStream rng(11, trial);
+    const int n = 5 + static_cast<int>(rng.uniform() * 40);
+    std::string obj = "mtllib m.mtl\n";
+    std::vector<Vec2> ring;
+    for (int i = 0; i < n; ++i) {
+      const double angle = 2 * std::numbers::pi * (i + 0.8 * rng.uniform()) / n, r = 0.2 + rng.uniform();
+      ring.emplace_back(r * std::cos(angle), r * std::sin(angle));
+      obj += "v " + std::to_string(ring.back().x()) + " " + std::to_string(ring.back().y()) + " 0\n";
+    }
+    // Read back the printed (rounded) coordinates so the reference uses the same points.
+    std::istringstream back(obj);
+    std::string word;
+    ring.clear();
+    while (back >> word)
+      if (word == "v") {
+        double x, y, z;
+        back >> x >> y >> z;
+        ring.emplace_back(x, y);
+      }
+    obj += "usemtl light\nf";
+    for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i);
+    Scene s = parse(obj + "\n");
+    double shoelace = 0;
+    for (int i = 0; i < n; ++i) shoelace += ring[i].x() * ring[(i + 1) % n].y() - ring[(i + 1) % n].x() * ring[i].y();
+    shoelace /= 2;
+    double area = 0;
+    for (const Patch& p : s.patches) area += p.area;
+    // Rounding: each triangle's area is exact to a few ulps of the polygon's (area <= 4).
+    EXPECT_NEAR(area, shoelace, 1e-12) << "trial " << trial;
+    for (int k = 0; k < 200; ++k) {
+      const double x = 2.4 * rng.uniform() - 1.2, y = 2.4 * rng.uniform() - 1.2;
+      int winding = 0;  // crossing number of the ring
+      for (int i = 0; i < n; ++i) {
+        const Vec2 &a = ring[i], &b = ring[(i + 1) % n];
+        if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) winding ^= 1;
+      }
+      EXPECT_EQ(coverage(s, x, y), winding) << "trial " << trial << " at " << x << ", " << y;
+    }
+  }
+}
+
+TEST(ObjReaderTriangulation, ConsecutiveRepeatedCornersAreDropped) {
+  Scene s = parse("mtllib m.mtl\n" + kTriangle + "v 1 0 0\nusemtl light\nf 1 2 4 3 1\n");
+  ASSERT_EQ(s.patches.size(), 1u);
+  EXPECT_EQ(s.patches[0].cornerCount, 3);
+  EXPECT_DOUBLE_EQ(s.patches[0].area, 0.5);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "1 polygon(s) name a corner twice in a row");
+}
+
+TEST(ObjReaderErrors, Utf16AndUtf32AreRefusedSayingSo) {
+  auto encoded = [](const std::string& ascii, int width, bool bigEndian, bool bom) {
+    std::string out;
+    auto put = [&](char32_t c) {
+      for (int i = 0; i < width; ++i) {
+        const int shift = 8 * (bigEndian ? width - 1 - i : i);
+        out.push_back(static_cast<char>((c >> shift) & 0xFF));
+      }
+    };
+    if (bom) put(0xFEFF);
+    for (char c : ascii) put(static_cast<unsigned char>(c));
+    return out;
+  };
+  const std::string text = "mtllib m.mtl\n" + kTriangle + "usemtl light\nf 1 2 3\n";
+  for (bool be : {false, true})
+    for (bool bom : {false, true}) {
+      Failure f16 = failure(encoded(text, 2, be, bom));
+      EXPECT_HAS(f16.message, "m.obj:1: the file is UTF-16 encoded text");
+      EXPECT_HAS(failure(encoded(text, 4, be, bom)).message, "the file is UTF-32 encoded text");
+      EXPECT_HAS(failure(encoded("# comment\n" + text, 2, be, bom)).message, "UTF-16");
+    }
+  // UTF-8, with or without the byte-order mark Windows tools write, is what OBJ files are.
+  EXPECT_EQ(parse("\xEF\xBB\xBF" + text).patches.size(), 1u);
+  EXPECT_EQ(parse("\n\n" + text).patches.size(), 1u);
+}
+
+TEST(ObjReaderErrors, OnlyLinesAndPointsAreRefusedSayingSo) {
+  Failure f = failure(kTriangle + "l 1 2 3\np 1\n");
+  EXPECT_HAS(f.message, "no faces");
+  EXPECT_HAS(f.message, "only points 'p' or lines 'l'");
+}
+
 // --- errors --------------------------------------------------------------------------------
 
 TEST(ObjReaderErrors, UnreadableNumber) {
@@ -279,19 +530,9 @@ TEST(ObjReaderErrors, FaceBeforeVerticesAndTooFewCorners) {
   EXPECT_HAS(g.message, "at least 3");
 }
 
-TEST(ObjReaderErrors, FaceWithoutMaterial) {
-  Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_HAS(f.message, "m.obj:5:");
-  EXPECT_HAS(f.message, "face has no material; add 'usemtl");
-}
-
-TEST(ObjReaderErrors, UnknownMaterial) {
-  Failure f = failure("mtllib m.mtl\nusemtl nope\n");
-  EXPECT_HAS(f.message, "m.obj:2:");
-  EXPECT_HAS(f.message, "unknown material 'nope'");
-  EXPECT_HAS(f.message, "light, white");
-  EXPECT_HAS(failure("usemtl white\n").message, "no material library");
-  EXPECT_HAS(failure("usemtl\n").message, "needs a material name");
+TEST(ObjReaderErrors, UsemtlWithoutLibraryStillNeedsFacesToMatter) {
+  // usemtl alone defines nothing; the file still has no faces.
+  EXPECT_HAS(failure("mtllib m.mtl\nusemtl nope\n").message, "no faces");
 }
 
 TEST(ObjReaderErrors, MissingMaterialLibrary) {
@@ -301,16 +542,17 @@ TEST(ObjReaderErrors, MissingMaterialLibrary) {
   EXPECT_HAS(failure("mtllib\n").message, "at least one");
 }
 
-TEST(ObjReaderErrors, ReflectanceOutsideUnitInterval) {
-  Failure f = failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.5 1 0.5\n"}});
+TEST(ObjReaderErrors, ReflectanceNegativeOrMalformed) {
+  Failure f = failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.5 -1 0.5\n"}});
   EXPECT_HAS(f.message, "m.mtl:2:");  // the MTL file and line, not the OBJ's
-  EXPECT_HAS(f.message, "channel g = 1");
-  EXPECT_HAS(f.message, "[0, 1)");
+  EXPECT_HAS(f.message, "channel g = -1");
+  EXPECT_HAS(f.message, "must be >= 0");
   EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd -0.1\n"}}).message, "channel r = -0.1");
   EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.1 0.2\n"}}).message, "1 or 3 numbers");
   EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd 0.1 x 0.2\n"}}).message, "m.mtl:2:");
   EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd nan 0 0\n"}}).message, "not finite");
   EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nKd spectral x.spd\n"}}).message, "not supported");
+  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "map_Kd a.png\n"}}).message, "m.mtl:1: map_Kd before any newmtl");
 }
 
 TEST(ObjReaderErrors, NegativeEmission) {
@@ -325,7 +567,6 @@ TEST(ObjReaderErrors, MtlStructure) {
   Failure d = failure("mtllib m.mtl\n", {{"m.mtl", "newmtl a\nnewmtl a\n"}});
   EXPECT_HAS(d.message, "m.mtl:2:");
   EXPECT_HAS(d.message, "defined twice (first at m.mtl:1)");
-  EXPECT_HAS(failure("mtllib m.mtl\n", {{"m.mtl", "newmtl\n"}}).message, "needs a material name");
 }
 
 TEST(ObjReaderErrors, SceneWithoutEmitter) {
@@ -409,7 +650,7 @@ TEST_F(ObjReaderDisk, MissingMtlNamesItsPath) {
 
 TEST_F(ObjReaderDisk, MtlErrorsNameTheMtlPath) {
   write(dir_ / "sub" / "room.obj", "mtllib mats.mtl\n");
-  write(dir_ / "sub" / "mats.mtl", "newmtl lamp\nKd 2\n");
+  write(dir_ / "sub" / "mats.mtl", "newmtl lamp\nKd -2\n");
   try {
     readObj(dir_ / "sub" / "room.obj");
     FAIL() << "expected InputError";
@@ -566,15 +807,20 @@ TEST(ObjReaderSplit, ConcaveQuadIsCutThroughItsReflexCorner) {
 TEST(ObjReaderSplit, DegenerateFacesAreSkippedWithOneWarning) {
   Scene s = parse(kLitSquare +
                   "v 2 0 0\n"     // 8 (index 5), collinear with 1 and 2
-                  "f 1 2 2 3\n"   // 9: repeated vertex
+                  "f 1 2 2 3\n"   // 9: repeated vertex: the repeat is dropped, triangle 1 2 3 kept
                   "f 1 2 5\n"     // 10: collinear
-                  "v 1 0 1e-9\n"  // 11 (index 6)
-                  "f 1 2 6\n");   // 12: thin but real, kept
-  // Face 12 has area ½·1·1e-9 = 5e-10 ≫ 1e-12 · diameter² = 1e-12, so it is not degenerate.
-  ASSERT_EQ(s.patches.size(), 2u);
-  ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_HAS(s.warnings[0], "2 degenerate face(s) skipped");
+                  "f 1 1 2\n"     // 11: repeated vertex leaving 2 corners: degenerate
+                  "v 1 0 1e-9\n"  // 12 (index 6)
+                  "f 1 2 6\n");   // 13: thin but real, kept
+  // Face 13 has area ½·1·1e-9 = 5e-10 ≫ 1e-12 · diameter² = 1e-12, so it is not degenerate.
+  ASSERT_EQ(s.patches.size(), 3u);
+  EXPECT_EQ(s.patches[1].cornerCount, 3);
+  EXPECT_EQ(s.patches[1].sourceLine, 9u);
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_HAS(s.warnings[0], "2 polygon(s) name a corner twice in a row");
   EXPECT_HAS(s.warnings[0], "first at m.obj:9");
+  EXPECT_HAS(s.warnings[1], "2 degenerate face(s) skipped");
+  EXPECT_HAS(s.warnings[1], "first at m.obj:10");
 }
 
 TEST(ObjReaderSplit, NearlyCollinearBelowRelativeAreaIsDegenerate) {
