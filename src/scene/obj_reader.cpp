@@ -387,7 +387,9 @@ class ObjParser {
   // Kd (times the map_Kd texture's mean, clamped) and Ke of every used material.
   void resolveMaterials(std::vector<std::string>& warnings) {
     std::string unknownNames, clampedNames, badTextures;
-    std::size_t clamped = 0, textureFailures = 0;
+    std::size_t clamped = 0, textureFailures = 0, unknown = 0;
+    // Lists in warnings stop after a few names, so a warning stays one readable line.
+    constexpr std::size_t kNamesShown = 5;
     for (std::size_t i = 0; i < materials_.size(); ++i) {
       Material& m = materials_[i];
       if (materialUse_[i].isDefault) {
@@ -397,7 +399,8 @@ class ObjParser {
       auto it = library_.find(m.name);
       if (it == library_.end()) {
         m.reflectance = Rgb::grey(kDefaultReflectance);
-        unknownNames += (unknownNames.empty() ? "" : ", ") + inQuotes(m.name) + " (first at " + materialUse_[i].first + ")";
+        if (unknown++ < kNamesShown)
+          unknownNames += (unknownNames.empty() ? "" : ", ") + inQuotes(m.name) + " (first at " + materialUse_[i].first + ")";
         unknownMaterials_ += (unknownMaterials_.empty() ? "" : ", ") + inQuotes(m.name);
         continue;
       }
@@ -416,7 +419,7 @@ class ObjParser {
         }
       }
       if (rho.maxComponent() >= 1) {
-        if (clamped++ < 3) clampedNames += (clampedNames.empty() ? "" : ", ") + inQuotes(m.name) + " (" + e.file + ":" + std::to_string(e.line) + ")";
+        if (clamped++ < kNamesShown) clampedNames += (clampedNames.empty() ? "" : ", ") + inQuotes(m.name) + " (" + e.file + ":" + std::to_string(e.line) + ")";
         auto clamp = [](double c) { return c >= 1 ? kMaxReflectance : c; };
         rho = {clamp(rho.r), clamp(rho.g), clamp(rho.b)};
       }
@@ -434,14 +437,18 @@ class ObjParser {
     }
     if (!unknownNames.empty()) {
       std::string known;
-      for (const auto& [k, entry] : library_) known += (known.empty() ? "" : ", ") + inQuotes(k);
-      warnings.push_back("usemtl names material(s) no material library defines: " + unknownNames + "; their faces get reflectance " +
+      std::size_t listed = 0;
+      for (const auto& [k, entry] : library_)
+        if (listed++ < 2 * kNamesShown) known += (known.empty() ? "" : ", ") + inQuotes(k);
+      if (listed > 2 * kNamesShown) known += ", ... (" + std::to_string(listed) + " in all)";
+      warnings.push_back("usemtl names " + std::to_string(unknown) + " material(s) no material library defines: " + unknownNames +
+                         (unknown > kNamesShown ? ", ..." : "") + "; their faces get reflectance " +
                          grey(kDefaultReflectance) + " grey, no emission (" +
                          (known.empty() ? std::string("no material library was loaded") : "the libraries define " + known) + ")");
     }
     if (clamped) {
       warnings.push_back(std::to_string(clamped) + " material(s) have a reflectance channel >= 1 (Kd, times the map_Kd mean if any), " +
-                         "clamped to " + grey(kMaxReflectance) + " so light is absorbed: " + clampedNames + (clamped > 3 ? ", ..." : ""));
+                         "clamped to " + grey(kMaxReflectance) + " so light is absorbed: " + clampedNames + (clamped > kNamesShown ? ", ..." : ""));
     }
     if (textureFailures) {
       warnings.push_back(std::to_string(textureFailures) + " map_Kd texture(s) could not be read, Kd used without them: first " +

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -22,47 +24,51 @@ namespace fs = std::filesystem;
 // Where Debian's assimp-testmodels puts its models (tools/bootstrap.sh installs it).
 const fs::path kModels = "/usr/share/assimp/models";
 
-/// One model and what radmesh must do with it: refine it into `patches` input patches (exit
-/// 0), or refuse it (exit 1) with every string of `stderrHas` in the message.
+/// One model and what radmesh must do with it. None of the models with faces has an emitting
+/// material and radmesh has no light of its own yet, so such a model (`lit`) is checked twice:
+/// as shipped it must be refused for that alone ("scene has no emitter"), and with a small
+/// emitting triangle appended far away (one more patch) it must refine into `patches` + 1
+/// input patches with the warnings in `stderrHas`. Any other model is refused (exit 1) with
+/// every string of `stderrHas` in the message.
 struct Model {
-  std::string file;                    ///< below kModels
-  std::vector<std::string> extraArgs;  ///< e.g. a light for a model without emitters
-  int exit = 0;
-  std::size_t patches = 0;             ///< input patches (report counts.patches) when exit is 0
-  std::vector<std::string> stderrHas;  ///< substrings of stderr (errors, or warnings on success)
+  std::string file;  ///< below kModels
+  bool lit = false;
+  std::size_t patches = 0;  ///< the model's own input patches (report counts.patches - 1)
+  std::vector<std::string> stderrHas;
 };
 
 void PrintTo(const Model& m, std::ostream* os) { *os << m.file; }
 
+// Patch counts: triangles and planar convex quads count 1 each, other polygons their triangles
+// (concave_polygon.obj: a 66-corner keyhole polygon, 64 triangles); skipped faces 0.
 // clang-format off
 const std::vector<Model> kTable = {
-  // Read without complaint, but no material emits and radmesh has no light of its own yet.
-  {"OBJ/WusonOBJ.obj", {}, 1, 0, {"WusonOBJ.obj: scene has no emitter"}},
-  {"OBJ/box.obj", {}, 1, 0, {"box.obj: scene has no emitter"}},
-  {"OBJ/box_longline.obj", {}, 1, 0, {"box_longline.obj: scene has no emitter"}},
-  {"OBJ/box_mat_with_spaces.obj", {}, 1, 0, {"box_mat_with_spaces.obj: scene has no emitter"}},
-  {"OBJ/box_without_lineending.obj", {}, 1, 0, {"box_without_lineending.obj: scene has no emitter"}},
-  {"OBJ/concave_polygon.obj", {}, 1, 0, {"concave_polygon.obj: scene has no emitter"}},
-  {"OBJ/cube_mtllib_after_g.obj", {}, 1, 0, {"cube_mtllib_after_g.obj: scene has no emitter"}},
-  {"OBJ/cube_usemtl.obj", {}, 1, 0, {"cube_usemtl.obj: scene has no emitter"}},
-  {"OBJ/cube_with_vertexcolors.obj", {}, 1, 0, {"cube_with_vertexcolors.obj: scene has no emitter"}},
-  {"OBJ/cube_with_vertexcolors_uni.obj", {}, 1, 0, {"cube_with_vertexcolors_uni.obj: scene has no emitter"}},
-  {"OBJ/empty_mat.obj", {}, 1, 0, {"empty_mat.obj: scene has no emitter"}},
-  {"OBJ/multiple_spaces.obj", {}, 1, 0, {"multiple_spaces.obj: scene has no emitter"}},
-  {"OBJ/regr01.obj", {}, 1, 0, {"regr01.obj: scene has no emitter"}},
-  {"OBJ/regr_3429812.obj", {}, 1, 0, {"regr_3429812.obj: scene has no emitter"}},
-  {"OBJ/space_in_material_name.obj", {}, 1, 0, {"space_in_material_name.obj: scene has no emitter"}},
-  {"OBJ/spider.obj", {}, 1, 0, {"spider.obj: scene has no emitter"}},
-  {"OBJ/testmixed.obj", {}, 1, 0, {"testmixed.obj: scene has no emitter"}},
+  {"OBJ/WusonOBJ.obj", true, 3732, {"3732 face(s) have no usemtl"}},
+  {"OBJ/box.obj", true, 6, {"'Default' (first at"}},
+  {"OBJ/box_longline.obj", true, 5, {"'Defauli' (first at", "1 polygon(s) skipped because they could not be triangulated"}},
+  {"OBJ/box_mat_with_spaces.obj", true, 6, {}},
+  {"OBJ/box_without_lineending.obj", true, 6, {"'Default' (first at"}},
+  {"OBJ/concave_polygon.obj", true, 64, {"1 polygon(s) split into triangles"}},
+  {"OBJ/cube_mtllib_after_g.obj", true, 12, {"material library 'cube_mtllib_after_g.mat' not found", "'MyMaterial' (", "cube_mtllib_after_g.mtl:1)"}},
+  {"OBJ/cube_usemtl.obj", true, 12, {"'mtl3' (first at", "2 material(s) have a reflectance channel >= 1"}},
+  {"OBJ/cube_with_vertexcolors.obj", true, 12, {"12 face(s) have no usemtl"}},
+  {"OBJ/cube_with_vertexcolors_uni.obj", true, 12, {"12 face(s) have no usemtl"}},
+  {"OBJ/empty_mat.obj", true, 256, {}},
+  {"OBJ/multiple_spaces.obj", true, 1, {"1 face(s) have no usemtl"}},
+  {"OBJ/regr01.obj", true, 2706, {"4 degenerate face(s) skipped"}},
+  {"OBJ/regr_3429812.obj", true, 4, {"'Trim' (", "regr_3429812.mtl:1)"}},
+  {"OBJ/space_in_material_name.obj", true, 64, {"1 polygon(s) split into triangles"}},
+  {"OBJ/spider.obj", true, 1312, {"56 polygon(s) name a corner twice in a row"}},
+  {"OBJ/testmixed.obj", true, 6, {"'Default' (first at", "l x6", "p x6"}},
   // Refused for what is really wrong with them.
-  {"OBJ/box_UTF16BE.obj", {}, 1, 0, {"box_UTF16BE.obj:1: the file is UTF-16 encoded text"}},
-  {"OBJ/number_formats.obj", {}, 1, 0, {"number_formats.obj:11: cannot read '3.1+e2' as a number"}},
-  {"OBJ/point_cloud.obj", {}, 1, 0, {"point_cloud.obj: scene has no faces"}},
-  {"OBJ/testline.obj", {}, 1, 0, {"testline.obj: scene has no faces (it holds only points 'p' or lines 'l'"}},
-  {"OBJ/testpoints.obj", {}, 1, 0, {"testpoints.obj: scene has no faces (it holds only points 'p' or lines 'l'"}},
-  {"invalid/empty.obj", {}, 1, 0, {"empty.obj: scene has no faces"}},
-  {"invalid/malformed.obj", {}, 1, 0, {"malformed.obj:23: vertex index 12 is out of range: 8 v statements so far"}},
-  {"invalid/malformed2.obj", {}, 1, 0, {"malformed2.obj:23: face has 0 vertices"}},
+  {"OBJ/box_UTF16BE.obj", false, 0, {"box_UTF16BE.obj:1: the file is UTF-16 encoded text"}},
+  {"OBJ/number_formats.obj", false, 0, {"number_formats.obj:11: cannot read '3.1+e2' as a number"}},
+  {"OBJ/point_cloud.obj", false, 0, {"point_cloud.obj: scene has no faces"}},
+  {"OBJ/testline.obj", false, 0, {"testline.obj: scene has no faces (it holds only points 'p' or lines 'l'"}},
+  {"OBJ/testpoints.obj", false, 0, {"testpoints.obj: scene has no faces (it holds only points 'p' or lines 'l'"}},
+  {"invalid/empty.obj", false, 0, {"empty.obj: scene has no faces"}},
+  {"invalid/malformed.obj", false, 0, {"malformed.obj:23: vertex index 12 is out of range: 8 v statements so far"}},
+  {"invalid/malformed2.obj", false, 0, {"malformed2.obj:23: face has 0 vertices"}},
 };
 // clang-format on
 
@@ -77,12 +83,35 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
+struct RunResult {
+  int exitCode = 0;
+  std::string stderrText, described;
+  std::size_t patches = 0;  ///< counts.patches of the report, after a successful run
+};
+
+/// Runs `radmesh refine scene` with its outputs in dir. 20000 rays: a few seconds at most per
+/// model; timeout(1) turns a hang into exit 124.
+RunResult refine(const fs::path& scene, const fs::path& dir) {
+  const std::string command = "env -u RADMESH_DATA_DIR timeout -k 10 300 " + quote(RADMESH_EXE) + " refine " + quote(scene.string()) +
+                              " -o " + quote((dir / "a.ply").string()) + " --report " + quote((dir / "r.json").string()) +
+                              " --rays 20000";
+  const fs::path err = dir / "stderr";
+  const int status = std::system((command + " >/dev/null 2>" + quote(err.string()) + " </dev/null").c_str());
+  RunResult run;
+  run.exitCode = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.stderrText = readFile(err);
+  run.described = "command: " + command + "\nexit code: " + std::to_string(run.exitCode) + "\n--- stderr ---\n" + run.stderrText;
+  if (run.exitCode == 0) run.patches = nlohmann::json::parse(readFile(dir / "r.json")).at("counts").at("patches").get<std::size_t>();
+  return run;
+}
+
 class AssimpCorpus : public ::testing::TestWithParam<Model> {};
 
 TEST_P(AssimpCorpus, RefinesOrIsRefusedAsExpected) {
   const Model& m = GetParam();
-  if (!fs::exists(kModels / m.file)) GTEST_SKIP() << kModels / m.file << " is missing: install assimp-testmodels (tools/bootstrap.sh does)";
-  const fs::path dir = fs::temp_directory_path() / ("radmesh-corpus-" + std::to_string(::getpid()) + "-" + fs::path(m.file).stem().string());
+  const fs::path model = kModels / m.file;
+  if (!fs::exists(model)) GTEST_SKIP() << model << " is missing: install assimp-testmodels (tools/bootstrap.sh does)";
+  const fs::path dir = fs::temp_directory_path() / ("radmesh-corpus-" + std::to_string(::getpid()) + "-" + model.stem().string());
   fs::remove_all(dir);
   fs::create_directories(dir);
   struct Cleanup {
@@ -92,24 +121,33 @@ TEST_P(AssimpCorpus, RefinesOrIsRefusedAsExpected) {
       fs::remove_all(dir, ignored);
     }
   } cleanup{dir};
-  // 20000 rays: enough to refine every model, a few seconds at most; timeout(1) catches a hang.
-  std::string command = "env -u RADMESH_DATA_DIR timeout -k 10 300 " + quote(RADMESH_EXE) + " refine " + quote((kModels / m.file).string()) +
-                        " -o " + quote((dir / "a.ply").string()) + " --report " + quote((dir / "r.json").string()) + " --rays 20000";
-  for (const auto& a : m.extraArgs) command += " " + quote(a);
-  const fs::path err = dir / "stderr";
-  const int status = std::system((command + " >/dev/null 2>" + quote(err.string()) + " </dev/null").c_str());
-  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << command;
-  const int exitCode = WEXITSTATUS(status);
-  const std::string stderrText = readFile(err);
-  const std::string described = "command: " + command + "\nexit code: " + std::to_string(exitCode) + "\n--- stderr ---\n" + stderrText;
-  ASSERT_NE(exitCode, 124) << "timed out (a hang)\n" << described;
-  ASSERT_LT(exitCode, 128) << "crashed\n" << described;
-  EXPECT_EQ(exitCode, m.exit) << described;
-  for (const auto& part : m.stderrHas) EXPECT_NE(stderrText.find(part), std::string::npos) << "stderr should contain '" << part << "'\n" << described;
-  if (m.exit == 0 && exitCode == 0) {
-    const auto report = nlohmann::json::parse(readFile(dir / "r.json"));
-    EXPECT_EQ(report.at("counts").at("patches").get<std::size_t>(), m.patches) << described;
+
+  const RunResult plain = refine(model, dir);
+  ASSERT_NE(plain.exitCode, 124) << "timed out (a hang)\n" << plain.described;
+  ASSERT_TRUE(plain.exitCode >= 0 && plain.exitCode < 128) << "crashed\n" << plain.described;
+  EXPECT_EQ(plain.exitCode, 1) << plain.described;
+  if (!m.lit) {
+    for (const auto& part : m.stderrHas)
+      EXPECT_NE(plain.stderrText.find(part), std::string::npos) << "stderr should contain '" << part << "'\n" << plain.described;
+    return;
   }
+  EXPECT_NE(plain.stderrText.find(model.filename().string() + ": scene has no emitter"), std::string::npos) << plain.described;
+
+  // The lit copy sits among links to the model's folder, so its mtllib and map_Kd files resolve
+  // as they do for the original; the lamp's library is named by absolute path.
+  const fs::path folder = dir / "model";
+  fs::create_directories(folder);
+  for (const auto& entry : fs::directory_iterator(model.parent_path())) fs::create_symlink(entry.path(), folder / entry.path().filename());
+  std::ofstream(dir / "lamp.mtl") << "newmtl radmesh_corpus_lamp\nKe 1 1 1\n";
+  const fs::path litCopy = folder / ("lit_" + model.filename().string());
+  std::ofstream(litCopy, std::ios::binary) << readFile(model) << "\nmtllib " << (dir / "lamp.mtl").string()
+                                           << "\nusemtl radmesh_corpus_lamp\nv 100 100 100\nv 101 100 100\nv 100 101 100\nf -3 -1 -2\n";
+  const RunResult lit = refine(litCopy, dir);
+  ASSERT_NE(lit.exitCode, 124) << "timed out (a hang)\n" << lit.described;
+  ASSERT_EQ(lit.exitCode, 0) << lit.described;
+  EXPECT_EQ(lit.patches, m.patches + 1) << lit.described;
+  for (const auto& part : m.stderrHas)
+    EXPECT_NE(lit.stderrText.find(part), std::string::npos) << "stderr should contain '" << part << "'\n" << lit.described;
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, AssimpCorpus, ::testing::ValuesIn(kTable), [](const auto& info) {

@@ -241,8 +241,17 @@ TEST(ObjReaderExporters, UnknownUsemtlNamesGetTheDefaultGreyInOneWarning) {
   EXPECT_EQ(s.materials[1].reflectance, Rgb::grey(0.5));
   EXPECT_EQ(s.patches[2].material, 0u);
   ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_HAS(s.warnings[0], "usemtl names 2 material(s) no material library defines");
   EXPECT_HAS(s.warnings[0], "'Default' (first at m.obj:5), 'chalk' (first at m.obj:7)");
   EXPECT_HAS(s.warnings[0], "'light', 'white'");
+  // Many unknown names: counted, the first five named, so the warning stays one short line.
+  std::string many = "mtllib m.mtl\n" + kTriangle;
+  for (int i = 1; i <= 7; ++i) many += "usemtl u" + std::to_string(i) + "\nf 1 2 3\n";
+  Scene u = parse(many + "usemtl light\nf 1 3 2\n");
+  ASSERT_EQ(u.warnings.size(), 1u);
+  EXPECT_HAS(u.warnings[0], "usemtl names 7 material(s)");
+  EXPECT_HAS(u.warnings[0], "'u5' (first at m.obj:13), ...;");
+  EXPECT_EQ(u.warnings[0].find("'u6'"), std::string::npos) << u.warnings[0];
   // Without any library the warning says so.
   Scene t = parse(kTriangle + "usemtl Default\nf 1 2 3\n" + "mtllib m.mtl\nusemtl light\nf 1 3 2\n", {{"m.mtl", "newmtl light\nKe 1\n"}});
   ASSERT_EQ(t.warnings.size(), 1u);
