@@ -18,7 +18,7 @@ namespace radmesh::app {
 struct RefineJob {
   std::string scene;  ///< OBJ path or built-in scene name
   /// Mesh files; the format follows the extension. May be empty when the caller takes the
-  /// mesh in memory (RefineRun::keepMesh), e.g. `render SCENE`.
+  /// mesh in memory (RunRequests::keepPolygons), e.g. `render SCENE`.
   std::vector<std::string> outputs;
   std::string report;  ///< JSON report path, empty for none
   /// Hierarchical Monte Carlo ("hmc", solver/hierarchical_mc.h) or deterministic link
