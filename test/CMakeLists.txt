@@ -1,19 +1,9 @@
-# One test binary per module, beside what it tests (test/<module> mirrors src/<module>), then the
-# end-to-end tests of the command line; listed explicitly, so a missing one is a configure error.
+# One test binary per module, beside what it tests (test/<module> mirrors src/<module>, the same
+# RADMESH_MODULES list), then the end-to-end tests of the command line.
 include(GoogleTest)
-add_subdirectory(core)
-add_subdirectory(scene)
-add_subdirectory(formfactor)
-add_subdirectory(oracle)
-add_subdirectory(surface)
-add_subdirectory(mesh)
-add_subdirectory(visibility)
-add_subdirectory(solver)
-add_subdirectory(io)
-add_subdirectory(eval)
-add_subdirectory(lightmap)
-add_subdirectory(render)
-add_subdirectory(app)
+foreach(module IN LISTS RADMESH_MODULES)
+  add_subdirectory(${module})
+endforeach()
 add_subdirectory(cli)
 add_subdirectory(compare)
 add_subdirectory(catalogue)
