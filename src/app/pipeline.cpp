@@ -23,6 +23,7 @@
 #include "io/gltf_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
+#include "solver/display_refine.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
 #include "surface/triangulate.h"
@@ -289,21 +290,56 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.seconds.build = seconds(t0);
   checkCancel();
 
-  SolvedMesh solved = solveMesh(job, scene, result.scenePath, visibility, options, callbacks);
-  const RadiosityMesh& mesh = *solved.mesh;
+  // With a display share, the solver gets that much less of the face budget and the display
+  // refinement spends the rest where the picture is wrong.
+  RefineJob solverJob = job;
+  if (job.maxFaces && job.displayShare > 0)
+    solverJob.maxFaces = std::max<std::size_t>(scene.patches.size(),
+                                               static_cast<std::size_t>(std::llround(*job.maxFaces * (1 - job.displayShare))));
+  SolvedMesh solved = solveMesh(solverJob, scene, result.scenePath, visibility, options, callbacks);
+  RadiosityMesh& mesh = *solved.mesh;
   result.stats = solved.solution.stats;
   result.faceBudget = std::move(solved.faceBudget);
   result.job = job;
   result.job.solver = options;
   result.job.epsilon = options.epsilon;
-  if (callbacks.solved) callbacks.solved(mesh, options);
   if (result.stats.elementBudgetReached)
     log("warning: refinement stopped at the element budget of " + std::to_string(options.maxElements) +
         " elements (memory bound); the mesh is coarser than eps asks for");
   checkCancel();
 
+  // The displayed radiosity at each vertex: gathered at the vertex itself (after the display
+  // refinement, when asked for), or (vertex_rays 0) the area-weighted average of the leaves
+  // around it.
+  std::vector<Rgb> vertexRadiosity;
+  if (job.vertexRays > 0) {
+    VertexGatherOptions gather;
+    gather.lightSamples = job.vertexRays / 2;
+    gather.bounceRays = job.vertexRays - gather.lightSamples;
+    gather.seed = options.seed;
+    gather.threads = options.threads;
+    if (job.displayShare > 0) {
+      DisplayRefineOptions refine;
+      refine.gather = gather;
+      refine.targetLeaves =
+          job.maxFaces ? *job.maxFaces : static_cast<std::size_t>(std::llround(mesh.leafCount() / (1 - job.displayShare)));
+      refine.minChildArea = options.minArea * scene.totalArea();
+      refine.maxDepth = options.maxDepth;
+      DisplayRefineStats refineStats;
+      vertexRadiosity = refineForDisplay(mesh, visibility, refine, &refineStats, callbacks.cancel);
+      result.displayRefine = refineStats;
+      result.stats.leaves = mesh.leafCount();
+    } else {
+      VertexGatherStats gatherStats;
+      vertexRadiosity = gatherVertexRadiosity(mesh, visibility, gather, &gatherStats, callbacks.cancel);
+      result.vertexGather = gatherStats;
+    }
+  }
+  if (callbacks.solved) callbacks.solved(mesh, options);
+  checkCancel();
+
   t0 = std::chrono::steady_clock::now();
-  ExportMesh polygons = mesh.toExportMesh();
+  ExportMesh polygons = mesh.toExportMesh(vertexRadiosity);
   // Exposure from the leaf faces (emitters excluded); the export's faces come in the mesh's
   // face order.
   std::unique_ptr<bool[]> emitter(new bool[polygons.faceCount()]);
@@ -324,6 +360,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     LightmapOptions lightmapOptions;
     lightmapOptions.texelSize = job.texelSize;
     lightmapOptions.threads = options.threads;
+    lightmapOptions.vertexRadiosity = vertexRadiosity;
     lightmap = buildLightmap(mesh, lightmapOptions);
     const fs::path path(job.lightmap);
     createParent(path);

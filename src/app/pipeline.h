@@ -18,6 +18,8 @@
 #include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
 #include "scene/scene.h"
+#include "solver/display_refine.h"
+#include "solver/vertex_gather.h"
 #include "surface/display.h"
 #include "surface/export_mesh.h"
 
@@ -115,6 +117,11 @@ struct RefineResult {
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;
   std::optional<ErrorRecord> error;
+  /// The vertex gather's cost, when RefineJob::vertexRays > 0.
+  std::optional<VertexGatherStats> vertexGather;
+  /// The display refinement's work, when RefineJob::displayShare > 0 (it gathers the vertices
+  /// itself; vertexGather is then empty).
+  std::optional<DisplayRefineStats> displayRefine;
   /// The leaves as polygons (T-vertices kept), radiosity per face and vertex: the in-memory
   /// hand-off to render. Filled only when the run was asked to keep it.
   std::optional<ExportMesh> polygons;

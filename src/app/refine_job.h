@@ -46,6 +46,16 @@ struct RefineJob {
   /// it. texelSize: world units per texel, 0 for automatic (atlas ~1024²).
   std::string lightmap;
   double texelSize = 0;
+  /// Rays per vertex (and plane meeting there) of the vertex gather that evaluates the
+  /// displayed radiosity at each vertex (solver/vertex_gather.h): half shadow rays towards the
+  /// emitters, half bounce rays reading the solved leaves. 0: vertex values are area-weighted
+  /// averages of the leaves around them.
+  int vertexRays = 128;
+  /// Share of the faces that the display refinement adds after the solve
+  /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
+  /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the
+  /// refinement grows the solved mesh by 1/(1 − share). 0: none. Needs vertexRays > 0.
+  double displayShare = 0;
   /// Solver settings; the oracle is solver.oracle, and solver.epsilon is resolved from
   /// `epsilon` by checkJob().
   SolverOptions solver;

@@ -62,9 +62,9 @@ json errorReport(const ErrorRecord& record) {
 }
 
 /// The settings every report lists; texel_size and max_faces join when the run used them.
-constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",   "rays",
-                                                "iterations", "average",     "min_area", "max_depth", "seed",
-                                                "threads",    "triangulate", "exposure"};
+constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",     "rays",
+                                                "iterations", "average",     "min_area", "max_depth",   "seed",
+                                                "threads",    "triangulate", "exposure", "vertex_rays", "display_share"};
 
 }  // namespace
 
@@ -105,6 +105,12 @@ json reportJson(const RefineResult& r) {
                  {"exposure", r.exposure},
                  {"peak_rss_bytes", r.peakResidentBytes},
                  {"outputs", r.job.outputs}};
+  if (r.vertexGather) report["vertex_gather"] = {{"rays", r.vertexGather->rays}, {"seconds", r.vertexGather->seconds}};
+  if (r.displayRefine)
+    report["display_refine"] = {{"splits", r.displayRefine->splits},
+                                {"rounds", r.displayRefine->rounds},
+                                {"rays", r.displayRefine->rays},
+                                {"seconds", r.displayRefine->seconds}};
   if (r.lightmap) {
     const LightmapRecord& l = *r.lightmap;
     report["lightmap"] = {{"file", l.file},

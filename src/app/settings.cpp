@@ -154,6 +154,25 @@ const Setting kSettings[] = {
      .help = "Worker threads (0: all cores; more than the cores run on the cores)",
      .get = [](const RefineJob& j) { return json(j.solver.threads); },
      .set = [](RefineJob& j, const json& v) { j.solver.threads = v.get<int>(); }},
+    {.key = "vertex_rays",
+     .flag = "--vertex-rays",
+     .type = SettingType::Integer,
+     .min = solver_limits::kMinVertexRays,
+     .max = solver_limits::kMaxVertexRays,
+     .help = "Rays per mesh vertex that evaluate the displayed radiosity at the vertex itself (half\n"
+             "towards the lights, half one bounce off the solved leaves); 0: average the leaves around it",
+     .get = [](const RefineJob& j) { return json(j.vertexRays); },
+     .set = [](RefineJob& j, const json& v) { j.vertexRays = v.get<int>(); }},
+    {.key = "display_share",
+     .flag = "--display-share",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 0.95,
+     .help = "Share of the faces added after the solve where the displayed (Gouraud) radiosity is\n"
+             "furthest from the radiosity gathered inside the face (needs --vertex-rays > 0); with\n"
+             "--max-faces the solver gets the rest of the budget. 0: none",
+     .get = [](const RefineJob& j) { return json(j.displayShare); },
+     .set = [](RefineJob& j, const json& v) { j.displayShare = v.get<double>(); }},
     {.key = "exposure",
      .flag = "--exposure",
      .type = SettingType::Real,
@@ -221,9 +240,9 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",     "solver",   "eps",         "samples",   "rays",
-                                              "iterations", "average",  "min_area",    "max_depth", "seed",
-                                              "threads",    "exposure", "triangulate", "max_faces", "outputs"};
+constexpr std::string_view kManifestKeys[] = {
+    "oracle", "solver",  "eps",      "samples",     "rays",      "iterations", "average",     "min_area",     "max_depth",
+    "seed",   "threads", "exposure", "triangulate", "max_faces", "outputs",    "vertex_rays", "display_share"};
 
 std::string rangeText(const Setting& s) {
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);

@@ -415,7 +415,7 @@ Lightmap buildLightmap(const RadiosityMesh& mesh, const LightmapOptions& options
       }
   }
 
-  const ExportMesh polygons = mesh.toExportMesh();
+  const ExportMesh polygons = mesh.toExportMesh(options.vertexRadiosity);
   if (polygons.faceCount() != mesh.surface().n_faces())
     throw std::logic_error("buildLightmap: export faces are not in OpenMesh index order");
   // The leaf polygons' fans, the same triangulated() writes, so the bake and the exported

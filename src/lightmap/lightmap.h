@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/vec.h"
@@ -27,6 +28,9 @@ struct LightmapOptions {
   int maxSize = 8192;
   /// Worker threads for baking (0: all cores). The result does not depend on it.
   int threads = 0;
+  /// Vertex radiosity to bake, one per OpenMesh vertex, as RadiosityMesh::toExportMesh()
+  /// takes it (e.g. from gatherVertexRadiosity()); empty: the area-weighted leaf averages.
+  std::span<const Rgb> vertexRadiosity;
 };
 
 /// Shape of a chart in the atlas. A quad patch fills an axis-aligned rectangle through its

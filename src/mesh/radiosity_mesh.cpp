@@ -273,7 +273,10 @@ void RadiosityMesh::storeRadiosity(std::span<const Rgb> radiosityByElement) {
   for (auto f : mesh_.faces()) mesh_.property(faceRadiosity_, f) = radiosityByElement[mesh_.property(faceElement_, f)];
 }
 
-ExportMesh RadiosityMesh::toExportMesh() const {
+ExportMesh RadiosityMesh::toExportMesh(std::span<const Rgb> vertexRadiosity) const {
+  if (!vertexRadiosity.empty() && vertexRadiosity.size() != mesh_.n_vertices())
+    throw std::invalid_argument("toExportMesh: " + std::to_string(vertexRadiosity.size()) + " vertex radiosities for " +
+                                std::to_string(mesh_.n_vertices()) + " vertices");
   ExportMesh out;
   out.positions.reserve(mesh_.n_vertices());
   std::vector<Rgb> weighted(mesh_.n_vertices());
@@ -292,9 +295,13 @@ ExportMesh RadiosityMesh::toExportMesh() const {
     out.faceStart.push_back(static_cast<std::uint32_t>(out.faceVertices.size()));
     out.faceRadiosity.push_back(b);
   }
-  out.vertexRadiosity.resize(mesh_.n_vertices());
-  for (std::size_t v = 0; v < weight.size(); ++v)
-    out.vertexRadiosity[v] = weight[v] > 0 ? weighted[v] * (1.0 / weight[v]) : Rgb{};
+  if (!vertexRadiosity.empty()) {
+    out.vertexRadiosity.assign(vertexRadiosity.begin(), vertexRadiosity.end());
+  } else {
+    out.vertexRadiosity.resize(mesh_.n_vertices());
+    for (std::size_t v = 0; v < weight.size(); ++v)
+      out.vertexRadiosity[v] = weight[v] > 0 ? weighted[v] * (1.0 / weight[v]) : Rgb{};
+  }
   // Surfaces share no vertices, so a crease or material boundary is split at different points
   // on its two sides; give each side the other's points (colours interpolated on its own side).
   return conformed(out);

@@ -58,6 +58,8 @@ class RadiosityMesh {
   int cornerCount(ElementId e) const { return scene_->patches[patch_[e]].cornerCount; }
   /// Corner k (counter-clockwise) of element e.
   Vec3 corner(ElementId e, int k) const;
+  /// OpenMesh vertex index of corner k of element e.
+  int cornerVertex(ElementId e, int k) const { return corners_[e][k]; }
   /// Area centroid, cached at creation (single precision: it only feeds oracle estimates).
   Vec3 centroid(ElementId e) const { return centroid_[e].cast<double>(); }
   /// Unit normal (the patch's).
@@ -88,16 +90,19 @@ class RadiosityMesh {
 
   /// Per-face radiosity property (linear), set from a per-element array (leaves are read).
   void storeRadiosity(std::span<const Rgb> radiosityByElement);
+  /// Replaces the radiosity stored on face f (linear).
+  void setFaceRadiosity(SurfaceMesh::FaceHandle f, const Rgb& radiosity) { mesh_.property(faceRadiosity_, f) = radiosity; }
   /// The leaf radiosity stored on face f.
   const Rgb& faceRadiosity(SurfaceMesh::FaceHandle f) const { return mesh_.property(faceRadiosity_, f); }
 
   /// Polygon mesh of the leaves with their stored radiosity, faces in OpenMesh face order and
-  /// the OpenMesh vertices first, in index order. Vertex radiosity is the area-weighted average
-  /// of the leaf faces around the vertex (all on one surface). Conforming across surfaces
+  /// the OpenMesh vertices first, in index order. Vertex radiosity is `vertexRadiosity[v]` when
+  /// given (one per OpenMesh vertex, e.g. from gatherVertexRadiosity()), else the area-weighted
+  /// average of the leaf faces around the vertex (all on one surface). Conforming across surfaces
   /// (surface/conformity.h): every vertex position of another surface that lies on a face's
   /// edge is also a vertex of that face (appended after the OpenMesh vertices, radiosity
   /// interpolated along the edge on the face's own side), so no triangulation has a T-junction.
-  ExportMesh toExportMesh() const;
+  ExportMesh toExportMesh(std::span<const Rgb> vertexRadiosity = {}) const;
 
   /// Approximate bytes held per leaf element (hierarchy arrays + OpenMesh), for the report.
   double bytesPerLeaf() const;

@@ -1,0 +1,54 @@
+// Display refinement: after the solve, split the leaves whose displayed (Gouraud) radiosity is
+// furthest from the radiosity gathered inside them, so the faces go where the picture needs them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/cancel.h"
+#include "mesh/radiosity_mesh.h"
+#include "solver/vertex_gather.h"
+#include "visibility/visibility.h"
+
+namespace radmesh {
+
+/// Settings of refineForDisplay().
+struct DisplayRefineOptions {
+  /// Split until the mesh has this many leaves (each split adds 3; it stops at the last split
+  /// that fits, or earlier when no splittable leaf has a measurable error).
+  std::size_t targetLeaves = 0;
+  /// The point gather used for the vertices and the test points (rays, seed, threads).
+  VertexGatherOptions gather;
+  /// A leaf is split only when its children are at least this large (world units²) and its
+  /// depth is below maxDepth: the solver's limits.
+  double minChildArea = 0;
+  int maxDepth = 24;
+};
+
+/// What refineForDisplay() did.
+struct DisplayRefineStats {
+  std::size_t splits = 0;
+  int rounds = 0;
+  std::uint64_t rays = 0;  ///< gather rays, test points and vertices
+  double seconds = 0;
+};
+
+/// Splits leaves of a solved mesh (radiosity stored on its faces) where the displayed surface
+/// is wrong, and returns the gathered radiosity of every vertex of the result (as
+/// gatherVertexRadiosity() would, indexed by OpenMesh vertex).
+///
+/// A leaf's display error is estimated at the points its split would add (edge midpoints and,
+/// for a quad, the centre): there the Gouraud surface is the mean of the corner values, and
+/// the gathered radiosity says what it should be. The estimate is area × mean over the points
+/// of (Δ luminance)² minus the noise variance of Δ (the gather's sample variances), so pure
+/// noise does not attract splits. Rounds split the largest estimates (at most a quarter of
+/// the leaves per round, so new leaves are judged before the budget is spent on one place);
+/// children inherit the leaf's solved radiosity while the pass gathers (bounce rays read it),
+/// and at the end each new leaf's face radiosity becomes the mean of its gathered corners.
+/// Deterministic for a seed whatever the threads. Cost per round: (new vertices + 4 × new
+/// leaves) × (lightSamples + bounceRays) rays.
+std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibility, const DisplayRefineOptions& options,
+                                  DisplayRefineStats* stats = nullptr, const CancelToken* cancel = nullptr);
+
+}  // namespace radmesh

@@ -1,0 +1,247 @@
+// Vertex gather: next-event estimation of the direct light plus one bounce read off the solved
+// leaves, at every vertex of the leaf mesh.
+#include "solver/vertex_gather.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/random.h"
+#include "core/sampling.h"
+#include "core/threads.h"
+#include "formfactor/formfactor.h"
+
+namespace radmesh {
+
+namespace {
+
+/// Sum and sum of squares of per-sample luminances, for the variance of their mean.
+struct LuminanceMoments {
+  double sum = 0, squares = 0;
+  void add(double l) {
+    sum += l;
+    squares += l * l;
+  }
+  /// Sample variance of the mean of `count` samples (0 for fewer than two).
+  double varianceOfMean(int count) const {
+    if (count < 2) return 0;
+    const double mean = sum / count;
+    return std::max(0.0, (squares - mean * mean * count) / (count - 1)) / count;
+  }
+};
+
+}  // namespace
+
+PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility, const VertexGatherOptions& options)
+    : mesh_(mesh), visibility_(visibility), options_(options) {
+  const Scene& scene = mesh.scene();
+  for (std::uint32_t p = 0; p < scene.patches.size(); ++p) {
+    const Patch& patch = scene.patches[p];
+    const double power = (scene.materials[patch.material].emission * patch.area).maxComponent();
+    if (power <= 0) continue;
+    emitters_.patch.push_back(p);
+    emitters_.cdf.push_back(emitters_.cdf.back() + power);
+  }
+}
+
+GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
+                                      std::uint64_t& rays) const {
+  const Scene& scene = mesh_.scene();
+  const Patch& p = scene.patches[patch];
+  const Material& material = scene.materials[p.material];
+  Rgb hDirect, hIndirect;
+  double vDirect = 0, vIndirect = 0;
+  direct(x, p.normal, material.reflectance, streamA, streamB, hDirect, vDirect, rays);
+  indirect(x, p.normal, material.reflectance, streamA, streamB, hIndirect, vIndirect, rays);
+  return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
+}
+
+// Next-event estimate over the emitters: E·G/p_area per shadow ray, where the emitter is
+// chosen by power and the point uniformly on it. The N samples are a Latin hypercube over
+// (emitter and first coordinate, second coordinate), which keeps penumbrae smooth at small N.
+void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h,
+                         double& variance, std::uint64_t& rays) const {
+  const int count = options_.lightSamples;
+  if (count <= 0 || emitters_.patch.empty()) return;
+  const Scene& scene = mesh_.scene();
+  RandomStream rng(options_.seed ^ 0x6C69676874ull, a, b);
+  // Random permutation of the second coordinate's strata (Fisher–Yates).
+  std::array<std::uint16_t, 1024> stratum;
+  const int n2 = std::min(count, static_cast<int>(stratum.size()));
+  std::iota(stratum.begin(), stratum.begin() + n2, std::uint16_t{0});
+  for (int i = n2 - 1; i > 0; --i) std::swap(stratum[i], stratum[static_cast<int>(rng.uniform() * (i + 1))]);
+
+  constexpr int kBatch = 16;
+  std::array<Segment, kBatch> segments;
+  std::array<Rgb, kBatch> contribution;
+  std::array<std::uint8_t, kBatch> visible;
+  Rgb sum;
+  LuminanceMoments moments;
+  const double total = emitters_.cdf.back();
+  for (int first = 0; first < count; first += kBatch) {
+    int used = 0;
+    for (int s = first; s < std::min(count, first + kBatch); ++s) {
+      const double target = (s + rng.uniform()) / count * total;
+      std::size_t k = static_cast<std::size_t>(std::upper_bound(emitters_.cdf.begin() + 1, emitters_.cdf.end(), target) -
+                                               emitters_.cdf.begin() - 1);
+      k = std::min(k, emitters_.patch.size() - 1);
+      const double power = emitters_.cdf[k + 1] - emitters_.cdf[k];
+      const double u1 = std::clamp((target - emitters_.cdf[k]) / power, 0.0, 1.0 - 0x1.0p-53);
+      const double u2 = (stratum[s % n2] + rng.uniform()) / n2;
+      const std::uint32_t p = emitters_.patch[k];
+      const Patch& emitter = scene.patches[p];
+      const Vec3 y = mesh_.samplePoint(mesh_.topElement(p), u1, u2);
+      const double g = pointKernel(x, n, y, emitter.normal);
+      if (!(g > 0)) continue;
+      const double pdfArea = power / total / emitter.area;
+      segments[used] = {x, n, y, emitter.normal};
+      contribution[used] = scene.materials[emitter.material].emission * (g / pdfArea);
+      ++used;
+    }
+    if (used == 0) continue;
+    rays += static_cast<std::uint64_t>(used);
+    visibility_.visible(std::span(segments.data(), used), std::span(visible.data(), used));
+    for (int i = 0; i < used; ++i)
+      if (visible[i]) {
+        sum += contribution[i];
+        moments.add((reflectance * contribution[i]).luminance());
+      }
+  }
+  h = sum * (1.0 / count);
+  variance = moments.varianceOfMean(count);
+}
+
+// Reflected radiosity B − E of the leaves hit by stratified cosine rays; a cosine ray of
+// radiosity B' contributes B' to H (pdf cosθ/π against the kernel cosθ/π).
+void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h,
+                           double& variance, std::uint64_t& rays) const {
+  const int count = options_.bounceRays;
+  if (count <= 0) return;
+  RandomStream rng(options_.seed ^ 0x626F756E6365ull, a, b);
+  const int m = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(count))));
+  Rgb sum;
+  LuminanceMoments moments;
+  for (int s = 0; s < count; ++s) {
+    // Jittered m×m strata first, the remainder unstratified.
+    double u1 = rng.uniform(), u2 = rng.uniform();
+    if (s < m * m) {
+      u1 = (s / m + u1) / m;
+      u2 = (s % m + u2) / m;
+    }
+    const SurfaceHit hit = visibility_.closestHit(x, n, cosineDirection(n, u1, u2));
+    ++rays;
+    if (!hit.valid() || !hit.frontFacing) continue;
+    const ElementId leaf = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
+    const Rgb& bHit = mesh_.faceRadiosity(mesh_.face(leaf));
+    const Rgb& e = mesh_.material(leaf).emission;
+    const Rgb reflected{std::max(0.0, bHit.r - e.r), std::max(0.0, bHit.g - e.g), std::max(0.0, bHit.b - e.b)};
+    sum += reflected;
+    moments.add((reflectance * reflected).luminance());
+  }
+  h = sum * (1.0 / count);
+  variance = moments.varianceOfMean(count);
+}
+
+namespace {
+
+/// One plane meeting at a vertex: where to evaluate, on which patch, and the area of the
+/// vertex's faces on it (the weight of its value).
+struct VertexSide {
+  Vec3 point, normal;
+  std::uint32_t patch;
+  double area;
+};
+
+constexpr double kSamePlane = 1 - 1e-9;  // normals closer than this are one plane
+constexpr int kMaxSides = 8;             // more planes at one vertex than this share the last one
+
+/// The planes that meet at vertex v, with their evaluation points (at most kMaxSides).
+int sidesOf(const RadiosityMesh& mesh, SurfaceMesh::VertexHandle v, std::array<VertexSide, kMaxSides>& sides) {
+  const SurfaceMesh& surface = mesh.surface();
+  const auto& q = surface.point(v);
+  const Vec3 position{q[0], q[1], q[2]};
+  std::array<double, kMaxSides> largest{};
+  int count = 0;
+  for (auto f : surface.vf_range(v)) {
+    const ElementId e = mesh.elementOfFace(f);
+    const Vec3& normal = mesh.normal(e);
+    int s = 0;
+    while (s < count && sides[s].normal.dot(normal) < kSamePlane) ++s;
+    if (s == count) {
+      if (count == kMaxSides)
+        s = count - 1;
+      else
+        sides[count++] = {position, normal, mesh.patch(e), 0.0};
+    }
+    sides[s].area += mesh.area(e);
+    if (mesh.area(e) > largest[s]) {
+      largest[s] = mesh.area(e);
+      sides[s].point = nudgedInside(position, mesh.centroid(e));
+      sides[s].patch = mesh.patch(e);
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
+                    std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
+                    const CancelToken* cancel) {
+  const SurfaceMesh& surface = mesh.surface();
+  std::vector<std::uint64_t> traced(vertices.size(), 0);
+  std::atomic<bool> stop{false};
+  tbb::task_arena arena(workerThreads(options.threads));
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 64), [&](const auto& range) {
+      if (stop.load(std::memory_order_relaxed)) return;
+      if (cancel && cancel->cancelled()) {
+        stop = true;
+        return;
+      }
+      std::array<VertexSide, kMaxSides> sides;
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        const std::uint32_t v = vertices[i];
+        const int count = sidesOf(mesh, surface.vertex_handle(v), sides);
+        Rgb weighted;
+        double weight = 0, variance = 0;
+        for (int s = 0; s < count; ++s) {
+          const GatherSample b = gather.radiosityAt(sides[s].point, sides[s].patch, v, static_cast<std::uint64_t>(s), traced[i]);
+          weighted += b.radiosity * sides[s].area;
+          variance += b.luminanceVariance * sides[s].area * sides[s].area;
+          weight += sides[s].area;
+        }
+        out[v] = weight > 0 ? GatherSample{weighted * (1.0 / weight), variance / (weight * weight)} : GatherSample{};
+      }
+    });
+  });
+  if (cancel) cancel->check();
+  rays += std::accumulate(traced.begin(), traced.end(), std::uint64_t{0});
+}
+
+std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibility& visibility,
+                                       const VertexGatherOptions& options, VertexGatherStats* stats, const CancelToken* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t vertexCount = mesh.surface().n_vertices();
+  std::vector<std::uint32_t> all(vertexCount);
+  std::iota(all.begin(), all.end(), 0u);
+  std::vector<GatherSample> samples(vertexCount);
+  std::uint64_t rays = 0;
+  gatherVertices(mesh, PointGather(mesh, visibility, options), options, all, samples, rays, cancel);
+  std::vector<Rgb> radiosity(vertexCount);
+  for (std::size_t v = 0; v < vertexCount; ++v) radiosity[v] = samples[v].radiosity;
+  if (stats) {
+    stats->rays = rays;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return radiosity;
+}
+
+}  // namespace radmesh

@@ -1,0 +1,109 @@
+// Vertex gather: the radiosity at each vertex of a solved mesh, evaluated at the vertex itself
+// (a final gather), instead of averaged from the constant leaves around it.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/cancel.h"
+#include "core/rgb.h"
+#include "mesh/radiosity_mesh.h"
+#include "visibility/visibility.h"
+
+namespace radmesh {
+
+/// Settings of gatherVertexRadiosity(); the defaults are the ones `refine` uses.
+struct VertexGatherOptions {
+  /// Shadow rays per vertex towards the emitters (stratified over the emitters' power and
+  /// area): the direct light, which makes shadows and the falloff near lights.
+  int lightSamples = 64;
+  /// Cosine-distributed rays per vertex that read the solved leaves they hit: the indirect
+  /// light, one bounce from the hierarchical solution.
+  int bounceRays = 64;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+};
+
+/// A point on an element's boundary moved 1e-3 of the way towards the element's centroid:
+/// inside the element (convex), so rays towards a surface meeting at that boundary hit it
+/// instead of slipping past its edge, yet far below any element's size from the point.
+inline Vec3 nudgedInside(const Vec3& boundaryPoint, const Vec3& centroid) {
+  return boundaryPoint + (centroid - boundaryPoint) * 1e-3;
+}
+
+/// One point evaluation: the radiosity and the variance of its luminance (the sample variance
+/// of the estimate's mean, an upper bound for the stratified samples).
+struct GatherSample {
+  Rgb radiosity;
+  double luminanceVariance = 0;
+};
+
+/// Point evaluation of B = E + ρ·H off a solved mesh (radiosity stored on its faces): direct
+/// light by next-event estimation towards the emitters, one bounce read off the leaves. Thread
+/// safe; holds references to the mesh, the visibility and the options.
+class PointGather {
+ public:
+  PointGather(const RadiosityMesh& mesh, const Visibility& visibility, const VertexGatherOptions& options);
+  /// B at point x on input patch `patch` (x on the patch's plane and inside it: nudge points on
+  /// its boundary inwards). The samples are a pure function of (seed, streamA, streamB). Adds
+  /// the rays it traced to `rays`. Cost: options.lightSamples + options.bounceRays rays.
+  GatherSample radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
+                           std::uint64_t& rays) const;
+
+ private:
+  struct Emitters {
+    std::vector<std::uint32_t> patch;
+    std::vector<double> cdf{0.0};  ///< cdf[k+1] − cdf[k]: power (max channel of E·A) of emitter k
+  };
+  /// H_direct and its luminance variance (of the mean), weighted by the receiver's ρ.
+  void direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h, double& variance,
+              std::uint64_t& rays) const;
+  void indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h, double& variance,
+                std::uint64_t& rays) const;
+
+  const RadiosityMesh& mesh_;
+  const Visibility& visibility_;
+  VertexGatherOptions options_;
+  Emitters emitters_;
+};
+
+/// What the gather cost.
+struct VertexGatherStats {
+  std::uint64_t rays = 0;  ///< shadow rays + bounce rays
+  double seconds = 0;
+};
+
+/// Gathers the OpenMesh vertices listed in `vertices` into out[v] (out has one entry per
+/// OpenMesh vertex; others are left alone), as gatherVertexRadiosity() does for all of them,
+/// in parallel (options.threads). Adds the rays traced to `rays`. Throws Cancelled when
+/// `cancel` is set.
+void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
+                    std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
+                    const CancelToken* cancel = nullptr);
+
+/// Radiosity at every OpenMesh vertex of `mesh` (indexed by vertex index, linear RGB):
+///   B(x) = E + ρ·H(x),   H(x) = H_direct(x) + H_indirect(x),
+/// evaluated at the vertex on each surface that meets there. H_direct is next-event
+/// estimation towards the emitters with real visibility; H_indirect is the mean over cosine
+/// rays of the reflected radiosity (B − E) of the leaf each ray hits, so emitted light is
+/// counted once. The two sampled domains are disjoint (emitters' E by shadow rays, everyone's
+/// reflected light by bounce rays), so the sum is unbiased given the leaves.
+///
+/// Why: a leaf's radiosity is the mean over its area, so the area-weighted average of the
+/// leaves around a vertex is the value of points half a leaf away, not of the vertex: at a
+/// concave corner, a shadow edge or next to one large leaf it is a blur of the wrong places.
+/// The gathered value is the vertex's own, up to noise, and where the solution needs the
+/// detail most (direct light and shadows) it does not depend on the leaf sizes at all.
+///
+/// A vertex where surfaces of different planes meet (a tessellated curved surface) is
+/// evaluated once per plane and the results averaged by the area of the faces on each; the
+/// evaluation point is nudged 1e-3 of the way into the largest such face, so that rays towards
+/// a surface meeting at the vertex hit it instead of slipping past its edge. Randomness is a
+/// pure function of (seed, vertex, sample), so the result does not depend on the threads.
+/// Checks `cancel` between blocks of vertices. Cost: V × (lightSamples + bounceRays) rays.
+std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibility& visibility,
+                                       const VertexGatherOptions& options, VertexGatherStats* stats = nullptr,
+                                       const CancelToken* cancel = nullptr);
+
+}  // namespace radmesh
