@@ -199,7 +199,10 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
                          " gives that few faces (fewest: " + std::to_string(fewest) + ")");
   }
   options.epsilon = result.trials[*result.best].epsilon;
-  FaceBudgetRecord record{target, options.epsilon, result.trials[*result.best].faces, {}, 0};
+  FaceBudgetRecord record;
+  record.target = record.solverTarget = target;
+  record.epsilon = options.epsilon;
+  record.faces = record.solverFaces = result.trials[*result.best].faces;
   for (const auto& t : result.trials) record.trials.push_back({t.epsilon, t.faces});
   record.seconds = seconds(start);
   best.faceBudget = std::move(record);
@@ -293,7 +296,8 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   // With a display share, the solver gets that much less of the face budget and the display
   // refinement spends the rest where the picture is wrong.
   RefineJob solverJob = job;
-  if (job.maxFaces && job.displayShare > 0)
+  // (A budget below the patch count stays as given, for solveMesh to refuse.)
+  if (job.maxFaces && job.displayShare > 0 && *job.maxFaces >= scene.patches.size())
     solverJob.maxFaces = std::max<std::size_t>(scene.patches.size(),
                                                static_cast<std::size_t>(std::llround(*job.maxFaces * (1 - job.displayShare))));
   SolvedMesh solved = solveMesh(solverJob, scene, result.scenePath, visibility, options, callbacks);
@@ -334,6 +338,10 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
       vertexRadiosity = gatherVertexRadiosity(mesh, visibility, gather, &gatherStats, callbacks.cancel);
       result.vertexGather = gatherStats;
     }
+  }
+  if (result.faceBudget) {
+    result.faceBudget->target = *job.maxFaces;
+    result.faceBudget->faces = mesh.leafCount();
   }
   if (callbacks.solved) callbacks.solved(mesh, options);
   checkCancel();
@@ -388,10 +396,12 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   }
   result.seconds.write = seconds(t0);
 
-  if (job.measureError) {
-    const fs::path cache = job.referenceCache.empty() ? defaultCacheDirectory() : fs::path(job.referenceCache);
-    bool cached = false;
-    const Reference reference = cachedReference(scene, visibility, job.reference, cache, cached);
+  const fs::path cache = job.referenceCache.empty() ? defaultCacheDirectory() : fs::path(job.referenceCache);
+  std::optional<Reference> present;
+  if (!job.measureError && job.measureErrorIfCached) present = cachedReferenceIfPresent(scene, job.reference, cache);
+  if (job.measureError || present) {
+    bool cached = present.has_value();
+    const Reference reference = present ? std::move(*present) : cachedReference(scene, visibility, job.reference, cache, cached);
     log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) +
         " probes");
     const RegionOptions regionOptions{.seed = job.reference.seed};
@@ -401,7 +411,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     record.reference = {reference.probes.size(), reference.rays, reference.seconds, cached};
     record.edgeBand = regions.edgeBand;
     record.emitterSamples = regionOptions.emitterSamples;
-    if (job.discretisationLines != 0) {
+    if (job.discretisationLines != 0 && job.measureError) {
       // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's
       // plug-in bias grows with the leaf pairs per line; on the Cornell box 16 M lines (~7 s)
       // kept it under 10 % of Ic − Id at 1000 leaves, not at 2000 ("reliable" says which).

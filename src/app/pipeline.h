@@ -54,9 +54,12 @@ struct FaceBudgetTrialRecord {
 
 /// The face budget's search, when RefineJob::maxFaces is set.
 struct FaceBudgetRecord {
-  std::size_t target = 0;
-  double epsilon = 0;  ///< the chosen ε (the best feasible trial's)
-  std::size_t faces = 0;
+  std::size_t target = 0;  ///< RefineJob::maxFaces
+  /// The solver's part of the budget, target × (1 − displayShare); the trials aim at it.
+  std::size_t solverTarget = 0;
+  double epsilon = 0;           ///< the chosen ε (the best feasible trial's)
+  std::size_t faces = 0;        ///< leaves written (after the display refinement)
+  std::size_t solverFaces = 0;  ///< leaves of the chosen trial
   std::vector<FaceBudgetTrialRecord> trials;
   double seconds = 0;
 };

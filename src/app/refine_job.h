@@ -38,6 +38,9 @@ struct RefineJob {
   bool measureError = false;
   ReferenceOptions reference;
   std::string referenceCache;
+  /// Without measureError: measure anyway when the reference is already cached (nothing is
+  /// computed), so a plain `refine` of a scene someone measured before reports its error.
+  bool measureErrorIfCached = false;
   /// With measureError: global lines for the discretisation error Δ (eval/discretisation.h);
   /// 0 skips it, −1 picks 8000 × leaves within [1e6, 1.6e7] (Id's estimate needs many lines
   /// per leaf pair).
@@ -50,12 +53,12 @@ struct RefineJob {
   /// displayed radiosity at each vertex (solver/vertex_gather.h): half shadow rays towards the
   /// emitters, half bounce rays reading the solved leaves. 0: vertex values are area-weighted
   /// averages of the leaves around them.
-  int vertexRays = 128;
+  int vertexRays = 256;
   /// Share of the faces that the display refinement adds after the solve
   /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the
   /// refinement grows the solved mesh by 1/(1 − share). 0: none. Needs vertexRays > 0.
-  double displayShare = 0;
+  double displayShare = 0.5;
   /// Solver settings; the oracle is solver.oracle, and solver.epsilon is resolved from
   /// `epsilon` by checkJob().
   SolverOptions solver;

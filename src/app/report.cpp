@@ -127,11 +127,10 @@ json reportJson(const RefineResult& r) {
   if (r.faceBudget) {
     json trials = json::array();
     for (const auto& t : r.faceBudget->trials) trials.push_back({{"eps", t.epsilon}, {"faces", t.faces}});
-    report["face_budget"] = {{"target", r.faceBudget->target},
-                             {"eps", r.faceBudget->epsilon},
-                             {"faces", r.faceBudget->faces},
-                             {"trials", std::move(trials)},
-                             {"seconds", r.faceBudget->seconds}};
+    report["face_budget"] = {
+        {"target", r.faceBudget->target},  {"solver_target", r.faceBudget->solverTarget}, {"eps", r.faceBudget->epsilon},
+        {"faces", r.faceBudget->faces},    {"solver_faces", r.faceBudget->solverFaces},   {"trials", std::move(trials)},
+        {"seconds", r.faceBudget->seconds}};
   }
   if (r.error) report["error"] = errorReport(*r.error);
   return report;

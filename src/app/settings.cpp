@@ -169,8 +169,10 @@ const Setting kSettings[] = {
      .min = 0,
      .max = 0.95,
      .help = "Share of the faces added after the solve where the displayed (Gouraud) radiosity is\n"
-             "furthest from the radiosity gathered inside the face (needs --vertex-rays > 0); with\n"
-             "--max-faces the solver gets the rest of the budget. 0: none",
+             "furthest from the radiosity gathered inside the face (needs --vertex-rays > 0). With\n"
+             "--max-faces the solver gets the rest of the budget; without, up to share/(1-share) x the\n"
+             "solved leaves are added (0.5: as many again), fewer where no face's error is above its noise.\n"
+             "0: none",
      .get = [](const RefineJob& j) { return json(j.displayShare); },
      .set = [](RefineJob& j, const json& v) { j.displayShare = v.get<double>(); }},
     {.key = "exposure",

@@ -107,6 +107,12 @@ std::optional<Reference> loadReference(const std::filesystem::path& path, std::u
   }
 }
 
+std::optional<Reference> cachedReferenceIfPresent(const Scene& scene, const ReferenceOptions& options,
+                                                  const std::filesystem::path& cacheDirectory) {
+  const std::uint64_t key = referenceKey(scene, options);
+  return loadReference(cacheDirectory / ("reference-" + hex(key) + ".json"), key);
+}
+
 Reference cachedReference(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options,
                           const std::filesystem::path& cacheDirectory, bool& cached) {
   const std::uint64_t key = referenceKey(scene, options);

@@ -25,6 +25,11 @@ void saveReference(const std::filesystem::path& path, const Reference& reference
 /// (a missing, stale or damaged cache entry is simply recomputed).
 std::optional<Reference> loadReference(const std::filesystem::path& path, std::uint64_t key);
 
+/// The cached reference for the scene and settings if one is on disk; nullopt otherwise
+/// (nothing is computed).
+std::optional<Reference> cachedReferenceIfPresent(const Scene& scene, const ReferenceOptions& options,
+                                                  const std::filesystem::path& cacheDirectory);
+
 /// The cached reference for the scene, computing and saving it when absent. `cached` tells
 /// which happened.
 Reference cachedReference(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options,

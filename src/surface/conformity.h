@@ -36,8 +36,8 @@ struct ConformityStats {
 /// order and face radiosity, existing vertices their indices; only polygons grow (a triangle
 /// may become a polygon with collinear corners). A convex face stays convex up to the onEdge
 /// tolerance, so its PolygonFan (area centroid) stays inside and the fan valid. The fan
-/// centre's radiosity, the mean of the face's vertex values, does change where vertices are
-/// added. Throws std::runtime_error for an inconsistent mesh (checkExportMesh). Cost
+/// centre's radiosity, the linear fit of the face's vertex values, can change slightly where
+/// vertices are added (not for a field linear along the edge). Throws std::runtime_error for an inconsistent mesh (checkExportMesh). Cost
 /// O(vertices log vertices + face corners × (edge length / grid cell + 1)), the grid cell being
 /// about diagonal / √vertices.
 ExportMesh conformed(const ExportMesh& mesh, const ConformityOptions& options = {}, ConformityStats* stats = nullptr);

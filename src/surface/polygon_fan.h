@@ -15,13 +15,15 @@ namespace radmesh {
 /// The fan of one ExportMesh face. A triangle is its own fan (one fan triangle, the face
 /// itself). A polygon with n > 3 corners is fanned into n triangles (centre, v_k, v_{k+1})
 /// around one centre vertex: the polygon's area centroid (the vertex mean if its area is 0),
-/// carrying the mean of its vertex radiosities. Unlike the vertex mean, the area centroid does
+/// carrying the least-squares linear fit of its vertex radiosities evaluated there (clamped to
+/// their range; for a parallelogram without T-vertices, their mean), so a linear field is
+/// reproduced exactly even on a polygon with T-vertices along one side. Unlike the vertex mean, the area centroid does
 /// not drift towards a side with many collinear T-vertices, and for a convex polygon it is
 /// strictly inside, so no fan triangle is degenerate. This is the surface every output shows:
 /// triangulated() writes it, the lightmap bakes it, render draws it and eval measures it.
 struct PolygonFan {
   Vec3 centre = Vec3::Zero();  ///< area centroid, world units (computed for triangles too)
-  Rgb centreRadiosity;         ///< mean of the face's vertex radiosities, linear
+  Rgb centreRadiosity;         ///< linear fit of the vertex radiosities at the centre, linear RGB
 };
 
 /// Fan of face `face` of `mesh`. Precondition: face < mesh.faceCount() with >= 3 valid corners

@@ -16,7 +16,8 @@ namespace radmesh {
 /// (surface/polygon_fan.h), bit for bit; for a convex polygon the
 /// centre is strictly inside, so no triangle is degenerate even with collinear vertices (a
 /// fan from a corner would be). All triangles keep the polygon's face radiosity; the centre's
-/// vertex radiosity is the mean of the polygon's vertex radiosities, so Gouraud shading
+/// vertex radiosity is the linear fit of the polygon's vertex radiosities there (PolygonFan),
+/// within their range, so Gouraud shading
 /// inside the polygon stays a blend of its own vertex colours instead of showing a star
 /// around a centre set to the (differently averaged) face value.
 /// Every other vertex position of the mesh lying inside an edge between two fan triangles

@@ -325,10 +325,11 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   const RunResult r = run(s, {"batch", "--config", "in/config.json", "--print-config", "--seed", "7"});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const json config = json::parse(r.out);
-  // The solver key was added with the gathering solver (a batch must be able to choose it).
-  const std::vector<std::string> keys = {"oracle",     "solver",   "eps",         "samples",   "rays",
-                                         "iterations", "average",  "min_area",    "max_depth", "seed",
-                                         "threads",    "exposure", "triangulate", "max_faces", "outputs"};
+  // The solver key was added with the gathering solver (a batch must be able to choose it);
+  // vertex_rays and display_share with the vertex gather and the display refinement.
+  const std::vector<std::string> keys = {"oracle",      "solver",    "eps",       "samples",     "rays",         "iterations",
+                                         "average",     "min_area",  "max_depth", "seed",        "threads",      "exposure",
+                                         "triangulate", "max_faces", "outputs",   "vertex_rays", "display_share"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;
@@ -393,12 +394,17 @@ TEST(RefineMaxFaces, StaysWithinTheBudgetAndReportsTheTrials) {
   EXPECT_LE(faces, 300);
   EXPECT_GE(faces, 150) << "a search that works gets into the budget, not to the 24 unrefined patches";
   EXPECT_LE(budget.at("trials").size(), 12u);
-  EXPECT_EQ(report["counts"]["leaves"].get<long>(), faces) << "the mesh written is the chosen trial's";
+  // The solver's trials aim at its share of the budget (1 − display_share); the display
+  // refinement spends the rest, and the report's faces are those written.
+  EXPECT_EQ(budget.at("solver_target"), 150);
+  EXPECT_LE(budget.at("solver_faces").get<long>(), 150);
+  EXPECT_EQ(report["counts"]["leaves"].get<long>(), faces) << "the faces reported are the mesh written";
   EXPECT_EQ(plyFaces(s.out() / "c.ply"), faces);
   EXPECT_DOUBLE_EQ(report["settings"]["eps"].get<double>(), budget["eps"].get<double>());
   EXPECT_TRUE(contains(r.out, "face budget 300")) << describe(r);
   bool chosenIsATrial = false;
-  for (const auto& t : budget["trials"]) chosenIsATrial = chosenIsATrial || (t["eps"] == budget["eps"] && t["faces"] == faces);
+  for (const auto& t : budget["trials"])
+    chosenIsATrial = chosenIsATrial || (t["eps"] == budget["eps"] && t["faces"] == budget["solver_faces"]);
   EXPECT_TRUE(chosenIsATrial);
 
   const RunResult tooFew = run(s, {"refine", "cornell-box", "--max-faces", "10", "-o", "out/d.ply"});

@@ -42,8 +42,53 @@ TEST(PolygonFan, CentreIsTheAreaCentroidNotTheVertexMean) {
   const PolygonFan fan = fanOf(mesh, 0);
   EXPECT_NEAR((fan.centre - Vec3(83.0 / 51, 61.0 / 51, 0)).norm(), 0, 1e-14);
   EXPECT_GT((fan.centre - Vec3(9.0 / 5, 1, 0)).norm(), 0.1);
-  // The centre carries the mean of the vertex values: (1+…+5)/5, (0+2+…+8)/5, (10+9+6+1−6)/5.
-  expectNear(fan.centreRadiosity, Rgb(3, 4, 4), 1e-14);
+}
+
+/// A linear field over the plane z = 0, different per channel.
+Rgb linearField(const Vec3& p) { return {1 + 0.5 * p.x() - 0.25 * p.y(), 2 - 0.1 * p.x() + 0.3 * p.y(), 0.7 + 0.2 * p.x()}; }
+
+TEST(PolygonFan, ReproducesALinearFieldOnAPolygonWithTVertices) {
+  // Three T-vertices on the bottom side pull the vertex mean's value towards that side's
+  // values, so a centre carrying the mean would bend a linear field; the least-squares fit at
+  // the centroid does not. Exact up to double rounding (values ~1, a few dozen operations).
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}, {3, 2, 0}, {0, 3, 0}};
+  for (const Vec3& p : mesh.positions) mesh.vertexRadiosity.push_back(linearField(p));
+  addFace(mesh, {0, 1, 2, 3, 4, 5, 6}, Rgb::grey(1));
+  const PolygonFan fan = fanOf(mesh, 0);
+  expectNear(fan.centreRadiosity, linearField(fan.centre), 1e-12);
+  // ... and so is every interior point of every fan triangle.
+  for (double x : {0.3, 1.1, 2.5, 3.2})
+    for (double y : {0.2, 0.9, 1.7}) {
+      const Vec3 p(x, y, 0);
+      if (x > 4 - 0.5 * y) continue;  // outside the side (4,0)-(3,2)
+      expectNear(fanRadiosity(mesh, 0, fan, p, kUp), linearField(p), 1e-12);
+    }
+  // The plain mean is measurably elsewhere (so the test can tell the two apart).
+  Rgb mean;
+  for (const Rgb& b : mesh.vertexRadiosity) mean += b * (1.0 / 7);
+  EXPECT_GT(std::abs(mean.r - linearField(fan.centre).r), 0.05);
+}
+
+TEST(PolygonFan, CentreValueStaysWithinTheVertexValues) {
+  // A curved field (one high corner) must not make the fitted centre overshoot: it is clamped
+  // per channel to the range of the face's vertex values.
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
+  mesh.vertexRadiosity = {Rgb::grey(0), Rgb::grey(0), Rgb::grey(0), Rgb::grey(10), Rgb::grey(0)};
+  addFace(mesh, {0, 1, 2, 3, 4}, Rgb::grey(1));
+  const PolygonFan fan = fanOf(mesh, 0);
+  EXPECT_GE(fan.centreRadiosity.r, 0);
+  EXPECT_LE(fan.centreRadiosity.r, 10);
+}
+
+TEST(PolygonFan, CentreOfAParallelogramWithoutTVerticesIsTheMean) {
+  // Symmetry: for a parallelogram the centroid is the vertex mean, where the fit equals the mean.
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {2, 0, 0}, {3, 1, 0}, {1, 1, 0}};
+  mesh.vertexRadiosity = {Rgb(1, 2, 3), Rgb(5, 1, 0), Rgb(2, 2, 9), Rgb(0, 4, 1)};
+  addFace(mesh, {0, 1, 2, 3}, Rgb::grey(1));
+  expectNear(fanOf(mesh, 0).centreRadiosity, Rgb(2, 2.25, 3.25), 1e-12);
 }
 
 TEST(PolygonFan, InterpolationAtTheCentreIsTheCentreValue) {

@@ -173,18 +173,20 @@ TEST(Triangulated, QuadtreeMeshStaysCrackFreeAndAreaPreserving) {
   }
 }
 
-TEST(Triangulated, CentreIsTheAreaCentroidAndCarriesTheVertexMean) {
+TEST(Triangulated, CentreIsTheAreaCentroidAndCarriesTheLinearFit) {
   // A unit square with three T-vertices on its bottom side: the vertex mean would be pulled
-  // down to y = 2/7; the area centroid stays at (0.5, 0.5).
+  // down to y = 2/7; the area centroid stays at (0.5, 0.5). The vertex values are the linear
+  // field 2 + 3x − y, so the centre's fitted value is 2 + 1.5 − 0.5 = 3 (the vertex mean,
+  // pulled down with the position, would be 2 + 1.5 − 2/7).
   ExportMesh mesh;
   mesh.positions = {{0, 0, 0}, {0.25, 0, 0}, {0.5, 0, 0}, {0.75, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-  for (int i = 0; i < 7; ++i) mesh.vertexRadiosity.push_back(Rgb::grey(i));
+  for (const Vec3& p : mesh.positions) mesh.vertexRadiosity.push_back(Rgb::grey(2 + 3 * p.x() - p.y()));
   addFace(mesh, {0, 1, 2, 3, 4, 5, 6}, Rgb(9, 8, 7));
   const ExportMesh tri = triangulated(mesh);
   ASSERT_EQ(tri.positions.size(), 8u);
   ASSERT_EQ(tri.faceCount(), 7u);
   EXPECT_NEAR((tri.positions[7] - Vec3(0.5, 0.5, 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR(tri.vertexRadiosity[7].r, (0 + 1 + 2 + 3 + 4 + 5 + 6) / 7.0, 1e-15);
+  EXPECT_NEAR(tri.vertexRadiosity[7].r, 3.0, 1e-14);
   for (const Rgb& b : tri.faceRadiosity) EXPECT_EQ(b, Rgb(9, 8, 7));
 }
 

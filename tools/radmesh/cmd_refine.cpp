@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/pipeline.h"
+#include "app/report.h"
 #include "commands.h"
 #include "console.h"
 #include "setting_options.h"
@@ -41,12 +42,22 @@ int runRefine(RefineArguments& args) {
     std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
                 solve > 0 ? static_cast<double>(s.radiosityRays) / solve * 1e-6 : 0.0, s.bytesPerLeaf);
   if (r.faceBudget)
-    std::printf("  face budget %zu: eps %.6g gives %zu faces (%zu trial solves, %.3f s)\n", r.faceBudget->target,
-                r.faceBudget->epsilon, r.faceBudget->faces, r.faceBudget->trials.size(), r.faceBudget->seconds);
+    std::printf("  face budget %zu: %zu faces; the solver's eps %.6g gives %zu of its %zu (%zu trial solves, %.3f s)\n",
+                r.faceBudget->target, r.faceBudget->faces, r.faceBudget->epsilon, r.faceBudget->solverFaces,
+                r.faceBudget->solverTarget, r.faceBudget->trials.size(), r.faceBudget->seconds);
+  if (r.displayRefine)
+    std::printf("  display refinement: %zu splits in %d rounds, %.2f M gather rays, %.3f s\n", r.displayRefine->splits,
+                r.displayRefine->rounds, static_cast<double>(r.displayRefine->rays) * 1e-6, r.displayRefine->seconds);
+  if (r.vertexGather)
+    std::printf("  vertex gather: %.2f M rays, %.3f s\n", static_cast<double>(r.vertexGather->rays) * 1e-6,
+                r.vertexGather->seconds);
   if (r.error)
-    std::printf("  error vs reference (rel. L2 of luminance): flat %.4f, gouraud %.4f; reference noise %.4f\n",
-                r.error->error.flat.relativeL2Luminance, r.error->error.gouraud.relativeL2Luminance,
-                r.error->error.referenceNoise);
+    std::printf(
+        "  error vs reference (rel. L2 of luminance): flat %.4f, gouraud %.4f (%.4f without the reference's noise);\n"
+        "    reference noise %.4f%s\n",
+        r.error->error.flat.relativeL2Luminance, r.error->error.gouraud.relativeL2Luminance,
+        app::noiseCorrected(r.error->error.gouraud, r.error->error.referenceNoise), r.error->error.referenceNoise,
+        r.job.measureError ? "" : " (the cached reference; --reference to always measure)");
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
                 r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
@@ -71,6 +82,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
                   "binary: crack-free triangles, linear vertex colours, unlit material).\n"
                   "Repeat for several.")
       ->required();
+  args->job.measureErrorIfCached = true;
   args->settings = std::make_unique<SettingOptions>();
   args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth",
                             "seed", "threads", "exposure", "max_faces", "triangulate", "vertex_rays", "display_share"});
@@ -81,7 +93,8 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--report", args->job.report, "Write a JSON report (settings, counts, times) to this file");
   cmd->add_flag("--reference", args->job.measureError,
                 "Measure the mesh against a path-traced reference (computed once per scene, cached;\n"
-                "see `radmesh reference`): relative L2 of luminance for flat and Gouraud shading");
+                "see `radmesh reference`): relative L2 of luminance for flat and Gouraud shading. Without it,\n"
+                "the error is still reported when that reference is already cached");
   args->settings->add(cmd, {"reference_probes", "reference_paths", "discretisation_lines"});
   cmd->add_option("--reference-cache", args->job.referenceCache,
                   "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");

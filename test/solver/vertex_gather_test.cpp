@@ -1,0 +1,172 @@
+// Tests of the vertex gather (the displayed radiosity evaluated at each vertex) and of the
+// display refinement that splits where the Gouraud surface misses it.
+#include "solver/vertex_gather.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "formfactor/formfactor.h"
+#include "scene/obj_reader.h"
+#include "solver/display_refine.h"
+
+namespace radmesh {
+namespace {
+
+Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+
+/// Stores each leaf's emission as its radiosity: the solved state of a scene whose only
+/// non-emitters are lit directly and whose emitters are black (every bounce reads B − E = 0).
+void storeEmission(RadiosityMesh& mesh) {
+  std::vector<Rgb> b(mesh.elementCount());
+  for (ElementId e = 0; e < mesh.elementCount(); ++e) b[e] = mesh.material(e).emission;
+  mesh.storeRadiosity(b);
+}
+
+Vec3 vertexPosition(const RadiosityMesh& mesh, std::size_t v) {
+  const auto& p = mesh.surface().point(mesh.surface().vertex_handle(static_cast<unsigned>(v)));
+  return {p[0], p[1], p[2]};
+}
+
+TEST(VertexGather, DirectLightAtEveryVertexMatchesLambertsFormula) {
+  // parallel_squares: a black unit emitter (E = 1) 1 above a receiver with ρ = 0.5. Nothing
+  // else reflects, so at a receiver point x: B(x) = ρ·E·F(x→emitter), F by Lambert's formula,
+  // and at an emitter point B = E exactly. The receiver is split twice: 25 vertices.
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  const ElementId first = mesh.split(mesh.topElement(0));
+  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options;
+  options.lightSamples = 256;
+  options.bounceRays = 16;
+  const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, options);
+  ASSERT_EQ(b.size(), mesh.surface().n_vertices());
+
+  std::vector<Vec3> emitter;
+  for (int k = 0; k < 4; ++k) emitter.push_back(scene.corner(scene.patches[1], k));
+  const Rgb emission = scene.materials[scene.patches[1].material].emission;  // π·Ke ≈ 1
+  const double n = options.lightSamples;
+  int receiverVertices = 0;
+  for (std::size_t v = 0; v < b.size(); ++v) {
+    const Vec3 x = vertexPosition(mesh, v);
+    if (x.y() > 0.5) {
+      EXPECT_EQ(b[v], emission) << "emitter vertex " << v;  // E + 0·H
+      continue;
+    }
+    ++receiverVertices;
+    const Vec3 up(0, 1, 0);
+    const double f = pointToPolygonFormFactor(x, up, emitter);
+    // Tolerance: each shadow ray gives E·G(x, y)·A (the emitter point y uniform, A = 1), a
+    // value within [min G, max G] over the emitter, so its standard deviation is at most
+    // (max − min)/2 (Popoviciu) and the mean's (max − min)/(2√N) for independent samples (the
+    // Latin hypercube only lowers it). Bounds of G from a 21×21 grid plus the corners, ×1.1
+    // for the grid's gaps. 4σ, plus the 1e-3 nudge into the face: |∇F|·|Δx| < 1e-3.
+    double low = 1e9, high = 0;
+    for (int i = 0; i <= 20; ++i)
+      for (int j = 0; j <= 20; ++j) {
+        const double g = pointKernel(x, up, Vec3(i / 20.0, 1, j / 20.0), Vec3(0, -1, 0));
+        low = std::min(low, g);
+        high = std::max(high, g);
+      }
+    const double sigma = 1.1 * (high - low) / (2 * std::sqrt(n));
+    EXPECT_NEAR(b[v].r, 0.5 * f, 0.5 * (4 * sigma) + 1e-3) << "receiver vertex at " << x.transpose();
+    EXPECT_EQ(b[v].r, b[v].g);  // grey scene
+  }
+  EXPECT_EQ(receiverVertices, 25);
+}
+
+TEST(VertexGather, ShadowedVertexGetsNoDirectLight) {
+  // small_occluder: the floor's centre (0, 0, 0) is in the umbra (|x|, |z| < 0.067) of a black
+  // occluder, and everything else is black, so B = 0 there exactly; a floor corner is lit.
+  const Scene scene = loadScene("small_occluder");
+  RadiosityMesh mesh(scene);
+  mesh.split(mesh.topElement(0));  // the floor's centre becomes a vertex
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, VertexGatherOptions{});
+  bool sawCentre = false;
+  for (std::size_t v = 0; v < b.size(); ++v) {
+    const Vec3 x = vertexPosition(mesh, v);
+    if (x.y() != 0) continue;
+    if (x.norm() < 1e-12) {
+      sawCentre = true;
+      EXPECT_EQ(b[v], Rgb{});
+    } else if (std::abs(x.x()) == 1 && std::abs(x.z()) == 1) {
+      EXPECT_GT(b[v].r, 0);
+    }
+  }
+  EXPECT_TRUE(sawCentre);
+}
+
+TEST(VertexGather, SameSeedSameValuesWhateverTheThreads) {
+  const Scene scene = loadScene("small_occluder");
+  RadiosityMesh mesh(scene);
+  const ElementId first = mesh.split(mesh.topElement(0));
+  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  EXPECT_EQ(gatherVertexRadiosity(mesh, visibility, one), gatherVertexRadiosity(mesh, visibility, two));
+  two.seed = 2;
+  EXPECT_NE(gatherVertexRadiosity(mesh, visibility, one), gatherVertexRadiosity(mesh, visibility, two));
+}
+
+TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
+  // small_occluder from its unsplit floor: the only sharp detail is the occluder's shadow
+  // (penumbra within |x|, |z| < 0.2); away from it the direct light varies slowly. Leaves near
+  // the shadow must come out much smaller than leaves far from it, and the budget is spent.
+  const Scene scene = loadScene("small_occluder");
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  DisplayRefineOptions options;
+  options.targetLeaves = 150;
+  options.minChildArea = 1e-5;
+  DisplayRefineStats stats;
+  const std::vector<Rgb> b = refineForDisplay(mesh, visibility, options, &stats);
+  EXPECT_EQ(b.size(), mesh.surface().n_vertices());
+  EXPECT_LE(mesh.leafCount(), options.targetLeaves);
+  EXPECT_GT(mesh.leafCount(), options.targetLeaves - 3);
+  EXPECT_EQ(stats.splits * 3 + scene.patches.size(), mesh.leafCount());
+  double nearArea = 0, farArea = 0;
+  int nearCount = 0, farCount = 0;
+  for (ElementId e : mesh.leaves()) {
+    if (mesh.patch(e) != 0) continue;  // the floor
+    const Vec3 c = mesh.centroid(e);
+    const double r = std::max(std::abs(c.x()), std::abs(c.z()));
+    if (r < 0.3) {
+      nearArea += mesh.area(e);
+      ++nearCount;
+    } else if (r > 0.6) {
+      farArea += mesh.area(e);
+      ++farCount;
+    }
+  }
+  ASSERT_GT(nearCount, 0);
+  ASSERT_GT(farCount, 0);
+  EXPECT_LT(nearArea / nearCount, 0.25 * farArea / farCount);
+}
+
+TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {
+  const Scene scene = loadScene("small_occluder");
+  auto run = [&](int threads) {
+    RadiosityMesh mesh(scene);
+    storeEmission(mesh);
+    const Visibility visibility(scene);
+    DisplayRefineOptions options;
+    options.targetLeaves = 60;
+    options.gather.threads = threads;
+    std::vector<Rgb> b = refineForDisplay(mesh, visibility, options);
+    return std::make_pair(mesh.leaves(), b);
+  };
+  EXPECT_EQ(run(1), run(2));
+}
+
+}  // namespace
+}  // namespace radmesh
