@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates README.md's "Results" section: the oracle comparison on both built-in scenes, charts and renders.
+# Regenerates docs/results.md: the oracle comparison on both built-in scenes, charts and renders.
 #
 #   tools/results.sh [OUT]      (default OUT: out/results; $RADMESH: another radmesh binary)
 #
@@ -14,8 +14,8 @@
 # 3. `radmesh failures` (the "where methods fail" scenes, 3 seeds) at each oracle's default ε and at a
 #    common budget of 1000 faces: its yes/no tables.
 # 4. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
-#    README.md's "results:begin" and "results:end" markers with tools/results_section.py.
-# Every figure in that part of the README comes from this command; nothing there is typed by hand.
+#    docs/results.md's "results:begin" and "results:end" markers with tools/results_section.py.
+# Every figure in that part of docs/results.md comes from this command; nothing there is typed by hand.
 # About 20 minutes on 2 cores (the compare runs print their progress).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -67,6 +67,6 @@ for budget in default 1000; do
   failure_tables+=(--failures "$table")
 done
 
-/usr/bin/python3 "$root/tools/results_section.py" --readme "$root/README.md" --images "$root/data/results" \
+/usr/bin/python3 "$root/tools/results_section.py" --readme "$root/docs/results.md" --images "$root/data/results" \
   "${failure_tables[@]}" "$out/cornell_box/results.csv" "$out/cube_room/results.csv"
-echo "results.sh: README.md's Results section rewritten from $out; images in data/results/" >&2
+echo "results.sh: docs/results.md rewritten from $out; images in data/results/" >&2

@@ -21,7 +21,9 @@
 #include "oracle/oracle.h"
 #include "scene/obj_reader.h"
 #include "scene/scene.h"
+#include "solver/display_refine.h"
 #include "solver/hierarchical_mc.h"
+#include "solver/vertex_gather.h"
 #include "visibility/visibility.h"
 
 namespace radmesh {
@@ -348,6 +350,62 @@ double peakRssBytes() {
 // process-wide, so it is reported before and after these solves: in a full-suite run the
 // earlier benchmarks may already have set it; run this one alone (--benchmark_filter=Memory)
 // for the solver's own growth.
+// The vertex gather and the display refinement after one power solve (solved once, outside the
+// timing): gather rays per second, to hold against BM_EmbreeRawCornell's raw ray rate in the
+// same run (a shadow ray and a closest-hit ray per two gather rays).
+struct SolvedCornell {
+  RadiosityMesh mesh;
+  explicit SolvedCornell(const CornellWorkload& w) : mesh(w.scene) {
+    SolverOptions o;
+    o.oracle = PowerOracle{};
+    o.epsilon = 5e-4;
+    o.monteCarlo.rays = 200000;
+    const Solution solution = solveHierarchicalMonteCarlo(mesh, w.visibility, o);
+    mesh.storeRadiosity(solution.radiosity);
+  }
+};
+
+void BM_VertexGatherCornell(benchmark::State& state) {
+  const CornellWorkload& w = cornell();
+  static const SolvedCornell solved(w);
+  VertexGatherOptions options;
+  options.lightSamples = options.bounceRays = 128;  // --vertex-rays 256
+  options.threads = static_cast<int>(state.range(0));
+  std::uint64_t rays = 0;
+  for (auto _ : state) {
+    VertexGatherStats stats;
+    const std::vector<Rgb> b = gatherVertexRadiosity(solved.mesh, w.visibility, options, &stats);
+    benchmark::DoNotOptimize(b.data());
+    rays += stats.rays;
+  }
+  state.counters["vertices"] = static_cast<double>(solved.mesh.surface().n_vertices());
+  state.counters["gather_rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_VertexGatherCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_DisplayRefineCornell(benchmark::State& state) {
+  // Doubling the solved leaves (--display-share 0.5); a fresh copy of the solved mesh each time.
+  const CornellWorkload& w = cornell();
+  static const SolvedCornell solved(w);
+  DisplayRefineOptions options;
+  options.gather.lightSamples = options.gather.bounceRays = 128;
+  options.gather.threads = static_cast<int>(state.range(0));
+  options.targetLeaves = 2 * solved.mesh.leafCount();
+  options.minChildArea = 1e-5 * w.scene.totalArea();
+  std::uint64_t rays = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    RadiosityMesh mesh = solved.mesh;
+    state.ResumeTiming();
+    DisplayRefineStats stats;
+    const std::vector<Rgb> b = refineForDisplay(mesh, w.visibility, options, &stats);
+    benchmark::DoNotOptimize(b.data());
+    rays += stats.rays;
+  }
+  state.counters["gather_rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DisplayRefineCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 void BM_SolverMemory(benchmark::State& state) {
   SolverOptions o;
   o.oracle = PowerOracle{};
