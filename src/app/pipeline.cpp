@@ -265,7 +265,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
 
   RefineResult result;
   result.scenePath = resolveScene(job.scene);
-  const Scene scene = readObj(result.scenePath);
+  const Scene scene = readObj(result.scenePath, job.lighting);
   result.sceneName = scene.name;
   result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);

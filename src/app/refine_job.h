@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/reference.h"
+#include "scene/lighting.h"
 #include "solver/options.h"
 
 namespace radmesh::app {
@@ -21,6 +22,8 @@ struct RefineJob {
   /// mesh in memory (RunRequests::keepPolygons), e.g. `render SCENE`.
   std::vector<std::string> outputs;
   std::string report;  ///< JSON report path, empty for none
+  /// Light added to the scene as it is read (--emission, --sky; scene/lighting.h).
+  SceneLighting lighting;
   /// Hierarchical Monte Carlo ("hmc", solver/hierarchical_mc.h) or deterministic link
   /// refinement with Jacobi gathering ("gather", solver/gathering.h).
   SolverKind solverKind = SolverKind::MonteCarlo;

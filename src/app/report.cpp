@@ -64,7 +64,7 @@ json errorReport(const ErrorRecord& record) {
 /// The settings every report lists; texel_size and max_faces join when the run used them.
 constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",   "rays",
                                                 "iterations", "average",     "min_area", "max_depth", "seed",
-                                                "threads",    "triangulate", "exposure"};
+                                                "threads",    "triangulate", "exposure", "emission"};
 
 }  // namespace
 

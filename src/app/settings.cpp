@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "app/count_notation.h"
 #include "app/pipeline.h"
 #include "core/error.h"
 #include "oracle/oracle.h"
+#include "scene/lighting.h"
 #include "solver/options.h"
 
 namespace radmesh::app {
@@ -54,6 +56,20 @@ std::string oracleDefaults() {
 }
 
 json optionalJson(const auto& value) { return value ? json(*value) : json(nullptr); }
+
+json colourJson(const Rgb& c) { return json::array({c.r, c.g, c.b}); }
+/// A checked Colour value (always three numbers after checkedValue) as an Rgb.
+Rgb colourOf(const json& v) { return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}; }
+
+json emissionJson(const RefineJob& j) {
+  json out = json::object();
+  for (const EmissionOverride& o : j.lighting.emission) out[o.material] = colourJson(o.radiance);
+  return out;
+}
+void setEmission(RefineJob& j, const json& v) {
+  j.lighting.emission.clear();
+  for (const auto& [name, colour] : v.items()) j.lighting.emission.push_back({name, colourOf(colour)});
+}
 
 // The table. Ranges are the solver's (validate() in solver/) and the reference's; help is the
 // command line's. A new setting is one entry here plus the code that uses its value.
@@ -179,6 +195,15 @@ const Setting kSettings[] = {
              "as close to N as it gets; the report's face_budget lists the trials",
      .get = [](const RefineJob& j) { return optionalJson(j.maxFaces); },
      .set = [](RefineJob& j, const json& v) { j.maxFaces = v.is_null() ? std::nullopt : std::optional(v.get<std::size_t>()); }},
+    {.key = "emission",
+     .flag = "--emission",
+     .type = SettingType::NamedColours,
+     .min = 0,
+     .max = kMaxLightValue,
+     .help = "Make material NAME an emitter of radiance R,G,B, as if its MTL said 'Ke R G B' (emitted\n"
+             "radiosity pi x R,G,B); repeat for several materials. Manifest: {\"NAME\": [R, G, B], ...}",
+     .get = emissionJson,
+     .set = setEmission},
     {.key = "outputs",
      .flag = "--outputs",
      .type = SettingType::Formats,
@@ -221,16 +246,54 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",     "solver",   "eps",         "samples",   "rays",
-                                              "iterations", "average",  "min_area",    "max_depth", "seed",
-                                              "threads",    "exposure", "triangulate", "max_faces", "outputs"};
+constexpr std::string_view kManifestKeys[] = {"oracle",      "solver",    "eps",       "samples", "rays",    "iterations",
+                                              "average",     "min_area",  "max_depth", "seed",    "threads", "exposure",
+                                              "triangulate", "max_faces", "emission",  "outputs"};
+
+bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 
 std::string rangeText(const Setting& s) {
+  if (isColourType(s.type)) return "each channel between " + shortNumber(s.min) + " and " + shortNumber(s.max);
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);
   return "between " + shortNumber(s.min) + " and " + shortNumber(s.max);
 }
 
 bool isWholeNumberType(SettingType t) { return t == SettingType::Count || t == SettingType::Integer; }
+
+/// "R,G,B" (or "V") as the JSON the Colour check takes; nullopt when it is not 1 or 3 numbers.
+std::optional<json> colourFromText(const std::string& text) {
+  json channels = json::array();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    double value = 0;
+    const char* end = item.data() + item.size();
+    const auto [stop, error] = std::from_chars(item.data(), end, value);
+    if (item.empty() || error != std::errc() || stop != end) return std::nullopt;
+    channels.push_back(value);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (channels.size() == 1) return channels[0];  // grey, as JSON writes it
+  if (channels.size() != 3) return std::nullopt;
+  return channels;
+}
+
+/// Colour: a grey number becomes three; the channels are checked by colourProblem.
+json normalisedColour(const json& v) { return v.is_number() ? json::array({v, v, v}) : v; }
+
+std::string colourProblem(const Setting& s, const json& v) {
+  const std::string got = " (got " + v.dump() + ")";
+  const json c = normalisedColour(v);
+  if (!c.is_array() || c.size() != 3) return "must be a colour [r, g, b] (or one number for grey)" + got;
+  for (const json& channel : c) {
+    if (!channel.is_number() || !std::isfinite(channel.get<double>())) return "must have three finite numbers" + got;
+    const double x = channel.get<double>();
+    if (x < s.min || x > s.max) return "must have " + rangeText(s) + got;
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -278,6 +341,14 @@ std::string valueProblem(const Setting& s, const json& v) {
       }
       return {};
     }
+    case SettingType::Colour:
+      return colourProblem(s, v);
+    case SettingType::NamedColours: {
+      if (!v.is_object()) return "must be an object of named colours {\"NAME\": [r, g, b], ...}" + got;
+      for (const auto& [name, colour] : v.items())
+        if (std::string problem = colourProblem(s, colour); !problem.empty()) return "for '" + name + "' " + problem;
+      return {};
+    }
     case SettingType::Count:
       if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0)) return "must be an integer >= 0" + got;
       break;
@@ -303,6 +374,10 @@ json checkedValue(const Setting& s, const json& value) {
     v = x >= 0 ? json(static_cast<std::uint64_t>(x)) : json(static_cast<std::int64_t>(x));
   }
   if (std::string problem = valueProblem(s, v); !problem.empty()) throw SettingError(std::string(s.key), problem);
+  // One form per value, whatever was written: a grey number is its three channels.
+  if (s.type == SettingType::Colour) v = normalisedColour(v);
+  if (s.type == SettingType::NamedColours)
+    for (auto& [name, colour] : v.items()) colour = normalisedColour(colour);
   return v;
 }
 
@@ -327,6 +402,18 @@ json valueFromText(const Setting& s, const std::string& text) {
         start = comma + 1;
       }
       return checkedValue(s, list);
+    }
+    case SettingType::Colour: {
+      const std::optional<json> colour = colourFromText(text);
+      if (!colour) throw SettingError(std::string(s.key), "must be R,G,B (three numbers, or one for grey)" + quoted);
+      return checkedValue(s, *colour);
+    }
+    case SettingType::NamedColours: {
+      // The last '=': a material name may hold '=', a colour never does.
+      const std::size_t equals = text.rfind('=');
+      const std::optional<json> colour = equals == std::string::npos ? std::nullopt : colourFromText(text.substr(equals + 1));
+      if (!colour) throw SettingError(std::string(s.key), "must be NAME=R,G,B (three numbers, or one for grey)" + quoted);
+      return checkedValue(s, json::object({{text.substr(0, equals), *colour}}));
     }
     case SettingType::Count:
     case SettingType::Integer: {
@@ -357,6 +444,21 @@ json valueFromText(const Setting& s, const std::string& text) {
   throw std::logic_error("settings schema: unknown type");
 }
 
+bool isRepeatable(const Setting& s) { return s.type == SettingType::NamedColours; }
+
+json valueFromTexts(const Setting& s, std::span<const std::string> texts) {
+  if (!isRepeatable(s)) throw std::logic_error("settings schema: '" + std::string(s.key) + "' is not repeatable");
+  json all = json::object();
+  for (const std::string& text : texts) {
+    const json item = valueFromText(s, text);  // named: items() refers into it
+    for (const auto& [name, colour] : item.items()) {
+      if (all.contains(name)) throw SettingError(std::string(s.key), "names '" + name + "' twice (got '" + text + "')");
+      all[name] = colour;
+    }
+  }
+  return all;
+}
+
 void applySetting(RefineJob& job, const Setting& s, const json& value) {
   if (!s.set) throw std::logic_error("settings schema: '" + std::string(s.key) + "' is not a refine-job field");
   s.set(job, checkedValue(s, value));
@@ -373,9 +475,15 @@ std::string helpText(const Setting& s) {
   std::string facts;
   if (s.type == SettingType::Real || isWholeNumberType(s.type)) facts = rangeText(s);
   if (s.type == SettingType::Choice) facts = "one of " + joinNames(s.choices());
+  if (isColourType(s.type)) facts = rangeText(s);
   const json d = defaultValue(s);
   if (d.is_null() && s.nullMeaning)
     facts += "; default " + s.nullMeaning();
+  else if (s.type == SettingType::Colour)
+    facts += "; default " + shortNumber(d[0].get<double>()) + "," + shortNumber(d[1].get<double>()) + "," +
+             shortNumber(d[2].get<double>());
+  else if (s.type == SettingType::NamedColours)
+    facts += d.empty() ? "; default none" : "";
   else if (!d.is_null() && s.type != SettingType::Flag)
     facts += "; default " + (d.is_string() ? d.get<std::string>() : d.is_number() ? shortNumber(d.get<double>()) : d.dump());
   if (facts.empty()) return text;

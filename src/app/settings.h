@@ -23,6 +23,12 @@ enum class SettingType {
   Integer,  ///< a whole number, possibly negative
   Flag,     ///< true or false
   Formats,  ///< a non-empty list of output format names (batch: one file per format)
+  /// An RGB triple [r, g, b] (text "R,G,B"), each channel in [min, max]; one number v (text
+  /// "V") is the grey [v, v, v].
+  Colour,
+  /// Named colours {"name": [r, g, b], ...}: repeatable on the command line, one "NAME=R,G,B"
+  /// per occurrence (split at the last '=', so a name may hold '='); each colour as Colour.
+  NamedColours,
 };
 
 /// One refine setting. Values are JSON (the manifest's form); a command-line text becomes one
@@ -31,7 +37,8 @@ struct Setting {
   std::string_view key;   ///< manifest / config / report key, e.g. "min_area"
   std::string_view flag;  ///< command-line flag, e.g. "--min-area"
   SettingType type;
-  /// Inclusive range of a number (Real, Count, Integer); minExclusive makes min exclusive.
+  /// Inclusive range of a number (Real, Count, Integer) or of each channel (Colour,
+  /// NamedColours); minExclusive makes min exclusive.
   double min = 0;
   double max = 0;
   bool minExclusive = false;
@@ -67,8 +74,14 @@ std::string valueProblem(const Setting& s, const nlohmann::json& value);
 nlohmann::json checkedValue(const Setting& s, const nlohmann::json& value);
 /// A command-line text as the setting's checked JSON value: numbers in C syntax, counts also
 /// in exponent notation, choices by name, Formats comma-separated, Flag "true"/"false".
-/// Throws SettingError(key, problem).
+/// Throws SettingError(key, problem). NamedColours: one "NAME=R,G,B" item.
 nlohmann::json valueFromText(const Setting& s, const std::string& text);
+/// Whether the setting may be given several times on the command line (NamedColours).
+bool isRepeatable(const Setting& s);
+/// All occurrences of a repeatable setting as one checked value (NamedColours: one object; a
+/// name given twice is refused). Throws SettingError(key, problem); std::logic_error for a
+/// setting that is not repeatable.
+nlohmann::json valueFromTexts(const Setting& s, std::span<const std::string> texts);
 /// Stores a value in job after checkedValue(). Throws SettingError; std::logic_error for a
 /// setting that is not a job field (outputs).
 void applySetting(RefineJob& job, const Setting& s, const nlohmann::json& value);

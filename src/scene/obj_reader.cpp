@@ -60,7 +60,8 @@ struct Aggregate {
 
 class ObjParser {
  public:
-  ObjParser(const std::string& objName, const MtlOpener& openMtl) : objName_(objName), openMtl_(openMtl) {
+  ObjParser(const std::string& objName, const MtlOpener& openMtl, const SceneLighting& lighting)
+      : objName_(objName), openMtl_(openMtl), lighting_(lighting) {
     where_ = {&objName_, 0};
   }
 
@@ -527,15 +528,6 @@ class ObjParser {
       }
       throw InputError(objName_, 0, "scene has no faces" + why + "; it needs 'f' statements with 3 or more vertices");
     }
-    bool lit = std::any_of(patches_.begin(), patches_.end(), [&](const Patch& p) { return materials_[p.material].isEmitter(); });
-    if (!lit) {
-      throw InputError(objName_, 0,
-                       "scene has no emitter: no face uses a material with positive Ke (emitted radiance); "
-                       "add 'Ke r g b' to a material used by some faces" +
-                           (unknownMaterials_.empty() ? std::string()
-                                                      : " (no material library defines " + unknownMaterials_ + ", used by some faces)") +
-                           (noMaterial_.count ? " (" + std::to_string(noMaterial_.count) + " face(s) have no usemtl)" : std::string()));
-    }
     Scene scene;
     scene.name = std::filesystem::path(objName_).stem().string();
     scene.positions = vertices_.takeScenePositions();
@@ -543,11 +535,22 @@ class ObjParser {
     scene.materials = std::move(materials_);
     scene.cameras = std::move(cameras_);
     scene.warnings = std::move(warnings);
+    applyLighting(scene, lighting_, objName_);
+    if (!isLit(scene)) {
+      throw InputError(
+          objName_, 0,
+          "scene has no emitter: no face uses a material with positive Ke (emitted radiance)" +
+              (unknownMaterials_.empty() ? std::string()
+                                         : " (no material library defines " + unknownMaterials_ + ", used by some faces)") +
+              (noMaterial_.count ? " (" + std::to_string(noMaterial_.count) + " face(s) have no usemtl)" : std::string()) + "; " +
+              howToLight());
+    }
     return scene;
   }
 
   std::string objName_;
   const MtlOpener& openMtl_;
+  const SceneLighting& lighting_;
   Where where_{};
 
   VertexSharing vertices_;  // the OBJ's vertices and the scene positions made from them
@@ -578,12 +581,12 @@ class ObjParser {
 
 }  // namespace
 
-Scene parseObj(std::istream& obj, const std::string& objName, const MtlOpener& openMtl) {
-  ObjParser parser(objName, openMtl);
+Scene parseObj(std::istream& obj, const std::string& objName, const MtlOpener& openMtl, const SceneLighting& lighting) {
+  ObjParser parser(objName, openMtl, lighting);
   return parser.parse(obj);
 }
 
-Scene readObj(const std::filesystem::path& path) {
+Scene readObj(const std::filesystem::path& path, const SceneLighting& lighting) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw InputError(path.string(), 0, "cannot open scene file: no such file");
@@ -602,7 +605,7 @@ Scene readObj(const std::filesystem::path& path) {
     if (!*file) return nullptr;
     return file;
   };
-  return parseObj(in, path.string(), opener);
+  return parseObj(in, path.string(), opener, lighting);
 }
 
 }  // namespace radmesh

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "scene/lighting.h"
 #include "scene/scene.h"
 
 namespace radmesh {
@@ -43,17 +44,20 @@ using MtlOpener = std::function<std::unique_ptr<std::istream>(const std::string&
 /// concave polygons and keyhole polygons (a hole joined by a bridge edge walked twice).
 /// Corners are shared between patches only when they come from the same OBJ vertex, have the
 /// same material and normals with dot > 0.999; otherwise the position is duplicated, so
-/// Scene::positions is not the OBJ `v` list. A scene without faces or without any face using
-/// an emitting material is an error.
+/// Scene::positions is not the OBJ `v` list. A scene without faces is an error.
+///
+/// `lighting` is applied once the materials are known (applyLighting in scene/lighting.h: the
+/// named materials' emission replaced, Scene::sky set); then a scene with no face using an
+/// emitting material and no sky is an error whose message names --emission and --sky.
 ///
 /// Parses OBJ text. objName is used in error messages; mtllib names and map_Kd textures are
 /// opened by openMtl (relative to the OBJ's folder). Throws InputError (file:line, what is
 /// wrong and what is allowed) on bad input; degenerate faces are skipped, non-planar or
 /// >4-sided polygons are split into triangles, each with one aggregated warning in
 /// Scene::warnings.
-Scene parseObj(std::istream& obj, const std::string& objName, const MtlOpener& openMtl);
+Scene parseObj(std::istream& obj, const std::string& objName, const MtlOpener& openMtl, const SceneLighting& lighting = {});
 
 /// Reads an OBJ file from disk; material libraries are looked up next to it.
-Scene readObj(const std::filesystem::path& path);
+Scene readObj(const std::filesystem::path& path, const SceneLighting& lighting = {});
 
 }  // namespace radmesh

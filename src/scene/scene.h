@@ -50,6 +50,10 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<Material> materials;
   std::vector<Camera> cameras;        ///< from `# radmesh camera` lines; may be empty
+  /// Uniform environment around the scene (`--sky`), as the radiosity-equivalent B_sky: a ray
+  /// that leaves the scene sees radiance B_sky/π, so a point whose hemisphere is open receives
+  /// irradiance H = B_sky. Zero (the default): nothing but the emitters lights the scene.
+  Rgb sky;
   std::vector<std::string> warnings;  ///< aggregated reader warnings (one line each)
 
   /// Sum of the patch areas, world units². Cost O(patches).

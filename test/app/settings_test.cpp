@@ -5,6 +5,7 @@
 #include <cctype>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "app/manifest.h"
 #include "app/settings.h"
@@ -80,6 +81,47 @@ TEST(SettingsSchema, TextAndJsonGiveTheSameValueAndTheSameRefusal) {
   EXPECT_THROW(valueFromText(setting("outputs"), "stl"), SettingError);
   EXPECT_EQ(valueFromText(setting("discretisation_lines"), "-1"), json(-1));
   EXPECT_THROW(valueFromText(setting("discretisation_lines"), "-2"), SettingError);
+}
+
+TEST(SettingsSchema, NamedColoursParseOneItemPerOccurrenceAndAreRefusedTheSameWayEverywhere) {
+  const Setting& emission = setting("emission");
+  EXPECT_TRUE(isRepeatable(emission));
+  EXPECT_EQ(valueFromText(emission, "Lamp=10,10,10"), json({{"Lamp", {10.0, 10.0, 10.0}}}));
+  EXPECT_EQ(valueFromText(emission, "Lamp=2"), json({{"Lamp", {2.0, 2.0, 2.0}}})) << "one number is grey";
+  EXPECT_EQ(valueFromText(emission, "a=b=1,2,3"), json({{"a=b", {1.0, 2.0, 3.0}}})) << "split at the last '='";
+  EXPECT_EQ(valueFromText(emission, "=1,1,1"), json({{"", {1.0, 1.0, 1.0}}})) << "Blender's unnamed material";
+  const std::vector<std::string> two{"a=1,1,1", "b=0,0.5,1"};
+  EXPECT_EQ(valueFromTexts(emission, two), json({{"a", {1.0, 1.0, 1.0}}, {"b", {0.0, 0.5, 1.0}}}));
+  const std::vector<std::string> twice{"a=1,1,1", "a=2,2,2"};
+  EXPECT_THROW(valueFromTexts(emission, twice), SettingError);
+  for (const char* bad : {"Lamp", "Lamp=", "Lamp=1,2", "Lamp=1,2,3,4", "Lamp=1,,3", "Lamp=x,1,1", "Lamp=inf,1,1", "Lamp=-1,0,0"})
+    EXPECT_THROW(valueFromText(emission, bad), SettingError) << bad;
+
+  // The manifest's form: an object of colours; a grey number is normalised to three channels.
+  EXPECT_EQ(checkedValue(emission, json({{"Lamp", 3}})), json({{"Lamp", {3, 3, 3}}}));
+  std::string fromText, fromJson;
+  try {
+    valueFromText(emission, "Lamp=-1,0,0");
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "emission");
+    fromText = e.problem();
+  }
+  try {
+    checkedValue(emission, json({{"Lamp", {-1, 0, 0}}}));
+  } catch (const SettingError& e) {
+    fromJson = e.problem();
+  }
+  EXPECT_EQ(fromJson, "for 'Lamp' must have each channel between 0 and 1e20 (got [-1,0,0])");
+  EXPECT_NE(fromText.find("for 'Lamp' must have each channel between 0 and 1e20"), std::string::npos) << fromText;
+  for (const json& bad : {json("Lamp=1,1,1"), json::array({"Lamp", 1}), json({{"Lamp", {1, 1}}}), json({{"Lamp", "red"}})})
+    EXPECT_THROW(checkedValue(emission, bad), SettingError) << bad.dump();
+
+  RefineJob job;
+  applySetting(job, emission, json({{"b", {1, 2, 3}}, {"a", 1}}));
+  ASSERT_EQ(job.lighting.emission.size(), 2u);
+  EXPECT_EQ(job.lighting.emission[0].material, "a");  // JSON objects are ordered by key: deterministic
+  EXPECT_EQ(job.lighting.emission[1].radiance, Rgb(1, 2, 3));
+  EXPECT_EQ(emission.get(job), json({{"a", {1.0, 1.0, 1.0}}, {"b", {1.0, 2.0, 3.0}}}));
 }
 
 TEST(SettingsSchema, ApplyingSettingsFillsTheTypedJob) {

@@ -325,10 +325,11 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   const RunResult r = run(s, {"batch", "--config", "in/config.json", "--print-config", "--seed", "7"});
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const json config = json::parse(r.out);
-  // The solver key was added with the gathering solver (a batch must be able to choose it).
-  const std::vector<std::string> keys = {"oracle",     "solver",   "eps",         "samples",   "rays",
-                                         "iterations", "average",  "min_area",    "max_depth", "seed",
-                                         "threads",    "exposure", "triangulate", "max_faces", "outputs"};
+  // The solver key was added with the gathering solver (a batch must be able to choose it),
+  // emission with the light for models that have none (issue 11).
+  const std::vector<std::string> keys = {"oracle",      "solver",    "eps",       "samples", "rays",    "iterations",
+                                         "average",     "min_area",  "max_depth", "seed",    "threads", "exposure",
+                                         "triangulate", "max_faces", "emission",  "outputs"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;
@@ -362,6 +363,31 @@ TEST(Batch, PrecedenceSceneOverDefaultsCommandLineOverAll) {
   EXPECT_EQ(g["settings"]["max_depth"], 1);  // config over built-in
   EXPECT_EQ(g["settings"]["samples"], 4);    // command line over all
   EXPECT_EQ(g["settings"]["rays"], 2000);
+}
+
+// "emission" in a manifest is an object of colours, {"NAME": [r, g, b]}: the scene refines as
+// `refine --emission NAME=r,g,b` does, byte for byte.
+TEST(Batch, EmissionInAManifestIsTheRefineOption) {
+  Scratch s;
+  const fs::path data = fs::path(RADMESH_DATA_DIR) / "scenes";
+  writeFile(s.in() / "dark.obj", readFile(data / "parallel_squares.obj"));
+  std::string mtl = readFile(data / "parallel_squares.mtl");
+  mtl = mtl.substr(0, mtl.find("Ke "));
+  writeFile(s.in() / "parallel_squares.mtl", mtl);
+  json manifest = {{"defaults", kFast}, {"scenes", {{{"scene", "dark.obj"}, {"emission", {{"emitter", {1, 1, 1}}}}}}}};
+  writeFile(s.in() / "m.json", manifest.dump());
+  const RunResult b = run(s, {"batch", "in/m.json", "-o", "out/b"});
+  ASSERT_EQ(b.exitCode, 0) << describe(b);
+  const RunResult r = run(s, {"refine", "in/dark.obj", "--emission", "emitter=1,1,1", "--rays", "3000", "--average", "0",
+                              "--iterations", "5", "-q", "-o", "out/r.ply"});
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_EQ(readFile(s.out() / "b/dark/dark.ply"), readFile(s.out() / "r.ply"));
+  // A colour that is not one is an input error naming the entry and the key.
+  manifest["scenes"][0]["emission"] = {{"emitter", "bright"}};
+  writeFile(s.in() / "m.json", manifest.dump());
+  const RunResult bad = run(s, {"batch", "in/m.json", "-o", "out/c"});
+  EXPECT_EQ(bad.exitCode, 1) << describe(bad);
+  EXPECT_TRUE(contains(bad.err, "scenes[0]: 'emission' for 'emitter' must be a colour")) << describe(bad);
 }
 
 // JSON has no integer exponent notation: 2e3 is a float. For a count it is the whole number

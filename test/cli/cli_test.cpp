@@ -606,6 +606,53 @@ TEST(Refine, SceneWarningsGoToStderrAndQuietSilencesThem) {
   EXPECT_EQ(quiet.out, "") << describe(quiet);
 }
 
+// --emission NAME=R,G,B is `Ke R G B` in the MTL without editing it: the same bytes out.
+TEST(Refine, EmissionOverrideLightsAMaterialExactlyAsKeWould) {
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", kSquaresMtl);
+  writeFile(s.in() / "dark.mtl", replaced(kSquaresMtl, "Ke 1 1 1\n", ""));
+  writeFile(s.in() / "scene.obj", twoSquaresObj());
+  writeFile(s.in() / "dark.obj", twoSquaresObj("dark.mtl"));
+  const RunResult lit = run(s, concat({"refine", "in/scene.obj", "-q", "-o", "out/a.ply"}, kFast));
+  ASSERT_EQ(lit.exitCode, 0) << describe(lit);
+  const RunResult unlit = run(s, concat({"refine", "in/dark.obj", "-q", "-o", "out/u.ply"}, kFast));
+  EXPECT_EQ(unlit.exitCode, 1) << describe(unlit);
+  EXPECT_TRUE(contains(unlit.err, "no emitter")) << describe(unlit);
+  EXPECT_TRUE(contains(unlit.err, "--emission")) << describe(unlit);
+  EXPECT_TRUE(contains(unlit.err, "--sky")) << describe(unlit);
+  // The option before SCENE: one item per occurrence, so SCENE is not taken for a second one.
+  const RunResult overridden = run(
+      s,
+      concat({"refine", "--emission", "light=1,1,1", "in/dark.obj", "-q", "-o", "out/b.ply", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(overridden.exitCode, 0) << describe(overridden);
+  EXPECT_EQ(readFile(s.out() / "a.ply"), readFile(s.out() / "b.ply"));
+  EXPECT_EQ(readJson(s.out() / "r.json")["settings"]["emission"], nlohmann::json({{"light", {1.0, 1.0, 1.0}}}));
+  const RunResult two = run(
+      s, concat({"refine", "in/dark.obj", "--emission", "light=1", "--emission", "white=0,0,0", "-q", "-o", "out/c.ply"}, kFast));
+  ASSERT_EQ(two.exitCode, 0) << describe(two);
+  EXPECT_EQ(readFile(s.out() / "a.ply"), readFile(s.out() / "c.ply")) << "light=1 is grey 1,1,1; white=0 changes nothing";
+}
+
+TEST(Refine, EmissionErrorsNameTheMaterialAndTheFlag) {
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", kSquaresMtl);
+  writeFile(s.in() / "scene.obj", twoSquaresObj());
+  const RunResult unknown = run(s, concat({"refine", "in/scene.obj", "--emission", "Lamp=1,1,1", "-o", "out/a.ply"}, kFast));
+  EXPECT_EQ(unknown.exitCode, 1) << describe(unknown);
+  EXPECT_TRUE(contains(unknown.err, "scene.obj: --emission names material 'Lamp'")) << describe(unknown);
+  EXPECT_TRUE(contains(unknown.err, "the scene's materials are 'white', 'light'")) << describe(unknown);
+  for (const char* bad : {"Lamp", "light=1,2", "light=-1,0,0", "light=nan,1,1"}) {
+    const RunResult r = run(s, concat({"refine", "in/scene.obj", "--emission", bad, "-o", "out/a.ply"}, kFast));
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_TRUE(contains(r.err, "--emission ")) << describe(r);
+  }
+  const RunResult twice =
+      run(s, concat({"refine", "in/scene.obj", "--emission", "light=1", "--emission", "light=2", "-o", "out/a.ply"}, kFast));
+  EXPECT_EQ(twice.exitCode, 2) << describe(twice);
+  EXPECT_TRUE(contains(twice.err, "--emission names 'light' twice")) << describe(twice);
+  EXPECT_EQ(entries(s.out()), std::vector<std::string>{});
+}
+
 TEST(Refine, TriangulateWritesOnlyTrianglesFannedFromEachPolygon) {
   Scratch s;
   const RunResult polygons = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/p.ply"}, kFast));

@@ -253,7 +253,8 @@ TEST(ObjReaderExporters, UnknownUsemtlNamesGetTheDefaultGreyInOneWarning) {
   EXPECT_HAS(u.warnings[0], "'u5' (first at m.obj:13), ...;");
   EXPECT_EQ(u.warnings[0].find("'u6'"), std::string::npos) << u.warnings[0];
   // Without any library the warning says so.
-  Scene t = parse(kTriangle + "usemtl Default\nf 1 2 3\n" + "mtllib m.mtl\nusemtl light\nf 1 3 2\n", {{"m.mtl", "newmtl light\nKe 1\n"}});
+  Scene t = parse(kTriangle + "usemtl Default\nf 1 2 3\n" + "mtllib m.mtl\nusemtl light\nf 1 3 2\n",
+                  {{"m.mtl", "newmtl light\nKe 1\n"}});
   ASSERT_EQ(t.warnings.size(), 1u);
   EXPECT_HAS(t.warnings[0], "'Default' (first at m.obj:4)");
 }
@@ -380,7 +381,7 @@ TEST(ObjReaderTriangulation, KeyholePolygonWithBridgeEdgeCoversOutlineMinusHole)
   // (grid points off every edge and diagonal of this polygon: quarter-integer offsets).
   for (double x = -0.375; x < 4.5; x += 0.25)
     for (double y = -0.3125; y < 4.5; y += 0.25) {
-      const bool inOutline = x > 0 && x < 4 && y > 0 && y < 4, inHole = x > 1 && x < 3 && y > 1 && y < 3;
+      const bool inOutline = x > 0 && x < 4 && y > 0 && y<4, inHole = x> 1 && x < 3 && y > 1 && y < 3;
       EXPECT_EQ(coverage(s, x, y), inOutline && !inHole ? 1 : 0) << x << ", " << y;
     }
   EXPECT_HAS(s.warnings.at(0), "split into triangles");
@@ -585,6 +586,69 @@ TEST(ObjReaderErrors, SceneWithoutEmitter) {
   EXPECT_HAS(f.message, "no emitter");
   // An emitting material that is defined but unused does not light the scene.
   EXPECT_HAS(failure("mtllib m.mtl\nusemtl light\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n").message, "no emitter");
+}
+
+TEST(ObjReaderErrors, NoEmitterMessageNamesBothWaysToLightTheScene) {
+  const Failure f = failure("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n");
+  EXPECT_HAS(f.message, "--emission NAME=R,G,B");
+  EXPECT_HAS(f.message, "--sky R,G,B");
+}
+
+const char* kWhiteTriangle = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n";
+
+SceneLighting emitting(std::vector<EmissionOverride> emission) {
+  SceneLighting lighting;
+  lighting.emission = std::move(emission);
+  return lighting;
+}
+
+Scene parseLit(const std::string& obj, const SceneLighting& lighting) {
+  std::istringstream in(obj);
+  return parseObj(in, "m.obj", openerFor({{"m.mtl", kMtl}}), lighting);
+}
+
+TEST(ObjReaderLighting, EmissionOverrideMakesTheNamedMaterialEmitLikeKe) {
+  const Scene scene = parseLit(kWhiteTriangle, emitting({{"white", {1, 2, 3}}}));
+  ASSERT_EQ(scene.materials.size(), 1u);
+  // As `Ke 1 2 3` would: E = π·Le; the reflectance is the file's.
+  EXPECT_EQ(scene.materials[0].emission, Rgb(1, 2, 3) * std::numbers::pi);
+  EXPECT_EQ(scene.materials[0].reflectance, Rgb::grey(0.5));
+  // A zero override turns an emitter off: the scene is then unlit.
+  const std::string lamp = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 3\n";
+  try {
+    parseLit(lamp, emitting({{"light", {0, 0, 0}}}));
+    ADD_FAILURE() << "an unlit scene was accepted";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "no emitter");
+  }
+  // Faces without usemtl have the material "radmesh-default", which can be lit by that name.
+  const Scene plain = parseLit("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", emitting({{"radmesh-default", {1, 1, 1}}}));
+  EXPECT_TRUE(plain.materials[0].isEmitter());
+}
+
+TEST(ObjReaderLighting, UnknownMaterialNameIsAnErrorListingTheMaterials) {
+  try {
+    parseLit(kWhiteTriangle, emitting({{"Lamp", {1, 1, 1}}}));
+    ADD_FAILURE() << "accepted an unknown material";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_HAS(m, "m.obj: --emission names material 'Lamp'");
+    EXPECT_HAS(m, "the scene's materials are 'white'");
+  }
+  // Defined in the library but used by no face: it would light nothing, so it is refused too.
+  EXPECT_THROW(parseLit(kWhiteTriangle, emitting({{"light", {1, 1, 1}}})), InputError);
+}
+
+TEST(ObjReaderLighting, BadValuesAndRepeatedNamesAreSettingErrors) {
+  for (const Rgb bad : {Rgb(-1, 0, 0), Rgb(0, std::nan(""), 0), Rgb(0, 0, 2e20)}) {
+    try {
+      parseLit(kWhiteTriangle, emitting({{"white", bad}}));
+      ADD_FAILURE() << "accepted a bad emission";
+    } catch (const SettingError& e) {
+      EXPECT_EQ(e.key(), "emission");
+    }
+  }
+  EXPECT_THROW(parseLit(kWhiteTriangle, emitting({{"white", {1, 1, 1}}, {"white", {2, 2, 2}}})), SettingError);
 }
 
 TEST(ObjReaderErrors, SceneWithoutFaces) {

@@ -62,10 +62,11 @@ Camera cameraFromNumbers(const std::vector<double>& v) {
   return c;
 }
 
-/// The scene's camera number `view` (its `# radmesh camera` lines, in file order).
-Camera sceneCamera(const std::string& sceneArgument, int view) {
+/// The scene's camera number `view` (its `# radmesh camera` lines, in file order). lighting:
+/// what lights the scene (reading refuses an unlit one).
+Camera sceneCamera(const std::string& sceneArgument, int view, const SceneLighting& lighting) {
   const fs::path path = app::resolveScene(sceneArgument);
-  const Scene scene = readObj(path);
+  const Scene scene = readObj(path, lighting);
   if (scene.cameras.empty())
     throw InputError(path.string(), 0, "the scene has no '# radmesh camera' line; give --camera px py pz dx dy dz ux uy uz fov");
   if (view < 0 || static_cast<std::size_t>(view) >= scene.cameras.size())
@@ -95,9 +96,9 @@ int runRender(RenderArguments& args) {
   } else if (isPly) {
     if (args.cameraScene.empty())
       throw UsageError("a PLY mesh has no camera: give --camera px py pz dx dy dz ux uy uz fov, or --scene SCENE for its camera");
-    camera = sceneCamera(args.cameraScene, args.view);
+    camera = sceneCamera(args.cameraScene, args.view, {});
   } else {
-    camera = sceneCamera(args.input, args.view);
+    camera = sceneCamera(args.input, args.view, args.job.lighting);
   }
 
   ProgressLine progressLine(!args.quiet);
@@ -190,9 +191,10 @@ CommandRunner addRenderCommand(CLI::App& app) {
   // Display settings for either input; refine settings for a SCENE input only, with the same
   // meaning, defaults and checks as `radmesh refine`.
   args->shared.add(cmd, {"exposure", "threads"});
-  args->refineOnly.add(
-      cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed", "max_faces"},
-      "(SCENE input)");
+  args->refineOnly.add(cmd,
+                       {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed",
+                        "max_faces", "emission"},
+                       "(SCENE input)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
 }

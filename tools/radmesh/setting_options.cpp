@@ -18,6 +18,10 @@ std::string typeName(const app::Setting& s) {
       return "LIST";
     case app::SettingType::Real:
       return "NUMBER";
+    case app::SettingType::Colour:
+      return "R,G,B";
+    case app::SettingType::NamedColours:
+      return "NAME=R,G,B";
     default:
       return "INT";
   }
@@ -34,12 +38,13 @@ void SettingOptions::add(CLI::App* cmd, std::span<const std::string_view> keys, 
     if (!helpSuffix.empty()) help += " " + std::string(helpSuffix);
     if (bound->setting->type == app::SettingType::Flag) {
       bound->option = cmd->add_flag(bound->flag + ",!--no-" + bound->flag.substr(2), bound->flagValue, help);
+    } else if (app::isRepeatable(*bound->setting)) {
+      // One item per occurrence (--emission a=1,1,1 --emission b=2,2,2): a following SCENE
+      // argument is never taken for a second item.
+      bound->option =
+          cmd->add_option(bound->flag, bound->texts, help)->allow_extra_args(false)->type_name(typeName(*bound->setting));
     } else {
-      bound->option = cmd->add_option(bound->flag, bound->text, help);
-      bound->option->type_name(bound->setting->type == app::SettingType::Choice    ? "NAME"
-                               : bound->setting->type == app::SettingType::Formats ? "LIST"
-                               : bound->setting->type == app::SettingType::Real    ? "NUMBER"
-                                                                                   : "INT");
+      bound->option = cmd->add_option(bound->flag, bound->text, help)->type_name(typeName(*bound->setting));
     }
     bound_.push_back(std::move(bound));
   }
@@ -79,7 +84,8 @@ json SettingOptions::given() const {
       continue;
     }
     try {
-      values[key] = app::valueFromText(*b->setting, b->text);
+      values[key] =
+          app::isRepeatable(*b->setting) ? app::valueFromTexts(*b->setting, b->texts) : app::valueFromText(*b->setting, b->text);
     } catch (const SettingError& e) {
       throwNamed(b->flag, e);
     }

@@ -57,6 +57,7 @@ class SettingOptions {
     CLI::Option* option = nullptr;
     std::string flag;
     std::string text;
+    std::vector<std::string> texts;  ///< a repeatable setting's occurrences
     bool flagValue = false;
     bool isList = false;
   };
