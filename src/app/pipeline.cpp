@@ -297,6 +297,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.job.solver = options;
   result.job.epsilon = options.epsilon;
   if (callbacks.solved) callbacks.solved(mesh, options);
+  if (scene.sky.maxComponent() > 0 && result.stats.skyPower <= 0)
+    log("warning: the sky lights nothing: none of its " + std::to_string(result.stats.skyRays) +
+        " rays left the scene (a closed scene, or every surface faces inwards)");
   if (result.stats.elementBudgetReached)
     log("warning: refinement stopped at the element budget of " + std::to_string(options.maxElements) +
         " elements (memory bound); the mesh is coarser than eps asks for");

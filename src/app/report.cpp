@@ -61,10 +61,11 @@ json errorReport(const ErrorRecord& record) {
   return out;
 }
 
-/// The settings every report lists; texel_size and max_faces join when the run used them.
+/// The settings every report lists; texel_size, max_faces and sky_rays join when the run used
+/// them.
 constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",   "rays",
                                                 "iterations", "average",     "min_area", "max_depth", "seed",
-                                                "threads",    "triangulate", "exposure", "emission"};
+                                                "threads",    "triangulate", "exposure", "emission",  "sky"};
 
 }  // namespace
 
@@ -77,6 +78,8 @@ json reportJson(const RefineResult& r) {
   json settings = settingsJson(r.job, kReportSettings);
   if (r.lightmap) settings["texel_size"] = r.job.texelSize;
   if (r.faceBudget) settings["max_faces"] = *r.job.maxFaces;
+  const bool sky = r.job.lighting.sky.maxComponent() > 0;
+  if (sky) settings["sky_rays"] = r.job.solver.skyRays;
   json report = {{"scene", r.scenePath.string()},
                  {"scene_name", r.sceneName},
                  {"settings", std::move(settings)},
@@ -128,6 +131,11 @@ json reportJson(const RefineResult& r) {
                              {"seconds", r.faceBudget->seconds}};
   }
   if (r.error) report["error"] = errorReport(*r.error);
+  if (sky) {
+    // The sky's rays are radiosity rays too (counts.radiosity_rays includes them).
+    report["counts"]["sky_rays"] = s.skyRays;
+    report["power"]["sky"] = s.skyPower;
+  }
   return report;
 }
 

@@ -204,6 +204,25 @@ const Setting kSettings[] = {
              "radiosity pi x R,G,B); repeat for several materials. Manifest: {\"NAME\": [R, G, B], ...}",
      .get = emissionJson,
      .set = setEmission},
+    {.key = "sky",
+     .flag = "--sky",
+     .type = SettingType::Colour,
+     .min = 0,
+     .max = kMaxLightValue,
+     .help = "Uniform sky around an open scene, as the radiosity B_sky it is equivalent to: a ray that\n"
+             "escapes sees radiance B_sky/pi, so an unoccluded surface receives irradiance H = B_sky\n"
+             "(B = rho x B_sky). A closed scene is unaffected; 0,0,0: no sky",
+     .get = [](const RefineJob& j) { return colourJson(j.lighting.sky); },
+     .set = [](RefineJob& j, const json& v) { j.lighting.sky = colourOf(v); }},
+    {.key = "sky_rays",
+     .flag = "--sky-rays",
+     .type = SettingType::Count,
+     .min = solver_limits::kMinSkyRays,
+     .max = solver_limits::kMaxSkyRays,
+     .help = "With --sky: rays per element that estimate how much of the sky it sees (standard error\n"
+             "at most 0.5/sqrt(N) of B_sky per element)",
+     .get = [](const RefineJob& j) { return json(j.solver.skyRays); },
+     .set = [](RefineJob& j, const json& v) { j.solver.skyRays = v.get<int>(); }},
     {.key = "outputs",
      .flag = "--outputs",
      .type = SettingType::Formats,
@@ -246,9 +265,9 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",      "solver",    "eps",       "samples", "rays",    "iterations",
-                                              "average",     "min_area",  "max_depth", "seed",    "threads", "exposure",
-                                              "triangulate", "max_faces", "emission",  "outputs"};
+constexpr std::string_view kManifestKeys[] = {"oracle",      "solver",    "eps",       "samples", "rays",     "iterations",
+                                              "average",     "min_area",  "max_depth", "seed",    "threads",  "exposure",
+                                              "triangulate", "max_faces", "emission",  "sky",     "sky_rays", "outputs"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -46,7 +46,8 @@ struct Setting {
   /// shows it as the default when the default is null.
   bool nullable = false;
   std::string (*nullMeaning)() = nullptr;
-  std::string_view unit;  ///< "" when dimensionless
+  // `= {}`: without it GCC 12 warns (-Wmissing-field-initializers) once the table grows.
+  std::string_view unit = {};  ///< "" when dimensionless
   std::string_view help;  ///< one or more lines, without the default (helpText() adds it)
   /// Choice and Formats: the allowed names.
   std::vector<std::string> (*choices)() = nullptr;

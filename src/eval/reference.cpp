@@ -74,7 +74,8 @@ class PathTracer {
   PathTracer(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options)
       : scene_(scene), visibility_(visibility), options_(options), emitters_(collectEmitters(scene)) {}
 
-  /// Irradiance H at x (normal n) along one random walk. Direct light is estimated twice and
+  /// Irradiance H at x (normal n) along one random walk; a bounce that escapes the scene adds
+  /// the sky (Scene::sky) times the path's throughput. Direct light is estimated twice and
   /// combined with multiple importance sampling (power heuristic, Veach 1997): next-event
   /// estimation towards an emitter point chosen by power, and the cosine-sampled bounce when it
   /// hits an emitter. Near a shared edge the point-sampled kernel has infinite variance (FACTS.md),
@@ -89,7 +90,14 @@ class PathTracer {
       const Vec3 dir = cosineDirection(n, u1, u2);
       ++rays;
       const SurfaceHit hit = visibility_.closestHit(x, n, dir);
-      if (!hit.valid() || !hit.frontFacing) break;
+      if (!hit.valid()) {
+        // Escaped: it sees the sky's radiance B_sky/π, which over the cosine pdf is B_sky.
+        // Only this bounce samples the sky (next-event estimation does not), so it needs no
+        // MIS weight.
+        total += throughput * scene_.sky;
+        break;
+      }
+      if (!hit.frontFacing) break;
       const Patch& patch = scene_.patches[hit.patch];
       const Material& material = scene_.materials[patch.material];
       if (material.isEmitter()) {

@@ -49,7 +49,8 @@ std::vector<Probe> stratifiedProbes(const Scene& scene, int total, int minPerPat
 
 /// Path-traces B = E + ρ·H at every probe: direct light by next-event estimation towards the
 /// emitters (sampled by power) and by the cosine-sampled bounce, combined with multiple
-/// importance sampling; the bounce recurses with ρ·H at the hit point.
+/// importance sampling; the bounce recurses with ρ·H at the hit point, and a bounce that leaves
+/// the scene gathers the sky (Scene::sky: radiance B_sky/π, so an open plane gets H = B_sky).
 /// Cost: probes × paths × (bounces + 1) × 2 rays. Deterministic for any thread count.
 Reference computeReference(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options);
 

@@ -54,6 +54,8 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& o) {
     f.value(m.reflectance);
     f.value(m.emission);
   }
+  // Only a sky is hashed, so the keys of the references of scenes without one stay as they were.
+  if (scene.sky.maxComponent() > 0) f.value(scene.sky);
   f.value(o.probes);
   f.value(o.minProbesPerPatch);
   f.value(o.pathsPerProbe);

@@ -11,7 +11,7 @@
 namespace radmesh {
 
 /// 64-bit FNV-1a fingerprint of everything a reference depends on: geometry (positions,
-/// patches), materials, and the reference settings except the thread count.
+/// patches), materials, the sky, and the reference settings except the thread count.
 std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options);
 
 /// Default cache directory: $RADMESH_CACHE_DIR, else $XDG_CACHE_HOME/radmesh, else

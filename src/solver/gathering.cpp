@@ -24,6 +24,8 @@ using solver_detail::InteractionSampler;
 using solver_detail::KernelScratch;
 using solver_detail::RefinementLimits;
 using solver_detail::refinementThreshold;
+using solver_detail::SkyLight;
+using solver_detail::strongestSource;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -57,18 +59,30 @@ class Gatherer {
         cancel_(cancel),
         arena_(workerThreads(options.threads)),
         sampler_(mesh, visibility, options),
-        limits_(mesh, options) {
+        limits_(mesh, options),
+        sky_(mesh, visibility, options) {
     const Scene& scene = mesh.scene();
     // Coplanar patches (a tessellated floor) must not link: their kernel is 0 but rounding
     // puts corners ~1e-16 off the plane. A scene-relative tolerance separates the two.
     planeTolerance_ = 1e-9 * std::sqrt(scene.totalArea());
     needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
-    stats_.threshold = refinementThreshold(scene, options);
     const std::size_t n = mesh.elementCount();
+    if (sky_.active()) {
+      // The sky as a first-bounce source (solver/sky.h): ρ·H_sky joins each element's E.
+      const auto t0 = Clock::now();
+      std::vector<ElementId> all(n);
+      for (ElementId e = 0; e < n; ++e) all[e] = e;
+      arena_.execute([&] { sky_.estimate(all, skyIrradiance_); });
+      stats_.secondsTrace += secondsSince(t0);
+    }
+    stats_.threshold = refinementThreshold(scene, options, strongestSource(mesh, skyIrradiance_));
     radiosity_.resize(n);
-    for (ElementId e = 0; e < n; ++e) radiosity_[e] = mesh.material(e).emission;
-    for (ElementId e = 0; e < n; ++e) stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
+    for (ElementId e = 0; e < n; ++e) radiosity_[e] = source(e);
+    for (ElementId e = 0; e < n; ++e) {
+      stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
+      if (sky_.active()) stats_.skyPower += (mesh.material(e).reflectance * skyIrradiance_[e] * mesh.area(e)).maxComponent();
+    }
   }
 
   Solution run(const ProgressCallback& progress, std::vector<GatherLink>* linksOut) {
@@ -78,10 +92,13 @@ class Gatherer {
     stats_.leaves = mesh_.leafCount();
     stats_.links = links_.size();
     stats_.elementBudgetReached = limits_.budgetReached();
+    stats_.skyRays = sky_.rays();
+    stats_.radiosityRays = sky_.rays();  // the only rays that are not oracle (kernel) rays
     // Per leaf: the mesh's arrays, the solver's per-element B, and the links.
     stats_.bytesPerLeaf =
-        mesh_.bytesPerLeaf() + static_cast<double>(sizeof(Rgb) * mesh_.elementCount() + sizeof(GatherLink) * links_.size()) /
-                                   static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
+        mesh_.bytesPerLeaf() +
+        static_cast<double>(sizeof(Rgb) * (mesh_.elementCount() + skyIrradiance_.size()) + sizeof(GatherLink) * links_.size()) /
+            static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
     mesh_.storeRadiosity(radiosity_);
     if (linksOut) *linksOut = links_;
     return {std::move(radiosity_), stats_};
@@ -105,6 +122,13 @@ class Gatherer {
 
   void checkCancel() const {
     if (cancel_) cancel_->check();
+  }
+
+  /// The element's own source radiosity: E, plus ρ·H_sky with a sky (exactly E without one).
+  Rgb source(ElementId e) const {
+    const Material& m = mesh_.material(e);
+    if (skyIrradiance_.empty()) return m.emission;
+    return m.emission + m.reflectance * skyIrradiance_[e];
   }
 
   /// Some corner or the centroid of `other` strictly in front of e's plane.
@@ -201,12 +225,25 @@ class Gatherer {
     }
     std::sort(toSplit.begin(), toSplit.end());
     toSplit.erase(std::unique(toSplit.begin(), toSplit.end()), toSplit.end());
+    std::vector<ElementId> newChildren;
     for (const ElementId e : toSplit) {
       if (!limits_.admitSplit(mesh_)) break;  // serial, in id order: thread-independent
-      mesh_.split(e);
+      const ElementId first = mesh_.split(e);
       // Children start with their parent's B: the push-down of a uniform element.
-      for (int k = 0; k < 4; ++k) radiosity_.push_back(radiosity_[e]);
+      for (ElementId k = 0; k < 4; ++k) {
+        radiosity_.push_back(radiosity_[e]);
+        newChildren.push_back(first + k);
+      }
       ++stats_.splits;
+    }
+    if (sky_.active() && !newChildren.empty()) {
+      // Each child's own sky irradiance, as in the Monte Carlo solver (hierarchical_mc.cpp,
+      // skyForChildren): the sky's direct light varies inside a parent. B takes the child's
+      // ρ·H_sky in place of the parent's until the next Jacobi solve recomputes it. (Timed
+      // with the splits, in secondsRefine.)
+      sky_.estimate(newChildren, skyIrradiance_);
+      for (const ElementId c : newChildren)
+        radiosity_[c] += mesh_.material(c).reflectance * (skyIrradiance_[c] - skyIrradiance_[mesh_.parent(c)]);
     }
     std::vector<Candidate> children;
     children.reserve(4 * refined.size());
@@ -281,7 +318,7 @@ class Gatherer {
         const ElementId p = mesh_.parent(e);
         pushed[e] = gathered[e] + (p == kNoElement ? Rgb{} : pushed[p]);
         if (!mesh_.isLeaf(e)) continue;
-        const Rgb b = mesh_.material(e).emission + mesh_.material(e).reflectance * pushed[e];
+        const Rgb b = source(e) + mesh_.material(e).reflectance * pushed[e];
         const Rgb delta = b - radiosity_[e];
         maxChange = std::max({maxChange, std::abs(delta.r), std::abs(delta.g), std::abs(delta.b)});
         maxRadiosity = std::max(maxRadiosity, b.maxComponent());
@@ -313,11 +350,13 @@ class Gatherer {
   tbb::task_arena arena_;
   InteractionSampler sampler_;
   RefinementLimits limits_;  ///< min area, max depth, element budget
+  SkyLight sky_;             ///< Scene::sky's irradiance estimates
   double planeTolerance_ = 0;
   bool needsKernel_ = false;
   SolverStats stats_;
   std::vector<Rgb> radiosity_;     ///< B per element (leaves authoritative, interiors pulled)
   std::vector<GatherLink> links_;  ///< accepted links
+  std::vector<Rgb> skyIrradiance_;  ///< H_sky per element; empty without a sky
   tbb::enumerable_thread_specific<KernelScratch> scratch_;
 };
 

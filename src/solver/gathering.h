@@ -43,21 +43,23 @@ inline constexpr std::size_t kMaxGatheringPatches = 20000;
 /// children, recursively. Once a split would exceed maxElements no element is split any more,
 /// the links are accepted as they are and stats.elementBudgetReached is set.
 /// Then Jacobi gathering: H_i = Σ_links F_ij B_j, pushed down (added along the path), leaf
-/// B = E + ρ·H, area-weighted pull; until max |ΔB| / max B over the leaves (max channel) is at
+/// B = E + ρ·(H_sky + H), area-weighted pull; until max |ΔB| / max B over the leaves (max channel) is at
 /// most options.gathering.tolerance, or options.gathering.maxIterations iterations. Refinement
 /// passes (every link re-checked with the current B_j, "BF refinement") and solves alternate, at
 /// most options.gathering.passes times, until a pass refines no link.
+/// With a sky (Scene::sky), H_sky is each element's sky irradiance (solver/sky.h: skyRays
+/// escaping rays per element, the patches' before the first links, each new child's when it is
+/// made): a constant source term, like E.
 ///
-/// Options used: oracle, epsilon, kernelSamples, minArea, maxDepth, maxElements, seed, threads
-/// and options.gathering; options.monteCarlo is ignored (but validated).
+/// Options used: oracle, epsilon, kernelSamples, minArea, maxDepth, maxElements, seed, threads,
+/// skyRays and options.gathering; options.monteCarlo is ignored (but validated).
 /// Stats: oracleEvaluations counts fresh link evaluations (a re-check of a stored link's error
 /// against a new B_j costs no ray and is not counted); oracleShadowRays all shadow rays cast
 /// for kernel samples (they also give the form factors: the transport costs no other ray);
-/// radiosityRays 0; iterations the Jacobi iterations of all passes; links the accepted links at
-/// the end; secondsOracle the kernel sampling (shadow rays); secondsRefine link bookkeeping,
-/// splits, gathering and push-pull; unshotPowerLeft the last iteration's max |ΔB| times the
-/// scene area (a bound on the power still changing). The progress callback is called after
-/// each pass: (pass, gathering.passes, leaves). If cancel is not null, it is checked between
+/// radiosityRays the sky rays (0 without a sky; also in skyRays); iterations the Jacobi iterations of all passes; links the
+/// accepted links at the end; secondsOracle the kernel sampling (shadow rays); secondsRefine link bookkeeping, splits, gathering
+/// and push-pull; unshotPowerLeft the last iteration's max |ΔB| times the scene area (a bound on the power still changing). The
+/// progress callback is called after each pass: (pass, gathering.passes, leaves). If cancel is not null, it is checked between
 /// refinement rounds and Jacobi iterations (throws Cancelled).
 ///
 /// Deterministic: a pure function of the options (seed included) for any thread count. Link

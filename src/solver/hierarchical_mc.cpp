@@ -25,6 +25,8 @@ using solver_detail::KernelScratch;
 using solver_detail::pairKey;
 using solver_detail::RefinementLimits;
 using solver_detail::refinementThreshold;
+using solver_detail::SkyLight;
+using solver_detail::strongestSource;
 
 namespace {
 
@@ -51,17 +53,31 @@ class Solver {
         cancel_(cancel),
         arena_(workerThreads(options.threads)),
         sampler_(mesh, visibility, options),
-        limits_(mesh, options) {
+        limits_(mesh, options),
+        sky_(mesh, visibility, options) {
     const Scene& scene = mesh.scene();
     needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
-    stats_.threshold = refinementThreshold(scene, options);
     const std::size_t n = mesh.elementCount();
+    if (sky_.active()) {
+      // The sky is a first-bounce source (solver/sky.h): each element's sky irradiance, once,
+      // before the first iteration, so ρ·H_sky is shot with the emitted power.
+      const auto t0 = Clock::now();
+      std::vector<ElementId> all(n);
+      for (ElementId e = 0; e < n; ++e) all[e] = e;
+      arena_.execute([&] { sky_.estimate(all, skyIrradiance_); });
+      stats_.secondsTrace += secondsSince(t0);
+    }
+    stats_.threshold = refinementThreshold(scene, options, strongestSource(mesh, skyIrradiance_));
     radiosity_.resize(n);
     shooting_.resize(n);
     received_.resize(n);
-    for (ElementId e = 0; e < n; ++e) radiosity_[e] = mesh.material(e).emission;
-    for (ElementId e = 0; e < n; ++e) stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
+    for (ElementId e = 0; e < n; ++e) radiosity_[e] = source(e);
+    for (ElementId e = 0; e < n; ++e) {
+      stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
+      sourcePower_ += (radiosity_[e] * mesh.area(e)).maxComponent();
+      if (sky_.active()) stats_.skyPower += (mesh.material(e).reflectance * skyIrradiance_[e] * mesh.area(e)).maxComponent();
+    }
   }
 
   Solution run(const ProgressCallback& progress) {
@@ -70,24 +86,37 @@ class Solver {
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
     stats_.elementBudgetReached = limits_.budgetReached();
+    stats_.skyRays = sky_.rays();
+    stats_.radiosityRays += sky_.rays();
     // Memory per leaf: the mesh's own arrays plus the solver's per-element radiosity arrays
-    // (B, shooting, received), counted over all elements (interior ones included).
-    stats_.bytesPerLeaf = mesh_.bytesPerLeaf() + static_cast<double>(3 * sizeof(Rgb) * mesh_.elementCount()) /
-                                                     static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
+    // (B, shooting, received, and H_sky with a sky), counted over all elements (interior ones
+    // included).
+    stats_.bytesPerLeaf =
+        mesh_.bytesPerLeaf() + static_cast<double>(sizeof(Rgb) * (3 * mesh_.elementCount() + skyIrradiance_.size())) /
+                                   static_cast<double>(std::max<std::size_t>(mesh_.leafCount(), 1));
     mesh_.storeRadiosity(radiosity_);
     return {std::move(radiosity_), stats_};
   }
 
  private:
+  /// The element's own source radiosity: E, plus ρ·H_sky with a sky. (Without a sky exactly E,
+  /// so a run without --sky is bit for bit what it was.)
+  Rgb source(ElementId e) const {
+    const Material& m = mesh_.material(e);
+    if (skyIrradiance_.empty()) return m.emission;
+    return m.emission + m.reflectance * skyIrradiance_[e];
+  }
+
   void runIterations(const ProgressCallback& progress) {
-    // Incremental phase: shoot the unshot radiosity until little is left.
+    // Incremental phase: shoot the unshot radiosity until little is left. The sources are the
+    // emitters and, with a sky, the elements it lights (sourcePower_ is their power).
     std::vector<Rgb> unshot = radiosity_;
     const int planned = mc_.iterations + mc_.averagingIterations;
     for (int it = 0; it < mc_.iterations; ++it) {
       checkCancel();
       const double unshotPower = power(unshot);
-      if (unshotPower <= mc_.unshotFraction * stats_.emittedPower || unshotPower <= 0) break;
-      const auto rays = static_cast<std::uint64_t>(std::ceil(static_cast<double>(mc_.rays) * unshotPower / stats_.emittedPower));
+      if (unshotPower <= mc_.unshotFraction * sourcePower_ || unshotPower <= 0) break;
+      const auto rays = static_cast<std::uint64_t>(std::ceil(static_cast<double>(mc_.rays) * unshotPower / sourcePower_));
       shooting_ = unshot;
       shoot(std::max<std::uint64_t>(rays, 1));
       // ΔB = ρ · H on the leaves; B += ΔB; the next iteration shoots ΔB.
@@ -116,7 +145,7 @@ class Solver {
       ++estimates;
       for (ElementId e = 0; e < mesh_.elementCount(); ++e) {
         if (!mesh_.isLeaf(e)) continue;
-        const Rgb estimate = mesh_.material(e).emission + mesh_.material(e).reflectance * gathered[e];
+        const Rgb estimate = source(e) + mesh_.material(e).reflectance * gathered[e];
         radiosity_[e] += (estimate - radiosity_[e]) * (1.0 / estimates);
       }
       pull(radiosity_);
@@ -370,21 +399,42 @@ class Solver {
 
       t0 = Clock::now();
       std::sort(splits_.begin(), splits_.end());
+      newChildren_.clear();
       for (const ElementId e : splits_) {
         splitRequested_[e] = 0;
         // Serial and in id order, so where the budget stops refinement is thread-independent.
         if (!limits_.admitSplit(mesh_)) continue;
-        mesh_.split(e);
+        const ElementId first = mesh_.split(e);
         for (int k = 0; k < 4; ++k) {
           // Children start with their parent's values: the push-down of a uniform element.
           radiosity_.push_back(radiosity_[e]);
           shooting_.push_back(shooting_[e]);
           received_.push_back(Rgb{});
+          newChildren_.push_back(first + static_cast<ElementId>(k));
         }
         ++stats_.splits;
       }
       stats_.secondsRefine += secondsSince(t0);
+      if (sky_.active() && !newChildren_.empty()) skyForChildren();
     }
+  }
+
+  /// Children of this round's splits get their own sky irradiance (solver/sky.h) rather than
+  /// their parent's: the sky's direct light is what an ambient-occlusion-like bake shows, and it
+  /// varies inside a parent (darker beside a wall), which an inherited value would flatten. A
+  /// child's B takes its own ρ·H_sky in place of the parent's; the difference is not added to the
+  /// unshot radiosity (it could be negative, and the shooting CDF needs A·B >= 0): its area
+  /// average over the four children is zero in expectation (the parent's estimate is the mean of
+  /// the children's), so only its zero-mean noise goes unshot in the incremental phase, and the
+  /// averaging iterations, whose estimates start from each leaf's own source, propagate it.
+  void skyForChildren() {
+    const auto t0 = Clock::now();
+    sky_.estimate(newChildren_, skyIrradiance_);
+    for (const ElementId c : newChildren_) {
+      const ElementId p = mesh_.parent(c);
+      radiosity_[c] += mesh_.material(c).reflectance * (skyIrradiance_[c] - skyIrradiance_[p]);
+    }
+    stats_.secondsTrace += secondsSince(t0);
   }
 
   RadiosityMesh& mesh_;
@@ -395,9 +445,14 @@ class Solver {
   tbb::task_arena arena_;
   InteractionSampler sampler_;
   RefinementLimits limits_;  ///< min area, max depth, element budget
+  SkyLight sky_;             ///< Scene::sky's irradiance estimates
   bool needsKernel_ = false;
   std::uint64_t iterationSalt_ = 0;
   SolverStats stats_;
+  /// Σ A·(E + ρ·H_sky) over the top elements (max channel): what the first iteration shoots.
+  double sourcePower_ = 0;
+  std::vector<Rgb> skyIrradiance_;      ///< H_sky per element; empty without a sky
+  std::vector<ElementId> newChildren_;  ///< children created in this refinement round
   std::vector<Rgb> radiosity_;         ///< B per element (leaves authoritative, interiors pulled)
   std::vector<Rgb> shooting_;          ///< radiosity propagated in the current iteration
   std::vector<Rgb> received_;          ///< irradiance deposited per element in this iteration

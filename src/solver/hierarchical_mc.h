@@ -12,6 +12,11 @@ namespace radmesh {
 /// Solves the radiosity of mesh's scene, refining mesh in place. Deterministic: the same
 /// options (seed included) give the same mesh and radiosity for any thread count.
 /// Options used: everything but options.gathering (which is validated all the same).
+/// With a sky (Scene::sky), every element's sky irradiance H_sky (solver/sky.h: skyRays
+/// escaping rays per element) makes it a source of radiosity E + ρ·H_sky: the patches' is
+/// estimated before the first iteration, so the incremental phase shoots ρ·H_sky with the
+/// emitted power, and each child of a split gets its own (skyForChildren explains why not the
+/// parent's). stats.radiosityRays includes the sky rays (also in stats.skyRays).
 /// Throws SettingError for settings out of range (validate); Cancelled once cancel (if not
 /// null) is set, checked between iterations and between ray batches (65 536 rays).
 Solution solveHierarchicalMonteCarlo(RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options,

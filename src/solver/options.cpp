@@ -101,6 +101,8 @@ void validate(const SolverOptions& o) {
   if (!within(o.maxElements, L::kMinMaxElements, L::kMaxMaxElements))
     fail("max_elements", "must be between " + std::to_string(L::kMinMaxElements) + " and " + std::to_string(L::kMaxMaxElements) +
                              " (the element budget)");
+  if (!within(o.skyRays, L::kMinSkyRays, L::kMaxSkyRays))
+    fail("sky_rays", "must be between " + range(L::kMinSkyRays, L::kMaxSkyRays) + " (got " + std::to_string(o.skyRays) + ")");
   if (!(mc.unshotFraction > 0 && mc.unshotFraction < 1)) fail("unshot_fraction", "must be in (0, 1)");
   const GatheringOptions& g = o.gathering;
   if (!(g.tolerance > 0 && g.tolerance < 1)) fail("gather_tolerance", "must be in (0, 1)");

@@ -73,6 +73,10 @@ struct SolverOptions {
   /// solve goes on with the mesh it has) and SolverStats::elementBudgetReached is set. At the
   /// Cornell box's ~330 bytes per leaf, 20 million elements are at most ~7 GB.
   std::size_t maxElements = 20'000'000;
+  /// With a sky (Scene::sky): cosine-distributed rays per element, from uniform points on it,
+  /// whose escaping fraction estimates the element's sky irradiance H_sky (solver/sky.h). The
+  /// estimate's standard error is at most B_sky / (2·sqrt(skyRays)).
+  int skyRays = 256;
   MonteCarloOptions monteCarlo;
   GatheringOptions gathering;
 };
@@ -100,6 +104,10 @@ inline constexpr int kMaxThreads = 1024;
 /// Element ids are 32-bit; the children of a split are 4 consecutive ids.
 inline constexpr std::size_t kMinMaxElements = 1;
 inline constexpr std::size_t kMaxMaxElements = 0xFFFFFFF0ull;
+/// Sky rays per element: at 1e6 a leaf's estimate is exact to 5e-4 of B_sky, far below any
+/// other noise, and 4 children of a split already cost 4e6 rays.
+inline constexpr int kMinSkyRays = 1;
+inline constexpr int kMaxSkyRays = 1'000'000;
 /// GatheringOptions::maxIterations and ::passes (tolerance and unshotFraction are in (0, 1)).
 inline constexpr int kMinGatherIterations = 1;
 inline constexpr int kMaxGatherIterations = 100000;
@@ -109,7 +117,7 @@ inline constexpr int kMaxGatherPasses = 1000;
 
 /// Checks options against solver_limits (ε must be positive and finite) and throws
 /// SettingError (core/error.h) naming the setting by its schema key: eps, samples, rays,
-/// iterations, average, min_area, max_depth, threads, max_elements, unshot_fraction,
+/// iterations, average, min_area, max_depth, threads, max_elements, sky_rays, unshot_fraction,
 /// gather_tolerance, gather_iterations, gather_passes. Both solvers call it first.
 void validate(const SolverOptions& options);
 
@@ -132,6 +140,11 @@ struct SolverStats {
   double unshotPowerLeft = 0;         ///< unshot power left at the end of the incremental phase
   bool elementBudgetReached = false;  ///< refinement stopped at SolverOptions::maxElements
   std::uint64_t links = 0;            ///< gathering solver: accepted links at the end (0 for Monte Carlo)
+  /// With a sky: rays traced to estimate the elements' sky irradiance (also counted in
+  /// radiosityRays), and the first-bounce power the sky brings, Σ A·ρ·H_sky over the leaves
+  /// as they were first lit (max channel); 0 when no sky ray escaped (a closed scene).
+  std::uint64_t skyRays = 0;
+  double skyPower = 0;
 };
 
 /// Progress report: (iteration done, iterations planned at most, leaves so far).

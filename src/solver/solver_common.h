@@ -10,22 +10,25 @@
 #include "mesh/radiosity_mesh.h"
 #include "oracle/oracle.h"
 #include "solver/options.h"
+#include "solver/sky.h"
 
 namespace radmesh::solver_detail {
 
 /// ε·Φ_max for the power-valued oracles (power, mi); ε·E_max, the radiosity of that same
-/// strongest emitter, for the classic oracle, whose error is a radiosity; ε·(total scene area)
-/// for the uniform baseline, whose error is an element area.
-inline double refinementThreshold(const Scene& scene, const SolverOptions& options) {
+/// strongest source, for the classic oracle, whose error is a radiosity; ε·(total scene area)
+/// for the uniform baseline, whose error is an element area. The strongest source is the
+/// strongest emitting patch, or with a sky the patch the sky lights most (strongestSource in
+/// solver/sky.h).
+inline double refinementThreshold(const Scene& scene, const SolverOptions& options, const SourceScale& strongest) {
   switch (std::visit([](const auto& o) { return o.errorUnit; }, options.oracle)) {
     case ErrorUnit::Radiosity:
-      return options.epsilon * scene.strongestEmitterRadiosity();
+      return options.epsilon * strongest.radiosity;
     case ErrorUnit::Area:
       return options.epsilon * scene.totalArea();
     case ErrorUnit::Power:
       break;
   }
-  return options.epsilon * scene.strongestEmitterPower();
+  return options.epsilon * strongest.power;
 }
 
 /// Whether the oracle needs kernel samples (shadow rays) per evaluation.

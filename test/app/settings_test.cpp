@@ -124,6 +124,37 @@ TEST(SettingsSchema, NamedColoursParseOneItemPerOccurrenceAndAreRefusedTheSameWa
   EXPECT_EQ(emission.get(job), json({{"a", {1.0, 1.0, 1.0}}, {"b", {1.0, 2.0, 3.0}}}));
 }
 
+TEST(SettingsSchema, ColourIsThreeChannelsOrOneGreyFromTextAndJsonAlike) {
+  const Setting& sky = setting("sky");
+  EXPECT_FALSE(isRepeatable(sky));
+  EXPECT_EQ(valueFromText(sky, "1,0.5,0"), json({1.0, 0.5, 0.0}));
+  EXPECT_EQ(valueFromText(sky, "2"), json({2.0, 2.0, 2.0}));
+  EXPECT_EQ(checkedValue(sky, json(2)), json({2, 2, 2}));
+  EXPECT_EQ(checkedValue(sky, json({1, 2, 3})), json({1, 2, 3}));
+  for (const char* bad : {"", "1,2", "1,2,3,4", "a,b,c", "1,,3", "-1,0,0", "nan", "1,inf,1", "2e20", "1, 2, 3"})
+    EXPECT_THROW(valueFromText(sky, bad), SettingError) << bad;
+  for (const json& bad : {json("1,1,1"), json({1, 2}), json({1, "2", 3}), json({-1, 0, 0}), json::object()})
+    EXPECT_THROW(checkedValue(sky, bad), SettingError) << bad.dump();
+  std::string fromText, fromJson;
+  try {
+    valueFromText(sky, "-1,0,0");
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "sky");
+    fromText = e.problem();
+  }
+  try {
+    checkedValue(sky, json({-1, 0, 0}));
+  } catch (const SettingError& e) {
+    fromJson = e.problem();
+  }
+  EXPECT_EQ(fromJson, "must have each channel between 0 and 1e20 (got [-1,0,0])");
+  EXPECT_EQ(fromText, "must have each channel between 0 and 1e20 (got [-1.0,0.0,0.0])");
+  RefineJob job;
+  applySetting(job, sky, json({0.25, 0.5, 1}));
+  EXPECT_EQ(job.lighting.sky, Rgb(0.25, 0.5, 1));
+  EXPECT_NE(helpText(sky).find("default 0,0,0"), std::string::npos) << helpText(sky);
+}
+
 TEST(SettingsSchema, ApplyingSettingsFillsTheTypedJob) {
   RefineJob job;
   applySetting(job, setting("oracle"), "smooth");
@@ -151,7 +182,7 @@ TEST(SettingsSchema, RangesAreTheSolversRanges) {
   for (const Probe& p :
        {Probe{"samples", 2, 1024, 1, 1025}, Probe{"rays", 1, 1e10, 0, 1e10 + 1}, Probe{"iterations", 1, 1000, 0, 1001},
         Probe{"average", 0, 1000, -1, 1001}, Probe{"min_area", 1e-8, 1, 0.99e-8, 1.01}, Probe{"max_depth", 0, 24, -1, 25},
-        Probe{"threads", 0, 1024, -1, 1025}}) {
+        Probe{"threads", 0, 1024, -1, 1025}, Probe{"sky_rays", 1, 1e6, 0, 1e6 + 1}}) {
     const Setting& s = setting(p.key);
     auto solverAccepts = [&](double x) {
       RefineJob job;
@@ -184,6 +215,16 @@ TEST(Manifest, ABadValueIsAnInputErrorNamingFileEntryKeyAndTheSchemasProblem) {
   }
   const Manifest m = parseManifest(R"({"defaults": {"rays": 2e4}, "scenes": ["x.obj"]})", "m.json", "", true);
   EXPECT_TRUE(m.defaults["rays"].is_number_integer());
+  const Manifest lit = parseManifest(
+      R"({"defaults": {"sky": 1}, "scenes": [{"scene": "x.obj", "emission": {"Lamp": [10, 10, 10]}}]})", "m.json", "", true);
+  EXPECT_EQ(lit.defaults["sky"], json({1, 1, 1}));
+  EXPECT_EQ(lit.scenes[0].settings["emission"], json({{"Lamp", {10, 10, 10}}}));
+  try {
+    parseManifest(R"({"scenes": [{"scene": "x.obj", "sky": [1, 1]}]})", "m.json", "", true);
+    FAIL() << "accepted a two-channel sky";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: scenes[0]: 'sky' must be a colour [r, g, b] (or one number for grey) (got [1,1])");
+  }
   EXPECT_THROW(parseManifest(R"({"defaults": {"texel_size": 0.1}, "scenes": []})", "m.json", "", true), InputError)
       << "a schema setting that is not a manifest key is still unknown there";
 }

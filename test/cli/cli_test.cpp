@@ -653,6 +653,48 @@ TEST(Refine, EmissionErrorsNameTheMaterialAndTheFlag) {
   EXPECT_EQ(entries(s.out()), std::vector<std::string>{});
 }
 
+// --sky lights a model that has no emitter; a closed scene is left as it was (same bytes),
+// with a warning that the sky lights nothing there.
+TEST(Refine, SkyLightsAnOpenModelAndLeavesAClosedSceneAsItWas) {
+  Scratch s;
+  writeFile(s.in() / "dark.mtl", replaced(kSquaresMtl, "Ke 1 1 1\n", ""));
+  writeFile(s.in() / "dark.obj", twoSquaresObj("dark.mtl"));
+  const RunResult open =
+      run(s, concat({"refine", "in/dark.obj", "--sky", "1,1,1", "-o", "out/a.ply", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(open.exitCode, 0) << describe(open);
+  const nlohmann::json report = readJson(s.out() / "r.json");
+  EXPECT_EQ(report["settings"]["sky"], nlohmann::json({1.0, 1.0, 1.0}));
+  EXPECT_EQ(report["settings"]["sky_rays"], 256);
+  EXPECT_GT(report["counts"]["sky_rays"].get<double>(), 0);
+  EXPECT_GT(report["power"]["sky"].get<double>(), 0);
+  EXPECT_FALSE(contains(open.err, "lights nothing")) << describe(open);
+  const Ply ply = parsePly(readFile(s.out() / "a.ply"));
+  // The white floor (ρ = 0.5) sees the sky but where the black top square hides it, so
+  // 0 < B ≤ ρ·B_sky on it; the black square stays 0.
+  std::size_t lit = 0;
+  for (const auto& v : ply.vertexRadiosity) {
+    lit += v[0] > 0;
+    EXPECT_LE(v[0], 0.5 + 1e-6);
+  }
+  EXPECT_GE(lit, 4u);
+
+  const RunResult closed = run(s, concat({"refine", "closed-cube-lit", "-q", "-o", "out/c.ply"}, kFast));
+  const RunResult closedSky = run(s, concat({"refine", "closed-cube-lit", "--sky", "1", "-o", "out/d.ply"}, kFast));
+  ASSERT_EQ(closed.exitCode, 0) << describe(closed);
+  ASSERT_EQ(closedSky.exitCode, 0) << describe(closedSky);
+  EXPECT_EQ(readFile(s.out() / "c.ply"), readFile(s.out() / "d.ply"));
+  EXPECT_TRUE(contains(closedSky.err, "warning: the sky lights nothing")) << describe(closedSky);
+
+  for (const char* bad : {"1,1", "-1,0,0", "x", "1e21,0,0"}) {
+    const RunResult r = run(s, concat({"refine", "in/dark.obj", "--sky", bad, "-o", "out/e.ply"}, kFast));
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_TRUE(contains(r.err, "--sky must")) << describe(r);
+  }
+  const RunResult rays = run(s, concat({"refine", "in/dark.obj", "--sky", "1", "--sky-rays", "0", "-o", "out/e.ply"}, kFast));
+  EXPECT_EQ(rays.exitCode, 2) << describe(rays);
+  EXPECT_TRUE(contains(rays.err, "--sky-rays must be between 1 and 1e6")) << describe(rays);
+}
+
 TEST(Refine, TriangulateWritesOnlyTrianglesFannedFromEachPolygon) {
   Scratch s;
   const RunResult polygons = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/p.ply"}, kFast));

@@ -91,7 +91,7 @@ CommandRunner addReferenceCommand(CLI::App& app) {
   cmd->add_option("--seed", args->options.seed, "Random seed of the reference's paths")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  args->settings.add(cmd, {"threads", "emission"});
+  args->settings.add(cmd, {"threads", "emission", "sky"});
   cmd->add_option("--cache-dir", args->cache,
                   "Cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

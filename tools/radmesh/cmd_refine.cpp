@@ -73,7 +73,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
       ->required();
   args->settings = std::make_unique<SettingOptions>();
   args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth",
-                            "seed", "threads", "exposure", "max_faces", "triangulate", "emission"});
+                            "seed", "threads", "exposure", "max_faces", "triangulate", "emission", "sky", "sky_rays"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
                   "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");

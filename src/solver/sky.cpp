@@ -1,0 +1,63 @@
+// Sky irradiance of elements by escaping rays, and the sources' scale for ε (see sky.h).
+#include "solver/sky.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/random.h"
+#include "core/sampling.h"
+
+namespace radmesh::solver_detail {
+
+namespace {
+/// Salt of the sky's random streams, apart from every other stream of the solvers ("sky").
+constexpr std::uint64_t kSkyStream = 0x736B79ull;
+}  // namespace
+
+SkyLight::SkyLight(const RadiosityMesh& mesh, const Visibility& visibility, const SolverOptions& options)
+    : mesh_(mesh),
+      visibility_(visibility),
+      sky_(mesh.scene().sky),
+      raysPerElement_(options.skyRays),
+      seed_(options.seed),
+      active_(mesh.scene().sky.maxComponent() > 0) {}
+
+Rgb SkyLight::estimateOne(ElementId e) const {
+  const Vec3& n = mesh_.normal(e);
+  int escaped = 0;
+  for (int k = 0; k < raysPerElement_; ++k) {
+    RandomStream rng(seed_ ^ kSkyStream, e, static_cast<std::uint64_t>(k));
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const Vec3 origin = mesh_.samplePoint(e, u1, u2);
+    const double d1 = rng.uniform(), d2 = rng.uniform();
+    if (!visibility_.closestHit(origin, n, cosineDirection(n, d1, d2)).valid()) ++escaped;
+  }
+  return sky_ * (static_cast<double>(escaped) / raysPerElement_);
+}
+
+void SkyLight::estimate(std::span<const ElementId> elements, std::vector<Rgb>& irradiance) {
+  if (irradiance.size() < mesh_.elementCount()) irradiance.resize(mesh_.elementCount());
+  if (!active_ || elements.empty()) return;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, elements.size(), 4), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) irradiance[elements[k]] = estimateOne(elements[k]);
+  });
+  rays_ += static_cast<std::uint64_t>(elements.size()) * static_cast<std::uint64_t>(raysPerElement_);
+}
+
+SourceScale strongestSource(const RadiosityMesh& mesh, std::span<const Rgb> skyIrradiance) {
+  // The scene's patch areas, as Scene::strongestEmitterPower() takes them, so that without a
+  // sky the threshold is bit for bit what it was.
+  const Scene& scene = mesh.scene();
+  SourceScale best;
+  for (std::uint32_t p = 0; p < scene.patches.size(); ++p) {
+    const Patch& patch = scene.patches[p];
+    const Material& m = scene.materials[patch.material];
+    Rgb source = m.emission;
+    if (!skyIrradiance.empty()) source += m.reflectance * skyIrradiance[mesh.topElement(p)];
+    const double power = (source * patch.area).maxComponent();
+    if (power > best.power) best = {power, source.maxComponent()};
+  }
+  return best;
+}
+
+}  // namespace radmesh::solver_detail
