@@ -25,15 +25,15 @@ namespace fs = std::filesystem;
 const fs::path kModels = "/usr/share/assimp/models";
 
 /// One model and what radmesh must do with it. None of the models with faces has an emitting
-/// material and radmesh has no light of its own yet, so such a model (`lit`) is checked twice:
-/// as shipped it must be refused for that alone ("scene has no emitter"), and with a small
-/// emitting triangle appended far away (one more patch) it must refine into `patches` + 1
-/// input patches with the warnings in `stderrHas`. Any other model is refused (exit 1) with
-/// every string of `stderrHas` in the message.
+/// material, so such a model (`lit`: it can be lit) is checked twice: as shipped it must be
+/// refused for that alone ("scene has no emitter", naming --emission and --sky), and under a
+/// uniform sky (`--sky 1,1,1`) it must refine into `patches` input patches with the warnings
+/// in `stderrHas`, the sky lighting it (power.sky > 0). Any other model is refused (exit 1)
+/// with every string of `stderrHas` in the message.
 struct Model {
   std::string file;  ///< below kModels
   bool lit = false;
-  std::size_t patches = 0;  ///< the model's own input patches (report counts.patches - 1)
+  std::size_t patches = 0;  ///< the model's input patches (report counts.patches)
   std::vector<std::string> stderrHas;
 };
 
@@ -87,21 +87,26 @@ struct RunResult {
   int exitCode = 0;
   std::string stderrText, described;
   std::size_t patches = 0;  ///< counts.patches of the report, after a successful run
+  double skyPower = 0;      ///< power.sky of the report (0 without a sky)
 };
 
-/// Runs `radmesh refine scene` with its outputs in dir. 20000 rays: a few seconds at most per
-/// model; timeout(1) turns a hang into exit 124.
-RunResult refine(const fs::path& scene, const fs::path& dir) {
-  const std::string command = "env -u RADMESH_DATA_DIR timeout -k 10 300 " + quote(RADMESH_EXE) + " refine " + quote(scene.string()) +
-                              " -o " + quote((dir / "a.ply").string()) + " --report " + quote((dir / "r.json").string()) +
-                              " --rays 20000";
+/// Runs `radmesh refine scene` with its outputs in dir, and `extra` options. 20000 rays: a few
+/// seconds at most per model; timeout(1) turns a hang into exit 124.
+RunResult refine(const fs::path& scene, const fs::path& dir, const std::string& extra = "") {
+  const std::string command = "env -u RADMESH_DATA_DIR timeout -k 10 300 " + quote(RADMESH_EXE) + " refine " +
+                              quote(scene.string()) + " -o " + quote((dir / "a.ply").string()) + " --report " +
+                              quote((dir / "r.json").string()) + " --rays 20000" + extra;
   const fs::path err = dir / "stderr";
   const int status = std::system((command + " >/dev/null 2>" + quote(err.string()) + " </dev/null").c_str());
   RunResult run;
   run.exitCode = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.stderrText = readFile(err);
   run.described = "command: " + command + "\nexit code: " + std::to_string(run.exitCode) + "\n--- stderr ---\n" + run.stderrText;
-  if (run.exitCode == 0) run.patches = nlohmann::json::parse(readFile(dir / "r.json")).at("counts").at("patches").get<std::size_t>();
+  if (run.exitCode == 0) {
+    const nlohmann::json report = nlohmann::json::parse(readFile(dir / "r.json"));
+    run.patches = report.at("counts").at("patches").get<std::size_t>();
+    run.skyPower = report.at("power").value("sky", 0.0);
+  }
   return run;
 }
 
@@ -132,20 +137,15 @@ TEST_P(AssimpCorpus, RefinesOrIsRefusedAsExpected) {
     return;
   }
   EXPECT_NE(plain.stderrText.find(model.filename().string() + ": scene has no emitter"), std::string::npos) << plain.described;
+  EXPECT_NE(plain.stderrText.find("--emission NAME=R,G,B"), std::string::npos) << plain.described;
+  EXPECT_NE(plain.stderrText.find("--sky R,G,B"), std::string::npos) << plain.described;
 
-  // The lit copy sits among links to the model's folder, so its mtllib and map_Kd files resolve
-  // as they do for the original; the lamp's library is named by absolute path.
-  const fs::path folder = dir / "model";
-  fs::create_directories(folder);
-  for (const auto& entry : fs::directory_iterator(model.parent_path())) fs::create_symlink(entry.path(), folder / entry.path().filename());
-  std::ofstream(dir / "lamp.mtl") << "newmtl radmesh_corpus_lamp\nKe 1 1 1\n";
-  const fs::path litCopy = folder / ("lit_" + model.filename().string());
-  std::ofstream(litCopy, std::ios::binary) << readFile(model) << "\nmtllib " << (dir / "lamp.mtl").string()
-                                           << "\nusemtl radmesh_corpus_lamp\nv 100 100 100\nv 101 100 100\nv 100 101 100\nf -3 -1 -2\n";
-  const RunResult lit = refine(litCopy, dir);
+  const RunResult lit = refine(model, dir, " --sky 1,1,1");
   ASSERT_NE(lit.exitCode, 124) << "timed out (a hang)\n" << lit.described;
   ASSERT_EQ(lit.exitCode, 0) << lit.described;
-  EXPECT_EQ(lit.patches, m.patches + 1) << lit.described;
+  EXPECT_EQ(lit.patches, m.patches) << lit.described;
+  EXPECT_GT(lit.skyPower, 0) << "the sky lights the model\n" << lit.described;
+  EXPECT_EQ(lit.stderrText.find("the sky lights nothing"), std::string::npos) << lit.described;
   for (const auto& part : m.stderrHas)
     EXPECT_NE(lit.stderrText.find(part), std::string::npos) << "stderr should contain '" << part << "'\n" << lit.described;
 }
