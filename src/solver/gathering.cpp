@@ -67,27 +67,14 @@ class Gatherer {
     planeTolerance_ = 1e-9 * std::sqrt(scene.totalArea());
     needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
-    const std::size_t n = mesh.elementCount();
-    if (sky_.active()) {
-      // The sky as a first-bounce source (solver/sky.h): ρ·H_sky joins each element's E.
-      const auto t0 = Clock::now();
-      std::vector<ElementId> all(n);
-      for (ElementId e = 0; e < n; ++e) all[e] = e;
-      arena_.execute([&] { sky_.estimate(all, skyIrradiance_); });
-      stats_.secondsTrace += secondsSince(t0);
-    }
-    stats_.threshold = refinementThreshold(scene, options, strongestSource(mesh, skyIrradiance_));
-    radiosity_.resize(n);
-    for (ElementId e = 0; e < n; ++e) radiosity_[e] = source(e);
-    for (ElementId e = 0; e < n; ++e) {
-      stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
-      if (sky_.active()) stats_.skyPower += (mesh.material(e).reflectance * skyIrradiance_[e] * mesh.area(e)).maxComponent();
-    }
   }
 
   Solution run(const ProgressCallback& progress, std::vector<GatherLink>* linksOut) {
     const auto start = Clock::now();
-    arena_.execute([&] { runPasses(progress); });
+    arena_.execute([&] {
+      initialiseSources();
+      runPasses(progress);
+    });
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
     stats_.links = links_.size();
@@ -122,6 +109,28 @@ class Gatherer {
 
   void checkCancel() const {
     if (cancel_) cancel_->check();
+  }
+
+  /// B = the sources before the first links: E, and with a sky ρ·H_sky (solver/sky.h) of
+  /// every element; then the threshold, whose scale counts the sky-lit patches. Timed as part
+  /// of the solve.
+  void initialiseSources() {
+    const std::size_t n = mesh_.elementCount();
+    if (sky_.active()) {
+      const auto t0 = Clock::now();
+      std::vector<ElementId> all(n);
+      for (ElementId e = 0; e < n; ++e) all[e] = e;
+      sky_.estimate(all, skyIrradiance_);
+      stats_.secondsTrace += secondsSince(t0);
+    }
+    stats_.threshold = refinementThreshold(mesh_.scene(), options_, strongestSource(mesh_, skyIrradiance_));
+    radiosity_.resize(n);
+    for (ElementId e = 0; e < n; ++e) radiosity_[e] = source(e);
+    for (ElementId e = 0; e < n; ++e) {
+      const Material& m = mesh_.material(e);
+      stats_.emittedPower += (m.emission * mesh_.area(e)).maxComponent();
+      if (sky_.active()) stats_.skyPower += (m.reflectance * skyIrradiance_[e] * mesh_.area(e)).maxComponent();
+    }
   }
 
   /// The element's own source radiosity: E, plus ρ·H_sky with a sky (exactly E without one).

@@ -55,34 +55,16 @@ class Solver {
         sampler_(mesh, visibility, options),
         limits_(mesh, options),
         sky_(mesh, visibility, options) {
-    const Scene& scene = mesh.scene();
     needsKernel_ = sampler_.needsKernelSamples();
     stats_.threads = workerThreads(options.threads);
-    const std::size_t n = mesh.elementCount();
-    if (sky_.active()) {
-      // The sky is a first-bounce source (solver/sky.h): each element's sky irradiance, once,
-      // before the first iteration, so ρ·H_sky is shot with the emitted power.
-      const auto t0 = Clock::now();
-      std::vector<ElementId> all(n);
-      for (ElementId e = 0; e < n; ++e) all[e] = e;
-      arena_.execute([&] { sky_.estimate(all, skyIrradiance_); });
-      stats_.secondsTrace += secondsSince(t0);
-    }
-    stats_.threshold = refinementThreshold(scene, options, strongestSource(mesh, skyIrradiance_));
-    radiosity_.resize(n);
-    shooting_.resize(n);
-    received_.resize(n);
-    for (ElementId e = 0; e < n; ++e) radiosity_[e] = source(e);
-    for (ElementId e = 0; e < n; ++e) {
-      stats_.emittedPower += (mesh.material(e).emission * mesh.area(e)).maxComponent();
-      sourcePower_ += (radiosity_[e] * mesh.area(e)).maxComponent();
-      if (sky_.active()) stats_.skyPower += (mesh.material(e).reflectance * skyIrradiance_[e] * mesh.area(e)).maxComponent();
-    }
   }
 
   Solution run(const ProgressCallback& progress) {
     const auto start = Clock::now();
-    arena_.execute([&] { runIterations(progress); });
+    arena_.execute([&] {
+      initialiseSources();
+      runIterations(progress);
+    });
     stats_.secondsTotal = secondsSince(start);
     stats_.leaves = mesh_.leafCount();
     stats_.elementBudgetReached = limits_.budgetReached();
@@ -99,6 +81,31 @@ class Solver {
   }
 
  private:
+  /// B = the sources before the first iteration: E, and with a sky ρ·H_sky (solver/sky.h),
+  /// estimated here once for every element so that it is shot with the emitted power; then the
+  /// threshold, whose scale counts the sky-lit patches. Timed as part of the solve.
+  void initialiseSources() {
+    const std::size_t n = mesh_.elementCount();
+    if (sky_.active()) {
+      const auto t0 = Clock::now();
+      std::vector<ElementId> all(n);
+      for (ElementId e = 0; e < n; ++e) all[e] = e;
+      sky_.estimate(all, skyIrradiance_);
+      stats_.secondsTrace += secondsSince(t0);
+    }
+    stats_.threshold = refinementThreshold(mesh_.scene(), options_, strongestSource(mesh_, skyIrradiance_));
+    radiosity_.resize(n);
+    shooting_.resize(n);
+    received_.resize(n);
+    for (ElementId e = 0; e < n; ++e) radiosity_[e] = source(e);
+    for (ElementId e = 0; e < n; ++e) {
+      const Material& m = mesh_.material(e);
+      stats_.emittedPower += (m.emission * mesh_.area(e)).maxComponent();
+      sourcePower_ += (radiosity_[e] * mesh_.area(e)).maxComponent();
+      if (sky_.active()) stats_.skyPower += (m.reflectance * skyIrradiance_[e] * mesh_.area(e)).maxComponent();
+    }
+  }
+
   /// The element's own source radiosity: E, plus ρ·H_sky with a sky. (Without a sky exactly E,
   /// so a run without --sky is bit for bit what it was.)
   Rgb source(ElementId e) const {

@@ -1,6 +1,10 @@
 // Sky irradiance of elements by escaping rays, and the sources' scale for ε (see sky.h).
 #include "solver/sky.h"
 
+#include <algorithm>
+#include <array>
+#include <limits>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -20,17 +24,39 @@ SkyLight::SkyLight(const RadiosityMesh& mesh, const Visibility& visibility, cons
       sky_(mesh.scene().sky),
       raysPerElement_(options.skyRays),
       seed_(options.seed),
-      active_(mesh.scene().sky.maxComponent() > 0) {}
+      active_(mesh.scene().sky.maxComponent() > 0) {
+  if (!active_) return;
+  // A ray escapes when nothing blocks it out to a point beyond the scene: twice the bounding
+  // box's diagonal from any point inside the box is outside it.
+  Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity()), high = -low;
+  for (const Vec3& p : mesh.scene().positions) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  const double diagonal = (high - low).norm();
+  reach_ = diagonal > 0 ? 2 * diagonal : 1;
+}
 
 Rgb SkyLight::estimateOne(ElementId e) const {
   const Vec3& n = mesh_.normal(e);
+  // Escape tests as shadow rays in 16-wide packets (Visibility::visible), several times
+  // faster than one closest hit each: only whether something is hit matters.
+  constexpr int kChunk = 256;
+  std::array<Segment, kChunk> segments;
+  std::array<std::uint8_t, kChunk> open;
   int escaped = 0;
-  for (int k = 0; k < raysPerElement_; ++k) {
-    RandomStream rng(seed_ ^ kSkyStream, e, static_cast<std::uint64_t>(k));
-    const double u1 = rng.uniform(), u2 = rng.uniform();
-    const Vec3 origin = mesh_.samplePoint(e, u1, u2);
-    const double d1 = rng.uniform(), d2 = rng.uniform();
-    if (!visibility_.closestHit(origin, n, cosineDirection(n, d1, d2)).valid()) ++escaped;
+  for (int first = 0; first < raysPerElement_; first += kChunk) {
+    const int count = std::min(kChunk, raysPerElement_ - first);
+    for (int k = 0; k < count; ++k) {
+      RandomStream rng(seed_ ^ kSkyStream, e, static_cast<std::uint64_t>(first + k));
+      const double u1 = rng.uniform(), u2 = rng.uniform();
+      const Vec3 origin = mesh_.samplePoint(e, u1, u2);
+      const double d1 = rng.uniform(), d2 = rng.uniform();
+      const Vec3 direction = cosineDirection(n, d1, d2);
+      segments[k] = {origin, n, origin + reach_ * direction, -direction};
+    }
+    visibility_.visible(std::span(segments.data(), count), std::span(open.data(), count));
+    for (int k = 0; k < count; ++k) escaped += open[k];
   }
   return sky_ * (static_cast<double>(escaped) / raysPerElement_);
 }

@@ -34,7 +34,7 @@ class SkyLight {
   /// it in irradiance[e] (irradiance is grown to the mesh's element count, new entries 0).
   /// Ray k of element e is a pure function of (seed, e, k), and the elements are estimated in
   /// parallel in the caller's task arena, so the result does not depend on the thread count.
-  /// Cost: skyRays closest hits per element.
+  /// Cost: skyRays shadow rays per element (traced in 16-wide packets).
   void estimate(std::span<const ElementId> elements, std::vector<Rgb>& irradiance);
 
   /// Rays traced so far.
@@ -49,6 +49,7 @@ class SkyLight {
   int raysPerElement_;
   std::uint64_t seed_;
   bool active_;
+  double reach_ = 0;  ///< length of an escape test: from inside the scene's box to beyond it
   std::uint64_t rays_ = 0;
 };
 
