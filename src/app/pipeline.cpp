@@ -269,7 +269,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
 
   RefineResult result;
   result.scenePath = resolveScene(job.scene);
-  const Scene scene = readObj(result.scenePath);
+  const Scene scene = readObj(result.scenePath, job.lighting);
   result.sceneName = scene.name;
   result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);
@@ -307,6 +307,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.job = job;
   result.job.solver = options;
   result.job.epsilon = options.epsilon;
+  if (scene.sky.maxComponent() > 0 && result.stats.skyPower <= 0)
+    log("warning: the sky lights nothing: none of its " + std::to_string(result.stats.skyRays) +
+        " rays left the scene (a closed scene, or every surface faces inwards)");
   if (result.stats.elementBudgetReached)
     log("warning: refinement stopped at the element budget of " + std::to_string(options.maxElements) +
         " elements (memory bound); the mesh is coarser than eps asks for");

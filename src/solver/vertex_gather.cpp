@@ -118,14 +118,16 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, s
   variance = moments.varianceOfMean(count);
 }
 
-// Reflected radiosity B − E of the leaves hit by stratified cosine rays; a cosine ray of
-// radiosity B' contributes B' to H (pdf cosθ/π against the kernel cosθ/π).
+// Reflected radiosity B − E of the leaves hit by stratified cosine rays, and the sky's B_sky
+// for the rays that escape; a cosine ray of radiosity B' contributes B' to H (pdf cosθ/π
+// against the kernel cosθ/π).
 void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h,
                            double& variance, std::uint64_t& rays) const {
   const int count = options_.bounceRays;
   if (count <= 0) return;
   RandomStream rng(options_.seed ^ 0x626F756E6365ull, a, b);
   const int m = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(count))));
+  const Rgb& sky = mesh_.scene().sky;
   Rgb sum;
   LuminanceMoments moments;
   for (int s = 0; s < count; ++s) {
@@ -137,7 +139,13 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
     }
     const SurfaceHit hit = visibility_.closestHit(x, n, cosineDirection(n, u1, u2));
     ++rays;
-    if (!hit.valid() || !hit.frontFacing) continue;
+    if (!hit.valid()) {
+      // Escaped: the sky's radiance B_sky/π over the cosine-sampled hemisphere adds B_sky.
+      sum += sky;
+      moments.add((reflectance * sky).luminance());
+      continue;
+    }
+    if (!hit.frontFacing) continue;
     const ElementId leaf = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
     const Rgb& bHit = mesh_.faceRadiosity(mesh_.face(leaf));
     const Rgb& e = mesh_.material(leaf).emission;

@@ -86,8 +86,8 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
 ///   B(x) = E + ρ·H(x),   H(x) = H_direct(x) + H_indirect(x),
 /// evaluated at the vertex on each surface that meets there. H_direct is next-event
 /// estimation towards the emitters with real visibility; H_indirect is the mean over cosine
-/// rays of the reflected radiosity (B − E) of the leaf each ray hits, so emitted light is
-/// counted once. The two sampled domains are disjoint (emitters' E by shadow rays, everyone's
+/// rays of the reflected radiosity (B − E) of the leaf each ray hits, or the sky's B_sky
+/// (Scene::sky) for a ray that escapes, so emitted light is counted once. The two sampled domains are disjoint (emitters' E by shadow rays, everyone's
 /// reflected light by bounce rays), so the sum is unbiased given the leaves.
 ///
 /// Why: a leaf's radiosity is the mean over its area, so the area-weighted average of the

@@ -606,6 +606,95 @@ TEST(Refine, SceneWarningsGoToStderrAndQuietSilencesThem) {
   EXPECT_EQ(quiet.out, "") << describe(quiet);
 }
 
+// --emission NAME=R,G,B is `Ke R G B` in the MTL without editing it: the same bytes out.
+TEST(Refine, EmissionOverrideLightsAMaterialExactlyAsKeWould) {
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", kSquaresMtl);
+  writeFile(s.in() / "dark.mtl", replaced(kSquaresMtl, "Ke 1 1 1\n", ""));
+  writeFile(s.in() / "scene.obj", twoSquaresObj());
+  writeFile(s.in() / "dark.obj", twoSquaresObj("dark.mtl"));
+  const RunResult lit = run(s, concat({"refine", "in/scene.obj", "-q", "-o", "out/a.ply"}, kFast));
+  ASSERT_EQ(lit.exitCode, 0) << describe(lit);
+  const RunResult unlit = run(s, concat({"refine", "in/dark.obj", "-q", "-o", "out/u.ply"}, kFast));
+  EXPECT_EQ(unlit.exitCode, 1) << describe(unlit);
+  EXPECT_TRUE(contains(unlit.err, "no emitter")) << describe(unlit);
+  EXPECT_TRUE(contains(unlit.err, "--emission")) << describe(unlit);
+  EXPECT_TRUE(contains(unlit.err, "--sky")) << describe(unlit);
+  // The option before SCENE: one item per occurrence, so SCENE is not taken for a second one.
+  const RunResult overridden = run(
+      s,
+      concat({"refine", "--emission", "light=1,1,1", "in/dark.obj", "-q", "-o", "out/b.ply", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(overridden.exitCode, 0) << describe(overridden);
+  EXPECT_EQ(readFile(s.out() / "a.ply"), readFile(s.out() / "b.ply"));
+  EXPECT_EQ(readJson(s.out() / "r.json")["settings"]["emission"], nlohmann::json({{"light", {1.0, 1.0, 1.0}}}));
+  const RunResult two = run(
+      s, concat({"refine", "in/dark.obj", "--emission", "light=1", "--emission", "white=0,0,0", "-q", "-o", "out/c.ply"}, kFast));
+  ASSERT_EQ(two.exitCode, 0) << describe(two);
+  EXPECT_EQ(readFile(s.out() / "a.ply"), readFile(s.out() / "c.ply")) << "light=1 is grey 1,1,1; white=0 changes nothing";
+}
+
+TEST(Refine, EmissionErrorsNameTheMaterialAndTheFlag) {
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", kSquaresMtl);
+  writeFile(s.in() / "scene.obj", twoSquaresObj());
+  const RunResult unknown = run(s, concat({"refine", "in/scene.obj", "--emission", "Lamp=1,1,1", "-o", "out/a.ply"}, kFast));
+  EXPECT_EQ(unknown.exitCode, 1) << describe(unknown);
+  EXPECT_TRUE(contains(unknown.err, "scene.obj: --emission names material 'Lamp'")) << describe(unknown);
+  EXPECT_TRUE(contains(unknown.err, "the scene's materials are 'white', 'light'")) << describe(unknown);
+  for (const char* bad : {"Lamp", "light=1,2", "light=-1,0,0", "light=nan,1,1"}) {
+    const RunResult r = run(s, concat({"refine", "in/scene.obj", "--emission", bad, "-o", "out/a.ply"}, kFast));
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_TRUE(contains(r.err, "--emission ")) << describe(r);
+  }
+  const RunResult twice =
+      run(s, concat({"refine", "in/scene.obj", "--emission", "light=1", "--emission", "light=2", "-o", "out/a.ply"}, kFast));
+  EXPECT_EQ(twice.exitCode, 2) << describe(twice);
+  EXPECT_TRUE(contains(twice.err, "--emission names 'light' twice")) << describe(twice);
+  EXPECT_EQ(entries(s.out()), std::vector<std::string>{});
+}
+
+// --sky lights a model that has no emitter; a closed scene is left as it was (same bytes),
+// with a warning that the sky lights nothing there.
+TEST(Refine, SkyLightsAnOpenModelAndLeavesAClosedSceneAsItWas) {
+  Scratch s;
+  writeFile(s.in() / "dark.mtl", replaced(kSquaresMtl, "Ke 1 1 1\n", ""));
+  writeFile(s.in() / "dark.obj", twoSquaresObj("dark.mtl"));
+  const RunResult open =
+      run(s, concat({"refine", "in/dark.obj", "--sky", "1,1,1", "-o", "out/a.ply", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(open.exitCode, 0) << describe(open);
+  const nlohmann::json report = readJson(s.out() / "r.json");
+  EXPECT_EQ(report["settings"]["sky"], nlohmann::json({1.0, 1.0, 1.0}));
+  EXPECT_EQ(report["settings"]["sky_rays"], 256);
+  EXPECT_GT(report["counts"]["sky_rays"].get<double>(), 0);
+  EXPECT_GT(report["power"]["sky"].get<double>(), 0);
+  EXPECT_FALSE(contains(open.err, "lights nothing")) << describe(open);
+  const Ply ply = parsePly(readFile(s.out() / "a.ply"));
+  // The white floor (ρ = 0.5) sees the sky but where the black top square hides it, so
+  // 0 < B ≤ ρ·B_sky on it; the black square stays 0.
+  std::size_t lit = 0;
+  for (const auto& v : ply.vertexRadiosity) {
+    lit += v[0] > 0;
+    EXPECT_LE(v[0], 0.5 + 1e-6);
+  }
+  EXPECT_GE(lit, 4u);
+
+  const RunResult closed = run(s, concat({"refine", "closed-cube-lit", "-q", "-o", "out/c.ply"}, kFast));
+  const RunResult closedSky = run(s, concat({"refine", "closed-cube-lit", "--sky", "1", "-o", "out/d.ply"}, kFast));
+  ASSERT_EQ(closed.exitCode, 0) << describe(closed);
+  ASSERT_EQ(closedSky.exitCode, 0) << describe(closedSky);
+  EXPECT_EQ(readFile(s.out() / "c.ply"), readFile(s.out() / "d.ply"));
+  EXPECT_TRUE(contains(closedSky.err, "warning: the sky lights nothing")) << describe(closedSky);
+
+  for (const char* bad : {"1,1", "-1,0,0", "x", "1e21,0,0"}) {
+    const RunResult r = run(s, concat({"refine", "in/dark.obj", "--sky", bad, "-o", "out/e.ply"}, kFast));
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_TRUE(contains(r.err, "--sky must")) << describe(r);
+  }
+  const RunResult rays = run(s, concat({"refine", "in/dark.obj", "--sky", "1", "--sky-rays", "0", "-o", "out/e.ply"}, kFast));
+  EXPECT_EQ(rays.exitCode, 2) << describe(rays);
+  EXPECT_TRUE(contains(rays.err, "--sky-rays must be between 1 and 1e6")) << describe(rays);
+}
+
 TEST(Refine, TriangulateWritesOnlyTrianglesFannedFromEachPolygon) {
   Scratch s;
   const RunResult polygons = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/p.ply"}, kFast));

@@ -117,6 +117,36 @@ TEST(VertexGather, SameSeedSameValuesWhateverTheThreads) {
   EXPECT_NE(gatherVertexRadiosity(mesh, visibility, one), gatherVertexRadiosity(mesh, visibility, two));
 }
 
+TEST(VertexGather, EscapingBounceRaysSeeTheSky) {
+  // parallel_squares with its emitter switched off and a sky of B_sky = 1 (Scene::sky): at a
+  // receiver point x the bounce rays that escape bring B_sky, those that hit the black square
+  // above bring 0, so B(x) = ρ·B_sky·(1 − F(x→square)), F by Lambert's formula.
+  Scene scene = loadScene("parallel_squares");
+  for (Material& m : scene.materials) m.emission = Rgb{};
+  scene.sky = Rgb::grey(1);
+  RadiosityMesh mesh(scene);
+  const ElementId first = mesh.split(mesh.topElement(0));
+  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  storeEmission(mesh);  // all zero: nothing emits
+  const Visibility visibility(scene);
+  VertexGatherOptions options;
+  options.lightSamples = 16;
+  options.bounceRays = 256;
+  const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, options);
+  std::vector<Vec3> square;
+  for (int k = 0; k < 4; ++k) square.push_back(scene.corner(scene.patches[1], k));
+  for (std::size_t v = 0; v < b.size(); ++v) {
+    const Vec3 x = vertexPosition(mesh, v);
+    if (x.y() > 0.5) continue;
+    const double f = pointToPolygonFormFactor(x, Vec3(0, 1, 0), square);
+    // Each bounce ray is a Bernoulli trial (escapes with probability 1 − F), so the mean's
+    // standard deviation is at most 0.5/√N for independent rays (the 16×16 strata only lower
+    // it): 4σ of ρ·B_sky·(escaped fraction), plus the 1e-3 nudge (|∇F|·|Δx| < 1e-3).
+    const double sigma = 0.5 / std::sqrt(static_cast<double>(options.bounceRays));
+    EXPECT_NEAR(b[v].r, 0.5 * (1 - f), 0.5 * 4 * sigma + 1e-3) << "receiver vertex at " << x.transpose();
+  }
+}
+
 TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
   // small_occluder from its unsplit floor: the only sharp detail is the occluder's shadow
   // (penumbra within |x|, |z| < 0.2); away from it the direct light varies slowly. Leaves near
