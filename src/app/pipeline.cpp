@@ -49,7 +49,7 @@ struct OutputContext {
   const RefineJob& job;
   const ExportMesh& polygons;     ///< leaves as polygons (T-vertices kept)
   const ExportMesh& triangles;    ///< the same, triangulated with T-vertices kept
-  const DisplayMapping& display;  ///< exposure for 8-bit colours
+  const DisplayMapping& display;  ///< exposure and tone curve for 8-bit and glTF colours
   /// The baked lightmap when the job has one (its mesh: triangles with vertices split per
   /// chart and lightmapUv filled), nullptr otherwise.
   const Lightmap* lightmap = nullptr;
@@ -309,11 +309,12 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   std::unique_ptr<bool[]> emitter(new bool[polygons.faceCount()]);
   std::size_t faceIndex = 0;
   for (auto fh : mesh.surface().faces()) emitter[faceIndex++] = mesh.material(mesh.elementOfFace(fh)).isEmitter();
-  const DisplayMapping display =
-      job.exposure > 0
-          ? DisplayMapping{job.exposure}
-          : DisplayMapping::automatic(polygons.faceRadiosity, std::span<const bool>(emitter.get(), polygons.faceCount()));
+  const std::span<const bool> emitterFlags(emitter.get(), polygons.faceCount());
+  DisplayMapping display =
+      job.exposure > 0 ? DisplayMapping{job.exposure} : DisplayMapping::automatic(polygons.faceRadiosity, emitterFlags);
+  display.curve = job.tonemap;
   result.exposure = display.exposure;
+  result.clippedAreaFraction = clippedAreaFraction(polygons, emitterFlags, display);
   const ExportMesh triangles = triangulated(polygons);
   result.facesWritten = job.triangulate ? triangles.faceCount() : polygons.faceCount();
   WrittenFiles written;

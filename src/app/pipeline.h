@@ -111,6 +111,9 @@ struct RefineResult {
   std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
   RunTimes seconds;
   double exposure = 0;  ///< the display exposure of the 8-bit colours
+  /// Non-emitter area whose 8-bit face colour has a channel at 255 after the tone curve, over
+  /// the non-emitter area (surface/display.h clippedAreaFraction).
+  double clippedAreaFraction = 0;
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;

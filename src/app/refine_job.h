@@ -10,6 +10,7 @@
 
 #include "eval/reference.h"
 #include "solver/options.h"
+#include "surface/display.h"
 
 namespace radmesh::app {
 
@@ -26,6 +27,9 @@ struct RefineJob {
   SolverKind solverKind = SolverKind::MonteCarlo;
   std::optional<double> epsilon;  ///< unset: the oracle's default ε (solver.oracle)
   double exposure = 0;            ///< 0: automatic
+  /// How display values above the exposure's white become 8-bit and glTF colours (and PNG
+  /// lightmaps): the hue-preserving shoulder, or a per-channel clip.
+  ToneCurve tonemap = ToneCurve::Shoulder;
   bool triangulate = false;
   /// Face budget: when set, ε is searched (starting from epsilon or the oracle's default) so
   /// that the mesh has at most this many leaves (= polygon faces written; --triangulate writes

@@ -64,7 +64,7 @@ json errorReport(const ErrorRecord& record) {
 /// The settings every report lists; texel_size and max_faces join when the run used them.
 constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",   "rays",
                                                 "iterations", "average",     "min_area", "max_depth", "seed",
-                                                "threads",    "triangulate", "exposure"};
+                                                "threads",    "triangulate", "exposure", "tonemap"};
 
 }  // namespace
 
@@ -103,6 +103,10 @@ json reportJson(const RefineResult& r) {
                    {"write", r.seconds.write},
                    {"total", r.seconds.total}}},
                  {"exposure", r.exposure},
+                 {"display",
+                  {{"exposure", r.exposure},
+                   {"tonemap", std::string(toneCurveName(r.job.tonemap))},
+                   {"clipped_area_fraction", r.clippedAreaFraction}}},
                  {"peak_rss_bytes", r.peakResidentBytes},
                  {"outputs", r.job.outputs}};
   if (r.lightmap) {

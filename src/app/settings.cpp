@@ -40,6 +40,7 @@ std::string shortNumber(double v) {
 std::vector<std::string> namesOf(std::span<const std::string_view> names) { return {names.begin(), names.end()}; }
 std::vector<std::string> oracleChoices() { return namesOf(oracleNames()); }
 std::vector<std::string> solverChoices() { return namesOf(solverNames()); }
+std::vector<std::string> toneCurveChoices() { return namesOf(toneCurveNames()); }
 std::vector<std::string> formatChoices() {
   std::vector<std::string> names;
   for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
@@ -162,6 +163,14 @@ const Setting kSettings[] = {
      .help = "Display exposure for 8-bit colours (0: automatic, 95th percentile -> white)",
      .get = [](const RefineJob& j) { return json(j.exposure); },
      .set = [](RefineJob& j, const json& v) { j.exposure = v.get<double>(); }},
+    {.key = "tonemap",
+     .flag = "--tonemap",
+     .type = SettingType::Choice,
+     .help = "Display values above the exposure's white: shoulder (a smooth curve on luminance, then\n"
+             "desaturation toward it; hue kept, no channel clipped) or clip (each channel cut at 1)",
+     .choices = toneCurveChoices,
+     .get = [](const RefineJob& j) { return json(std::string(toneCurveName(j.tonemap))); },
+     .set = [](RefineJob& j, const json& v) { j.tonemap = *toneCurveFromName(v.get<std::string>()); }},
     {.key = "triangulate",
      .flag = "--triangulate",
      .type = SettingType::Flag,
@@ -221,9 +230,9 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",     "solver",   "eps",         "samples",   "rays",
-                                              "iterations", "average",  "min_area",    "max_depth", "seed",
-                                              "threads",    "exposure", "triangulate", "max_faces", "outputs"};
+constexpr std::string_view kManifestKeys[] = {"oracle",  "solver",      "eps",       "samples", "rays",    "iterations",
+                                              "average", "min_area",    "max_depth", "seed",    "threads", "exposure",
+                                              "tonemap", "triangulate", "max_faces", "outputs"};
 
 std::string rangeText(const Setting& s) {
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);

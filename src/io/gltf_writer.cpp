@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -138,19 +137,12 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
 
   // COLOR_0 is LINEAR in glTF (the renderer encodes to sRGB on display), so this is the display
-  // value exposure · B/π before DisplayMapping's sRGB step — not toSrgb(), which PLY/OBJ use.
-  // Clamped to [0, 1] because float colours outside it are invalid glTF; NaN becomes 0.
-  const double scale = display.exposure / std::numbers::pi;
-  auto linear = [scale](double radiosity) {
-    const double v = scale * radiosity;
-    return static_cast<float>(v > 0 ? std::min(v, 1.0) : 0.0);
-  };
+  // value after the exposure and the tone curve but before DisplayMapping's sRGB step — not
+  // toSrgb(), which PLY/OBJ use. toLinear() keeps it in [0, 1] (float colours outside it are
+  // invalid glTF) and maps NaN to 0.
   begin = bin.size();
-  for (const Rgb& b : triangles.vertexRadiosity) {
-    bin.f32(linear(b.r));
-    bin.f32(linear(b.g));
-    bin.f32(linear(b.b));
-  }
+  for (const Rgb& b : triangles.vertexRadiosity)
+    for (double c : display.toLinear(b)) bin.f32(static_cast<float>(c));
   primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
 
@@ -207,6 +199,15 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   model.defaultScene = 0;
   model.asset.version = "2.0";
   model.asset.generator = "radmesh";
+  // How COLOR_0 was made, for tools that want to undo or redo it (glTF's place for
+  // application data is `extras`).
+  tinygltf::Value::Object displayInfo;
+  displayInfo["exposure"] = tinygltf::Value(display.exposure);
+  displayInfo["tonemap"] = tinygltf::Value(std::string(toneCurveName(display.curve)));
+  displayInfo["color_0"] = tinygltf::Value(std::string("linear tonemap(exposure * B / pi), B = radiosity"));
+  tinygltf::Value::Object extras;
+  extras["radmesh_display"] = tinygltf::Value(std::move(displayInfo));
+  model.asset.extras = tinygltf::Value(std::move(extras));
 
   AtomicFile file(path, /*binary=*/true);
   tinygltf::TinyGLTF writer;

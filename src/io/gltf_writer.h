@@ -15,14 +15,16 @@ namespace radmesh {
 ///   NORMAL     float VEC3, per vertex: the area-weighted mean of the incident triangles' face
 ///              normals, normalised (vertices are shared only within one surface, so this is
 ///              that surface's normal; an unreferenced vertex gets +z so every normal is unit);
-///   COLOR_0    float VEC3, LINEAR display values clamp(exposure · B/π, 0, 1) per channel (glTF
-///              vertex colours are linear — the viewer applies the sRGB curve, unlike PLY/OBJ);
+///   COLOR_0    float VEC3, LINEAR display values display.toLinear(B) in [0, 1]: exposure · B/π
+///              through the tone curve (glTF vertex colours are linear — the viewer applies the
+///              sRGB curve, unlike PLY/OBJ);
 ///   TEXCOORD_1 float VEC2 from triangles.lightmapUv, only when that is non-empty (lightmap UVs
 ///              on the second set, where engines look for them), and TEXCOORD_0 a copy of it
 ///              (glTF forbids a TEXCOORD_1 without a TEXCOORD_0);
 /// and UNSIGNED_INT indices. Its material has baseColorFactor 1, metallic 0, roughness 1 and
 /// the KHR_materials_unlit extension (declared in extensionsUsed, not required), so viewers
 /// show the baked colours as they are and others fall back to a plain diffuse surface.
+/// asset.extras.radmesh_display records the exposure and the tone curve ("tonemap").
 /// Throws std::runtime_error, before creating any file, if the mesh is inconsistent (see
 /// writePly), a face is not a triangle, lightmapUv is neither empty nor one per vertex, or the
 /// mesh is too large for one glTF buffer (2^32 − 1 bytes); and on I/O failure, leaving no file.

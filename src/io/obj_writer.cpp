@@ -66,7 +66,9 @@ void writeHeader(TextBuffer& out, const ExportMesh& mesh, const DisplayMapping& 
   out.text(what);
   out.text("\n# vertex colours: sRGB in [0,1], exposure ");
   out.general9(static_cast<float>(display.exposure));
-  out.text(" on radiance B/pi\n");
+  out.text(" on radiance B/pi, tonemap ");
+  out.text(toneCurveName(display.curve));
+  out.character('\n');
 }
 
 /// `v x y z r g b` lines: float positions (9 digits round-trip), sRGB colours in [0, 1].

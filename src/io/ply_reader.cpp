@@ -130,6 +130,12 @@ PlyMesh readPly(const std::filesystem::path& path) {
       const auto [end, error] = std::from_chars(rest.data(), rest.data() + rest.size(), value);
       if (error == std::errc() && value > 0 && value < std::numeric_limits<double>::infinity()) result.exposure = value;
     }
+    // "..., tonemap NAME; ..." (files from before the tone curve have none: they were clipped).
+    constexpr std::string_view curveKey = "tonemap ";
+    if (const std::size_t at = line.find(curveKey); at != std::string_view::npos) {
+      const std::string_view rest = line.substr(at + curveKey.size());
+      result.tonemap = toneCurveFromName(rest.substr(0, rest.find_first_of("; ")));
+    }
     line = header.next();
   }
   const std::size_t vertexCount = elementCount(header, line, "vertex");

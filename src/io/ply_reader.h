@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "surface/display.h"
 #include "surface/export_mesh.h"
 
 namespace radmesh {
@@ -19,6 +20,9 @@ struct PlyMesh {
   std::vector<std::array<std::uint8_t, 3>> faceColour;
   /// The display exposure from writePly's "comment ... exposure X ..." line, if present.
   std::optional<double> exposure;
+  /// The tone curve from the same line's "tonemap NAME", if present and known (PLYs written
+  /// before radmesh had tone curves carry none: their colours were clipped).
+  std::optional<ToneCurve> tonemap;
 };
 
 /// Reads a PLY in the layout writePly writes: `format binary_little_endian 1.0`, any comments,

@@ -17,11 +17,13 @@ namespace radmesh {
 /// Also throws std::runtime_error, before creating any file, if the mesh is inconsistent
 /// (radiosity counts, face offsets, out-of-range indices, faces with < 3 or > 255 vertices —
 /// PLY's uchar list count cannot say more — or more than 2^31−1 vertices for `int` indices).
-/// Colours come from display.toSrgb8. Cost O(vertices + face corners), written in 1 MiB
+/// Colours come from display.toSrgb8; a header comment records the exposure and the tone curve
+/// ("exposure X on radiance B/pi, tonemap NAME"). Cost O(vertices + face corners), written in 1 MiB
 /// chunks.
 void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display);
 
-/// OBJ with `v x y z r g b` vertex colours in [0,1] (sRGB-encoded, as viewers expect).
+/// OBJ with `v x y z r g b` vertex colours in [0,1] (sRGB-encoded, as viewers expect; display.toSrgb,
+/// whose exposure and tone curve a comment line records).
 /// Positions are printed with 9 significant digits of their float value (round-trips float);
 /// colours with 6 decimals; `f` lines use 1-based indices. Locale-independent. Same error
 /// behaviour as writePly.

@@ -64,6 +64,40 @@ TEST(Pipeline, TheReportSerialisesTheTypedResult) {
   EXPECT_TRUE(fs::exists(s.root / "a.ply") && fs::exists(s.root / "a.obj"));
 }
 
+TEST(Pipeline, TheToneCurveReachesTheFilesAndTheClippedAreaTheReport) {
+  // The closed lit cube: only the ceiling emits, so the automatic exposure maps the 95th
+  // percentile of the walls and floor to white. Under clip the brightest faces (at or above that
+  // percentile, a few per cent) have channels at 255; the shoulder keeps every grey below 255 up
+  // to 56 times white, and no face here is 56 times brighter than the 95th percentile (B varies
+  // by a factor of a few over a unit cube lit from one side).
+  Scratch s;
+  RefineJob job = smallJob();
+  job.scene = "closed-cube-lit";
+  job.outputs = {(s.root / "clip.ply").string()};
+  job.report = (s.root / "clip.json").string();
+  job.tonemap = ToneCurve::Clip;
+  const RefineResult clip = runJob(job, {});
+  EXPECT_GT(clip.clippedAreaFraction, 0.0);
+  EXPECT_LT(clip.clippedAreaFraction, 0.5);
+  std::ifstream clipReport(job.report);
+  const nlohmann::json report = nlohmann::json::parse(clipReport);
+  EXPECT_EQ(report["settings"]["tonemap"], "clip");
+  EXPECT_EQ(report["display"]["tonemap"], "clip");
+  EXPECT_EQ(report["display"]["exposure"], clip.exposure);
+  EXPECT_EQ(report["display"]["clipped_area_fraction"], clip.clippedAreaFraction);
+
+  job.tonemap = ToneCurve::Shoulder;
+  job.outputs = {(s.root / "shoulder.ply").string()};
+  job.report.clear();
+  const RefineResult shoulder = runJob(job, {});
+  EXPECT_EQ(shoulder.exposure, clip.exposure) << "the curve does not change the exposure";
+  EXPECT_EQ(shoulder.clippedAreaFraction, 0.0);
+  std::ifstream ply(s.root / "shoulder.ply", std::ios::binary);
+  std::string header;
+  std::getline(ply, header, '\0');
+  EXPECT_NE(header.substr(0, 1000).find("tonemap shoulder"), std::string::npos);
+}
+
 TEST(Pipeline, KeepsThePolygonsInMemoryWithoutAnyOutput) {
   RefineJob job = smallJob();
   const RefineResult r = runJob(job, {}, {.keepPolygons = true});

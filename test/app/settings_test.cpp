@@ -97,6 +97,20 @@ TEST(SettingsSchema, ApplyingSettingsFillsTheTypedJob) {
   EXPECT_EQ(*job.maxFaces, 500u);
   applySetting(job, setting("max_faces"), nullptr);
   EXPECT_FALSE(job.maxFaces.has_value());
+  EXPECT_EQ(job.tonemap, ToneCurve::Shoulder) << "the hue-preserving curve is the default";
+  applySetting(job, setting("tonemap"), "clip");
+  EXPECT_EQ(job.tonemap, ToneCurve::Clip);
+  EXPECT_EQ(valueFromText(setting("tonemap"), "shoulder"), json("shoulder"));
+  EXPECT_THROW(valueFromText(setting("tonemap"), "aces"), SettingError);
+}
+
+TEST(SettingsSchema, TonemapIsABatchSettingAndItsHelpListsTheCurves) {
+  bool inManifest = false;
+  for (auto key : manifestKeys()) inManifest = inManifest || key == "tonemap";
+  EXPECT_TRUE(inManifest);
+  const std::string help = helpText(setting("tonemap"));
+  EXPECT_NE(help.find("one of shoulder, clip"), std::string::npos) << help;
+  EXPECT_NE(help.find("default shoulder"), std::string::npos) << help;
 }
 
 // The schema refuses exactly what the solver's validate() refuses, at both ends of each range:

@@ -326,9 +326,10 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   const json config = json::parse(r.out);
   // The solver key was added with the gathering solver (a batch must be able to choose it).
-  const std::vector<std::string> keys = {"oracle",     "solver",   "eps",         "samples",   "rays",
-                                         "iterations", "average",  "min_area",    "max_depth", "seed",
-                                         "threads",    "exposure", "triangulate", "max_faces", "outputs"};
+  // tonemap joined with the display mapping's tone curve.
+  const std::vector<std::string> keys = {"oracle",  "solver",      "eps",       "samples", "rays",    "iterations",
+                                         "average", "min_area",    "max_depth", "seed",    "threads", "exposure",
+                                         "tonemap", "triangulate", "max_faces", "outputs"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;

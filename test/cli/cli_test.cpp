@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -354,10 +355,10 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 // Help, version, usage errors
 
 // Every option `refine` accepts; --help must document each.
-const std::vector<std::string> kRefineOptions = {"-o",     "--output",     "--oracle",   "--eps",         "--samples",
-                                                 "--rays", "--iterations", "--average",  "--min-area",    "--max-depth",
-                                                 "--seed", "--threads",    "--exposure", "--triangulate", "--report",
-                                                 "-q",     "--quiet",      "--solver",   "SCENE"};
+const std::vector<std::string> kRefineOptions = {"-o",       "--output",     "--oracle",   "--eps",      "--samples",
+                                                 "--rays",   "--iterations", "--average",  "--min-area", "--max-depth",
+                                                 "--seed",   "--threads",    "--exposure", "--tonemap",  "--triangulate",
+                                                 "--report", "-q",           "--quiet",    "--solver",   "SCENE"};
 
 TEST(Help, TopLevelHelpExitsZeroAndNamesTheSubcommandAndExitCodes) {
   Scratch s;
@@ -541,6 +542,10 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
   EXPECT_TRUE(contains(r.out, ": " + std::to_string(leaves) + " leaves")) << describe(r);
   EXPECT_TRUE(contains(r.out, "wrote out/a.ply")) << describe(r);
   EXPECT_TRUE(contains(r.out, "wrote out/a.obj")) << describe(r);
+  char display[128];
+  std::snprintf(display, sizeof display, "tonemap shoulder, clipped non-emitter area %.2f %%",
+                100 * report.at("display").at("clipped_area_fraction").get<double>());
+  EXPECT_TRUE(contains(r.out, display)) << display << "\n" << describe(r);
   EXPECT_FALSE(contains(r.out, "iteration 1")) << "progress belongs on stderr\n" << describe(r);
   EXPECT_FALSE(contains(r.out, "oracle mi, eps")) << "settings belong on stderr\n" << describe(r);
   EXPECT_TRUE(contains(r.err, "oracle mi")) << describe(r);
@@ -548,6 +553,24 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
   EXPECT_TRUE(contains(r.err, "iteration 1")) << describe(r);
   EXPECT_FALSE(contains(r.err, "wrote")) << describe(r);
   EXPECT_TRUE(isPrintable(r.err)) << "no terminal control codes when stderr is a file\n" << describe(r);
+}
+
+// Issue 12's target: with the automatic exposure and the default tone curve, under 1 % of the
+// non-emitter area of either built-in scene has an 8-bit channel at 255; clip left 19 % (Cornell
+// box) and 8.5 % (cube room) at these settings, which also shows the measure sees clipping.
+TEST(Refine, BuiltinScenesAtDefaultSettingsClipUnderOnePercent) {
+  Scratch s;
+  for (const std::string scene : {"cornell-box", "cube-room"}) {
+    for (const std::string curve : {"shoulder", "clip"}) {
+      const RunResult r = run(s, {"refine", scene, "-q", "-o", "out/m.ply", "--report", "out/r.json", "--tonemap", curve});
+      ASSERT_EQ(r.exitCode, 0) << describe(r);
+      const double clipped = readJson(s.out() / "r.json").at("display").at("clipped_area_fraction").get<double>();
+      if (curve == "shoulder")
+        EXPECT_LT(clipped, 0.01) << scene;
+      else
+        EXPECT_GT(clipped, 0.05) << scene;
+    }
+  }
 }
 
 TEST(Refine, GatherSolverRefinesDeterministicallyAndReportsLinks) {

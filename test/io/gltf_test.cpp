@@ -115,7 +115,7 @@ TEST(Glb, TinygltfReadsBackStructurePositionsLinearColoursNormalsAndIndices) {
   ScratchDirectory dir;
   const auto path = dir.path() / "m.glb";
   const ExportMesh mesh = twoSurfaces();
-  const DisplayMapping display{2.5};
+  const DisplayMapping display{2.5, ToneCurve::Clip};
   writeGlb(path, mesh, display);
   const tinygltf::Model model = load(path);
 
@@ -200,6 +200,35 @@ TEST(Glb, TinygltfReadsBackStructurePositionsLinearColoursNormalsAndIndices) {
   EXPECT_EQ(material.extensions.count("KHR_materials_unlit"), 1u);
   EXPECT_EQ(model.extensionsUsed, std::vector<std::string>{"KHR_materials_unlit"});
   EXPECT_TRUE(model.extensionsRequired.empty());
+}
+
+TEST(Glb, ColoursGoThroughTheToneCurveAndExtrasRecordIt) {
+  // The default shoulder: COLOR_0 is display.toLinear(B), no longer a clamp. Vertex 2 has
+  // B = (10, 0.01, 0) at exposure 2.5: display red 7.96, which clip makes 1 and the shoulder
+  // keeps below 1 (its luminance 1.69 → 0.85, then desaturated toward it).
+  ScratchDirectory dir;
+  const auto path = dir.path() / "m.glb";
+  const ExportMesh mesh = twoSurfaces();
+  const DisplayMapping display{2.5, ToneCurve::Shoulder};
+  writeGlb(path, mesh, display);
+  const tinygltf::Model model = load(path);
+  const std::vector<double> c = values(model, attributeIndex(model, "COLOR_0"));
+  ASSERT_EQ(c.size(), 3 * mesh.positions.size());
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const auto expected = display.toLinear(mesh.vertexRadiosity[v]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[3 * v + i], expected[i], kFloatTolerance) << "vertex " << v;
+  }
+  EXPECT_LT(c[6], 1.0);
+  EXPECT_GT(c[6], 0.5);
+  // asset.extras.radmesh_display: {"exposure": 2.5, "tonemap": "shoulder", ...}.
+  ASSERT_TRUE(model.asset.extras.IsObject());
+  const tinygltf::Value& info = model.asset.extras.Get("radmesh_display");
+  ASSERT_TRUE(info.IsObject());
+  EXPECT_EQ(info.Get("tonemap").Get<std::string>(), "shoulder");
+  EXPECT_EQ(info.Get("exposure").GetNumberAsDouble(), 2.5);
+
+  writeGlb(path, mesh, DisplayMapping{2.5, ToneCurve::Clip});
+  EXPECT_EQ(load(path).asset.extras.Get("radmesh_display").Get("tonemap").Get<std::string>(), "clip");
 }
 
 TEST(Glb, ContainerIsAValidGlbWithJsonThenBinChunksFourByteAligned) {

@@ -61,6 +61,25 @@ TEST(PlyReader, RoundTripsWritePly) {
   }
   ASSERT_TRUE(read.exposure.has_value());
   EXPECT_EQ(*read.exposure, 2.5);
+  EXPECT_EQ(read.tonemap, display.curve);
+  writePly(path, mesh, DisplayMapping{2.5, ToneCurve::Clip});
+  EXPECT_EQ(readPly(path).tonemap, ToneCurve::Clip);
+}
+
+TEST(PlyReader, APlyWithoutAToneCurveCommentHasNone) {
+  // PLYs from before the tone curve say only "exposure X on radiance B/pi; ...".
+  const test::ScratchDirectory dir;
+  const auto path = dir.path() / "mesh.ply";
+  writePly(path, sample(), DisplayMapping{2.5});
+  std::string bytes = test::readFile(path);
+  const std::string curve = ", tonemap shoulder";
+  const std::size_t at = bytes.find(curve);
+  ASSERT_NE(at, std::string::npos);
+  bytes.erase(at, curve.size());
+  std::ofstream(path, std::ios::binary) << bytes;
+  const PlyMesh read = readPly(path);
+  EXPECT_EQ(read.exposure, 2.5);
+  EXPECT_FALSE(read.tonemap.has_value());
 }
 
 TEST(PlyReader, RejectsTruncatedAndOtherLayoutsClearly) {

@@ -517,16 +517,20 @@ int runBatch(BatchArguments& args) {
 
 CommandRunner addBatchCommand(CLI::App& app) {
   auto args = std::make_shared<BatchArguments>();
+  // The keys come from the schema, so the help cannot fall behind the manifest check.
+  std::string keys;
+  for (auto key : app::manifestKeys()) keys += (keys.empty() ? "" : ", ") + std::string(key);
   CLI::App* cmd = app.add_subcommand(
       "batch",
       "Refine many scenes: DIR/<name>/<name>.<format> and DIR/<name>/report.json per scene.\n"
       "MANIFEST is JSON {\"defaults\": {...}, \"scenes\": [{\"scene\": PATH, \"name\": ..., options...}]}, a text\n"
       "file of paths (one per line, # comments) or a quoted glob pattern. Relative paths are relative to\n"
-      "the manifest's folder. Option keys: the refine options with '_' (oracle, eps, samples, rays,\n"
-      "iterations, average, min_area, max_depth, seed, threads, exposure, triangulate, max_faces, outputs).\n"
-      "Precedence: built-in < --config < manifest defaults < scene entry < command line.\n"
-      "Up-to-date scenes (same inputs, settings and version) are skipped unless --force.\n"
-      "Exit codes: 0 all done, 1 a scene failed or the manifest is bad, 2 usage, 130 interrupted.");
+      "the manifest's folder. Option keys: the refine options with '_':\n" +
+          keys +
+          ".\n"
+          "Precedence: built-in < --config < manifest defaults < scene entry < command line.\n"
+          "Up-to-date scenes (same inputs, settings and version) are skipped unless --force.\n"
+          "Exit codes: 0 all done, 1 a scene failed or the manifest is bad, 2 usage, 130 interrupted.");
   cmd->add_option("MANIFEST", args->manifest, "JSON manifest, list of paths, or quoted glob pattern");
   cmd->add_option("-o,--output", args->outputDir, "Output folder (one sub-folder per scene)");
   cmd->add_option("-j,--jobs", args->jobs, "Scenes solved in parallel (threads per scene: max(1, cores / N) unless set)")

@@ -40,6 +40,8 @@ int runRefine(RefineArguments& args) {
   else
     std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
                 solve > 0 ? static_cast<double>(s.radiosityRays) / solve * 1e-6 : 0.0, s.bytesPerLeaf);
+  std::printf("  display: exposure %.4g, tonemap %s, clipped non-emitter area %.2f %%\n", r.exposure,
+              std::string(toneCurveName(r.job.tonemap)).c_str(), 100 * r.clippedAreaFraction);
   if (r.faceBudget)
     std::printf("  face budget %zu: eps %.6g gives %zu faces (%zu trial solves, %.3f s)\n", r.faceBudget->target,
                 r.faceBudget->epsilon, r.faceBudget->faces, r.faceBudget->trials.size(), r.faceBudget->seconds);
@@ -73,7 +75,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
       ->required();
   args->settings = std::make_unique<SettingOptions>();
   args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth",
-                            "seed", "threads", "exposure", "max_faces", "triangulate"});
+                            "seed", "threads", "exposure", "tonemap", "max_faces", "triangulate"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
                   "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");

@@ -36,7 +36,7 @@ struct RenderArguments {
   std::string cameraScene;     ///< --scene: take the camera from this scene
   int supersample = 2;
   app::RefineJob job;         ///< refine settings for a scene input
-  SettingOptions shared;      ///< exposure, threads: for either input
+  SettingOptions shared;      ///< exposure, tonemap, threads: for either input
   SettingOptions refineOnly;  ///< refine settings: a SCENE input only
   bool quiet = false;
 };
@@ -112,6 +112,12 @@ int runRender(RenderArguments& args) {
     } else {
       mesh.display = DisplayMapping::automatic(mesh.mesh.faceRadiosity, {});
     }
+    // The Gouraud image should match the file's own colours: its recorded curve unless
+    // --tonemap says otherwise; a PLY from before tone curves was clipped.
+    if (args.shared.option("tonemap")->count() > 0)
+      mesh.display.curve = args.job.tonemap;
+    else
+      mesh.display.curve = ply.tonemap.value_or(ToneCurve::Clip);
   } else {
     // The scene is refined in memory: the polygons and the exposure come straight from the run.
     app::RefineJob job = args.job;
@@ -121,6 +127,7 @@ int runRender(RenderArguments& args) {
         app::runJob(job, args.quiet ? app::JobCallbacks{} : consoleCallbacks(progressLine), {.keepPolygons = true});
     progressLine.finish();
     mesh.display.exposure = result.exposure;
+    mesh.display.curve = job.tonemap;
     mesh.mesh = std::move(*result.polygons);
     mesh.faceColour.reserve(mesh.mesh.faceCount());
     for (const Rgb& b : mesh.mesh.faceRadiosity) mesh.faceColour.push_back(mesh.display.toSrgb8(b));
@@ -189,7 +196,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
       ->capture_default_str();
   // Display settings for either input; refine settings for a SCENE input only, with the same
   // meaning, defaults and checks as `radmesh refine`.
-  args->shared.add(cmd, {"exposure", "threads"});
+  args->shared.add(cmd, {"exposure", "tonemap", "threads"});
   args->refineOnly.add(
       cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed", "max_faces"},
       "(SCENE input)");
