@@ -193,6 +193,13 @@ const Setting kSettings[] = {
      .type = SettingType::Formats,
      .help = "Output formats, e.g. [\"ply\", \"obj\"] (batch: one file per format)",
      .choices = formatChoices},
+    {.key = "lightmap",
+     .flag = "--lightmap",
+     .type = SettingType::Flag,
+     .help = "Batch: also bake a lightmap atlas, DIR/<name>/<name>.exr (refine names the file: --lightmap FILE.exr)",
+     // Not a job field of its own: a job holds the atlas's path, which only the batch can make up
+     // (from DIR and the scene's name), so batch reads this key itself.
+     .get = [](const RefineJob& j) { return json(!j.lightmap.empty()); }},
     {.key = "texel_size",
      .flag = "--texel-size",
      .type = SettingType::Real,
@@ -230,9 +237,9 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",  "solver",      "eps",       "samples", "rays",    "iterations",
-                                              "average", "min_area",    "max_depth", "seed",    "threads", "exposure",
-                                              "tonemap", "triangulate", "max_faces", "outputs"};
+constexpr std::string_view kManifestKeys[] = {"oracle",  "solver",      "eps",       "samples", "rays",     "iterations",
+                                              "average", "min_area",    "max_depth", "seed",    "threads",  "exposure",
+                                              "tonemap", "triangulate", "max_faces", "outputs", "lightmap", "texel_size"};
 
 std::string rangeText(const Setting& s) {
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);

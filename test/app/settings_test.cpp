@@ -156,8 +156,29 @@ TEST(Manifest, ABadValueIsAnInputErrorNamingFileEntryKeyAndTheSchemasProblem) {
   }
   const Manifest m = parseManifest(R"({"defaults": {"rays": 2e4}, "scenes": ["x.obj"]})", "m.json", "", true);
   EXPECT_TRUE(m.defaults["rays"].is_number_integer());
-  EXPECT_THROW(parseManifest(R"({"defaults": {"texel_size": 0.1}, "scenes": []})", "m.json", "", true), InputError)
+  EXPECT_THROW(parseManifest(R"({"defaults": {"reference_probes": 100}, "scenes": []})", "m.json", "", true), InputError)
       << "a schema setting that is not a manifest key is still unknown there";
+}
+
+TEST(Manifest, LightmapAndTexelSizeAreKeysCheckedByTheSchema) {
+  const Manifest m =
+      parseManifest(R"({"defaults": {"lightmap": true}, "scenes": [{"scene": "x.obj", "texel_size": 2.5}]})", "m.json", "", true);
+  EXPECT_EQ(m.defaults["lightmap"], true);
+  EXPECT_EQ(m.scenes.at(0).settings["texel_size"], 2.5);
+  try {
+    parseManifest(R"({"scenes": [{"scene": "x.obj", "lightmap": "yes"}]})", "m.json", "", true);
+    FAIL() << "accepted lightmap \"yes\"";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: scenes[0]: 'lightmap' must be true or false (got \"yes\")");
+  }
+  try {
+    parseManifest(R"({"defaults": {"texel_size": -1}, "scenes": []})", "m.json", "", true);
+    FAIL() << "accepted texel_size -1";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: defaults: 'texel_size' must be >= 0 (got -1)");
+  }
+  // Default: no lightmap (a default job has no atlas path).
+  EXPECT_EQ(defaultValue(setting("lightmap")), false);
 }
 
 }  // namespace

@@ -226,6 +226,52 @@ TEST(Batch, ManifestErrorsExitOneNamingFileAndKey) {
   EXPECT_TRUE(fs::is_empty(s.out())) << "nothing ran";
 }
 
+TEST(Batch, BakesLightmapsWithTheManifestsTexelSize) {
+  Scratch s;
+  copySquares(s.in(), "squares");
+  json defaults = kFast;
+  defaults["lightmap"] = true;
+  defaults["outputs"] = {"obj", "glb"};
+  // parallel_squares is two unit squares: texel size 0.05 gives 20 texels per chart side.
+  const json manifest = {{"defaults", defaults},
+                         {"scenes", {{{"scene", "squares.obj"}, {"texel_size", 0.05}}, {{"scene", "furnace-cube"}}}}};
+  writeFile(s.in() / "m.json", manifest.dump());
+  const std::vector<std::string> args = {"batch", "in/m.json", "-o", "out/b"};
+  const RunResult first = run(s, args);
+  ASSERT_EQ(first.exitCode, 0) << describe(first);
+  for (const std::string name : {"squares", "furnace-cube"}) {
+    const fs::path dir = s.out() / "b" / name;
+    EXPECT_TRUE(fs::is_regular_file(dir / (name + ".exr"))) << name;
+    EXPECT_TRUE(fs::is_regular_file(dir / (name + ".glb"))) << name;
+    // The OBJ's material names the atlas beside it.
+    EXPECT_TRUE(contains(readFile(dir / (name + ".mtl")), "map_Kd " + name + ".exr")) << name;
+    const json report = json::parse(readFile(dir / "report.json"));
+    EXPECT_EQ(report.at("lightmap").at("file"), (fs::path("out/b") / name / (name + ".exr")).string()) << name;
+  }
+  const json squares = json::parse(readFile(s.out() / "b/squares/report.json"));
+  EXPECT_EQ(squares.at("settings").at("texel_size"), 0.05);
+  EXPECT_EQ(squares.at("lightmap").at("texel_size"), 0.05);
+  EXPECT_EQ(squares.at("lightmap").at("texel_size_automatic"), false);
+  const json cube = json::parse(readFile(s.out() / "b/furnace-cube/report.json"));
+  EXPECT_EQ(cube.at("lightmap").at("texel_size_automatic"), true);
+
+  // Up to date while the atlas is there; a missing atlas re-runs that scene.
+  const RunResult second = run(s, args);
+  EXPECT_EQ(events(second, "skipped"), (std::multiset<std::string>{"squares", "furnace-cube"})) << describe(second);
+  fs::remove(s.out() / "b/squares/squares.exr");
+  const RunResult third = run(s, args);
+  EXPECT_EQ(events(third, "done"), std::multiset<std::string>{"squares"}) << describe(third);
+  EXPECT_TRUE(fs::is_regular_file(s.out() / "b/squares/squares.exr"));
+
+  // The command line can turn it off again; a texel size without a lightmap is that scene's error.
+  const RunResult off = run(s, {"batch", "in/m.json", "-o", "out/c", "--no-lightmap"});
+  EXPECT_EQ(off.exitCode, 1) << describe(off);
+  EXPECT_EQ(events(off, "failed"), std::multiset<std::string>{"squares"}) << describe(off);
+  EXPECT_TRUE(contains(readFile(s.out() / "c/squares/error.txt"), "texel_size")) << describe(off);
+  EXPECT_FALSE(fs::exists(s.out() / "c/furnace-cube/furnace-cube.exr"));
+  EXPECT_TRUE(fs::is_regular_file(s.out() / "c/furnace-cube/furnace-cube.glb"));
+}
+
 TEST(Batch, UsageErrorsExitTwo) {
   Scratch s;
   writeFile(s.in() / "list.txt", "furnace-cube\n");
@@ -327,9 +373,10 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   const json config = json::parse(r.out);
   // The solver key was added with the gathering solver (a batch must be able to choose it).
   // tonemap joined with the display mapping's tone curve.
-  const std::vector<std::string> keys = {"oracle",  "solver",      "eps",       "samples", "rays",    "iterations",
-                                         "average", "min_area",    "max_depth", "seed",    "threads", "exposure",
-                                         "tonemap", "triangulate", "max_faces", "outputs"};
+  // lightmap and texel_size: batch bakes lightmaps too.
+  const std::vector<std::string> keys = {"oracle",  "solver",      "eps",       "samples", "rays",     "iterations",
+                                         "average", "min_area",    "max_depth", "seed",    "threads",  "exposure",
+                                         "tonemap", "triangulate", "max_faces", "outputs", "lightmap", "texel_size"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;

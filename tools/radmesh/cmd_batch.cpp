@@ -38,6 +38,7 @@
 #include "core/cancel.h"
 #include "core/error.h"
 #include "core/threads.h"
+#include "io/writers.h"
 #include "setting_options.h"
 #include "terminal.h"
 
@@ -328,10 +329,12 @@ std::optional<std::uint64_t> upToDate(const fs::path& report, const std::string&
 }
 
 /// Builds the refine job of one scene from its effective settings (checked by the schema).
-app::RefineJob makeJob(const fs::path& obj, const json& settings, const std::vector<std::string>& outputs, int threadsPerScene) {
+app::RefineJob makeJob(const fs::path& obj, const json& settings, const std::vector<std::string>& outputs,
+                       const std::string& lightmap, int threadsPerScene) {
   app::RefineJob job;
   job.scene = obj.string();
   job.outputs = outputs;
+  job.lightmap = lightmap;
   for (const auto& [key, value] : settings.items()) {
     const app::Setting& s = app::setting(key);
     if (s.set && !value.is_null()) app::applySetting(job, s, value);
@@ -429,13 +432,22 @@ int runBatch(BatchArguments& args) {
       std::vector<std::string> outputs;
       for (const auto& format : settings["outputs"])
         outputs.push_back((dir / (entry.name + "." + format.get<std::string>())).string());
+      // "lightmap": true bakes DIR/<name>/<name>.exr; with it each OBJ also writes its MTL.
+      std::string lightmap;
+      std::vector<std::string> files = outputs;
+      if (settings["lightmap"].get<bool>()) {
+        lightmap = (dir / (entry.name + ".exr")).string();
+        files.push_back(lightmap);
+        for (const auto& out : outputs)
+          if (fs::path(out).extension() == ".obj") files.push_back(lightmapMtlPath(out).string());
+      }
       const fs::path reportPath = dir / "report.json";
-      if (auto faces = args.force ? std::nullopt : upToDate(reportPath, print, outputs)) {
+      if (auto faces = args.force ? std::nullopt : upToDate(reportPath, print, files)) {
         outcome.status = Status::Skipped;
         outcome.faces = faces;
         event = "skipped";
       } else {
-        const app::RefineJob job = makeJob(obj, settings, outputs, threadsPerScene);
+        const app::RefineJob job = makeJob(obj, settings, outputs, lightmap, threadsPerScene);
         app::JobCallbacks callbacks;
         callbacks.log = [&](const std::string& line) {
           if (line.rfind("warning: ", 0) == 0) progress.warning(entry.name, line);
