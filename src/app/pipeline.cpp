@@ -55,16 +55,20 @@ struct OutputContext {
   const Lightmap* lightmap = nullptr;
   /// Where the lightmap's EXR is written (empty without one).
   std::filesystem::path lightmapPath;
+  /// This output's length unit (position scale from the scene's unit, and its name).
+  MeshFileOptions file;
 };
 
-/// One output format: its extension and the function that writes it atomically.
+/// One output format: its extension, the function that writes it atomically, and the unit its
+/// positions are in unless the job says otherwise (nullopt: the scene's).
 struct OutputFormat {
   const char* extension;
   void (*write)(const fs::path& path, const OutputContext& context);
+  std::optional<LengthUnit> ownUnit;
 };
 
 void writePlyOutput(const fs::path& path, const OutputContext& c) {
-  writePly(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
+  writePly(path, c.job.triangulate ? c.triangles : c.polygons, c.display, c.file);
 }
 void writeObjOutput(const fs::path& path, const OutputContext& c) {
   if (c.lightmap) {
@@ -73,23 +77,25 @@ void writeObjOutput(const fs::path& path, const OutputContext& c) {
     const fs::path objDirectory = fs::absolute(path).lexically_normal().parent_path();
     fs::path reference = fs::absolute(c.lightmapPath).lexically_normal().lexically_relative(objDirectory);
     if (reference.empty()) reference = fs::absolute(c.lightmapPath);
-    writeObjWithLightmap(path, c.lightmap->mesh, c.display, reference.generic_string());
+    writeObjWithLightmap(path, c.lightmap->mesh, c.display, reference.generic_string(), c.file);
     return;
   }
-  writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
+  writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display, c.file);
 }
 // glTF is for GPUs: always the crack-free triangles, whatever --triangulate says. With a
 // lightmap, its triangle mesh (vertices split per chart, lightmapUv with (0,0) at the image's
 // top-left, glTF's convention) so TEXCOORD_1 addresses the EXR's texels.
 void writeGlbOutput(const fs::path& path, const OutputContext& c) {
-  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display);
+  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display, c.file);
 }
 
 /// The formats `-o` accepts. Add a format here (and to supportedOutputExtensions' help text).
+/// glTF 2.0 defines its unit as the metre (spec, "Coordinate System and Units"); PLY and OBJ
+/// have none, so they keep the scene's.
 constexpr OutputFormat kOutputFormats[] = {
-    {".ply", writePlyOutput},
-    {".obj", writeObjOutput},
-    {".glb", writeGlbOutput},
+    {".ply", writePlyOutput, std::nullopt},
+    {".obj", writeObjOutput, std::nullopt},
+    {".glb", writeGlbOutput, LengthUnit{"m", 1.0}},
 };
 
 const OutputFormat& formatOf(const std::string& path) {
@@ -269,6 +275,21 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.sceneName = scene.name;
   result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);
+  // The scene's unit: the job's, else what the OBJ says, else metres (assumed: radmesh cannot
+  // tell, and a scene in mm then comes out 1000 times too large in a glTF viewer).
+  if (job.sceneUnit) {
+    result.units.scene = *job.sceneUnit;
+    result.units.source = "setting";
+    if (scene.unit && scene.unit->name != job.sceneUnit->name)
+      log("warning: scene_units " + std::string(job.sceneUnit->name) + " overrides the scene's own '# radmesh units " +
+          std::string(scene.unit->name) + "'");
+  } else if (scene.unit) {
+    result.units.scene = *scene.unit;
+    result.units.source = "file";
+  } else {
+    result.units.scene = LengthUnit{"m", 1.0};
+    result.units.source = "assumed";
+  }
   {
     char text[512];
     std::snprintf(text, sizeof text,
@@ -282,6 +303,10 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text);
   }
+  log("  units: scene in " + std::string(result.units.scene.name) +
+      (result.units.source == "file"      ? " (its '# radmesh units' line)"
+       : result.units.source == "setting" ? " (scene_units)"
+                                          : " (assumed: the scene names no unit; scene_units sets it)"));
   result.seconds.read = seconds(start);
 
   auto t0 = std::chrono::steady_clock::now();
@@ -338,7 +363,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
     log(text);
   }
-  OutputContext context{job, polygons, triangles, display, nullptr, {}};
+  OutputContext context{job, polygons, triangles, display, nullptr, {}, {}};
   if (lightmap) {
     context.lightmap = &*lightmap;
     context.lightmapPath = job.lightmap;
@@ -346,7 +371,17 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   for (const auto& out : job.outputs) {
     const fs::path path(out);
     createParent(path);
-    formatOf(out).write(path, context);
+    const OutputFormat& format = formatOf(out);
+    // The file's unit: the job's, else the format's own (glTF: metres), else the scene's.
+    const LengthUnit fileUnit = job.outputInSceneUnit ? result.units.scene
+                                : job.outputUnit      ? *job.outputUnit
+                                                      : format.ownUnit.value_or(result.units.scene);
+    // Metres per scene unit over metres per file unit: exactly 1 when they are the same unit.
+    const double scale = fileUnit.name == result.units.scene.name ? 1.0 : result.units.scene.metres / fileUnit.metres;
+    context.file.positionScale = scale;
+    context.file.unit = std::string(fileUnit.name) + (result.units.source == "assumed" && scale == 1 ? " (assumed)" : "");
+    result.units.outputs.push_back({out, std::string(fileUnit.name), scale});
+    format.write(path, context);
     written.paths.push_back(path);
     if (lightmap && lowerExtension(out) == ".obj") written.paths.push_back(lightmapMtlPath(path));
   }

@@ -95,6 +95,22 @@ struct ErrorRecord {
   std::optional<DiscretisationRecord> discretisation;
 };
 
+/// One output's length unit.
+struct OutputUnitRecord {
+  std::string file;
+  std::string unit;  ///< the unit of its positions
+  double scale = 1;  ///< scene unit -> file unit factor its positions were multiplied by
+};
+
+/// The length units of a run: the scene's, where it came from, and every output's.
+struct UnitsRecord {
+  LengthUnit scene{"m", 1.0};
+  /// "setting" (scene_units), "file" (the OBJ's `# radmesh units`) or "assumed" (metres: neither
+  /// says).
+  std::string source = "assumed";
+  std::vector<OutputUnitRecord> outputs;
+};
+
 /// Wall-clock seconds of the run's phases.
 struct RunTimes {
   double read = 0, build = 0, write = 0, total = 0;
@@ -114,6 +130,7 @@ struct RefineResult {
   /// Non-emitter area whose 8-bit face colour has a channel at 255 after the tone curve, over
   /// the non-emitter area (surface/display.h clippedAreaFraction).
   double clippedAreaFraction = 0;
+  UnitsRecord units;
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/units.h"
 #include "eval/reference.h"
 #include "solver/options.h"
 #include "surface/display.h"
@@ -31,6 +32,13 @@ struct RefineJob {
   /// lightmaps): the hue-preserving shoulder, or a per-channel clip.
   ToneCurve tonemap = ToneCurve::Shoulder;
   bool triangulate = false;
+  /// The scene's length unit; unset: the unit its OBJ names (`# radmesh units`), else metres
+  /// (assumed, and the run says so).
+  std::optional<LengthUnit> sceneUnit;
+  /// The length unit of the written positions. Unset ("auto"): metres for .glb (glTF's unit),
+  /// the scene's own for PLY and OBJ; outputInSceneUnit ("scene"): every file in the scene's.
+  std::optional<LengthUnit> outputUnit;
+  bool outputInSceneUnit = false;
   /// Face budget: when set, ε is searched (starting from epsilon or the oracle's default) so
   /// that the mesh has at most this many leaves (= polygon faces written; --triangulate writes
   /// more triangles), as close to it as up to 12 solves get (solver/face_budget.h). The mesh

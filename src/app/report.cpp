@@ -62,9 +62,9 @@ json errorReport(const ErrorRecord& record) {
 }
 
 /// The settings every report lists; texel_size and max_faces join when the run used them.
-constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",   "rays",
-                                                "iterations", "average",     "min_area", "max_depth", "seed",
-                                                "threads",    "triangulate", "exposure", "tonemap"};
+constexpr std::string_view kReportSettings[] = {"solver",   "oracle",   "eps",         "samples", "rays",    "iterations",
+                                                "average",  "min_area", "max_depth",   "seed",    "threads", "triangulate",
+                                                "exposure", "tonemap",  "scene_units", "units"};
 
 }  // namespace
 
@@ -109,6 +109,12 @@ json reportJson(const RefineResult& r) {
                    {"clipped_area_fraction", r.clippedAreaFraction}}},
                  {"peak_rss_bytes", r.peakResidentBytes},
                  {"outputs", r.job.outputs}};
+  json outputUnits = json::array();
+  for (const auto& o : r.units.outputs) outputUnits.push_back({{"file", o.file}, {"unit", o.unit}, {"scale", o.scale}});
+  report["units"] = {{"scene", std::string(r.units.scene.name)},
+                     {"scene_metres", r.units.scene.metres},
+                     {"scene_source", r.units.source},
+                     {"outputs", std::move(outputUnits)}};
   if (r.lightmap) {
     const LightmapRecord& l = *r.lightmap;
     report["lightmap"] = {{"file", l.file},

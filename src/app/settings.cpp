@@ -41,6 +41,21 @@ std::vector<std::string> namesOf(std::span<const std::string_view> names) { retu
 std::vector<std::string> oracleChoices() { return namesOf(oracleNames()); }
 std::vector<std::string> solverChoices() { return namesOf(solverNames()); }
 std::vector<std::string> toneCurveChoices() { return namesOf(toneCurveNames()); }
+std::vector<std::string> unitNames() {
+  std::vector<std::string> names;
+  for (const LengthUnit& u : lengthUnits()) names.emplace_back(u.name);
+  return names;
+}
+std::vector<std::string> sceneUnitChoices() {
+  std::vector<std::string> names{"auto"};
+  for (auto& n : unitNames()) names.push_back(n);
+  return names;
+}
+std::vector<std::string> outputUnitChoices() {
+  std::vector<std::string> names{"auto", "scene"};
+  for (auto& n : unitNames()) names.push_back(n);
+  return names;
+}
 std::vector<std::string> formatChoices() {
   std::vector<std::string> names;
   for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
@@ -177,6 +192,31 @@ const Setting kSettings[] = {
      .help = "Write triangles only, keeping T-vertices (crack-free on a GPU)",
      .get = [](const RefineJob& j) { return json(j.triangulate); },
      .set = [](RefineJob& j, const json& v) { j.triangulate = v.get<bool>(); }},
+    {.key = "scene_units",
+     .flag = "--scene-units",
+     .type = SettingType::Choice,
+     .help = "Length unit of the scene's positions (auto: its OBJ's '# radmesh units' line, else metres)",
+     .choices = sceneUnitChoices,
+     .get = [](const RefineJob& j) { return json(j.sceneUnit ? std::string(j.sceneUnit->name) : std::string("auto")); },
+     // The value is checked (one of the choices) before set() is called.
+     .set = [](RefineJob& j, const json& v) { j.sceneUnit = lengthUnitFromName(v.get<std::string>()); }},
+    {.key = "units",
+     .flag = "--units",
+     .type = SettingType::Choice,
+     .help = "Length unit of the written positions: auto (.glb in metres, glTF's unit; PLY and OBJ in the\n"
+             "scene's), scene (every file in the scene's) or a unit for every file",
+     .choices = outputUnitChoices,
+     .get =
+         [](const RefineJob& j) {
+           if (j.outputInSceneUnit) return json("scene");
+           return json(j.outputUnit ? std::string(j.outputUnit->name) : std::string("auto"));
+         },
+     .set =
+         [](RefineJob& j, const json& v) {
+           const std::string name = v.get<std::string>();
+           j.outputInSceneUnit = name == "scene";
+           j.outputUnit = lengthUnitFromName(name);
+         }},
     {.key = "max_faces",
      .flag = "--max-faces",
      .type = SettingType::Count,
@@ -237,9 +277,9 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",  "solver",      "eps",       "samples", "rays",     "iterations",
-                                              "average", "min_area",    "max_depth", "seed",    "threads",  "exposure",
-                                              "tonemap", "triangulate", "max_faces", "outputs", "lightmap", "texel_size"};
+constexpr std::string_view kManifestKeys[] = {
+    "oracle",  "solver",   "eps",     "samples",     "rays",      "iterations", "average",  "min_area",   "max_depth",   "seed",
+    "threads", "exposure", "tonemap", "triangulate", "max_faces", "outputs",    "lightmap", "texel_size", "scene_units", "units"};
 
 std::string rangeText(const Setting& s) {
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);

@@ -1,1 +1,1 @@
-radmesh_add_library(core SOURCES core.cpp atomic_file.cpp DEPS Eigen3::Eigen)
+radmesh_add_library(core SOURCES core.cpp atomic_file.cpp units.cpp DEPS Eigen3::Eigen)

@@ -67,9 +67,11 @@ int addAccessor(tinygltf::Model& model, std::size_t begin, std::size_t end, int 
 
 }  // namespace
 
-void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display) {
+void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display,
+              const MeshFileOptions& options) {
   const std::string context = path.string();
   detail::checkExportMesh(triangles, context, 3);  // glTF TRIANGLES: every face exactly 3 corners
+  detail::checkMeshFileOptions(options, context);
   const std::size_t vertices = triangles.positions.size();
   const bool hasUv = !triangles.lightmapUv.empty();
   if (hasUv && triangles.lightmapUv.size() != vertices) {
@@ -111,7 +113,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   std::size_t begin = bin.size();
   for (const Vec3& p : triangles.positions) {
     for (int i = 0; i < 3; ++i) {
-      const float c = static_cast<float>(p[i]);
+      const float c = static_cast<float>(p[i] * options.positionScale);
       bin.f32(c);
       lo[i] = std::min(lo[i], static_cast<double>(c));
       hi[i] = std::max(hi[i], static_cast<double>(c));
@@ -207,6 +209,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   displayInfo["color_0"] = tinygltf::Value(std::string("linear tonemap(exposure * B / pi), B = radiosity"));
   tinygltf::Value::Object extras;
   extras["radmesh_display"] = tinygltf::Value(std::move(displayInfo));
+  if (!options.unit.empty()) extras["radmesh_units"] = tinygltf::Value(options.unit);
   model.asset.extras = tinygltf::Value(std::move(extras));
 
   AtomicFile file(path, /*binary=*/true);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "io/writers.h"
 #include "surface/display.h"
 #include "surface/export_mesh.h"
 
@@ -30,6 +31,10 @@ namespace radmesh {
 /// mesh is too large for one glTF buffer (2^32 − 1 bytes); and on I/O failure, leaving no file.
 /// Written atomically (temporary file, then rename). Cost O(vertices + triangles); the whole
 /// binary chunk is built in memory (36 bytes per vertex, 52 with UVs, + 12 per triangle) before writing.
-void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display);
+/// options: positions (and their min/max) are scaled by positionScale — glTF's unit is the metre,
+/// so a scene in mm is written with 0.001 — and the unit, when given, is recorded as
+/// asset.extras.radmesh_units.
+void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display,
+              const MeshFileOptions& options = {});
 
 }  // namespace radmesh

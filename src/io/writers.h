@@ -10,6 +10,16 @@
 
 namespace radmesh {
 
+/// What a mesh file says beyond the mesh: the length unit its positions are written in.
+struct MeshFileOptions {
+  /// Every position is multiplied by this as it is written (scene unit -> file unit, e.g.
+  /// 0.001 for a scene in mm written in metres). Must be finite and > 0.
+  double positionScale = 1;
+  /// The unit of the written positions, for the file's header ("mm", "m (assumed)"); empty:
+  /// not recorded. One line, no line breaks.
+  std::string unit;
+};
+
 /// Binary little-endian PLY: vertex x y z (float), red green blue (uchar, sRGB),
 /// radiosity_r/g/b (float, linear); face vertex_indices (uchar count, int indices),
 /// red green blue (uchar), radiosity_r/g/b (float). Throws std::runtime_error on I/O failure
@@ -20,14 +30,18 @@ namespace radmesh {
 /// Colours come from display.toSrgb8; a header comment records the exposure and the tone curve
 /// ("exposure X on radiance B/pi, tonemap NAME"). Cost O(vertices + face corners), written in 1 MiB
 /// chunks.
-void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display);
+/// options: positions scaled by positionScale; a "comment units: <unit>" line when unit is given.
+void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display,
+              const MeshFileOptions& options = {});
 
 /// OBJ with `v x y z r g b` vertex colours in [0,1] (sRGB-encoded, as viewers expect; display.toSrgb,
 /// whose exposure and tone curve a comment line records).
 /// Positions are printed with 9 significant digits of their float value (round-trips float);
 /// colours with 6 decimals; `f` lines use 1-based indices. Locale-independent. Same error
 /// behaviour as writePly.
-void writeObj(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display);
+/// options as writePly ("# units: <unit>").
+void writeObj(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display,
+              const MeshFileOptions& options = {});
 
 /// The material file written beside a lightmapped OBJ: the same path with extension ".mtl".
 std::filesystem::path lightmapMtlPath(const std::filesystem::path& objPath);
@@ -41,6 +55,12 @@ std::filesystem::path lightmapMtlPath(const std::filesystem::path& objPath);
 /// the MTL is removed again. Throws like writeObj, and std::runtime_error if the UVs are
 /// missing, outside [0,1] or the reference is empty or contains a line break.
 void writeObjWithLightmap(const std::filesystem::path& objPath, const ExportMesh& mesh, const DisplayMapping& display,
-                          const std::string& exrReference);
+                          const std::string& exrReference, const MeshFileOptions& options = {});
+
+namespace detail {
+/// Throws std::runtime_error("<context>: ...") unless options.positionScale is finite and > 0
+/// and options.unit is one line.
+void checkMeshFileOptions(const MeshFileOptions& options, const std::string& context);
+}  // namespace detail
 
 }  // namespace radmesh

@@ -138,6 +138,10 @@ class ObjParser {
 
   void comment(std::string_view body) {
     auto words = splitWords(body);
+    if (words.size() >= 2 && words[0] == "radmesh" && words[1] == "units") {
+      units(words);
+      return;
+    }
     if (words.size() < 2 || words[0] != "radmesh" || words[1] != "camera") return;
     if (words.size() != 12) {
       where_.fail("radmesh camera needs 10 numbers: px py pz dx dy dz ux uy uz vfov_degrees; got " +
@@ -160,6 +164,20 @@ class ObjParser {
     }
     cam.verticalFovDegrees = v[9];
     cameras_.push_back(cam);
+  }
+
+  // `# radmesh units mm`: the unit of the positions, so outputs can be written in another
+  // (glTF is in metres). One unit per file: a second, different one is an error.
+  void units(const std::vector<std::string_view>& words) {
+    std::string names;
+    for (const LengthUnit& u : lengthUnits()) names += (names.empty() ? "" : ", ") + std::string(u.name);
+    if (words.size() != 3) where_.fail("radmesh units needs one unit name (" + names + ")");
+    const std::optional<LengthUnit> unit = lengthUnitFromName(words[2]);
+    if (!unit) where_.fail("radmesh units: unknown unit '" + std::string(words[2]) + "' (allowed: " + names + ")");
+    if (unit_ && unit_->name != unit->name)
+      where_.fail("radmesh units " + std::string(unit->name) + " contradicts the earlier radmesh units " +
+                  std::string(unit_->name));
+    unit_ = unit;
   }
 
   void numbers(const std::vector<std::string_view>& words, std::size_t minCount, std::size_t maxCount, const std::string& what) {
@@ -542,6 +560,7 @@ class ObjParser {
     scene.patches = std::move(patches_);
     scene.materials = std::move(materials_);
     scene.cameras = std::move(cameras_);
+    scene.unit = unit_;
     scene.warnings = std::move(warnings);
     return scene;
   }
@@ -571,6 +590,7 @@ class ObjParser {
   std::vector<Patch> patches_;
   std::vector<Material> materials_;
   std::vector<Camera> cameras_;
+  std::optional<LengthUnit> unit_;
 
   Aggregate split_, degenerate_, untriangulated_, noMaterial_, repeatedCorner_;
   std::map<std::string, Aggregate> unknown_;

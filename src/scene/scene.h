@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/rgb.h"
+#include "core/units.h"
 #include "core/vec.h"
 
 namespace radmesh {
@@ -50,6 +51,9 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<Material> materials;
   std::vector<Camera> cameras;        ///< from `# radmesh camera` lines; may be empty
+  /// The length unit of the positions, from a `# radmesh units NAME` line (lengthUnits()'s
+  /// names); unset when the file does not say.
+  std::optional<LengthUnit> unit;
   std::vector<std::string> warnings;  ///< aggregated reader warnings (one line each)
 
   /// Sum of the patch areas, world units². Cost O(patches).

@@ -152,6 +152,7 @@ struct Ply {
   std::vector<PlyElement> elements;
   std::vector<std::array<double, 3>> vertexRadiosity;
   std::vector<std::array<int, 3>> vertexColour;
+  std::vector<std::array<double, 3>> vertexPosition;
   std::vector<std::vector<long long>> faces;
   const PlyElement* element(const std::string& name) const {
     for (const auto& e : elements)
@@ -237,7 +238,7 @@ Ply parsePly(const std::string& bytes) {
   std::size_t at = headerEnd + endHeader.size();
   for (const auto& e : ply.elements) {
     for (std::size_t i = 0; i < e.count; ++i) {
-      std::array<double, 3> radiosity{};
+      std::array<double, 3> radiosity{}, position{};
       std::array<int, 3> colour{};
       std::vector<long long> indices;
       for (const auto& p : e.properties) {
@@ -247,6 +248,9 @@ Ply parsePly(const std::string& bytes) {
           continue;
         }
         const double v = plyValue(bytes, at, p.type);
+        if (p.name == "x") position[0] = v;
+        if (p.name == "y") position[1] = v;
+        if (p.name == "z") position[2] = v;
         if (p.name == "radiosity_r") radiosity[0] = v;
         if (p.name == "radiosity_g") radiosity[1] = v;
         if (p.name == "radiosity_b") radiosity[2] = v;
@@ -257,6 +261,7 @@ Ply parsePly(const std::string& bytes) {
       if (e.name == "vertex") {
         ply.vertexRadiosity.push_back(radiosity);
         ply.vertexColour.push_back(colour);
+        ply.vertexPosition.push_back(position);
       }
       if (e.name == "face") ply.faces.push_back(indices);
     }
@@ -355,10 +360,11 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 // Help, version, usage errors
 
 // Every option `refine` accepts; --help must document each.
-const std::vector<std::string> kRefineOptions = {"-o",       "--output",     "--oracle",   "--eps",      "--samples",
-                                                 "--rays",   "--iterations", "--average",  "--min-area", "--max-depth",
-                                                 "--seed",   "--threads",    "--exposure", "--tonemap",  "--triangulate",
-                                                 "--report", "-q",           "--quiet",    "--solver",   "SCENE"};
+const std::vector<std::string> kRefineOptions = {"-o",       "--output",      "--oracle",   "--eps",      "--samples",
+                                                 "--rays",   "--iterations",  "--average",  "--min-area", "--max-depth",
+                                                 "--seed",   "--threads",     "--exposure", "--tonemap",  "--triangulate",
+                                                 "--units",  "--scene-units", "--report",   "-q",         "--quiet",
+                                                 "--solver", "SCENE"};
 
 TEST(Help, TopLevelHelpExitsZeroAndNamesTheSubcommandAndExitCodes) {
   Scratch s;
@@ -675,6 +681,73 @@ TEST(Refine, GlbHoldsTheTriangulatedMeshAndTinygltfLoadsIt) {
   }
   ASSERT_GE(primitive.indices, 0);
   EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.indices)).count, 3 * ply.faces.size());
+}
+
+/// The largest |coordinate| of a .glb's POSITION accessor, from its max/min (which the writer
+/// computes from the stored floats).
+double glbExtent(const fs::path& path) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path.string())) throw std::runtime_error(err);
+  const tinygltf::Accessor& p = model.accessors.at(model.meshes.at(0).primitives.at(0).attributes.at("POSITION"));
+  double extent = 0;
+  for (double v : p.maxValues) extent = std::max(extent, std::fabs(v));
+  for (double v : p.minValues) extent = std::max(extent, std::fabs(v));
+  return extent;
+}
+double plyExtent(const Ply& ply) {
+  double extent = 0;
+  for (const auto& p : ply.vertexPosition)
+    for (double v : p) extent = std::max(extent, std::fabs(v));
+  return extent;
+}
+
+TEST(Refine, TheCornellBoxInMillimetresIsWrittenInMetresForGltfOnly) {
+  // data/scenes/cornell_box.obj says '# radmesh units mm'; its largest coordinate is 559.2 mm
+  // (the back wall's z). glTF is in metres, so the glb's is 0.5592 (float: within 1e-7); PLY and
+  // OBJ have no unit and keep the scene's.
+  Scratch s;
+  const RunResult r =
+      run(s, concat({"refine", "cornell-box", "-o", "out/a.glb", "-o", "out/a.ply", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_NEAR(glbExtent(s.out() / "a.glb"), 0.5592, 1e-7);
+  const std::string plyBytes = readFile(s.out() / "a.ply");
+  EXPECT_NEAR(plyExtent(parsePly(plyBytes)), 559.2, 1e-4);
+  EXPECT_TRUE(contains(plyBytes.substr(0, 1000), "\ncomment units: mm\n"));
+  const nlohmann::json units = readJson(s.out() / "r.json").at("units");
+  EXPECT_EQ(units.at("scene"), "mm");
+  EXPECT_EQ(units.at("scene_source"), "file");
+  EXPECT_EQ(units.at("outputs").at(0).at("unit"), "m");
+  EXPECT_EQ(units.at("outputs").at(0).at("scale"), 0.001);
+  EXPECT_EQ(units.at("outputs").at(1).at("unit"), "mm");
+  EXPECT_EQ(units.at("outputs").at(1).at("scale"), 1.0);
+  EXPECT_TRUE(contains(r.out, "wrote out/a.glb (positions in m)")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "units: scene in mm (its '# radmesh units' line)")) << describe(r);
+
+  // --units scene keeps millimetres in the glb too; --units m converts every file.
+  ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/b.glb", "--units", "scene"}, kFast)).exitCode, 0);
+  EXPECT_NEAR(glbExtent(s.out() / "b.glb"), 559.2, 1e-4);
+  ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/m.ply", "--units", "m"}, kFast)).exitCode, 0);
+  EXPECT_NEAR(plyExtent(parsePly(readFile(s.out() / "m.ply"))), 0.5592, 1e-7);
+  // A scene declared in cm by the user: 559.2 cm = 5.592 m in the glb, with a warning that the
+  // setting overrides the file.
+  const RunResult cm = run(s, concat({"refine", "cornell-box", "-o", "out/c.glb", "--scene-units", "cm"}, kFast));
+  ASSERT_EQ(cm.exitCode, 0) << describe(cm);
+  EXPECT_NEAR(glbExtent(s.out() / "c.glb"), 5.592, 1e-6);
+  EXPECT_TRUE(contains(cm.err, "scene_units cm overrides the scene's own '# radmesh units mm'")) << describe(cm);
+  const RunResult bad = run(s, concat({"refine", "cornell-box", "-o", "out/d.glb", "--units", "furlong"}, kFast));
+  EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+  EXPECT_TRUE(contains(bad.err, "--units must be one of auto, scene, m, cm, mm, km, in, ft")) << describe(bad);
+}
+
+TEST(Refine, ASceneWithoutAUnitIsAssumedInMetresAndSaysSo) {
+  Scratch s;
+  const RunResult r = run(s, concat({"refine", "furnace-cube", "-o", "out/a.glb", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_TRUE(contains(r.err, "units: scene in m (assumed")) << describe(r);
+  EXPECT_EQ(readJson(s.out() / "r.json").at("units").at("scene_source"), "assumed");
+  EXPECT_NEAR(glbExtent(s.out() / "a.glb"), 1.0, 1e-7);  // the unit cube, as written
 }
 
 // ---------------------------------------------------------------------------------------------

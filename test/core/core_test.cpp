@@ -6,6 +6,7 @@
 #include "core/cancel.h"
 #include "core/error.h"
 #include "core/threads.h"
+#include "core/units.h"
 
 namespace radmesh {
 namespace {
@@ -37,4 +38,16 @@ TEST(CancelToken, ChecksPassUntilCancelledThenThrow) {
 }
 
 }  // namespace
+TEST(LengthUnits, NamesAndSizesInMetres) {
+  ASSERT_FALSE(lengthUnits().empty());
+  EXPECT_EQ(lengthUnits()[0].name, "m") << "metres first: the unit a scene without one is assumed in";
+  EXPECT_EQ(lengthUnitFromName("mm")->metres, 0.001);
+  EXPECT_EQ(lengthUnitFromName("cm")->metres, 0.01);
+  EXPECT_EQ(lengthUnitFromName("in")->metres, 0.0254);  // the international inch, exactly
+  EXPECT_DOUBLE_EQ(lengthUnitFromName("ft")->metres, 12 * 0.0254);
+  EXPECT_FALSE(lengthUnitFromName("MM").has_value()) << "names are case-sensitive";
+  EXPECT_FALSE(lengthUnitFromName("").has_value());
+  for (const LengthUnit& u : lengthUnits()) EXPECT_EQ(lengthUnitFromName(u.name)->metres, u.metres) << u.name;
+}
+
 }  // namespace radmesh

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -229,6 +230,29 @@ TEST(Glb, ColoursGoThroughTheToneCurveAndExtrasRecordIt) {
 
   writeGlb(path, mesh, DisplayMapping{2.5, ToneCurve::Clip});
   EXPECT_EQ(load(path).asset.extras.Get("radmesh_display").Get("tonemap").Get<std::string>(), "clip");
+}
+
+TEST(Glb, PositionsAreScaledWithTheirBoundsAndTheUnitIsRecorded) {
+  // A scene in mm written in metres: every POSITION float (and min/max, which validators compare
+  // with the data exactly) is the float of the scaled double.
+  ScratchDirectory dir;
+  const auto path = dir.path() / "m.glb";
+  const ExportMesh mesh = twoSurfaces();
+  writeGlb(path, mesh, DisplayMapping{1}, MeshFileOptions{0.001, "m"});
+  const tinygltf::Model model = load(path);
+  const std::vector<double> p = values(model, attributeIndex(model, "POSITION"));
+  std::vector<double> hi(3, -1e300);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    for (int i = 0; i < 3; ++i) {
+      const double expected = static_cast<float>(mesh.positions[v][i] * 0.001);
+      EXPECT_EQ(p[3 * v + i], expected);
+      hi[i] = std::max(hi[i], expected);
+    }
+  EXPECT_EQ(attribute(model, "POSITION").maxValues, hi);
+  EXPECT_EQ(model.asset.extras.Get("radmesh_units").Get<std::string>(), "m");
+  // Normals do not scale.
+  const std::vector<double> n = values(model, attributeIndex(model, "NORMAL"));
+  EXPECT_NEAR(n[2], 1.0, kFloatTolerance);
 }
 
 TEST(Glb, ContainerIsAValidGlbWithJsonThenBinChunksFourByteAligned) {

@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <locale>
 #include <numbers>
 #include <sstream>
@@ -482,6 +484,39 @@ TEST(WriteObj, ErrorsLeaveNothingBehind) {
   bad.faceVertices[0] = 99;
   EXPECT_THROW(writeObj(dir.path() / "bad.obj", bad, DisplayMapping{}), std::runtime_error);
   EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MeshFileOptions, PositionsAreScaledAndTheUnitRecordedInPlyAndObj) {
+  // Scale 0.001 (a scene in mm written in metres): each stored float is the float of the scaled
+  // double, exactly; colours and radiosity do not change.
+  ScratchDirectory dir;
+  const ExportMesh mesh = smallMesh();
+  const MeshFileOptions metres{0.001, "m"};
+  writePly(dir.path() / "a.ply", mesh, DisplayMapping{kPi, ToneCurve::Clip}, metres);
+  const std::string plyBytes = readFile(dir.path() / "a.ply");
+  const PlyFile ply = parsePly(plyBytes);
+  EXPECT_NE(std::find(ply.headerLines.begin(), ply.headerLines.end(), "comment units: m"), ply.headerLines.end());
+  const PlyElement& vertex = ply.element("vertex");
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(vertex.values[v][i][0], static_cast<float>(mesh.positions[v][i] * 0.001));
+  ExportMesh scaled = mesh;
+  for (Vec3& p : scaled.positions) p *= 0.001;
+  expectPlyMatches(ply, scaled, kPi);
+
+  writeObj(dir.path() / "a.obj", mesh, DisplayMapping{kPi, ToneCurve::Clip}, metres);
+  const std::string objText = readFile(dir.path() / "a.obj");
+  EXPECT_NE(objText.find("\n# units: m\n"), std::string::npos) << objText;
+  expectObjMatches(parseObj(objText), scaled, kPi);
+
+  // Without a unit nothing is said; a bad scale or a unit with a line break writes nothing.
+  writeObj(dir.path() / "b.obj", mesh, DisplayMapping{});
+  EXPECT_EQ(readFile(dir.path() / "b.obj").find("# units"), std::string::npos);
+  for (const MeshFileOptions& bad : {MeshFileOptions{0, "m"}, MeshFileOptions{-1, ""},
+                                     MeshFileOptions{std::numeric_limits<double>::infinity(), ""}, MeshFileOptions{1, "m\nx"}}) {
+    EXPECT_THROW(writePly(dir.path() / "bad.ply", mesh, DisplayMapping{}, bad), std::runtime_error);
+    EXPECT_THROW(writeObj(dir.path() / "bad.obj", mesh, DisplayMapping{}, bad), std::runtime_error);
+  }
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.obj", "a.ply", "b.obj"}));
 }
 
 TEST(WriteObj, ReplacesAnExistingFile) {

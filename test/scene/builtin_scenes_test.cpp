@@ -82,6 +82,9 @@ TEST(CornellBox, PatchCountsAndCamera) {
   EXPECT_EQ(s.cameras[0].position, Vec3(278, 273, -800));
   EXPECT_EQ(s.cameras[0].direction, Vec3(0, 0, 1));
   EXPECT_DOUBLE_EQ(s.cameras[0].verticalFovDegrees, 39.3077);
+  // The measured data is in millimetres, and the file says so (outputs convert: glTF is metres).
+  ASSERT_TRUE(s.unit.has_value());
+  EXPECT_EQ(s.unit->name, "mm");
 }
 
 TEST(CornellBox, TotalAreaMatchesMeasuredCoordinates) {

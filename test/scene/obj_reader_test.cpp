@@ -208,6 +208,17 @@ TEST(ObjReader, CameraComment) {
   EXPECT_TRUE(parse("# camera 1 2\n# radmesh note\n" + kLitSquare).cameras.empty());
 }
 
+TEST(ObjReader, UnitsComment) {
+  const Scene mm = parse("# radmesh units mm\n" + kLitSquare);
+  ASSERT_TRUE(mm.unit.has_value());
+  EXPECT_EQ(mm.unit->name, "mm");
+  EXPECT_EQ(mm.unit->metres, 0.001);
+  EXPECT_FALSE(parse(kLitSquare).unit.has_value()) << "a file that does not say has no unit";
+  // The same unit twice is fine (a concatenated file); anything else is not a units line.
+  EXPECT_EQ(parse("# radmesh units ft\n# radmesh units ft\n" + kLitSquare).unit->metres, 0.3048);
+  EXPECT_FALSE(parse("# units mm\n# radmesh unit mm\n" + kLitSquare).unit.has_value());
+}
+
 TEST(ObjReader, UnderflowingNumberIsAcceptedAsTiny) {
   Scene s = parse("mtllib m.mtl\nv 1e-999 0 0\nv 1 0 0\nv 0 1 0\nusemtl light\nf 1 2 3\n");
   EXPECT_LT(std::fabs(s.corner(s.patches[0], 0).x()), 1e-300);
@@ -604,6 +615,17 @@ TEST(ObjReaderErrors, MalformedCamera) {
   EXPECT_HAS(failure("# radmesh camera 0 0 0 0 0 0 0 1 0 40\n").message, "direction is zero");
   EXPECT_HAS(failure("# radmesh camera 0 0 0 0 1 0 0 1 0 40\n").message, "parallel");
   EXPECT_HAS(failure("# radmesh camera 0 0 0 0 0 1 0 1 0 180\n").message, "(0, 180)");
+}
+
+TEST(ObjReaderErrors, MalformedUnits) {
+  Failure unknown = failure("# radmesh units furlong\n" + kLitSquare);
+  EXPECT_HAS(unknown.message, "m.obj:1:");
+  EXPECT_HAS(unknown.message, "unknown unit 'furlong' (allowed: m, cm, mm, km, in, ft)");
+  EXPECT_HAS(failure("# radmesh units\n" + kLitSquare).message, "needs one unit name");
+  EXPECT_HAS(failure("# radmesh units mm m\n" + kLitSquare).message, "needs one unit name");
+  Failure twice = failure("# radmesh units mm\n# radmesh units m\n" + kLitSquare);
+  EXPECT_HAS(twice.message, "m.obj:2:");
+  EXPECT_HAS(twice.message, "contradicts the earlier radmesh units mm");
 }
 
 TEST(ObjReaderErrors, ReadObjNamesMissingFile) {

@@ -52,7 +52,7 @@ int runRefine(RefineArguments& args) {
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
                 r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
-  for (const auto& out : args.job.outputs) std::printf("  wrote %s\n", out.c_str());
+  for (const auto& out : r.units.outputs) std::printf("  wrote %s (positions in %s)\n", out.file.c_str(), out.unit.c_str());
   if (!args.job.lightmap.empty()) std::printf("  wrote %s\n", args.job.lightmap.c_str());
   return 0;
 }
@@ -75,7 +75,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
       ->required();
   args->settings = std::make_unique<SettingOptions>();
   args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth",
-                            "seed", "threads", "exposure", "tonemap", "max_faces", "triangulate"});
+                            "seed", "threads", "exposure", "tonemap", "max_faces", "triangulate", "scene_units", "units"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
                   "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");

@@ -30,6 +30,7 @@ def main():
         "Light cut out of the ceiling: ceiling = 8 quads around the 130 x 105 mm light.",
         "Normals point into the room; block faces point out of the blocks. Open at z = 0.",
         objkit.camera_line((278, 273, -800), (278, 273, 0), (0, 1, 0), 39.3077),
+        "radmesh units mm",
     ])
     b.material("white", (0.725, 0.71, 0.68))
     b.material("red", (0.63, 0.065, 0.05))

@@ -74,6 +74,7 @@ def main():
         # middle of the x = 6 wall, looking along the table between the chairs, lights in view.
         objkit.camera_line((0.6, 1.7, 0.6), (3.0, 0.6, 3.0), (0, 1, 0), 60),
         objkit.camera_line((5.8, 1.3, 3.0), (1.0, 0.9, 3.0), (0, 1, 0), 70),
+        "radmesh units m",
     ])
     b.material("floor", (0.5, 0.4, 0.3))
     b.material("wall", (0.7, 0.7, 0.65))
