@@ -235,6 +235,8 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
   if (!(job.texelSize >= 0) || !std::isfinite(job.texelSize))
     throw SettingError("texel_size", "must be a finite number > 0 (0: automatic)");
   if (job.texelSize > 0 && job.lightmap.empty()) throw SettingError("texel_size", "needs a lightmap (FILE.exr) to bake");
+  if (job.lightmapFloatBits != 16 && job.lightmapFloatBits != 32)
+    throw SettingError("lightmap_float", "must be 16 or 32 (got " + std::to_string(job.lightmapFloatBits) + ")");
   if (!job.lightmap.empty()) {
     if (lowerExtension(job.lightmap) != ".exr")
       throw UsageError("lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");
@@ -353,11 +355,27 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     lightmap = buildLightmap(mesh, lightmapOptions);
     const fs::path path(job.lightmap);
     createParent(path);
-    writeExr(path, lightmap->width, lightmap->height, lightmap->texels);
+    ExrOptions exr;
+    exr.floatBits = job.lightmapFloatBits;
+    writeExr(path, lightmap->width, lightmap->height, lightmap->texels, exr);
     written.paths.push_back(path);
+    // Half floats end at 65504: a brighter texel (an emitter of Ke 30000 has B = 94 248) would
+    // be stored as 65504 without a word; say so, and how to keep it.
+    const HalfOverflow overflow = halfOverflow(lightmap->texels);
     result.lightmap = LightmapRecord{job.lightmap,           lightmap->width,   lightmap->height,        lightmap->texelSize,
                                      job.texelSize == 0,     lightmap->padding, lightmap->charts.size(), lightmap->chartTexels,
                                      lightmap->gutterTexels, seconds(tl)};
+    result.lightmap->floatBits = job.lightmapFloatBits;
+    result.lightmap->largestRadiosity = overflow.largest;
+    result.lightmap->clampedTexels = job.lightmapFloatBits == 16 ? overflow.texels : 0;
+    if (result.lightmap->clampedTexels > 0) {
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "warning: lightmap %s: %llu texels have a radiosity above 65504, the largest half float (up to %g); "
+                    "they are stored as 65504. lightmap_float 32 (--lightmap-float 32) keeps them",
+                    job.lightmap.c_str(), static_cast<unsigned long long>(overflow.texels), overflow.largest);
+      log(text);
+    }
     char text[256];
     std::snprintf(text, sizeof text, "lightmap %dx%d texels, texel size %g (%s), %zu charts", lightmap->width, lightmap->height,
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());

@@ -69,6 +69,10 @@ struct LightmapRecord {
   std::size_t charts = 0;
   std::uint64_t chartTexels = 0, gutterTexels = 0;
   double seconds = 0;
+  int floatBits = 16;           ///< bits per EXR channel
+  double largestRadiosity = 0;  ///< the largest texel channel (linear B)
+  /// Texels with a channel above 65504 stored as 65504 (half floats; 0 with 32-bit floats).
+  std::uint64_t clampedTexels = 0;
 };
 
 /// The reference the error was measured against.

@@ -58,6 +58,8 @@ struct RefineJob {
   /// it. texelSize: world units per texel, 0 for automatic (atlas ~1024²).
   std::string lightmap;
   double texelSize = 0;
+  /// Bits per EXR channel: 16 (half float, up to 65504) or 32 (float, for brighter B).
+  int lightmapFloatBits = 16;
   /// Solver settings; the oracle is solver.oracle, and solver.epsilon is resolved from
   /// `epsilon` by checkJob().
   SolverOptions solver;

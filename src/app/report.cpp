@@ -61,7 +61,8 @@ json errorReport(const ErrorRecord& record) {
   return out;
 }
 
-/// The settings every report lists; texel_size and max_faces join when the run used them.
+/// The settings every report lists; texel_size, lightmap_float and max_faces join when the run
+/// used them.
 constexpr std::string_view kReportSettings[] = {"solver",   "oracle",   "eps",         "samples", "rays",    "iterations",
                                                 "average",  "min_area", "max_depth",   "seed",    "threads", "triangulate",
                                                 "exposure", "tonemap",  "scene_units", "units"};
@@ -75,7 +76,10 @@ double noiseCorrected(const ErrorMetrics& m, double noise) {
 json reportJson(const RefineResult& r) {
   const SolverStats& s = r.stats;
   json settings = settingsJson(r.job, kReportSettings);
-  if (r.lightmap) settings["texel_size"] = r.job.texelSize;
+  if (r.lightmap) {
+    settings["texel_size"] = r.job.texelSize;
+    settings["lightmap_float"] = r.job.lightmapFloatBits;
+  }
   if (r.faceBudget) settings["max_faces"] = *r.job.maxFaces;
   json report = {{"scene", r.scenePath.string()},
                  {"scene_name", r.sceneName},
@@ -126,6 +130,9 @@ json reportJson(const RefineResult& r) {
                           {"charts", l.charts},
                           {"chart_texels", l.chartTexels},
                           {"gutter_texels", l.gutterTexels},
+                          {"float_bits", l.floatBits},
+                          {"largest_radiosity", l.largestRadiosity},
+                          {"clamped_texels", l.clampedTexels},
                           {"seconds", l.seconds}};
   }
   if (r.faceBudget) {

@@ -1,6 +1,7 @@
 // The settings schema (see settings.h): the table, value checks and text parsing.
 #include "app/settings.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -249,6 +250,19 @@ const Setting kSettings[] = {
      .help = "Lightmap texel size (0: automatic, the atlas's longer side ~1024 texels)",
      .get = [](const RefineJob& j) { return json(j.texelSize); },
      .set = [](RefineJob& j, const json& v) { j.texelSize = v.get<double>(); }},
+    {.key = "lightmap_float",
+     .flag = "--lightmap-float",
+     .type = SettingType::Integer,
+     .min = 16,
+     .max = 32,
+     .help = "Bits per EXR lightmap channel: 16 (half float, largest value 65504; a larger radiosity is\n"
+             "clamped to it, with a warning) or 32 (float)",
+     .values =
+         [] {
+           return std::vector<long long>{16, 32};
+         },
+     .get = [](const RefineJob& j) { return json(j.lightmapFloatBits); },
+     .set = [](RefineJob& j, const json& v) { j.lightmapFloatBits = v.get<int>(); }},
     {.key = "reference_probes",
      .flag = "--reference-probes",
      .type = SettingType::Count,
@@ -277,11 +291,19 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {
-    "oracle",  "solver",   "eps",     "samples",     "rays",      "iterations", "average",  "min_area",   "max_depth",   "seed",
-    "threads", "exposure", "tonemap", "triangulate", "max_faces", "outputs",    "lightmap", "texel_size", "scene_units", "units"};
+constexpr std::string_view kManifestKeys[] = {"oracle",         "solver",      "eps",       "samples", "rays",     "iterations",
+                                              "average",        "min_area",    "max_depth", "seed",    "threads",  "exposure",
+                                              "tonemap",        "triangulate", "max_faces", "outputs", "lightmap", "texel_size",
+                                              "lightmap_float", "scene_units", "units"};
 
 std::string rangeText(const Setting& s) {
+  if (s.values) {
+    const std::vector<long long> values = s.values();
+    std::string text;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      text += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + std::to_string(values[i]);
+    return text;
+  }
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);
   return "between " + shortNumber(s.min) + " and " + shortNumber(s.max);
 }
@@ -347,6 +369,10 @@ std::string valueProblem(const Setting& s, const json& v) {
   const double x = v.get<double>();
   const bool low = s.minExclusive ? !(x > s.min) : !(x >= s.min);
   if (low || x > s.max) return "must be " + rangeText(s) + got;
+  if (s.values) {
+    const std::vector<long long> values = s.values();
+    if (std::find(values.begin(), values.end(), v.get<long long>()) == values.end()) return "must be " + rangeText(s) + got;
+  }
   return {};
 }
 

@@ -43,6 +43,8 @@ struct Setting {
   std::string_view help;  ///< one or more lines, without the default (helpText() adds it)
   /// Choice and Formats: the allowed names.
   std::vector<std::string> (*choices)() = nullptr;
+  /// Integer: when set, the only values allowed within the range (e.g. 16 or 32 bits).
+  std::vector<long long> (*values)() = nullptr;
   /// The setting's value in a job (null for an unset optional). nullptr: not a job field (outputs).
   nlohmann::json (*get)(const RefineJob&) = nullptr;
   /// Stores a checked value (checkedValue()) in a job.

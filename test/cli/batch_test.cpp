@@ -374,10 +374,10 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   // The solver key was added with the gathering solver (a batch must be able to choose it).
   // tonemap joined with the display mapping's tone curve.
   // lightmap and texel_size: batch bakes lightmaps too.
-  const std::vector<std::string> keys = {"oracle",     "solver",   "eps",        "samples",     "rays",
-                                         "iterations", "average",  "min_area",   "max_depth",   "seed",
-                                         "threads",    "exposure", "tonemap",    "triangulate", "max_faces",
-                                         "outputs",    "lightmap", "texel_size", "scene_units", "units"};
+  const std::vector<std::string> keys = {"oracle",         "solver",      "eps",       "samples", "rays",     "iterations",
+                                         "average",        "min_area",    "max_depth", "seed",    "threads",  "exposure",
+                                         "tonemap",        "triangulate", "max_faces", "outputs", "lightmap", "texel_size",
+                                         "lightmap_float", "scene_units", "units"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;

@@ -1039,6 +1039,46 @@ TEST(Lightmap, AnImpossibleLightmapPathFailsBeforeTheSolveAndLeavesNothing) {
   EXPECT_EQ(entries(s.out()), std::vector<std::string>{"c.exr"}) << describe(r);
 }
 
+TEST(Lightmap, RadiosityBeyondHalfFloatWarnsAndLightmapFloat32KeepsIt) {
+  // The two squares with an emitter of Ke 30000 and Kd 0: its B is exactly E = π·30000 =
+  // 94 247.8, above half float's 65 504. Every texel of the emitter's chart (and its gutter) has
+  // it; the receiver's B is at most ρ·E·F with F below 0.24 (a point under the centre of a unit
+  // square at distance 1), so under 0.5·94 248·0.24 = 11 310, far below.
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", replaced(kSquaresMtl, "Ke 1 1 1", "Ke 30000 30000 30000"));
+  writeFile(s.in() / "bright.obj", twoSquaresObj());
+  const RunResult half = run(s, concat({"refine", "in/bright.obj", "-o", "out/h.glb", "--lightmap", "out/h.exr", "--texel-size",
+                                        "0.05", "--report", "out/h.json"},
+                                       kFast));
+  ASSERT_EQ(half.exitCode, 0) << describe(half);
+  EXPECT_TRUE(contains(half.err, "warning: lightmap out/h.exr:")) << describe(half);
+  EXPECT_TRUE(contains(half.err, "above 65504")) << describe(half);
+  EXPECT_TRUE(contains(half.err, "--lightmap-float 32")) << describe(half);
+  const nlohmann::json h = readJson(s.out() / "h.json").at("lightmap");
+  EXPECT_EQ(h.at("float_bits"), 16);
+  // The two squares have the same chart; the emitter's is half of the atlas's used texels.
+  const auto used = h.at("chart_texels").get<std::uint64_t>() + h.at("gutter_texels").get<std::uint64_t>();
+  EXPECT_EQ(h.at("clamped_texels").get<std::uint64_t>(), used / 2);
+  EXPECT_NEAR(h.at("largest_radiosity").get<double>(), 94247.78, 0.01);  // float of π·30000
+
+  const RunResult full = run(s, concat({"refine", "in/bright.obj", "-o", "out/f.glb", "--lightmap", "out/f.exr", "--texel-size",
+                                        "0.05", "--lightmap-float", "32", "--report", "out/f.json"},
+                                       kFast));
+  ASSERT_EQ(full.exitCode, 0) << describe(full);
+  EXPECT_FALSE(contains(full.err, "above 65504")) << describe(full);
+  const nlohmann::json f = readJson(s.out() / "f.json");
+  EXPECT_EQ(f.at("lightmap").at("float_bits"), 32);
+  EXPECT_EQ(f.at("lightmap").at("clamped_texels"), 0);
+  EXPECT_EQ(f.at("settings").at("lightmap_float"), 32);
+  // Full floats are twice the bytes of half floats (ZIP compresses both, so only roughly).
+  EXPECT_GT(fs::file_size(s.out() / "f.exr"), fs::file_size(s.out() / "h.exr"));
+
+  const RunResult bad =
+      run(s, concat({"refine", "in/bright.obj", "-o", "out/b.glb", "--lightmap", "out/b.exr", "--lightmap-float", "24"}, kFast));
+  EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+  EXPECT_TRUE(contains(bad.err, "--lightmap-float must be 16 or 32 (got 24)")) << describe(bad);
+}
+
 TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
   // A tiny reference (cached under the scratch root, not in out/) keeps this fast; the
   // numbers' meaning is tested in test/eval, here that they reach the report consistently.

@@ -7,8 +7,11 @@
 #include <unistd.h>
 
 #include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfRgbaFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 
 #include <chrono>
 #include <cmath>
@@ -544,6 +547,50 @@ TEST(LightmapFiles, ExrClampsOutOfRangeAndRefusesWrongSizes) {
   EXPECT_EQ(float(pixels[0].g), 0.0f);
   EXPECT_EQ(float(pixels[1].r), -65504.0f);
   EXPECT_THROW(writeExr(dir.path / "bad.exr", 3, 1, rgb), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir.path / "bad.exr"));
+}
+
+TEST(LightmapFiles, FullFloatExrKeepsValuesBeyondHalfAndStringAttributesAreWritten) {
+  // 94 247.8 (π·30000, an emitter of Ke 30000) does not fit a half; a 32-bit channel holds the
+  // float exactly. halfOverflow counts the texels a half-float file would clamp.
+  Scratch dir;
+  const fs::path path = dir.path / "full.exr";
+  const std::vector<float> rgb{94247.78f, 1.0f, 0.25f, 65504.0f, 0.0f, 1e-3f, 7.0f, std::nanf(""), 65505.0f};
+  const HalfOverflow overflow = halfOverflow(rgb);
+  EXPECT_EQ(overflow.texels, 2u);  // texel 0 (94 247.8) and texel 2 (65 505); 65 504 itself fits
+  EXPECT_EQ(overflow.largest, 94247.78f);
+  ExrOptions options;
+  options.floatBits = 32;
+  options.attributes = {{"radmesh/exposure", "5.65"}, {"radmesh/uv", "v = 0 at the top row"}};
+  writeExr(path, 3, 1, rgb, options);
+
+  Imf::InputFile in(path.string().c_str());
+  int channels = 0;
+  for (auto it = in.header().channels().begin(); it != in.header().channels().end(); ++it, ++channels)
+    EXPECT_EQ(it.channel().type, Imf::FLOAT) << it.name();
+  EXPECT_EQ(channels, 3);
+  std::vector<float> back(9, -1.0f);
+  Imf::FrameBuffer frame;
+  for (int c = 0; c < 3; ++c)
+    frame.insert(c == 0   ? "R"
+                 : c == 1 ? "G"
+                          : "B",
+                 Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(back.data() + c), 3 * sizeof(float), 9 * sizeof(float)));
+  in.setFrameBuffer(frame);
+  in.readPixels(0, 0);
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    EXPECT_EQ(back[i], std::isnan(rgb[i]) ? 0.0f : rgb[i]) << i;  // exact; NaN written as 0
+  const auto* exposure = in.header().findTypedAttribute<Imf::StringAttribute>("radmesh/exposure");
+  ASSERT_NE(exposure, nullptr);
+  EXPECT_EQ(exposure->value(), "5.65");
+  EXPECT_EQ(in.header().findTypedAttribute<Imf::StringAttribute>("radmesh/uv")->value(), "v = 0 at the top row");
+
+  // Only 16 and 32; a standard attribute cannot be replaced. Nothing is written then.
+  options.floatBits = 24;
+  EXPECT_THROW(writeExr(dir.path / "bad.exr", 3, 1, rgb, options), std::invalid_argument);
+  options.floatBits = 16;
+  options.attributes = {{"compression", "none"}};
+  EXPECT_THROW(writeExr(dir.path / "bad.exr", 3, 1, rgb, options), std::invalid_argument);
   EXPECT_FALSE(fs::exists(dir.path / "bad.exr"));
 }
 

@@ -79,7 +79,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
                   "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");
-  args->settings->add(cmd, {"texel_size"});
+  args->settings->add(cmd, {"texel_size", "lightmap_float"});
   cmd->add_option("--report", args->job.report, "Write a JSON report (settings, counts, times) to this file");
   cmd->add_flag("--reference", args->job.measureError,
                 "Measure the mesh against a path-traced reference (computed once per scene, cached;\n"
