@@ -7,7 +7,7 @@ find_package(CLI11 REQUIRED)                         # CLI11::CLI11
 find_package(nlohmann_json 3 REQUIRED)               # nlohmann_json::nlohmann_json
 find_package(TBB REQUIRED)                           # TBB::tbb
 find_package(TinyGLTF REQUIRED)                      # TinyGLTF::TinyGLTF (Debian: a shared library, no stb needed)
-find_package(PNG REQUIRED)                           # PNG::PNG (libpng-dev; render's image writer)
+find_package(PNG REQUIRED)                           # PNG::PNG (libpng-dev; io's PNG writer)
 find_package(Threads REQUIRED)
 if(RADMESH_BUILD_TESTS)
   find_package(GTest REQUIRED)                       # GTest::gtest_main

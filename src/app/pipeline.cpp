@@ -21,6 +21,7 @@
 #include "eval/reference_cache.h"
 #include "io/exr_writer.h"
 #include "io/gltf_writer.h"
+#include "io/png_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
 #include "solver/face_budget.h"
@@ -53,8 +54,10 @@ struct OutputContext {
   /// The baked lightmap when the job has one (its mesh: triangles with vertices split per
   /// chart and lightmapUv filled), nullptr otherwise.
   const Lightmap* lightmap = nullptr;
-  /// Where the lightmap's EXR is written (empty without one).
-  std::filesystem::path lightmapPath;
+  /// Where the lightmap's EXR and its display PNG are written (empty without one).
+  std::filesystem::path lightmapPath, lightmapPngPath;
+  /// The PNG's bytes, embedded in a .glb (empty without a lightmap).
+  std::vector<unsigned char> lightmapPng;
   /// This output's length unit (position scale from the scene's unit, and its name).
   MeshFileOptions file;
 };
@@ -73,20 +76,24 @@ void writePlyOutput(const fs::path& path, const OutputContext& c) {
 void writeObjOutput(const fs::path& path, const OutputContext& c) {
   if (c.lightmap) {
     // With a lightmap: the chart-split triangles with vt, and an MTL whose map_Kd names the
-    // EXR relative to the OBJ (so the pair can be moved together).
+    // PNG (OBJ viewers cannot load EXR) relative to the OBJ, so the files can be moved together;
+    // a comment names the EXR for HDR pipelines.
     const fs::path objDirectory = fs::absolute(path).lexically_normal().parent_path();
-    fs::path reference = fs::absolute(c.lightmapPath).lexically_normal().lexically_relative(objDirectory);
-    if (reference.empty()) reference = fs::absolute(c.lightmapPath);
-    writeObjWithLightmap(path, c.lightmap->mesh, c.display, reference.generic_string(), c.file);
+    auto relative = [&](const fs::path& file) {
+      fs::path reference = fs::absolute(file).lexically_normal().lexically_relative(objDirectory);
+      return (reference.empty() ? fs::absolute(file) : reference).generic_string();
+    };
+    writeObjWithLightmap(path, c.lightmap->mesh, c.display, relative(c.lightmapPngPath), c.file, relative(c.lightmapPath));
     return;
   }
   writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display, c.file);
 }
 // glTF is for GPUs: always the crack-free triangles, whatever --triangulate says. With a
 // lightmap, its triangle mesh (vertices split per chart, lightmapUv with (0,0) at the image's
-// top-left, glTF's convention) so TEXCOORD_1 addresses the EXR's texels.
+// top-left, glTF's convention) so TEXCOORD_1 addresses the texels, and the PNG embedded as the
+// unlit material's texture.
 void writeGlbOutput(const fs::path& path, const OutputContext& c) {
-  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display, c.file);
+  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display, c.file, c.lightmapPng);
 }
 
 /// The formats `-o` accepts. Add a format here (and to supportedOutputExtensions' help text).
@@ -213,6 +220,11 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
 
 }  // namespace
 
+std::filesystem::path lightmapPngPath(const std::filesystem::path& exrPath) {
+  fs::path png = exrPath;
+  return png.replace_extension(".png");
+}
+
 std::vector<std::string> supportedOutputExtensions() {
   std::vector<std::string> result;
   for (const auto& format : kOutputFormats) result.emplace_back(format.extension);
@@ -240,14 +252,15 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
   if (!job.lightmap.empty()) {
     if (lowerExtension(job.lightmap) != ".exr")
       throw UsageError("lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");
-    std::vector<std::string> extra{job.lightmap};
+    std::vector<std::string> extra{job.lightmap, lightmapPngPath(job.lightmap).string()};
     for (const auto& out : job.outputs)
       if (lowerExtension(out) == ".obj") extra.push_back(lightmapMtlPath(out).string());
     // The EXR and the MTLs must not overwrite another output or each other.
     for (const auto& file : extra) {
       for (const auto& other : targets)
         if (fs::path(file).lexically_normal() == fs::path(other).lexically_normal())
-          throw UsageError("output '" + file + "' would be written twice (an OBJ with a lightmap also writes its .mtl)");
+          throw UsageError("output '" + file +
+                           "' would be written twice (a lightmap also writes its .png, an OBJ with a lightmap its .mtl)");
       targets.push_back(file);
     }
   }
@@ -303,12 +316,11 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations,
                   options.monteCarlo.averagingIterations, options.minArea, options.maxDepth,
                   static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
-    log(text);
+    log(text + std::string("\n  units: scene in ") + std::string(result.units.scene.name) +
+        (result.units.source == "file"      ? " (its '# radmesh units' line)"
+         : result.units.source == "setting" ? " (scene_units)"
+                                            : " (assumed: the scene names no unit; scene_units sets it)"));
   }
-  log("  units: scene in " + std::string(result.units.scene.name) +
-      (result.units.source == "file"      ? " (its '# radmesh units' line)"
-       : result.units.source == "setting" ? " (scene_units)"
-                                          : " (assumed: the scene names no unit; scene_units sets it)"));
   result.seconds.read = seconds(start);
 
   auto t0 = std::chrono::steady_clock::now();
@@ -347,6 +359,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   WrittenFiles written;
   // The lightmap is baked once and shared by every output that uses it.
   std::optional<Lightmap> lightmap;
+  std::vector<unsigned char> lightmapPng;
   if (!job.lightmap.empty()) {
     const auto tl = std::chrono::steady_clock::now();
     LightmapOptions lightmapOptions;
@@ -357,14 +370,42 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     createParent(path);
     ExrOptions exr;
     exr.floatBits = job.lightmapFloatBits;
+    // The header says what the texels are and how to show them, so the EXR is usable without
+    // the report: the exposure and curve of the PNG beside it, and which way v runs.
+    char exposureText[32];
+    std::snprintf(exposureText, sizeof exposureText, "%.17g", display.exposure);  // round-trips the double
+    exr.attributes = {{"radmeshContent", "linear radiosity B per channel (radiance B/pi); unused texels 0"},
+                      {"radmeshExposure", exposureText},
+                      {"radmeshTonemap", std::string(toneCurveName(display.curve))},
+                      {"radmeshDisplay", "8-bit sRGB = round(255 srgb(tonemap(exposure B / pi))), as in " +
+                                             lightmapPngPath(path).filename().string()},
+                      {"radmeshUvConvention",
+                       "rows top first (lineOrder increasing y); UV (0,0) is the top-left corner, v grows down the rows (glTF); "
+                       "OBJ vt = (u, 1 - v); a loader that puts row 0 at the bottom (three.js EXRLoader) needs flipY"}};
     writeExr(path, lightmap->width, lightmap->height, lightmap->texels, exr);
     written.paths.push_back(path);
+    // The display PNG: each texel through the same mapping as the vertex colours, so the glb's
+    // texture and the OBJ's map_Kd show what the PLY shows.
+    std::vector<std::uint8_t> pixels(lightmap->texels.size());
+    for (std::size_t t = 0; t + 2 < lightmap->texels.size(); t += 3) {
+      const auto bytes = display.toSrgb8(Rgb(lightmap->texels[t], lightmap->texels[t + 1], lightmap->texels[t + 2]));
+      std::copy(bytes.begin(), bytes.end(), pixels.begin() + static_cast<std::ptrdiff_t>(t));
+    }
+    lightmapPng = encodePng(lightmap->width, lightmap->height, pixels);
+    {
+      const fs::path pngPath = lightmapPngPath(path);
+      AtomicFile png(pngPath, /*binary=*/true);
+      png.stream().write(reinterpret_cast<const char*>(lightmapPng.data()), static_cast<std::streamsize>(lightmapPng.size()));
+      png.commit();
+      written.paths.push_back(pngPath);
+    }
     // Half floats end at 65504: a brighter texel (an emitter of Ke 30000 has B = 94 248) would
     // be stored as 65504 without a word; say so, and how to keep it.
     const HalfOverflow overflow = halfOverflow(lightmap->texels);
     result.lightmap = LightmapRecord{job.lightmap,           lightmap->width,   lightmap->height,        lightmap->texelSize,
                                      job.texelSize == 0,     lightmap->padding, lightmap->charts.size(), lightmap->chartTexels,
                                      lightmap->gutterTexels, seconds(tl)};
+    result.lightmap->png = lightmapPngPath(job.lightmap).string();
     result.lightmap->floatBits = job.lightmapFloatBits;
     result.lightmap->largestRadiosity = overflow.largest;
     result.lightmap->clampedTexels = job.lightmapFloatBits == 16 ? overflow.texels : 0;
@@ -385,6 +426,8 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   if (lightmap) {
     context.lightmap = &*lightmap;
     context.lightmapPath = job.lightmap;
+    context.lightmapPngPath = lightmapPngPath(job.lightmap);
+    context.lightmapPng = std::move(lightmapPng);
   }
   for (const auto& out : job.outputs) {
     const fs::path path(out);

@@ -38,6 +38,9 @@ struct JobCallbacks {
 /// Output formats, by file extension (lower case, with the dot).
 std::vector<std::string> supportedOutputExtensions();
 
+/// The display PNG a lightmap comes with: the EXR's path with the extension ".png".
+std::filesystem::path lightmapPngPath(const std::filesystem::path& exrPath);
+
 /// Usage-level checks that need no scene: option ranges (the solver's validate()), output
 /// formats, output paths that cannot become files, settings that need one another. Throws
 /// UsageError / SettingError (usage, exit 2) or InputError (exit 1). Returns the solver
@@ -73,6 +76,7 @@ struct LightmapRecord {
   double largestRadiosity = 0;  ///< the largest texel channel (linear B)
   /// Texels with a channel above 65504 stored as 65504 (half floats; 0 with 32-bit floats).
   std::uint64_t clampedTexels = 0;
+  std::string png;  ///< the display PNG beside the EXR (lightmapPngPath)
 };
 
 /// The reference the error was measured against.

@@ -122,6 +122,7 @@ json reportJson(const RefineResult& r) {
   if (r.lightmap) {
     const LightmapRecord& l = *r.lightmap;
     report["lightmap"] = {{"file", l.file},
+                          {"png", l.png},
                           {"width", l.width},
                           {"height", l.height},
                           {"texel_size", l.texelSize},

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ class Bytes {
     unsigned char b[4];
     std::memcpy(b, &v, 4);
     data_.insert(data_.end(), b, b + 4);
+  }
+  /// Raw bytes, then zeros up to the next multiple of 4 so the sections after stay aligned.
+  void bytesPadded(std::span<const unsigned char> bytes) {
+    data_.insert(data_.end(), bytes.begin(), bytes.end());
+    data_.resize((data_.size() + 3) / 4 * 4, 0);
   }
   std::size_t size() const { return data_.size(); }
   std::vector<unsigned char>& data() { return data_; }
@@ -68,7 +74,7 @@ int addAccessor(tinygltf::Model& model, std::size_t begin, std::size_t end, int 
 }  // namespace
 
 void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display,
-              const MeshFileOptions& options) {
+              const MeshFileOptions& options, std::span<const unsigned char> lightmapPng) {
   const std::string context = path.string();
   detail::checkExportMesh(triangles, context, 3);  // glTF TRIANGLES: every face exactly 3 corners
   detail::checkMeshFileOptions(options, context);
@@ -78,13 +84,21 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
     throw std::runtime_error(context + ": " + std::to_string(triangles.lightmapUv.size()) + " lightmap UVs for " +
                              std::to_string(vertices) + " vertices");
   }
+  const bool hasTexture = !lightmapPng.empty();
+  if (hasTexture && !hasUv) throw std::runtime_error(context + ": a lightmap texture needs the lightmap UVs");
+  // A PNG starts with these 8 bytes (PNG spec, 5.2); anything else would be an invalid image.
+  constexpr unsigned char kPngSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (hasTexture && (lightmapPng.size() < 8 || !std::equal(kPngSignature, kPngSignature + 8, lightmapPng.begin())))
+    throw std::runtime_error(context + ": the lightmap texture is not a PNG");
   // POSITION min/max and every consumer's bounding box need finite coordinates.
   for (std::size_t v = 0; v < vertices; ++v) {
     if (!triangles.positions[v].allFinite())
       throw std::runtime_error(context + ": vertex " + std::to_string(v) + " is not finite");
   }
-  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + 3 + (hasUv ? 2 + 2 : 0));
-  const std::uint64_t binaryBytes = bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size();
+  // With a texture the colour comes from it, so there is no COLOR_0 (see below).
+  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + (hasTexture ? 0 : 3) + (hasUv ? 2 + 2 : 0));
+  const std::uint64_t binaryBytes =
+      bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size() + (lightmapPng.size() + 3) / 4 * 4;
   if (binaryBytes > kMaxBinaryBytes) {
     throw std::runtime_error(context + ": " + std::to_string(binaryBytes) +
                              " bytes of mesh data do not fit one glTF binary (at most 4 GiB)");
@@ -142,11 +156,15 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   // value after the exposure and the tone curve but before DisplayMapping's sRGB step — not
   // toSrgb(), which PLY/OBJ use. toLinear() keeps it in [0, 1] (float colours outside it are
   // invalid glTF) and maps NaN to 0.
-  begin = bin.size();
-  for (const Rgb& b : triangles.vertexRadiosity)
-    for (double c : display.toLinear(b)) bin.f32(static_cast<float>(c));
-  primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
-                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
+  // With the lightmap texture, the base colour is the texture: glTF multiplies it by COLOR_0
+  // (spec, "Metallic-Roughness Material"), so vertex colours too would count the light twice.
+  if (!hasTexture) {
+    begin = bin.size();
+    for (const Rgb& b : triangles.vertexRadiosity)
+      for (double c : display.toLinear(b)) bin.f32(static_cast<float>(c));
+    primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
+                                                  TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
+  }
 
   // Lightmap UVs go to TEXCOORD_1, where engines look for a lightmap's set (Unity's uv2,
   // three.js's uv1). glTF requires TEXCOORD_n to be numbered from 0 without gaps (the Khronos
@@ -170,6 +188,35 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   primitive.indices = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, triangles.faceVertices.size());
 
+  // The PNG goes last into the BIN chunk, in a view of its own with no target (an image is not
+  // vertex data), padded so the chunk stays a multiple of 4 bytes.
+  if (hasTexture) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = bin.size();
+    view.byteLength = lightmapPng.size();
+    model.bufferViews.push_back(view);
+    bin.bytesPadded(lightmapPng);
+    tinygltf::Image image;
+    image.name = "lightmap";
+    image.mimeType = "image/png";
+    image.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+    model.images.push_back(std::move(image));
+    // Bilinear, no mipmaps: the charts' 2-texel gutters cover bilinear filtering and the first
+    // mipmap level only, deeper levels would blend neighbouring charts. Clamped at the border,
+    // where charts do not continue.
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.wrapS = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    model.samplers.push_back(sampler);
+    tinygltf::Texture texture;
+    texture.source = 0;
+    texture.sampler = 0;
+    model.textures.push_back(texture);
+  }
+
   tinygltf::Buffer buffer;
   buffer.data = std::move(bin.data());
   model.buffers.push_back(std::move(buffer));  // no uri: written as the GLB's BIN chunk
@@ -182,7 +229,13 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   tinygltf::Material material;
   material.name = "baked radiosity";
   material.emissiveFactor = {0, 0, 0};                           // tinygltf writes a non-default (here: empty) factor
-  material.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};  // COLOR_0 alone gives the colour
+  material.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};  // COLOR_0 or the texture alone gives the colour
+  if (hasTexture) {
+    // The lightmap is an sRGB PNG, which is what a baseColorTexture is (spec); texCoord 1 picks
+    // TEXCOORD_1, the lightmap UVs.
+    material.pbrMetallicRoughness.baseColorTexture.index = 0;
+    material.pbrMetallicRoughness.baseColorTexture.texCoord = 1;
+  }
   // Fallback for viewers without KHR_materials_unlit: a rough dielectric (tinygltf's default
   // metallic 1 would render the walls black).
   material.pbrMetallicRoughness.metallicFactor = 0;

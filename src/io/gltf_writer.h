@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 
 #include "io/writers.h"
 #include "surface/display.h"
@@ -34,7 +35,12 @@ namespace radmesh {
 /// options: positions (and their min/max) are scaled by positionScale — glTF's unit is the metre,
 /// so a scene in mm is written with 0.001 — and the unit, when given, is recorded as
 /// asset.extras.radmesh_units.
+/// lightmapPng, when not empty, is the lightmap as an sRGB PNG file's bytes (exposure and tone
+/// curve baked in; rows top first, as TEXCOORD_1 addresses them). It is embedded in the BIN chunk
+/// as image 0 (image/png) with a bilinear, clamped sampler, and becomes the material's
+/// baseColorTexture with texCoord 1; COLOR_0 is then left out, since glTF multiplies the base
+/// colour by it. Needs lightmapUv (std::runtime_error otherwise, or if the bytes are not a PNG).
 void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display,
-              const MeshFileOptions& options = {});
+              const MeshFileOptions& options = {}, std::span<const unsigned char> lightmapPng = {});
 
 }  // namespace radmesh

@@ -50,12 +50,15 @@ std::filesystem::path lightmapMtlPath(const std::filesystem::path& objPath);
 /// top of the image). The OBJ has `mtllib <stem>.mtl`, `usemtl radmesh_lightmap`, `v x y z r g b`
 /// (sRGB colours as writeObj), `vt u 1-v` (OBJ's v points up) and `f a/a b/b c/c` (one vt per
 /// v, same index). The MTL (lightmapMtlPath) defines radmesh_lightmap with `Kd 1 1 1`,
-/// `illum 0` (no lighting: the texture is the lighting) and `map_Kd <exrReference>` — the EXR
-/// path relative to the OBJ's directory. Both files are written atomically; if the OBJ fails,
-/// the MTL is removed again. Throws like writeObj, and std::runtime_error if the UVs are
-/// missing, outside [0,1] or the reference is empty or contains a line break.
+/// `illum 0` (no lighting: the texture is the lighting) and `map_Kd <textureReference>` — the
+/// lightmap image's path relative to the OBJ's directory (radmesh: the sRGB PNG, which OBJ
+/// viewers load; a comment says what it holds); hdrReference, when given, names the linear EXR
+/// in a comment. Both files are written atomically; if the OBJ fails, the MTL is removed again.
+/// Throws like writeObj, and std::runtime_error if the UVs are missing, outside [0,1] or a
+/// reference is empty (hdrReference may be) or contains a line break.
 void writeObjWithLightmap(const std::filesystem::path& objPath, const ExportMesh& mesh, const DisplayMapping& display,
-                          const std::string& exrReference, const MeshFileOptions& options = {});
+                          const std::string& textureReference, const MeshFileOptions& options = {},
+                          const std::string& hdrReference = {});
 
 namespace detail {
 /// Throws std::runtime_error("<context>: ...") unless options.positionScale is finite and > 0

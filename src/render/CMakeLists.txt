@@ -1,6 +1,5 @@
-# render: ray-cast images of a lit mesh (wireframe over flat colours, Gouraud) and the PNG writer (libpng).
+# render: ray-cast images of a lit mesh (wireframe over flat colours, Gouraud) and writing them as
+# PNG (through io, the one module that uses libpng).
 radmesh_add_library(render
   SOURCES render.cpp png_writer.cpp
-  DEPS radmesh::core radmesh::scene radmesh::visibility radmesh::surface)
-# Only png_writer.cpp includes png.h; users of render need not see it.
-target_link_libraries(radmesh_render PRIVATE PNG::PNG)
+  DEPS radmesh::core radmesh::scene radmesh::visibility radmesh::surface radmesh::io)

@@ -7,9 +7,9 @@
 
 namespace radmesh {
 
-/// Writes the image as an 8-bit RGB PNG (sRGB) through libpng's simplified API into memory,
-/// then atomically to path (core/atomic_file.h): a failure leaves no file. Throws InputError for
-/// an unwritable path, std::runtime_error if libpng fails or the image is empty or its pixel
+/// Writes the image as an 8-bit RGB PNG (sRGB) with io's writePng (libpng's simplified API into
+/// memory, then atomically to path): a failure leaves no file. Throws InputError for an
+/// unwritable path, std::runtime_error if libpng fails or the image is empty or its pixel
 /// buffer has the wrong size. Cost O(pixels).
 void writePng(const std::filesystem::path& path, const Image& image);
 

@@ -1,11 +1,22 @@
 // The refine pipeline as a library: a typed result that the report serialises, outputs that are
 // all or nothing, cancellation, and the in-memory hand-off render uses.
 #include <gtest/gtest.h>
+#include <png.h>
+#include <tiny_gltf.h>
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <unistd.h>
+
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "app/pipeline.h"
 #include "app/report.h"
@@ -96,6 +107,95 @@ TEST(Pipeline, TheToneCurveReachesTheFilesAndTheClippedAreaTheReport) {
   std::string header;
   std::getline(ply, header, '\0');
   EXPECT_NE(header.substr(0, 1000).find("tonemap shoulder"), std::string::npos);
+}
+
+std::string fileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Pipeline, TheLightmapPngIsTheExrThroughTheExposureAndCurveItsHeaderNamesAndTheGlbHoldsIt) {
+  Scratch s;
+  RefineJob job;
+  job.scene = "cornell-box";
+  job.solver.monteCarlo.rays = 20000;
+  job.lightmap = (s.root / "l.exr").string();
+  job.texelSize = 8;           // mm: a 1 000-texel-wide atlas would only be slower
+  job.lightmapFloatBits = 32;  // the EXR then holds exactly the floats the PNG was made from
+  job.outputs = {(s.root / "l.glb").string(), (s.root / "l.obj").string()};
+  const RefineResult r = runJob(job, {});
+  ASSERT_TRUE(r.lightmap.has_value());
+  const int width = r.lightmap->width, height = r.lightmap->height;
+
+  // The EXR: 32-bit R, G, B, and the display mapping in its header.
+  Imf::InputFile exr((s.root / "l.exr").string().c_str());
+  const auto* exposureText = exr.header().findTypedAttribute<Imf::StringAttribute>("radmeshExposure");
+  const auto* curveText = exr.header().findTypedAttribute<Imf::StringAttribute>("radmeshTonemap");
+  const auto* uvText = exr.header().findTypedAttribute<Imf::StringAttribute>("radmeshUvConvention");
+  ASSERT_TRUE(exposureText && curveText && uvText);
+  EXPECT_NE(uvText->value().find("top-left"), std::string::npos) << uvText->value();
+  const std::optional<ToneCurve> curve = toneCurveFromName(curveText->value());
+  ASSERT_TRUE(curve.has_value()) << curveText->value();
+  const DisplayMapping display{std::stod(exposureText->value()), *curve};
+  EXPECT_EQ(display.exposure, r.exposure) << "%.17g round-trips the exposure";
+  std::vector<float> texels(3 * static_cast<std::size_t>(width) * height);
+  Imf::FrameBuffer frame;
+  for (int c = 0; c < 3; ++c)
+    frame.insert(c == 0   ? "R"
+                 : c == 1 ? "G"
+                          : "B",
+                 Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(texels.data() + c), 3 * sizeof(float),
+                            3 * sizeof(float) * static_cast<std::size_t>(width)));
+  exr.setFrameBuffer(frame);
+  exr.readPixels(0, height - 1);
+
+  // The PNG, decoded by libpng: same size, and every texel is exactly the EXR's through the
+  // mapping (the same floats, the same function: no tolerance).
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&png, (s.root / "l.png").string().c_str())) << png.message;
+  png.format = PNG_FORMAT_RGB;
+  ASSERT_EQ(static_cast<int>(png.width), width);
+  ASSERT_EQ(static_cast<int>(png.height), height);
+  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(png));
+  ASSERT_TRUE(png_image_finish_read(&png, nullptr, pixels.data(), 0, nullptr)) << png.message;
+  ASSERT_EQ(pixels.size(), texels.size());
+  std::size_t lit = 0;
+  for (std::size_t t = 0; t < texels.size(); t += 3) {
+    const auto expected = display.toSrgb8(Rgb(texels[t], texels[t + 1], texels[t + 2]));
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(pixels[t + c], expected[c]) << "texel " << t / 3 << " channel " << c;
+    lit += expected[0] > 0;
+  }
+  EXPECT_GT(lit, texels.size() / 6) << "most of the atlas is charts, and lit";
+
+  // The glb embeds exactly that PNG as the unlit material's base colour, on TEXCOORD_1, and has
+  // no COLOR_0 (glTF would multiply the texture by it).
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (s.root / "l.glb").string())) << err;
+  ASSERT_EQ(model.images.size(), 1u);
+  const tinygltf::Image& image = model.images[0];
+  EXPECT_EQ(image.mimeType, "image/png");
+  ASSERT_GE(image.bufferView, 0);
+  const tinygltf::BufferView& view = model.bufferViews.at(static_cast<std::size_t>(image.bufferView));
+  const std::vector<unsigned char>& bin = model.buffers.at(static_cast<std::size_t>(view.buffer)).data;
+  const std::string embedded(bin.begin() + static_cast<std::ptrdiff_t>(view.byteOffset),
+                             bin.begin() + static_cast<std::ptrdiff_t>(view.byteOffset + view.byteLength));
+  EXPECT_EQ(embedded, fileBytes(s.root / "l.png"));
+  ASSERT_EQ(model.textures.size(), 1u);
+  EXPECT_EQ(model.textures[0].source, 0);
+  const tinygltf::Material& material = model.materials.at(0);
+  EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.index, 0);
+  EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.texCoord, 1);
+  EXPECT_EQ(material.extensions.count("KHR_materials_unlit"), 1u);
+  const auto& attributes = model.meshes.at(0).primitives.at(0).attributes;
+  EXPECT_EQ(attributes.count("TEXCOORD_1"), 1u);
+  EXPECT_EQ(attributes.count("COLOR_0"), 0u);
+
+  // The OBJ's material names the PNG too (OBJ viewers cannot read EXR).
+  EXPECT_NE(fileBytes(s.root / "l.mtl").find("\nmap_Kd l.png\n"), std::string::npos);
 }
 
 TEST(Pipeline, KeepsThePolygonsInMemoryWithoutAnyOutput) {

@@ -242,9 +242,10 @@ TEST(Batch, BakesLightmapsWithTheManifestsTexelSize) {
   for (const std::string name : {"squares", "furnace-cube"}) {
     const fs::path dir = s.out() / "b" / name;
     EXPECT_TRUE(fs::is_regular_file(dir / (name + ".exr"))) << name;
+    EXPECT_TRUE(fs::is_regular_file(dir / (name + ".png"))) << name;
     EXPECT_TRUE(fs::is_regular_file(dir / (name + ".glb"))) << name;
-    // The OBJ's material names the atlas beside it.
-    EXPECT_TRUE(contains(readFile(dir / (name + ".mtl")), "map_Kd " + name + ".exr")) << name;
+    // The OBJ's material names the atlas's display PNG beside it.
+    EXPECT_TRUE(contains(readFile(dir / (name + ".mtl")), "map_Kd " + name + ".png")) << name;
     const json report = json::parse(readFile(dir / "report.json"));
     EXPECT_EQ(report.at("lightmap").at("file"), (fs::path("out/b") / name / (name + ".exr")).string()) << name;
   }
@@ -255,13 +256,15 @@ TEST(Batch, BakesLightmapsWithTheManifestsTexelSize) {
   const json cube = json::parse(readFile(s.out() / "b/furnace-cube/report.json"));
   EXPECT_EQ(cube.at("lightmap").at("texel_size_automatic"), true);
 
-  // Up to date while the atlas is there; a missing atlas re-runs that scene.
+  // Up to date while the atlas is there; a missing atlas or PNG re-runs that scene.
   const RunResult second = run(s, args);
   EXPECT_EQ(events(second, "skipped"), (std::multiset<std::string>{"squares", "furnace-cube"})) << describe(second);
   fs::remove(s.out() / "b/squares/squares.exr");
+  fs::remove(s.out() / "b/furnace-cube/furnace-cube.png");
   const RunResult third = run(s, args);
-  EXPECT_EQ(events(third, "done"), std::multiset<std::string>{"squares"}) << describe(third);
+  EXPECT_EQ(events(third, "done"), (std::multiset<std::string>{"squares", "furnace-cube"})) << describe(third);
   EXPECT_TRUE(fs::is_regular_file(s.out() / "b/squares/squares.exr"));
+  EXPECT_TRUE(fs::is_regular_file(s.out() / "b/furnace-cube/furnace-cube.png"));
 
   // The command line can turn it off again; a texel size without a lightmap is that scene's error.
   const RunResult off = run(s, {"batch", "in/m.json", "-o", "out/c", "--no-lightmap"});

@@ -994,7 +994,8 @@ TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
                                     kFast));
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   EXPECT_EQ(entries(s.out() / "mesh"), (std::vector<std::string>{"c.mtl", "c.obj", "c.ply"}));
-  EXPECT_EQ(entries(s.out() / "maps"), std::vector<std::string>{"c.exr"});
+  // The display PNG comes with the EXR, beside it.
+  EXPECT_EQ(entries(s.out() / "maps"), (std::vector<std::string>{"c.exr", "c.png"}));
   // OpenEXR magic number 76 2f 31 01 (little-endian 20000630).
   const std::string exr = readFile(s.out() / "maps" / "c.exr");
   ASSERT_GE(exr.size(), 4u);
@@ -1002,7 +1003,13 @@ TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
   const std::string obj = readFile(s.out() / "mesh" / "c.obj"), mtl = readFile(s.out() / "mesh" / "c.mtl");
   EXPECT_EQ(lineValue(obj, "mtllib"), "c.mtl");
   EXPECT_EQ(lineValue(mtl, "newmtl"), lineValue(obj, "usemtl"));
-  EXPECT_EQ(lineValue(mtl, "map_Kd"), "../maps/c.exr");  // relative to the OBJ's directory
+  // map_Kd is the PNG (OBJ viewers load it, not EXR), relative to the OBJ's directory; a comment
+  // names the EXR.
+  EXPECT_EQ(lineValue(mtl, "map_Kd"), "../maps/c.png");
+  EXPECT_TRUE(contains(mtl, "\n# linear radiosity B (radiance B/pi), OpenEXR: ../maps/c.exr\n")) << mtl;
+  EXPECT_TRUE(contains(mtl, "tonemap shoulder")) << mtl;
+  EXPECT_EQ(readFile(s.out() / "maps" / "c.png").substr(1, 3), "PNG");
+  EXPECT_TRUE(contains(r.out, "wrote out/maps/c.png")) << describe(r);
   EXPECT_GT(objLines(obj, "v"), 0u);
   EXPECT_EQ(objLines(obj, "vt"), objLines(obj, "v"));
   const nlohmann::json report = readJson(s.out() / "r.json");

@@ -1,6 +1,7 @@
 // Tests of writeGlb: files are read back by tinygltf's loader (independent of the writer's
 // model building) and the GLB container is checked byte by byte against the glTF 2.0 spec.
 #include "io/gltf_writer.h"
+#include "io/png_writer.h"
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
@@ -253,6 +254,46 @@ TEST(Glb, PositionsAreScaledWithTheirBoundsAndTheUnitIsRecorded) {
   // Normals do not scale.
   const std::vector<double> n = values(model, attributeIndex(model, "NORMAL"));
   EXPECT_NEAR(n[2], 1.0, kFloatTolerance);
+}
+
+TEST(Glb, ALightmapPngBecomesTheUnlitMaterialsTextureOnTexcoord1) {
+  ScratchDirectory dir;
+  const auto path = dir.path() / "m.glb";
+  ExportMesh mesh = twoSurfaces();
+  mesh.lightmapUv = {Vec2(0, 0), Vec2(0.5, 0), Vec2(0.5, 0.5), Vec2(0, 0.5), Vec2(0.6, 0.1), Vec2(0.9, 0.1), Vec2(0.75, 0.4)};
+  // 3 × 1 pixels: 9 bytes of PNG data, so the embedded file is not a multiple of 4 long and the
+  // chunk needs its padding.
+  const std::vector<std::uint8_t> rgb{255, 0, 0, 0, 255, 0, 0, 0, 255};
+  const std::vector<unsigned char> png = encodePng(3, 1, rgb);
+  writeGlb(path, mesh, DisplayMapping{1}, {}, png);
+  const tinygltf::Model model = load(path);
+  ASSERT_EQ(model.images.size(), 1u);
+  EXPECT_EQ(model.images[0].mimeType, "image/png");
+  const tinygltf::BufferView& view = model.bufferViews.at(static_cast<std::size_t>(model.images[0].bufferView));
+  EXPECT_EQ(view.byteLength, png.size());
+  EXPECT_EQ(view.target, 0) << "an image view has no vertex/index target";
+  const auto& bin = model.buffers.at(0).data;
+  EXPECT_TRUE(std::equal(png.begin(), png.end(), bin.begin() + static_cast<std::ptrdiff_t>(view.byteOffset)));
+  EXPECT_EQ(bin.size() % 4, 0u);
+  // tinygltf decoded it: the same three pixels.
+  EXPECT_EQ(model.images[0].width, 3);
+  ASSERT_EQ(model.textures.size(), 1u);
+  ASSERT_EQ(model.samplers.size(), 1u);
+  EXPECT_EQ(model.samplers[0].minFilter, TINYGLTF_TEXTURE_FILTER_LINEAR) << "no mipmaps: gutters cover one level only";
+  EXPECT_EQ(model.samplers[0].wrapS, TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE);
+  const tinygltf::Material& material = model.materials.at(0);
+  EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.index, 0);
+  EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.texCoord, 1);
+  EXPECT_EQ(material.extensions.count("KHR_materials_unlit"), 1u);
+  const auto& attributes = model.meshes[0].primitives[0].attributes;
+  EXPECT_EQ(attributes.count("COLOR_0"), 0u) << "the base colour is the texture alone";
+  EXPECT_EQ(attributes.count("TEXCOORD_1"), 1u);
+
+  // A texture needs UVs, and must be a PNG; nothing is written otherwise.
+  EXPECT_THROW(writeGlb(dir.path() / "a.glb", twoSurfaces(), DisplayMapping{1}, {}, png), std::runtime_error);
+  const std::vector<unsigned char> notPng{'G', 'I', 'F', '8', '9', 'a', 0, 0, 0};
+  EXPECT_THROW(writeGlb(dir.path() / "b.glb", mesh, DisplayMapping{1}, {}, notPng), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.glb") || std::filesystem::exists(dir.path() / "b.glb"));
 }
 
 TEST(Glb, ContainerIsAValidGlbWithJsonThenBinChunksFourByteAligned) {

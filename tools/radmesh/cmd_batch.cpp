@@ -438,6 +438,7 @@ int runBatch(BatchArguments& args) {
       if (settings["lightmap"].get<bool>()) {
         lightmap = (dir / (entry.name + ".exr")).string();
         files.push_back(lightmap);
+        files.push_back(app::lightmapPngPath(lightmap).string());
         for (const auto& out : outputs)
           if (fs::path(out).extension() == ".obj") files.push_back(lightmapMtlPath(out).string());
       }

@@ -53,7 +53,7 @@ int runRefine(RefineArguments& args) {
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
                 r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
   for (const auto& out : r.units.outputs) std::printf("  wrote %s (positions in %s)\n", out.file.c_str(), out.unit.c_str());
-  if (!args.job.lightmap.empty()) std::printf("  wrote %s\n", args.job.lightmap.c_str());
+  if (r.lightmap) std::printf("  wrote %s\n  wrote %s\n", r.lightmap->file.c_str(), r.lightmap->png.c_str());
   return 0;
 }
 
@@ -77,8 +77,9 @@ CommandRunner addRefineCommand(CLI::App& app) {
   args->settings->add(cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth",
                             "seed", "threads", "exposure", "tonemap", "max_faces", "triangulate", "scene_units", "units"});
   cmd->add_option("--lightmap", args->job.lightmap,
-                  "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
-                  "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");
+                  "Also bake a lightmap atlas (linear EXR, one chart per patch) and its display PNG beside it (sRGB,\n"
+                  "exposure and tone curve baked in); each -o X.obj then writes lightmap UVs (vt) and X.mtl with\n"
+                  "map_Kd naming the PNG, and a .glb embeds the PNG as its texture");
   args->settings->add(cmd, {"texel_size", "lightmap_float"});
   cmd->add_option("--report", args->job.report, "Write a JSON report (settings, counts, times) to this file");
   cmd->add_flag("--reference", args->job.measureError,
