@@ -21,6 +21,7 @@
 #include "eval/reference_cache.h"
 #include "io/exr_writer.h"
 #include "io/gltf_writer.h"
+#include "io/png_writer.h"
 #include "io/writers.h"
 #include "scene/obj_reader.h"
 #include "solver/display_refine.h"
@@ -50,47 +51,59 @@ struct OutputContext {
   const RefineJob& job;
   const ExportMesh& polygons;     ///< leaves as polygons (T-vertices kept)
   const ExportMesh& triangles;    ///< the same, triangulated with T-vertices kept
-  const DisplayMapping& display;  ///< exposure for 8-bit colours
+  const DisplayMapping& display;  ///< exposure and tone curve for 8-bit and glTF colours
   /// The baked lightmap when the job has one (its mesh: triangles with vertices split per
   /// chart and lightmapUv filled), nullptr otherwise.
   const Lightmap* lightmap = nullptr;
-  /// Where the lightmap's EXR is written (empty without one).
-  std::filesystem::path lightmapPath;
+  /// Where the lightmap's EXR and its display PNG are written (empty without one).
+  std::filesystem::path lightmapPath, lightmapPngPath;
+  /// The PNG's bytes, embedded in a .glb (empty without a lightmap).
+  std::vector<unsigned char> lightmapPng;
+  /// This output's length unit (position scale from the scene's unit, and its name).
+  MeshFileOptions file;
 };
 
-/// One output format: its extension and the function that writes it atomically.
+/// One output format: its extension, the function that writes it atomically, and the unit its
+/// positions are in unless the job says otherwise (nullopt: the scene's).
 struct OutputFormat {
   const char* extension;
   void (*write)(const fs::path& path, const OutputContext& context);
+  std::optional<LengthUnit> ownUnit;
 };
 
 void writePlyOutput(const fs::path& path, const OutputContext& c) {
-  writePly(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
+  writePly(path, c.job.triangulate ? c.triangles : c.polygons, c.display, c.file);
 }
 void writeObjOutput(const fs::path& path, const OutputContext& c) {
   if (c.lightmap) {
     // With a lightmap: the chart-split triangles with vt, and an MTL whose map_Kd names the
-    // EXR relative to the OBJ (so the pair can be moved together).
+    // PNG (OBJ viewers cannot load EXR) relative to the OBJ, so the files can be moved together;
+    // a comment names the EXR for HDR pipelines.
     const fs::path objDirectory = fs::absolute(path).lexically_normal().parent_path();
-    fs::path reference = fs::absolute(c.lightmapPath).lexically_normal().lexically_relative(objDirectory);
-    if (reference.empty()) reference = fs::absolute(c.lightmapPath);
-    writeObjWithLightmap(path, c.lightmap->mesh, c.display, reference.generic_string());
+    auto relative = [&](const fs::path& file) {
+      fs::path reference = fs::absolute(file).lexically_normal().lexically_relative(objDirectory);
+      return (reference.empty() ? fs::absolute(file) : reference).generic_string();
+    };
+    writeObjWithLightmap(path, c.lightmap->mesh, c.display, relative(c.lightmapPngPath), c.file, relative(c.lightmapPath));
     return;
   }
-  writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display);
+  writeObj(path, c.job.triangulate ? c.triangles : c.polygons, c.display, c.file);
 }
 // glTF is for GPUs: always the crack-free triangles, whatever --triangulate says. With a
 // lightmap, its triangle mesh (vertices split per chart, lightmapUv with (0,0) at the image's
-// top-left, glTF's convention) so TEXCOORD_1 addresses the EXR's texels.
+// top-left, glTF's convention) so TEXCOORD_1 addresses the texels, and the PNG embedded as the
+// unlit material's texture.
 void writeGlbOutput(const fs::path& path, const OutputContext& c) {
-  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display);
+  writeGlb(path, c.lightmap ? c.lightmap->mesh : c.triangles, c.display, c.file, c.lightmapPng);
 }
 
 /// The formats `-o` accepts. Add a format here (and to supportedOutputExtensions' help text).
+/// glTF 2.0 defines its unit as the metre (spec, "Coordinate System and Units"); PLY and OBJ
+/// have none, so they keep the scene's.
 constexpr OutputFormat kOutputFormats[] = {
-    {".ply", writePlyOutput},
-    {".obj", writeObjOutput},
-    {".glb", writeGlbOutput},
+    {".ply", writePlyOutput, std::nullopt},
+    {".obj", writeObjOutput, std::nullopt},
+    {".glb", writeGlbOutput, LengthUnit{"m", 1.0}},
 };
 
 const OutputFormat& formatOf(const std::string& path) {
@@ -211,6 +224,11 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
 
 }  // namespace
 
+std::filesystem::path lightmapPngPath(const std::filesystem::path& exrPath) {
+  fs::path png = exrPath;
+  return png.replace_extension(".png");
+}
+
 std::vector<std::string> supportedOutputExtensions() {
   std::vector<std::string> result;
   for (const auto& format : kOutputFormats) result.emplace_back(format.extension);
@@ -233,17 +251,20 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
   if (!(job.texelSize >= 0) || !std::isfinite(job.texelSize))
     throw SettingError("texel_size", "must be a finite number > 0 (0: automatic)");
   if (job.texelSize > 0 && job.lightmap.empty()) throw SettingError("texel_size", "needs a lightmap (FILE.exr) to bake");
+  if (job.lightmapFloatBits != 16 && job.lightmapFloatBits != 32)
+    throw SettingError("lightmap_float", "must be 16 or 32 (got " + std::to_string(job.lightmapFloatBits) + ")");
   if (!job.lightmap.empty()) {
     if (lowerExtension(job.lightmap) != ".exr")
       throw UsageError("lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");
-    std::vector<std::string> extra{job.lightmap};
+    std::vector<std::string> extra{job.lightmap, lightmapPngPath(job.lightmap).string()};
     for (const auto& out : job.outputs)
       if (lowerExtension(out) == ".obj") extra.push_back(lightmapMtlPath(out).string());
     // The EXR and the MTLs must not overwrite another output or each other.
     for (const auto& file : extra) {
       for (const auto& other : targets)
         if (fs::path(file).lexically_normal() == fs::path(other).lexically_normal())
-          throw UsageError("output '" + file + "' would be written twice (an OBJ with a lightmap also writes its .mtl)");
+          throw UsageError("output '" + file +
+                           "' would be written twice (a lightmap also writes its .png, an OBJ with a lightmap its .mtl)");
       targets.push_back(file);
     }
   }
@@ -273,6 +294,21 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.sceneName = scene.name;
   result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);
+  // The scene's unit: the job's, else what the OBJ says, else metres (assumed: radmesh cannot
+  // tell, and a scene in mm then comes out 1000 times too large in a glTF viewer).
+  if (job.sceneUnit) {
+    result.units.scene = *job.sceneUnit;
+    result.units.source = "setting";
+    if (scene.unit && scene.unit->name != job.sceneUnit->name)
+      log("warning: scene_units " + std::string(job.sceneUnit->name) + " overrides the scene's own '# radmesh units " +
+          std::string(scene.unit->name) + "'");
+  } else if (scene.unit) {
+    result.units.scene = *scene.unit;
+    result.units.source = "file";
+  } else {
+    result.units.scene = LengthUnit{"m", 1.0};
+    result.units.source = "assumed";
+  }
   {
     char text[512];
     std::snprintf(text, sizeof text,
@@ -284,7 +320,10 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations,
                   options.monteCarlo.averagingIterations, options.minArea, options.maxDepth,
                   static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
-    log(text);
+    log(text + std::string("\n  units: scene in ") + std::string(result.units.scene.name) +
+        (result.units.source == "file"      ? " (its '# radmesh units' line)"
+         : result.units.source == "setting" ? " (scene_units)"
+                                            : " (assumed: the scene names no unit; scene_units sets it)"));
   }
   result.seconds.read = seconds(start);
 
@@ -356,16 +395,18 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   std::unique_ptr<bool[]> emitter(new bool[polygons.faceCount()]);
   std::size_t faceIndex = 0;
   for (auto fh : mesh.surface().faces()) emitter[faceIndex++] = mesh.material(mesh.elementOfFace(fh)).isEmitter();
-  const DisplayMapping display =
-      job.exposure > 0
-          ? DisplayMapping{job.exposure}
-          : DisplayMapping::automatic(polygons.faceRadiosity, std::span<const bool>(emitter.get(), polygons.faceCount()));
+  const std::span<const bool> emitterFlags(emitter.get(), polygons.faceCount());
+  DisplayMapping display =
+      job.exposure > 0 ? DisplayMapping{job.exposure} : DisplayMapping::automatic(polygons.faceRadiosity, emitterFlags);
+  display.curve = job.tonemap;
   result.exposure = display.exposure;
+  result.clippedAreaFraction = clippedAreaFraction(polygons, emitterFlags, display);
   const ExportMesh triangles = triangulated(polygons);
   result.facesWritten = job.triangulate ? triangles.faceCount() : polygons.faceCount();
   WrittenFiles written;
   // The lightmap is baked once and shared by every output that uses it.
   std::optional<Lightmap> lightmap;
+  std::vector<unsigned char> lightmapPng;
   if (!job.lightmap.empty()) {
     const auto tl = std::chrono::steady_clock::now();
     LightmapOptions lightmapOptions;
@@ -375,25 +416,81 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     lightmap = buildLightmap(mesh, lightmapOptions);
     const fs::path path(job.lightmap);
     createParent(path);
-    writeExr(path, lightmap->width, lightmap->height, lightmap->texels);
+    ExrOptions exr;
+    exr.floatBits = job.lightmapFloatBits;
+    // The header says what the texels are and how to show them, so the EXR is usable without
+    // the report: the exposure and curve of the PNG beside it, and which way v runs.
+    char exposureText[32];
+    std::snprintf(exposureText, sizeof exposureText, "%.17g", display.exposure);  // round-trips the double
+    exr.attributes = {{"radmeshContent", "linear radiosity B per channel (radiance B/pi); unused texels 0"},
+                      {"radmeshExposure", exposureText},
+                      {"radmeshTonemap", std::string(toneCurveName(display.curve))},
+                      {"radmeshDisplay", "8-bit sRGB = round(255 srgb(tonemap(exposure B / pi))), as in " +
+                                             lightmapPngPath(path).filename().string()},
+                      {"radmeshUvConvention",
+                       "rows top first (lineOrder increasing y); UV (0,0) is the top-left corner, v grows down the rows (glTF); "
+                       "OBJ vt = (u, 1 - v); a loader that puts row 0 at the bottom (three.js EXRLoader) needs flipY"}};
+    writeExr(path, lightmap->width, lightmap->height, lightmap->texels, exr);
     written.paths.push_back(path);
+    // The display PNG: each texel through the same mapping as the vertex colours, so the glb's
+    // texture and the OBJ's map_Kd show what the PLY shows.
+    std::vector<std::uint8_t> pixels(lightmap->texels.size());
+    for (std::size_t t = 0; t + 2 < lightmap->texels.size(); t += 3) {
+      const auto bytes = display.toSrgb8(Rgb(lightmap->texels[t], lightmap->texels[t + 1], lightmap->texels[t + 2]));
+      std::copy(bytes.begin(), bytes.end(), pixels.begin() + static_cast<std::ptrdiff_t>(t));
+    }
+    lightmapPng = encodePng(lightmap->width, lightmap->height, pixels);
+    {
+      const fs::path pngPath = lightmapPngPath(path);
+      AtomicFile png(pngPath, /*binary=*/true);
+      png.stream().write(reinterpret_cast<const char*>(lightmapPng.data()), static_cast<std::streamsize>(lightmapPng.size()));
+      png.commit();
+      written.paths.push_back(pngPath);
+    }
+    // Half floats end at 65504: a brighter texel (an emitter of Ke 30000 has B = 94 248) would
+    // be stored as 65504 without a word; say so, and how to keep it.
+    const HalfOverflow overflow = halfOverflow(lightmap->texels);
     result.lightmap = LightmapRecord{job.lightmap,           lightmap->width,   lightmap->height,        lightmap->texelSize,
                                      job.texelSize == 0,     lightmap->padding, lightmap->charts.size(), lightmap->chartTexels,
                                      lightmap->gutterTexels, seconds(tl)};
+    result.lightmap->png = lightmapPngPath(job.lightmap).string();
+    result.lightmap->floatBits = job.lightmapFloatBits;
+    result.lightmap->largestRadiosity = overflow.largest;
+    result.lightmap->clampedTexels = job.lightmapFloatBits == 16 ? overflow.texels : 0;
+    if (result.lightmap->clampedTexels > 0) {
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "warning: lightmap %s: %llu texels have a radiosity above 65504, the largest half float (up to %g); "
+                    "they are stored as 65504. lightmap_float 32 (--lightmap-float 32) keeps them",
+                    job.lightmap.c_str(), static_cast<unsigned long long>(overflow.texels), overflow.largest);
+      log(text);
+    }
     char text[256];
     std::snprintf(text, sizeof text, "lightmap %dx%d texels, texel size %g (%s), %zu charts", lightmap->width, lightmap->height,
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
     log(text);
   }
-  OutputContext context{job, polygons, triangles, display, nullptr, {}};
+  OutputContext context{job, polygons, triangles, display, nullptr, {}, {}};
   if (lightmap) {
     context.lightmap = &*lightmap;
     context.lightmapPath = job.lightmap;
+    context.lightmapPngPath = lightmapPngPath(job.lightmap);
+    context.lightmapPng = std::move(lightmapPng);
   }
   for (const auto& out : job.outputs) {
     const fs::path path(out);
     createParent(path);
-    formatOf(out).write(path, context);
+    const OutputFormat& format = formatOf(out);
+    // The file's unit: the job's, else the format's own (glTF: metres), else the scene's.
+    const LengthUnit fileUnit = job.outputInSceneUnit ? result.units.scene
+                                : job.outputUnit      ? *job.outputUnit
+                                                      : format.ownUnit.value_or(result.units.scene);
+    // Metres per scene unit over metres per file unit: exactly 1 when they are the same unit.
+    const double scale = fileUnit.name == result.units.scene.name ? 1.0 : result.units.scene.metres / fileUnit.metres;
+    context.file.positionScale = scale;
+    context.file.unit = std::string(fileUnit.name) + (result.units.source == "assumed" && scale == 1 ? " (assumed)" : "");
+    result.units.outputs.push_back({out, std::string(fileUnit.name), scale});
+    format.write(path, context);
     written.paths.push_back(path);
     if (lightmap && lowerExtension(out) == ".obj") written.paths.push_back(lightmapMtlPath(path));
   }

@@ -40,6 +40,9 @@ struct JobCallbacks {
 /// Output formats, by file extension (lower case, with the dot).
 std::vector<std::string> supportedOutputExtensions();
 
+/// The display PNG a lightmap comes with: the EXR's path with the extension ".png".
+std::filesystem::path lightmapPngPath(const std::filesystem::path& exrPath);
+
 /// Usage-level checks that need no scene: option ranges (the solver's validate()), output
 /// formats, output paths that cannot become files, settings that need one another. Throws
 /// UsageError / SettingError (usage, exit 2) or InputError (exit 1). Returns the solver
@@ -74,6 +77,11 @@ struct LightmapRecord {
   std::size_t charts = 0;
   std::uint64_t chartTexels = 0, gutterTexels = 0;
   double seconds = 0;
+  int floatBits = 16;           ///< bits per EXR channel
+  double largestRadiosity = 0;  ///< the largest texel channel (linear B)
+  /// Texels with a channel above 65504 stored as 65504 (half floats; 0 with 32-bit floats).
+  std::uint64_t clampedTexels = 0;
+  std::string png;  ///< the display PNG beside the EXR (lightmapPngPath)
 };
 
 /// The reference the error was measured against.
@@ -100,6 +108,22 @@ struct ErrorRecord {
   std::optional<DiscretisationRecord> discretisation;
 };
 
+/// One output's length unit.
+struct OutputUnitRecord {
+  std::string file;
+  std::string unit;  ///< the unit of its positions
+  double scale = 1;  ///< scene unit -> file unit factor its positions were multiplied by
+};
+
+/// The length units of a run: the scene's, where it came from, and every output's.
+struct UnitsRecord {
+  LengthUnit scene{"m", 1.0};
+  /// "setting" (scene_units), "file" (the OBJ's `# radmesh units`) or "assumed" (metres: neither
+  /// says).
+  std::string source = "assumed";
+  std::vector<OutputUnitRecord> outputs;
+};
+
 /// Wall-clock seconds of the run's phases.
 struct RunTimes {
   double read = 0, build = 0, write = 0, total = 0;
@@ -116,6 +140,10 @@ struct RefineResult {
   std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
   RunTimes seconds;
   double exposure = 0;  ///< the display exposure of the 8-bit colours
+  /// Non-emitter area whose 8-bit face colour has a channel at 255 after the tone curve, over
+  /// the non-emitter area (surface/display.h clippedAreaFraction).
+  double clippedAreaFraction = 0;
+  UnitsRecord units;
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;

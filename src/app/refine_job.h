@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "core/units.h"
 #include "eval/reference.h"
 #include "scene/lighting.h"
 #include "solver/options.h"
+#include "surface/display.h"
 
 namespace radmesh::app {
 
@@ -29,7 +31,17 @@ struct RefineJob {
   SolverKind solverKind = SolverKind::MonteCarlo;
   std::optional<double> epsilon;  ///< unset: the oracle's default ε (solver.oracle)
   double exposure = 0;            ///< 0: automatic
+  /// How display values above the exposure's white become 8-bit and glTF colours (and PNG
+  /// lightmaps): the hue-preserving shoulder, or a per-channel clip.
+  ToneCurve tonemap = ToneCurve::Shoulder;
   bool triangulate = false;
+  /// The scene's length unit; unset: the unit its OBJ names (`# radmesh units`), else metres
+  /// (assumed, and the run says so).
+  std::optional<LengthUnit> sceneUnit;
+  /// The length unit of the written positions. Unset ("auto"): metres for .glb (glTF's unit),
+  /// the scene's own for PLY and OBJ; outputInSceneUnit ("scene"): every file in the scene's.
+  std::optional<LengthUnit> outputUnit;
+  bool outputInSceneUnit = false;
   /// Face budget: when set, ε is searched (starting from epsilon or the oracle's default) so
   /// that the mesh has at most this many leaves (= polygon faces written; --triangulate writes
   /// more triangles), as close to it as up to 12 solves get (solver/face_budget.h). The mesh
@@ -62,6 +74,8 @@ struct RefineJob {
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the
   /// refinement grows the solved mesh by 1/(1 − share). 0: none. Needs vertexRays > 0.
   double displayShare = 0.5;
+  /// Bits per EXR channel: 16 (half float, up to 65504) or 32 (float, for brighter B).
+  int lightmapFloatBits = 16;
   /// Solver settings; the oracle is solver.oracle, and solver.epsilon is resolved from
   /// `epsilon` by checkJob().
   SolverOptions solver;

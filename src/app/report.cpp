@@ -61,11 +61,12 @@ json errorReport(const ErrorRecord& record) {
   return out;
 }
 
-/// The settings every report lists; texel_size, max_faces and sky_rays join when the run used
-/// them.
-constexpr std::string_view kReportSettings[] = {"solver",   "oracle",   "eps",       "samples",     "rays",         "iterations",
-                                                "average",  "min_area", "max_depth", "seed",        "threads",      "triangulate",
-                                                "exposure", "emission", "sky",       "vertex_rays", "display_share"};
+/// The settings every report lists; texel_size, lightmap_float, max_faces and sky_rays join
+/// when the run used them.
+constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",     "rays",
+                                                "iterations", "average",     "min_area", "max_depth",   "seed",
+                                                "threads",    "triangulate", "exposure", "tonemap",     "scene_units",
+                                                "units",      "emission",    "sky",      "vertex_rays", "display_share"};
 
 }  // namespace
 
@@ -76,7 +77,10 @@ double noiseCorrected(const ErrorMetrics& m, double noise) {
 json reportJson(const RefineResult& r) {
   const SolverStats& s = r.stats;
   json settings = settingsJson(r.job, kReportSettings);
-  if (r.lightmap) settings["texel_size"] = r.job.texelSize;
+  if (r.lightmap) {
+    settings["texel_size"] = r.job.texelSize;
+    settings["lightmap_float"] = r.job.lightmapFloatBits;
+  }
   if (r.faceBudget) settings["max_faces"] = *r.job.maxFaces;
   const bool sky = r.job.lighting.sky.maxComponent() > 0;
   if (sky) settings["sky_rays"] = r.job.solver.skyRays;
@@ -106,6 +110,10 @@ json reportJson(const RefineResult& r) {
                    {"write", r.seconds.write},
                    {"total", r.seconds.total}}},
                  {"exposure", r.exposure},
+                 {"display",
+                  {{"exposure", r.exposure},
+                   {"tonemap", std::string(toneCurveName(r.job.tonemap))},
+                   {"clipped_area_fraction", r.clippedAreaFraction}}},
                  {"peak_rss_bytes", r.peakResidentBytes},
                  {"outputs", r.job.outputs}};
   if (r.vertexGather) report["vertex_gather"] = {{"rays", r.vertexGather->rays}, {"seconds", r.vertexGather->seconds}};
@@ -114,9 +122,16 @@ json reportJson(const RefineResult& r) {
                                 {"rounds", r.displayRefine->rounds},
                                 {"rays", r.displayRefine->rays},
                                 {"seconds", r.displayRefine->seconds}};
+  json outputUnits = json::array();
+  for (const auto& o : r.units.outputs) outputUnits.push_back({{"file", o.file}, {"unit", o.unit}, {"scale", o.scale}});
+  report["units"] = {{"scene", std::string(r.units.scene.name)},
+                     {"scene_metres", r.units.scene.metres},
+                     {"scene_source", r.units.source},
+                     {"outputs", std::move(outputUnits)}};
   if (r.lightmap) {
     const LightmapRecord& l = *r.lightmap;
     report["lightmap"] = {{"file", l.file},
+                          {"png", l.png},
                           {"width", l.width},
                           {"height", l.height},
                           {"texel_size", l.texelSize},
@@ -125,6 +140,9 @@ json reportJson(const RefineResult& r) {
                           {"charts", l.charts},
                           {"chart_texels", l.chartTexels},
                           {"gutter_texels", l.gutterTexels},
+                          {"float_bits", l.floatBits},
+                          {"largest_radiosity", l.largestRadiosity},
+                          {"clamped_texels", l.clampedTexels},
                           {"seconds", l.seconds}};
   }
   if (r.faceBudget) {

@@ -1,6 +1,7 @@
 // The settings schema (see settings.h): the table, value checks and text parsing.
 #include "app/settings.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +43,22 @@ std::string shortNumber(double v) {
 std::vector<std::string> namesOf(std::span<const std::string_view> names) { return {names.begin(), names.end()}; }
 std::vector<std::string> oracleChoices() { return namesOf(oracleNames()); }
 std::vector<std::string> solverChoices() { return namesOf(solverNames()); }
+std::vector<std::string> toneCurveChoices() { return namesOf(toneCurveNames()); }
+std::vector<std::string> unitNames() {
+  std::vector<std::string> names;
+  for (const LengthUnit& u : lengthUnits()) names.emplace_back(u.name);
+  return names;
+}
+std::vector<std::string> sceneUnitChoices() {
+  std::vector<std::string> names{"auto"};
+  for (auto& n : unitNames()) names.push_back(n);
+  return names;
+}
+std::vector<std::string> outputUnitChoices() {
+  std::vector<std::string> names{"auto", "scene"};
+  for (auto& n : unitNames()) names.push_back(n);
+  return names;
+}
 std::vector<std::string> formatChoices() {
   std::vector<std::string> names;
   for (const auto& ext : supportedOutputExtensions()) names.push_back(ext.substr(1));
@@ -199,12 +216,45 @@ const Setting kSettings[] = {
      .help = "Display exposure for 8-bit colours (0: automatic, 95th percentile -> white)",
      .get = [](const RefineJob& j) { return json(j.exposure); },
      .set = [](RefineJob& j, const json& v) { j.exposure = v.get<double>(); }},
+    {.key = "tonemap",
+     .flag = "--tonemap",
+     .type = SettingType::Choice,
+     .help = "Display values above the exposure's white: shoulder (a smooth curve on luminance, then\n"
+             "desaturation toward it; hue kept, no channel clipped) or clip (each channel cut at 1)",
+     .choices = toneCurveChoices,
+     .get = [](const RefineJob& j) { return json(std::string(toneCurveName(j.tonemap))); },
+     .set = [](RefineJob& j, const json& v) { j.tonemap = *toneCurveFromName(v.get<std::string>()); }},
     {.key = "triangulate",
      .flag = "--triangulate",
      .type = SettingType::Flag,
      .help = "Write triangles only, keeping T-vertices (crack-free on a GPU)",
      .get = [](const RefineJob& j) { return json(j.triangulate); },
      .set = [](RefineJob& j, const json& v) { j.triangulate = v.get<bool>(); }},
+    {.key = "scene_units",
+     .flag = "--scene-units",
+     .type = SettingType::Choice,
+     .help = "Length unit of the scene's positions (auto: its OBJ's '# radmesh units' line, else metres)",
+     .choices = sceneUnitChoices,
+     .get = [](const RefineJob& j) { return json(j.sceneUnit ? std::string(j.sceneUnit->name) : std::string("auto")); },
+     // The value is checked (one of the choices) before set() is called.
+     .set = [](RefineJob& j, const json& v) { j.sceneUnit = lengthUnitFromName(v.get<std::string>()); }},
+    {.key = "units",
+     .flag = "--units",
+     .type = SettingType::Choice,
+     .help = "Length unit of the written positions: auto (.glb in metres, glTF's unit; PLY and OBJ in the\n"
+             "scene's), scene (every file in the scene's) or a unit for every file",
+     .choices = outputUnitChoices,
+     .get =
+         [](const RefineJob& j) {
+           if (j.outputInSceneUnit) return json("scene");
+           return json(j.outputUnit ? std::string(j.outputUnit->name) : std::string("auto"));
+         },
+     .set =
+         [](RefineJob& j, const json& v) {
+           const std::string name = v.get<std::string>();
+           j.outputInSceneUnit = name == "scene";
+           j.outputUnit = lengthUnitFromName(name);
+         }},
     {.key = "max_faces",
      .flag = "--max-faces",
      .type = SettingType::Count,
@@ -249,6 +299,13 @@ const Setting kSettings[] = {
      .type = SettingType::Formats,
      .help = "Output formats, e.g. [\"ply\", \"obj\"] (batch: one file per format)",
      .choices = formatChoices},
+    {.key = "lightmap",
+     .flag = "--lightmap",
+     .type = SettingType::Flag,
+     .help = "Batch: also bake a lightmap atlas, DIR/<name>/<name>.exr (refine names the file: --lightmap FILE.exr)",
+     // Not a job field of its own: a job holds the atlas's path, which only the batch can make up
+     // (from DIR and the scene's name), so batch reads this key itself.
+     .get = [](const RefineJob& j) { return json(!j.lightmap.empty()); }},
     {.key = "texel_size",
      .flag = "--texel-size",
      .type = SettingType::Real,
@@ -258,6 +315,19 @@ const Setting kSettings[] = {
      .help = "Lightmap texel size (0: automatic, the atlas's longer side ~1024 texels)",
      .get = [](const RefineJob& j) { return json(j.texelSize); },
      .set = [](RefineJob& j, const json& v) { j.texelSize = v.get<double>(); }},
+    {.key = "lightmap_float",
+     .flag = "--lightmap-float",
+     .type = SettingType::Integer,
+     .min = 16,
+     .max = 32,
+     .help = "Bits per EXR lightmap channel: 16 (half float, largest value 65504; a larger radiosity is\n"
+             "clamped to it, with a warning) or 32 (float)",
+     .values =
+         [] {
+           return std::vector<long long>{16, 32};
+         },
+     .get = [](const RefineJob& j) { return json(j.lightmapFloatBits); },
+     .set = [](RefineJob& j, const json& v) { j.lightmapFloatBits = v.get<int>(); }},
     {.key = "reference_probes",
      .flag = "--reference-probes",
      .type = SettingType::Count,
@@ -286,15 +356,23 @@ const Setting kSettings[] = {
      .set = [](RefineJob& j, const json& v) { j.discretisationLines = v.get<std::int64_t>(); }},
 };
 
-constexpr std::string_view kManifestKeys[] = {"oracle",     "solver",   "eps",         "samples",     "rays",
-                                              "iterations", "average",  "min_area",    "max_depth",   "seed",
-                                              "threads",    "exposure", "triangulate", "max_faces",   "emission",
-                                              "sky",        "sky_rays", "outputs",     "vertex_rays", "display_share"};
+constexpr std::string_view kManifestKeys[] = {
+    "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
+    "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
+    "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
+    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 
 std::string rangeText(const Setting& s) {
   if (isColourType(s.type)) return "each channel between " + shortNumber(s.min) + " and " + shortNumber(s.max);
+  if (s.values) {
+    const std::vector<long long> values = s.values();
+    std::string text;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      text += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + std::to_string(values[i]);
+    return text;
+  }
   if (s.max == kUnbounded) return std::string(s.minExclusive ? "> " : ">= ") + shortNumber(s.min);
   return "between " + shortNumber(s.min) + " and " + shortNumber(s.max);
 }
@@ -403,6 +481,10 @@ std::string valueProblem(const Setting& s, const json& v) {
   const double x = v.get<double>();
   const bool low = s.minExclusive ? !(x > s.min) : !(x >= s.min);
   if (low || x > s.max) return "must be " + rangeText(s) + got;
+  if (s.values) {
+    const std::vector<long long> values = s.values();
+    if (std::find(values.begin(), values.end(), v.get<long long>()) == values.end()) return "must be " + rangeText(s) + got;
+  }
   return {};
 }
 

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,6 +36,11 @@ class Bytes {
     unsigned char b[4];
     std::memcpy(b, &v, 4);
     data_.insert(data_.end(), b, b + 4);
+  }
+  /// Raw bytes, then zeros up to the next multiple of 4 so the sections after stay aligned.
+  void bytesPadded(std::span<const unsigned char> bytes) {
+    data_.insert(data_.end(), bytes.begin(), bytes.end());
+    data_.resize((data_.size() + 3) / 4 * 4, 0);
   }
   std::size_t size() const { return data_.size(); }
   std::vector<unsigned char>& data() { return data_; }
@@ -68,22 +73,32 @@ int addAccessor(tinygltf::Model& model, std::size_t begin, std::size_t end, int 
 
 }  // namespace
 
-void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display) {
+void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, const DisplayMapping& display,
+              const MeshFileOptions& options, std::span<const unsigned char> lightmapPng) {
   const std::string context = path.string();
   detail::checkExportMesh(triangles, context, 3);  // glTF TRIANGLES: every face exactly 3 corners
+  detail::checkMeshFileOptions(options, context);
   const std::size_t vertices = triangles.positions.size();
   const bool hasUv = !triangles.lightmapUv.empty();
   if (hasUv && triangles.lightmapUv.size() != vertices) {
     throw std::runtime_error(context + ": " + std::to_string(triangles.lightmapUv.size()) + " lightmap UVs for " +
                              std::to_string(vertices) + " vertices");
   }
+  const bool hasTexture = !lightmapPng.empty();
+  if (hasTexture && !hasUv) throw std::runtime_error(context + ": a lightmap texture needs the lightmap UVs");
+  // A PNG starts with these 8 bytes (PNG spec, 5.2); anything else would be an invalid image.
+  constexpr unsigned char kPngSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (hasTexture && (lightmapPng.size() < 8 || !std::equal(kPngSignature, kPngSignature + 8, lightmapPng.begin())))
+    throw std::runtime_error(context + ": the lightmap texture is not a PNG");
   // POSITION min/max and every consumer's bounding box need finite coordinates.
   for (std::size_t v = 0; v < vertices; ++v) {
     if (!triangles.positions[v].allFinite())
       throw std::runtime_error(context + ": vertex " + std::to_string(v) + " is not finite");
   }
-  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + 3 + (hasUv ? 2 + 2 : 0));
-  const std::uint64_t binaryBytes = bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size();
+  // With a texture the colour comes from it, so there is no COLOR_0 (see below).
+  const std::uint64_t bytesPerVertex = 4 * (3 + 3 + (hasTexture ? 0 : 3) + (hasUv ? 2 + 2 : 0));
+  const std::uint64_t binaryBytes =
+      bytesPerVertex * vertices + std::uint64_t{4} * triangles.faceVertices.size() + (lightmapPng.size() + 3) / 4 * 4;
   if (binaryBytes > kMaxBinaryBytes) {
     throw std::runtime_error(context + ": " + std::to_string(binaryBytes) +
                              " bytes of mesh data do not fit one glTF binary (at most 4 GiB)");
@@ -112,7 +127,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   std::size_t begin = bin.size();
   for (const Vec3& p : triangles.positions) {
     for (int i = 0; i < 3; ++i) {
-      const float c = static_cast<float>(p[i]);
+      const float c = static_cast<float>(p[i] * options.positionScale);
       bin.f32(c);
       lo[i] = std::min(lo[i], static_cast<double>(c));
       hi[i] = std::max(hi[i], static_cast<double>(c));
@@ -138,21 +153,18 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
 
   // COLOR_0 is LINEAR in glTF (the renderer encodes to sRGB on display), so this is the display
-  // value exposure · B/π before DisplayMapping's sRGB step — not toSrgb(), which PLY/OBJ use.
-  // Clamped to [0, 1] because float colours outside it are invalid glTF; NaN becomes 0.
-  const double scale = display.exposure / std::numbers::pi;
-  auto linear = [scale](double radiosity) {
-    const double v = scale * radiosity;
-    return static_cast<float>(v > 0 ? std::min(v, 1.0) : 0.0);
-  };
-  begin = bin.size();
-  for (const Rgb& b : triangles.vertexRadiosity) {
-    bin.f32(linear(b.r));
-    bin.f32(linear(b.g));
-    bin.f32(linear(b.b));
+  // value after the exposure and the tone curve but before DisplayMapping's sRGB step — not
+  // toSrgb(), which PLY/OBJ use. toLinear() keeps it in [0, 1] (float colours outside it are
+  // invalid glTF) and maps NaN to 0.
+  // With the lightmap texture, the base colour is the texture: glTF multiplies it by COLOR_0
+  // (spec, "Metallic-Roughness Material"), so vertex colours too would count the light twice.
+  if (!hasTexture) {
+    begin = bin.size();
+    for (const Rgb& b : triangles.vertexRadiosity)
+      for (double c : display.toLinear(b)) bin.f32(static_cast<float>(c));
+    primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
+                                                  TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
   }
-  primitive.attributes["COLOR_0"] = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ARRAY_BUFFER,
-                                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices);
 
   // Lightmap UVs go to TEXCOORD_1, where engines look for a lightmap's set (Unity's uv2,
   // three.js's uv1). glTF requires TEXCOORD_n to be numbered from 0 without gaps (the Khronos
@@ -176,6 +188,35 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   primitive.indices = addAccessor(model, begin, bin.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, triangles.faceVertices.size());
 
+  // The PNG goes last into the BIN chunk, in a view of its own with no target (an image is not
+  // vertex data), padded so the chunk stays a multiple of 4 bytes.
+  if (hasTexture) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = bin.size();
+    view.byteLength = lightmapPng.size();
+    model.bufferViews.push_back(view);
+    bin.bytesPadded(lightmapPng);
+    tinygltf::Image image;
+    image.name = "lightmap";
+    image.mimeType = "image/png";
+    image.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+    model.images.push_back(std::move(image));
+    // Bilinear, no mipmaps: the charts' 2-texel gutters cover bilinear filtering and the first
+    // mipmap level only, deeper levels would blend neighbouring charts. Clamped at the border,
+    // where charts do not continue.
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.wrapS = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    model.samplers.push_back(sampler);
+    tinygltf::Texture texture;
+    texture.source = 0;
+    texture.sampler = 0;
+    model.textures.push_back(texture);
+  }
+
   tinygltf::Buffer buffer;
   buffer.data = std::move(bin.data());
   model.buffers.push_back(std::move(buffer));  // no uri: written as the GLB's BIN chunk
@@ -188,7 +229,13 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   tinygltf::Material material;
   material.name = "baked radiosity";
   material.emissiveFactor = {0, 0, 0};                           // tinygltf writes a non-default (here: empty) factor
-  material.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};  // COLOR_0 alone gives the colour
+  material.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};  // COLOR_0 or the texture alone gives the colour
+  if (hasTexture) {
+    // The lightmap is an sRGB PNG, which is what a baseColorTexture is (spec); texCoord 1 picks
+    // TEXCOORD_1, the lightmap UVs.
+    material.pbrMetallicRoughness.baseColorTexture.index = 0;
+    material.pbrMetallicRoughness.baseColorTexture.texCoord = 1;
+  }
   // Fallback for viewers without KHR_materials_unlit: a rough dielectric (tinygltf's default
   // metallic 1 would render the walls black).
   material.pbrMetallicRoughness.metallicFactor = 0;
@@ -207,6 +254,16 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   model.defaultScene = 0;
   model.asset.version = "2.0";
   model.asset.generator = "radmesh";
+  // How COLOR_0 was made, for tools that want to undo or redo it (glTF's place for
+  // application data is `extras`).
+  tinygltf::Value::Object displayInfo;
+  displayInfo["exposure"] = tinygltf::Value(display.exposure);
+  displayInfo["tonemap"] = tinygltf::Value(std::string(toneCurveName(display.curve)));
+  displayInfo["color_0"] = tinygltf::Value(std::string("linear tonemap(exposure * B / pi), B = radiosity"));
+  tinygltf::Value::Object extras;
+  extras["radmesh_display"] = tinygltf::Value(std::move(displayInfo));
+  if (!options.unit.empty()) extras["radmesh_units"] = tinygltf::Value(options.unit);
+  model.asset.extras = tinygltf::Value(std::move(extras));
 
   AtomicFile file(path, /*binary=*/true);
   tinygltf::TinyGLTF writer;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/rgb.h"
+#include "core/units.h"
 #include "core/vec.h"
 
 namespace radmesh {
@@ -49,11 +50,14 @@ struct Scene {
   std::vector<Vec3> positions;
   std::vector<Patch> patches;
   std::vector<Material> materials;
-  std::vector<Camera> cameras;        ///< from `# radmesh camera` lines; may be empty
+  std::vector<Camera> cameras;  ///< from `# radmesh camera` lines; may be empty
   /// Uniform environment around the scene (`--sky`), as the radiosity-equivalent B_sky: a ray
   /// that leaves the scene sees radiance B_sky/π, so a point whose hemisphere is open receives
   /// irradiance H = B_sky. Zero (the default): nothing but the emitters lights the scene.
   Rgb sky;
+  /// The length unit of the positions, from a `# radmesh units NAME` line (lengthUnits()'s
+  /// names); unset when the file does not say.
+  std::optional<LengthUnit> unit;
   std::vector<std::string> warnings;  ///< aggregated reader warnings (one line each)
 
   /// Sum of the patch areas, world units². Cost O(patches).

@@ -170,6 +170,20 @@ TEST(SettingsSchema, ApplyingSettingsFillsTheTypedJob) {
   EXPECT_EQ(*job.maxFaces, 500u);
   applySetting(job, setting("max_faces"), nullptr);
   EXPECT_FALSE(job.maxFaces.has_value());
+  EXPECT_EQ(job.tonemap, ToneCurve::Shoulder) << "the hue-preserving curve is the default";
+  applySetting(job, setting("tonemap"), "clip");
+  EXPECT_EQ(job.tonemap, ToneCurve::Clip);
+  EXPECT_EQ(valueFromText(setting("tonemap"), "shoulder"), json("shoulder"));
+  EXPECT_THROW(valueFromText(setting("tonemap"), "aces"), SettingError);
+}
+
+TEST(SettingsSchema, TonemapIsABatchSettingAndItsHelpListsTheCurves) {
+  bool inManifest = false;
+  for (auto key : manifestKeys()) inManifest = inManifest || key == "tonemap";
+  EXPECT_TRUE(inManifest);
+  const std::string help = helpText(setting("tonemap"));
+  EXPECT_NE(help.find("one of shoulder, clip"), std::string::npos) << help;
+  EXPECT_NE(help.find("default shoulder"), std::string::npos) << help;
 }
 
 // The schema refuses exactly what the solver's validate() refuses, at both ends of each range:
@@ -225,8 +239,29 @@ TEST(Manifest, ABadValueIsAnInputErrorNamingFileEntryKeyAndTheSchemasProblem) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "m.json: scenes[0]: 'sky' must be a colour [r, g, b] (or one number for grey) (got [1,1])");
   }
-  EXPECT_THROW(parseManifest(R"({"defaults": {"texel_size": 0.1}, "scenes": []})", "m.json", "", true), InputError)
+  EXPECT_THROW(parseManifest(R"({"defaults": {"reference_probes": 100}, "scenes": []})", "m.json", "", true), InputError)
       << "a schema setting that is not a manifest key is still unknown there";
+}
+
+TEST(Manifest, LightmapAndTexelSizeAreKeysCheckedByTheSchema) {
+  const Manifest m =
+      parseManifest(R"({"defaults": {"lightmap": true}, "scenes": [{"scene": "x.obj", "texel_size": 2.5}]})", "m.json", "", true);
+  EXPECT_EQ(m.defaults["lightmap"], true);
+  EXPECT_EQ(m.scenes.at(0).settings["texel_size"], 2.5);
+  try {
+    parseManifest(R"({"scenes": [{"scene": "x.obj", "lightmap": "yes"}]})", "m.json", "", true);
+    FAIL() << "accepted lightmap \"yes\"";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: scenes[0]: 'lightmap' must be true or false (got \"yes\")");
+  }
+  try {
+    parseManifest(R"({"defaults": {"texel_size": -1}, "scenes": []})", "m.json", "", true);
+    FAIL() << "accepted texel_size -1";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: defaults: 'texel_size' must be >= 0 (got -1)");
+  }
+  // Default: no lightmap (a default job has no atlas path).
+  EXPECT_EQ(defaultValue(setting("lightmap")), false);
 }
 
 }  // namespace

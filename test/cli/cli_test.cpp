@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -151,6 +152,7 @@ struct Ply {
   std::vector<PlyElement> elements;
   std::vector<std::array<double, 3>> vertexRadiosity;
   std::vector<std::array<int, 3>> vertexColour;
+  std::vector<std::array<double, 3>> vertexPosition;
   std::vector<std::vector<long long>> faces;
   const PlyElement* element(const std::string& name) const {
     for (const auto& e : elements)
@@ -236,7 +238,7 @@ Ply parsePly(const std::string& bytes) {
   std::size_t at = headerEnd + endHeader.size();
   for (const auto& e : ply.elements) {
     for (std::size_t i = 0; i < e.count; ++i) {
-      std::array<double, 3> radiosity{};
+      std::array<double, 3> radiosity{}, position{};
       std::array<int, 3> colour{};
       std::vector<long long> indices;
       for (const auto& p : e.properties) {
@@ -246,6 +248,9 @@ Ply parsePly(const std::string& bytes) {
           continue;
         }
         const double v = plyValue(bytes, at, p.type);
+        if (p.name == "x") position[0] = v;
+        if (p.name == "y") position[1] = v;
+        if (p.name == "z") position[2] = v;
         if (p.name == "radiosity_r") radiosity[0] = v;
         if (p.name == "radiosity_g") radiosity[1] = v;
         if (p.name == "radiosity_b") radiosity[2] = v;
@@ -256,6 +261,7 @@ Ply parsePly(const std::string& bytes) {
       if (e.name == "vertex") {
         ply.vertexRadiosity.push_back(radiosity);
         ply.vertexColour.push_back(colour);
+        ply.vertexPosition.push_back(position);
       }
       if (e.name == "face") ply.faces.push_back(indices);
     }
@@ -354,10 +360,11 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 // Help, version, usage errors
 
 // Every option `refine` accepts; --help must document each.
-const std::vector<std::string> kRefineOptions = {"-o",     "--output",     "--oracle",   "--eps",         "--samples",
-                                                 "--rays", "--iterations", "--average",  "--min-area",    "--max-depth",
-                                                 "--seed", "--threads",    "--exposure", "--triangulate", "--report",
-                                                 "-q",     "--quiet",      "--solver",   "SCENE"};
+const std::vector<std::string> kRefineOptions = {"-o",       "--output",      "--oracle",   "--eps",      "--samples",
+                                                 "--rays",   "--iterations",  "--average",  "--min-area", "--max-depth",
+                                                 "--seed",   "--threads",     "--exposure", "--tonemap",  "--triangulate",
+                                                 "--units",  "--scene-units", "--report",   "-q",         "--quiet",
+                                                 "--solver", "SCENE"};
 
 TEST(Help, TopLevelHelpExitsZeroAndNamesTheSubcommandAndExitCodes) {
   Scratch s;
@@ -541,6 +548,10 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
   EXPECT_TRUE(contains(r.out, ": " + std::to_string(leaves) + " leaves")) << describe(r);
   EXPECT_TRUE(contains(r.out, "wrote out/a.ply")) << describe(r);
   EXPECT_TRUE(contains(r.out, "wrote out/a.obj")) << describe(r);
+  char display[128];
+  std::snprintf(display, sizeof display, "tonemap shoulder, clipped non-emitter area %.2f %%",
+                100 * report.at("display").at("clipped_area_fraction").get<double>());
+  EXPECT_TRUE(contains(r.out, display)) << display << "\n" << describe(r);
   EXPECT_FALSE(contains(r.out, "iteration 1")) << "progress belongs on stderr\n" << describe(r);
   EXPECT_FALSE(contains(r.out, "oracle mi, eps")) << "settings belong on stderr\n" << describe(r);
   EXPECT_TRUE(contains(r.err, "oracle mi")) << describe(r);
@@ -548,6 +559,24 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
   EXPECT_TRUE(contains(r.err, "iteration 1")) << describe(r);
   EXPECT_FALSE(contains(r.err, "wrote")) << describe(r);
   EXPECT_TRUE(isPrintable(r.err)) << "no terminal control codes when stderr is a file\n" << describe(r);
+}
+
+// Issue 12's target: with the automatic exposure and the default tone curve, under 1 % of the
+// non-emitter area of either built-in scene has an 8-bit channel at 255; clip left 19 % (Cornell
+// box) and 8.5 % (cube room) at these settings, which also shows the measure sees clipping.
+TEST(Refine, BuiltinScenesAtDefaultSettingsClipUnderOnePercent) {
+  Scratch s;
+  for (const std::string scene : {"cornell-box", "cube-room"}) {
+    for (const std::string curve : {"shoulder", "clip"}) {
+      const RunResult r = run(s, {"refine", scene, "-q", "-o", "out/m.ply", "--report", "out/r.json", "--tonemap", curve});
+      ASSERT_EQ(r.exitCode, 0) << describe(r);
+      const double clipped = readJson(s.out() / "r.json").at("display").at("clipped_area_fraction").get<double>();
+      if (curve == "shoulder")
+        EXPECT_LT(clipped, 0.01) << scene;
+      else
+        EXPECT_GT(clipped, 0.05) << scene;
+    }
+  }
 }
 
 TEST(Refine, GatherSolverRefinesDeterministicallyAndReportsLinks) {
@@ -741,6 +770,73 @@ TEST(Refine, GlbHoldsTheTriangulatedMeshAndTinygltfLoadsIt) {
   }
   ASSERT_GE(primitive.indices, 0);
   EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(primitive.indices)).count, 3 * ply.faces.size());
+}
+
+/// The largest |coordinate| of a .glb's POSITION accessor, from its max/min (which the writer
+/// computes from the stored floats).
+double glbExtent(const fs::path& path) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path.string())) throw std::runtime_error(err);
+  const tinygltf::Accessor& p = model.accessors.at(model.meshes.at(0).primitives.at(0).attributes.at("POSITION"));
+  double extent = 0;
+  for (double v : p.maxValues) extent = std::max(extent, std::fabs(v));
+  for (double v : p.minValues) extent = std::max(extent, std::fabs(v));
+  return extent;
+}
+double plyExtent(const Ply& ply) {
+  double extent = 0;
+  for (const auto& p : ply.vertexPosition)
+    for (double v : p) extent = std::max(extent, std::fabs(v));
+  return extent;
+}
+
+TEST(Refine, TheCornellBoxInMillimetresIsWrittenInMetresForGltfOnly) {
+  // data/scenes/cornell_box.obj says '# radmesh units mm'; its largest coordinate is 559.2 mm
+  // (the back wall's z). glTF is in metres, so the glb's is 0.5592 (float: within 1e-7); PLY and
+  // OBJ have no unit and keep the scene's.
+  Scratch s;
+  const RunResult r =
+      run(s, concat({"refine", "cornell-box", "-o", "out/a.glb", "-o", "out/a.ply", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_NEAR(glbExtent(s.out() / "a.glb"), 0.5592, 1e-7);
+  const std::string plyBytes = readFile(s.out() / "a.ply");
+  EXPECT_NEAR(plyExtent(parsePly(plyBytes)), 559.2, 1e-4);
+  EXPECT_TRUE(contains(plyBytes.substr(0, 1000), "\ncomment units: mm\n"));
+  const nlohmann::json units = readJson(s.out() / "r.json").at("units");
+  EXPECT_EQ(units.at("scene"), "mm");
+  EXPECT_EQ(units.at("scene_source"), "file");
+  EXPECT_EQ(units.at("outputs").at(0).at("unit"), "m");
+  EXPECT_EQ(units.at("outputs").at(0).at("scale"), 0.001);
+  EXPECT_EQ(units.at("outputs").at(1).at("unit"), "mm");
+  EXPECT_EQ(units.at("outputs").at(1).at("scale"), 1.0);
+  EXPECT_TRUE(contains(r.out, "wrote out/a.glb (positions in m)")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "units: scene in mm (its '# radmesh units' line)")) << describe(r);
+
+  // --units scene keeps millimetres in the glb too; --units m converts every file.
+  ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/b.glb", "--units", "scene"}, kFast)).exitCode, 0);
+  EXPECT_NEAR(glbExtent(s.out() / "b.glb"), 559.2, 1e-4);
+  ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/m.ply", "--units", "m"}, kFast)).exitCode, 0);
+  EXPECT_NEAR(plyExtent(parsePly(readFile(s.out() / "m.ply"))), 0.5592, 1e-7);
+  // A scene declared in cm by the user: 559.2 cm = 5.592 m in the glb, with a warning that the
+  // setting overrides the file.
+  const RunResult cm = run(s, concat({"refine", "cornell-box", "-o", "out/c.glb", "--scene-units", "cm"}, kFast));
+  ASSERT_EQ(cm.exitCode, 0) << describe(cm);
+  EXPECT_NEAR(glbExtent(s.out() / "c.glb"), 5.592, 1e-6);
+  EXPECT_TRUE(contains(cm.err, "scene_units cm overrides the scene's own '# radmesh units mm'")) << describe(cm);
+  const RunResult bad = run(s, concat({"refine", "cornell-box", "-o", "out/d.glb", "--units", "furlong"}, kFast));
+  EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+  EXPECT_TRUE(contains(bad.err, "--units must be one of auto, scene, m, cm, mm, km, in, ft")) << describe(bad);
+}
+
+TEST(Refine, ASceneWithoutAUnitIsAssumedInMetresAndSaysSo) {
+  Scratch s;
+  const RunResult r = run(s, concat({"refine", "furnace-cube", "-o", "out/a.glb", "--report", "out/r.json"}, kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  EXPECT_TRUE(contains(r.err, "units: scene in m (assumed")) << describe(r);
+  EXPECT_EQ(readJson(s.out() / "r.json").at("units").at("scene_source"), "assumed");
+  EXPECT_NEAR(glbExtent(s.out() / "a.glb"), 1.0, 1e-7);  // the unit cube, as written
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -987,7 +1083,8 @@ TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
                                     kFast));
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   EXPECT_EQ(entries(s.out() / "mesh"), (std::vector<std::string>{"c.mtl", "c.obj", "c.ply"}));
-  EXPECT_EQ(entries(s.out() / "maps"), std::vector<std::string>{"c.exr"});
+  // The display PNG comes with the EXR, beside it.
+  EXPECT_EQ(entries(s.out() / "maps"), (std::vector<std::string>{"c.exr", "c.png"}));
   // OpenEXR magic number 76 2f 31 01 (little-endian 20000630).
   const std::string exr = readFile(s.out() / "maps" / "c.exr");
   ASSERT_GE(exr.size(), 4u);
@@ -995,7 +1092,13 @@ TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
   const std::string obj = readFile(s.out() / "mesh" / "c.obj"), mtl = readFile(s.out() / "mesh" / "c.mtl");
   EXPECT_EQ(lineValue(obj, "mtllib"), "c.mtl");
   EXPECT_EQ(lineValue(mtl, "newmtl"), lineValue(obj, "usemtl"));
-  EXPECT_EQ(lineValue(mtl, "map_Kd"), "../maps/c.exr");  // relative to the OBJ's directory
+  // map_Kd is the PNG (OBJ viewers load it, not EXR), relative to the OBJ's directory; a comment
+  // names the EXR.
+  EXPECT_EQ(lineValue(mtl, "map_Kd"), "../maps/c.png");
+  EXPECT_TRUE(contains(mtl, "\n# linear radiosity B (radiance B/pi), OpenEXR: ../maps/c.exr\n")) << mtl;
+  EXPECT_TRUE(contains(mtl, "tonemap shoulder")) << mtl;
+  EXPECT_EQ(readFile(s.out() / "maps" / "c.png").substr(1, 3), "PNG");
+  EXPECT_TRUE(contains(r.out, "wrote out/maps/c.png")) << describe(r);
   EXPECT_GT(objLines(obj, "v"), 0u);
   EXPECT_EQ(objLines(obj, "vt"), objLines(obj, "v"));
   const nlohmann::json report = readJson(s.out() / "r.json");
@@ -1030,6 +1133,46 @@ TEST(Lightmap, AnImpossibleLightmapPathFailsBeforeTheSolveAndLeavesNothing) {
   EXPECT_EQ(r.exitCode, 1) << describe(r);
   EXPECT_TRUE(contains(r.err, "out/c.exr")) << describe(r);
   EXPECT_EQ(entries(s.out()), std::vector<std::string>{"c.exr"}) << describe(r);
+}
+
+TEST(Lightmap, RadiosityBeyondHalfFloatWarnsAndLightmapFloat32KeepsIt) {
+  // The two squares with an emitter of Ke 30000 and Kd 0: its B is exactly E = π·30000 =
+  // 94 247.8, above half float's 65 504. Every texel of the emitter's chart (and its gutter) has
+  // it; the receiver's B is at most ρ·E·F with F below 0.24 (a point under the centre of a unit
+  // square at distance 1), so under 0.5·94 248·0.24 = 11 310, far below.
+  Scratch s;
+  writeFile(s.in() / "squares.mtl", replaced(kSquaresMtl, "Ke 1 1 1", "Ke 30000 30000 30000"));
+  writeFile(s.in() / "bright.obj", twoSquaresObj());
+  const RunResult half = run(s, concat({"refine", "in/bright.obj", "-o", "out/h.glb", "--lightmap", "out/h.exr", "--texel-size",
+                                        "0.05", "--report", "out/h.json"},
+                                       kFast));
+  ASSERT_EQ(half.exitCode, 0) << describe(half);
+  EXPECT_TRUE(contains(half.err, "warning: lightmap out/h.exr:")) << describe(half);
+  EXPECT_TRUE(contains(half.err, "above 65504")) << describe(half);
+  EXPECT_TRUE(contains(half.err, "--lightmap-float 32")) << describe(half);
+  const nlohmann::json h = readJson(s.out() / "h.json").at("lightmap");
+  EXPECT_EQ(h.at("float_bits"), 16);
+  // The two squares have the same chart; the emitter's is half of the atlas's used texels.
+  const auto used = h.at("chart_texels").get<std::uint64_t>() + h.at("gutter_texels").get<std::uint64_t>();
+  EXPECT_EQ(h.at("clamped_texels").get<std::uint64_t>(), used / 2);
+  EXPECT_NEAR(h.at("largest_radiosity").get<double>(), 94247.78, 0.01);  // float of π·30000
+
+  const RunResult full = run(s, concat({"refine", "in/bright.obj", "-o", "out/f.glb", "--lightmap", "out/f.exr", "--texel-size",
+                                        "0.05", "--lightmap-float", "32", "--report", "out/f.json"},
+                                       kFast));
+  ASSERT_EQ(full.exitCode, 0) << describe(full);
+  EXPECT_FALSE(contains(full.err, "above 65504")) << describe(full);
+  const nlohmann::json f = readJson(s.out() / "f.json");
+  EXPECT_EQ(f.at("lightmap").at("float_bits"), 32);
+  EXPECT_EQ(f.at("lightmap").at("clamped_texels"), 0);
+  EXPECT_EQ(f.at("settings").at("lightmap_float"), 32);
+  // Full floats are twice the bytes of half floats (ZIP compresses both, so only roughly).
+  EXPECT_GT(fs::file_size(s.out() / "f.exr"), fs::file_size(s.out() / "h.exr"));
+
+  const RunResult bad =
+      run(s, concat({"refine", "in/bright.obj", "-o", "out/b.glb", "--lightmap", "out/b.exr", "--lightmap-float", "24"}, kFast));
+  EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+  EXPECT_TRUE(contains(bad.err, "--lightmap-float must be 16 or 32 (got 24)")) << describe(bad);
 }
 
 TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {

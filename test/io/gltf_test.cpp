@@ -1,10 +1,12 @@
 // Tests of writeGlb: files are read back by tinygltf's loader (independent of the writer's
 // model building) and the GLB container is checked byte by byte against the glTF 2.0 spec.
 #include "io/gltf_writer.h"
+#include "io/png_writer.h"
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -115,7 +117,7 @@ TEST(Glb, TinygltfReadsBackStructurePositionsLinearColoursNormalsAndIndices) {
   ScratchDirectory dir;
   const auto path = dir.path() / "m.glb";
   const ExportMesh mesh = twoSurfaces();
-  const DisplayMapping display{2.5};
+  const DisplayMapping display{2.5, ToneCurve::Clip};
   writeGlb(path, mesh, display);
   const tinygltf::Model model = load(path);
 
@@ -200,6 +202,98 @@ TEST(Glb, TinygltfReadsBackStructurePositionsLinearColoursNormalsAndIndices) {
   EXPECT_EQ(material.extensions.count("KHR_materials_unlit"), 1u);
   EXPECT_EQ(model.extensionsUsed, std::vector<std::string>{"KHR_materials_unlit"});
   EXPECT_TRUE(model.extensionsRequired.empty());
+}
+
+TEST(Glb, ColoursGoThroughTheToneCurveAndExtrasRecordIt) {
+  // The default shoulder: COLOR_0 is display.toLinear(B), no longer a clamp. Vertex 2 has
+  // B = (10, 0.01, 0) at exposure 2.5: display red 7.96, which clip makes 1 and the shoulder
+  // keeps below 1 (its luminance 1.69 → 0.85, then desaturated toward it).
+  ScratchDirectory dir;
+  const auto path = dir.path() / "m.glb";
+  const ExportMesh mesh = twoSurfaces();
+  const DisplayMapping display{2.5, ToneCurve::Shoulder};
+  writeGlb(path, mesh, display);
+  const tinygltf::Model model = load(path);
+  const std::vector<double> c = values(model, attributeIndex(model, "COLOR_0"));
+  ASSERT_EQ(c.size(), 3 * mesh.positions.size());
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const auto expected = display.toLinear(mesh.vertexRadiosity[v]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[3 * v + i], expected[i], kFloatTolerance) << "vertex " << v;
+  }
+  EXPECT_LT(c[6], 1.0);
+  EXPECT_GT(c[6], 0.5);
+  // asset.extras.radmesh_display: {"exposure": 2.5, "tonemap": "shoulder", ...}.
+  ASSERT_TRUE(model.asset.extras.IsObject());
+  const tinygltf::Value& info = model.asset.extras.Get("radmesh_display");
+  ASSERT_TRUE(info.IsObject());
+  EXPECT_EQ(info.Get("tonemap").Get<std::string>(), "shoulder");
+  EXPECT_EQ(info.Get("exposure").GetNumberAsDouble(), 2.5);
+
+  writeGlb(path, mesh, DisplayMapping{2.5, ToneCurve::Clip});
+  EXPECT_EQ(load(path).asset.extras.Get("radmesh_display").Get("tonemap").Get<std::string>(), "clip");
+}
+
+TEST(Glb, PositionsAreScaledWithTheirBoundsAndTheUnitIsRecorded) {
+  // A scene in mm written in metres: every POSITION float (and min/max, which validators compare
+  // with the data exactly) is the float of the scaled double.
+  ScratchDirectory dir;
+  const auto path = dir.path() / "m.glb";
+  const ExportMesh mesh = twoSurfaces();
+  writeGlb(path, mesh, DisplayMapping{1}, MeshFileOptions{0.001, "m"});
+  const tinygltf::Model model = load(path);
+  const std::vector<double> p = values(model, attributeIndex(model, "POSITION"));
+  std::vector<double> hi(3, -1e300);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    for (int i = 0; i < 3; ++i) {
+      const double expected = static_cast<float>(mesh.positions[v][i] * 0.001);
+      EXPECT_EQ(p[3 * v + i], expected);
+      hi[i] = std::max(hi[i], expected);
+    }
+  EXPECT_EQ(attribute(model, "POSITION").maxValues, hi);
+  EXPECT_EQ(model.asset.extras.Get("radmesh_units").Get<std::string>(), "m");
+  // Normals do not scale.
+  const std::vector<double> n = values(model, attributeIndex(model, "NORMAL"));
+  EXPECT_NEAR(n[2], 1.0, kFloatTolerance);
+}
+
+TEST(Glb, ALightmapPngBecomesTheUnlitMaterialsTextureOnTexcoord1) {
+  ScratchDirectory dir;
+  const auto path = dir.path() / "m.glb";
+  ExportMesh mesh = twoSurfaces();
+  mesh.lightmapUv = {Vec2(0, 0), Vec2(0.5, 0), Vec2(0.5, 0.5), Vec2(0, 0.5), Vec2(0.6, 0.1), Vec2(0.9, 0.1), Vec2(0.75, 0.4)};
+  // 3 × 1 pixels: 9 bytes of PNG data, so the embedded file is not a multiple of 4 long and the
+  // chunk needs its padding.
+  const std::vector<std::uint8_t> rgb{255, 0, 0, 0, 255, 0, 0, 0, 255};
+  const std::vector<unsigned char> png = encodePng(3, 1, rgb);
+  writeGlb(path, mesh, DisplayMapping{1}, {}, png);
+  const tinygltf::Model model = load(path);
+  ASSERT_EQ(model.images.size(), 1u);
+  EXPECT_EQ(model.images[0].mimeType, "image/png");
+  const tinygltf::BufferView& view = model.bufferViews.at(static_cast<std::size_t>(model.images[0].bufferView));
+  EXPECT_EQ(view.byteLength, png.size());
+  EXPECT_EQ(view.target, 0) << "an image view has no vertex/index target";
+  const auto& bin = model.buffers.at(0).data;
+  EXPECT_TRUE(std::equal(png.begin(), png.end(), bin.begin() + static_cast<std::ptrdiff_t>(view.byteOffset)));
+  EXPECT_EQ(bin.size() % 4, 0u);
+  // tinygltf decoded it: the same three pixels.
+  EXPECT_EQ(model.images[0].width, 3);
+  ASSERT_EQ(model.textures.size(), 1u);
+  ASSERT_EQ(model.samplers.size(), 1u);
+  EXPECT_EQ(model.samplers[0].minFilter, TINYGLTF_TEXTURE_FILTER_LINEAR) << "no mipmaps: gutters cover one level only";
+  EXPECT_EQ(model.samplers[0].wrapS, TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE);
+  const tinygltf::Material& material = model.materials.at(0);
+  EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.index, 0);
+  EXPECT_EQ(material.pbrMetallicRoughness.baseColorTexture.texCoord, 1);
+  EXPECT_EQ(material.extensions.count("KHR_materials_unlit"), 1u);
+  const auto& attributes = model.meshes[0].primitives[0].attributes;
+  EXPECT_EQ(attributes.count("COLOR_0"), 0u) << "the base colour is the texture alone";
+  EXPECT_EQ(attributes.count("TEXCOORD_1"), 1u);
+
+  // A texture needs UVs, and must be a PNG; nothing is written otherwise.
+  EXPECT_THROW(writeGlb(dir.path() / "a.glb", twoSurfaces(), DisplayMapping{1}, {}, png), std::runtime_error);
+  const std::vector<unsigned char> notPng{'G', 'I', 'F', '8', '9', 'a', 0, 0, 0};
+  EXPECT_THROW(writeGlb(dir.path() / "b.glb", mesh, DisplayMapping{1}, {}, notPng), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.glb") || std::filesystem::exists(dir.path() / "b.glb"));
 }
 
 TEST(Glb, ContainerIsAValidGlbWithJsonThenBinChunksFourByteAligned) {

@@ -41,6 +41,8 @@ int runRefine(RefineArguments& args) {
   else
     std::printf("  %.2f M radiosity rays/s over the solve; %.0f bytes per leaf\n",
                 solve > 0 ? static_cast<double>(s.radiosityRays) / solve * 1e-6 : 0.0, s.bytesPerLeaf);
+  std::printf("  display: exposure %.4g, tonemap %s, clipped non-emitter area %.2f %%\n", r.exposure,
+              std::string(toneCurveName(r.job.tonemap)).c_str(), 100 * r.clippedAreaFraction);
   if (r.faceBudget)
     std::printf("  face budget %zu: %zu faces; the solver's eps %.6g gives %zu of its %zu (%zu trial solves, %.3f s)\n",
                 r.faceBudget->target, r.faceBudget->faces, r.faceBudget->epsilon, r.faceBudget->solverFaces,
@@ -61,8 +63,8 @@ int runRefine(RefineArguments& args) {
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
                 r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
-  for (const auto& out : args.job.outputs) std::printf("  wrote %s\n", out.c_str());
-  if (!args.job.lightmap.empty()) std::printf("  wrote %s\n", args.job.lightmap.c_str());
+  for (const auto& out : r.units.outputs) std::printf("  wrote %s (positions in %s)\n", out.file.c_str(), out.unit.c_str());
+  if (r.lightmap) std::printf("  wrote %s\n  wrote %s\n", r.lightmap->file.c_str(), r.lightmap->png.c_str());
   return 0;
 }
 
@@ -85,12 +87,14 @@ CommandRunner addRefineCommand(CLI::App& app) {
   args->job.measureErrorIfCached = true;
   args->settings = std::make_unique<SettingOptions>();
   args->settings->add(
-      cmd, {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed", "threads",
-            "exposure", "max_faces", "triangulate", "emission", "sky", "sky_rays", "vertex_rays", "display_share"});
+      cmd, {"solver",    "oracle",   "eps",     "samples",  "rays",        "iterations",   "average",     "min_area",
+            "max_depth", "seed",     "threads", "exposure", "tonemap",     "max_faces",    "triangulate", "scene_units",
+            "units",     "emission", "sky",     "sky_rays", "vertex_rays", "display_share"});
   cmd->add_option("--lightmap", args->job.lightmap,
-                  "Also bake a lightmap atlas (linear half-float EXR, one chart per patch); each -o X.obj then\n"
-                  "writes lightmap UVs (vt) and X.mtl with map_Kd naming the EXR");
-  args->settings->add(cmd, {"texel_size"});
+                  "Also bake a lightmap atlas (linear EXR, one chart per patch) and its display PNG beside it (sRGB,\n"
+                  "exposure and tone curve baked in); each -o X.obj then writes lightmap UVs (vt) and X.mtl with\n"
+                  "map_Kd naming the PNG, and a .glb embeds the PNG as its texture");
+  args->settings->add(cmd, {"texel_size", "lightmap_float"});
   cmd->add_option("--report", args->job.report, "Write a JSON report (settings, counts, times) to this file");
   cmd->add_flag("--reference", args->job.measureError,
                 "Measure the mesh against a path-traced reference (computed once per scene, cached;\n"
