@@ -358,6 +358,13 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   // refinement, when asked for), or (vertex_rays 0) the area-weighted average of the leaves
   // around it.
   std::vector<Rgb> vertexRadiosity;
+  if (job.vertexRays == 0 && job.displayShare > 0) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "note: no display refinement (display_share %g): it needs the vertex gather, and vertex_rays is 0",
+                  job.displayShare);
+    log(text);
+  }
   if (job.vertexRays > 0) {
     VertexGatherOptions gather;
     gather.lightSamples = job.vertexRays / 2;
@@ -369,6 +376,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
       refine.gather = gather;
       refine.targetLeaves =
           job.maxFaces ? *job.maxFaces : static_cast<std::size_t>(std::llround(mesh.leafCount() / (1 - job.displayShare)));
+      // The element budget (memory bound) holds here too: a split adds 4 elements and 3 leaves.
+      const std::size_t elementRoom = options.maxElements > mesh.elementCount() ? options.maxElements - mesh.elementCount() : 0;
+      refine.targetLeaves = std::min(refine.targetLeaves, mesh.leafCount() + elementRoom / 4 * 3);
       refine.minChildArea = options.minArea * scene.totalArea();
       refine.maxDepth = options.maxDepth;
       DisplayRefineStats refineStats;
