@@ -118,9 +118,7 @@ class Gatherer {
     const std::size_t n = mesh_.elementCount();
     if (sky_.active()) {
       const auto t0 = Clock::now();
-      std::vector<ElementId> all(n);
-      for (ElementId e = 0; e < n; ++e) all[e] = e;
-      sky_.estimate(all, skyIrradiance_);
+      sky_.estimateAll(skyIrradiance_);
       stats_.secondsTrace += secondsSince(t0);
     }
     stats_.threshold = refinementThreshold(mesh_.scene(), options_, strongestSource(mesh_, skyIrradiance_));
@@ -363,8 +361,8 @@ class Gatherer {
   double planeTolerance_ = 0;
   bool needsKernel_ = false;
   SolverStats stats_;
-  std::vector<Rgb> radiosity_;     ///< B per element (leaves authoritative, interiors pulled)
-  std::vector<GatherLink> links_;  ///< accepted links
+  std::vector<Rgb> radiosity_;      ///< B per element (leaves authoritative, interiors pulled)
+  std::vector<GatherLink> links_;   ///< accepted links
   std::vector<Rgb> skyIrradiance_;  ///< H_sky per element; empty without a sky
   tbb::enumerable_thread_specific<KernelScratch> scratch_;
 };

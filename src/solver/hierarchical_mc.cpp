@@ -88,9 +88,7 @@ class Solver {
     const std::size_t n = mesh_.elementCount();
     if (sky_.active()) {
       const auto t0 = Clock::now();
-      std::vector<ElementId> all(n);
-      for (ElementId e = 0; e < n; ++e) all[e] = e;
-      sky_.estimate(all, skyIrradiance_);
+      sky_.estimateAll(skyIrradiance_);
       stats_.secondsTrace += secondsSince(t0);
     }
     stats_.threshold = refinementThreshold(mesh_.scene(), options_, strongestSource(mesh_, skyIrradiance_));
@@ -460,12 +458,12 @@ class Solver {
   double sourcePower_ = 0;
   std::vector<Rgb> skyIrradiance_;      ///< H_sky per element; empty without a sky
   std::vector<ElementId> newChildren_;  ///< children created in this refinement round
-  std::vector<Rgb> radiosity_;         ///< B per element (leaves authoritative, interiors pulled)
-  std::vector<Rgb> shooting_;          ///< radiosity propagated in the current iteration
-  std::vector<Rgb> received_;          ///< irradiance deposited per element in this iteration
-  DecisionTable table_;                ///< oracle decisions, kept for the whole solve
-  std::vector<std::uint32_t> active_;  ///< rays of the batch still descending
-  std::vector<std::uint64_t> pairs_;   ///< pairs to evaluate this round
+  std::vector<Rgb> radiosity_;          ///< B per element (leaves authoritative, interiors pulled)
+  std::vector<Rgb> shooting_;           ///< radiosity propagated in the current iteration
+  std::vector<Rgb> received_;           ///< irradiance deposited per element in this iteration
+  DecisionTable table_;                 ///< oracle decisions, kept for the whole solve
+  std::vector<std::uint32_t> active_;   ///< rays of the batch still descending
+  std::vector<std::uint64_t> pairs_;    ///< pairs to evaluate this round
   std::vector<Refinement> decisions_;
   std::vector<ElementId> splits_;  ///< elements to split this round
   std::vector<std::uint8_t> splitRequested_;

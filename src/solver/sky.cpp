@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <numeric>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -84,6 +85,12 @@ SourceScale strongestSource(const RadiosityMesh& mesh, std::span<const Rgb> skyI
     if (power > best.power) best = {power, source.maxComponent()};
   }
   return best;
+}
+
+void SkyLight::estimateAll(std::vector<Rgb>& irradiance) {
+  std::vector<ElementId> all(mesh_.elementCount());
+  std::iota(all.begin(), all.end(), ElementId{0});
+  estimate(all, irradiance);
 }
 
 }  // namespace radmesh::solver_detail

@@ -36,6 +36,8 @@ class SkyLight {
   /// parallel in the caller's task arena, so the result does not depend on the thread count.
   /// Cost: skyRays shadow rays per element (traced in 16-wide packets).
   void estimate(std::span<const ElementId> elements, std::vector<Rgb>& irradiance);
+  /// estimate() of every element of the mesh, in id order (the solvers' initial sources).
+  void estimateAll(std::vector<Rgb>& irradiance);
 
   /// Rays traced so far.
   std::uint64_t rays() const { return rays_; }

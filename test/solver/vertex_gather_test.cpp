@@ -25,6 +25,12 @@ void storeEmission(RadiosityMesh& mesh) {
   mesh.storeRadiosity(b);
 }
 
+/// Splits patch p's top element, then each of its children: 16 leaves, 25 vertices on a quad.
+void splitTwice(RadiosityMesh& mesh, std::uint32_t p) {
+  const ElementId first = mesh.split(mesh.topElement(p));
+  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+}
+
 Vec3 vertexPosition(const RadiosityMesh& mesh, std::size_t v) {
   const auto& p = mesh.surface().point(mesh.surface().vertex_handle(static_cast<unsigned>(v)));
   return {p[0], p[1], p[2]};
@@ -36,8 +42,7 @@ TEST(VertexGather, DirectLightAtEveryVertexMatchesLambertsFormula) {
   // and at an emitter point B = E exactly. The receiver is split twice: 25 vertices.
   const Scene scene = loadScene("parallel_squares");
   RadiosityMesh mesh(scene);
-  const ElementId first = mesh.split(mesh.topElement(0));
-  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  splitTwice(mesh, 0);
   storeEmission(mesh);
   const Visibility visibility(scene);
   VertexGatherOptions options;
@@ -105,8 +110,7 @@ TEST(VertexGather, ShadowedVertexGetsNoDirectLight) {
 TEST(VertexGather, SameSeedSameValuesWhateverTheThreads) {
   const Scene scene = loadScene("small_occluder");
   RadiosityMesh mesh(scene);
-  const ElementId first = mesh.split(mesh.topElement(0));
-  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  splitTwice(mesh, 0);
   storeEmission(mesh);
   const Visibility visibility(scene);
   VertexGatherOptions one, two;
@@ -125,8 +129,7 @@ TEST(VertexGather, EscapingBounceRaysSeeTheSky) {
   for (Material& m : scene.materials) m.emission = Rgb{};
   scene.sky = Rgb::grey(1);
   RadiosityMesh mesh(scene);
-  const ElementId first = mesh.split(mesh.topElement(0));
-  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  splitTwice(mesh, 0);
   storeEmission(mesh);  // all zero: nothing emits
   const Visibility visibility(scene);
   VertexGatherOptions options;
