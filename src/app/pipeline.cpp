@@ -290,10 +290,13 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
 
   RefineResult result;
   result.scenePath = resolveScene(job.scene);
-  const Scene scene = readObj(result.scenePath, job.lighting);
+  Scene scene = readObj(result.scenePath, job.lighting);
+  for (const auto& warning : scene.warnings) log("warning: " + warning);
+  result.patchesRead = scene.patches.size();
+  result.preparation = prepareScene(scene, job.contactCuts);
+  if (const std::string line = result.preparation.summary(); !line.empty()) log(line);
   result.sceneName = scene.name;
   result.patches = scene.patches.size();
-  for (const auto& warning : scene.warnings) log("warning: " + warning);
   // The scene's unit: the job's, else what the OBJ says, else metres (assumed: radmesh cannot
   // tell, and a scene in mm then comes out 1000 times too large in a glTF viewer).
   if (job.sceneUnit) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/refine_job.h"
+#include "app/scene_preparation.h"
 #include "core/cancel.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
@@ -135,7 +136,9 @@ struct RefineResult {
   std::string sceneName;
   /// The job as run: solver.epsilon is the ε used (with a face budget, the chosen one).
   RefineJob job;
-  std::size_t patches = 0;
+  std::size_t patchesRead = 0;  ///< in the scene file
+  std::size_t patches = 0;      ///< meshed: after the contact cuts (preparation)
+  ScenePreparation preparation;
   SolverStats stats;
   std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
   RunTimes seconds;

@@ -35,6 +35,9 @@ struct RefineJob {
   /// lightmaps): the hue-preserving shoulder, or a per-channel clip.
   ToneCurve tonemap = ToneCurve::Shoulder;
   bool triangulate = false;
+  /// Cut patches along the surfaces standing on them and drop the pieces hidden inside solids
+  /// (app/scene_preparation.h), so no element straddles a contact line.
+  bool contactCuts = true;
   /// The scene's length unit; unset: the unit its OBJ names (`# radmesh units`), else metres
   /// (assumed, and the run says so).
   std::optional<LengthUnit> sceneUnit;

@@ -66,7 +66,8 @@ json errorReport(const ErrorRecord& record) {
 constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",     "rays",
                                                 "iterations", "average",     "min_area", "max_depth",   "seed",
                                                 "threads",    "triangulate", "exposure", "tonemap",     "scene_units",
-                                                "units",      "emission",    "sky",      "vertex_rays", "display_share"};
+                                                "units",      "emission",    "sky",      "vertex_rays", "display_share",
+                                                "contact_cuts"};
 
 }  // namespace
 
@@ -88,7 +89,11 @@ json reportJson(const RefineResult& r) {
                  {"scene_name", r.sceneName},
                  {"settings", std::move(settings)},
                  {"counts",
-                  {{"patches", r.patches},
+                  {{"patches", r.patchesRead},
+                   {"patches_meshed", r.patches},
+                   {"contact_cut_patches", r.preparation.cutPatches},
+                   {"contact_pieces", r.preparation.pieces},
+                   {"hidden_pieces_removed", r.preparation.hiddenPieces},
                    {"radiosity_rays", s.radiosityRays},
                    {"oracle_evaluations", s.oracleEvaluations},
                    {"oracle_shadow_rays", s.oracleShadowRays},

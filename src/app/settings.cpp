@@ -230,6 +230,13 @@ const Setting kSettings[] = {
      .help = "Write triangles only, keeping T-vertices (crack-free on a GPU)",
      .get = [](const RefineJob& j) { return json(j.triangulate); },
      .set = [](RefineJob& j, const json& v) { j.triangulate = v.get<bool>(); }},
+    {.key = "contact_cuts",
+     .flag = "--contact-cuts",
+     .type = SettingType::Flag,
+     .help = "Cut patches along the surfaces standing on them (a block on a floor) and drop the pieces\n"
+             "hidden inside solids, so no element straddles a contact line (--no-contact-cuts: as read)",
+     .get = [](const RefineJob& j) { return json(j.contactCuts); },
+     .set = [](RefineJob& j, const json& v) { j.contactCuts = v.get<bool>(); }},
     {.key = "scene_units",
      .flag = "--scene-units",
      .type = SettingType::Choice,
@@ -360,7 +367,8 @@ constexpr std::string_view kManifestKeys[] = {
     "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
     "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
     "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
-    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share"};
+    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share",
+    "contact_cuts"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -197,9 +197,15 @@ std::vector<Probe> stratifiedProbes(const Scene& scene, int total, int minPerPat
 }
 
 Reference computeReference(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options) {
+  return computeReferenceAt(scene, visibility,
+                            stratifiedProbes(scene, options.probes, options.minProbesPerPatch, options.seed), options);
+}
+
+Reference computeReferenceAt(const Scene& scene, const Visibility& visibility, std::vector<Probe> probes,
+                             const ReferenceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Reference ref;
-  ref.probes = stratifiedProbes(scene, options.probes, options.minProbesPerPatch, options.seed);
+  ref.probes = std::move(probes);
   const std::size_t n = ref.probes.size();
   ref.radiosity.resize(n);
   ref.standardError.resize(n);

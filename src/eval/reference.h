@@ -54,4 +54,9 @@ std::vector<Probe> stratifiedProbes(const Scene& scene, int total, int minPerPat
 /// Cost: probes × paths × (bounces + 1) × 2 rays. Deterministic for any thread count.
 Reference computeReference(const Scene& scene, const Visibility& visibility, const ReferenceOptions& options);
 
+/// The same path tracing at given probes (options.probes and minProbesPerPatch unused), e.g.
+/// only on the surfaces a test compares. Probe k's paths depend on (seed, k, path) only.
+Reference computeReferenceAt(const Scene& scene, const Visibility& visibility, std::vector<Probe> probes,
+                             const ReferenceOptions& options);
+
 }  // namespace radmesh

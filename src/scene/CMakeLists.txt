@@ -6,5 +6,5 @@ add_library(radmesh_stb INTERFACE IMPORTED)
 target_include_directories(radmesh_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
 target_link_libraries(radmesh_stb INTERFACE ${STB_LIBRARY})
 radmesh_add_library(scene SOURCES scene.cpp obj_reader.cpp obj_lexer.cpp mtl_reader.cpp polygon_triangulation.cpp vertex_sharing.cpp
-  texture_mean.cpp lighting.cpp DEPS radmesh::core)
+  texture_mean.cpp lighting.cpp contact_cuts.cpp DEPS radmesh::core)
 target_link_libraries(radmesh_scene PRIVATE radmesh_stb)

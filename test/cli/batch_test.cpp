@@ -378,12 +378,12 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   // tonemap with the display mapping's tone curve, lightmap and texel_size so batch bakes
   // lightmaps too, emission, sky and sky_rays with the light for models that have none
   // (issue 11), and vertex_rays and display_share with the vertex gather and the display
-  // refinement.
+  // refinement, contact_cuts with the contact cuts (issue 10).
   const std::vector<std::string> keys = {
       "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
       "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
       "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
-      "lightmap_float", "scene_units", "units", "vertex_rays", "display_share"};
+      "lightmap_float", "scene_units", "units", "vertex_rays", "display_share", "contact_cuts"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;
@@ -488,7 +488,8 @@ TEST(RefineMaxFaces, StaysWithinTheBudgetAndReportsTheTrials) {
 
   const RunResult tooFew = run(s, {"refine", "cornell-box", "--max-faces", "10", "-o", "out/d.ply"});
   EXPECT_EQ(tooFew.exitCode, 1) << describe(tooFew);
-  EXPECT_TRUE(contains(tooFew.err, "24 patches")) << describe(tooFew);
+  // 33: the patches meshed, after the contact cuts (24 read; see Refine.CornellBoxWrites...).
+  EXPECT_TRUE(contains(tooFew.err, "33 patches")) << describe(tooFew);
   EXPECT_FALSE(fs::exists(s.out() / "d.ply"));
 }
 

@@ -326,7 +326,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   bool cached = false;
   std::string sceneName;
   {
-    const Scene scene = readObj(scenePath);
+    Scene scene = readObj(scenePath);
+    app::prepareScene(scene, app::RefineJob{}.contactCuts);  // as the compared refine runs see it
     sceneName = scene.name;
     const Visibility visibility(scene);
     reference = cachedReference(scene, visibility, args.reference, cache, cached);

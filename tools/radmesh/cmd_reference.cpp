@@ -36,7 +36,10 @@ int runReference(ReferenceArguments& args) {
   args.options = job.reference;
   args.options.threads = job.solver.threads;  // the run's threads: the reference's too
   const std::filesystem::path scenePath = app::resolveScene(args.scene);
-  const Scene scene = readObj(scenePath, job.lighting);
+  Scene scene = readObj(scenePath, job.lighting);
+  // The same patches as `refine` of this scene meshes, so its run finds this reference.
+  const app::ScenePreparation preparation = app::prepareScene(scene, job.contactCuts);
+  if (!args.quiet && !preparation.summary().empty()) std::fprintf(stderr, "radmesh: %s\n", preparation.summary().c_str());
   const Visibility visibility(scene);
   const std::filesystem::path cache = args.cache.empty() ? defaultCacheDirectory() : std::filesystem::path(args.cache);
   if (!args.quiet)
@@ -91,7 +94,7 @@ CommandRunner addReferenceCommand(CLI::App& app) {
   cmd->add_option("--seed", args->options.seed, "Random seed of the reference's paths")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  args->settings.add(cmd, {"threads", "emission", "sky"});
+  args->settings.add(cmd, {"threads", "emission", "sky", "contact_cuts"});
   cmd->add_option("--cache-dir", args->cache,
                   "Cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

@@ -1,0 +1,280 @@
+// cutAtContacts(): contact edges found through a uniform grid, convex pieces split along their lines.
+#include "scene/contact_cuts.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace radmesh {
+
+namespace {
+
+/// One patch edge: patch index, and the two corner positions' indices.
+struct Edge {
+  std::uint32_t patch;
+  std::uint32_t a, b;
+};
+
+/// Edges bucketed in a uniform grid over the scene's box: each edge is listed in every cell its
+/// bounding box overlaps, so a query box finds every edge that could touch it.
+class EdgeGrid {
+ public:
+  EdgeGrid(const Scene& scene, const std::vector<Edge>& edges, const Vec3& lo, const Vec3& hi) : lo_(lo) {
+    // About one edge per cell along a line through the box: cbrt(edges) cells per axis, at most 64.
+    const int n = std::clamp(static_cast<int>(std::cbrt(static_cast<double>(edges.size()))), 1, 64);
+    const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-300));
+    for (int k = 0; k < 3; ++k) {
+      dims_[k] = extent[k] > 1e-9 * extent.maxCoeff() ? n : 1;
+      cell_[k] = extent[k] / dims_[k];
+    }
+    cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
+    for (std::uint32_t e = 0; e < edges.size(); ++e) {
+      const Vec3& p = scene.positions[edges[e].a];
+      const Vec3& q = scene.positions[edges[e].b];
+      forCells(p.cwiseMin(q), p.cwiseMax(q), [&](std::vector<std::uint32_t>& cell) { cell.push_back(e); });
+    }
+  }
+
+  /// Calls f(cell) for every cell the box [lo, hi] overlaps.
+  template <class F>
+  void forCells(const Vec3& lo, const Vec3& hi, F&& f) {
+    std::array<int, 3> a{}, b{};
+    for (int k = 0; k < 3; ++k) {
+      a[k] = std::clamp(static_cast<int>(std::floor((lo[k] - lo_[k]) / cell_[k])), 0, dims_[k] - 1);
+      b[k] = std::clamp(static_cast<int>(std::floor((hi[k] - lo_[k]) / cell_[k])), 0, dims_[k] - 1);
+    }
+    for (int x = a[0]; x <= b[0]; ++x)
+      for (int y = a[1]; y <= b[1]; ++y)
+        for (int z = a[2]; z <= b[2]; ++z)
+          f(cells_[(static_cast<std::size_t>(x) * dims_[1] + y) * dims_[2] + z]);
+  }
+
+ private:
+  Vec3 lo_;
+  std::array<int, 3> dims_{};
+  Vec3 cell_ = Vec3::Ones();
+  std::vector<std::vector<std::uint32_t>> cells_;
+};
+
+/// A convex piece of a patch: corner indices into Scene::positions, counter-clockwise.
+using Piece = std::vector<std::uint32_t>;
+
+/// The patch's plane with an in-plane frame: 2D coordinates (u, v) counter-clockwise seen from
+/// the normal, as the corners are.
+struct PlaneFrame {
+  Vec3 origin, u, v, n;
+  Vec2 at(const Vec3& p) const { return {u.dot(p - origin), v.dot(p - origin)}; }
+  double height(const Vec3& p) const { return n.dot(p - origin); }
+};
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Length of segment a–b (2D) inside the convex counter-clockwise polygon `poly` shrunk by
+/// `inset` (so a segment along the boundary has length 0). Cyrus–Beck clipping.
+double lengthInside(const std::vector<Vec2>& poly, const Vec2& a, const Vec2& b, double inset) {
+  double t0 = 0, t1 = 1;
+  const Vec2 d = b - a;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& p = poly[i];
+    const Vec2 e = poly[(i + 1) % poly.size()] - p;
+    const double len = e.norm();
+    if (len == 0) continue;
+    const Vec2 inward(-e.y() / len, e.x() / len);
+    // Inside this edge's half-plane where inward · (a + t d − p) ≥ inset.
+    const double f0 = inward.dot(a - p) - inset;
+    const double fd = inward.dot(d);
+    if (std::abs(fd) < 1e-300) {
+      if (f0 < 0) return 0;
+      continue;
+    }
+    const double t = -f0 / fd;
+    if (fd > 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t1 <= t0) return 0;
+  }
+  return (t1 - t0) * d.norm();
+}
+
+/// Splits `piece` along the line through a–b (2D, in `frame`) into the parts on either side,
+/// appending the crossing points to `positions`. Returns false (and leaves the outputs alone)
+/// when the line does not pass through the piece's interior by more than `tol`.
+bool splitPiece(const Piece& piece, const PlaneFrame& frame, const Vec2& a, const Vec2& b, double tol,
+                std::vector<Vec3>& positions, Piece& left, Piece& right) {
+  const Vec2 d = (b - a).normalized();
+  std::vector<double> s(piece.size());
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < piece.size(); ++i) {
+    s[i] = cross2(d, frame.at(positions[piece[i]]) - a);  // > 0: left of a→b
+    lo = std::min(lo, s[i]);
+    hi = std::max(hi, s[i]);
+  }
+  if (hi <= tol || lo >= -tol) return false;
+  auto side = [&](std::size_t i) { return s[i] > tol ? 1 : s[i] < -tol ? -1 : 0; };
+  left.clear();
+  right.clear();
+  for (std::size_t i = 0; i < piece.size(); ++i) {
+    const std::size_t j = (i + 1) % piece.size();
+    const int si = side(i), sj = side(j);
+    if (si >= 0) left.push_back(piece[i]);
+    if (si <= 0) right.push_back(piece[i]);
+    if (si * sj < 0) {
+      const double t = s[i] / (s[i] - s[j]);
+      const Vec3 p = positions[piece[i]] + t * (positions[piece[j]] - positions[piece[i]]);
+      const auto index = static_cast<std::uint32_t>(positions.size());
+      positions.push_back(p);
+      left.push_back(index);
+      right.push_back(index);
+    }
+  }
+  return left.size() >= 3 && right.size() >= 3;
+}
+
+/// Area of a planar polygon (corner indices) with unit normal n.
+double polygonArea(const std::vector<Vec3>& positions, const Piece& piece, const Vec3& n) {
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t i = 1; i + 1 < piece.size(); ++i)
+    sum += (positions[piece[i]] - positions[piece[0]]).cross(positions[piece[i + 1]] - positions[piece[0]]);
+  return 0.5 * n.dot(sum);
+}
+
+}  // namespace
+
+ContactCuts cutAtContacts(Scene& scene) {
+  ContactCuts result;
+  if (scene.patches.empty()) return result;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Patch& p : scene.patches)
+    for (int k = 0; k < p.cornerCount; ++k) {
+      lo = lo.cwiseMin(scene.corner(p, k));
+      hi = hi.cwiseMax(scene.corner(p, k));
+    }
+  const double diagonal = (hi - lo).norm();
+  if (!(diagonal > 0)) return result;
+  const double tol = 1e-7 * diagonal;
+
+  std::vector<Edge> edges;
+  for (std::uint32_t q = 0; q < scene.patches.size(); ++q) {
+    const Patch& p = scene.patches[q];
+    for (int k = 0; k < p.cornerCount; ++k) edges.push_back({q, p.corners[k], p.corners[(k + 1) % p.cornerCount]});
+  }
+  EdgeGrid grid(scene, edges, lo, hi);
+
+  std::vector<Patch> patches;
+  patches.reserve(scene.patches.size());
+  std::vector<std::uint32_t> stamp(edges.size(), std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> candidates;
+  std::vector<Piece> pieces, next;
+  std::vector<Vec2> poly;
+  Piece left, right;
+
+  for (std::uint32_t pi = 0; pi < scene.patches.size(); ++pi) {
+    const Patch& patch = scene.patches[pi];
+    const PlaneFrame frame{scene.corner(patch, 0), (scene.corner(patch, 1) - scene.corner(patch, 0)).normalized(),
+                           patch.normal.cross((scene.corner(patch, 1) - scene.corner(patch, 0)).normalized()),
+                           patch.normal};
+    Vec3 boxLo = scene.corner(patch, 0), boxHi = boxLo;
+    for (int k = 1; k < patch.cornerCount; ++k) {
+      boxLo = boxLo.cwiseMin(scene.corner(patch, k));
+      boxHi = boxHi.cwiseMax(scene.corner(patch, k));
+    }
+    candidates.clear();
+    grid.forCells(boxLo - Vec3::Constant(tol), boxHi + Vec3::Constant(tol), [&](const std::vector<std::uint32_t>& cell) {
+      for (std::uint32_t e : cell) {
+        if (stamp[e] == pi) continue;
+        stamp[e] = pi;
+        candidates.push_back(e);
+      }
+    });
+    std::sort(candidates.begin(), candidates.end());  // file order, whatever the grid's
+
+    pieces.assign(1, Piece(patch.corners.begin(), patch.corners.begin() + patch.cornerCount));
+    for (std::uint32_t e : candidates) {
+      const Edge& edge = edges[e];
+      if (edge.patch == pi) continue;
+      const Vec3& ea = scene.positions[edge.a];
+      const Vec3& eb = scene.positions[edge.b];
+      if (std::abs(frame.height(ea)) > tol || std::abs(frame.height(eb)) > tol) continue;
+      const Patch& other = scene.patches[edge.patch];
+      // Standing on the lit side: not coplanar, and no corner behind the plane.
+      if (std::abs(other.normal.dot(patch.normal)) > 1 - 1e-9) continue;
+      bool behind = false;
+      for (int k = 0; k < other.cornerCount; ++k) behind = behind || frame.height(scene.corner(other, k)) < -tol;
+      if (behind) continue;
+
+      const Vec2 a = frame.at(ea), b = frame.at(eb);
+      if ((b - a).norm() <= tol) continue;
+      next.clear();
+      for (const Piece& piece : pieces) {
+        poly.clear();
+        for (std::uint32_t c : piece) poly.push_back(frame.at(scene.positions[c]));
+        if (lengthInside(poly, a, b, tol) > tol &&
+            splitPiece(piece, frame, a, b, tol, scene.positions, left, right)) {
+          next.push_back(left);
+          next.push_back(right);
+        } else {
+          next.push_back(piece);
+        }
+      }
+      pieces.swap(next);
+    }
+
+    if (pieces.size() == 1) {
+      patches.push_back(patch);
+      continue;
+    }
+    ++result.cutPatches;
+    for (const Piece& piece : pieces) {
+      // Convex: fan quads (0, i, i+1, i+2) from the first corner, and a last triangle if needed.
+      auto emit = [&](std::initializer_list<std::uint32_t> corners) {
+        Patch out = patch;
+        out.cornerCount = static_cast<std::uint8_t>(corners.size());
+        std::copy(corners.begin(), corners.end(), out.corners.begin());
+        Piece asPiece(corners);
+        out.area = polygonArea(scene.positions, asPiece, patch.normal);
+        if (!(out.area > tol * tol)) return;  // a sliver left by rounding; it holds no area
+        result.pieces.push_back(static_cast<std::uint32_t>(patches.size()));
+        patches.push_back(out);
+      };
+      std::size_t i = 1;
+      for (; i + 2 < piece.size(); i += 2) emit({piece[0], piece[i], piece[i + 1], piece[i + 2]});
+      if (i + 1 < piece.size()) emit({piece[0], piece[i], piece[i + 1]});
+    }
+  }
+  scene.patches = std::move(patches);
+  return result;
+}
+
+void removePatches(Scene& scene, std::span<const std::uint32_t> remove) {
+  if (remove.empty()) return;
+  std::vector<Patch> kept;
+  kept.reserve(scene.patches.size() - remove.size());
+  std::size_t r = 0;
+  for (std::uint32_t p = 0; p < scene.patches.size(); ++p) {
+    if (r < remove.size() && remove[r] == p) {
+      ++r;
+      continue;
+    }
+    kept.push_back(scene.patches[p]);
+  }
+  constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> renumber(scene.positions.size(), kUnused);
+  for (const Patch& p : kept)
+    for (int k = 0; k < p.cornerCount; ++k) renumber[p.corners[k]] = 0;
+  std::vector<Vec3> positions;
+  for (std::size_t i = 0; i < renumber.size(); ++i)
+    if (renumber[i] != kUnused) {
+      renumber[i] = static_cast<std::uint32_t>(positions.size());
+      positions.push_back(scene.positions[i]);
+    }
+  for (Patch& p : kept)
+    for (int k = 0; k < p.cornerCount; ++k) p.corners[k] = renumber[p.corners[k]];
+  scene.patches = std::move(kept);
+  scene.positions = std::move(positions);
+}
+
+}  // namespace radmesh
