@@ -147,7 +147,7 @@ try {
       : 'not rendered';
     const validity = report.error ? '' : `validator ${report.issues.numErrors} errors ${report.issues.numWarnings} warnings; `;
     if (problems.length) ++failures;
-    console.log(`${problems.length ? 'FAIL' : 'PASS'} ${file}: ${validity}${detail}; screenshot ${shot}` +
+    console.log(`${problems.length ? 'FAIL' : 'PASS'} ${file}: ${validity}${detail}${result ? `; screenshot ${shot}` : ''}` +
                 (problems.length ? `\n  ${problems.join('\n  ')}` : ''));
   }
 } finally {

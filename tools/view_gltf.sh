@@ -4,7 +4,7 @@
 #   tools/view_gltf.sh [--out DIR] [--size WxH] [--from DX,DY,DZ] FILE.glb...
 # Installs what it needs when missing: the npm packages three, gltf-validator and playwright-core
 # (pinned versions) into $RADMESH_NPM_DIR (default ~/.cache/radmesh/npm, outside the repository),
-# and Debian's chromium with apt-get (as root, or through sudo). The page is served on 127.0.0.1
+# and Debian's chromium (and nodejs, npm) with apt-get (as root, or through sudo). The page is served on 127.0.0.1
 # only. Without a camera in the glb, the view frames the bounding box from direction --from
 # (default 0,0.35,-1: in front, a little above). Screenshots go to DIR (default out/view_gltf)
 # as <file stem>.png. Prints one PASS/FAIL line per file; exits 1 if any file fails, 2 on bad
@@ -39,10 +39,20 @@ for f in "${files[@]}"; do
   [[ -f "$f" ]] || { echo "view_gltf: $f: no such file" >&2; exit 2; }
 done
 
-command -v node >/dev/null && command -v npm >/dev/null || {
-  echo "view_gltf: needs node and npm (Debian: apt-get install nodejs npm)" >&2
-  exit 2
-}
+# Debian packages it needs, installed when missing (none of the ctest suite needs them, so they
+# are not in tools/bootstrap.sh): node and npm for the packages below, chromium for the page.
+apt_missing=()
+command -v node >/dev/null || apt_missing+=(nodejs)
+command -v npm >/dev/null || apt_missing+=(npm)
+command -v chromium >/dev/null || apt_missing+=(chromium)
+if ((${#apt_missing[@]})); then
+  echo "view_gltf: installing Debian's ${apt_missing[*]} with apt-get" >&2
+  sudo=()
+  [[ $(id -u) -eq 0 ]] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${apt_missing[@]}" >&2
+fi
+chromium="$(command -v chromium)"
 
 # The versions this script was checked with (three r187 is the release issue 12 was found with).
 npm_dir="${RADMESH_NPM_DIR:-$HOME/.cache/radmesh/npm}"
@@ -58,16 +68,6 @@ if ((${#need[@]})); then
   mkdir -p "$npm_dir"
   [[ -f "$npm_dir/package.json" ]] || echo '{"private": true}' >"$npm_dir/package.json"
   (cd "$npm_dir" && npm install --no-audit --no-fund --loglevel=error "${need[@]}" >&2)
-fi
-
-chromium="$(command -v chromium || true)"
-if [[ -z "$chromium" ]]; then
-  echo "view_gltf: installing Debian's chromium with apt-get" >&2
-  sudo=()
-  [[ $(id -u) -eq 0 ]] || sudo=(sudo)
-  "${sudo[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends chromium >&2
-  chromium="$(command -v chromium)"
 fi
 
 mkdir -p "$out"
