@@ -84,12 +84,31 @@ Point rayDirection(const PinholeView& view, double x, double y) {
   return d;
 }
 
-std::size_t Frame::backgroundPixels() const { return static_cast<std::size_t>(std::count(triangle.begin(), triangle.end(), -1)); }
+bool Frame::background(int i, int j) const {
+  const int n = samplesPerAxis;
+  for (int sj = 0; sj < n; ++sj)
+    for (int si = 0; si < n; ++si)
+      if (triangle[static_cast<std::size_t>((j * n + sj) * width * n + i * n + si)] == -1) return true;
+  return false;
+}
 
-Frame rasterise(const Triangles& mesh, const PinholeView& view, bool cullBackFaces) {
+std::size_t Frame::backgroundPixels() const {
+  std::size_t count = 0;
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i) count += background(i, j);
+  return count;
+}
+
+Frame rasterise(const Triangles& mesh, const PinholeView& view, bool cullBackFaces, int samplesPerAxis) {
+  if (samplesPerAxis < 1 || kSubpixel % samplesPerAxis != 0)
+    throw std::runtime_error("crack_raster: samples per axis must divide 256");
   const Basis basis = basisOf(view);
-  Frame frame{view.width, view.height, std::vector<std::int64_t>(static_cast<std::size_t>(view.width) * view.height, -1)};
-  std::vector<double> nearest(frame.triangle.size(), 0);  // 1/depth of the winner, 0 = none
+  const int n = samplesPerAxis;
+  const int columns = view.width * n, rows = view.height * n;
+  // Sample (i, j) of the sample grid is the centre of a cell `cell` snap units wide.
+  const std::int64_t cell = kSubpixel / n;
+  Frame frame{view.width, view.height, n, std::vector<std::int32_t>(static_cast<std::size_t>(columns) * rows, -1)};
+  std::vector<float> nearest(frame.triangle.size(), 0);  // 1/depth of the winner, 0 = none
 
   auto snap = [&](const Point& c) {
     const auto [x, y] = toScreen(basis, view, c);
@@ -99,7 +118,7 @@ Frame rasterise(const Triangles& mesh, const PinholeView& view, bool cullBackFac
     return Snapped{static_cast<std::int64_t>(fx), static_cast<std::int64_t>(fy), 1 / c[2]};
   };
 
-  auto draw = [&](Snapped a, Snapped b, Snapped c, std::int64_t index) {
+  auto draw = [&](Snapped a, Snapped b, Snapped c, std::int32_t index) {
     std::int64_t area = edgeFunction(a, b, c.x, c.y);
     if (area == 0) return;  // degenerate after snapping: a GPU draws nothing either
     // glTF's front faces are counter-clockwise seen from the front, i.e. clockwise on this
@@ -108,23 +127,24 @@ Frame rasterise(const Triangles& mesh, const PinholeView& view, bool cullBackFac
     if (area < 0) std::swap(b, c), area = -area;
     const std::int64_t minX = std::min({a.x, b.x, c.x}), maxX = std::max({a.x, b.x, c.x});
     const std::int64_t minY = std::min({a.y, b.y, c.y}), maxY = std::max({a.y, b.y, c.y});
-    // Pixel i's centre is at (i + 1/2) pixels; one pixel of slack each side, clamped to the frame.
-    auto first = [](std::int64_t lo) { return std::max<std::int64_t>(0, lo / kSubpixel - 1); };
-    auto last = [](std::int64_t hi, int size) { return std::min<std::int64_t>(size - 1, hi / kSubpixel + 1); };
+    // Sample i's centre is at (i + 1/2) cells; one cell of slack each side, clamped to the grid.
+    auto first = [&](std::int64_t lo) { return std::max<std::int64_t>(0, lo / cell - 1); };
+    auto last = [&](std::int64_t hi, int size) { return std::min<std::int64_t>(size - 1, hi / cell + 1); };
     const bool ownA = ownsCentresOnEdge(b, c), ownB = ownsCentresOnEdge(c, a), ownC = ownsCentresOnEdge(a, b);
-    for (std::int64_t j = first(minY); j <= last(maxY, view.height); ++j) {
-      const std::int64_t py = j * kSubpixel + kSubpixel / 2;
-      for (std::int64_t i = first(minX); i <= last(maxX, view.width); ++i) {
-        const std::int64_t px = i * kSubpixel + kSubpixel / 2;
+    for (std::int64_t j = first(minY); j <= last(maxY, rows); ++j) {
+      const std::int64_t py = j * cell + cell / 2;
+      for (std::int64_t i = first(minX); i <= last(maxX, columns); ++i) {
+        const std::int64_t px = i * cell + cell / 2;
         const std::int64_t wa = edgeFunction(b, c, px, py), wb = edgeFunction(c, a, px, py), wc = edgeFunction(a, b, px, py);
         if (wa < 0 || wb < 0 || wc < 0) continue;
         if ((wa == 0 && !ownA) || (wb == 0 && !ownB) || (wc == 0 && !ownC)) continue;
         // 1/depth is affine in screen space: the z-buffer compares its barycentric blend.
-        const double inverseDepth = (static_cast<double>(wa) * a.inverseDepth + static_cast<double>(wb) * b.inverseDepth +
-                                     static_cast<double>(wc) * c.inverseDepth) /
-                                    static_cast<double>(area);
-        const std::size_t pixel = static_cast<std::size_t>(j * view.width + i);
-        if (inverseDepth > nearest[pixel]) nearest[pixel] = inverseDepth, frame.triangle[pixel] = index;
+        const auto inverseDepth =
+            static_cast<float>((static_cast<double>(wa) * a.inverseDepth + static_cast<double>(wb) * b.inverseDepth +
+                                static_cast<double>(wc) * c.inverseDepth) /
+                               static_cast<double>(area));
+        const std::size_t sample = static_cast<std::size_t>(j * columns + i);
+        if (inverseDepth > nearest[sample]) nearest[sample] = inverseDepth, frame.triangle[sample] = index;
       }
     }
   };
@@ -136,22 +156,22 @@ Frame rasterise(const Triangles& mesh, const PinholeView& view, bool cullBackFac
     // endpoints in lexicographic order, so the two triangles of a shared edge clip it at the
     // same point and the clipped mesh stays conforming.
     std::array<Point, 4> polygon;
-    int n = 0;
+    int count = 0;
     for (int k = 0; k < 3; ++k) {
       const Point& p = corner[k];
       const Point& q = corner[(k + 1) % 3];
       const bool pIn = p[2] >= view.near, qIn = q[2] >= view.near;
-      if (pIn) polygon[n++] = p;
+      if (pIn) polygon[count++] = p;
       if (pIn != qIn) {
         const Point& s = std::min(p, q);
         const Point& t = std::max(p, q);
         const double u = (view.near - s[2]) / (t[2] - s[2]);
-        polygon[n++] = {s[0] + u * (t[0] - s[0]), s[1] + u * (t[1] - s[1]), view.near};
+        polygon[count++] = {s[0] + u * (t[0] - s[0]), s[1] + u * (t[1] - s[1]), view.near};
       }
     }
-    if (n < 3) continue;
+    if (count < 3) continue;
     const Snapped apex = snap(polygon[0]);
-    for (int k = 1; k + 1 < n; ++k) draw(apex, snap(polygon[k]), snap(polygon[k + 1]), static_cast<std::int64_t>(f));
+    for (int k = 1; k + 1 < count; ++k) draw(apex, snap(polygon[k]), snap(polygon[k + 1]), static_cast<std::int32_t>(f));
   }
   return frame;
 }

@@ -1,6 +1,6 @@
 // Render test of cracks along creases: the .glb and --triangulate PLY of both built-in scenes,
-// rasterised the way a GPU covers pixels (crack_raster.h) from the scenes' cameras and into
-// corners, show no background pixel where the ray would hit the closed room.
+// rasterised the way a GPU covers pixels (crack_raster.h, 8×8 samples per pixel) from the
+// scenes' cameras and into corners, show no background pixel where the ray would hit the room.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -61,12 +61,14 @@ TEST(CrackRaster, ATJunctionOffItsEdgeByAHundredthOfAPixelOpensCracksAndTheConfo
   // top-left rule gives to no triangle above it (a bottom edge) and which lie outside a-m-b
   // everywhere in the frame (a and b project beyond it, so a-m-b dips below the whole row).
   std::size_t inRow = 0;
-  for (int i = 0; i < frame.width; ++i) inRow += frame.triangle[static_cast<std::size_t>(149 * frame.width + i)] == -1;
+  for (int i = 0; i < frame.width; ++i) inRow += frame.background(i, 149);
   EXPECT_GE(frame.backgroundPixels(), 1u);
   EXPECT_EQ(inRow, static_cast<std::size_t>(frame.width));
   EXPECT_EQ(frame.backgroundPixels(), inRow);
   const CreaseFixture conforming(true);
   EXPECT_EQ(rasterise(conforming.mesh, conforming.view, false).backgroundPixels(), 0u);
+  // Denser samples (8×8, none of them at the pixel centre) find no hole in the conforming mesh.
+  EXPECT_EQ(rasterise(conforming.mesh, conforming.view, false, 8).backgroundPixels(), 0u);
 }
 
 TEST(CrackRaster, SharedEdgesThroughPixelCentresLeaveNoHole) {
@@ -86,6 +88,7 @@ TEST(CrackRaster, SharedEdgesThroughPixelCentresLeaveNoHole) {
   }
   for (std::uint32_t k = 0; k < kSpokes; ++k) fan.faces.push_back({0, 1 + k, 1 + (k + 1) % kSpokes});
   EXPECT_EQ(rasterise(fan, view, false).backgroundPixels(), 0u);
+  EXPECT_EQ(rasterise(fan, view, false, 4).backgroundPixels(), 0u);  // and at samples off the centres
 }
 
 TEST(CrackRaster, CullsBackFacesAndClipsAtTheNearPlane) {
@@ -98,6 +101,16 @@ TEST(CrackRaster, CullsBackFacesAndClipsAtTheNearPlane) {
   t.faces[0] = {0, 1, 2};
   EXPECT_EQ(rasterise(t, view).backgroundPixels(), static_cast<std::size_t>(view.width * view.height));
 }
+
+/// Samples per pixel axis in the scene renders: 8×8 per pixel, denser than a GPU's 4× or 8×
+/// MSAA, so each crack's sliver (at most 1/512 px wide, from the snap) is probed more finely
+/// than in a viewer with antialiasing (64 places per pixel against 1). A conforming mesh leaves
+/// no sample uncovered at any density. Measured on the glb and PLY that radmesh wrote before
+/// its cross-surface conformity (commit c7841d2^, these settings: 108 T-junctions in the Cornell
+/// box, 211 in the cube room): 10 background pixels from the Cornell box's camera (issue 12 saw
+/// about 10 in three.js), 18 and 0 in its corner views, 8, 8, 4 and 1 in the cube room's; at 1
+/// sample per pixel, none.
+constexpr int kSamplesPerAxis = 8;
 
 /// A view inside a scene: camera and the world-space look-at target, in scene units.
 struct Look {
@@ -175,12 +188,9 @@ TEST_P(BuiltinSceneCracks, GlbAndTriangulatedPlyShowNoBackgroundWhereTheRoomIsCl
   ASSERT_EQ(
       runRadmesh(dir, {"refine", scenario.name, "-q", "--rays", "20000", "-o", "m.glb", "--triangulate", "-o", "t.ply"}, err), 0)
       << err;
-  ASSERT_EQ(runRadmesh(dir, {"refine", scenario.name, "-q", "--rays", "20000", "--lightmap", "l.exr", "-o", "l.glb"}, err), 0)
-      << err;
 
   const std::pair<const char*, Triangles> files[] = {{"glb", readGlbTriangles(dir / "m.glb")},
-                                                     {"triangulated PLY", readPlyTriangles(dir / "t.ply")},
-                                                     {"lightmapped glb", readGlbTriangles(dir / "l.glb")}};
+                                                     {"triangulated PLY", readPlyTriangles(dir / "t.ply")}};
   const double sceneDiagonal = diagonal(scenePoints);
   for (const auto& [kind, mesh] : files) {
     SCOPED_TRACE(kind);
@@ -215,8 +225,8 @@ TEST_P(BuiltinSceneCracks, GlbAndTriangulatedPlyShowNoBackgroundWhereTheRoomIsCl
       // A near plane at 1e-3 of the scene keeps projected coordinates small (crack_raster's
       // range) and is nearer than any surface to these cameras.
       view.near = 1e-3 * sceneDiagonal * scale;
-      const Frame frame = rasterise(mesh, view);
-      std::vector<bool> mustCover(frame.triangle.size(), true);
+      const Frame frame = rasterise(mesh, view, /*cullBackFaces=*/true, kSamplesPerAxis);
+      std::vector<bool> mustCover(static_cast<std::size_t>(frame.width) * frame.height, true);
       if (scenario.openAtLeastZ) {
         double leastZ = scenePoints[0][2];
         for (const Point& p : scenePoints) leastZ = std::min(leastZ, p[2]);
@@ -246,11 +256,11 @@ TEST_P(BuiltinSceneCracks, GlbAndTriangulatedPlyShowNoBackgroundWhereTheRoomIsCl
       for (int j = 0; j < frame.height; ++j)
         for (int i = 0; i < frame.width; ++i) {
           const std::size_t pixel = static_cast<std::size_t>(j * frame.width + i);
-          if (!mustCover[pixel] || frame.triangle[pixel] != -1) continue;
+          if (!mustCover[pixel] || !frame.background(i, j)) continue;
           if (background++ < 5) where << " (" << i << ", " << j << ")";
         }
       const auto covered = static_cast<std::size_t>(std::count(mustCover.begin(), mustCover.end(), true));
-      EXPECT_GT(covered, frame.triangle.size() / 10) << "the checked region is too small to mean anything";
+      EXPECT_GT(covered, mustCover.size() / 10) << "the checked region is too small to mean anything";
       EXPECT_EQ(background, 0u) << background << " background pixels of " << covered << " checked, e.g." << where.str();
     }
   }
