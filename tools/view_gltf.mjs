@@ -52,15 +52,21 @@ window.loadModel = (url) => new Promise((resolve, reject) => {
     const gl = renderer.getContext();
     const pixels = new Uint8Array(W * H * 4);
     gl.readPixels(0, 0, W, H, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
-    let covered = 0;
+    let covered = 0, white = 0, luma = 0, luma2 = 0;
     const sum = [0, 0, 0];
     for (let i = 0; i < pixels.length; i += 4) {
       if (pixels[i] === 255 && pixels[i + 1] === 0 && pixels[i + 2] === 255) continue;
       ++covered;
       for (let c = 0; c < 3; ++c) sum[c] += pixels[i + c];
+      const y = 0.2126 * pixels[i] + 0.7152 * pixels[i + 1] + 0.0722 * pixels[i + 2];
+      luma += y;
+      luma2 += y * y;
+      if (pixels[i] >= 250 && pixels[i + 1] >= 250 && pixels[i + 2] >= 250) ++white;
     }
+    const spread = covered ? Math.sqrt(Math.max(0, luma2 / covered - (luma / covered) ** 2)) : 0;
     const m = gltf.scene.getObjectByProperty('isMesh', true)?.material;
-    resolve({ covered: covered / (W * H), mean: sum.map((s) => covered ? s / covered : 0),
+    resolve({ covered: covered / (W * H), mean: sum.map((s) => covered ? s / covered : 0), spread,
+              white: covered ? white / covered : 0,
               material: m ? { type: m.type, map: !!m.map, mapChannel: m.map?.channel ?? null,
                               mapColorSpace: m.map?.colorSpace ?? null, vertexColors: m.vertexColors } : null,
               camera: gltf.cameras.length ? 'from the glb' : 'framed on the bounding box' });
@@ -139,9 +145,12 @@ try {
       // Nothing drawn, or drawn black (the failure of a lightmap the viewer cannot sample).
       if (result.covered < 0.01) problems.push(`only ${(100 * result.covered).toFixed(2)} % of the frame drawn`);
       else if (Math.max(...result.mean) < 8) problems.push('the model renders black');
+      // One flat colour: neither the texture nor vertex colours reached the screen.
+      else if (result.spread < 1) problems.push('the model renders in one flat colour');
     }
     const detail = result
       ? `${(100 * result.covered).toFixed(1)} % of the frame drawn, mean sRGB ${result.mean.map((c) => c.toFixed(0)).join(' ')}, ` +
+        `luminance spread ${result.spread.toFixed(1)}, ${(100 * result.white).toFixed(1)} % of it white, ` +
         `${result.material?.type}${result.material?.map ? ` with a map on uv${result.material.mapChannel} (${result.material.mapColorSpace})` : ''}` +
         `${result.material?.vertexColors ? ' with vertex colours' : ''}, camera ${result.camera}`
       : 'not rendered';
