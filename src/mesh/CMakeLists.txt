@@ -1,1 +1,1 @@
-radmesh_add_library(mesh SOURCES radiosity_mesh.cpp DEPS radmesh::core radmesh::scene radmesh::surface OpenMeshCore)
+radmesh_add_library(mesh SOURCES radiosity_mesh.cpp simplify.cpp DEPS radmesh::core radmesh::scene radmesh::surface OpenMeshCore OpenMeshTools)
