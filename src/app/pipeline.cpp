@@ -27,6 +27,7 @@
 #include "solver/display_refine.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
+#include "mesh/simplify.h"
 #include "surface/triangulate.h"
 #include "visibility/visibility.h"
 
@@ -251,6 +252,9 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
   if (!(job.texelSize >= 0) || !std::isfinite(job.texelSize))
     throw SettingError("texel_size", "must be a finite number > 0 (0: automatic)");
   if (job.texelSize > 0 && job.lightmap.empty()) throw SettingError("texel_size", "needs a lightmap (FILE.exr) to bake");
+  if (job.simplify > 0 && !job.lightmap.empty())
+    throw SettingError("simplify", "cannot be combined with a lightmap: the lightmap's charts are cut from the leaves, "
+                                   "not from the simplified triangles (drop one of --simplify and --lightmap)");
   if (job.lightmapFloatBits != 16 && job.lightmapFloatBits != 32)
     throw SettingError("lightmap_float", "must be 16 or 32 (got " + std::to_string(job.lightmapFloatBits) + ")");
   if (!job.lightmap.empty()) {
@@ -411,8 +415,31 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   display.curve = job.tonemap;
   result.exposure = display.exposure;
   result.clippedAreaFraction = clippedAreaFraction(polygons, emitterFlags, display);
-  const ExportMesh triangles = triangulated(polygons);
-  result.facesWritten = job.triangulate ? triangles.faceCount() : polygons.faceCount();
+  std::vector<std::uint32_t> faceTriangleStart;
+  ExportMesh triangles = triangulated(polygons, job.simplify > 0 ? &faceTriangleStart : nullptr);
+  // With simplify, every output and the error measurement get the simplified triangles: what
+  // is measured is what is written.
+  std::optional<SimplifiedMesh> simple;
+  if (job.simplify > 0) {
+    const auto ts = std::chrono::steady_clock::now();
+    SimplifyOptions simplifyOptions;
+    simplifyOptions.tolerance = job.simplify;
+    simplifyOptions.display = display;
+    SimplifyRecord record;
+    record.tolerance = job.simplify;
+    simple = simplified(triangles, simplifyOptions, &record.stats);
+    record.seconds = seconds(ts);
+    char text[200];
+    std::snprintf(text, sizeof text, "simplify: %zu -> %zu triangles (%.2fx fewer) within %g display levels, %zu boundary vertices kept",
+                  record.stats.trianglesBefore, record.stats.trianglesAfter,
+                  static_cast<double>(record.stats.trianglesBefore) / static_cast<double>(std::max<std::size_t>(record.stats.trianglesAfter, 1)),
+                  job.simplify, record.stats.lockedVertices);
+    log(text);
+    result.simplify = record;
+  }
+  const ExportMesh& shownPolygons = simple ? simple->mesh : polygons;
+  const ExportMesh& shownTriangles = simple ? simple->mesh : triangles;
+  result.facesWritten = simple ? shownTriangles.faceCount() : job.triangulate ? triangles.faceCount() : polygons.faceCount();
   WrittenFiles written;
   // The lightmap is baked once and shared by every output that uses it.
   std::optional<Lightmap> lightmap;
@@ -480,7 +507,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
     log(text);
   }
-  OutputContext context{job, polygons, triangles, display, nullptr, {}, {}};
+  OutputContext context{job, shownPolygons, shownTriangles, display, nullptr, {}, {}};
   if (lightmap) {
     context.lightmap = &*lightmap;
     context.lightmapPath = job.lightmap;
@@ -517,7 +544,19 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     const RegionOptions regionOptions{.seed = job.reference.seed};
     const ProbeRegions regions = classifyProbes(scene, visibility, reference.probes, regionOptions);
     ErrorRecord record;
-    record.error = meshError(mesh, polygons, reference, regions);
+    if (simple) {
+      // Each patch's surface id, through the triangles its leaves became.
+      std::vector<std::uint32_t> patchSurface(mesh.patchCount(), 0);
+      std::size_t f = 0;
+      for (auto fh : mesh.surface().faces()) {
+        if (faceTriangleStart[f] < faceTriangleStart[f + 1])
+          patchSurface[mesh.patch(mesh.elementOfFace(fh))] = simple->inputTriangleSurface[faceTriangleStart[f]];
+        ++f;
+      }
+      record.error = triangleMeshError(mesh, simple->mesh, simple->triangleSurface, patchSurface, reference, regions);
+    } else {
+      record.error = meshError(mesh, polygons, reference, regions);
+    }
     record.reference = {reference.probes.size(), reference.rays, reference.seconds, cached};
     record.edgeBand = regions.edgeBand;
     record.emitterSamples = regionOptions.emitterSamples;
@@ -546,7 +585,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     file.stream() << reportJson(result).dump(2) << '\n';
     file.commit();
   }
-  if (requests.keepPolygons) result.polygons = std::move(polygons);
+  if (requests.keepPolygons) result.polygons = simple ? std::move(simple->mesh) : std::move(polygons);
   written.keep = true;
   return result;
 }

@@ -17,6 +17,7 @@
 #include "eval/error.h"
 #include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
+#include "mesh/simplify.h"
 #include "scene/scene.h"
 #include "solver/display_refine.h"
 #include "solver/vertex_gather.h"
@@ -64,6 +65,13 @@ struct FaceBudgetRecord {
   std::size_t faces = 0;        ///< leaves written (after the display refinement)
   std::size_t solverFaces = 0;  ///< leaves of the chosen trial
   std::vector<FaceBudgetTrialRecord> trials;
+  double seconds = 0;
+};
+
+/// The display-mesh simplification, when RefineJob::simplify > 0.
+struct SimplifyRecord {
+  double tolerance = 0;  ///< 8-bit sRGB levels
+  SimplifyStats stats;
   double seconds = 0;
 };
 
@@ -137,7 +145,7 @@ struct RefineResult {
   RefineJob job;
   std::size_t patches = 0;
   SolverStats stats;
-  std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
+  std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate or job.simplify
   RunTimes seconds;
   double exposure = 0;  ///< the display exposure of the 8-bit colours
   /// Non-emitter area whose 8-bit face colour has a channel at 255 after the tone curve, over
@@ -147,6 +155,7 @@ struct RefineResult {
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;
+  std::optional<SimplifyRecord> simplify;
   std::optional<ErrorRecord> error;
   /// The vertex gather's cost, when RefineJob::vertexRays > 0.
   std::optional<VertexGatherStats> vertexGather;

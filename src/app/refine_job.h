@@ -35,6 +35,10 @@ struct RefineJob {
   /// lightmaps): the hue-preserving shoulder, or a per-channel clip.
   ToneCurve tonemap = ToneCurve::Shoulder;
   bool triangulate = false;
+  /// Display-mesh simplification (mesh/simplify.h): the largest change of a shown colour at
+  /// every removed vertex, in linear display levels (1/255 of white, after the exposure and
+  /// tone curve). 0: off (every leaf and T-vertex fan written).
+  double simplify = 0;
   /// The scene's length unit; unset: the unit its OBJ names (`# radmesh units`), else metres
   /// (assumed, and the run says so).
   std::optional<LengthUnit> sceneUnit;

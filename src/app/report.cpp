@@ -82,6 +82,7 @@ json reportJson(const RefineResult& r) {
     settings["lightmap_float"] = r.job.lightmapFloatBits;
   }
   if (r.faceBudget) settings["max_faces"] = *r.job.maxFaces;
+  if (r.simplify) settings["simplify"] = r.job.simplify;
   const bool sky = r.job.lighting.sky.maxComponent() > 0;
   if (sky) settings["sky_rays"] = r.job.solver.skyRays;
   json report = {{"scene", r.scenePath.string()},
@@ -152,6 +153,17 @@ json reportJson(const RefineResult& r) {
         {"target", r.faceBudget->target},  {"solver_target", r.faceBudget->solverTarget}, {"eps", r.faceBudget->epsilon},
         {"faces", r.faceBudget->faces},    {"solver_faces", r.faceBudget->solverFaces},   {"trials", std::move(trials)},
         {"seconds", r.faceBudget->seconds}};
+  }
+  if (r.simplify) {
+    const SimplifyRecord& m = *r.simplify;
+    report["simplify"] = {{"tolerance_display_levels", m.tolerance},
+                          {"triangles_before", m.stats.trianglesBefore},
+                          {"triangles_after", m.stats.trianglesAfter},
+                          {"vertices_before", m.stats.verticesBefore},
+                          {"vertices_after", m.stats.verticesAfter},
+                          {"locked_boundary_vertices", m.stats.lockedVertices},
+                          {"largest_colour_change_display_levels", m.stats.largestColourChange},
+                          {"seconds", m.seconds}};
   }
   if (r.error) report["error"] = errorReport(*r.error);
   if (sky) {

@@ -230,6 +230,19 @@ const Setting kSettings[] = {
      .help = "Write triangles only, keeping T-vertices (crack-free on a GPU)",
      .get = [](const RefineJob& j) { return json(j.triangulate); },
      .set = [](RefineJob& j, const json& v) { j.triangulate = v.get<bool>(); }},
+    {.key = "simplify",
+     .flag = "--simplify",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 255,
+     .unit = "display levels: 1/255 of white, linear",
+     .help = "Simplify the display mesh (edge collapses, OpenMesh Decimater) while the shown colour moves by at\n"
+             "most this at every removed vertex (interpolated on the result; any channel of the linear display\n"
+             "value after exposure and tone curve, glTF's COLOR_0). Surface boundaries, creases and material\n"
+             "edges are kept, so no crack opens. Every output (PLY, OBJ, glb) then gets the same triangles;\n"
+             "not with --lightmap. 0: off",
+     .get = [](const RefineJob& j) { return json(j.simplify); },
+     .set = [](RefineJob& j, const json& v) { j.simplify = v.get<double>(); }},
     {.key = "scene_units",
      .flag = "--scene-units",
      .type = SettingType::Choice,
@@ -360,7 +373,7 @@ constexpr std::string_view kManifestKeys[] = {
     "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
     "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
     "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
-    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share"};
+    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share", "simplify"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -2,6 +2,9 @@
 #include "eval/error.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <utility>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -129,13 +132,10 @@ std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
   return out;
 }
 
-MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
-                        const ProbeRegions* regions) {
-  if (exported.faceCount() != mesh.surface().n_faces())
-    throw std::invalid_argument("meshError: the export has " + std::to_string(exported.faceCount()) + " faces, the mesh " +
-                                std::to_string(mesh.surface().n_faces()) + " (pass RadiosityMesh::toExportMesh())");
-  // Every leaf's fan once: the probes of one leaf share it.
-  const std::vector<PolygonFan> fans = fansOf(exported);
+/// The metrics over the probes, with evaluate(k) giving probe k's (flat, Gouraud) radiosity.
+template <class Evaluate>
+MeshError accumulateErrors(const RadiosityMesh& mesh, const Reference& reference, const ProbeRegions* regions,
+                           Evaluate&& evaluate) {
   Accumulator flat, gouraud;
   const std::size_t regionCount = regions ? regions->names.size() : 0;
   std::vector<Accumulator> regionFlat(regionCount), regionGouraud(regionCount);
@@ -147,11 +147,8 @@ MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, c
     // Emitters are left out: their emission is known exactly and, being far brighter, it would
     // dominate the norm and hide the error of the lighting itself.
     if (mesh.material(mesh.topElement(probe.patch)).isEmitter()) continue;
-    const ElementId leaf = mesh.leafContaining(mesh.topElement(probe.patch), probe.point);
     const Rgb& ref = reference.radiosity[k];
-    const Rgb flatValue = mesh.faceRadiosity(mesh.face(leaf));
-    const auto face = static_cast<std::size_t>(mesh.face(leaf).idx());
-    const Rgb gouraudValue = fanRadiosity(exported, face, fans[face], probe.point, mesh.normal(leaf));
+    const auto [flatValue, gouraudValue] = evaluate(k);
     const double se = reference.standardError[k].luminance();
     flat.add(flatValue, ref, probe.area);
     gouraud.add(gouraudValue, ref, probe.area);
@@ -183,6 +180,21 @@ MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, c
     e.referenceNoise = regionNorm[r] > 0 ? std::sqrt(regionNoise[r] / regionNorm[r]) : 0;
   }
   return out;
+}
+
+MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
+                        const ProbeRegions* regions) {
+  if (exported.faceCount() != mesh.surface().n_faces())
+    throw std::invalid_argument("meshError: the export has " + std::to_string(exported.faceCount()) + " faces, the mesh " +
+                                std::to_string(mesh.surface().n_faces()) + " (pass RadiosityMesh::toExportMesh())");
+  // Every leaf's fan once: the probes of one leaf share it.
+  const std::vector<PolygonFan> fans = fansOf(exported);
+  return accumulateErrors(mesh, reference, regions, [&](std::size_t k) {
+    const Probe& probe = reference.probes[k];
+    const ElementId leaf = mesh.leafContaining(mesh.topElement(probe.patch), probe.point);
+    const auto face = static_cast<std::size_t>(mesh.face(leaf).idx());
+    return std::pair<Rgb, Rgb>(mesh.faceRadiosity(mesh.face(leaf)), fanRadiosity(exported, face, fans[face], probe.point, mesh.normal(leaf)));
+  });
 }
 
 }  // namespace
@@ -268,6 +280,76 @@ ProbeRegions classifyProbes(const Scene& scene, const Visibility& visibility, st
     if (scene.patches[probes[k].patch].normal.dot(up) > options.floorCosine && f >= options.penumbraHigh) out.mask[k] |= 4u;
   }
   return out;
+}
+
+MeshError triangleMeshError(const RadiosityMesh& mesh, const ExportMesh& triangles,
+                            std::span<const std::uint32_t> triangleSurface, std::span<const std::uint32_t> patchSurface,
+                            const Reference& reference, const ProbeRegions& regions) {
+  if (regions.mask.size() != reference.probes.size())
+    throw std::invalid_argument("triangleMeshError: the region classification has " + std::to_string(regions.mask.size()) +
+                                " probes, the reference " + std::to_string(reference.probes.size()));
+  if (triangleSurface.size() != triangles.faceCount() || patchSurface.size() != mesh.patchCount())
+    throw std::invalid_argument("triangleMeshError: " + std::to_string(triangleSurface.size()) + " surface ids for " +
+                                std::to_string(triangles.faceCount()) + " triangles, " + std::to_string(patchSurface.size()) +
+                                " for " + std::to_string(mesh.patchCount()) + " patches");
+  // Each surface's triangles with their planes and boxes, once.
+  struct Triangle {
+    Vec3 a, b, c, normal, lo, hi;
+    double normal2, grow;
+  };
+  std::vector<Triangle> tris(triangles.faceCount());
+  std::uint32_t surfaces = 0;
+  for (std::uint32_t s : triangleSurface) surfaces = std::max(surfaces, s + 1);
+  for (std::uint32_t s : patchSurface) surfaces = std::max(surfaces, s + 1);
+  std::vector<std::vector<std::uint32_t>> bySurface(surfaces);
+  for (std::size_t t = 0; t < triangles.faceCount(); ++t) {
+    if (triangles.faceStart[t + 1] - triangles.faceStart[t] != 3)
+      throw std::invalid_argument("triangleMeshError: face " + std::to_string(t) + " is not a triangle");
+    const std::uint32_t* v = triangles.faceVertices.data() + triangles.faceStart[t];
+    Triangle& x = tris[t];
+    x.a = triangles.positions[v[0]], x.b = triangles.positions[v[1]], x.c = triangles.positions[v[2]];
+    x.normal = (x.b - x.a).cross(x.c - x.a);
+    x.normal2 = x.normal.squaredNorm();
+    x.lo = x.a.cwiseMin(x.b).cwiseMin(x.c), x.hi = x.a.cwiseMax(x.b).cwiseMax(x.c);
+    x.grow = 1e-9 * (x.hi - x.lo).norm();
+    bySurface[triangleSurface[t]].push_back(static_cast<std::uint32_t>(t));
+  }
+  // Probe values in parallel (each a pure function of its probe), accumulated in order.
+  std::vector<std::pair<Rgb, Rgb>> values(reference.probes.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, reference.probes.size(), 64), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      const Probe& probe = reference.probes[k];
+      const Vec3& p = probe.point;
+      // The triangle of the probe's surface that holds it: the largest smallest barycentric
+      // coordinate (inside: >= 0; on a shared edge either side gives the same Gouraud value),
+      // boxes first to skip the far ones.
+      double best = -std::numeric_limits<double>::infinity();
+      std::uint32_t bestTriangle = std::numeric_limits<std::uint32_t>::max();
+      std::array<double, 3> bestWeights{};
+      for (std::uint32_t t : bySurface[patchSurface[probe.patch]]) {
+        const Triangle& x = tris[t];
+        // Outside the box (grown by rounding) the margin is < 0: it cannot beat one >= 0.
+        if (best >= 0 && ((p - x.lo).minCoeff() < -x.grow || (x.hi - p).minCoeff() < -x.grow)) continue;
+        if (!(x.normal2 > 0)) continue;
+        const std::array<double, 3> w{(x.b - p).cross(x.c - p).dot(x.normal) / x.normal2,
+                                      (x.c - p).cross(x.a - p).dot(x.normal) / x.normal2,
+                                      (x.a - p).cross(x.b - p).dot(x.normal) / x.normal2};
+        const double margin = std::min({w[0], w[1], w[2]});
+        if (margin > best) best = margin, bestTriangle = t, bestWeights = w;
+      }
+      if (bestTriangle == std::numeric_limits<std::uint32_t>::max()) continue;  // a surface without triangles: 0
+      const std::uint32_t* v = triangles.faceVertices.data() + triangles.faceStart[bestTriangle];
+      // Outside every triangle (rounding at the surface's rim): the nearest one's value, its
+      // weights clamped to the triangle.
+      std::array<double, 3> w = bestWeights;
+      double sum = 0;
+      for (double& x : w) sum += (x = std::max(x, 0.0));
+      Rgb gouraud;
+      for (int c = 0; c < 3; ++c) gouraud += triangles.vertexRadiosity[v[c]] * (w[c] / sum);
+      values[k] = {triangles.faceRadiosity[bestTriangle], gouraud};
+    }
+  });
+  return accumulateErrors(mesh, reference, &regions, [&](std::size_t k) { return values[k]; });
 }
 
 MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference) {

@@ -97,7 +97,18 @@ Rgb gouraudRadiosity(const RadiosityMesh& mesh, const ExportMesh& exported, Elem
 /// mesh.toExportMesh() (std::invalid_argument if its face count differs). Cost: O(probes × depth).
 MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference);
 
-/// The same, plus MeshError::regions from a classification of reference.probes (same order
+/// The errors of a triangle mesh that is not the leaves' own (mesh/simplify.h's simplified()):
+/// a probe's Gouraud value is the vertex radiosity interpolated in the triangle of its patch's
+/// surface that holds it (the nearest one, weights clamped, at a surface's rim), its flat value
+/// that triangle's face radiosity; the rest as meshError(), regions included.
+/// triangleSurface: per triangle, its surface id; patchSurface: per patch of mesh's scene, the
+/// id of the surface it belongs to (std::invalid_argument on size mismatches or a face that is
+/// not a triangle). Cost O(probes × triangles of a surface), parallel over the probes.
+MeshError triangleMeshError(const RadiosityMesh& mesh, const ExportMesh& triangles,
+                            std::span<const std::uint32_t> triangleSurface, std::span<const std::uint32_t> patchSurface,
+                            const Reference& reference, const ProbeRegions& regions);
+
+/// meshError() above, plus MeshError::regions from a classification of reference.probes (same order
 /// and size; throws std::invalid_argument otherwise).
 MeshError meshError(const RadiosityMesh& mesh, const ExportMesh& exported, const Reference& reference,
                     const ProbeRegions& regions);

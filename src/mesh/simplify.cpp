@@ -68,7 +68,7 @@ class PositionIndex {
 /// What the colour module needs besides the mesh.
 struct ColourModuleSetup {
   OpenMesh::VPropHandleT<Point> colour;  ///< per vertex: linear display colour (DisplayMapping::toLinear)
-  double tolerance = 1;                  ///< 8-bit levels
+  double tolerance = 1;                  ///< linear display levels (1/255 of white)
   double offPlane = 0;                   ///< world units
   double minHeight = 0;                  ///< world units
   const detail::SegmentPoints* positions = nullptr;
@@ -182,12 +182,15 @@ class ModDisplayColourT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       // The ring's triangles tile the same polygon before and after an unflipped collapse, so
       // every sample is inside one of them; the margin only absorbs rounding.
       if (!(bestMargin > -1e-7)) return -1.0;
-      // What a GPU shows: the corners' linear display values interpolated, then sRGB-encoded
-      // for the screen; compared with the sample's own, in 8-bit levels.
+      // What a GPU interpolates: the corners' linear display values (glTF's COLOR_0), compared
+      // with the sample's own in 1/255 of display white. Linear, not sRGB-encoded: the sRGB toe
+      // (slope 12.92) would make one linear level up to 13 in deep shadow, where the vertex
+      // gather's noise then blocks every collapse though the picture hardly changes (measured on
+      // the Cornell box: at equal Gouraud error the sRGB measure kept 20-25 % more triangles).
       Point shown(0, 0, 0);
       for (int k = 0; k < 3; ++k) shown += weights[k] * m.property(setup_.colour, in->vertex[k]);
       double worst = 0;
-      for (int c = 0; c < 3; ++c) worst = std::max(worst, 255 * std::abs(srgbEncode(shown[c]) - srgbEncode(s.colour[c])));
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, 255 * std::abs(shown[c] - s.colour[c]));
       return worst;
     };
     auto account = [&](const ColourSample& s) {

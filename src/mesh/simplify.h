@@ -13,14 +13,15 @@ namespace radmesh {
 
 /// Settings of simplified().
 struct SimplifyOptions {
-  /// Largest allowed change of the displayed colour, in 8-bit sRGB levels (0..255) of any
-  /// channel: at every removed vertex, the colour the simplified mesh shows there differs from
-  /// the vertex's own by at most this. "Shows" as a GPU shows a glb: the corners' linear
-  /// display values (DisplayMapping::toLinear, glTF's COLOR_0) interpolated, then sRGB-encoded.
-  /// (A viewer interpolating a PLY's sRGB bytes instead differs from that by the curvature of
-  /// the sRGB curve over one triangle, on the original mesh as on this one.) > 0.
+  /// Largest allowed change of the displayed colour at every removed vertex, in linear display
+  /// levels: 1/255 of the exposure's white, per channel, after the exposure and tone curve
+  /// (DisplayMapping::toLinear, what glTF's COLOR_0 holds) and before the sRGB encoding. The
+  /// colour the simplified mesh shows at a removed vertex's position (its triangle's corner
+  /// values interpolated, as a GPU does) differs from the vertex's own by at most this in every
+  /// channel. Below the tone curve's knee a linear level is a fixed radiance, so the bound is
+  /// one on the luminance error the Gouraud error norm sums. > 0.
   double tolerance = 1;
-  /// The mapping the colours are displayed with (exposure and tone curve, then sRGB).
+  /// The mapping the colours are displayed with (exposure and tone curve).
   DisplayMapping display;
   /// A collapse must keep the surviving vertex within this distance of the plane of every
   /// triangle around the removed one, as a fraction of the bounding-box diagonal (so a vertex
@@ -41,7 +42,7 @@ struct SimplifyStats {
   std::size_t verticesBefore = 0;
   std::size_t verticesAfter = 0;
   std::size_t lockedVertices = 0;  ///< on a surface boundary (kept by rule)
-  double largestColourChange = 0;  ///< the largest change accepted, 8-bit levels (<= tolerance)
+  double largestColourChange = 0;  ///< the largest change accepted, linear display levels (<= tolerance)
 };
 
 /// A simplified triangle mesh with the surface (connected set of triangles sharing vertices)

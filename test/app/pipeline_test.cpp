@@ -11,7 +11,12 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
+#include <map>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -20,6 +25,8 @@
 
 #include "app/pipeline.h"
 #include "app/report.h"
+#include "mesh/simplify.h"
+#include "surface/triangulate.h"
 #include "core/cancel.h"
 #include "core/error.h"
 
@@ -206,6 +213,101 @@ TEST(Pipeline, KeepsThePolygonsInMemoryWithoutAnyOutput) {
   EXPECT_EQ(r.polygons->faceRadiosity.size(), r.polygons->faceCount());
   EXPECT_GT(r.exposure, 0);
   EXPECT_THROW(runJob(job, {}), UsageError) << "without the in-memory request a run needs an output";
+}
+
+TEST(Pipeline, SimplifyOnTheCornellBoxKeepsBoundariesAndColoursAndWritesWhatItMeasures) {
+  // The default solver settings at a test-sized ray count (the mesh's shape is the default's).
+  RefineJob job;
+  job.scene = "cornell-box";
+  job.solver.monteCarlo.rays = 20000;
+  const RefineResult plain = runJob(job, {}, {.keepPolygons = true});
+  ASSERT_TRUE(plain.polygons.has_value());
+  const ExportMesh triangles = triangulated(*plain.polygons);
+  SimplifyOptions options;
+  options.tolerance = 2;
+  options.display = DisplayMapping{plain.exposure, job.tonemap};
+  SimplifyStats stats;
+  const SimplifiedMesh s = simplified(triangles, options, &stats);
+  EXPECT_LT(s.mesh.faceCount(), triangles.faceCount());
+
+  // Every surface-boundary vertex (on an edge of one triangle) is kept.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (std::size_t f = 0; f < triangles.faceCount(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = triangles.faceVertices[3 * f + k], b = triangles.faceVertices[3 * f + (k + 1) % 3];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  const std::set<std::uint32_t> kept(s.sourceVertex.begin(), s.sourceVertex.end());
+  std::size_t boundary = 0;
+  for (const auto& [edge, count] : uses) {
+    if (count != 1) continue;
+    ++boundary;
+    EXPECT_TRUE(kept.count(edge.first) && kept.count(edge.second)) << "boundary edge " << edge.first << "-" << edge.second;
+  }
+  ASSERT_GT(boundary, 0u);
+
+  // The colour shown at every removed vertex's position, interpolated on the simplified mesh
+  // (its surface's triangle holding it; linear display values interpolated as a GPU does), is within the tolerance of the vertex's own. Both Gouraud fields are piecewise
+  // linear and agree at the kept vertices, so the removed ones are where the original holds
+  // what the simplified mesh may have lost. 1e-9 levels: barycentric rounding.
+  std::vector<std::uint32_t> surfaceOf(triangles.positions.size());
+  for (std::size_t f = 0; f < triangles.faceCount(); ++f)
+    for (int k = 0; k < 3; ++k) surfaceOf[triangles.faceVertices[3 * f + k]] = s.inputTriangleSurface[f];
+  std::size_t removed = 0;
+  for (std::uint32_t v = 0; v < triangles.positions.size(); ++v) {
+    if (kept.count(v)) continue;
+    ++removed;
+    const Vec3& p = triangles.positions[v];
+    double best = -1e300;
+    std::array<double, 3> shown{};
+    for (std::size_t f = 0; f < s.mesh.faceCount(); ++f) {
+      if (s.triangleSurface[f] != surfaceOf[v]) continue;
+      const std::uint32_t* c = s.mesh.faceVertices.data() + 3 * f;
+      const Vec3 &a = s.mesh.positions[c[0]], &b = s.mesh.positions[c[1]], &d = s.mesh.positions[c[2]];
+      const Vec3 n = (b - a).cross(d - a);
+      const double w[3] = {(b - p).cross(d - p).dot(n) / n.squaredNorm(), (d - p).cross(a - p).dot(n) / n.squaredNorm(),
+                           (a - p).cross(b - p).dot(n) / n.squaredNorm()};
+      if (std::min({w[0], w[1], w[2]}) <= best) continue;
+      best = std::min({w[0], w[1], w[2]});
+      std::array<double, 3> linear{0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        const auto corner = options.display.toLinear(s.mesh.vertexRadiosity[c[k]]);
+        for (int ch = 0; ch < 3; ++ch) linear[ch] += w[k] * corner[ch];
+      }
+      for (int ch = 0; ch < 3; ++ch) shown[ch] = 255 * linear[ch];
+    }
+    ASSERT_GT(best, -1e-9) << "removed vertex " << v << " outside its surface's triangles";
+    const auto own = options.display.toLinear(triangles.vertexRadiosity[v]);
+    for (int ch = 0; ch < 3; ++ch)
+      EXPECT_LE(std::abs(shown[ch] - 255 * own[ch]), options.tolerance + 1e-9) << "vertex " << v;
+  }
+  EXPECT_EQ(removed, triangles.positions.size() - s.mesh.positions.size());
+
+  // The run with simplify writes exactly these triangles (the same solve: same seed) and the
+  // report says how many, before and after, at which tolerance.
+  Scratch dir;
+  job.simplify = 2;
+  job.outputs = {(dir.root / "s.ply").string()};
+  job.report = (dir.root / "r.json").string();
+  const RefineResult r = runJob(job, {});
+  ASSERT_TRUE(r.simplify.has_value());
+  EXPECT_EQ(r.facesWritten, s.mesh.faceCount());
+  EXPECT_EQ(r.simplify->stats.trianglesBefore, triangles.faceCount());
+  EXPECT_EQ(r.simplify->stats.trianglesAfter, s.mesh.faceCount());
+  const auto report = nlohmann::json::parse(fileBytes(dir.root / "r.json"));
+  EXPECT_EQ(report["simplify"]["triangles_before"], triangles.faceCount());
+  EXPECT_EQ(report["simplify"]["triangles_after"], s.mesh.faceCount());
+  EXPECT_EQ(report["simplify"]["tolerance_display_levels"], 2.0);
+  EXPECT_EQ(report["settings"]["simplify"], 2.0);
+
+  // A lightmap is cut from the leaves, not from these triangles: refused before any work.
+  job.lightmap = (dir.root / "l.exr").string();
+  try {
+    checkJob(job);
+    FAIL() << "simplify with a lightmap accepted";
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "simplify");
+  }
 }
 
 TEST(Pipeline, ACancelledRunThrowsCancelledAndLeavesNoOutput) {

@@ -302,6 +302,36 @@ TEST_P(BuiltinSceneConformity, GlbTriangulatedPlyAndObjAndLightmappedGlbHaveNoTJ
   fs::remove_all(dir);
 }
 
+TEST_P(BuiltinSceneConformity, SimplifiedGlbAndPlyHaveNoTJunctionAndDoNotDependOnTheThreads) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info->name();
+  std::replace(name.begin(), name.end(), '/', '_');
+  const fs::path dir = fs::temp_directory_path() / ("radmesh-conformity-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string err;
+  ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "-o", "m.glb"}, err), 0) << err;
+  for (const char* threads : {"1", "2"}) {
+    const std::string t(threads);
+    ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "--threads", t, "--simplify", "2", "-o",
+                               "s" + t + ".glb", "-o", "s" + t + ".ply"},
+                         err),
+              0)
+        << err;
+  }
+  std::string example;
+  const Triangles full = readGlbTriangles(dir / "m.glb");
+  const Triangles glb = readGlbTriangles(dir / "s1.glb");
+  const Triangles ply = readPlyTriangles(dir / "s1.ply");
+  EXPECT_LT(glb.faces.size(), full.faces.size());
+  EXPECT_EQ(ply.faces.size(), glb.faces.size()) << "every output takes the same simplified triangles";
+  EXPECT_EQ(countTJunctions(glb, kRelativeTolerance, example), 0u) << "simplified glb, e.g. " << example;
+  EXPECT_EQ(countTJunctions(ply, kRelativeTolerance, example), 0u) << "simplified PLY, e.g. " << example;
+  EXPECT_EQ(readFile(dir / "s1.glb"), readFile(dir / "s2.glb")) << "1 and 2 threads differ";
+  EXPECT_EQ(readFile(dir / "s1.ply"), readFile(dir / "s2.ply")) << "1 and 2 threads differ";
+  fs::remove_all(dir);
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, BuiltinSceneConformity, ::testing::Values("cornell-box", "cube-room"), [](const auto& param) {
   std::string n = param.param;
   std::replace(n.begin(), n.end(), '-', '_');

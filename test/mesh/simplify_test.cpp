@@ -76,7 +76,7 @@ std::size_t tJunctions(const ExportMesh& mesh, double tolerance) {
 }
 
 /// The colour the simplified mesh shows at p of surface `surface`, as simplified() defines it:
-/// the containing triangle's linear display values interpolated, then sRGB in 8-bit levels.
+/// the containing triangle's linear display values interpolated, in 1/255 of white.
 /// Independent of the implementation: every triangle of the surface is tried.
 std::array<double, 3> shownAt(const SimplifiedMesh& s, std::uint32_t surface, const Vec3& p, const DisplayMapping& display) {
   double best = -1e300;
@@ -96,7 +96,7 @@ std::array<double, 3> shownAt(const SimplifiedMesh& s, std::uint32_t surface, co
       const auto corner = display.toLinear(s.mesh.vertexRadiosity[v[k]]);
       for (int ch = 0; ch < 3; ++ch) linear[ch] += w[k] * corner[ch];
     }
-    for (int ch = 0; ch < 3; ++ch) shown[ch] = 255 * srgbEncode(linear[ch]);
+    for (int ch = 0; ch < 3; ++ch) shown[ch] = 255 * linear[ch];
   }
   EXPECT_GT(best, -1e-9) << "a removed vertex lies outside every triangle of its surface";
   return shown;
@@ -124,7 +124,7 @@ void expectSimplificationInvariants(const ExportMesh& input, const SimplifiedMes
     const auto own = options.display.toLinear(input.vertexRadiosity[v]);
     for (int ch = 0; ch < 3; ++ch)
       // 1e-9 levels: rounding of the barycentric weights, far below any tolerance one gives.
-      EXPECT_LE(std::abs(shown[ch] - 255 * srgbEncode(own[ch])), options.tolerance + 1e-9) << "vertex " << v;
+      EXPECT_LE(std::abs(shown[ch] - 255 * own[ch]), options.tolerance + 1e-9) << "vertex " << v;
   }
   // Area kept (the surfaces are planar and boundaries locked) and no triangle flipped or
   // degenerate: each triangle's normal points the way its surface's input triangles do.
@@ -176,7 +176,7 @@ TEST(Simplify, ALinearFieldOverAPlanarQuadGridCollapsesToItsBoundaryPolygon) {
 }
 
 TEST(Simplify, ACurvedFieldKeepsEveryRemovedVertexWithinTheToleranceAndSimplifiesLessForLess) {
-  // A bright spot: display values up to the shoulder, the sRGB curve and the tone curve both
+  // A bright spot: display values up to the shoulder, where the tone curve is nonlinear.
   // nonlinear. Smaller tolerance, more triangles kept (monotone in the tolerance for this field).
   ExportMesh grid;
   addGrid(

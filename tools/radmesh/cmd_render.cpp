@@ -200,7 +200,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
   args->shared.add(cmd, {"exposure", "tonemap", "threads"});
   args->refineOnly.add(cmd,
                        {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed",
-                        "max_faces", "emission", "sky", "sky_rays", "vertex_rays", "display_share"},
+                        "max_faces", "emission", "sky", "sky_rays", "vertex_rays", "display_share", "simplify"},
                        "(SCENE input)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
