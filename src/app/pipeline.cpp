@@ -23,11 +23,11 @@
 #include "io/gltf_writer.h"
 #include "io/png_writer.h"
 #include "io/writers.h"
+#include "mesh/simplify.h"
 #include "scene/obj_reader.h"
 #include "solver/display_refine.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
-#include "mesh/simplify.h"
 #include "surface/triangulate.h"
 #include "visibility/visibility.h"
 
@@ -253,8 +253,9 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
     throw SettingError("texel_size", "must be a finite number > 0 (0: automatic)");
   if (job.texelSize > 0 && job.lightmap.empty()) throw SettingError("texel_size", "needs a lightmap (FILE.exr) to bake");
   if (job.simplify > 0 && !job.lightmap.empty())
-    throw SettingError("simplify", "cannot be combined with a lightmap: the lightmap's charts are cut from the leaves, "
-                                   "not from the simplified triangles (drop one of --simplify and --lightmap)");
+    throw SettingError("simplify",
+                       "cannot be combined with a lightmap: the lightmap's charts are cut from the leaves, "
+                       "not from the simplified triangles (drop one of --simplify and --lightmap)");
   if (job.lightmapFloatBits != 16 && job.lightmapFloatBits != 32)
     throw SettingError("lightmap_float", "must be 16 or 32 (got " + std::to_string(job.lightmapFloatBits) + ")");
   if (!job.lightmap.empty()) {
@@ -430,9 +431,11 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     simple = simplified(triangles, simplifyOptions, &record.stats);
     record.seconds = seconds(ts);
     char text[200];
-    std::snprintf(text, sizeof text, "simplify: %zu -> %zu triangles (%.2fx fewer) within %g display levels, %zu boundary vertices kept",
+    std::snprintf(text, sizeof text,
+                  "simplify: %zu -> %zu triangles (%.2fx fewer) within %g display levels, %zu boundary vertices kept",
                   record.stats.trianglesBefore, record.stats.trianglesAfter,
-                  static_cast<double>(record.stats.trianglesBefore) / static_cast<double>(std::max<std::size_t>(record.stats.trianglesAfter, 1)),
+                  static_cast<double>(record.stats.trianglesBefore) /
+                      static_cast<double>(std::max<std::size_t>(record.stats.trianglesAfter, 1)),
                   job.simplify, record.stats.lockedVertices);
     log(text);
     result.simplify = record;

@@ -370,9 +370,9 @@ const Setting kSettings[] = {
 };
 
 constexpr std::string_view kManifestKeys[] = {
-    "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
-    "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
-    "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
+    "oracle",         "solver",      "eps",   "samples",     "rays",          "iterations", "average",
+    "min_area",       "max_depth",   "seed",  "threads",     "exposure",      "tonemap",    "triangulate",
+    "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",       "lightmap",   "texel_size",
     "lightmap_float", "scene_units", "units", "vertex_rays", "display_share", "simplify"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }

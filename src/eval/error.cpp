@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
-#include <utility>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -193,7 +193,8 @@ MeshError meshErrorImpl(const RadiosityMesh& mesh, const ExportMesh& exported, c
     const Probe& probe = reference.probes[k];
     const ElementId leaf = mesh.leafContaining(mesh.topElement(probe.patch), probe.point);
     const auto face = static_cast<std::size_t>(mesh.face(leaf).idx());
-    return std::pair<Rgb, Rgb>(mesh.faceRadiosity(mesh.face(leaf)), fanRadiosity(exported, face, fans[face], probe.point, mesh.normal(leaf)));
+    return std::pair<Rgb, Rgb>(mesh.faceRadiosity(mesh.face(leaf)),
+                               fanRadiosity(exported, face, fans[face], probe.point, mesh.normal(leaf)));
   });
 }
 

@@ -162,8 +162,8 @@ class ModDisplayColourT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       t.normal = OpenMesh::cross(t.point[1] - t.point[0], t.point[2] - t.point[0]);
       t.normal2 = OpenMesh::dot(t.normal, t.normal);
       if (!(OpenMesh::dot(t.normal, oldNormal) > 0)) return -1;  // flipped (or degenerate)
-      const double longest = std::max({(t.point[1] - t.point[0]).norm(), (t.point[2] - t.point[1]).norm(),
-                                       (t.point[0] - t.point[2]).norm()});
+      const double longest =
+          std::max({(t.point[1] - t.point[0]).norm(), (t.point[2] - t.point[1]).norm(), (t.point[0] - t.point[2]).norm()});
       if (!(std::sqrt(t.normal2) / longest > setup_.minHeight)) return -1;  // a sliver: height below minHeight
       ring_.push_back(t);
     }
@@ -231,8 +231,8 @@ class ModDisplayColourT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   OpenMesh::FPropHandleT<std::vector<ColourSample>> samples_;
   ColourModuleSetup setup_;
-  std::vector<Triangle> ring_;           // scratch of evaluate(), kept to avoid allocating
-  std::vector<ColourSample> pending_;    // the samples of the collapse under way
+  std::vector<Triangle> ring_;         // scratch of evaluate(), kept to avoid allocating
+  std::vector<ColourSample> pending_;  // the samples of the collapse under way
   double largest_ = 0;
 };
 
@@ -247,7 +247,8 @@ std::uint32_t root(std::vector<std::uint32_t>& parent, std::uint32_t v) {
 SimplifiedMesh simplified(const ExportMesh& in, const SimplifyOptions& options, SimplifyStats* stats) {
   detail::checkExportMesh(in, "simplified", std::numeric_limits<std::uint32_t>::max());
   if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
-    throw std::invalid_argument("simplified: the tolerance must be a finite number > 0, got " + std::to_string(options.tolerance));
+    throw std::invalid_argument("simplified: the tolerance must be a finite number > 0, got " +
+                                std::to_string(options.tolerance));
   if (!in.lightmapUv.empty()) throw std::invalid_argument("simplified: a mesh with lightmap UVs cannot be simplified");
   for (std::size_t f = 0; f < in.faceCount(); ++f)
     if (in.faceStart[f + 1] - in.faceStart[f] != 3)

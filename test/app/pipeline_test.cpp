@@ -15,20 +15,20 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <map>
-#include <set>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "app/pipeline.h"
 #include "app/report.h"
-#include "mesh/simplify.h"
-#include "surface/triangulate.h"
 #include "core/cancel.h"
 #include "core/error.h"
+#include "mesh/simplify.h"
+#include "surface/triangulate.h"
 
 namespace radmesh::app {
 namespace {
@@ -247,9 +247,9 @@ TEST(Pipeline, SimplifyOnTheCornellBoxKeepsBoundariesAndColoursAndWritesWhatItMe
   ASSERT_GT(boundary, 0u);
 
   // The colour shown at every removed vertex's position, interpolated on the simplified mesh
-  // (its surface's triangle holding it; linear display values interpolated as a GPU does), is within the tolerance of the vertex's own. Both Gouraud fields are piecewise
-  // linear and agree at the kept vertices, so the removed ones are where the original holds
-  // what the simplified mesh may have lost. 1e-9 levels: barycentric rounding.
+  // (its surface's triangle holding it; linear display values interpolated as a GPU does), is within the tolerance of the
+  // vertex's own. Both Gouraud fields are piecewise linear and agree at the kept vertices, so the removed ones are where the
+  // original holds what the simplified mesh may have lost. 1e-9 levels: barycentric rounding.
   std::vector<std::uint32_t> surfaceOf(triangles.positions.size());
   for (std::size_t f = 0; f < triangles.faceCount(); ++f)
     for (int k = 0; k < 3; ++k) surfaceOf[triangles.faceVertices[3 * f + k]] = s.inputTriangleSurface[f];
@@ -278,8 +278,7 @@ TEST(Pipeline, SimplifyOnTheCornellBoxKeepsBoundariesAndColoursAndWritesWhatItMe
     }
     ASSERT_GT(best, -1e-9) << "removed vertex " << v << " outside its surface's triangles";
     const auto own = options.display.toLinear(triangles.vertexRadiosity[v]);
-    for (int ch = 0; ch < 3; ++ch)
-      EXPECT_LE(std::abs(shown[ch] - 255 * own[ch]), options.tolerance + 1e-9) << "vertex " << v;
+    for (int ch = 0; ch < 3; ++ch) EXPECT_LE(std::abs(shown[ch] - 255 * own[ch]), options.tolerance + 1e-9) << "vertex " << v;
   }
   EXPECT_EQ(removed, triangles.positions.size() - s.mesh.positions.size());
 

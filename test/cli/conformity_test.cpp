@@ -313,8 +313,9 @@ TEST_P(BuiltinSceneConformity, SimplifiedGlbAndPlyHaveNoTJunctionAndDoNotDependO
   ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "-o", "m.glb"}, err), 0) << err;
   for (const char* threads : {"1", "2"}) {
     const std::string t(threads);
-    ASSERT_EQ(runRadmesh(dir, {"refine", GetParam(), "-q", "--rays", "20000", "--threads", t, "--simplify", "2", "-o",
-                               "s" + t + ".glb", "-o", "s" + t + ".ply"},
+    ASSERT_EQ(runRadmesh(dir,
+                         {"refine", GetParam(), "-q", "--rays", "20000", "--threads", t, "--simplify", "2", "-o",
+                          "s" + t + ".glb", "-o", "s" + t + ".ply"},
                          err),
               0)
         << err;

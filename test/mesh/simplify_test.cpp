@@ -219,8 +219,10 @@ TEST(Simplify, SurfacesMeetingAtACreaseKeepTheirSharedPointsAndGetNoTJunction) {
         polygons.faceRadiosity.push_back(polygons.vertexRadiosity[at(i, j)]);
       }
   };
-  quadGrid(6, [](double u, double v) { return Vec3(u, v, 0); }, [](double u, double v) { return Rgb(0.5 + u * v, 0.5, 0.4); });
-  quadGrid(4, [](double u, double v) { return Vec3(u, 0, v); }, [](double u, double v) { return Rgb(0.3, 0.2 + u * u * v, 0.6); });
+  quadGrid(
+      6, [](double u, double v) { return Vec3(u, v, 0); }, [](double u, double v) { return Rgb(0.5 + u * v, 0.5, 0.4); });
+  quadGrid(
+      4, [](double u, double v) { return Vec3(u, 0, v); }, [](double u, double v) { return Rgb(0.3, 0.2 + u * u * v, 0.6); });
   // A corner of something standing on the floor: a lone triangle above it, one corner on the
   // floor's interior (not on any floor edge).
   for (const Vec3& p : {Vec3(0.41, 0.43, 0), Vec3(0.45, 0.43, 0.2), Vec3(0.41, 0.47, 0.2)}) {
