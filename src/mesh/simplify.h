@@ -19,7 +19,13 @@ struct SimplifyOptions {
   /// colour the simplified mesh shows at a removed vertex's position (its triangle's corner
   /// values interpolated, as a GPU does) differs from the vertex's own by at most this in every
   /// channel. Below the tone curve's knee a linear level is a fixed radiance, so the bound is
-  /// one on the luminance error the Gouraud error norm sums. > 0.
+  /// one on the luminance error the Gouraud error norm sums. Why the removed vertices: both
+  /// meshes' Gouraud fields are piecewise linear and the simplified one interpolates every kept
+  /// vertex exactly, so the two agree there, and the removed vertices are where the original
+  /// holds values the result may have lost. (Between vertices the difference is piecewise
+  /// linear over the overlay of the two triangulations, whose edge crossings the check does not
+  /// visit; adding the original triangles' centroids as checks kept more triangles at the same
+  /// measured error on the Cornell box.) > 0.
   double tolerance = 1;
   /// The mapping the colours are displayed with (exposure and tone curve).
   DisplayMapping display;
