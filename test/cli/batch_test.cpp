@@ -377,13 +377,13 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   // The solver key was added with the gathering solver (a batch must be able to choose it),
   // tonemap with the display mapping's tone curve, lightmap and texel_size so batch bakes
   // lightmaps too, emission, sky and sky_rays with the light for models that have none
-  // (issue 11), and vertex_rays and display_share with the vertex gather and the display
-  // refinement.
+  // (issue 11), vertex_rays and display_share with the vertex gather and the display
+  // refinement, and simplify with the display-mesh simplification (issue 12).
   const std::vector<std::string> keys = {
-      "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
-      "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
-      "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
-      "lightmap_float", "scene_units", "units", "vertex_rays", "display_share"};
+      "oracle",         "solver",      "eps",   "samples",     "rays",          "iterations", "average",
+      "min_area",       "max_depth",   "seed",  "threads",     "exposure",      "tonemap",    "triangulate",
+      "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",       "lightmap",   "texel_size",
+      "lightmap_float", "scene_units", "units", "vertex_rays", "display_share", "simplify"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;
