@@ -18,6 +18,7 @@
 #include "eval/error.h"
 #include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
+#include "mesh/simplify.h"
 #include "scene/scene.h"
 #include "solver/display_refine.h"
 #include "solver/vertex_gather.h"
@@ -65,6 +66,13 @@ struct FaceBudgetRecord {
   std::size_t faces = 0;        ///< leaves written (after the display refinement)
   std::size_t solverFaces = 0;  ///< leaves of the chosen trial
   std::vector<FaceBudgetTrialRecord> trials;
+  double seconds = 0;
+};
+
+/// The display-mesh simplification, when RefineJob::simplify > 0.
+struct SimplifyRecord {
+  double tolerance = 0;  ///< 8-bit sRGB levels
+  SimplifyStats stats;
   double seconds = 0;
 };
 
@@ -140,7 +148,7 @@ struct RefineResult {
   std::size_t patches = 0;      ///< meshed: after the contact cuts (preparation)
   ScenePreparation preparation;
   SolverStats stats;
-  std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate
+  std::size_t facesWritten = 0;  ///< polygons, or triangles with job.triangulate or job.simplify
   RunTimes seconds;
   double exposure = 0;  ///< the display exposure of the 8-bit colours
   /// Non-emitter area whose 8-bit face colour has a channel at 255 after the tone curve, over
@@ -150,6 +158,7 @@ struct RefineResult {
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;
   std::optional<LightmapRecord> lightmap;
+  std::optional<SimplifyRecord> simplify;
   std::optional<ErrorRecord> error;
   /// The vertex gather's cost, when RefineJob::vertexRays > 0.
   std::optional<VertexGatherStats> vertexGather;

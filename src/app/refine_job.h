@@ -38,6 +38,10 @@ struct RefineJob {
   /// Cut patches along the surfaces standing on them and drop the pieces hidden inside solids
   /// (app/scene_preparation.h), so no element straddles a contact line.
   bool contactCuts = true;
+  /// Display-mesh simplification (mesh/simplify.h): the largest change of a shown colour at
+  /// every removed vertex, in linear display levels (1/255 of white, after the exposure and
+  /// tone curve). 0: off (every leaf and T-vertex fan written).
+  double simplify = 0;
   /// The scene's length unit; unset: the unit its OBJ names (`# radmesh units`), else metres
   /// (assumed, and the run says so).
   std::optional<LengthUnit> sceneUnit;

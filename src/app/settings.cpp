@@ -237,6 +237,19 @@ const Setting kSettings[] = {
              "hidden inside solids, so no element straddles a contact line (--no-contact-cuts: as read)",
      .get = [](const RefineJob& j) { return json(j.contactCuts); },
      .set = [](RefineJob& j, const json& v) { j.contactCuts = v.get<bool>(); }},
+    {.key = "simplify",
+     .flag = "--simplify",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 255,
+     .unit = "display levels: 1/255 of white, linear",
+     .help = "Simplify the display mesh (edge collapses, OpenMesh Decimater) while the shown colour moves by at\n"
+             "most this at every removed vertex (interpolated on the result; any channel of the linear display\n"
+             "value after exposure and tone curve, glTF's COLOR_0). Surface boundaries, creases and material\n"
+             "edges are kept, so no crack opens. Every output (PLY, OBJ, glb) then gets the same triangles;\n"
+             "not with --lightmap. 0: off",
+     .get = [](const RefineJob& j) { return json(j.simplify); },
+     .set = [](RefineJob& j, const json& v) { j.simplify = v.get<double>(); }},
     {.key = "scene_units",
      .flag = "--scene-units",
      .type = SettingType::Choice,
@@ -364,10 +377,10 @@ const Setting kSettings[] = {
 };
 
 constexpr std::string_view kManifestKeys[] = {
-    "oracle",         "solver",      "eps",   "samples",     "rays",         "iterations", "average",
-    "min_area",       "max_depth",   "seed",  "threads",     "exposure",     "tonemap",    "triangulate",
-    "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",      "lightmap",   "texel_size",
-    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share",
+    "oracle",         "solver",      "eps",   "samples",     "rays",          "iterations", "average",
+    "min_area",       "max_depth",   "seed",  "threads",     "exposure",      "tonemap",    "triangulate",
+    "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",       "lightmap",   "texel_size",
+    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share", "simplify",
     "contact_cuts"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
