@@ -292,6 +292,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.scenePath = resolveScene(job.scene);
   const Scene scene = readObj(result.scenePath, job.lighting);
   result.sceneName = scene.name;
+  result.sceneOrigin = scene.origin;
   result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);
   // The scene's unit: the job's, else what the OBJ says, else metres (assumed: radmesh cannot
@@ -498,6 +499,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     // Metres per scene unit over metres per file unit: exactly 1 when they are the same unit.
     const double scale = fileUnit.name == result.units.scene.name ? 1.0 : result.units.scene.metres / fileUnit.metres;
     context.file.positionScale = scale;
+    context.file.positionOffset = scene.origin;
     context.file.unit = std::string(fileUnit.name) + (result.units.source == "assumed" && scale == 1 ? " (assumed)" : "");
     result.units.outputs.push_back({out, std::string(fileUnit.name), scale});
     format.write(path, context);
@@ -521,6 +523,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     record.reference = {reference.probes.size(), reference.rays, reference.seconds, cached};
     record.edgeBand = regions.edgeBand;
     record.emitterSamples = regionOptions.emitterSamples;
+    record.surfaces = surfaceMeans(mesh, reference);
     if (job.discretisationLines != 0 && job.measureError) {
       // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's
       // plug-in bias grows with the leaf pairs per line; on the Cornell box 16 M lines (~7 s)

@@ -15,6 +15,7 @@
 #include "core/cancel.h"
 #include "eval/discretisation.h"
 #include "eval/error.h"
+#include "eval/surface_means.h"
 #include "lightmap/lightmap.h"
 #include "mesh/radiosity_mesh.h"
 #include "scene/scene.h"
@@ -105,6 +106,8 @@ struct ErrorRecord {
   ReferenceRecord reference;
   double edgeBand = 0;     ///< the regions' edge band (world units)
   int emitterSamples = 0;  ///< the regions' emitter samples
+  /// Mean radiosity per planar surface against the reference's (eval/surface_means.h).
+  std::vector<SurfaceMean> surfaces;
   std::optional<DiscretisationRecord> discretisation;
 };
 
@@ -133,6 +136,9 @@ struct RunTimes {
 struct RefineResult {
   std::filesystem::path scenePath;
   std::string sceneName;
+  /// Scene::origin: the file coordinates of the internal origin (moveNearOrigin); add it to
+  /// polygons' positions to get the file's coordinates.
+  Vec3 sceneOrigin = Vec3::Zero();
   /// The job as run: solver.epsilon is the ε used (with a face budget, the chosen one).
   RefineJob job;
   std::size_t patches = 0;

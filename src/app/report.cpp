@@ -32,6 +32,25 @@ json regionsReport(const MeshError& e) {
   return out;
 }
 
+/// Per planar surface: mean B of the mesh and of the reference (RGB and luminance), the
+/// reference's standard error, and their relative difference in luminance.
+json surfacesReport(const std::vector<SurfaceMean>& surfaces) {
+  json out = json::array();
+  auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
+  for (const SurfaceMean& m : surfaces)
+    out.push_back({{"name", m.name},
+                   {"area", m.area},
+                   {"probes", m.probes},
+                   {"solution", rgb(m.solution)},
+                   {"reference", rgb(m.reference)},
+                   {"reference_standard_error", rgb(m.referenceStandardError)},
+                   {"solution_luminance", m.solution.luminance()},
+                   {"reference_luminance", m.reference.luminance()},
+                   {"relative_difference", m.relativeDifference},
+                   {"standard_errors", m.standardErrors}});
+  return out;
+}
+
 json errorReport(const ErrorRecord& record) {
   const MeshError& e = record.error;
   json out = {{"flat", metricsReport(e.flat, e.referenceNoise)},
@@ -43,7 +62,8 @@ json errorReport(const ErrorRecord& record) {
                 {"seconds", record.reference.seconds},
                 {"cached", record.reference.cached}}},
               {"regions", regionsReport(e)},
-              {"regions_settings", {{"edge_band", record.edgeBand}, {"emitter_samples", record.emitterSamples}}}};
+              {"regions_settings", {{"edge_band", record.edgeBand}, {"emitter_samples", record.emitterSamples}}},
+              {"surfaces", surfacesReport(record.surfaces)}};
   if (record.discretisation) {
     const DiscretisationEstimate& d = record.discretisation->estimate;
     out["discretisation"] = {{"delta", d.error},

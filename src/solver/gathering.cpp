@@ -41,7 +41,7 @@ struct Evaluation {
   Refinement decision = Refinement::Accept;
   double formFactor = 0;
   double errorPerRadiosity = 0;
-  bool sampled = false;  ///< shadow rays were cast
+  int shadowRays = 0;  ///< the oracle's and the form factor's
 };
 
 /// A link the oracle refined: the element to split is the receiver or the source.
@@ -149,41 +149,36 @@ class Gatherer {
   }
   bool facing(ElementId receiver, ElementId source) const { return inFront(receiver, source) && inFront(source, receiver); }
 
-  /// The samples of a link are drawn from one stream for the whole solve: a re-check reuses
-  /// the stored error, and a link evaluated again (after the budget stopped its split) gets
-  /// the same samples.
-  static constexpr std::uint64_t kSampleStream = 0;
+  /// The oracle's samples of a link are drawn from one stream for the whole solve: a re-check
+  /// reuses the stored error, and a link evaluated again (after the budget stopped its split)
+  /// gets the same samples and so the same decision.
+  static constexpr std::uint64_t kDecisionStream = 0;
+  /// The form factor of an accepted link comes from fresh samples on another stream. Taking it
+  /// from the samples the oracle judged biases it low: mi and smooth accept a link when its
+  /// samples look smooth, which mostly means they missed the kernel's 1/r² peak along a shared
+  /// edge (issue 10: every surface of the empty Cornell box 4–22 % dark). And it is not A_j·Ḡ
+  /// even then: that point kernel has infinite variance next to a shared edge, so with N samples
+  /// it is typically low too (the ceiling still 3.7 % dark with mi, N = 10); the estimator is
+  /// InteractionSampler::sampleFormFactor's, Lambert's closed form from each receiver point.
+  static constexpr std::uint64_t kFormFactorStream = 1;
 
   Evaluation evaluate(const Candidate& c, KernelScratch& scratch) const {
     OracleQuery q = sampler_.query(c.receiver, c.source, 1);  // every oracle is linear in B_j: the error per unit radiosity
     const SplitLimits limits = limits_.splitLimits(mesh_, c.receiver, c.source);
     const double sourceRadiosity = radiosity_[c.source].maxComponent();
     Evaluation result;
-    auto formFactor = [&](std::span<const double> kernel) {
-      double sum = 0;
-      for (const double g : kernel) sum += g;
-      // A form factor is at most 1. The kernel's 1/r² peak along a shared edge has infinite
-      // variance, so one sample landing next to the edge can make A_j·Ḡ ≫ 1 for a small
-      // element pair; clamping to the physical bound keeps the row sums (and Jacobi) sane.
-      return std::min(1.0, q.sourceArea * sum / static_cast<double>(kernel.size()));
-    };
-    if (!needsKernel_) {
-      // Power oracle: judged on the unoccluded disc estimate; samples only for the transport
-      // of a link it keeps (a refined link's samples would be wasted).
-      result.errorPerRadiosity = sampler_.error(q);
-      result.decision =
-          decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea, q.sourceArea, limits);
-      if (result.decision != Refinement::Accept) return result;
-      result.sampled = true;
-      result.formFactor = formFactor(sampler_.sampleKernel(c.receiver, c.source, kSampleStream, scratch));
-      return result;
+    if (needsKernel_) {
+      q.kernel = sampler_.sampleKernel(c.receiver, c.source, kDecisionStream, scratch);
+      result.shadowRays += options_.kernelSamples;
     }
-    q.kernel = sampler_.sampleKernel(c.receiver, c.source, kSampleStream, scratch);
-    result.sampled = true;
+    // The power and uniform oracles decide without samples (the unoccluded disc estimate, the
+    // areas), so a refined link costs them no rays.
     result.errorPerRadiosity = sampler_.error(q);
     result.decision =
         decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea, q.sourceArea, limits);
-    result.formFactor = formFactor(q.kernel);
+    if (result.decision != Refinement::Accept) return result;
+    result.formFactor = sampler_.sampleFormFactor(c.receiver, c.source, kFormFactorStream, scratch);
+    result.shadowRays += options_.kernelSamples;
     return result;
   }
 
@@ -207,7 +202,7 @@ class Gatherer {
       for (std::size_t k = 0; k < candidates.size(); ++k) {
         const Evaluation& ev = evaluations[k];
         ++stats_.oracleEvaluations;
-        if (ev.sampled) stats_.oracleShadowRays += static_cast<std::uint64_t>(options_.kernelSamples);
+        stats_.oracleShadowRays += static_cast<std::uint64_t>(ev.shadowRays);
         if (ev.decision != Refinement::Accept) {
           refined.push_back({candidates[k], ev.decision});
         } else if (ev.formFactor > 0 || ev.errorPerRadiosity > 0) {
@@ -320,7 +315,11 @@ class Gatherer {
       });
       // Push: parents have smaller ids than their children, so one pass in id order adds the
       // gathered irradiance of every ancestor.
-      double maxChange = 0, maxRadiosity = 0;
+      // Converged when every leaf's own B changed by at most the tolerance (relative). Measured
+      // against the largest B (the lamp's, 250 times the Cornell ceiling's) Jacobi stopped while
+      // dim, indirectly lit leaves were still rising: it converges from below, so they came out
+      // dark (issue 10: the empty Cornell box's ceiling 1–2 % low).
+      double maxChange = 0, maxRelativeChange = 0;
       for (ElementId e = 0; e < n; ++e) {
         const ElementId p = mesh_.parent(e);
         pushed[e] = gathered[e] + (p == kNoElement ? Rgb{} : pushed[p]);
@@ -328,13 +327,15 @@ class Gatherer {
         const Rgb b = source(e) + mesh_.material(e).reflectance * pushed[e];
         const Rgb delta = b - radiosity_[e];
         maxChange = std::max({maxChange, std::abs(delta.r), std::abs(delta.g), std::abs(delta.b)});
-        maxRadiosity = std::max(maxRadiosity, b.maxComponent());
+        const double largest = b.maxComponent();
+        if (largest > 0)
+          maxRelativeChange = std::max(maxRelativeChange, std::max({std::abs(delta.r), std::abs(delta.g), std::abs(delta.b)}) / largest);
         radiosity_[e] = b;
       }
       pull();
       ++stats_.iterations;
       stats_.unshotPowerLeft = maxChange * mesh_.scene().totalArea();
-      if (maxChange <= gathering_.tolerance * maxRadiosity) break;
+      if (maxRelativeChange <= gathering_.tolerance) break;
     }
     stats_.secondsRefine += secondsSince(t0);
   }

@@ -1,6 +1,7 @@
 // Oracle queries and kernel samples for element pairs, shared by both solvers.
 #include "solver/interaction_sampler.h"
 
+#include <array>
 #include <utility>
 #include <variant>
 
@@ -26,28 +27,59 @@ OracleQuery InteractionSampler::query(ElementId receiver, ElementId source, doub
   return q;
 }
 
-std::span<const double> InteractionSampler::sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream,
-                                                         KernelScratch& scratch) const {
-  const int n = options_.kernelSamples;
-  RandomStream rng(options_.seed ^ 0x6F7261636C65ull, stream, pairKey(receiver, source));
+namespace {
+
+/// N stratified point pairs on (receiver, source) into scratch.segments: the first coordinate
+/// stratified on both sides, the source strata paired by a random permutation (Latin hypercube).
+void stratifiedPairs(const RadiosityMesh& mesh, ElementId receiver, ElementId source, int n, RandomStream& rng,
+                     KernelScratch& scratch) {
   std::vector<Segment>& segments = scratch.segments;
-  std::vector<std::uint8_t>& visible = scratch.visible;
-  std::vector<double>& kernel = scratch.kernel;
   std::vector<int>& order = scratch.sourceStratum;
   segments.resize(n);
-  visible.resize(n);
-  kernel.resize(n);
   order.resize(n);
   // Receiver stratum k meets source stratum order[k], a random permutation (Fisher–Yates).
   for (int k = 0; k < n; ++k) order[k] = k;
   for (int k = n - 1; k > 0; --k) std::swap(order[k], order[static_cast<int>(rng.uniform() * (k + 1))]);
-  const Vec3& nr = mesh_.normal(receiver);
-  const Vec3& ns = mesh_.normal(source);
+  const Vec3& nr = mesh.normal(receiver);
+  const Vec3& ns = mesh.normal(source);
   for (int k = 0; k < n; ++k) {
-    const Vec3 x = mesh_.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
-    const Vec3 y = mesh_.samplePoint(source, (order[k] + rng.uniform()) / n, rng.uniform());
+    const Vec3 x = mesh.samplePoint(receiver, (k + rng.uniform()) / n, rng.uniform());
+    const Vec3 y = mesh.samplePoint(source, (order[k] + rng.uniform()) / n, rng.uniform());
     segments[k] = {x, nr, y, ns};
   }
+}
+
+}  // namespace
+
+double InteractionSampler::sampleFormFactor(ElementId receiver, ElementId source, std::uint64_t stream,
+                                            KernelScratch& scratch) const {
+  const int n = options_.kernelSamples;
+  RandomStream rng(options_.seed ^ 0x6F7261636C65ull, stream, pairKey(receiver, source));
+  stratifiedPairs(mesh_, receiver, source, n, rng, scratch);
+  scratch.visible.resize(n);
+  visibility_.visible(scratch.segments, scratch.visible);
+  std::array<Vec3, 4> polygon;
+  const int corners = mesh_.cornerCount(source);
+  for (int k = 0; k < corners; ++k) polygon[k] = mesh_.corner(source, k);
+  const std::span<const Vec3> sourcePolygon(polygon.data(), static_cast<std::size_t>(corners));
+  double sum = 0;
+  for (int k = 0; k < n; ++k)
+    if (scratch.visible[k]) sum += pointToPolygonFormFactor(scratch.segments[k].from, scratch.segments[k].fromNormal, sourcePolygon);
+  return sum / n;
+}
+
+std::span<const double> InteractionSampler::sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream,
+                                                         KernelScratch& scratch) const {
+  const int n = options_.kernelSamples;
+  RandomStream rng(options_.seed ^ 0x6F7261636C65ull, stream, pairKey(receiver, source));
+  stratifiedPairs(mesh_, receiver, source, n, rng, scratch);
+  std::vector<Segment>& segments = scratch.segments;
+  std::vector<std::uint8_t>& visible = scratch.visible;
+  std::vector<double>& kernel = scratch.kernel;
+  visible.resize(n);
+  kernel.resize(n);
+  const Vec3& nr = mesh_.normal(receiver);
+  const Vec3& ns = mesh_.normal(source);
   visibility_.visible(segments, visible);
   for (int k = 0; k < n; ++k) kernel[k] = visible[k] ? pointKernel(segments[k].from, nr, segments[k].to, ns) : 0.0;
   return kernel;

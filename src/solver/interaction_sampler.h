@@ -45,6 +45,17 @@ class InteractionSampler {
   /// iteration as the stream to redraw them, or a constant to keep them. Cost: N shadow rays.
   std::span<const double> sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream, KernelScratch& scratch) const;
 
+  /// Form factor F_ij of the pair from N = options.kernelSamples stratified receiver points
+  /// x_k, each paired with a source point y_k as in sampleKernel: the mean of
+  /// F(x_k → source polygon) · V(x_k, y_k), with Lambert's closed-form point-to-polygon F
+  /// (formfactor.h). Unlike A_j·Ḡ, whose point kernel has infinite variance next to a shared
+  /// edge (FACTS.md) and so comes out typically low with few samples, each term is bounded by 1:
+  /// finite variance, unbiased when the source is wholly visible or wholly hidden from each x_k.
+  /// With partial occlusion the visibility is weighted by area over the source rather than by
+  /// the kernel (a second-order bias inside one element pair). Pure function of (seed, stream,
+  /// receiver, source). Cost: N shadow rays and N Lambert sums.
+  double sampleFormFactor(ElementId receiver, ElementId source, std::uint64_t stream, KernelScratch& scratch) const;
+
   /// The oracle's error for the query (one dispatch on options.oracle).
   double error(const OracleQuery& query) const;
 

@@ -42,7 +42,7 @@ struct MonteCarloOptions {
 
 /// Gathering solver only (solveGathering).
 struct GatheringOptions {
-  /// Jacobi stops when max |ΔB| / max B over the leaves (max channel) is at most this, or after
+  /// Jacobi stops when max over the leaves of |ΔB| / B (max channels) is at most this, or after
   /// maxIterations iterations per pass.
   double tolerance = 1e-4;
   int maxIterations = 500;
