@@ -127,7 +127,7 @@ void writeGlb(const std::filesystem::path& path, const ExportMesh& triangles, co
   std::size_t begin = bin.size();
   for (const Vec3& p : triangles.positions) {
     for (int i = 0; i < 3; ++i) {
-      const float c = static_cast<float>(p[i] * options.positionScale);
+      const float c = static_cast<float>((p[i] + options.positionOffset[i]) * options.positionScale);
       bin.f32(c);
       lo[i] = std::min(lo[i], static_cast<double>(c));
       hi[i] = std::max(hi[i], static_cast<double>(c));

@@ -81,9 +81,9 @@ void writeHeader(TextBuffer& out, const ExportMesh& mesh, const DisplayMapping& 
 }
 
 /// `v x y z r g b` lines: float positions (9 digits round-trip), sRGB colours in [0, 1].
-void writeColouredVertices(TextBuffer& out, const ExportMesh& mesh, const DisplayMapping& display, double positionScale) {
+void writeColouredVertices(TextBuffer& out, const ExportMesh& mesh, const DisplayMapping& display, const MeshFileOptions& options) {
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    const Vec3 p = mesh.positions[v] * positionScale;
+    const Vec3 p = (mesh.positions[v] + options.positionOffset) * options.positionScale;
     out.text("v ");
     out.general9(static_cast<float>(p.x()));
     out.character(' ');
@@ -109,7 +109,7 @@ void writeObj(const std::filesystem::path& path, const ExportMesh& mesh, const D
   AtomicFile file(path, /*binary=*/false);
   TextBuffer out(file.stream());
   writeHeader(out, mesh, display, "", options);
-  writeColouredVertices(out, mesh, display, options.positionScale);
+  writeColouredVertices(out, mesh, display, options);
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
     out.character('f');
     for (std::uint32_t i = mesh.faceStart[f]; i < mesh.faceStart[f + 1]; ++i) {
@@ -166,7 +166,7 @@ void writeObjWithLightmap(const std::filesystem::path& objPath, const ExportMesh
   out.text("mtllib ");
   out.text(mtlPath.filename().string());
   out.text("\nusemtl radmesh_lightmap\n");
-  writeColouredVertices(out, mesh, display, options.positionScale);
+  writeColouredVertices(out, mesh, display, options);
   for (const Vec2& uv : mesh.lightmapUv) {
     out.text("vt ");
     out.general9(static_cast<float>(uv.x()));

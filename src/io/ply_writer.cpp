@@ -60,6 +60,7 @@ namespace detail {
 void checkMeshFileOptions(const MeshFileOptions& options, const std::string& context) {
   if (!(options.positionScale > 0) || !std::isfinite(options.positionScale))
     throw std::runtime_error(context + ": position scale must be finite and > 0, got " + std::to_string(options.positionScale));
+  if (!options.positionOffset.allFinite()) throw std::runtime_error(context + ": position offset must be finite");
   if (options.unit.find_first_of("\r\n") != std::string::npos) throw std::runtime_error(context + ": the unit must be one line");
 }
 }  // namespace detail
@@ -110,7 +111,7 @@ void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const D
 
   LittleEndianBuffer buffer(out);
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    const Vec3 p = mesh.positions[v] * options.positionScale;
+    const Vec3 p = (mesh.positions[v] + options.positionOffset) * options.positionScale;
     buffer.f32(static_cast<float>(p.x()));
     buffer.f32(static_cast<float>(p.y()));
     buffer.f32(static_cast<float>(p.z()));

@@ -18,6 +18,9 @@ struct MeshFileOptions {
   /// The unit of the written positions, for the file's header ("mm", "m (assumed)"); empty:
   /// not recorded. One line, no line breaks.
   std::string unit;
+  /// Added to every position before the scale (Scene::origin: the file coordinates of a scene
+  /// that moveNearOrigin() translated). Must be finite.
+  Vec3 positionOffset = Vec3::Zero();
 };
 
 /// Binary little-endian PLY: vertex x y z (float), red green blue (uchar, sRGB),
@@ -30,7 +33,7 @@ struct MeshFileOptions {
 /// Colours come from display.toSrgb8; a header comment records the exposure and the tone curve
 /// ("exposure X on radiance B/pi, tonemap NAME"). Cost O(vertices + face corners), written in 1 MiB
 /// chunks.
-/// options: positions scaled by positionScale; a "comment units: <unit>" line when unit is given.
+/// options: positions offset by positionOffset, then scaled by positionScale; a "comment units: <unit>" line when unit is given.
 void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display,
               const MeshFileOptions& options = {});
 
@@ -61,7 +64,8 @@ void writeObjWithLightmap(const std::filesystem::path& objPath, const ExportMesh
                           const std::string& hdrReference = {});
 
 namespace detail {
-/// Throws std::runtime_error("<context>: ...") unless options.positionScale is finite and > 0
+/// Throws std::runtime_error("<context>: ...") unless options.positionScale is finite and > 0,
+/// options.positionOffset is finite
 /// and options.unit is one line.
 void checkMeshFileOptions(const MeshFileOptions& options, const std::string& context);
 }  // namespace detail

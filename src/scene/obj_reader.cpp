@@ -554,6 +554,7 @@ class ObjParser {
     scene.cameras = std::move(cameras_);
     scene.unit = unit_;
     scene.warnings = std::move(warnings);
+    moveNearOrigin(scene);  // every computation runs near the origin; writers add Scene::origin back
     applyLighting(scene, lighting_, objName_);
     if (!isLit(scene)) {
       throw InputError(

@@ -5,6 +5,20 @@
 
 namespace radmesh {
 
+void moveNearOrigin(Scene& scene) {
+  if (scene.positions.empty()) return;
+  Vec3 lo = scene.positions.front(), hi = lo;
+  for (const Vec3& p : scene.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 centre = 0.5 * (lo + hi);
+  if (!(centre.norm() > (hi - lo).norm())) return;
+  for (Vec3& p : scene.positions) p -= centre;
+  for (Camera& c : scene.cameras) c.position -= centre;
+  scene.origin += centre;
+}
+
 double Scene::totalArea() const {
   double sum = 0;
   for (const Patch& p : patches) sum += p.area;

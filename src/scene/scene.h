@@ -59,6 +59,10 @@ struct Scene {
   /// names); unset when the file does not say.
   std::optional<LengthUnit> unit;
   std::vector<std::string> warnings;  ///< aggregated reader warnings (one line each)
+  /// Where the positions' origin lies in the file's coordinates: file position = position +
+  /// origin. Zero unless moveNearOrigin() moved a scene modelled far from the origin; writers
+  /// add it back so outputs keep the file's coordinates.
+  Vec3 origin = Vec3::Zero();
 
   /// Sum of the patch areas, world units². Cost O(patches).
   double totalArea() const;
@@ -69,5 +73,14 @@ struct Scene {
   /// Corner position k of patch p.
   const Vec3& corner(const Patch& p, int k) const { return positions[p.corners[k]]; }
 };
+
+/// Translates a scene whose bounding-box centre lies farther from the origin than the box's
+/// diagonal so that the centre becomes the origin (positions and cameras; Scene::origin records
+/// the shift). Why: Embree and the mesh hold positions in float, whose rounding grows with the
+/// coordinate magnitude — a Cornell box (0.5 m in mm) moved 1 km away has float steps of 0.06 mm,
+/// six times the ray offset, so rays re-hit their own patch and sample points leave their plane
+/// (issue 10: 2 % fewer leaves, surfaces 1–6 % off). Scenes around the origin are left untouched
+/// (bit for bit). Cost O(positions).
+void moveNearOrigin(Scene& scene);
 
 }  // namespace radmesh

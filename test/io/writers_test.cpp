@@ -519,6 +519,29 @@ TEST(MeshFileOptions, PositionsAreScaledAndTheUnitRecordedInPlyAndObj) {
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.obj", "a.ply", "b.obj"}));
 }
 
+TEST(MeshFileOptions, PositionOffsetRestoresTheFileCoordinatesBeforeTheScale) {
+  // A scene moved near the origin (Scene::origin = (1e6, 2e6, -3e6) mm) written in metres: each
+  // stored float is the float of (p + offset)·scale, in PLY and OBJ alike.
+  ScratchDirectory dir;
+  const ExportMesh mesh = smallMesh();
+  MeshFileOptions far{0.001, "m"};
+  far.positionOffset = Vec3(1e6, 2e6, -3e6);
+  ExportMesh expected = mesh;
+  for (Vec3& p : expected.positions) p = (p + far.positionOffset) * 0.001;
+  writePly(dir.path() / "far.ply", mesh, DisplayMapping{kPi, ToneCurve::Clip}, far);
+  const PlyFile ply = parsePly(readFile(dir.path() / "far.ply"));
+  const PlyElement& vertex = ply.element("vertex");
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(vertex.values[v][i][0], static_cast<float>(expected.positions[v][i]));
+  writeObj(dir.path() / "far.obj", mesh, DisplayMapping{kPi, ToneCurve::Clip}, far);
+  expectObjMatches(parseObj(readFile(dir.path() / "far.obj")), expected, kPi);
+  // A non-finite offset writes nothing.
+  far.positionOffset.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(writePly(dir.path() / "nan.ply", mesh, DisplayMapping{}, far), std::runtime_error);
+  EXPECT_THROW(writeObj(dir.path() / "nan.obj", mesh, DisplayMapping{}, far), std::runtime_error);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"far.obj", "far.ply"}));
+}
+
 TEST(WriteObj, ReplacesAnExistingFile) {
   ScratchDirectory dir;
   const auto path = dir.path() / "out.obj";

@@ -73,7 +73,10 @@ Camera sceneCamera(const std::string& sceneArgument, int view, const SceneLighti
     throw InputError(path.string(), 0,
                      "--view " + std::to_string(view) + ": the scene has " + std::to_string(scene.cameras.size()) +
                          " camera(s), numbered from 0");
-  return scene.cameras[static_cast<std::size_t>(view)];
+  // In the file's coordinates, where a PLY's positions and a --camera's are.
+  Camera camera = scene.cameras[static_cast<std::size_t>(view)];
+  camera.position += scene.origin;
+  return camera;
 }
 
 int runRender(RenderArguments& args) {
@@ -130,6 +133,7 @@ int runRender(RenderArguments& args) {
     mesh.display.exposure = result.exposure;
     mesh.display.curve = job.tonemap;
     mesh.mesh = std::move(*result.polygons);
+    for (Vec3& p : mesh.mesh.positions) p += result.sceneOrigin;  // the camera is in file coordinates
     mesh.faceColour.reserve(mesh.mesh.faceCount());
     for (const Rgb& b : mesh.mesh.faceRadiosity) mesh.faceColour.push_back(mesh.display.toSrgb8(b));
   }
