@@ -46,6 +46,7 @@ json surfacesReport(const std::vector<SurfaceMean>& surfaces) {
                    {"reference_standard_error", rgb(m.referenceStandardError)},
                    {"solution_luminance", m.solution.luminance()},
                    {"reference_luminance", m.reference.luminance()},
+                   {"reference_luminance_standard_error", m.referenceLuminanceStandardError},
                    {"relative_difference", m.relativeDifference},
                    {"standard_errors", m.standardErrors}});
   return out;

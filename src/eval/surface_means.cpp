@@ -99,6 +99,7 @@ std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference
     const Rgb v = variance[s] * (1.0 / (probeArea[s] * probeArea[s]));
     m.referenceStandardError = {std::sqrt(v.r), std::sqrt(v.g), std::sqrt(v.b)};
     const double ls = m.solution.luminance(), lr = m.reference.luminance(), se = luminanceStandardError(v);
+    m.referenceLuminanceStandardError = se;
     m.relativeDifference = lr > 0 ? (ls - lr) / lr : 0.0;
     m.standardErrors = se > 0 ? std::abs(ls - lr) / se : 0.0;
     out.push_back(std::move(m));

@@ -40,10 +40,12 @@ struct SurfaceMean {
   /// walks). The stratified probe positions add a placement variance this leaves out; it falls
   /// with the cell size squared and is far below the path noise at the default probe counts.
   Rgb referenceStandardError;
+  /// Standard error of the reference's luminance (the channels' errors taken as independent:
+  /// sqrt(Σ w_c² σ_c²), Rec. 709 weights w).
+  double referenceLuminanceStandardError = 0;
   /// (solution − reference)/reference in luminance (0 when the reference is 0).
   double relativeDifference = 0;
-  /// |solution − reference| in luminance over the reference's standard error in luminance
-  /// (computed from the per-channel errors as independent: sqrt(Σ w_c² σ_c²)).
+  /// |solution − reference| in luminance over referenceLuminanceStandardError.
   double standardErrors = 0;
   std::size_t probes = 0;
 };

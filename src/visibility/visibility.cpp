@@ -36,6 +36,27 @@ constexpr double kTangent = 1e-9;
 
 constexpr unsigned kAllRays = 0xFFFFFFFFu;  // ray mask: our geometry uses the default mask
 
+/// What the front-facing re-query's filter reads: the intersect context Embree passes through to
+/// the filter unchanged, extended with the patch data (the usual Embree pattern).
+struct FrontFacingContext {
+  RTCIntersectContext context;  ///< first member: Embree sees a plain RTCIntersectContext
+  const std::uint32_t* patchOfTriangle;
+  const Vec3* patchNormal;
+};
+
+/// Context filter of the re-query: rejects every hit on the back side of its patch.
+void rejectBackFacing(const RTCFilterFunctionNArguments* args) {
+  const auto* self = reinterpret_cast<const FrontFacingContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const Vec3& n = self->patchNormal[self->patchOfTriangle[prim]];
+    const double facing = RTCRayN_dir_x(args->ray, args->N, i) * n.x() + RTCRayN_dir_y(args->ray, args->N, i) * n.y() +
+                          RTCRayN_dir_z(args->ray, args->N, i) * n.z();
+    if (facing >= 0) args->valid[i] = 0;
+  }
+}
+
 }  // namespace
 
 struct Visibility::Impl {
@@ -113,7 +134,9 @@ Visibility::Visibility(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   // ROBUST: no traversal shortcuts that let rays slip between neighbouring triangles. It costs
   // ~25% of shadow-ray throughput, but without it the shared-edge and closed-cube tests leak
   // (tens of rays per 4000 aimed at edges and corners).
-  rtcSetSceneFlags(im.scene, RTC_SCENE_FLAG_ROBUST);
+  // CONTEXT_FILTER_FUNCTION: closestHit's front-facing re-query (back-to-back coincident
+  // polygons); queries whose context has no filter are not affected.
+  rtcSetSceneFlags(im.scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   // Built once, queried by millions of rays: the slower SAH + spatial-split build pays off.
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
   im.check("scene setup");
@@ -214,6 +237,28 @@ SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal, 
 
   SurfaceHit hit;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+  if (direction.dot(impl_->patchNormal[impl_->patchOfTriangle[rh.hit.primID]]) >= 0) {
+    // A back side. A two-sided lamp or panel modelled as two opposite polygons in one place
+    // has a front-facing twin at the same distance, and which of the two Embree reports is
+    // arbitrary; the ray meets the twin's front, so that is the hit (issue 10: with the back
+    // one, the reference lost a quarter of the direct light behind such a lamp). Re-query a
+    // window of ±4ε around the hit with back sides filtered out; a back side with no twin
+    // keeps its hit. Costs one more ray per back-side hit only, which closed scenes rarely have.
+    const float t = rh.ray.tfar, window = static_cast<float>(4 * epsilon_);
+    RTCRayHit twin = rh;
+    twin.ray.tnear = std::max(0.0f, t - window);
+    twin.ray.tfar = t + window;
+    twin.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    twin.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    twin.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    FrontFacingContext front;
+    rtcInitIntersectContext(&front.context);
+    front.context.filter = &rejectBackFacing;
+    front.patchOfTriangle = impl_->patchOfTriangle.data();
+    front.patchNormal = impl_->patchNormal.data();
+    rtcIntersect1(impl_->scene, &front.context, &twin);
+    if (twin.hit.geomID != RTC_INVALID_GEOMETRY_ID) rh = twin;
+  }
   hit.patch = impl_->patchOfTriangle[rh.hit.primID];
   const Vec3& n = impl_->patchNormal[hit.patch];
   Vec3 point = start + static_cast<double>(rh.ray.tfar) * direction;

@@ -1,0 +1,105 @@
+// Tests of the per-surface mean comparison and of the reference and solver on a two-sided lamp
+// made of two coincident opposite polygons (issue 10).
+#include "eval/surface_means.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "formfactor/formfactor.h"
+#include "scene/obj_reader.h"
+#include "solver/hierarchical_mc.h"
+
+namespace radmesh {
+namespace {
+
+Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+
+TEST(PlanarSurfaces, GroupCoplanarPatchesOfOneMaterial) {
+  // Cornell box: floor, ceiling (8 quads around the light), light, back, green, red (two
+  // triangles 0.7° apart: the wall is non-planar by 3.2 mm) and 5 faces per block.
+  const Scene box = loadScene("cornell_box");
+  const auto surfaces = planarSurfaces(box);
+  ASSERT_EQ(surfaces.size(), 16u);
+  EXPECT_EQ(surfaces[1].patches.size(), 8u);  // the ceiling
+  EXPECT_EQ(surfaces[1].name, "white -y -548.8");
+  double area = 0;
+  for (const auto& s : surfaces) area += s.area;
+  EXPECT_NEAR(area, box.totalArea(), 1e-9 * area);
+  EXPECT_EQ(planarSurfaces(loadScene("cornell_empty")).size(), 6u);
+  // The two lamp quads are coplanar and one material but face opposite ways: two surfaces.
+  EXPECT_EQ(planarSurfaces(loadScene("two_sided_lamp")).size(), 8u);
+}
+
+/// Wall point behind the lamp's centre, the lamp's quad facing it, and the room's constants.
+struct Lamp {
+  static constexpr double rho = 0.5, emission = 1.0;
+  static constexpr double fCentre = 0.357685;  // Lambert at (1, 1, 0), tools/scenes comment
+  std::array<Vec3, 4> back{Vec3(0.8, 0.8, 0.3), Vec3(0.8, 1.2, 0.3), Vec3(1.2, 1.2, 0.3), Vec3(1.2, 0.8, 0.3)};
+  double direct(const Vec3& x) const { return emission * pointToPolygonFormFactor(x, Vec3(0, 0, 1), back); }
+};
+
+TEST(TwoSidedLamp, ReferenceIsNeverBelowLambertsDirectLight) {
+  // The wall z = 0 behind a two-sided lamp made of two coincident opposite quads. At every probe
+  // x: B = ρ(E·F(x → lamp) + H_indirect) ≥ ρ·E·F(x), and H_indirect ≤ max B over the room's
+  // walls ≤ ρ E F_max/(1 − ρ) (max B ≤ ρ(E F_max + max B)), F_max = F at the wall centre. The
+  // reference is unbiased with standard error σ_k per probe, so each probe lies above the lower
+  // bound − 4σ_k; with ~100 probes an unbiased estimator fails that with probability < 1e-2 —
+  // and their mean ratio to the direct part must exceed 1 by the indirect part, the issue's
+  // failure being 0.74×. Reporting the back quad at a hit from the lamp's front (Embree's
+  // arbitrary choice between the twins) stopped the walk: the direct light through MIS lost its
+  // bounce half.
+  const Scene scene = loadScene("two_sided_lamp");
+  const Visibility visibility(scene);
+  ReferenceOptions o;
+  o.probes = 3000;
+  o.minProbesPerPatch = 64;
+  o.pathsPerProbe = 256;
+  const Reference ref = computeReference(scene, visibility, o);
+  const Lamp lamp;
+  const double upperIndirect = Lamp::rho * Lamp::rho * Lamp::emission * Lamp::fCentre / (1 - Lamp::rho);
+  double ratioSum = 0;
+  int count = 0;
+  for (std::size_t k = 0; k < ref.probes.size(); ++k) {
+    const Vec3& x = ref.probes[k].point;
+    if (std::abs(x.z()) > 1e-9 || std::abs(x.x() - 1) > 0.4 || std::abs(x.y() - 1) > 0.4) continue;  // behind the lamp
+    const double direct = Lamp::rho * lamp.direct(x);
+    const double b = ref.radiosity[k].r, sigma = ref.standardError[k].r;
+    EXPECT_GE(b, direct - 4 * sigma) << "probe at " << x.transpose();
+    EXPECT_LE(b, direct + upperIndirect + 4 * sigma) << "probe at " << x.transpose();
+    ratioSum += b / direct;
+    ++count;
+  }
+  ASSERT_GT(count, 20);
+  EXPECT_GT(ratioSum / count, 1.0);
+}
+
+TEST(TwoSidedLamp, SolverAndReferenceAgreePerSurface) {
+  // hmc against the reference per planar surface: within 1 % or 3 standard errors of the two
+  // combined, whichever is larger. hmc's own noise: a surface with area share a gets ≈ a·R of
+  // each iteration's R rays (more with the later iterations), so σ/B ≤ 1/sqrt(a·R).
+  const Scene scene = loadScene("two_sided_lamp");
+  const Visibility visibility(scene);
+  ReferenceOptions ro;
+  ro.probes = 3000;
+  ro.minProbesPerPatch = 64;
+  ro.pathsPerProbe = 256;
+  const Reference ref = computeReference(scene, visibility, ro);
+  RadiosityMesh mesh(scene);
+  SolverOptions o;
+  o.monteCarlo.rays = 400000;
+  solveHierarchicalMonteCarlo(mesh, visibility, o);
+  const auto means = surfaceMeans(mesh, ref);
+  ASSERT_EQ(means.size(), 8u);
+  for (const SurfaceMean& m : means) {
+    const double b = m.reference.luminance();
+    const double referenceSe = m.referenceLuminanceStandardError;
+    const double solverSe = b / std::sqrt(m.area / scene.totalArea() * static_cast<double>(o.monteCarlo.rays));
+    const double tolerance = std::max(0.01 * b, 3 * std::hypot(referenceSe, solverSe));
+    EXPECT_NEAR(m.solution.luminance(), b, tolerance) << m.name;
+  }
+}
+
+}  // namespace
+}  // namespace radmesh
