@@ -109,9 +109,11 @@ TEST(Gathering, FurnaceIsTwoWithinTheFormFactorError) {
 
 TEST(Gathering, ParallelSquaresReceiveRhoTimesFormFactor) {
   // Unit squares at distance 1, emitter E = 1 black, receiver ρ = 0.5: B_r = ρ·E·F,
-  // F = 0.199825 (FACTS.md). No refinement: one link, F = A_j·Ḡ from N Latin-hypercube
-  // samples of a BOUNDED kernel, G ∈ [1/(9π), 1/π] (corner-to-opposite-corner: d² = 3,
-  // cos = 1/√3 on both sides; centre to centre: 1/π). Popoviciu: Var(G) ≤ (Gmax − Gmin)²/4;
+  // F = 0.199825 (FACTS.md). No refinement: one link, F = the mean of Lambert's F(x_k → square)
+  // over N stratified receiver points (solver: InteractionSampler::sampleFormFactor), each in
+  // [0.1380, 0.2394565] (receiver corner, centre) — inside the range the bound below uses, that
+  // of the BOUNDED kernel G ∈ [1/(9π), 1/π] scaled by A_j = 1 (corner-to-opposite-corner: d² = 3,
+  // cos = 1/√3 on both sides; centre to centre: 1/π). Popoviciu: Var ≤ (max − min)²/4;
   // Latin hypercube sampling has variance ≤ N/(N−1) times the independent one (Owen 1997).
   // So σ(F) ≤ sqrt(N/(N−1)) · (Gmax − Gmin)/(2 sqrt N) = 0.0080 for N = 256; 5σ.
   SolverOptions o;
@@ -135,7 +137,7 @@ TEST(Gathering, ClosedCubeEnergyBalance) {
   // Closed cube, ρ = 0.5, only the ceiling emits Φ = 1. Summing B = E + ρ K B over the leaves
   // by area gives the exact identity T = Σ A B = Φ + ρ Σ_l A_l B_l c_l, with c_l the column
   // weight (linkSums): what the solver computed must satisfy it up to the Jacobi stopping
-  // error (|ΔB| ≤ 1e-4·B_max per leaf, times the area 6, ≤ 6e-4·B_max·(1 + q/(1 − q))).
+  // error (|ΔB_l| ≤ 1e-4·B_l ≤ 1e-4·B_max per leaf, times the area 6, ≤ 6e-4·B_max·(1 + q/(1 − q))).
   // With reciprocity c_l ≈ 1 and T = Φ/(1 − ρ) = 2; the sampled c̄ (A·B-weighted) is 1 up to the
   // form-factor error, and T = Φ/(1 − ρ c̄) brackets it: |T − 2| ≈ 4 |c̄ − 1|.
   SolverOptions o;
@@ -207,9 +209,15 @@ TEST(Gathering, RefinementRespectsMinAreaAndMaxDepth) {
   }
   EXPECT_GT(mesh.leafCount(), mesh.patchCount());
   EXPECT_EQ(deepest, o.maxDepth);  // the limit was reached somewhere, so it was what stopped it
-  // Counters add up: every sampled evaluation costs N rays; splits make 3 leaves each.
+  // Counters add up: every evaluation costs N rays for the oracle's samples, and an accepted
+  // one N more for its form factor's fresh samples; every link was accepted once (a link with
+  // no transport and no error is dropped, so links ≤ accepted ≤ evaluations). Splits make 3
+  // leaves each.
   const SolverStats& st = s->solution.stats;
-  EXPECT_EQ(st.oracleShadowRays, st.oracleEvaluations * static_cast<std::uint64_t>(o.kernelSamples));
+  const auto n = static_cast<std::uint64_t>(o.kernelSamples);
+  EXPECT_GE(st.oracleShadowRays, n * (st.oracleEvaluations + st.links));
+  EXPECT_LE(st.oracleShadowRays, 2 * n * st.oracleEvaluations);
+  EXPECT_EQ(st.oracleShadowRays % n, 0u);
   EXPECT_EQ(st.leaves, mesh.patchCount() + 3 * st.splits);
   EXPECT_EQ(st.links, s->links.size());
   EXPECT_EQ(st.radiosityRays, 0u);
