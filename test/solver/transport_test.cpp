@@ -119,6 +119,36 @@ TEST_P(RefinedTransport, PerpendicularSquaresMatchTheClosedForm) {
 INSTANTIATE_TEST_SUITE_P(BothSolvers, RefinedTransport, ::testing::Values(Solver::Hmc, Solver::Gather),
                          [](const auto& info) { return info.param == Solver::Hmc ? "hmc" : "gather"; });
 
+TEST(GatherFormFactors, IndependentOfTheOraclesDecision) {
+  // Perpendicular squares (floor ← black wall emitting E = 1, F = 0.200044, floor ρ = 0.5), mi at
+  // its default ε with N = 4 and 10: adaptive links, refined along the shared edge. The floor's
+  // mean B is ρ·Σ_links (A_i/A)·F̂_ij exactly (no interreflection: the wall is black), so only the
+  // form-factor estimates can move it. Taken from the samples the oracle judged, they came out
+  // low (−6.9 % at N = 4, −4.3 % at N = 10, seed 1): mi accepts a link whose samples look smooth,
+  // i.e. missed the 1/r² peak at the edge. Fresh samples are unbiased whatever the decision, so
+  // the mean over K = 16 seeds (independent samples and meshes) is within 5 standard errors
+  // s/√K of ρF, s the seeds' sample deviation (Student t with 15 degrees of freedom: a 5σ miss
+  // has probability < 2e-4), plus the Jacobi stopping error (≤ 1e-4 relative).
+  constexpr int kSeeds = 16;
+  const double expected = 0.5 * 0.200044;
+  for (const int n : {4, 10}) {
+    double sum = 0, sumSquares = 0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      SolverOptions o;
+      o.kernelSamples = n;
+      o.seed = static_cast<std::uint64_t>(seed);
+      const auto s = solve(readObj(kScenes + "perpendicular_squares.obj"), Solver::Gather, o);
+      ASSERT_GT(s->mesh->leafCount(), 50u) << "N = " << n;  // refined along the edge
+      const double b = patchMean(*s, 0);
+      sum += b;
+      sumSquares += b * b;
+    }
+    const double mean = sum / kSeeds;
+    const double deviation = std::sqrt(std::max(0.0, (sumSquares - kSeeds * mean * mean) / (kSeeds - 1)));
+    EXPECT_NEAR(mean, expected, 5 * deviation / std::sqrt(kSeeds) + 1e-4 * expected) << "N = " << n << ", s = " << deviation;
+  }
+}
+
 /// The OBJ text of `name` with every vertex and camera position moved by `offset` in x, y and z.
 std::string translatedObj(const std::string& name, double offset) {
   std::ifstream in(kScenes + name + ".obj");
