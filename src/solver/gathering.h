@@ -16,8 +16,9 @@ namespace radmesh {
 struct GatherLink {
   ElementId receiver = kNoElement;
   ElementId source = kNoElement;
-  /// F_ij ≈ A_j · Ḡ: the mean of the N visibility-weighted kernel samples (the samples the
-  /// oracle saw) times the source area. Dimensionless.
+  /// F_ij from N fresh samples drawn after the oracle accepted the link, independent of its
+  /// decision (InteractionSampler::sampleFormFactor: Lambert's F per receiver point times the
+  /// visibility of a paired source point). Dimensionless.
   double formFactor = 0;
   /// The oracle's error for B_j = 1 (all three oracles are linear in B_j, eq. 1, 2, 15), so
   /// a refinement pass re-checks the link against a new B_j without new shadow rays.
