@@ -23,7 +23,7 @@
 #include "io/gltf_writer.h"
 #include "io/png_writer.h"
 #include "io/writers.h"
-#include "scene/obj_reader.h"
+#include "scene/scene_reader.h"
 #include "solver/display_refine.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
@@ -290,18 +290,18 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
 
   RefineResult result;
   result.scenePath = resolveScene(job.scene);
-  const Scene scene = readObj(result.scenePath, job.lighting);
+  const Scene scene = readScene(result.scenePath, job.lighting);
   result.sceneName = scene.name;
   result.patches = scene.patches.size();
   for (const auto& warning : scene.warnings) log("warning: " + warning);
-  // The scene's unit: the job's, else what the OBJ says, else metres (assumed: radmesh cannot
+  // The scene's unit: the job's, else what the scene file says, else metres (assumed: radmesh cannot
   // tell, and a scene in mm then comes out 1000 times too large in a glTF viewer).
   if (job.sceneUnit) {
     result.units.scene = *job.sceneUnit;
     result.units.source = "setting";
     if (scene.unit && scene.unit->name != job.sceneUnit->name)
-      log("warning: scene_units " + std::string(job.sceneUnit->name) + " overrides the scene's own '# radmesh units " +
-          std::string(scene.unit->name) + "'");
+      log("warning: scene_units " + std::string(job.sceneUnit->name) + " overrides the scene file's own unit " +
+          std::string(scene.unit->name));
   } else if (scene.unit) {
     result.units.scene = *scene.unit;
     result.units.source = "file";
@@ -321,7 +321,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   options.monteCarlo.averagingIterations, options.minArea, options.maxDepth,
                   static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text + std::string("\n  units: scene in ") + std::string(result.units.scene.name) +
-        (result.units.source == "file"      ? " (its '# radmesh units' line)"
+        (result.units.source == "file"      ? " (the scene file says so: an OBJ's '# radmesh units' line, glTF's metres, ...)"
          : result.units.source == "setting" ? " (scene_units)"
                                             : " (assumed: the scene names no unit; scene_units sets it)"));
   }

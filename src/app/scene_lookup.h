@@ -1,4 +1,4 @@
-// Resolves a SCENE argument: a path to an OBJ file, or the name of a built-in scene.
+// Resolves a SCENE argument: a path to a scene file (any format readScene reads), or the name of a built-in scene.
 #pragma once
 
 #include <filesystem>

@@ -233,7 +233,7 @@ const Setting kSettings[] = {
     {.key = "scene_units",
      .flag = "--scene-units",
      .type = SettingType::Choice,
-     .help = "Length unit of the scene's positions (auto: its OBJ's '# radmesh units' line, else metres)",
+     .help = "Length unit of the scene's positions (auto: what the scene file says (an OBJ's '# radmesh units' line; glTF and COLLADA are metres, FBX its UnitScaleFactor), else metres)",
      .choices = sceneUnitChoices,
      .get = [](const RefineJob& j) { return json(j.sceneUnit ? std::string(j.sceneUnit->name) : std::string("auto")); },
      // The value is checked (one of the choices) before set() is called.

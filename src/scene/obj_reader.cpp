@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scene/reader_rules.h"
 #include "scene/mtl_reader.h"
 #include "scene/obj_lexer.h"
 #include "scene/polygon_triangulation.h"
@@ -23,24 +24,10 @@
 namespace radmesh {
 namespace {
 
-// Tolerances, all relative to the polygon's own diameter d so they do not depend on units.
-constexpr double kPlanarityTolerance = 1e-4;  // max distance from best-fit plane, × d
-constexpr double kDegenerateArea = 1e-12;     // min area, × d²
-// |coordinate| <= 1e15 keeps areas (<= ~1e31), squared distances and A·E in double range and
-// positions within the PLY's float range (3.4e38, which a scene scaled by 1e40 exceeds). The
-// emission limits are the MTL reader's (mtl_reader.cpp).
-constexpr double kMaxCoordinate = 1e15;
-
-// Faces without a usable material (no usemtl before them, or a name no library defines) get
-// this mid grey: it neither darkens nor brightens the interreflection much, so the lighting of
-// an unfinished model still looks plausible.
-constexpr double kDefaultReflectance = 0.5;
-constexpr const char* kDefaultMaterialName = "radmesh-default";
-// Exporters write white as Kd 1 1 1, which would not absorb: the solution of B = E + ρ·F·B
-// diverges for ρ = 1 in a closed scene. Channels >= 1 become 0.95, a bright white paint's
-// reflectance, which bounds the interreflection gain 1/(1 - ρ) by 20. Values in [0.95, 1) were
-// always accepted and stay as written.
-constexpr double kMaxReflectance = 0.95;
+// Planarity tolerance relative to the polygon's own diameter d (so it does not depend on units):
+// max distance from the best-fit plane, × d. The area and coordinate limits are reader_rules.h's;
+// the emission limits the MTL reader's (mtl_reader.cpp).
+constexpr double kPlanarityTolerance = 1e-4;
 
 // The lexer, MTL reader, polygon geometry and vertex sharing (obj_lexer.h, mtl_reader.h,
 // polygon_triangulation.h, vertex_sharing.h).
@@ -439,8 +426,8 @@ class ObjParser {
       }
       if (rho.maxComponent() >= 1) {
         if (clamped++ < kNamesShown) clampedNames += (clampedNames.empty() ? "" : ", ") + inQuotes(m.name) + " (" + e.file + ":" + std::to_string(e.line) + ")";
-        auto clamp = [](double c) { return c >= 1 ? kMaxReflectance : c; };
-        rho = {clamp(rho.r), clamp(rho.g), clamp(rho.b)};
+        bool ignored = false;
+        rho = clampedReflectance(rho, ignored);
       }
       m.reflectance = rho;
     }

@@ -812,7 +812,7 @@ TEST(Refine, TheCornellBoxInMillimetresIsWrittenInMetresForGltfOnly) {
   EXPECT_EQ(units.at("outputs").at(1).at("unit"), "mm");
   EXPECT_EQ(units.at("outputs").at(1).at("scale"), 1.0);
   EXPECT_TRUE(contains(r.out, "wrote out/a.glb (positions in m)")) << describe(r);
-  EXPECT_TRUE(contains(r.err, "units: scene in mm (its '# radmesh units' line)")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "units: scene in mm (the scene file says so")) << describe(r);
 
   // --units scene keeps millimetres in the glb too; --units m converts every file.
   ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/b.glb", "--units", "scene"}, kFast)).exitCode, 0);
@@ -824,7 +824,7 @@ TEST(Refine, TheCornellBoxInMillimetresIsWrittenInMetresForGltfOnly) {
   const RunResult cm = run(s, concat({"refine", "cornell-box", "-o", "out/c.glb", "--scene-units", "cm"}, kFast));
   ASSERT_EQ(cm.exitCode, 0) << describe(cm);
   EXPECT_NEAR(glbExtent(s.out() / "c.glb"), 5.592, 1e-6);
-  EXPECT_TRUE(contains(cm.err, "scene_units cm overrides the scene's own '# radmesh units mm'")) << describe(cm);
+  EXPECT_TRUE(contains(cm.err, "scene_units cm overrides the scene file's own unit mm")) << describe(cm);
   const RunResult bad = run(s, concat({"refine", "cornell-box", "-o", "out/d.glb", "--units", "furlong"}, kFast));
   EXPECT_EQ(bad.exitCode, 2) << describe(bad);
   EXPECT_TRUE(contains(bad.err, "--units must be one of auto, scene, m, cm, mm, km, in, ft")) << describe(bad);

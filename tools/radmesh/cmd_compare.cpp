@@ -32,7 +32,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/reference_cache.h"
-#include "scene/obj_reader.h"
+#include "scene/scene_reader.h"
 #include "setting_options.h"
 #include "visibility/visibility.h"
 
@@ -326,7 +326,7 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   bool cached = false;
   std::string sceneName;
   {
-    const Scene scene = readObj(scenePath);
+    const Scene scene = readScene(scenePath);
     sceneName = scene.name;
     const Visibility visibility(scene);
     reference = cachedReference(scene, visibility, args.reference, cache, cached);
@@ -515,7 +515,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
                          "Compare the refinement oracles at matched face counts: for every oracle x kernel samples x face\n"
                          "budget x seed, search eps for the budget, solve, and measure against a cached path-traced\n"
                          "reference. Writes DIR/results.csv, DIR/results.json, DIR/meshes/ and the charts DIR/*.png.");
-  cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
+  cmd->add_option("SCENE", args->scene, "scene file (.obj .gltf .glb .fbx .dae .3ds .ply) or built-in scene name")->required();
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->required();
   cmd->add_flag("--quick", args->quick,
                 "Small run for tests: budgets 300, 1 seed, 20000 rays, reference 2000 probes x 64 paths\n"

@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "eval/reference_cache.h"
-#include "scene/obj_reader.h"
+#include "scene/scene_reader.h"
 #include "setting_options.h"
 #include "visibility/visibility.h"
 
@@ -36,7 +36,7 @@ int runReference(ReferenceArguments& args) {
   args.options = job.reference;
   args.options.threads = job.solver.threads;  // the run's threads: the reference's too
   const std::filesystem::path scenePath = app::resolveScene(args.scene);
-  const Scene scene = readObj(scenePath, job.lighting);
+  const Scene scene = readScene(scenePath, job.lighting);
   const Visibility visibility(scene);
   const std::filesystem::path cache = args.cache.empty() ? defaultCacheDirectory() : std::filesystem::path(args.cache);
   if (!args.quiet)
@@ -81,7 +81,7 @@ CommandRunner addReferenceCommand(CLI::App& app) {
                          "Path-trace reference radiosity at stratified probe points on every surface (independent of any\n"
                          "mesh; diffuse random walk with next-event estimation and MIS), with each probe's standard error.\n"
                          "Cached by the scene's content and these settings; `refine --reference` uses the same cache.");
-  cmd->add_option("SCENE", args->scene, "OBJ file or built-in scene name")->required();
+  cmd->add_option("SCENE", args->scene, "scene file (.obj .gltf .glb .fbx .dae .3ds .ply) or built-in scene name")->required();
   cmd->add_option("-o,--output", args->output, "Also write the probes as CSV (patch,x,y,z,area,r,g,b,se_r,se_g,se_b)");
   args->settings.addAlias(cmd, "reference_probes", "--probes");
   cmd->add_option("--min-per-patch", args->options.minProbesPerPatch, "At least this many probes on every patch")

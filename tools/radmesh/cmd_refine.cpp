@@ -75,9 +75,10 @@ CommandRunner addRefineCommand(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("refine",
                          "Solve the scene's radiosity, refining its surfaces with an oracle, and write the lit mesh.\n"
-                         "SCENE is an OBJ file (with its MTL; Kd = reflectance, Ke = emitted radiance) or a built-in\n"
-                         "scene name: cornell-box, cube-room, ...");
-  cmd->add_option("SCENE", args->job.scene, "OBJ file or built-in scene name")->required();
+                         "SCENE is an OBJ file (with its MTL; Kd = reflectance, Ke = emitted radiance), a glTF 2.0\n"
+                         "(.gltf/.glb), FBX, COLLADA (.dae), 3DS or PLY file (diffuse colour = reflectance, emissive\n"
+                         "colour = emitted radiance), or a built-in scene name: cornell-box, cube-room, ...");
+  cmd->add_option("SCENE", args->job.scene, "scene file (.obj .gltf .glb .fbx .dae .3ds .ply) or built-in scene name")->required();
   cmd->add_option("-o,--output", args->job.outputs,
                   "Output mesh; format from the extension: .ply (binary, uchar colours +\n"
                   "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0\n"

@@ -16,7 +16,7 @@
 #include "io/ply_reader.h"
 #include "render/png_writer.h"
 #include "render/render.h"
-#include "scene/obj_reader.h"
+#include "scene/scene_reader.h"
 #include "setting_options.h"
 #include "terminal.h"
 
@@ -66,7 +66,7 @@ Camera cameraFromNumbers(const std::vector<double>& v) {
 /// what lights the scene (reading refuses an unlit one).
 Camera sceneCamera(const std::string& sceneArgument, int view, const SceneLighting& lighting) {
   const fs::path path = app::resolveScene(sceneArgument);
-  const Scene scene = readObj(path, lighting);
+  const Scene scene = readScene(path, lighting);
   if (scene.cameras.empty())
     throw InputError(path.string(), 0, "the scene has no '# radmesh camera' line; give --camera px py pz dx dy dz ux uy uz fov");
   if (view < 0 || static_cast<std::size_t>(view) >= scene.cameras.size())
@@ -178,7 +178,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
                          "(T-vertices included) over their flat colours, and the Gouraud-shaded radiosity. INPUT is a .ply\n"
                          "written by `radmesh refine` (camera from --camera or --scene), or a SCENE, refined first with the\n"
                          "refine settings below and seen from its own camera.");
-  cmd->add_option("INPUT", args->input, "PLY mesh from `radmesh refine`, or an OBJ file / built-in scene name")->required();
+  cmd->add_option("INPUT", args->input, "PLY mesh from `radmesh refine`, or a scene file (.obj .gltf .glb .fbx .dae .3ds) / built-in scene name")->required();
   cmd->add_option("-o,--output", args->output, "PNG image to write")->required();
   cmd->add_option("--mode", args->mode, "wireframe (flat colours + edges), gouraud, or both side by side (2W x H)")
       ->check(CLI::IsMember({"wireframe", "gouraud", "both"}))
