@@ -22,7 +22,8 @@ packages=(
   libtinygltf-dev
   libpng-dev
   libstb-dev  # stb_image: the mean colour of map_Kd textures (src/scene/texture_mean.cpp)
-  assimp-testmodels  # real exporters' OBJ files for the corpus test (test/catalogue/assimp_corpus_test.cpp)
+  libassimp-dev  # glTF/FBX/COLLADA/3DS/PLY scene input (src/scene/assimp_reader.cpp)
+  assimp-testmodels  # real exporters' OBJ, glTF 2.0 and PLY files for the corpus test (test/catalogue/assimp_corpus_test.cpp)
   python3-matplotlib  # `radmesh compare` draws its charts with tools/charts.py
 )
 

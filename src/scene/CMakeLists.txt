@@ -10,4 +10,4 @@ radmesh_add_library(scene SOURCES scene.cpp obj_reader.cpp obj_lexer.cpp mtl_rea
   texture_mean.cpp lighting.cpp assimp_reader.cpp scene_reader.cpp DEPS radmesh::core)
 # Assimp (Debian libassimp-dev, CMake package assimp-5.2) reads every scene format but OBJ.
 find_package(assimp REQUIRED CONFIG)
-target_link_libraries(radmesh_scene PRIVATE radmesh_stb assimp::assimp)
+target_link_libraries(radmesh_scene PRIVATE radmesh_stb assimp::assimp nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -20,6 +21,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/version.h>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "scene/obj_lexer.h"
@@ -91,6 +94,36 @@ Affine affineOf(const aiMatrix4x4& m) {
 }
 
 Vec3 vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
+
+// KHR_materials_emissive_strength of every glTF material, by index (1 where absent). Assimp 5.2
+// does not read the extension, so the reader takes it from the file's JSON itself (a .glb's
+// first chunk). Empty when the JSON cannot be read: Assimp has parsed the file already, so that
+// would be a file it accepts but this cannot follow, and then the factor stays unscaled.
+std::vector<double> gltfEmissiveStrengths(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0) {  // .glb: header, then the JSON chunk
+    std::uint32_t length = 0;
+    std::memcpy(&length, text.data() + 12, 4);
+    if (text.compare(16, 4, "JSON") != 0 || length > text.size() - 20) return {};
+    text = text.substr(20, length);
+  }
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  std::vector<double> strengths;
+  if (!doc.is_object() || !doc.contains("materials") || !doc["materials"].is_array()) return strengths;
+  for (const auto& m : doc["materials"]) {
+    double strength = 1;
+    if (m.is_object() && m.contains("extensions") && m["extensions"].is_object()) {
+      const auto& ext = m["extensions"];
+      if (ext.contains("KHR_materials_emissive_strength") && ext["KHR_materials_emissive_strength"].is_object()) {
+        const auto& e = ext["KHR_materials_emissive_strength"];
+        if (e.contains("emissiveStrength") && e["emissiveStrength"].is_number()) strength = e["emissiveStrength"].get<double>();
+      }
+    }
+    strengths.push_back(strength);
+  }
+  return strengths;
+}
 
 struct Aggregate {
   std::size_t count = 0;
@@ -296,7 +329,7 @@ class AssimpSceneReader {
     if (isDefault) {
       slot = defaultMaterial();
     } else {
-      slot = addMaterial(materialName(name.C_Str(), index), readMaterial(s, am));
+      slot = addMaterial(materialName(name.C_Str(), index), readMaterial(s, am, index));
     }
     sceneMaterial_.emplace(index, slot);
     return slot;
@@ -341,7 +374,7 @@ class AssimpSceneReader {
              ") must have finite channels >= 0");
   }
 
-  Material readMaterial(const aiScene& s, const aiMaterial& am) {
+  Material readMaterial(const aiScene& s, const aiMaterial& am, unsigned index) {
     aiString fileName;
     am.Get(AI_MATKEY_NAME, fileName);
     const std::string shown = fileName.C_Str();
@@ -360,8 +393,14 @@ class AssimpSceneReader {
     if (am.Get(AI_MATKEY_COLOR_EMISSIVE, emissive) == aiReturn_SUCCESS) {
       Rgb le{emissive.r, emissive.g, emissive.b};
       // KHR_materials_emissive_strength: a factor on emissiveFactor (which glTF keeps in [0, 1]).
+      // Assimp imports glTF materials in the file's order, so index is the glTF one.
       float strength = 1;
-      if (am.Get(AI_MATKEY_EMISSIVE_INTENSITY, strength) == aiReturn_SUCCESS) le = le * static_cast<double>(strength);
+      if (am.Get(AI_MATKEY_EMISSIVE_INTENSITY, strength) == aiReturn_SUCCESS) {
+        le = le * static_cast<double>(strength);
+      } else if (format_ == Format::Gltf) {
+        if (!gltfStrengths_) gltfStrengths_ = gltfEmissiveStrengths(path_);
+        if (index < gltfStrengths_->size()) le = le * (*gltfStrengths_)[index];
+      }
       checkColour(le, "emissive colour", shown);
       if (const std::string problem = lightValueProblem(le); !problem.empty())
         fail("material " + inQuotes(shown) + ": the emitted radiance (emissive colour × strength) " + problem);
@@ -563,6 +602,7 @@ class AssimpSceneReader {
   std::map<unsigned, std::uint32_t> sceneMaterial_;        // Assimp material -> Scene::materials
   std::set<std::string> usedNames_;
   std::optional<std::uint32_t> defaultSlot_;
+  std::optional<std::vector<double>> gltfStrengths_;  // read on the first emissive glTF material
   std::size_t pointClouds_ = 0, defaultUses_ = 0, clampedCount_ = 0, textureFailures_ = 0, points_ = 0, lines_ = 0;
   std::string clampedNames_, badTexture_;
   Aggregate degenerate_, untriangulated_;

@@ -1,1 +1,1 @@
-radmesh_add_test(scene SOURCES obj_reader_test.cpp builtin_scenes_test.cpp DEPS radmesh::scene)
+radmesh_add_test(scene SOURCES obj_reader_test.cpp builtin_scenes_test.cpp assimp_reader_test.cpp DEPS radmesh::scene)
