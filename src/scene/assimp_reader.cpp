@@ -154,7 +154,15 @@ class AssimpSceneReader {
     } catch (const std::exception& e) {
       fail(std::string("cannot read it as ") + formatName(format_) + ": " + e.what());
     }
-    if (!scene) fail(std::string("cannot read it as ") + formatName(format_) + ": " + importer.GetErrorString());
+    if (!scene) {
+      const std::string why = importer.GetErrorString();
+      // Assimp says this when no importer accepts the file's contents: a broken file, or another
+      // format under this extension.
+      if (why.starts_with("No suitable reader found"))
+        fail(std::string("cannot read it as ") + formatName(format_) + ": it is not a readable " + formatName(format_) +
+             " file (truncated or broken, or another format under this extension)");
+      fail(std::string("cannot read it as ") + formatName(format_) + ": " + why);
+    }
     checkStructure(*scene);
     try {
       scene = importer.ApplyPostProcessing(aiProcess_Triangulate);

@@ -158,6 +158,36 @@ files["camera_parallel_up.obj"] = "# radmesh camera 0 0 -3 0 0 1 0 0 2 40\n" + s
 files["spaces_error.obj"] = squares("squares.mtl", verts=sub_vertex(2, "v 1 0 x"))
 files["unicode_error.obj"] = squares("matériaux☀.mtl", white="blanc cassé")
 
+# --- glTF 2.0 through Assimp: broken buffers, indices and positions must be refused, never crash
+import base64, struct, json as _json
+
+
+def gltf(positions, indices, uri=None, byte_length=None):
+    data = struct.pack("<%df" % len(positions), *positions) + struct.pack("<%dH" % len(indices), *indices)
+    data += b"\0" * (-len(data) % 4)
+    pos_len = 4 * len(positions)
+    doc = {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": len(positions) // 3, "type": "VEC3",
+             "min": [0, 0, 0], "max": [1, 1, 0]},
+            {"bufferView": 1, "componentType": 5123, "count": len(indices), "type": "SCALAR"}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": pos_len},
+                        {"buffer": 0, "byteOffset": pos_len, "byteLength": 2 * len(indices)}],
+        "buffers": [{"byteLength": byte_length or len(data),
+                     "uri": uri or "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
+    }
+    return _json.dumps(doc, indent=1) + "\n"
+
+
+TRIANGLE = [0, 0, 0, 1, 0, 0, 0, 1, 0]
+files["gltf_missing_bin.gltf"] = gltf(TRIANGLE, [0, 1, 2], uri="missing.bin", byte_length=44)
+files["gltf_nan_position.gltf"] = gltf([0, 0, 0, float("nan"), 0, 0, 0, 1, 0], [0, 1, 2])
+files["gltf_truncated.glb"] = b"glTF\x02\x00\x00\x00\xff\x00\x00\x00"
+files["gltf_not_json.gltf"] = '{"asset": {"version": "2.0"}, "scenes": [\n'
+files["gltf_points_only.gltf"] = gltf(TRIANGLE, [0, 1, 2]).replace('"indices": 1', '"indices": 1, "mode": 0')
+
 os.makedirs(HERE, exist_ok=True)
 
 # --- batch manifests (radmesh batch): bad JSON, unknown keys, wrong types, unsafe names
