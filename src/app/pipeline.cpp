@@ -321,7 +321,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   options.monteCarlo.averagingIterations, options.minArea, options.maxDepth,
                   static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text + std::string("\n  units: scene in ") + std::string(result.units.scene.name) +
-        (result.units.source == "file"      ? " (the scene file says so: an OBJ's '# radmesh units' line, glTF's metres, ...)"
+        (result.units.source == "file"      ? " (from the scene file)"
          : result.units.source == "setting" ? " (scene_units)"
                                             : " (assumed: the scene names no unit; scene_units sets it)"));
   }

@@ -812,7 +812,7 @@ TEST(Refine, TheCornellBoxInMillimetresIsWrittenInMetresForGltfOnly) {
   EXPECT_EQ(units.at("outputs").at(1).at("unit"), "mm");
   EXPECT_EQ(units.at("outputs").at(1).at("scale"), 1.0);
   EXPECT_TRUE(contains(r.out, "wrote out/a.glb (positions in m)")) << describe(r);
-  EXPECT_TRUE(contains(r.err, "units: scene in mm (the scene file says so")) << describe(r);
+  EXPECT_TRUE(contains(r.err, "units: scene in mm (from the scene file)")) << describe(r);
 
   // --units scene keeps millimetres in the glb too; --units m converts every file.
   ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/b.glb", "--units", "scene"}, kFast)).exitCode, 0);

@@ -68,7 +68,7 @@ Camera sceneCamera(const std::string& sceneArgument, int view, const SceneLighti
   const fs::path path = app::resolveScene(sceneArgument);
   const Scene scene = readScene(path, lighting);
   if (scene.cameras.empty())
-    throw InputError(path.string(), 0, "the scene has no '# radmesh camera' line; give --camera px py pz dx dy dz ux uy uz fov");
+    throw InputError(path.string(), 0, "the scene has no camera (an OBJ's '# radmesh camera' line, a glTF/FBX/COLLADA perspective camera); give --camera px py pz dx dy dz ux uy uz fov");
   if (view < 0 || static_cast<std::size_t>(view) >= scene.cameras.size())
     throw InputError(path.string(), 0,
                      "--view " + std::to_string(view) + ": the scene has " + std::to_string(scene.cameras.size()) +
@@ -96,7 +96,11 @@ int runRender(RenderArguments& args) {
   } else if (isPly) {
     if (args.cameraScene.empty())
       throw UsageError("a PLY mesh has no camera: give --camera px py pz dx dy dz ux uy uz fov, or --scene SCENE for its camera");
-    camera = sceneCamera(args.cameraScene, args.view, {});
+    // The scene is read only for its cameras, so whether it is lit does not matter: a sky keeps
+    // a model without emitters (refined with --sky) from being refused here.
+    SceneLighting camerasOnly;
+    camerasOnly.sky = Rgb::grey(1);
+    camera = sceneCamera(args.cameraScene, args.view, camerasOnly);
   } else {
     camera = sceneCamera(args.input, args.view, args.job.lighting);
   }
@@ -183,7 +187,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
   cmd->add_option("--mode", args->mode, "wireframe (flat colours + edges), gouraud, or both side by side (2W x H)")
       ->check(CLI::IsMember({"wireframe", "gouraud", "both"}))
       ->capture_default_str();
-  cmd->add_option("--view", args->view, "Which of the scene's '# radmesh camera' lines (from 0)")
+  cmd->add_option("--view", args->view, "Which of the scene's cameras (from 0: its '# radmesh camera' lines, or a glTF/FBX/COLLADA file's cameras, in file order)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--width", args->width, "Image width in pixels (per view)")->check(CLI::Range(1, 16384))->capture_default_str();
