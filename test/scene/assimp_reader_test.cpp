@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -40,12 +41,11 @@ std::string base64(const std::vector<unsigned char>& bytes) {
 /// to the top-level object (materials, cameras, more nodes).
 std::string gltf(const std::vector<float>& positions, const std::vector<std::uint16_t>& indices, const std::string& node,
                  const std::string& primitiveExtra = "", const std::string& extra = "", const std::string& moreNodes = "") {
-  std::vector<unsigned char> buffer(positions.size() * 4);
-  std::memcpy(buffer.data(), positions.data(), buffer.size());
-  const std::size_t indexOffset = buffer.size();
-  buffer.resize(indexOffset + indices.size() * 2);
+  const std::size_t indexOffset = positions.size() * 4;
+  // One allocation of the whole buffer, padded to 4 bytes (buffer views align to 4).
+  std::vector<unsigned char> buffer((indexOffset + indices.size() * 2 + 3) / 4 * 4, 0);
+  std::memcpy(buffer.data(), positions.data(), indexOffset);
   std::memcpy(buffer.data() + indexOffset, indices.data(), indices.size() * 2);
-  buffer.resize((buffer.size() + 3) / 4 * 4, 0);  // buffer views align to 4 bytes
   // glTF requires min and max on a POSITION accessor.
   float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
   for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -127,6 +127,40 @@ TEST_F(AssimpReaderTest, AppliesTheNodeTransformAndReadsColoursAsReflectanceAndE
   ASSERT_TRUE(s.unit.has_value());
   EXPECT_EQ(s.unit->name, "m");  // glTF is metres
   EXPECT_EQ(s.name, "lamp");
+}
+
+// A 2×1 24-bit BMP, one white and one black pixel: its mean linear colour is 0.5 grey.
+std::vector<unsigned char> whiteBlackBmp() {
+  std::vector<unsigned char> b(14 + 40 + 8, 0);
+  auto put32 = [&](std::size_t at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[at + k] = static_cast<unsigned char>(v >> (8 * k));
+  };
+  b[0] = 'B';
+  b[1] = 'M';
+  put32(2, static_cast<std::uint32_t>(b.size()));
+  put32(10, 54);  // pixel data offset
+  put32(14, 40);  // BITMAPINFOHEADER
+  put32(18, 2);   // width
+  put32(22, 1);   // height
+  b[26] = 1;      // planes
+  b[28] = 24;     // bits per pixel
+  put32(34, 8);   // image size: one row of 6 bytes padded to 8
+  for (int k = 0; k < 3; ++k) b[54 + k] = 255;  // first pixel white (BGR), second black
+  return b;
+}
+
+TEST_F(AssimpReaderTest, EmbeddedBaseColorTextureMultipliesTheFactorByItsMean) {
+  const std::string image = "\"images\": [{\"uri\": \"data:image/bmp;base64," + base64(whiteBlackBmp()) +
+                            "\"}], \"textures\": [{\"source\": 0}],\n"
+                            "\"materials\": [{\"name\": \"paint\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [0.8, 0.6, 0.4, 1], "
+                            "\"baseColorTexture\": {\"index\": 0}}, \"emissiveFactor\": [1, 1, 1]}]";
+  const Scene s = readScene(write("textured.gltf", gltf(kTriangle, {0, 1, 2}, "", ", \"material\": 0", image)));
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+  // ρ = factor × mean(linear(255), linear(0)) = factor × 0.5; float factors within 1e-7.
+  EXPECT_NEAR(s.materials[0].reflectance.r, 0.4, 1e-7);
+  EXPECT_NEAR(s.materials[0].reflectance.g, 0.3, 1e-7);
+  EXPECT_NEAR(s.materials[0].reflectance.b, 0.2, 1e-7);
 }
 
 TEST_F(AssimpReaderTest, EmissiveStrengthScalesTheEmissiveFactor) {
