@@ -1,4 +1,4 @@
-// Scene: the input to radmesh — planar patches (triangles and quads), materials, a camera.
+// Scene: the input to radmesh — planar patches (triangles and quads), materials, cameras.
 #pragma once
 
 #include <array>
@@ -33,7 +33,7 @@ struct Patch {
   std::uint32_t material = 0;    ///< index into Scene::materials
   Vec3 normal = Vec3::Zero();    ///< unit normal (right-hand rule over the corners)
   double area = 0;               ///< world units²
-  std::uint32_t sourceLine = 0;  ///< line of the `f` statement it came from (0 if generated)
+  std::uint32_t sourceLine = 0;  ///< line of the OBJ `f` statement it came from (0 if generated or not from an OBJ)
 };
 
 /// Pinhole camera for renders.
@@ -50,13 +50,13 @@ struct Scene {
   std::vector<Vec3> positions;
   std::vector<Patch> patches;
   std::vector<Material> materials;
-  std::vector<Camera> cameras;  ///< from `# radmesh camera` lines; may be empty
+  std::vector<Camera> cameras;  ///< from `# radmesh camera` lines or the file's cameras; may be empty
   /// Uniform environment around the scene (`--sky`), as the radiosity-equivalent B_sky: a ray
   /// that leaves the scene sees radiance B_sky/π, so a point whose hemisphere is open receives
   /// irradiance H = B_sky. Zero (the default): nothing but the emitters lights the scene.
   Rgb sky;
-  /// The length unit of the positions, from a `# radmesh units NAME` line (lengthUnits()'s
-  /// names); unset when the file does not say.
+  /// The length unit of the positions, from an OBJ's `# radmesh units NAME` line (lengthUnits()'s
+  /// names) or the format (glTF: metres; see readAssimp); unset when the file does not say.
   std::optional<LengthUnit> unit;
   std::vector<std::string> warnings;  ///< aggregated reader warnings (one line each)
 

@@ -24,11 +24,6 @@ bool readByAssimp(const std::string& ext) {
 
 }  // namespace
 
-bool isSceneFile(const std::filesystem::path& path) {
-  const std::string ext = lowerExtension(path);
-  return ext == ".obj" || readByAssimp(ext);
-}
-
 std::string sceneFormatList() {
   return "Wavefront OBJ (.obj), glTF 2.0 (.gltf, .glb), FBX (.fbx), COLLADA (.dae), 3DS (.3ds), PLY (.ply)";
 }

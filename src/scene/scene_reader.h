@@ -9,9 +9,6 @@
 
 namespace radmesh {
 
-/// Whether the file's extension (any case) is one readScene reads.
-bool isSceneFile(const std::filesystem::path& path);
-
 /// "Wavefront OBJ (.obj), glTF 2.0 (.gltf, .glb), ...": the formats readScene reads, for messages and --help.
 std::string sceneFormatList();
 
