@@ -257,7 +257,17 @@ SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal, 
     front.patchOfTriangle = impl_->patchOfTriangle.data();
     front.patchNormal = impl_->patchNormal.data();
     rtcIntersect1(impl_->scene, &front.context, &twin);
-    if (twin.hit.geomID != RTC_INVALID_GEOMETRY_ID) rh = twin;
+    if (twin.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+      // Only a true twin: opposite normal, and its plane through the back hit. Near a box's
+      // edge the ray's next hit, the inner side of the adjacent face, also falls inside the
+      // window; taking it would let light through the edge (Watertight test).
+      const std::uint32_t back = impl_->patchOfTriangle[rh.hit.primID];
+      const std::uint32_t other = impl_->patchOfTriangle[twin.hit.primID];
+      const Vec3& nb = impl_->patchNormal[back];
+      const Vec3& nw = impl_->patchNormal[other];
+      const Vec3 backPoint = start + static_cast<double>(t) * direction;
+      if (nw.dot(nb) < -(1 - 1e-6) && std::abs(nw.dot(backPoint) - impl_->patchPlaneOffset[other]) <= 2 * epsilon_) rh = twin;
+    }
   }
   hit.patch = impl_->patchOfTriangle[rh.hit.primID];
   const Vec3& n = impl_->patchNormal[hit.patch];

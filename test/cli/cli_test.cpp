@@ -1107,7 +1107,8 @@ TEST(Lightmap, ObjMtlAndExrReferToEachOtherAndTheReportDescribesTheAtlas) {
   const nlohmann::json report = readJson(s.out() / "r.json");
   const auto& l = report.at("lightmap");
   EXPECT_EQ(l.at("texel_size").get<double>(), 5.0);
-  EXPECT_EQ(l.at("charts").get<std::size_t>(), report.at("counts").at("patches").get<std::size_t>());
+  // One chart per meshed patch (after the contact cuts; counts.patches is the patches read).
+  EXPECT_EQ(l.at("charts").get<std::size_t>(), report.at("counts").at("patches_meshed").get<std::size_t>());
   // The Cornell box is ~550 units across: at 5 units per texel the atlas is a few hundred
   // texels wide (its area is ~ 6 walls of 110² texels plus blocks and gutters).
   EXPECT_GT(l.at("width").get<int>(), 100);
