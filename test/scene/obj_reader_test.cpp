@@ -339,6 +339,44 @@ TEST(ObjReaderExporters, MapKdMultipliesKdByTheTexturesLinearMean) {
   EXPECT_HAS(s.warnings[0], "'b'");
 }
 
+TEST(ObjReaderExporters, ABlenderExportReadsWithoutAWarning) {
+  // What Blender 3.4's OBJ exporter writes (issue 11): CRLF line ends, `o` objects, vertex
+  // texture coordinates and normals, `s 0` / `s 1` smoothing groups, its MTL with every
+  // Principled-BSDF key (Ns Ka Ks Ni d illum), Kd 0.8, a lamp material whose Ke makes it emit,
+  // and a map_Kd texture. Nothing here is wrong, so a user must see no warning at all.
+  const std::string mtl =
+      "# Blender 3.4.1 MTL File: 'room.blend'\r\n# www.blender.org\r\n\r\n"
+      "newmtl Floor\r\nNs 250.000000\r\nKa 1.000000 1.000000 1.000000\r\nKd 0.800000 0.800000 0.800000\r\n"
+      "Ks 0.500000 0.500000 0.500000\r\nKe 0.000000 0.000000 0.000000\r\nNi 1.450000\r\nd 1.000000\r\n"
+      "illum 2\r\nmap_Kd textures/wood.tga\r\n\r\n"
+      "newmtl Lamp\r\nNs 250.000000\r\nKa 1.000000 1.000000 1.000000\r\nKd 0.800000 0.800000 0.800000\r\n"
+      "Ks 0.500000 0.500000 0.500000\r\nKe 10.000000 10.000000 10.000000\r\nNi 1.450000\r\nd 1.000000\r\n"
+      "illum 2\r\n";
+  const std::string obj =
+      "# Blender 3.4.1\r\n# www.blender.org\r\nmtllib room.mtl\r\n"
+      "o Floor\r\nv -1.000000 0.000000 1.000000\r\nv 1.000000 0.000000 1.000000\r\n"
+      "v 1.000000 0.000000 -1.000000\r\nv -1.000000 0.000000 -1.000000\r\n"
+      "vn -0.0000 1.0000 -0.0000\r\nvt 0.000000 0.000000\r\nvt 1.000000 0.000000\r\nvt 1.000000 1.000000\r\n"
+      "vt 0.000000 1.000000\r\ns 0\r\nusemtl Floor\r\nf 1/1/1 2/2/1 3/3/1 4/4/1\r\n"
+      "o Lamp\r\nv -0.250000 1.900000 -0.250000\r\nv 0.250000 1.900000 -0.250000\r\n"
+      "v 0.250000 1.900000 0.250000\r\nv -0.250000 1.900000 0.250000\r\n"
+      "vn -0.0000 -1.0000 -0.0000\r\nvt 0.000000 0.000000\r\nvt 1.000000 0.000000\r\nvt 1.000000 1.000000\r\n"
+      "vt 0.000000 1.000000\r\ns 1\r\nusemtl Lamp\r\nf 5/5/2 6/6/2 7/7/2 8/8/2\r\n";
+  // A 2-texel wood texture: sRGB (200, 150, 100) and (100, 50, 0).
+  Files files{{"room.mtl", mtl}, {"textures/wood.tga", tga({{200, 150, 100}, {100, 50, 0}})}};
+  const Scene s = parse(obj, files);
+  EXPECT_TRUE(s.warnings.empty()) << (s.warnings.empty() ? "" : s.warnings[0]);
+  ASSERT_EQ(s.patches.size(), 2u);
+  ASSERT_EQ(s.materials.size(), 2u);
+  auto linear = [](double v8) { return std::pow((v8 / 255 + 0.055) / 1.055, 2.4); };
+  EXPECT_NEAR(s.materials[0].reflectance.r, 0.8 * (linear(200) + linear(100)) / 2, 1e-12);  // Kd × the linear mean
+  EXPECT_NEAR(s.materials[0].reflectance.b, 0.8 * (linear(100) + 0) / 2, 1e-12);
+  EXPECT_FALSE(s.materials[0].isEmitter());
+  EXPECT_EQ(s.materials[1].emission, Rgb::grey(10 * std::numbers::pi));  // E = π·Ke
+  EXPECT_NEAR(s.patches[0].normal.y(), 1, 1e-12);                          // the floor faces up, the lamp down
+  EXPECT_NEAR(s.patches[1].normal.y(), -1, 1e-12);
+}
+
 TEST(ObjReaderExporters, MissingOrBrokenTexturesAreOneWarning) {
   Files files{{"m.mtl", "newmtl a\nKd 0.5\nKe 1\nmap_Kd gone.png\nnewmtl b\nKd 0.25\nmap_Kd junk.png\n"},
               {"junk.png", "not an image at all"}};
