@@ -32,7 +32,13 @@ Scene readScene(const std::filesystem::path& path, const SceneLighting& lighting
   const std::string ext = lowerExtension(path);
   // OBJ keeps its own reader: its errors name the line, Assimp's do not.
   if (ext == ".obj") return readObj(path, lighting);
-  if (readByAssimp(ext)) return readAssimp(path, lighting);
+  if (readByAssimp(ext)) {
+    // As the OBJ reader does: a scene modelled far from the origin (georeferenced CAD) is
+    // computed near it, and the writers add Scene::origin back.
+    Scene scene = readAssimp(path, lighting);
+    moveNearOrigin(scene);
+    return scene;
+  }
   throw InputError(path.string(), 0,
                    (ext.empty() ? std::string("the file has no extension") : "unknown scene format '" + ext + "'") +
                        "; radmesh reads " + sceneFormatList());

@@ -108,10 +108,12 @@ TEST_F(AssimpReaderTest, AppliesTheNodeTransformAndReadsColoursAsReflectanceAndE
   ASSERT_EQ(s.patches.size(), 1u);
   const Patch& t = s.patches[0];
   ASSERT_EQ(t.cornerCount, 3);
-  // World = translation + 2 × local, exactly representable.
-  EXPECT_EQ(s.corner(t, 0), Vec3(1, 2, 3));
-  EXPECT_EQ(s.corner(t, 1), Vec3(3, 2, 3));
-  EXPECT_EQ(s.corner(t, 2), Vec3(1, 4, 3));
+  // World = translation + 2 × local, exactly representable. The triangle lies farther from the
+  // origin than its size, so the reader moved it near the origin (Scene::origin, as for OBJ).
+  EXPECT_EQ(s.origin, Vec3(2, 3, 3));  // its bounding-box centre
+  EXPECT_EQ(s.corner(t, 0) + s.origin, Vec3(1, 2, 3));
+  EXPECT_EQ(s.corner(t, 1) + s.origin, Vec3(3, 2, 3));
+  EXPECT_EQ(s.corner(t, 2) + s.origin, Vec3(1, 4, 3));
   EXPECT_EQ(t.normal, Vec3(0, 0, 1));
   EXPECT_DOUBLE_EQ(t.area, 2.0);  // half of 2 × 2
   const Material& m = s.materials[t.material];
