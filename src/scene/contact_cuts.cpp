@@ -8,6 +8,8 @@
 #include <limits>
 #include <vector>
 
+#include "scene/reader_rules.h"
+
 namespace radmesh {
 
 namespace {
@@ -236,7 +238,12 @@ ContactCuts cutAtContacts(Scene& scene) {
         std::copy(corners.begin(), corners.end(), out.corners.begin());
         Piece asPiece(corners);
         out.area = polygonArea(scene.positions, asPiece, patch.normal);
-        if (!(out.area > tol * tol)) return;  // a sliver left by rounding; it holds no area
+        // A sliver left by rounding: skipped by the readers' own degenerate-face rule.
+        double diameter2 = 0;
+        for (std::size_t k = 0; k < asPiece.size(); ++k)
+          diameter2 = std::max(diameter2, (scene.positions[asPiece[k]] - scene.positions[asPiece[(k + 1) % asPiece.size()]])
+                                              .squaredNorm());
+        if (!(out.area > kDegenerateArea * diameter2)) return;
         result.pieces.push_back(static_cast<std::uint32_t>(patches.size()));
         patches.push_back(out);
       };
