@@ -123,6 +123,8 @@ json reportJson(const RefineResult& r) {
                    {"leaves", s.leaves},
                    {"iterations", s.iterations},
                    {"links", s.links},
+                   {"links_accepted", s.linksAccepted},
+                   {"links_spread_over_source_parts", s.linksSpreadOverSourceParts},
                    {"faces_written", r.facesWritten},
                    {"bytes_per_leaf", s.bytesPerLeaf}}},
                  {"power", {{"threshold", s.threshold}, {"emitted", s.emittedPower}, {"unshot_left", s.unshotPowerLeft}}},

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -20,6 +21,7 @@
 
 namespace radmesh {
 
+using solver_detail::FormFactorEstimate;
 using solver_detail::InteractionSampler;
 using solver_detail::KernelScratch;
 using solver_detail::RefinementLimits;
@@ -40,6 +42,7 @@ struct Candidate {
 struct Evaluation {
   Refinement decision = Refinement::Accept;
   double formFactor = 0;
+  double formFactorVariance = 0;
   double errorPerRadiosity = 0;
   int shadowRays = 0;  ///< the oracle's and the form factor's
 };
@@ -66,6 +69,7 @@ class Gatherer {
     // puts corners ~1e-16 off the plane. A scene-relative tolerance separates the two.
     planeTolerance_ = 1e-9 * std::sqrt(scene.totalArea());
     needsKernel_ = sampler_.needsKernelSamples();
+    errorUnit_ = std::visit([](const auto& o) { return o.errorUnit; }, options.oracle);
     stats_.threads = workerThreads(options.threads);
   }
 
@@ -105,6 +109,92 @@ class Gatherer {
       if (progress) progress(pass + 1, gathering_.passes, mesh_.leafCount());
       if (pass + 1 == gathering_.passes || !recheckLinks()) break;
     }
+    stats_.linksAccepted = links_.size();
+    if (linkToSourceParts()) solve();
+  }
+
+  /// A link accepted before its source was split (for other links) gathers the source's mean
+  /// B, weighting its parts by area; but the receiver sees them with different form factors —
+  /// the parts nearer a shared edge more. Where B varies over the source that is a bias, not
+  /// noise: adaptive gather left the empty Cornell box's ceiling 1.3–3.4 % dark (issue 10).
+  /// Each such link becomes one link per part of its source: the source's subtree is cut
+  /// where an element's children differ from it by at most kSourceVariation of its B (the
+  /// area weights are then right to that fraction), and the parts' form factors split the
+  /// link's own from the same samples (sampleFormFactorParts), so no link's total changes.
+  /// Costs N shadow rays and N·parts Lambert sums per link, and no new leaf.
+  /// Returns whether any link changed. Serial cut, parallel evaluation into fixed slots:
+  /// thread-independent.
+  bool linkToSourceParts() {
+    const auto t0 = Clock::now();
+    // Which split elements are to be replaced by their children (B is pulled: interiors hold
+    // their leaves' area mean).
+    const std::size_t n = mesh_.elementCount();
+    std::vector<bool> descend(n, false);
+    for (ElementId e = 0; e < n; ++e) {
+      if (mesh_.isLeaf(e)) continue;
+      const ElementId c = mesh_.firstChild(e);
+      double spread = 0;
+      for (ElementId k = 0; k < 4; ++k) {
+          const Rgb d = radiosity_[c + k] - radiosity_[e];
+          spread = std::max({spread, std::abs(d.r), std::abs(d.g), std::abs(d.b)});
+        }
+      descend[e] = spread > kSourceVariation * radiosity_[e].maxComponent();
+    }
+    std::vector<std::size_t> coarse, firstPart{0};  // links to a split source, and their parts' ranges
+    std::vector<ElementId> parts, stack;
+    for (std::size_t k = 0; k < links_.size(); ++k) {
+      if (!descend[links_[k].source]) continue;
+      coarse.push_back(k);
+      stack.assign(1, links_[k].source);
+      while (!stack.empty()) {  // the cut through the source's subtree, depth first
+        const ElementId e = stack.back();
+        stack.pop_back();
+        if (!descend[e]) {
+          parts.push_back(e);
+          continue;
+        }
+        const ElementId c = mesh_.firstChild(e);
+        for (ElementId child = c + 4; child-- > c;) stack.push_back(child);
+      }
+      firstPart.push_back(parts.size());
+    }
+    if (coarse.empty()) return false;
+    std::vector<FormFactorEstimate> formFactors(parts.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, coarse.size(), 4), [&](const auto& range) {
+      KernelScratch& scratch = scratch_.local();
+      for (std::size_t c = range.begin(); c != range.end(); ++c) {
+        const GatherLink& link = links_[coarse[c]];
+        const std::span<const ElementId> leafParts(parts.data() + firstPart[c], firstPart[c + 1] - firstPart[c]);
+        sampler_.sampleFormFactorParts(link.receiver, link.source, kFormFactorStream, leafParts,
+                                       std::span<FormFactorEstimate>(formFactors.data() + firstPart[c], leafParts.size()),
+                                       scratch);
+      }
+    });
+    stats_.oracleShadowRays += static_cast<std::uint64_t>(options_.kernelSamples) * coarse.size();
+    stats_.linksSpreadOverSourceParts = coarse.size();
+    // Replaced in place, the leaf links appended: the order is fixed by the serial pass above.
+    std::vector<bool> replaced(links_.size(), false);
+    for (std::size_t c = 0; c < coarse.size(); ++c) {
+      const GatherLink link = links_[coarse[c]];
+      replaced[coarse[c]] = true;
+      for (std::size_t p = firstPart[c]; p < firstPart[c + 1]; ++p)
+        if (formFactors[p].mean != 0) {
+          // The parent's error per unit B, shared out as its form factor is (it is not
+          // re-checked again: this runs after the last refinement pass).
+          const double share = link.formFactor > 0 ? formFactors[p].mean / link.formFactor : 0.0;
+          // The parent's error shared out the same way: the parts' errors sum to the parent's
+          // (their per-sample terms do), so a part's share of it stands for its error, and a
+          // group's add up linearly to the parent's σ (see GatherLink::formFactorVariance).
+          links_.push_back({link.receiver, parts[p], formFactors[p].mean, link.formFactorVariance * share * share,
+                            link.source, link.errorPerRadiosity * share});
+        }
+    }
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < links_.size(); ++k)
+      if (k >= replaced.size() || !replaced[k]) links_[kept++] = links_[k];
+    links_.resize(kept);
+    stats_.secondsOracle += secondsSince(t0);
+    return true;
   }
 
   void checkCancel() const {
@@ -161,11 +251,22 @@ class Gatherer {
   /// it is typically low too (the ceiling still 3.7 % dark with mi, N = 10); the estimator is
   /// InteractionSampler::sampleFormFactor's, Lambert's closed form from each receiver point.
   static constexpr std::uint64_t kFormFactorStream = 1;
+  /// linkToSourceParts: how far (relative) a source's children may differ from its mean B
+  /// before a link to it is split over them.
+  static constexpr double kSourceVariation = 0.01;
+
+  /// What an oracle's error for B_j = 1 is multiplied by: B_j (max channel) for the oracles
+  /// linear in it, 1 for the uniform one, whose error is an area. (Scaling the uniform oracle's
+  /// areas by B_j split links from the lamp far below ε and the dim walls' not at all: 58 016
+  /// leaves on the empty Cornell box at the default ε, where hmc makes 1 712.)
+  double radiosityScale(ElementId source) const {
+    return errorUnit_ == ErrorUnit::Area ? 1.0 : radiosity_[source].maxComponent();
+  }
 
   Evaluation evaluate(const Candidate& c, KernelScratch& scratch) const {
-    OracleQuery q = sampler_.query(c.receiver, c.source, 1);  // every oracle is linear in B_j: the error per unit radiosity
+    OracleQuery q = sampler_.query(c.receiver, c.source, 1);  // mi, power, smooth are linear in B_j: the error per unit radiosity
     const SplitLimits limits = limits_.splitLimits(mesh_, c.receiver, c.source);
-    const double sourceRadiosity = radiosity_[c.source].maxComponent();
+    const double sourceRadiosity = radiosityScale(c.source);
     Evaluation result;
     if (needsKernel_) {
       q.kernel = sampler_.sampleKernel(c.receiver, c.source, kDecisionStream, scratch);
@@ -177,7 +278,9 @@ class Gatherer {
     result.decision =
         decideRefinement(result.errorPerRadiosity * sourceRadiosity, stats_.threshold, q.receiverArea, q.sourceArea, limits);
     if (result.decision != Refinement::Accept) return result;
-    result.formFactor = sampler_.sampleFormFactor(c.receiver, c.source, kFormFactorStream, scratch);
+    const FormFactorEstimate f = sampler_.sampleFormFactor(c.receiver, c.source, kFormFactorStream, scratch);
+    result.formFactor = f.mean;
+    result.formFactorVariance = f.variance;
     result.shadowRays += options_.kernelSamples;
     return result;
   }
@@ -207,7 +310,8 @@ class Gatherer {
           refined.push_back({candidates[k], ev.decision});
         } else if (ev.formFactor > 0 || ev.errorPerRadiosity > 0) {
           // A link with no transport and no error can never matter: dropped.
-          links_.push_back({candidates[k].receiver, candidates[k].source, ev.formFactor, ev.errorPerRadiosity});
+          links_.push_back({candidates[k].receiver, candidates[k].source, ev.formFactor, ev.formFactorVariance,
+                            candidates[k].source, ev.errorPerRadiosity});
         }
       }
       candidates = expand(refined);
@@ -272,7 +376,7 @@ class Gatherer {
     std::vector<Refined> refined;
     std::size_t kept = 0;
     for (const GatherLink& link : links_) {
-      const double error = link.errorPerRadiosity * radiosity_[link.source].maxComponent();
+      const double error = link.errorPerRadiosity * radiosityScale(link.source);
       const Refinement decision = decideRefinement(error, stats_.threshold, mesh_.area(link.receiver), mesh_.area(link.source),
                                                    limits_.splitLimits(mesh_, link.receiver, link.source));
       if (decision == Refinement::Accept)
@@ -361,6 +465,7 @@ class Gatherer {
   SkyLight sky_;             ///< Scene::sky's irradiance estimates
   double planeTolerance_ = 0;
   bool needsKernel_ = false;
+  ErrorUnit errorUnit_ = ErrorUnit::Power;
   SolverStats stats_;
   std::vector<Rgb> radiosity_;      ///< B per element (leaves authoritative, interiors pulled)
   std::vector<GatherLink> links_;   ///< accepted links

@@ -20,6 +20,15 @@ struct GatherLink {
   /// decision (InteractionSampler::sampleFormFactor: Lambert's F per receiver point times the
   /// visibility of a paired source point). Dimensionless.
   double formFactor = 0;
+  /// The variance of formFactor from its samples' spread (s²/N). The part links that one
+  /// accepted link was spread over (SolverStats::linksSpreadOverSourceParts; same receiver and
+  /// sampledSource) share its samples, and their errors sum to its error: each carries the
+  /// accepted link's variance times (its share of F)², so their σ add up to the accepted
+  /// link's σ (errors taken as proportional to the shares).
+  double formFactorVariance = 0;
+  /// The source of the accepted link whose samples gave formFactor: `source` itself, or the
+  /// element it is a part of.
+  ElementId sampledSource = kNoElement;
   /// The oracle's error for B_j = 1 (all three oracles are linear in B_j, eq. 1, 2, 15), so
   /// a refinement pass re-checks the link against a new B_j without new shadow rays.
   double errorPerRadiosity = 0;
@@ -47,7 +56,11 @@ inline constexpr std::size_t kMaxGatheringPatches = 20000;
 /// B = E + ρ·(H_sky + H), area-weighted pull; until max |ΔB| / max B over the leaves (max channel) is at
 /// most options.gathering.tolerance, or options.gathering.maxIterations iterations. Refinement
 /// passes (every link re-checked with the current B_j, "BF refinement") and solves alternate, at
-/// most options.gathering.passes times, until a pass refines no link.
+/// most options.gathering.passes times, until a pass refines no link. Then every link whose
+/// source was split meanwhile, and whose B varies over it by more than 1 %, is spread over the
+/// source's parts (its form factor split by Lambert's F from the same receiver points; the
+/// total is unchanged) and Jacobi runs once more: a coarse link no longer gathers the source's
+/// area-mean B where the receiver sees some parts more than others.
 /// With a sky (Scene::sky), H_sky is each element's sky irradiance (solver/sky.h: skyRays
 /// escaping rays per element, the patches' before the first links, each new child's when it is
 /// made): a constant source term, like E.

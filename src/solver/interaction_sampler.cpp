@@ -1,6 +1,7 @@
 // Oracle queries and kernel samples for element pairs, shared by both solvers.
 #include "solver/interaction_sampler.h"
 
+#include <algorithm>
 #include <array>
 #include <utility>
 #include <variant>
@@ -51,21 +52,37 @@ void stratifiedPairs(const RadiosityMesh& mesh, ElementId receiver, ElementId so
 
 }  // namespace
 
-double InteractionSampler::sampleFormFactor(ElementId receiver, ElementId source, std::uint64_t stream,
-                                            KernelScratch& scratch) const {
+FormFactorEstimate InteractionSampler::sampleFormFactor(ElementId receiver, ElementId source, std::uint64_t stream,
+                                                        KernelScratch& scratch) const {
+  FormFactorEstimate f;
+  sampleFormFactorParts(receiver, source, stream, std::span<const ElementId>(&source, 1), std::span<FormFactorEstimate>(&f, 1),
+                        scratch);
+  return f;
+}
+
+void InteractionSampler::sampleFormFactorParts(ElementId receiver, ElementId source, std::uint64_t stream,
+                                               std::span<const ElementId> parts, std::span<FormFactorEstimate> formFactors,
+                                               KernelScratch& scratch) const {
   const int n = options_.kernelSamples;
   RandomStream rng(options_.seed ^ 0x6F7261636C65ull, stream, pairKey(receiver, source));
   stratifiedPairs(mesh_, receiver, source, n, rng, scratch);
   scratch.visible.resize(n);
   visibility_.visible(scratch.segments, scratch.visible);
   std::array<Vec3, 4> polygon;
-  const int corners = mesh_.cornerCount(source);
-  for (int k = 0; k < corners; ++k) polygon[k] = mesh_.corner(source, k);
-  const std::span<const Vec3> sourcePolygon(polygon.data(), static_cast<std::size_t>(corners));
-  double sum = 0;
-  for (int k = 0; k < n; ++k)
-    if (scratch.visible[k]) sum += pointToPolygonFormFactor(scratch.segments[k].from, scratch.segments[k].fromNormal, sourcePolygon);
-  return sum / n;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const int corners = mesh_.cornerCount(parts[p]);
+    for (int k = 0; k < corners; ++k) polygon[k] = mesh_.corner(parts[p], k);
+    const std::span<const Vec3> partPolygon(polygon.data(), static_cast<std::size_t>(corners));
+    double sum = 0, sumSquares = 0;
+    for (int k = 0; k < n; ++k)
+      if (scratch.visible[k]) {
+        const double f = pointToPolygonFormFactor(scratch.segments[k].from, scratch.segments[k].fromNormal, partPolygon);
+        sum += f;
+        sumSquares += f * f;
+      }
+    const double mean = sum / n;
+    formFactors[p] = {mean, n > 1 ? std::max(0.0, sumSquares / n - mean * mean) / (n - 1) : 0.0};
+  }
 }
 
 std::span<const double> InteractionSampler::sampleKernel(ElementId receiver, ElementId source, std::uint64_t stream,

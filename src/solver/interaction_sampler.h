@@ -22,6 +22,13 @@ struct KernelScratch {
   std::vector<int> sourceStratum;  ///< source stratum of sample k
 };
 
+/// A form factor estimated from N samples: their mean, and the variance of that mean from the
+/// samples' own spread (s²/N; 0 for N = 1).
+struct FormFactorEstimate {
+  double mean = 0;
+  double variance = 0;
+};
+
 /// Builds oracle queries and draws kernel samples over one mesh, for options.oracle and
 /// options.kernelSamples. Thread-safe (const); the mesh may grow between calls (splits).
 class InteractionSampler {
@@ -54,7 +61,18 @@ class InteractionSampler {
   /// With partial occlusion the visibility is weighted by area over the source rather than by
   /// the kernel (a second-order bias inside one element pair). Pure function of (seed, stream,
   /// receiver, source). Cost: N shadow rays and N Lambert sums.
-  double sampleFormFactor(ElementId receiver, ElementId source, std::uint64_t stream, KernelScratch& scratch) const;
+  FormFactorEstimate sampleFormFactor(ElementId receiver, ElementId source, std::uint64_t stream, KernelScratch& scratch) const;
+
+  /// The same samples as sampleFormFactor, split over `parts` (elements that tile the source,
+  /// e.g. its leaves): formFactors[p].mean = (1/N) Σ_k V(x_k, y_k) · F(x_k → part p), with its
+  /// variance (the parts share samples: their errors are correlated and sum to the source's).
+  /// Lambert's F is
+  /// additive over a tiling (the clipped parts tile the clipped source), so the parts sum to
+  /// sampleFormFactor's value: the link's total transport is unchanged, and its share of each
+  /// part follows the geometry seen from the receiver points rather than the parts' areas.
+  /// Cost: N shadow rays and N·parts Lambert sums.
+  void sampleFormFactorParts(ElementId receiver, ElementId source, std::uint64_t stream, std::span<const ElementId> parts,
+                             std::span<FormFactorEstimate> formFactors, KernelScratch& scratch) const;
 
   /// The oracle's error for the query (one dispatch on options.oracle).
   double error(const OracleQuery& query) const;

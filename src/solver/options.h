@@ -144,7 +144,12 @@ struct SolverStats {
   double emittedPower = 0;            ///< Σ A·E (max channel)
   double unshotPowerLeft = 0;         ///< unshot power left at the end of the incremental phase
   bool elementBudgetReached = false;  ///< refinement stopped at SolverOptions::maxElements
-  std::uint64_t links = 0;            ///< gathering solver: accepted links at the end (0 for Monte Carlo)
+  std::uint64_t links = 0;            ///< gathering solver: links at the end (0 for Monte Carlo)
+  /// Gathering solver: links the oracle accepted, and how many of them were then spread over
+  /// the parts of their (since split) source, each re-casting its N form-factor rays; so
+  /// links = linksAccepted − linksSpreadOverSourceParts + the part links.
+  std::uint64_t linksAccepted = 0;
+  std::uint64_t linksSpreadOverSourceParts = 0;
   /// With a sky: rays traced to estimate the elements' sky irradiance (also counted in
   /// radiosityRays), and the first-bounce power the sky brings, Σ A·ρ·H_sky over the leaves
   /// as they were first lit (max channel); 0 when no sky ray escaped (a closed scene).

@@ -210,13 +210,15 @@ TEST(Gathering, RefinementRespectsMinAreaAndMaxDepth) {
   EXPECT_GT(mesh.leafCount(), mesh.patchCount());
   EXPECT_EQ(deepest, o.maxDepth);  // the limit was reached somewhere, so it was what stopped it
   // Counters add up: every evaluation costs N rays for the oracle's samples, and an accepted
-  // one N more for its form factor's fresh samples; every link was accepted once (a link with
-  // no transport and no error is dropped, so links ≤ accepted ≤ evaluations). Splits make 3
-  // leaves each.
+  // one N more for its form factor's fresh samples; every kept link was accepted once (a link
+  // with no transport and no error is dropped, so kept ≤ accepted ≤ evaluations), and one
+  // spread over its source's parts re-casts its N form-factor rays. Splits make 3 leaves each.
   const SolverStats& st = s->solution.stats;
   const auto n = static_cast<std::uint64_t>(o.kernelSamples);
-  EXPECT_GE(st.oracleShadowRays, n * (st.oracleEvaluations + st.links));
-  EXPECT_LE(st.oracleShadowRays, 2 * n * st.oracleEvaluations);
+  const std::uint64_t spreadRays = n * st.linksSpreadOverSourceParts;
+  EXPECT_LE(st.linksSpreadOverSourceParts, st.linksAccepted);
+  EXPECT_GE(st.oracleShadowRays, n * (st.oracleEvaluations + st.linksAccepted) + spreadRays);
+  EXPECT_LE(st.oracleShadowRays, 2 * n * st.oracleEvaluations + spreadRays);
   EXPECT_EQ(st.oracleShadowRays % n, 0u);
   EXPECT_EQ(st.leaves, mesh.patchCount() + 3 * st.splits);
   EXPECT_EQ(st.links, s->links.size());
@@ -262,7 +264,8 @@ TEST(Gathering, PowerOracleSamplesOnlyTheLinksItKeeps) {
   const auto s = solve("cornell_box", o);
   const SolverStats& st = s->solution.stats;
   EXPECT_GT(st.splits, 0u);
-  EXPECT_LT(st.oracleShadowRays, st.oracleEvaluations * static_cast<std::uint64_t>(o.kernelSamples));
+  const auto n = static_cast<std::uint64_t>(o.kernelSamples);
+  EXPECT_LT(st.oracleShadowRays - n * st.linksSpreadOverSourceParts, st.oracleEvaluations * n);
   EXPECT_GT(st.links, 0u);
 }
 
