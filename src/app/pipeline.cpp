@@ -258,6 +258,9 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
                        "not from the simplified triangles (drop one of --simplify and --lightmap)");
   if (job.lightmapFloatBits != 16 && job.lightmapFloatBits != 32)
     throw SettingError("lightmap_float", "must be 16 or 32 (got " + std::to_string(job.lightmapFloatBits) + ")");
+  // Like texel_size: a setting that would silently do nothing is a mistake worth naming.
+  if (job.lightmapFloatBits != 16 && job.lightmap.empty())
+    throw SettingError("lightmap_float", "needs a lightmap (FILE.exr) to write");
   if (!job.lightmap.empty()) {
     if (lowerExtension(job.lightmap) != ".exr")
       throw UsageError("lightmap '" + job.lightmap + "': the lightmap is an OpenEXR file, give a name ending in .exr");

@@ -340,7 +340,7 @@ const Setting kSettings[] = {
      .type = SettingType::Integer,
      .min = 16,
      .max = 32,
-     .help = "Bits per EXR lightmap channel: 16 (half float, largest value 65504; a larger radiosity is\n"
+     .help = "Bits per EXR lightmap channel (needs --lightmap): 16 (half float, largest value 65504; a larger radiosity is\n"
              "clamped to it, with a warning) or 32 (float)",
      .values =
          [] {

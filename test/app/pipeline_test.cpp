@@ -342,6 +342,14 @@ TEST(Pipeline, BadSettingsAreSettingErrorsNamingTheKeyBeforeAnyWork) {
     EXPECT_EQ(e.key(), "texel_size");
   }
   job.texelSize = 0;
+  job.lightmapFloatBits = 32;  // without a lightmap: it would do nothing
+  try {
+    checkJob(job);
+    FAIL() << "lightmap_float without a lightmap accepted";
+  } catch (const SettingError& e) {
+    EXPECT_EQ(e.key(), "lightmap_float");
+  }
+  job.lightmapFloatBits = 16;
   job.outputs = {"mesh.stl"};
   EXPECT_THROW(checkJob(job), UsageError);
   EXPECT_FALSE(fs::exists("never-written.ply"));

@@ -1122,6 +1122,7 @@ TEST(Lightmap, BadLightmapOptionsAreUsageErrorsAndWriteNothing) {
   for (const auto& args :
        std::vector<std::vector<std::string>>{{"--lightmap", "out/c.png"},                        // not an EXR
                                              {"--texel-size", "2"},                              // no --lightmap
+                                             {"--lightmap-float", "32"},                         // no --lightmap
                                              {"--lightmap", "out/c.exr", "--texel-size", "-1"},  // negative
                                              {"--lightmap", "out/c.exr", "-o", "out/c.mtl"}}) {  // .mtl is no mesh format
     const RunResult r = run(s, concat(concat({"refine", "cornell-box", "-o", "out/c.obj"}, args), kFast));
