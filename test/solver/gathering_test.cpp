@@ -11,26 +11,16 @@
 
 #include "core/error.h"
 #include "scene/obj_reader.h"
+#include "solved.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
-
-struct Solved {
-  Scene scene;
-  std::unique_ptr<RadiosityMesh> mesh;
-  Solution solution;
-  std::vector<GatherLink> links;
-};
+using test::loadScene;
+using test::Solved;
 
 std::unique_ptr<Solved> solve(const std::string& name, const SolverOptions& options) {
-  auto s = std::make_unique<Solved>();
-  s->scene = loadScene(name);
-  s->mesh = std::make_unique<RadiosityMesh>(s->scene);
-  const Visibility visibility(s->scene);
-  s->solution = solveGathering(*s->mesh, visibility, options, {}, nullptr, &s->links);
-  return s;
+  return test::solve(name, test::Solver::Gather, options);
 }
 
 /// Per leaf: the sum of F over the links whose receiver is the leaf or an ancestor (what the

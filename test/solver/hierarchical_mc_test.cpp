@@ -9,36 +9,21 @@
 #include <cmath>
 
 #include "scene/obj_reader.h"
+#include "solved.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
+using test::Solved;
+using test::Solver;
 
-struct Solved {
-  Scene scene;
-  std::unique_ptr<RadiosityMesh> mesh;
-  Solution solution;
-};
-
-Solved solve(const std::string& name, const SolverOptions& options) {
-  Solved s{loadScene(name), nullptr, {}};
-  s.mesh = std::make_unique<RadiosityMesh>(s.scene);
-  const Visibility visibility(s.scene);
-  s.solution = solveHierarchicalMonteCarlo(*s.mesh, visibility, options);
-  return s;
+std::unique_ptr<Solved> solve(const std::string& name, const SolverOptions& options) {
+  return test::solve(name, Solver::Hmc, options);
 }
 
 /// Area-weighted mean radiosity (red channel) over the leaves of one input patch.
-double patchMean(const Solved& s, std::uint32_t patch) {
-  double sum = 0, area = 0;
-  for (ElementId e : s.mesh->leaves())
-    if (s.mesh->patch(e) == patch) {
-      sum += s.solution.radiosity[e].r * s.mesh->area(e);
-      area += s.mesh->area(e);
-    }
-  return sum / area;
-}
+double redMean(const Solved& s, std::uint32_t patch) { return test::patchMean(s, patch).r; }
 
 TEST(HierarchicalMonteCarlo, FurnaceGivesEOverOneMinusRhoOnEveryPatch) {
   // Closed unit cube, ρ = 0.5, E = 1 on every face: B = E/(1−ρ) = 2 everywhere.
@@ -47,15 +32,15 @@ TEST(HierarchicalMonteCarlo, FurnaceGivesEOverOneMinusRhoOnEveryPatch) {
   o.maxDepth = 0;  // six patches, no refinement: each patch's noise is easy to bound
   o.monteCarlo.averagingIterations = 0;
   o.monteCarlo.rays = 200000;
-  const Solved s = solve("furnace_cube", o);
-  ASSERT_EQ(s.mesh->leafCount(), 6u);
+  const auto s = solve("furnace_cube", o);
+  ASSERT_EQ(s->mesh->leafCount(), 6u);
   // Noise: iteration k shoots R·ρ^k rays, of which a face receives n_k ≈ R·ρ^k/6; its share
   // of ρ^k·E has relative standard deviation at most 1/sqrt(n_k) (binomial; stratifying the
   // sources only lowers it). Var(B) ≤ Σ_k (ρ^k E)² · 6/(R ρ^k) = 6E²/(R(1−ρ)), so
   // σ(B)/B ≤ sqrt(6(1−ρ)/R) = 0.0039 for R = 2e5. Truncation: the incremental phase stops
   // with at most 1e-3 of the emitted power unshot, a bias below 1e-3·ρ/(1−ρ)·... < 0.1 %.
   const double sigma = std::sqrt(6.0 * 0.5 / static_cast<double>(o.monteCarlo.rays));
-  for (std::uint32_t p = 0; p < 6; ++p) EXPECT_NEAR(patchMean(s, p) / 2.0, 1.0, 5 * sigma + 1e-3) << "patch " << p;
+  for (std::uint32_t p = 0; p < 6; ++p) EXPECT_NEAR(redMean(*s, p) / 2.0, 1.0, 5 * sigma + 1e-3) << "patch " << p;
 }
 
 TEST(HierarchicalMonteCarlo, ClosedSceneConservesPowerExactly) {
@@ -67,18 +52,18 @@ TEST(HierarchicalMonteCarlo, ClosedSceneConservesPowerExactly) {
   o.oracle = MiOracle{};
   o.monteCarlo.averagingIterations = 0;
   o.monteCarlo.rays = 100000;
-  const Solved s = solve("closed_cube_lit", o);
-  EXPECT_GT(s.mesh->leafCount(), 6u);  // the MI oracle refined something
+  const auto s = solve("closed_cube_lit", o);
+  EXPECT_GT(s->mesh->leafCount(), 6u);  // the MI oracle refined something
   double absorbed = 0, total = 0;
-  for (ElementId e : s.mesh->leaves()) {
-    const double rho = s.mesh->material(e).reflectance.r;
-    const double excess = s.solution.radiosity[e].r - s.mesh->material(e).emission.r;
-    absorbed += s.mesh->area(e) * excess * (1 - rho) / rho;
-    total += s.mesh->area(e) * s.solution.radiosity[e].r;
+  for (ElementId e : s->mesh->leaves()) {
+    const double rho = s->mesh->material(e).reflectance.r;
+    const double excess = s->solution.radiosity[e].r - s->mesh->material(e).emission.r;
+    absorbed += s->mesh->area(e) * excess * (1 - rho) / rho;
+    total += s->mesh->area(e) * s->solution.radiosity[e].r;
   }
-  const double emitted = s.solution.stats.emittedPower;
+  const double emitted = s->solution.stats.emittedPower;
   EXPECT_NEAR(emitted, 1.0, 1e-12);
-  EXPECT_NEAR(absorbed + s.solution.stats.unshotPowerLeft, emitted, 1e-9);
+  EXPECT_NEAR(absorbed + s->solution.stats.unshotPowerLeft, emitted, 1e-9);
   // Σ A B = Φ_E/(1−ρ) = 2, short by the unshot remainder's future: ≤ U ρ/(1−ρ) ≤ 1e-3.
   EXPECT_NEAR(total, 2.0, 1e-3 * emitted * 0.5 / 0.5 + 1e-9);
 }
@@ -91,10 +76,10 @@ TEST(HierarchicalMonteCarlo, ParallelSquaresReceiveRhoTimesFormFactor) {
   o.oracle = PowerOracle{};
   o.maxDepth = 0;
   o.monteCarlo.averagingIterations = 0;
-  const Solved s = solve("parallel_squares", o);
-  std::uint32_t receiver = s.scene.materials[s.scene.patches[0].material].isEmitter() ? 1 : 0;
+  const auto s = solve("parallel_squares", o);
+  std::uint32_t receiver = s->scene.materials[s->scene.patches[0].material].isEmitter() ? 1 : 0;
   const double f = 0.199825, sigma = std::sqrt((1 - f) / (static_cast<double>(o.monteCarlo.rays) * f));
-  EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
+  EXPECT_NEAR(redMean(*s, receiver) / (0.5 * f), 1.0, 5 * sigma);
 }
 
 TEST(HierarchicalMonteCarlo, PerpendicularSquaresReceiveRhoTimesFormFactor) {
@@ -103,10 +88,10 @@ TEST(HierarchicalMonteCarlo, PerpendicularSquaresReceiveRhoTimesFormFactor) {
   o.oracle = PowerOracle{};
   o.maxDepth = 0;
   o.monteCarlo.averagingIterations = 0;
-  const Solved s = solve("perpendicular_squares", o);
-  std::uint32_t receiver = s.scene.materials[s.scene.patches[0].material].isEmitter() ? 1 : 0;
+  const auto s = solve("perpendicular_squares", o);
+  std::uint32_t receiver = s->scene.materials[s->scene.patches[0].material].isEmitter() ? 1 : 0;
   const double f = 0.200044, sigma = std::sqrt((1 - f) / (static_cast<double>(o.monteCarlo.rays) * f));
-  EXPECT_NEAR(patchMean(s, receiver) / (0.5 * f), 1.0, 5 * sigma);
+  EXPECT_NEAR(redMean(*s, receiver) / (0.5 * f), 1.0, 5 * sigma);
 }
 
 class SameSeed : public ::testing::TestWithParam<std::string> {};
@@ -117,24 +102,24 @@ TEST_P(SameSeed, SameResultForAnyThreadCount) {
     o.oracle = oracle;
     o.monteCarlo.rays = 50000;
     o.threads = 1;
-    const Solved one = solve(GetParam(), o);
+    const auto one = solve(GetParam(), o);
     o.threads = 2;
-    const Solved two = solve(GetParam(), o);
+    const auto two = solve(GetParam(), o);
     o.threads = 7;  // more threads than cores: bounded to the cores, same result
-    const Solved seven = solve(GetParam(), o);
-    ASSERT_EQ(one.mesh->elementCount(), two.mesh->elementCount());
-    ASSERT_EQ(one.mesh->elementCount(), seven.mesh->elementCount());
-    for (ElementId e = 0; e < one.mesh->elementCount(); ++e) {
-      ASSERT_EQ(one.solution.radiosity[e], two.solution.radiosity[e]) << "element " << e;
-      ASSERT_EQ(one.solution.radiosity[e], seven.solution.radiosity[e]) << "element " << e;
+    const auto seven = solve(GetParam(), o);
+    ASSERT_EQ(one->mesh->elementCount(), two->mesh->elementCount());
+    ASSERT_EQ(one->mesh->elementCount(), seven->mesh->elementCount());
+    for (ElementId e = 0; e < one->mesh->elementCount(); ++e) {
+      ASSERT_EQ(one->solution.radiosity[e], two->solution.radiosity[e]) << "element " << e;
+      ASSERT_EQ(one->solution.radiosity[e], seven->solution.radiosity[e]) << "element " << e;
     }
-    EXPECT_EQ(one.solution.stats.oracleEvaluations, two.solution.stats.oracleEvaluations);
-    EXPECT_EQ(one.solution.stats.splits, seven.solution.stats.splits);
+    EXPECT_EQ(one->solution.stats.oracleEvaluations, two->solution.stats.oracleEvaluations);
+    EXPECT_EQ(one->solution.stats.splits, seven->solution.stats.splits);
     o.seed = 2;
-    const Solved other = solve(GetParam(), o);
-    bool differs = other.mesh->elementCount() != one.mesh->elementCount();
-    for (ElementId e = 0; !differs && e < one.mesh->elementCount(); ++e)
-      differs = other.solution.radiosity[e] != one.solution.radiosity[e];
+    const auto other = solve(GetParam(), o);
+    bool differs = other->mesh->elementCount() != one->mesh->elementCount();
+    for (ElementId e = 0; !differs && e < one->mesh->elementCount(); ++e)
+      differs = other->solution.radiosity[e] != one->solution.radiosity[e];
     EXPECT_TRUE(differs) << "another seed must give other random numbers";
   }
 }
@@ -147,18 +132,18 @@ TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   o.epsilon = 1e-9;  // asks for refinement everywhere
   o.monteCarlo.rays = 20000;
   o.maxDepth = 2;
-  const Solved s = solve("cornell_box", o);
-  for (ElementId e = 0; e < s.mesh->elementCount(); ++e) EXPECT_LE(s.mesh->depth(e), 2);
+  const auto s = solve("cornell_box", o);
+  for (ElementId e = 0; e < s->mesh->elementCount(); ++e) EXPECT_LE(s->mesh->depth(e), 2);
   o.maxDepth = 24;
   o.minArea = 1e-3;
-  const Solved t = solve("cornell_box", o);
-  const double minArea = 1e-3 * t.scene.totalArea();
-  for (ElementId e : t.mesh->leaves()) {
-    if (t.mesh->depth(e) > 0) {
-      EXPECT_GE(t.mesh->area(e), minArea * (1 - 1e-12));
+  const auto t = solve("cornell_box", o);
+  const double minArea = 1e-3 * t->scene.totalArea();
+  for (ElementId e : t->mesh->leaves()) {
+    if (t->mesh->depth(e) > 0) {
+      EXPECT_GE(t->mesh->area(e), minArea * (1 - 1e-12));
     }
   }
-  EXPECT_LE(t.mesh->leafCount(), static_cast<std::size_t>(1.0 / 1e-3) + t.scene.patches.size());
+  EXPECT_LE(t->mesh->leafCount(), static_cast<std::size_t>(1.0 / 1e-3) + t->scene.patches.size());
 }
 
 TEST(HierarchicalMonteCarlo, UniformOracleSplitsEveryLitPatchToOneSize) {
@@ -172,21 +157,21 @@ TEST(HierarchicalMonteCarlo, UniformOracleSplitsEveryLitPatchToOneSize) {
   o.epsilon = 1e-3;
   o.monteCarlo.rays = 100000;
   o.monteCarlo.averagingIterations = 0;
-  const Solved s = solve("cornell_box", o);
-  const double target = o.epsilon * s.scene.totalArea();
+  const auto s = solve("cornell_box", o);
+  const double target = o.epsilon * s->scene.totalArea();
   // The floor: facing up (+y) at the lowest height (y = 0; the block tops face up higher).
   const auto isFloor = [&](std::uint32_t p) {
-    const ElementId top = s.mesh->topElement(p);
-    return s.mesh->normal(top).y() > 0.99 && s.mesh->centroid(top).y() < 1;
+    const ElementId top = s->mesh->topElement(p);
+    return s->mesh->normal(top).y() > 0.99 && s->mesh->centroid(top).y() < 1;
   };
   std::size_t checked = 0;
   double smallest = target, largest = 0;
-  for (ElementId e : s.mesh->leaves()) {
-    if (isFloor(s.mesh->patch(e))) continue;
-    EXPECT_LE(s.mesh->area(e), target * (1 + 1e-12)) << "leaf " << e;
-    if (s.mesh->depth(e) > 0) EXPECT_GT(s.mesh->area(s.mesh->parent(e)), target) << "leaf " << e;
-    smallest = std::min(smallest, s.mesh->area(e));
-    largest = std::max(largest, s.mesh->area(e));
+  for (ElementId e : s->mesh->leaves()) {
+    if (isFloor(s->mesh->patch(e))) continue;
+    EXPECT_LE(s->mesh->area(e), target * (1 + 1e-12)) << "leaf " << e;
+    if (s->mesh->depth(e) > 0) EXPECT_GT(s->mesh->area(s->mesh->parent(e)), target) << "leaf " << e;
+    smallest = std::min(smallest, s->mesh->area(e));
+    largest = std::max(largest, s->mesh->area(e));
     ++checked;
   }
   EXPECT_GT(checked, 1000u);  // ~1 scene area / ε leaves off the floor
@@ -204,10 +189,10 @@ TEST(HierarchicalMonteCarlo, LeavesDoNotGrowWithTheAveragingIterations) {
   o.oracle = MiOracle{};
   o.monteCarlo.rays = 100000;
   o.monteCarlo.averagingIterations = 1;
-  const Solved one = solve("cornell_box", o);
+  const auto one = solve("cornell_box", o);
   o.monteCarlo.averagingIterations = 16;
-  const Solved sixteen = solve("cornell_box", o);
-  const double a = static_cast<double>(one.mesh->leafCount()), b = static_cast<double>(sixteen.mesh->leafCount());
+  const auto sixteen = solve("cornell_box", o);
+  const double a = static_cast<double>(one->mesh->leafCount()), b = static_cast<double>(sixteen->mesh->leafCount());
   EXPECT_GT(a, 300);  // the oracle refined (24 patches)
   EXPECT_LE(std::abs(b - a), 0.02 * a) << a << " leaves at 1 averaged iteration, " << b << " at 16";
 }

@@ -16,6 +16,7 @@
 #include "scene/obj_reader.h"
 #include "solver/gathering.h"
 #include "solver/hierarchical_mc.h"
+#include "solved.h"
 
 namespace radmesh {
 namespace {
@@ -42,34 +43,12 @@ Scene skyScene(const std::string& faces, const Rgb& sky) {
       [](const std::string&) -> std::unique_ptr<std::istream> { return std::make_unique<std::istringstream>(kMtl); }, lighting);
 }
 
-struct Solved {
-  Scene scene;
-  std::unique_ptr<RadiosityMesh> mesh;
-  Solution solution;
-};
-
-enum class Which { MonteCarlo, Gathering };
+using test::patchMean;
+using test::Solved;
+using Which = test::Solver;
 
 std::unique_ptr<Solved> solve(Scene scene, const SolverOptions& options, Which which) {
-  auto s = std::make_unique<Solved>();
-  s->scene = std::move(scene);
-  s->mesh = std::make_unique<RadiosityMesh>(s->scene);
-  const Visibility visibility(s->scene);
-  s->solution = which == Which::MonteCarlo ? solveHierarchicalMonteCarlo(*s->mesh, visibility, options)
-                                           : solveGathering(*s->mesh, visibility, options);
-  return s;
-}
-
-/// Area-weighted mean radiosity over the leaves of one input patch.
-Rgb patchMean(const Solved& s, std::uint32_t patch) {
-  Rgb sum;
-  double area = 0;
-  for (ElementId e : s.mesh->leaves())
-    if (s.mesh->patch(e) == patch) {
-      sum += s.solution.radiosity[e] * s.mesh->area(e);
-      area += s.mesh->area(e);
-    }
-  return sum * (1.0 / area);
+  return test::solve(std::move(scene), which, options);
 }
 
 /// H_sky of every element of mesh, with `rays` rays each.
@@ -158,7 +137,7 @@ TEST(SkyIrradiance, ChildrenOfASplitGetTheirOwnClosedFormNotTheParents) {
 TEST(SkySolvers, AnOpenFloorIsRhoTimesTheSky) {
   // Nothing but the floor: every sky ray escapes (p = 1, no variance), every radiosity ray
   // escapes, so both solvers give B = ρ·B_sky per channel exactly, up to rounding.
-  for (const Which which : {Which::MonteCarlo, Which::Gathering}) {
+  for (const Which which : {Which::Hmc, Which::Gather}) {
     SolverOptions o;
     o.monteCarlo.rays = 20000;
     const auto s = solve(skyScene(kFloor, {1, 2, 3}), o, which);
@@ -195,7 +174,7 @@ TEST(SkySolvers, OpposedSquaresMatchTheConstantElementClosedForm) {
     o.skyRays = kSkyRays;
     o.monteCarlo.rays = 200000;
     o.monteCarlo.averagingIterations = 0;
-    const auto s = solve(skyScene(std::string(kFloor) + kCeiling, {1, 1, 1}), o, Which::MonteCarlo);
+    const auto s = solve(skyScene(std::string(kFloor) + kCeiling, {1, 1, 1}), o, Which::Hmc);
     const double sigmaB = exact * (sigma(1 - f, kSkyRays) / (1 - f) * 1.005 + 0.0006);
     for (std::uint32_t p = 0; p < 2; ++p) EXPECT_NEAR(patchMean(*s, p).r, exact, 5 * sigmaB + 1e-3 * exact) << "patch " << p;
   }
@@ -210,7 +189,7 @@ TEST(SkySolvers, OpposedSquaresMatchTheConstantElementClosedForm) {
     o.maxDepth = 0;
     o.skyRays = kSkyRays;
     o.kernelSamples = 1024;
-    const auto s = solve(skyScene(std::string(kFloor) + kCeiling, {1, 1, 1}), o, Which::Gathering);
+    const auto s = solve(skyScene(std::string(kFloor) + kCeiling, {1, 1, 1}), o, Which::Gather);
     const double gRange = 1 / std::numbers::pi - 1 / (9 * std::numbers::pi);
     const double sigmaF = 0.5 * gRange / std::sqrt(1024.0 - 1);
     const double sigmaB = exact * std::hypot(sigma(1 - f, kSkyRays) / (1 - f) * 1.005, rho * sigmaF / (1 - rho * f));
@@ -225,7 +204,7 @@ TEST(SkySolvers, AClosedSceneIsBitForBitAsWithoutTheSky) {
   const std::string path = std::string(RADMESH_DATA_DIR) + "/scenes/closed_cube_lit.obj";
   SceneLighting withSky;
   withSky.sky = {1, 1, 1};
-  for (const Which which : {Which::MonteCarlo, Which::Gathering}) {
+  for (const Which which : {Which::Hmc, Which::Gather}) {
     SolverOptions o;
     o.monteCarlo.rays = 30000;
     o.maxDepth = 4;
@@ -242,7 +221,7 @@ TEST(SkySolvers, AClosedSceneIsBitForBitAsWithoutTheSky) {
 }
 
 TEST(SkySolvers, SameResultForAnyThreadCount) {
-  for (const Which which : {Which::MonteCarlo, Which::Gathering}) {
+  for (const Which which : {Which::Hmc, Which::Gather}) {
     SolverOptions o;
     o.monteCarlo.rays = 30000;
     o.maxDepth = 4;

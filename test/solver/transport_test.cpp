@@ -11,40 +11,19 @@
 #include "scene/obj_reader.h"
 #include "solver/gathering.h"
 #include "solver/hierarchical_mc.h"
+#include "solved.h"
 
 namespace radmesh {
 namespace {
 
 const std::string kScenes = std::string(RADMESH_DATA_DIR) + "/scenes/";
 
-enum class Solver { Hmc, Gather };
-
-struct Solved {
-  Scene scene;
-  std::unique_ptr<RadiosityMesh> mesh;
-  Solution solution;
-};
-
-std::unique_ptr<Solved> solve(Scene scene, Solver solver, const SolverOptions& options) {
-  auto s = std::make_unique<Solved>();
-  s->scene = std::move(scene);
-  s->mesh = std::make_unique<RadiosityMesh>(s->scene);
-  const Visibility visibility(s->scene);
-  s->solution = solver == Solver::Hmc ? solveHierarchicalMonteCarlo(*s->mesh, visibility, options)
-                                      : solveGathering(*s->mesh, visibility, options);
-  return s;
-}
+using test::Solved;
+using test::Solver;
+using test::solve;
 
 /// Area-weighted mean radiosity (red channel) over the leaves of one input patch.
-double patchMean(const Solved& s, std::uint32_t patch) {
-  double sum = 0, area = 0;
-  for (ElementId e : s.mesh->leaves())
-    if (s.mesh->patch(e) == patch) {
-      sum += s.solution.radiosity[e].r * s.mesh->area(e);
-      area += s.mesh->area(e);
-    }
-  return sum / area;
-}
+double redMean(const Solved& s, std::uint32_t patch) { return test::patchMean(s, patch).r; }
 
 /// Every element split to depth 2 (16 leaves per patch): the uniform oracle with a tiny ε, the
 /// depth limit stopping it. Links and Monte Carlo rays then run between refined elements.
@@ -78,7 +57,7 @@ TEST_P(RefinedTransport, FurnaceIsTwoOnEveryFace) {
   ASSERT_EQ(s->mesh->leafCount(), 96u);
   const double sigma = solver == Solver::Hmc ? 2.0 * std::sqrt(6.0 * 0.5 / static_cast<double>(o.monteCarlo.rays))
                                              : 2.0 / std::sqrt(32.0 * o.kernelSamples);
-  for (std::uint32_t p = 0; p < 6; ++p) EXPECT_NEAR(patchMean(*s, p), 2.0, 5 * sigma + 2e-3) << "face " << p;
+  for (std::uint32_t p = 0; p < 6; ++p) EXPECT_NEAR(redMean(*s, p), 2.0, 5 * sigma + 2e-3) << "face " << p;
   // (2e-3: the solvers' stopping rules — hmc leaves ≤ 1e-3 of the power unshot, gather stops
   // when no leaf changes by more than 1e-4 of itself.)
 }
@@ -98,7 +77,7 @@ TEST_P(RefinedTransport, ParallelSquaresMatchTheClosedForm) {
   const double f = 0.199825;
   const double sigmaF = solver == Solver::Gather ? std::sqrt(f * 0.2394565 / (16.0 * o.kernelSamples))
                                                  : std::sqrt(f * (1 - f) / static_cast<double>(o.monteCarlo.rays));
-  EXPECT_NEAR(patchMean(*s, 0), 0.5 * f, 0.5 * 5 * sigmaF);
+  EXPECT_NEAR(redMean(*s, 0), 0.5 * f, 0.5 * 5 * sigmaF);
 }
 
 TEST_P(RefinedTransport, PerpendicularSquaresMatchTheClosedForm) {
@@ -113,7 +92,7 @@ TEST_P(RefinedTransport, PerpendicularSquaresMatchTheClosedForm) {
   const double f = 0.200044;
   const double sigmaF = solver == Solver::Gather ? std::sqrt(f * 0.5 / (16.0 * o.kernelSamples))
                                                  : std::sqrt(f * (1 - f) / static_cast<double>(o.monteCarlo.rays));
-  EXPECT_NEAR(patchMean(*s, 0), 0.5 * f, 0.5 * 5 * sigmaF);
+  EXPECT_NEAR(redMean(*s, 0), 0.5 * f, 0.5 * 5 * sigmaF);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, RefinedTransport, ::testing::Values(Solver::Hmc, Solver::Gather),
@@ -139,7 +118,7 @@ TEST(GatherFormFactors, IndependentOfTheOraclesDecision) {
       o.seed = static_cast<std::uint64_t>(seed);
       const auto s = solve(readObj(kScenes + "perpendicular_squares.obj"), Solver::Gather, o);
       ASSERT_GT(s->mesh->leafCount(), 50u) << "N = " << n;  // refined along the edge
-      const double b = patchMean(*s, 0);
+      const double b = redMean(*s, 0);
       sum += b;
       sumSquares += b * b;
     }
@@ -214,7 +193,7 @@ TEST(FarFromOrigin, SameLeavesAndRadiosityAsAtTheOrigin) {
   const double total = near->scene.totalArea();
   for (std::uint32_t p = 0; p < near->scene.patches.size(); ++p) {
     if (near->scene.patches[p].area < 0.02 * total) continue;
-    const double a = patchMean(*near, p), b = patchMean(*far, p);
+    const double a = redMean(*near, p), b = redMean(*far, p);
     EXPECT_NEAR(b / a, 1.0, 0.03) << "patch " << p;
   }
 }
