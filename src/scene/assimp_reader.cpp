@@ -22,9 +22,8 @@
 #include <assimp/scene.h>
 #include <assimp/version.h>
 
-#include <nlohmann/json.hpp>
-
 #include "core/error.h"
+#include "scene/gltf_index_check.h"
 #include "scene/obj_lexer.h"
 #include "scene/reader_rules.h"
 #include "scene/texture_mean.h"
@@ -95,36 +94,6 @@ Affine affineOf(const aiMatrix4x4& m) {
 
 Vec3 vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
-// KHR_materials_emissive_strength of every glTF material, by index (1 where absent). Assimp 5.2
-// does not read the extension, so the reader takes it from the file's JSON itself (a .glb's
-// first chunk). Empty when the JSON cannot be read: Assimp has parsed the file already, so that
-// would be a file it accepts but this cannot follow, and then the factor stays unscaled.
-std::vector<double> gltfEmissiveStrengths(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0) {  // .glb: header, then the JSON chunk
-    std::uint32_t length = 0;
-    std::memcpy(&length, text.data() + 12, 4);
-    if (text.compare(16, 4, "JSON") != 0 || length > text.size() - 20) return {};
-    text = text.substr(20, length);
-  }
-  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  std::vector<double> strengths;
-  if (!doc.is_object() || !doc.contains("materials") || !doc["materials"].is_array()) return strengths;
-  for (const auto& m : doc["materials"]) {
-    double strength = 1;
-    if (m.is_object() && m.contains("extensions") && m["extensions"].is_object()) {
-      const auto& ext = m["extensions"];
-      if (ext.contains("KHR_materials_emissive_strength") && ext["KHR_materials_emissive_strength"].is_object()) {
-        const auto& e = ext["KHR_materials_emissive_strength"];
-        if (e.contains("emissiveStrength") && e["emissiveStrength"].is_number()) strength = e["emissiveStrength"].get<double>();
-      }
-    }
-    strengths.push_back(strength);
-  }
-  return strengths;
-}
-
 struct Aggregate {
   std::size_t count = 0;
   std::string first;
@@ -163,6 +132,7 @@ class AssimpSceneReader {
              " file (truncated or broken, or another format under this extension)");
       fail(std::string("cannot read it as ") + formatName(format_) + ": " + why);
     }
+    if (format_ == Format::Gltf) checkGltf();
     checkStructure(*scene);
     try {
       scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
@@ -177,6 +147,25 @@ class AssimpSceneReader {
 
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(file_, 0, message); }
+
+  // Assimp has parsed the file; now what it does not check (gltf::Document::checkIndices): a bad
+  // index it drops with a word to its logger only, a buffer too short for its accessors.
+  void checkGltf() {
+    std::ifstream in(path_, std::ios::binary);
+    std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (!in.good() && !in.eof()) fail("cannot read the file a second time to check its index data");
+    gltf_.emplace(std::move(bytes), file_);
+    const fs::path dir = path_.parent_path();
+    gltf_->checkIndices([&dir](const std::string& uri) -> std::optional<std::string> {
+      // As Assimp 5.2 opens it: the uri as written (no percent-decoding), beside the file.
+      const fs::path p = dir / uri;
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec)) return std::nullopt;
+      std::ifstream file(p, std::ios::binary);
+      if (!file) return std::nullopt;
+      return std::string{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    });
+  }
 
   static std::string meshName(const aiScene& s, unsigned i) {
     const aiMesh* m = s.mMeshes[i];
@@ -405,8 +394,9 @@ class AssimpSceneReader {
       float strength = 1;
       if (am.Get(AI_MATKEY_EMISSIVE_INTENSITY, strength) == aiReturn_SUCCESS) {
         le = le * static_cast<double>(strength);
-      } else if (format_ == Format::Gltf) {
-        if (!gltfStrengths_) gltfStrengths_ = gltfEmissiveStrengths(path_);
+      } else if (gltf_) {
+        // Assimp 5.2 does not read KHR_materials_emissive_strength: the file's JSON says it.
+        if (!gltfStrengths_) gltfStrengths_ = gltf_->emissiveStrengths();
         if (index < gltfStrengths_->size()) le = le * (*gltfStrengths_)[index];
       }
       checkColour(le, "emissive colour", shown);
@@ -610,6 +600,7 @@ class AssimpSceneReader {
   std::map<unsigned, std::uint32_t> sceneMaterial_;        // Assimp material -> Scene::materials
   std::set<std::string> usedNames_;
   std::optional<std::uint32_t> defaultSlot_;
+  std::optional<gltf::Document> gltf_;                // a glTF file's own JSON, parsed once
   std::optional<std::vector<double>> gltfStrengths_;  // read on the first emissive glTF material
   std::size_t pointClouds_ = 0, defaultUses_ = 0, clampedCount_ = 0, textureFailures_ = 0, points_ = 0, lines_ = 0;
   std::string clampedNames_, badTexture_;

@@ -187,6 +187,8 @@ files["gltf_nan_position.gltf"] = gltf([0, 0, 0, float("nan"), 0, 0, 0, 1, 0], [
 files["gltf_truncated.glb"] = b"glTF\x02\x00\x00\x00\xff\x00\x00\x00"
 files["gltf_not_json.gltf"] = '{"asset": {"version": "2.0"}, "scenes": [\n'
 files["gltf_points_only.gltf"] = gltf(TRIANGLE, [0, 1, 2]).replace('"indices": 1', '"indices": 1, "mode": 0')
+# Two triangles, the second naming vertex 4 of 4: Assimp alone would drop it and read one.
+files["gltf_index_out_of_range.gltf"] = gltf(TRIANGLE + [1, 1, 0], [0, 1, 2, 1, 3, 4])
 
 os.makedirs(HERE, exist_ok=True)
 

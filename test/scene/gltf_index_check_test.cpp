@@ -1,0 +1,374 @@
+// Tests for the glTF index data check on tiny hand-made .gltf/.glb files (in memory, and in a temp dir through readScene).
+#include "scene/gltf_index_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scene/scene_reader.h"
+
+namespace radmesh::gltf {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string base64(const std::string& bytes) {
+  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    auto byte = [&](std::size_t k) { return k < bytes.size() ? static_cast<unsigned>(static_cast<unsigned char>(bytes[k])) : 0u; };
+    const unsigned v = byte(i) << 16 | byte(i + 1) << 8 | byte(i + 2);
+    out += kDigits[v >> 18 & 63];
+    out += kDigits[v >> 12 & 63];
+    out += i + 1 < bytes.size() ? kDigits[v >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+template <class T>
+std::string bytesOf(const std::vector<T>& values) {
+  std::string out(values.size() * sizeof(T), '\0');
+  std::memcpy(out.data(), values.data(), out.size());  // x86/ARM little-endian, as glTF is
+  return out;
+}
+
+/// A unit square of 4 vertices (float positions, bytes 0..47 of buffer 0) whose indices
+/// (componentType `componentType`, packed, from byte 48) are `indices`; the buffer is
+/// `uri` (or the .glb BIN chunk when uri is empty). `buffer` receives the buffer's bytes.
+json square(const std::string& indexBytes, int componentType, std::size_t count, const std::string& uri, std::string& buffer) {
+  buffer = bytesOf(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}) + indexBytes;
+  buffer.resize((buffer.size() + 3) / 4 * 4, '\0');
+  json doc = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", json::array({{{"nodes", {0}}}})},
+      {"nodes", json::array({{{"mesh", 0}}})},
+      {"meshes", json::array({{{"name", "quad"}, {"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}})}}})},
+      {"accessors", json::array({{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
+                                  {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
+                                 {{"bufferView", 1}, {"componentType", componentType}, {"count", count}, {"type", "SCALAR"}}})},
+      {"bufferViews", json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+                                   {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", indexBytes.size()}}})},
+      {"buffers", json::array({{{"byteLength", buffer.size()}}})},
+  };
+  if (!uri.empty()) doc["buffers"][0]["uri"] = uri;
+  return doc;
+}
+
+json squareU16(const std::vector<std::uint16_t>& indices, const std::string& uri, std::string& buffer) {
+  return square(bytesOf(indices), 5123, indices.size(), uri, buffer);
+}
+
+std::string dataUri(const std::string& bytes) { return "data:application/octet-stream;base64," + base64(bytes); }
+
+/// A GLB container: header, JSON chunk (space-padded), BIN chunk (zero-padded) when bin is given.
+std::string glb(const json& doc, const std::string* bin) {
+  std::string text = doc.dump();
+  text.resize((text.size() + 3) / 4 * 4, ' ');
+  auto u32 = [](std::uint32_t v) { return bytesOf(std::vector<std::uint32_t>{v}); };
+  std::string chunks = u32(static_cast<std::uint32_t>(text.size())) + "JSON" + text;
+  if (bin) {
+    std::string padded = *bin;
+    padded.resize((padded.size() + 3) / 4 * 4, '\0');
+    chunks += u32(static_cast<std::uint32_t>(padded.size())) + std::string("BIN\0", 4) + padded;
+  }
+  return "glTF" + u32(2) + u32(static_cast<std::uint32_t>(12 + chunks.size())) + chunks;
+}
+
+/// Serves external buffers from memory.
+struct Files {
+  std::map<std::string, std::string> byUri;
+  int loads = 0;
+  BufferLoader loader() {
+    return [this](const std::string& uri) -> std::optional<std::string> {
+      ++loads;
+      const auto it = byUri.find(uri);
+      if (it == byUri.end()) return std::nullopt;
+      return it->second;
+    };
+  }
+};
+
+/// checkIndices' message, or "" when it accepts the document.
+std::string problem(const std::string& bytes, Files& files, const std::string& name = "t.gltf") {
+  try {
+    Document(bytes, name).checkIndices(files.loader());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string problem(const json& doc, Files& files) { return problem(doc.dump(), files); }
+
+TEST(GltfIndexCheck, AcceptsIndicesInRangeFromAnExternalBin) {
+  std::string bin;
+  const json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  EXPECT_EQ(problem(doc, files), "");
+  EXPECT_EQ(files.loads, 1);
+}
+
+TEST(GltfIndexCheck, RefusesAnIndexOutOfRangeInABinNamingMeshPrimitivePositionAndValue) {
+  std::string bin;
+  const json doc = squareU16({0, 1, 2, 0, 2, 4}, "t.bin", bin);  // 4 of 4 vertices: one past the end
+  Files files{{{"t.bin", bin}}};
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 4 at position 5 is out of range (the primitive has 4 vertices)");
+}
+
+TEST(GltfIndexCheck, ReportsTheFirstBadIndexByPosition) {
+  std::string bin;
+  const json doc = squareU16({0, 1, 7, 0, 9, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  EXPECT_NE(problem(doc, files).find("index 7 at position 2 is out of range"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, ReadsUnsignedByteIndicesFromADataUri) {
+  std::string buffer;
+  json doc = square(std::string{0, 1, 2, 0, 2, 3}, 5121, 6, "", buffer);
+  doc["buffers"][0]["uri"] = dataUri(buffer);
+  Files files;
+  EXPECT_EQ(problem(doc, files), "");
+  EXPECT_EQ(files.loads, 0);  // a data: uri loads no file
+
+  doc = square(std::string{0, 1, 2, 0, 2, static_cast<char>(200)}, 5121, 6, "", buffer);
+  doc["buffers"][0]["uri"] = dataUri(buffer);
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 200 at position 5 is out of range (the primitive has 4 vertices)");
+}
+
+TEST(GltfIndexCheck, ReadsUnsignedIntIndicesFromTheGlbBinChunk) {
+  std::string bin;
+  json doc = square(bytesOf(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}), 5125, 6, "", bin);
+  Files files;
+  EXPECT_EQ(problem(glb(doc, &bin), files, "t.glb"), "");
+
+  // 65536 does not fit 16 bits: it is read as a whole 32-bit value, not truncated to 0.
+  doc = square(bytesOf(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 65536}), 5125, 6, "", bin);
+  EXPECT_EQ(problem(glb(doc, &bin), files, "t.glb"),
+            "t.glb: mesh 0 'quad' primitive 0: index 65536 at position 5 is out of range (the primitive has 4 vertices)");
+  // A .glb buffer 0 without uri and no BIN chunk has no bytes.
+  EXPECT_NE(problem(glb(doc, nullptr), files, "t.glb").find("buffer 0 has no \"uri\" and is not the .glb BIN chunk"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, RefusesATruncatedBinRatherThanReadingPastIt) {
+  std::string bin;
+  const json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);  // 60 bytes
+  Files files{{{"t.bin", bin.substr(0, 50)}}};
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0 is truncated: its file 't.bin' holds 50 bytes, its byteLength says 60");
+}
+
+TEST(GltfIndexCheck, RefusesAMissingBin) {
+  std::string bin;
+  const json doc = squareU16({0, 1, 2}, "gone.bin", bin);
+  Files files;
+  EXPECT_NE(problem(doc, files).find("buffer 0: cannot read its file 'gone.bin'"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, RefusesABufferViewOrAccessorReachingPastItsContainer) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  doc["bufferViews"][1]["byteLength"] = 13;  // 48 + 13 > 60
+  EXPECT_NE(problem(doc, files).find("bufferView 1 (bytes 48 to 48 + 13) reaches past the end of buffer 0 (60 bytes)"), std::string::npos);
+
+  doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  doc["accessors"][1]["count"] = 7;  // 7 × 2 bytes > the view's 12
+  EXPECT_NE(problem(doc, files).find("indices accessor 1 (7 indices of 2 bytes, 2 apart, from byte 0) reaches past the end of bufferView 1 (12 bytes)"),
+            std::string::npos);
+
+  doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  doc["accessors"][1]["byteOffset"] = 2;  // 2 + 6 × 2 > 12
+  EXPECT_NE(problem(doc, files).find("reaches past the end of bufferView 1"), std::string::npos);
+
+  // A count near 2^64: the range arithmetic must not wrap around into "fits".
+  doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  doc["accessors"][1]["count"] = std::uint64_t{1} << 63;
+  EXPECT_NE(problem(doc, files).find("reaches past the end of bufferView 1"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, HonoursAccessorByteOffsetAndViewByteStride) {
+  // uint16 indices 4 bytes apart, each followed by a 2-byte filler of 999 that is not an index.
+  std::string bin;
+  json doc = squareU16({999, 0, 999, 1, 999, 2, 999}, "t.bin", bin);
+  doc["accessors"][1]["count"] = 3;
+  doc["accessors"][1]["byteOffset"] = 2;
+  doc["bufferViews"][1]["byteStride"] = 4;
+  Files files{{{"t.bin", bin}}};
+  EXPECT_EQ(problem(doc, files), "");  // reads 0, 1, 2; skips the fillers
+
+  doc["accessors"][1]["byteOffset"] = 0;  // now the fillers are the indices
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 999 at position 0 is out of range (the primitive has 4 vertices)");
+
+  doc["bufferViews"][1]["byteStride"] = 1;  // less than a 2-byte index
+  EXPECT_NE(problem(doc, files).find("byteStride 1 is less than an index's 2 bytes"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, SparseSubstitutionsAreCheckedInPlaceOfTheValuesTheyReplace) {
+  // Buffer: positions 0..47, base indices 48..59 {0,1,2,0,2,9}, then sparse targets (uint8) at
+  // 60 and sparse values (uint16) at 64.
+  auto build = [](std::vector<std::uint16_t> base, std::string targets, std::vector<std::uint16_t> values, std::string& bin) {
+    std::string tail = targets;
+    tail.resize(4, '\0');
+    tail += bytesOf(values);
+    json doc = squareU16(base, "t.bin", bin);
+    bin.resize(60);
+    bin += tail;
+    bin.resize((bin.size() + 3) / 4 * 4, '\0');
+    doc["buffers"][0]["byteLength"] = bin.size();
+    doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 60}, {"byteLength", targets.size()}});
+    doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 64}, {"byteLength", values.size() * 2}});
+    doc["accessors"][1]["sparse"] = {{"count", values.size()},
+                                     {"indices", {{"bufferView", 2}, {"componentType", 5121}}},
+                                     {"values", {{"bufferView", 3}}}};
+    return doc;
+  };
+  std::string bin;
+  json doc = build({0, 1, 2, 0, 2, 9}, std::string{5}, {3}, bin);  // the bad 9 is replaced by 3
+  Files files{{{"t.bin", bin}}};
+  EXPECT_EQ(problem(doc, files), "");
+
+  doc = build({0, 1, 2, 0, 2, 3}, std::string{1}, {8}, bin);  // a bad substitution at position 1
+  files.byUri["t.bin"] = bin;
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 8 at position 1 is out of range (the primitive has 4 vertices)");
+
+  doc = build({0, 1, 2, 0, 2, 3}, std::string{6}, {1}, bin);  // target 6 of 6 elements
+  files.byUri["t.bin"] = bin;
+  EXPECT_NE(problem(doc, files).find("sparse: substitution 0 targets position 6, out of range: the accessor has 6 elements"),
+            std::string::npos);
+
+  // Without a bufferView the base values are zeros, which are in range; the substitutions count.
+  doc = build({0, 1, 2, 0, 2, 3}, std::string{2}, {5}, bin);
+  files.byUri["t.bin"] = bin;
+  doc["accessors"][1].erase("bufferView");
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 5 at position 2 is out of range (the primitive has 4 vertices)");
+}
+
+TEST(GltfIndexCheck, SkipsWhatHasNothingToCheckHere) {
+  std::string bin;
+  json doc = squareU16({0, 1, 9}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  json draco = doc;  // indices in the Draco stream: Assimp decodes them, radmesh checks its output
+  draco["meshes"][0]["primitives"][0]["extensions"] = {{"KHR_draco_mesh_compression", {{"bufferView", 0}}}};
+  EXPECT_EQ(problem(draco, files), "");
+  json noPosition = doc;  // nothing to index
+  noPosition["meshes"][0]["primitives"][0]["attributes"] = {{"NORMAL", 0}};
+  EXPECT_EQ(problem(noPosition, files), "");
+  json noIndices = doc;  // non-indexed: the vertices in order
+  noIndices["meshes"][0]["primitives"][0].erase("indices");
+  EXPECT_EQ(problem(noIndices, files), "");
+  EXPECT_EQ(files.loads, 0);
+}
+
+TEST(GltfIndexCheck, RefusesIndicesThatAreNotUnsignedScalars) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  doc["accessors"][1]["componentType"] = 5126;
+  EXPECT_NE(problem(doc, files).find("indices accessor 1 has componentType 5126; indices are 5121, 5123 or 5125"), std::string::npos);
+  doc["accessors"][1]["componentType"] = 5123;
+  doc["accessors"][1]["type"] = "VEC2";
+  EXPECT_NE(problem(doc, files).find("indices accessor 1 is not of type \"SCALAR\""), std::string::npos);
+  doc["accessors"][1]["type"] = "SCALAR";
+  doc["meshes"][0]["primitives"][0]["indices"] = 5;
+  EXPECT_NE(problem(doc, files).find("primitive 0: accessor 5 does not exist (the file has 2)"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, RefusesBrokenContainersAndJson) {
+  Files files;
+  EXPECT_NE(problem(std::string("{\"asset\": "), files).find("t.gltf: its JSON cannot be parsed: "), std::string::npos);
+  EXPECT_NE(problem(std::string("[1, 2]"), files).find("its JSON is not an object"), std::string::npos);
+  std::string bin;
+  const std::string whole = glb(squareU16({0, 1, 2}, "", bin), &bin);
+  EXPECT_NE(problem(whole.substr(0, 12), files, "t.glb").find("t.glb: the .glb container is truncated"), std::string::npos);
+  EXPECT_NE(problem(whole.substr(0, whole.size() - 4), files, "t.glb").find("its header says"), std::string::npos);
+  std::string badChunk = whole;
+  badChunk[14] = '\xff';  // the JSON chunk's length (bytes 12..15) now reaches past the end
+  EXPECT_NE(problem(badChunk, files, "t.glb").find("the .glb JSON chunk"), std::string::npos);
+}
+
+TEST(GltfIndexCheck, ReadsEmissiveStrengthFromTheJsonOfAGltfAndAGlb) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2}, "", bin);
+  doc["materials"] = json::array({{{"name", "a"}},
+                                  {{"name", "b"}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.5}}}}}}});
+  EXPECT_EQ(Document(doc.dump(), "t.gltf").emissiveStrengths(), (std::vector<double>{1, 4.5}));
+  EXPECT_EQ(Document(glb(doc, &bin), "t.glb").emissiveStrengths(), (std::vector<double>{1, 4.5}));
+}
+
+// Through readScene, with the files on disk: Assimp reads the file, then the check refuses it.
+class GltfIndexCheckOnDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("radmesh-gltf-index-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& bytes) {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+    return dir_ / name;
+  }
+  static std::string refusal(const fs::path& scene) {
+    try {
+      SceneLighting lighting;
+      lighting.sky = Rgb::grey(1);
+      readScene(scene, lighting);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(GltfIndexCheckOnDisk, ValidSquareReadsAndOneBadIndexIsRefusedNamingTheFile) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "my square.bin", bin);
+  write("my square.bin", bin);
+  EXPECT_EQ(refusal(write("ok.gltf", doc.dump())), "");  // the uri as written, as Assimp opens it
+
+  // Assimp 5.2 alone would drop the second triangle and read one.
+  doc = squareU16({0, 1, 2, 0, 2, 7}, "bad.bin", bin);
+  write("bad.bin", bin);
+  const fs::path scene = write("bad.gltf", doc.dump());
+  EXPECT_EQ(refusal(scene), scene.string() + ": mesh 0 'quad' primitive 0: index 7 at position 5 is out of range (the primitive has 4 vertices)");
+}
+
+TEST_F(GltfIndexCheckOnDisk, BadIndexInAGlbIsRefused) {
+  std::string bin;
+  const json doc = squareU16({0, 1, 2, 0, 2, 5}, "", bin);
+  const fs::path scene = write("bad.glb", glb(doc, &bin));
+  EXPECT_EQ(refusal(scene), scene.string() + ": mesh 0 'quad' primitive 0: index 5 at position 5 is out of range (the primitive has 4 vertices)");
+}
+
+// Assimp 5.2 checks a buffer's length and its views' and accessors' ranges itself and refuses
+// these before the index check runs (which refuses them too: see the in-memory tests above).
+TEST_F(GltfIndexCheckOnDisk, TruncatedBinAndAnAccessorPastItsViewAreRefused) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "short.bin", bin);
+  write("short.bin", bin.substr(0, 50));
+  fs::path scene = write("short.gltf", doc.dump());
+  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: ")) << refusal(scene);
+
+  doc = squareU16({0, 1, 2, 0, 2, 3}, "whole.bin", bin);
+  write("whole.bin", bin);
+  doc["accessors"][1]["count"] = 9;  // 18 bytes from a 12-byte view, past the 60-byte buffer
+  scene = write("past.gltf", doc.dump());
+  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: ")) << refusal(scene);
+}
+
+}  // namespace
+}  // namespace radmesh::gltf
