@@ -113,6 +113,21 @@ class AssimpSceneReader {
     if (!fs::is_regular_file(path_, ec)) fail("cannot open scene file: not a regular file");
     if (!std::ifstream(path_, std::ios::binary)) fail("cannot open scene file: it exists but cannot be read");
 
+    // A glTF file's accessors are checked before Assimp reads them: Assimp 5.2 crashes on some
+    // broken ones and drops bad indices silently (gltf::Document::checkAccessors). A file this
+    // JSON parser refuses, or whose check was deferred (a wrong JSON type, a missing .bin), is
+    // left to Assimp first, so its own message names the fault.
+    std::optional<InputError> gltfUnchecked;
+    if (format_ == Format::Gltf) {
+      try {
+        gltf_.emplace(readBytes(path_), file_);
+      } catch (const InputError& e) {
+        gltfUnchecked = e;
+      }
+      if (gltf_)
+        if (std::optional<std::string> deferred = checkGltfAccessors()) gltfUnchecked = InputError(file_, 0, *deferred);
+    }
+
     // Assimp's logger is not created (DefaultLogger stays the NullLogger), so it prints nothing;
     // its errors come back through GetErrorString. No post-processing yet: the indices are
     // checked first, since triangulation would follow a bad one out of its array.
@@ -132,7 +147,8 @@ class AssimpSceneReader {
              " file (truncated or broken, or another format under this extension)");
       fail(std::string("cannot read it as ") + formatName(format_) + ": " + why);
     }
-    if (format_ == Format::Gltf) checkGltf();
+    // Assimp read what the check could not parse or follow, so some accessors went unchecked.
+    if (gltfUnchecked) throw *gltfUnchecked;
     checkStructure(*scene);
     try {
       scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
@@ -148,15 +164,14 @@ class AssimpSceneReader {
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(file_, 0, message); }
 
-  // Assimp has parsed the file; now what it does not check (gltf::Document::checkIndices): a bad
-  // index it drops with a word to its logger only, a buffer too short for its accessors.
-  void checkGltf() {
-    std::ifstream in(path_, std::ios::binary);
-    std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    if (!in.good() && !in.eof()) fail("cannot read the file a second time to check its index data");
-    gltf_.emplace(std::move(bytes), file_);
+  static std::string readBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+  std::optional<std::string> checkGltfAccessors() const {
     const fs::path dir = path_.parent_path();
-    gltf_->checkIndices([&dir](const std::string& uri) -> std::optional<std::string> {
+    return gltf_->checkAccessors([&dir](const std::string& uri) -> std::optional<std::string> {
       // As Assimp 5.2 opens it: the uri as written (no percent-decoding), beside the file.
       const fs::path p = dir / uri;
       std::error_code ec;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -84,7 +85,7 @@ struct Document::Impl {
     }
     try {
       doc = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a parse_error, or out_of_range for a number past double
       // nlohmann's what() starts "[json.exception.parse_error.101] "; the rest says where.
       std::string why = e.what();
       if (const auto cut = why.find("] "); cut != std::string::npos) why.erase(0, cut + 2);
@@ -145,37 +146,118 @@ std::vector<double> Document::emissiveStrengths() const {
 
 namespace {
 
-// One pass over a document's index data; holds the buffers it has loaded.
-class IndexChecker {
+// An accessor's layout, checked: where its elements lie and what its sparse part substitutes.
+struct AccessorLayout {
+  std::optional<std::string_view> view;  // the bytes of its bufferView; none: the base values are zeros
+  std::uint64_t offset = 0, stride = 0, count = 0;
+  unsigned componentSize = 0, elementSize = 0;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> sparse;  // (position, value), SCALAR accessors only
+};
+
+// One pass over a document's accessors and index data; holds the buffers it has loaded.
+class AccessorChecker {
  public:
-  IndexChecker(const json& doc, std::string_view bytes, std::optional<std::pair<std::size_t, std::size_t>> bin, bool glb,
-               const std::string& file, const BufferLoader& load)
+  AccessorChecker(const json& doc, std::string_view bytes, std::optional<std::pair<std::size_t, std::size_t>> bin, bool glb,
+                  const std::string& file, const BufferLoader& load)
       : doc_(doc), bytes_(bytes), bin_(bin), glb_(glb), file_(file), load_(load) {}
 
-  void run() {
-    const auto meshes = doc_.find("meshes");
-    if (meshes == doc_.end()) return;
-    if (!meshes->is_array()) fail("\"meshes\" is not an array");
-    for (std::size_t m = 0; m < meshes->size(); ++m) {
-      const json& mesh = (*meshes)[m];
-      if (!mesh.is_object()) fail("mesh " + std::to_string(m) + " is not an object");
-      std::string meshName = "mesh " + std::to_string(m);
-      if (const auto name = mesh.find("name"); name != mesh.end() && name->is_string() && !name->get_ref<const std::string&>().empty())
-        meshName += " " + obj::inQuotes(name->get_ref<const std::string&>());
-      const auto primitives = mesh.find("primitives");
-      if (primitives == mesh.end() || !primitives->is_array()) fail(meshName + " has no \"primitives\" array");
-      for (std::size_t p = 0; p < primitives->size(); ++p) checkPrimitive((*primitives)[p], meshName + " primitive " + std::to_string(p));
-    }
+  // The first deferred problem (see Document::checkAccessors), or nullopt.
+  std::optional<std::string> run() {
+    // The index data first, so a bad index is reported with its mesh and primitive.
+    deferring([&] {
+      const auto meshes = doc_.find("meshes");
+      if (meshes == doc_.end()) return;
+      if (!meshes->is_array()) defer("\"meshes\" is not an array");
+      for (std::size_t m = 0; m < meshes->size(); ++m) {
+        deferring([&] {
+          const json& mesh = (*meshes)[m];
+          if (!mesh.is_object()) defer("mesh " + std::to_string(m) + " is not an object");
+          std::string meshName = "mesh " + std::to_string(m);
+          if (const auto name = mesh.find("name"); name != mesh.end() && name->is_string() && !name->get_ref<const std::string&>().empty())
+            meshName += " " + obj::inQuotes(name->get_ref<const std::string&>());
+          const auto primitives = mesh.find("primitives");
+          if (primitives == mesh.end()) fail(meshName + " has no \"primitives\"");
+          if (!primitives->is_array()) defer(meshName + ": \"primitives\" is not an array");
+          for (std::size_t p = 0; p < primitives->size(); ++p)
+            deferring([&] { checkPrimitive((*primitives)[p], meshName + " primitive " + std::to_string(p)); });
+        });
+      }
+    });
+    // Then the layout of every accessor Assimp reads: Assimp 5.2 follows a sparse part's missing
+    // bufferView into a null pointer, so it must be checked before Assimp reads the file. One no
+    // mesh, skin or animation names is never read, by Assimp either (IncorrectVertexArrays/Cube.gltf
+    // of assimp-testmodels has views past its buffer's end that only unused accessors name).
+    for (const std::uint64_t a : usedAccessors()) deferring([&] { layout(a, "accessor " + std::to_string(a), false); });
+    return deferred_;
   }
 
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(file_, 0, message); }
 
+  // A problem Assimp reports itself without crashing (a member of the wrong JSON type, a buffer
+  // file that is not there): the check skips what it is in and goes on.
+  struct Deferred {
+    std::string message;
+  };
+  [[noreturn]] static void defer(const std::string& message) { throw Deferred{message}; }
+
+  template <class Check>
+  void deferring(const Check& check) {
+    try {
+      check();
+    } catch (const Deferred& d) {
+      if (!deferred_) deferred_ = d.message;
+    }
+  }
+
+  // The accessors mesh primitives (attributes, indices, morph targets), skins
+  // (inverseBindMatrices) and animation samplers (input, output) name, in ascending order. A
+  // reference that is not a non-negative integer is skipped: a schema error, Assimp's to report.
+  std::set<std::uint64_t> usedAccessors() const {
+    std::set<std::uint64_t> used;
+    auto add = [&used](const json& owner, const char* key) {
+      if (const auto it = owner.find(key); it != owner.end() && it->is_number_unsigned()) used.insert(it->get<std::uint64_t>());
+    };
+    auto addAll = [&used](const json& map) {
+      if (!map.is_object()) return;
+      for (const auto& [name, v] : map.items())
+        if (v.is_number_unsigned()) used.insert(v.get<std::uint64_t>());
+    };
+    auto array = [this](const char* key) -> const json* {
+      const auto it = doc_.find(key);
+      return it != doc_.end() && it->is_array() ? &*it : nullptr;
+    };
+    if (const json* meshes = array("meshes"))
+      for (const auto& mesh : *meshes) {
+        if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+        for (const auto& p : mesh["primitives"]) {
+          if (!p.is_object()) continue;
+          add(p, "indices");
+          if (p.contains("attributes")) addAll(p["attributes"]);
+          if (p.contains("targets") && p["targets"].is_array())
+            for (const auto& target : p["targets"]) addAll(target);
+        }
+      }
+    if (const json* skins = array("skins"))
+      for (const auto& skin : *skins)
+        if (skin.is_object()) add(skin, "inverseBindMatrices");
+    if (const json* animations = array("animations"))
+      for (const auto& animation : *animations) {
+        if (!animation.is_object() || !animation.contains("samplers") || !animation["samplers"].is_array()) continue;
+        for (const auto& sampler : animation["samplers"])
+          if (sampler.is_object()) {
+            add(sampler, "input");
+            add(sampler, "output");
+          }
+      }
+    return used;
+  }
+
   // The member `key` of `obj` as a non-negative integer; nullopt when absent.
   std::optional<std::uint64_t> uintMember(const json& obj, const char* key, const std::string& what) const {
     const auto it = obj.find(key);
     if (it == obj.end()) return std::nullopt;
-    if (!it->is_number_unsigned()) fail(what + ": \"" + key + "\" is not a non-negative integer");
+    if (!it->is_number_unsigned()) defer(what + ": \"" + key + "\" is not a non-negative integer");
     return it->get<std::uint64_t>();
   }
 
@@ -191,17 +273,34 @@ class IndexChecker {
     const std::size_t n = it != doc_.end() && it->is_array() ? it->size() : 0;
     if (index >= n) fail(where + ": " + singular + " " + std::to_string(index) + " does not exist (the file has " + std::to_string(n) + ")");
     const json& e = (*it)[index];
-    if (!e.is_object()) fail(where + ": " + singular + " " + std::to_string(index) + " is not an object");
+    if (!e.is_object()) defer(where + ": " + singular + " " + std::to_string(index) + " is not an object");
     return e;
   }
 
   static unsigned componentSize(std::uint64_t componentType) {
     switch (componentType) {
-      case 5121: return 1;  // UNSIGNED_BYTE
-      case 5123: return 2;  // UNSIGNED_SHORT
-      case 5125: return 4;  // UNSIGNED_INT
+      case 5120: case 5121: return 1;  // (UNSIGNED_)BYTE
+      case 5122: case 5123: return 2;  // (UNSIGNED_)SHORT
+      case 5125: case 5126: return 4;  // UNSIGNED_INT, FLOAT
       default: return 0;
     }
+  }
+
+  static bool isIndexType(std::uint64_t componentType) { return componentType == 5121 || componentType == 5123 || componentType == 5125; }
+
+  // Bytes of one element of `type` with components of `size` bytes; 0 for an unknown type.
+  // Matrix columns start on 4-byte boundaries (glTF 2.0 §3.6.2.4): MAT2/MAT3 of 1-byte and MAT3
+  // of 2-byte components are padded.
+  static unsigned elementSize(const std::string& type, unsigned size) {
+    if (type == "SCALAR") return size;
+    if (type == "VEC2") return 2 * size;
+    if (type == "VEC3") return 3 * size;
+    if (type == "VEC4") return 4 * size;
+    auto column = [size](unsigned rows) { return (rows * size + 3) / 4 * 4; };
+    if (type == "MAT2") return 2 * column(2);
+    if (type == "MAT3") return 3 * column(3);
+    if (type == "MAT4") return 4 * column(4);
+    return 0;
   }
 
   // The first byteLength bytes of buffer b, which must all be there.
@@ -213,7 +312,7 @@ class IndexChecker {
     std::string source;
     const auto uri = buffer.find("uri");
     if (uri != buffer.end()) {
-      if (!uri->is_string()) fail(where + ": " + what + ": \"uri\" is not a string");
+      if (!uri->is_string()) defer(where + ": " + what + ": \"uri\" is not a string");
       const std::string& u = uri->get_ref<const std::string&>();
       auto cached = loaded_.find(b);
       if (u.starts_with("data:")) {
@@ -230,7 +329,7 @@ class IndexChecker {
         source = "its file " + obj::inQuotes(u);
         if (cached == loaded_.end()) {
           std::optional<std::string> content = load_ ? load_(u) : std::nullopt;
-          if (!content) fail(where + ": " + what + ": cannot read its file " + obj::inQuotes(u));
+          if (!content) defer(where + ": " + what + ": cannot open its file " + obj::inQuotes(u) + " (not beside the glTF file, or unreadable)");
           cached = loaded_.emplace(b, std::move(*content)).first;
         }
       }
@@ -265,7 +364,7 @@ class IndexChecker {
     return {buffer.substr(offset, length), uintMember(view, "byteStride", where + ": " + what)};
   }
 
-  // Elements [0, count) of `size` bytes, `stride` apart from `offset` in `bytes`: all inside?
+  // Elements [0, count) of `size` bytes, `stride` apart from `offset`: all inside `available`?
   static bool fits(std::uint64_t offset, std::uint64_t stride, std::uint64_t count, unsigned size, std::uint64_t available) {
     if (count == 0) return offset <= available;
     std::uint64_t span = 0;
@@ -275,8 +374,66 @@ class IndexChecker {
     return span <= available;
   }
 
+  // Accessor a's layout, every range checked; `what` names it in messages. The sparse values are
+  // read (as unsigned scalars) only when `readSparseValues`, for an index accessor.
+  AccessorLayout layout(std::uint64_t a, const std::string& what, bool readSparseValues) {
+    const json& accessor = element("accessors", "accessor", a, what);
+    AccessorLayout l;
+    const std::uint64_t componentType = requiredUint(accessor, "componentType", what);
+    l.componentSize = componentSize(componentType);
+    if (l.componentSize == 0) fail(what + " has componentType " + std::to_string(componentType) + ", none of glTF's (5120-5123, 5125, 5126)");
+    const auto type = accessor.find("type");
+    if (type == accessor.end()) fail(what + " has no \"type\"");
+    if (!type->is_string()) defer(what + ": \"type\" is not a string");
+    l.elementSize = elementSize(type->get_ref<const std::string&>(), l.componentSize);
+    if (l.elementSize == 0) fail(what + " has type " + obj::inQuotes(type->get_ref<const std::string&>()) + ", none of glTF's (SCALAR, VEC2-4, MAT2-4)");
+    l.count = requiredUint(accessor, "count", what);
+    l.offset = uintMember(accessor, "byteOffset", what).value_or(0);
+    if (const auto bv = uintMember(accessor, "bufferView", what)) {
+      const View view = viewBytes(*bv, what);
+      l.view = view.bytes;
+      l.stride = view.byteStride.value_or(l.elementSize);
+      if (l.stride < l.elementSize)
+        fail(what + ": its bufferView's byteStride " + std::to_string(l.stride) + " is less than an element's " +
+             plural(l.elementSize, "byte", "bytes"));
+      if (!fits(l.offset, l.stride, l.count, l.elementSize, view.bytes.size()))
+        fail(what + " (" + plural(l.count, "element", "elements") + " of " + plural(l.elementSize, "byte", "bytes") + ", " +
+             std::to_string(l.stride) + " apart, from byte " + std::to_string(l.offset) + ") reaches past the end of bufferView " +
+             std::to_string(*bv) + " (" + plural(view.bytes.size(), "byte", "bytes") + ")");
+    }
+    // Sparse substitutions (glTF 2.0 §3.6.2.3): values replacing the base at given positions.
+    if (const auto s = accessor.find("sparse"); s != accessor.end()) {
+      const std::string swhat = what + " sparse";
+      if (!s->is_object()) defer(swhat + " is not an object");
+      const std::uint64_t n = requiredUint(*s, "count", swhat);
+      const auto si = s->find("indices"), sv = s->find("values");
+      if (si == s->end() || !si->is_object()) fail(swhat + " has no \"indices\" object");
+      if (sv == s->end() || !sv->is_object()) fail(swhat + " has no \"values\" object");
+      const std::uint64_t indexType = requiredUint(*si, "componentType", swhat + " indices");
+      if (!isIndexType(indexType)) fail(swhat + " indices have componentType " + std::to_string(indexType) + "; they are 5121, 5123 or 5125");
+      const unsigned indexSize = componentSize(indexType);
+      const View iv = viewBytes(requiredUint(*si, "bufferView", swhat + " indices"), swhat + " indices");
+      const View vv = viewBytes(requiredUint(*sv, "bufferView", swhat + " values"), swhat + " values");
+      const std::uint64_t io = uintMember(*si, "byteOffset", swhat + " indices").value_or(0);
+      const std::uint64_t vo = uintMember(*sv, "byteOffset", swhat + " values").value_or(0);
+      if (!fits(io, indexSize, n, indexSize, iv.bytes.size()))
+        fail(swhat + " indices (" + plural(n, "index", "indices") + ") reach past the end of their bufferView");
+      if (!fits(vo, l.elementSize, n, l.elementSize, vv.bytes.size()))
+        fail(swhat + " values (" + plural(n, "value", "values") + ") reach past the end of their bufferView");
+      if (readSparseValues) l.sparse.reserve(n);  // n <= the bytes of its views, checked above
+      for (std::uint64_t k = 0; k < n; ++k) {
+        const std::uint32_t target = readComponent(iv.bytes, io + k * indexSize, indexSize);
+        if (target >= l.count)
+          fail(swhat + ": substitution " + std::to_string(k) + " targets position " + std::to_string(target) +
+               ", out of range: the accessor has " + plural(l.count, "element", "elements"));
+        if (readSparseValues) l.sparse.emplace_back(target, readComponent(vv.bytes, vo + k * l.elementSize, l.componentSize));
+      }
+    }
+    return l;
+  }
+
   void checkPrimitive(const json& primitive, const std::string& where) {
-    if (!primitive.is_object()) fail(where + " is not an object");
+    if (!primitive.is_object()) defer(where + " is not an object");
     if (const auto ext = primitive.find("extensions"); ext != primitive.end() && ext->is_object() && ext->contains("KHR_draco_mesh_compression"))
       return;
     const auto indices = primitive.find("indices");
@@ -289,73 +446,30 @@ class IndexChecker {
     const std::uint64_t a = requiredUint(primitive, "indices", where);
     const std::string what = where + ": indices accessor " + std::to_string(a);
     const json& accessor = element("accessors", "accessor", a, where);
-
     const auto type = accessor.find("type");
     if (type == accessor.end() || !type->is_string() || type->get_ref<const std::string&>() != "SCALAR")
       fail(what + " is not of type \"SCALAR\"; indices are single numbers");
     const std::uint64_t componentType = requiredUint(accessor, "componentType", what);
-    const unsigned size = componentSize(componentType);
-    if (size == 0)
-      fail(what + " has componentType " + std::to_string(componentType) +
-           "; indices are 5121, 5123 or 5125 (unsigned byte, short, int)");
-    const std::uint64_t count = requiredUint(accessor, "count", what);
-    if (count > 0 && vertices == 0)
-      fail(where + ": it has " + plural(count, "index", "indices") + " but no vertex (its POSITION accessor's count is 0)");
-    const std::uint64_t offset = uintMember(accessor, "byteOffset", what).value_or(0);
+    if (!isIndexType(componentType))
+      fail(what + " has componentType " + std::to_string(componentType) + "; indices are 5121, 5123 or 5125 (unsigned byte, short, int)");
+    const AccessorLayout l = layout(a, what, true);
+    if (l.count > 0 && vertices == 0)
+      fail(where + ": it has " + plural(l.count, "index", "indices") + " but no vertex (its POSITION accessor's count is 0)");
 
     // The first out-of-range index, by position in the accessor.
     std::optional<std::pair<std::uint64_t, std::uint64_t>> bad;  // position, value
     auto note = [&](std::uint64_t position, std::uint64_t value) {
       if (value >= vertices && (!bad || position < bad->first)) bad = {position, value};
     };
-
-    // Sparse substitutions (glTF 2.0 §3.6.2.3): values replacing the base at sorted indices.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> sparse;
-    if (const auto s = accessor.find("sparse"); s != accessor.end()) {
-      const std::string swhat = what + " sparse";
-      if (!s->is_object()) fail(swhat + " is not an object");
-      const std::uint64_t n = requiredUint(*s, "count", swhat);
-      const auto si = s->find("indices"), sv = s->find("values");
-      if (si == s->end() || !si->is_object() || sv == s->end() || !sv->is_object()) fail(swhat + " has no \"indices\" or \"values\" object");
-      const unsigned indexSize = componentSize(requiredUint(*si, "componentType", swhat + " indices"));
-      if (indexSize == 0) fail(swhat + " indices have a componentType other than 5121, 5123 or 5125");
-      const View iv = viewBytes(requiredUint(*si, "bufferView", swhat + " indices"), swhat + " indices");
-      const View vv = viewBytes(requiredUint(*sv, "bufferView", swhat + " values"), swhat + " values");
-      const std::uint64_t io = uintMember(*si, "byteOffset", swhat + " indices").value_or(0);
-      const std::uint64_t vo = uintMember(*sv, "byteOffset", swhat + " values").value_or(0);
-      if (!fits(io, indexSize, n, indexSize, iv.bytes.size()))
-        fail(swhat + " indices (" + plural(n, "index", "indices") + ") reach past the end of their bufferView");
-      if (!fits(vo, size, n, size, vv.bytes.size()))
-        fail(swhat + " values (" + plural(n, "value", "values") + ") reach past the end of their bufferView");
-      sparse.reserve(n);
-      for (std::uint64_t k = 0; k < n; ++k) {
-        const std::uint32_t target = readComponent(iv.bytes, io + k * indexSize, indexSize);
-        if (target >= count)
-          fail(swhat + ": substitution " + std::to_string(k) + " targets position " + std::to_string(target) +
-               ", out of range: the accessor has " + plural(count, "element", "elements"));
-        sparse.emplace_back(target, readComponent(vv.bytes, vo + k * size, size));
-      }
-    }
-
-    if (const auto bv = uintMember(accessor, "bufferView", what)) {
-      const View view = viewBytes(*bv, what);
-      const std::uint64_t stride = view.byteStride.value_or(size);
-      if (stride < size) fail(what + ": its bufferView's byteStride " + std::to_string(stride) + " is less than an index's " + std::to_string(size) + " bytes");
-      if (!fits(offset, stride, count, size, view.bytes.size()))
-        fail(what + " (" + plural(count, "index", "indices") + " of " + plural(size, "byte", "bytes") + ", " + std::to_string(stride) +
-             " apart, from byte " + std::to_string(offset) + ") reaches past the end of bufferView " + std::to_string(*bv) + " (" +
-             plural(view.bytes.size(), "byte", "bytes") + ")");
+    if (l.view) {
       // count <= the view's length here (each index takes a byte at least), so this is bounded.
-      std::vector<bool> replaced(sparse.empty() ? 0 : count, false);
-      for (const auto& [target, value] : sparse) replaced[target] = true;
-      for (std::uint64_t i = 0; i < count; ++i) {
-        if (!replaced.empty() && replaced[i]) continue;
-        note(i, readComponent(view.bytes, offset + i * stride, size));
-        if (bad) break;  // positions ascend: the first one found is the first one
-      }
+      std::vector<bool> replaced(l.sparse.empty() ? 0 : l.count, false);
+      for (const auto& [target, value] : l.sparse) replaced[target] = true;
+      for (std::uint64_t i = 0; i < l.count && !bad; ++i)  // positions ascend: the first found is the first
+        if (replaced.empty() || !replaced[i]) note(i, readComponent(*l.view, l.offset + i * l.stride, l.componentSize));
     }
     // Without a bufferView the base values are zeros (glTF 2.0 §3.6.2.3), in range: vertices >= 1.
-    for (const auto& [target, value] : sparse) note(target, value);
+    for (const auto& [target, value] : l.sparse) note(target, value);
     if (bad)
       fail(where + ": index " + std::to_string(bad->second) + " at position " + std::to_string(bad->first) +
            " is out of range (the primitive has " + plural(vertices, "vertex", "vertices") + ")");
@@ -368,12 +482,13 @@ class IndexChecker {
   const std::string& file_;
   const BufferLoader& load_;
   std::map<std::uint64_t, std::string> loaded_;  // buffer index -> its bytes (file or data: uri)
+  std::optional<std::string> deferred_;
 };
 
 }  // namespace
 
-void Document::checkIndices(const BufferLoader& load) const {
-  IndexChecker(impl_->doc, impl_->bytes, impl_->bin, impl_->glb, impl_->file, load).run();
+std::optional<std::string> Document::checkAccessors(const BufferLoader& load) const {
+  return AccessorChecker(impl_->doc, impl_->bytes, impl_->bin, impl_->glb, impl_->file, load).run();
 }
 
 }  // namespace radmesh::gltf

@@ -30,22 +30,31 @@ class Document {
   /// (1 where the extension is absent or the value is not a number).
   std::vector<double> emissiveStrengths() const;
 
-  /// Checks the index data of every mesh primitive with an `indices` accessor, which Assimp 5.2
-  /// does not (it drops a triangle with a bad index and tells only its logger):
+  /// Checks what Assimp 5.2 does not check, or follows into a crash, before Assimp reads the
+  /// file. First the index data of every mesh primitive with an `indices` accessor (Assimp drops
+  /// a triangle with a bad index and tells only its logger):
   /// - the accessor is SCALAR with componentType 5121, 5123 or 5125 (unsigned byte, short, int);
-  /// - its bufferView lies inside its buffer, the accessor (byteOffset, count, the view's
-  ///   byteStride when it has one) inside the view, and the buffer has the bytes its byteLength
-  ///   declares: an external file beside the glTF file (`load`), a base64 `data:` uri, or the
-  ///   .glb's BIN chunk (a truncated .bin is refused, never read past its end);
   /// - every index value is < the count of the primitive's POSITION accessor; a sparse accessor's
-  ///   substituted values are checked in place of the ones they replace (its indices < count).
-  /// Skipped, with nothing to check: primitives without POSITION (nothing to index) and those
-  /// compressed with KHR_draco_mesh_compression (their indices live in the Draco stream, which
-  /// Assimp decodes and radmesh then checks on Assimp's output). A buffer is loaded at most once.
+  ///   substituted values are checked in place of the ones they replace.
+  /// Skipped there, with nothing to check: primitives without POSITION (nothing to index) and
+  /// those compressed with KHR_draco_mesh_compression (their indices live in the Draco stream,
+  /// which Assimp decodes; the Assimp reader then checks its output).
+  /// Then the layout of every accessor a mesh primitive, skin or animation sampler names (the
+  /// ones Assimp reads; it crashes on a sparse part without its bufferView):
+  /// known componentType and type; its bufferView inside its buffer, its elements (byteOffset,
+  /// count, the view's byteStride when it has one, matrix column padding) inside the view; a
+  /// sparse part with both bufferViews, its ranges inside them and its indices < count; and every
+  /// buffer used has the bytes its byteLength declares: an external file beside the glTF file
+  /// (`load`), a base64 `data:` uri, or the .glb's BIN chunk (a truncated .bin is refused, never
+  /// read past its end). A buffer is loaded at most once.
   /// Throws InputError naming the file for the first problem, e.g. "mesh 0 'Mesh' primitive 0:
-  /// index 255 at position 35 is out of range (the primitive has 24 vertices)". Cost O(indices +
-  /// the buffers they use).
-  void checkIndices(const BufferLoader& load) const;
+  /// index 255 at position 35 is out of range (the primitive has 24 vertices)". A problem Assimp
+  /// reports itself without harm — a member of the wrong JSON type, a buffer file that cannot be
+  /// opened — is not thrown: what it is in goes unchecked, the rest is checked, and the first
+  /// such problem is returned, so the caller can let Assimp name it and refuse the file with this
+  /// message if Assimp reads it anyway. nullopt: everything was checked. Cost O(indices + sparse
+  /// substitutions + the buffers they use).
+  std::optional<std::string> checkAccessors(const BufferLoader& load) const;
 
  private:
   struct Impl;

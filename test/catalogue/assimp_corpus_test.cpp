@@ -95,9 +95,10 @@ const std::vector<Model> kTable = {
   // Its label meshes have an emissive colour: it is lit as shipped.
   {"glTF2/ClearCoat-glTF/ClearCoatTest.gltf", true, 37116, {}, true},
   {"glTF2/IncorrectVertexArrays/Cube.gltf", true, 46, {"ignored 70 line(s): they have no area", "4 mesh(es) have no material"}},
-  {"glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", false, 0, {"AllIndicesOutOfRange.gltf: cannot read it as glTF 2.0: Mesh \"Mesh\" has no faces"}},
-  // Assimp 5.2 would drop the one triangle whose index is out of range (telling only its
-  // logger); radmesh's own check of the index data refuses the file (gltf_index_check.h).
+  // Assimp 5.2 drops a triangle whose index is out of range, telling only its logger (here it
+  // would read 11 of 12 triangles, or none, "Mesh has no faces"); radmesh's own check of the
+  // index data refuses both files first, naming the first bad index (gltf_index_check.h).
+  {"glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", false, 0, {"AllIndicesOutOfRange.gltf: mesh 0 'Mesh' primitive 0: index 65535 at position 0 is out of range (the primitive has 24 vertices)"}},
   {"glTF2/IndexOutOfRange/IndexOutOfRange.gltf", false, 0, {"IndexOutOfRange.gltf: mesh 0 'Mesh' primitive 0: index 255 at position 0 is out of range (the primitive has 24 vertices)"}},
   {"glTF2/MissingBin/BoxTextured.gltf", false, 0, {"BoxTextured.gltf: cannot read it as glTF 2.0: GLTF: could not open referenced file \"BoxTextured0.bin\""}},
   {"glTF2/RecursiveNodes/RecursiveNodes.gltf", false, 0, {"RecursiveNodes.gltf: cannot read it as glTF 2.0:", "recursive reference to itself"}},

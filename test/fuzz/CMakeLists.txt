@@ -17,5 +17,12 @@ target_compile_options(fuzz_manifest PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_manifest PRIVATE -fsanitize=fuzzer)
 radmesh_set_warnings(fuzz_manifest)
 
+# The glTF 2.0 path through Assimp (readScene on a .gltf/.glb written to a scratch directory).
+add_executable(fuzz_gltf_reader gltf_reader_fuzzer.cpp)
+target_link_libraries(fuzz_gltf_reader PRIVATE radmesh::scene)
+target_compile_options(fuzz_gltf_reader PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_gltf_reader PRIVATE -fsanitize=fuzzer)
+radmesh_set_warnings(fuzz_gltf_reader)
+
 # `cmake --build --preset fuzz --target fuzzers` builds only what the fuzzers need.
-add_custom_target(fuzzers DEPENDS fuzz_obj_reader fuzz_manifest)
+add_custom_target(fuzzers DEPENDS fuzz_obj_reader fuzz_manifest fuzz_gltf_reader)

@@ -8,7 +8,7 @@ build="${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS}"
 seconds="${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 status=0
-for target in obj_reader manifest; do
+for target in obj_reader manifest gltf_reader; do
   exe="$build/test/fuzz/fuzz_$target"
   work="$build/fuzz-corpus/$target"
   artifacts="$build/fuzz-artifacts/$target/"

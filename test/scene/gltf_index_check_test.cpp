@@ -102,10 +102,11 @@ struct Files {
   }
 };
 
-/// checkIndices' message, or "" when it accepts the document.
+/// checkAccessors' message, "deferred: " and the problem it returns rather than throws, or ""
+/// when it accepts the document.
 std::string problem(const std::string& bytes, Files& files, const std::string& name = "t.gltf") {
   try {
-    Document(bytes, name).checkIndices(files.loader());
+    if (const std::optional<std::string> deferred = Document(bytes, name).checkAccessors(files.loader())) return "deferred: " + *deferred;
   } catch (const InputError& e) {
     return e.what();
   }
@@ -119,7 +120,7 @@ TEST(GltfIndexCheck, AcceptsIndicesInRangeFromAnExternalBin) {
   const json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
   Files files{{{"t.bin", bin}}};
   EXPECT_EQ(problem(doc, files), "");
-  EXPECT_EQ(files.loads, 1);
+  EXPECT_EQ(files.loads, 1);  // one buffer, loaded once for both accessors
 }
 
 TEST(GltfIndexCheck, RefusesAnIndexOutOfRangeInABinNamingMeshPrimitivePositionAndValue) {
@@ -171,11 +172,25 @@ TEST(GltfIndexCheck, RefusesATruncatedBinRatherThanReadingPastIt) {
             "t.gltf: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0 is truncated: its file 't.bin' holds 50 bytes, its byteLength says 60");
 }
 
-TEST(GltfIndexCheck, RefusesAMissingBin) {
+// Assimp names a missing .bin itself ("could not open referenced file"), and a member of the
+// wrong type: those are returned for the caller to raise if Assimp reads the file anyway.
+TEST(GltfIndexCheck, DefersAMissingBinAndAWrongTypeButChecksTheRest) {
   std::string bin;
-  const json doc = squareU16({0, 1, 2}, "gone.bin", bin);
+  json doc = squareU16({0, 1, 2}, "gone.bin", bin);
   Files files;
-  EXPECT_NE(problem(doc, files).find("buffer 0: cannot read its file 'gone.bin'"), std::string::npos);
+  EXPECT_EQ(problem(doc, files),
+            "deferred: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0: cannot open its file 'gone.bin' (not beside the glTF file, or unreadable)");
+
+  doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  files.byUri["t.bin"] = bin;
+  doc["meshes"].push_back({{"primitives", "not an array"}});
+  EXPECT_EQ(problem(doc, files), "deferred: mesh 1: \"primitives\" is not an array");
+  // The deferred problem does not hide a real one elsewhere: mesh 0's bad index is still found.
+  doc = squareU16({0, 1, 2, 0, 2, 7}, "t.bin", bin);
+  files.byUri["t.bin"] = bin;
+  doc["meshes"].insert(doc["meshes"].begin(), json{{"primitives", "not an array"}});
+  doc["scenes"][0]["nodes"] = {0};
+  EXPECT_NE(problem(doc, files).find("mesh 1 'quad' primitive 0: index 7 at position 5 is out of range"), std::string::npos);
 }
 
 TEST(GltfIndexCheck, RefusesABufferViewOrAccessorReachingPastItsContainer) {
@@ -187,7 +202,7 @@ TEST(GltfIndexCheck, RefusesABufferViewOrAccessorReachingPastItsContainer) {
 
   doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
   doc["accessors"][1]["count"] = 7;  // 7 × 2 bytes > the view's 12
-  EXPECT_NE(problem(doc, files).find("indices accessor 1 (7 indices of 2 bytes, 2 apart, from byte 0) reaches past the end of bufferView 1 (12 bytes)"),
+  EXPECT_NE(problem(doc, files).find("indices accessor 1 (7 elements of 2 bytes, 2 apart, from byte 0) reaches past the end of bufferView 1 (12 bytes)"),
             std::string::npos);
 
   doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
@@ -214,7 +229,7 @@ TEST(GltfIndexCheck, HonoursAccessorByteOffsetAndViewByteStride) {
   EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 999 at position 0 is out of range (the primitive has 4 vertices)");
 
   doc["bufferViews"][1]["byteStride"] = 1;  // less than a 2-byte index
-  EXPECT_NE(problem(doc, files).find("byteStride 1 is less than an index's 2 bytes"), std::string::npos);
+  EXPECT_NE(problem(doc, files).find("byteStride 1 is less than an element's 2 bytes"), std::string::npos);
 }
 
 TEST(GltfIndexCheck, SparseSubstitutionsAreCheckedInPlaceOfTheValuesTheyReplace) {
@@ -257,6 +272,39 @@ TEST(GltfIndexCheck, SparseSubstitutionsAreCheckedInPlaceOfTheValuesTheyReplace)
   EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 5 at position 2 is out of range (the primitive has 4 vertices)");
 }
 
+TEST(GltfIndexCheck, ChecksEveryAccessorsLayoutNotOnlyTheIndices) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  doc["accessors"][0]["count"] = 5;  // 5 × 12-byte VEC3 floats > the 48-byte view
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: accessor 0 (5 elements of 12 bytes, 12 apart, from byte 0) reaches past the end of bufferView 0 (48 bytes)");
+
+  // A skin's inverseBindMatrices, MAT3 of unsigned bytes (not glTF's float, but a layout to
+  // check): each column is padded to 4 bytes, so an element takes 12 bytes, not 9: 5 of them
+  // (60) do not fit in 48, though 5 × 9 = 45 would.
+  doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  doc["accessors"].push_back({{"bufferView", 0}, {"componentType", 5121}, {"count", 4}, {"type", "MAT3"}});
+  doc["skins"] = json::array({{{"joints", {0}}, {"inverseBindMatrices", 2}}});
+  EXPECT_EQ(problem(doc, files), "");  // 4 × 12 = 48 fits exactly
+  doc["accessors"][2]["count"] = 5;
+  EXPECT_NE(problem(doc, files).find("accessor 2 (5 elements of 12 bytes"), std::string::npos);
+  json unused = doc;  // an accessor nothing names is never read, by Assimp either
+  unused.erase("skins");
+  EXPECT_EQ(problem(unused, files), "");
+  json animated = unused;  // an animation sampler's output is read
+  animated["animations"] = json::array({{{"samplers", json::array({{{"input", 0}, {"output", 2}}})}, {"channels", json::array()}}});
+  EXPECT_NE(problem(animated, files).find("accessor 2 (5 elements of 12 bytes"), std::string::npos);
+
+  doc["accessors"][2]["type"] = "VEC5";
+  EXPECT_NE(problem(doc, files).find("accessor 2 has type 'VEC5', none of glTF's"), std::string::npos);
+  doc["accessors"][2]["type"] = "MAT3";
+  doc["accessors"][2]["componentType"] = 5124;
+  EXPECT_NE(problem(doc, files).find("accessor 2 has componentType 5124, none of glTF's"), std::string::npos);
+}
+
+// The index 9 (of 4 vertices) goes unchecked where there is nothing to check it against or it
+// is not what Assimp reads; the accessors' layout is still checked (and is fine).
 TEST(GltfIndexCheck, SkipsWhatHasNothingToCheckHere) {
   std::string bin;
   json doc = squareU16({0, 1, 9}, "t.bin", bin);
@@ -270,7 +318,6 @@ TEST(GltfIndexCheck, SkipsWhatHasNothingToCheckHere) {
   json noIndices = doc;  // non-indexed: the vertices in order
   noIndices["meshes"][0]["primitives"][0].erase("indices");
   EXPECT_EQ(problem(noIndices, files), "");
-  EXPECT_EQ(files.loads, 0);
 }
 
 TEST(GltfIndexCheck, RefusesIndicesThatAreNotUnsignedScalars) {
@@ -291,6 +338,8 @@ TEST(GltfIndexCheck, RefusesBrokenContainersAndJson) {
   Files files;
   EXPECT_NE(problem(std::string("{\"asset\": "), files).find("t.gltf: its JSON cannot be parsed: "), std::string::npos);
   EXPECT_NE(problem(std::string("[1, 2]"), files).find("its JSON is not an object"), std::string::npos);
+  // nlohmann refuses a number past the double range with out_of_range, not parse_error.
+  EXPECT_NE(problem(std::string("{\"x\": 1e400}"), files).find("t.gltf: its JSON cannot be parsed: number overflow"), std::string::npos);
   std::string bin;
   const std::string whole = glb(squareU16({0, 1, 2}, "", bin), &bin);
   EXPECT_NE(problem(whole.substr(0, 12), files, "t.glb").find("t.glb: the .glb container is truncated"), std::string::npos);
@@ -354,19 +403,37 @@ TEST_F(GltfIndexCheckOnDisk, BadIndexInAGlbIsRefused) {
   EXPECT_EQ(refusal(scene), scene.string() + ": mesh 0 'quad' primitive 0: index 5 at position 5 is out of range (the primitive has 4 vertices)");
 }
 
-// Assimp 5.2 checks a buffer's length and its views' and accessors' ranges itself and refuses
-// these before the index check runs (which refuses them too: see the in-memory tests above).
+// The check runs before Assimp reads the file, so its messages (naming the buffer) come first.
 TEST_F(GltfIndexCheckOnDisk, TruncatedBinAndAnAccessorPastItsViewAreRefused) {
   std::string bin;
   json doc = squareU16({0, 1, 2, 0, 2, 3}, "short.bin", bin);
   write("short.bin", bin.substr(0, 50));
   fs::path scene = write("short.gltf", doc.dump());
-  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: ")) << refusal(scene);
+  EXPECT_EQ(refusal(scene), scene.string() +
+                                ": mesh 0 'quad' primitive 0: indices accessor 1: buffer 0 is truncated: its file 'short.bin' "
+                                "holds 50 bytes, its byteLength says 60");
 
   doc = squareU16({0, 1, 2, 0, 2, 3}, "whole.bin", bin);
   write("whole.bin", bin);
   doc["accessors"][1]["count"] = 9;  // 18 bytes from a 12-byte view, past the 60-byte buffer
   scene = write("past.gltf", doc.dump());
+  EXPECT_NE(refusal(scene).find("past.gltf: mesh 0 'quad' primitive 0: indices accessor 1 (9 elements"), std::string::npos) << refusal(scene);
+}
+
+// Assimp 5.2 follows a sparse part without its values' bufferView into a null pointer (found
+// by fuzz_gltf_reader): the check must refuse it first, for any accessor.
+TEST_F(GltfIndexCheckOnDisk, SparseWithoutItsValuesBufferViewIsRefusedBeforeAssimpReadsIt) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "s.bin", bin);
+  write("s.bin", bin);
+  doc["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", json::object()}};
+  const fs::path scene = write("sparse.gltf", doc.dump());
+  EXPECT_EQ(refusal(scene), scene.string() + ": accessor 0 sparse values has no \"bufferView\"");
+}
+
+// A file Assimp refuses keeps Assimp's message; one only this JSON parser refuses is refused too.
+TEST_F(GltfIndexCheckOnDisk, UnparsableJsonIsLeftToAssimpsMessage) {
+  const fs::path scene = write("cut.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [\n");
   EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: ")) << refusal(scene);
 }
 
