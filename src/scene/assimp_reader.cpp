@@ -113,19 +113,14 @@ class AssimpSceneReader {
     if (!fs::is_regular_file(path_, ec)) fail("cannot open scene file: not a regular file");
     if (!std::ifstream(path_, std::ios::binary)) fail("cannot open scene file: it exists but cannot be read");
 
-    // A glTF file's accessors are checked before Assimp reads them: Assimp 5.2 crashes on some
-    // broken ones and drops bad indices silently (gltf::Document::checkAccessors). A file this
-    // JSON parser refuses, or whose check was deferred (a wrong JSON type, a missing .bin), is
-    // left to Assimp first, so its own message names the fault.
-    std::optional<InputError> gltfUnchecked;
+    // A glTF file is parsed and its accessors checked before Assimp reads it: Assimp 5.2
+    // crashes on some broken ones, drops bad indices silently and allocates what a broken .glb
+    // chunk length says (gltf::Document). A problem Assimp reports itself without harm (a wrong
+    // JSON type, a missing .bin) is left to Assimp first, so its own message names the fault.
+    std::optional<std::string> gltfDeferred;
     if (format_ == Format::Gltf) {
-      try {
-        gltf_.emplace(readBytes(path_), file_);
-      } catch (const InputError& e) {
-        gltfUnchecked = e;
-      }
-      if (gltf_)
-        if (std::optional<std::string> deferred = checkGltfAccessors()) gltfUnchecked = InputError(file_, 0, *deferred);
+      gltf_.emplace(readBytes(path_), file_);
+      gltfDeferred = checkGltfAccessors();
     }
 
     // Assimp's logger is not created (DefaultLogger stays the NullLogger), so it prints nothing;
@@ -147,8 +142,8 @@ class AssimpSceneReader {
              " file (truncated or broken, or another format under this extension)");
       fail(std::string("cannot read it as ") + formatName(format_) + ": " + why);
     }
-    // Assimp read what the check could not parse or follow, so some accessors went unchecked.
-    if (gltfUnchecked) throw *gltfUnchecked;
+    // Assimp read what the check could not follow, so some accessors went unchecked.
+    if (gltfDeferred) fail(*gltfDeferred);
     checkStructure(*scene);
     try {
       scene = importer.ApplyPostProcessing(aiProcess_Triangulate);

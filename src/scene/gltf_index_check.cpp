@@ -64,6 +64,39 @@ std::optional<std::string> base64Decoded(std::string_view text) {
   return out;
 }
 
+// The JSON text as Assimp's parser (rapidjson, default flags) sees it, for nlohmann to parse the
+// same document: up to the first NUL (Assimp parses a NUL-terminated copy), and every byte of an
+// ill-formed UTF-8 sequence (RFC 3629 §4) replaced by '?' (rapidjson does not validate the
+// encoding, nlohmann refuses it). Such bytes can only stand inside a string: replacing them
+// leaves the structure as it was, and a key holding one matches no glTF name either way.
+std::string asAssimpSeesIt(std::string_view text) {
+  text = text.substr(0, text.find('\0'));
+  std::string out(text);
+  auto byte = [&](std::size_t i) { return i < out.size() ? static_cast<unsigned char>(out[i]) : 0u; };
+  auto in = [](unsigned v, unsigned lo, unsigned hi) { return v >= lo && v <= hi; };
+  for (std::size_t i = 0; i < out.size();) {
+    const unsigned c = byte(i);
+    std::size_t n = 0;  // length of the well-formed sequence at i, 0 if ill-formed
+    if (c < 0x80) {
+      n = 1;
+    } else if (in(c, 0xC2, 0xDF)) {
+      n = in(byte(i + 1), 0x80, 0xBF) ? 2 : 0;
+    } else if (in(c, 0xE0, 0xEF)) {
+      const unsigned lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+      n = in(byte(i + 1), lo, hi) && in(byte(i + 2), 0x80, 0xBF) ? 3 : 0;
+    } else if (in(c, 0xF0, 0xF4)) {
+      const unsigned lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+      n = in(byte(i + 1), lo, hi) && in(byte(i + 2), 0x80, 0xBF) && in(byte(i + 3), 0x80, 0xBF) ? 4 : 0;
+    }
+    if (n == 0) {
+      out[i] = '?';
+      n = 1;
+    }
+    i += n;
+  }
+  return out;
+}
+
 std::string plural(std::uint64_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
 
 }  // namespace
@@ -75,7 +108,8 @@ struct Document::Impl {
   bool glb = false;
   std::optional<std::pair<std::size_t, std::size_t>> bin;  // offset and length of the BIN chunk
 
-  [[noreturn]] void fail(const std::string& message) const { throw InputError(file, 0, message); }
+  // Said as the Assimp reader says Assimp's own parse errors.
+  [[noreturn]] void fail(const std::string& message) const { throw InputError(file, 0, "cannot read it as glTF 2.0: " + message); }
 
   void parse() {
     std::string_view text = bytes;
@@ -84,7 +118,7 @@ struct Document::Impl {
       text = glbJson();
     }
     try {
-      doc = json::parse(text);
+      doc = json::parse(asAssimpSeesIt(text));
     } catch (const json::exception& e) {  // a parse_error, or out_of_range for a number past double
       // nlohmann's what() starts "[json.exception.parse_error.101] "; the rest says where.
       std::string why = e.what();

@@ -19,8 +19,11 @@ using BufferLoader = std::function<std::optional<std::string>(const std::string&
 class Document {
  public:
   /// Parses the file's bytes; a .glb is told by its magic "glTF", whatever the extension. Every
-  /// chunk is bounds-checked against the bytes actually there. Throws InputError naming `file`
-  /// when the container is broken or the JSON does not parse. Cost O(size).
+  /// chunk is bounds-checked against the bytes actually there. The JSON is read as Assimp 5.2
+  /// reads it: up to a NUL byte, ill-formed UTF-8 tolerated (each such byte read as '?').
+  /// Throws InputError naming `file` ("cannot read it as glTF 2.0: ...") when the container is
+  /// broken or the JSON does not parse; the caller must then not hand the file to Assimp 5.2,
+  /// which trusts a .glb chunk length for its allocation. Cost O(size).
   Document(std::string bytes, std::string file);
   ~Document();
   Document(Document&&) noexcept;

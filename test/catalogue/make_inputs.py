@@ -189,6 +189,14 @@ files["gltf_not_json.gltf"] = '{"asset": {"version": "2.0"}, "scenes": [\n'
 files["gltf_points_only.gltf"] = gltf(TRIANGLE, [0, 1, 2]).replace('"indices": 1', '"indices": 1, "mode": 0')
 # Two triangles, the second naming vertex 4 of 4: Assimp alone would drop it and read one.
 files["gltf_index_out_of_range.gltf"] = gltf(TRIANGLE + [1, 1, 0], [0, 1, 2, 1, 3, 4])
+# Found by fuzz_gltf_reader: Assimp 5.2 follows a sparse part without its values' bufferView into
+# a null pointer, and allocates what a .glb chunk length says (here 2 GB): refused before Assimp.
+_doc = _json.loads(gltf(TRIANGLE, [0, 1, 2]))
+_doc["accessors"][0]["sparse"] = {"count": 1, "indices": {"bufferView": 1, "componentType": 5123}, "values": {}}
+files["gltf_sparse_no_values_view.gltf"] = _json.dumps(_doc, indent=1) + "\n"
+_text = gltf(TRIANGLE, [0, 1, 2]).encode()
+_text += b" " * (-len(_text) % 4)
+files["gltf_huge_json_chunk.glb"] = (b"glTF" + struct.pack("<III", 2, 20 + len(_text), 0x80000000 + len(_text)) + b"JSON" + _text)
 
 os.makedirs(HERE, exist_ok=True)
 

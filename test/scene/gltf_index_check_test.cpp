@@ -336,17 +336,36 @@ TEST(GltfIndexCheck, RefusesIndicesThatAreNotUnsignedScalars) {
 
 TEST(GltfIndexCheck, RefusesBrokenContainersAndJson) {
   Files files;
-  EXPECT_NE(problem(std::string("{\"asset\": "), files).find("t.gltf: its JSON cannot be parsed: "), std::string::npos);
+  EXPECT_NE(problem(std::string("{\"asset\": "), files).find("t.gltf: cannot read it as glTF 2.0: its JSON cannot be parsed: "), std::string::npos);
   EXPECT_NE(problem(std::string("[1, 2]"), files).find("its JSON is not an object"), std::string::npos);
   // nlohmann refuses a number past the double range with out_of_range, not parse_error.
-  EXPECT_NE(problem(std::string("{\"x\": 1e400}"), files).find("t.gltf: its JSON cannot be parsed: number overflow"), std::string::npos);
+  EXPECT_NE(problem(std::string("{\"x\": 1e400}"), files).find("t.gltf: cannot read it as glTF 2.0: its JSON cannot be parsed: number overflow"), std::string::npos);
   std::string bin;
   const std::string whole = glb(squareU16({0, 1, 2}, "", bin), &bin);
-  EXPECT_NE(problem(whole.substr(0, 12), files, "t.glb").find("t.glb: the .glb container is truncated"), std::string::npos);
+  EXPECT_NE(problem(whole.substr(0, 12), files, "t.glb").find("t.glb: cannot read it as glTF 2.0: the .glb container is truncated"), std::string::npos);
   EXPECT_NE(problem(whole.substr(0, whole.size() - 4), files, "t.glb").find("its header says"), std::string::npos);
   std::string badChunk = whole;
   badChunk[14] = '\xff';  // the JSON chunk's length (bytes 12..15) now reaches past the end
   EXPECT_NE(problem(badChunk, files, "t.glb").find("the .glb JSON chunk"), std::string::npos);
+}
+
+// Assimp's rapidjson reads up to a NUL and does not validate UTF-8; the check must see the same
+// document, or a file it cannot parse would reach Assimp unchecked (fuzz_gltf_reader found a
+// sparse accessor without its values' bufferView, which crashes Assimp, behind a byte 0x9C).
+TEST(GltfIndexCheck, ReadsTheJsonAsAssimpDoesThroughBadUtf8AndATrailingNul) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  doc["meshes"][0]["name"] = "QUAD_NAME";
+  std::string text = doc.dump();
+  text.replace(text.find("QUAD_NAME"), 9, "qu\x9c\xC3(d\xED\xA0\x80");  // stray continuation, cut pair, surrogate
+  EXPECT_EQ(problem(text, files), "");
+  // Now something to find behind the bad bytes: the positions' sparse part lacks its values' view.
+  doc["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", {{"bufferVIEW", 1}}}};
+  text = doc.dump();
+  text.replace(text.find("bufferVIEW"), 10, "buff\x9c\x9c\xF5" "erView");
+  EXPECT_NE(problem(text, files).find("accessor 0 sparse values has no \"bufferView\""), std::string::npos) << problem(text, files);
+  EXPECT_NE(problem(doc.dump() + std::string("\0{[garbage", 10), files).find("sparse values has no"), std::string::npos);
 }
 
 TEST(GltfIndexCheck, ReadsEmissiveStrengthFromTheJsonOfAGltfAndAGlb) {
@@ -431,10 +450,23 @@ TEST_F(GltfIndexCheckOnDisk, SparseWithoutItsValuesBufferViewIsRefusedBeforeAssi
   EXPECT_EQ(refusal(scene), scene.string() + ": accessor 0 sparse values has no \"bufferView\"");
 }
 
-// A file Assimp refuses keeps Assimp's message; one only this JSON parser refuses is refused too.
-TEST_F(GltfIndexCheckOnDisk, UnparsableJsonIsLeftToAssimpsMessage) {
-  const fs::path scene = write("cut.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [\n");
-  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: ")) << refusal(scene);
+// Assimp 5.2 allocates what a .glb's JSON chunk length says (2 GB here, found by
+// fuzz_gltf_reader): the container is refused before Assimp sees it; broken JSON likewise.
+TEST_F(GltfIndexCheckOnDisk, BrokenContainerOrJsonIsRefusedBeforeAssimp) {
+  std::string bin;
+  std::string bytes = glb(squareU16({0, 1, 2}, "", bin), &bin);
+  bytes[15] = '\x80';  // JSON chunk length + 2^31
+  fs::path scene = write("huge.glb", bytes);
+  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: the .glb JSON chunk (")) << refusal(scene);
+  scene = write("cut.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [\n");
+  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: its JSON cannot be parsed: ")) << refusal(scene);
+}
+
+// A missing .bin is Assimp's to name (the check defers it).
+TEST_F(GltfIndexCheckOnDisk, MissingBinKeepsAssimpsMessage) {
+  std::string bin;
+  const fs::path scene = write("nobin.gltf", squareU16({0, 1, 2}, "nowhere.bin", bin).dump());
+  EXPECT_EQ(refusal(scene), scene.string() + ": cannot read it as glTF 2.0: GLTF: could not open referenced file \"nowhere.bin\"");
 }
 
 }  // namespace
