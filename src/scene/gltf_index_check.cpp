@@ -466,10 +466,33 @@ class AccessorChecker {
     return l;
   }
 
+  // The primitive's mode and enough vertices for it: Assimp 5.2 makes count - 2 faces of a
+  // triangle strip or fan and count - 1 of a line strip, so a count below that wraps around to a
+  // 64 GB allocation (found by fuzz_gltf_reader).
+  void checkMode(const json& primitive, const std::string& where) {
+    const std::uint64_t mode = uintMember(primitive, "mode", where).value_or(4);
+    if (mode > 6) fail(where + " has mode " + std::to_string(mode) + ", none of glTF's (0-6: points, lines, line loop, line strip, triangles, strip, fan)");
+    std::uint64_t vertices = 0;  // what Assimp counts: the indices, else the positions
+    const auto indices = primitive.find("indices");
+    const auto attributes = primitive.find("attributes");
+    if (indices != primitive.end()) {
+      vertices = requiredUint(element("accessors", "accessor", requiredUint(primitive, "indices", where), where), "count",
+                              where + ": indices accessor");
+    } else if (attributes != primitive.end() && attributes->is_object() && attributes->contains("POSITION")) {
+      vertices = requiredUint(element("accessors", "accessor", requiredUint(*attributes, "POSITION", where + ": attributes"), where),
+                              "count", where + ": POSITION accessor");
+    }
+    const std::uint64_t least = mode == 5 || mode == 6 ? 3 : mode == 2 || mode == 3 ? 2 : 0;
+    if (vertices < least)
+      fail(where + ": a " + (mode == 5 ? "triangle strip" : mode == 6 ? "triangle fan" : mode == 2 ? "line loop" : "line strip") +
+           " needs " + std::to_string(least) + " vertices at least; it has " + std::to_string(vertices));
+  }
+
   void checkPrimitive(const json& primitive, const std::string& where) {
     if (!primitive.is_object()) defer(where + " is not an object");
     if (const auto ext = primitive.find("extensions"); ext != primitive.end() && ext->is_object() && ext->contains("KHR_draco_mesh_compression"))
       return;
+    checkMode(primitive, where);
     const auto indices = primitive.find("indices");
     if (indices == primitive.end()) return;
     const auto attributes = primitive.find("attributes");

@@ -37,6 +37,8 @@ class Document {
   /// file. First the index data of every mesh primitive with an `indices` accessor (Assimp drops
   /// a triangle with a bad index and tells only its logger):
   /// - the accessor is SCALAR with componentType 5121, 5123 or 5125 (unsigned byte, short, int);
+  /// - a mode of glTF's (0-6), and a strip or fan (line loop) of 3 (2) vertices at least: Assimp
+  ///   makes count - 2 triangles of one, which wraps around below that;
   /// - every index value is < the count of the primitive's POSITION accessor; a sparse accessor's
   ///   substituted values are checked in place of the ones they replace.
   /// Skipped there, with nothing to check: primitives without POSITION (nothing to index) and

@@ -303,6 +303,26 @@ TEST(GltfIndexCheck, ChecksEveryAccessorsLayoutNotOnlyTheIndices) {
   EXPECT_NE(problem(doc, files).find("accessor 2 has componentType 5124, none of glTF's"), std::string::npos);
 }
 
+// Assimp 5.2 makes count - 2 faces of a strip: with fewer than 3 vertices that wraps around to a
+// 64 GB allocation (found by fuzz_gltf_reader, a strip without attributes).
+TEST(GltfIndexCheck, RefusesStripsAndFansTooShortForOneFaceAndUnknownModes) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  doc["meshes"][0]["primitives"][0]["mode"] = 5;
+  EXPECT_EQ(problem(doc, files), "");  // 4 indices: a strip of 2 triangles
+  doc["accessors"][1]["count"] = 2;
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: a triangle strip needs 3 vertices at least; it has 2");
+  doc["meshes"][0]["primitives"][0] = {{"mode", 6}};  // no attributes at all: 0 vertices
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: a triangle fan needs 3 vertices at least; it has 0");
+  doc["meshes"][0]["primitives"][0] = {{"attributes", {{"POSITION", 0}}}, {"mode", 3}};  // 4 positions
+  EXPECT_EQ(problem(doc, files), "");
+  doc["accessors"][0]["count"] = 1;
+  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: a line strip needs 2 vertices at least; it has 1");
+  doc["meshes"][0]["primitives"][0]["mode"] = 7;
+  EXPECT_NE(problem(doc, files).find("primitive 0 has mode 7, none of glTF's"), std::string::npos);
+}
+
 // The index 9 (of 4 vertices) goes unchecked where there is nothing to check it against or it
 // is not what Assimp reads; the accessors' layout is still checked (and is fine).
 TEST(GltfIndexCheck, SkipsWhatHasNothingToCheckHere) {
