@@ -45,10 +45,15 @@ std::span<const std::string_view> assimpSceneExtensions();
 /// `lighting` is applied as the OBJ reader applies it (applyLighting); a scene with no emitting
 /// face and no sky is an error naming --emission and --sky.
 ///
+/// A glTF file is parsed and its accessors checked before Assimp reads it (gltf::Document:
+/// Assimp 5.2 drops a triangle with an out-of-range index silently, and crashes on some broken
+/// accessors and .glb chunks): a bad index is refused naming its mesh, primitive, value and
+/// position.
+///
 /// Throws InputError naming the file for: a missing or unreadable file, anything Assimp cannot
-/// parse (its message quoted), an index out of range, a non-finite or too large (> kMaxCoordinate)
-/// position, a negative or non-finite colour, a file with no triangles. Cost O(file size +
-/// triangles · corner uses) plus Assimp's parse.
+/// parse (its message quoted), what the glTF check finds, an index out of range, a non-finite
+/// or too large (> kMaxCoordinate) position, a negative or non-finite colour, a file with no
+/// triangles. Cost O(file size + triangles · corner uses) plus Assimp's parse.
 Scene readAssimp(const std::filesystem::path& path, const SceneLighting& lighting = {});
 
 }  // namespace radmesh

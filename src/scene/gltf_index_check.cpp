@@ -1,4 +1,4 @@
-// A glTF 2.0 file's own JSON: the index data check and KHR_materials_emissive_strength (see gltf_index_check.h).
+// A glTF 2.0 file's own JSON: the accessor and index data check, KHR_materials_emissive_strength (see gltf_index_check.h).
 #include "scene/gltf_index_check.h"
 
 #include <cstdint>

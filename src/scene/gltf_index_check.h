@@ -1,4 +1,4 @@
-// A glTF 2.0 file's own JSON, read beside Assimp: the index data check and the material extensions Assimp 5.2 drops.
+// A glTF 2.0 file's own JSON, read before Assimp: the accessor and index data check, and the material extension Assimp 5.2 drops.
 #pragma once
 
 #include <functional>
