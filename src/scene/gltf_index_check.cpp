@@ -20,6 +20,9 @@ namespace {
 
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON", little-endian
 constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
+// No glTF document nests deeper than a few levels (nodes refer to each other by index); extras
+// may nest further, but not this far.
+constexpr std::size_t kMaxJsonDepth = 1000;
 
 std::uint32_t readU32(std::string_view bytes, std::size_t at) {
   return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at])) |
@@ -117,14 +120,32 @@ struct Document::Impl {
       glb = true;
       text = glbJson();
     }
+    // As rapidjson keeps it (Assimp looks members up with FindMember): the first of repeated
+    // keys, not nlohmann's last. keys[d] holds the keys seen so far in the object open at depth
+    // d; an object's start clears its level (its end is not reported inside a skipped value).
+    std::vector<std::set<std::string>> keys;
+    bool tooDeep = false;
+    const json::parser_callback_t firstKeyWins = [&](int depth, json::parse_event_t event, json& parsed) {
+      const auto d = static_cast<std::size_t>(depth);
+      if (d > kMaxJsonDepth) tooDeep = true;
+      if (event == json::parse_event_t::object_start) {
+        keys.resize(d + 2);
+        keys[d + 1].clear();
+      } else if (event == json::parse_event_t::key && d < keys.size()) {
+        return keys[d].insert(parsed.get<std::string>()).second;
+      }
+      return true;
+    };
     try {
-      doc = json::parse(asAssimpSeesIt(text));
+      doc = json::parse(asAssimpSeesIt(text), firstKeyWins);
     } catch (const json::exception& e) {  // a parse_error, or out_of_range for a number past double
       // nlohmann's what() starts "[json.exception.parse_error.101] "; the rest says where.
       std::string why = e.what();
       if (const auto cut = why.find("] "); cut != std::string::npos) why.erase(0, cut + 2);
       fail(std::string("its ") + (glb ? "JSON chunk" : "JSON") + " cannot be parsed: " + why);
     }
+    // Assimp's rapidjson parses recursively: a deeper document could exhaust its stack.
+    if (tooDeep) fail("its JSON nests arrays and objects deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     if (!doc.is_object()) fail("its JSON is not an object, so it is not a glTF 2.0 document");
   }
 

@@ -388,6 +388,36 @@ TEST(GltfIndexCheck, ReadsTheJsonAsAssimpDoesThroughBadUtf8AndATrailingNul) {
   EXPECT_NE(problem(doc.dump() + std::string("\0{[garbage", 10), files).find("sparse values has no"), std::string::npos);
 }
 
+// rapidjson (Assimp) finds the first of repeated keys; the check must read that one too.
+TEST(GltfIndexCheck, TheFirstOfRepeatedKeysCountsAsInAssimp) {
+  std::string bin;
+  json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
+  Files files{{{"t.bin", bin}}};
+  std::string text = doc.dump();
+  const std::string indices = "\"indices\":1";
+  ASSERT_NE(text.find(indices), std::string::npos);
+  // The first "indices" names the POSITION accessor (VEC3): refused; the repeated one is fine.
+  std::string first = text;
+  first.replace(first.find(indices), indices.size(), "\"indices\":0,\"indices\":1");
+  EXPECT_NE(problem(first, files).find("indices accessor 0 is not of type \"SCALAR\""), std::string::npos) << problem(first, files);
+  std::string second = text;
+  second.replace(second.find(indices), indices.size(), "\"indices\":1,\"indices\":0");
+  EXPECT_EQ(problem(second, files), "");
+  // Inside a skipped repeated value, keys of deeper objects do not leak into their parents.
+  std::string nested = text;
+  nested.replace(nested.find(indices), indices.size(), "\"indices\":1,\"extras\":{\"a\":{\"indices\":5}},\"extras\":{\"indices\":7}");
+  EXPECT_EQ(problem(nested, files), "");
+}
+
+TEST(GltfIndexCheck, RefusesJsonNestedDeeperThanAssimpsParserShouldRecurse) {
+  Files files;
+  const std::string deep = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(1200, '[') + std::string(1200, ']') + "}";
+  EXPECT_NE(problem(deep, files).find("t.gltf: cannot read it as glTF 2.0: its JSON nests arrays and objects deeper than 1000 levels"),
+            std::string::npos);
+  const std::string fine = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(100, '[') + std::string(100, ']') + "}";
+  EXPECT_EQ(problem(fine, files), "");
+}
+
 TEST(GltfIndexCheck, ReadsEmissiveStrengthFromTheJsonOfAGltfAndAGlb) {
   std::string bin;
   json doc = squareU16({0, 1, 2}, "", bin);
