@@ -144,7 +144,8 @@ struct Document::Impl {
       if (const auto cut = why.find("] "); cut != std::string::npos) why.erase(0, cut + 2);
       fail(std::string("its ") + (glb ? "JSON chunk" : "JSON") + " cannot be parsed: " + why);
     }
-    // Assimp's rapidjson parses recursively: a deeper document could exhaust its stack.
+    // rapidjson's default parse recurses and nothing else bounds it (30 000 levels still passed
+    // through Assimp 5.2 under ASan here); the bound is a margin, far past any real file.
     if (tooDeep) fail("its JSON nests arrays and objects deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     if (!doc.is_object()) fail("its JSON is not an object, so it is not a glTF 2.0 document");
   }
