@@ -22,9 +22,8 @@
 #include <assimp/scene.h>
 #include <assimp/version.h>
 
-#include <nlohmann/json.hpp>
-
 #include "core/error.h"
+#include "scene/gltf_index_check.h"
 #include "scene/obj_lexer.h"
 #include "scene/reader_rules.h"
 #include "scene/texture_mean.h"
@@ -95,36 +94,6 @@ Affine affineOf(const aiMatrix4x4& m) {
 
 Vec3 vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
-// KHR_materials_emissive_strength of every glTF material, by index (1 where absent). Assimp 5.2
-// does not read the extension, so the reader takes it from the file's JSON itself (a .glb's
-// first chunk). Empty when the JSON cannot be read: Assimp has parsed the file already, so that
-// would be a file it accepts but this cannot follow, and then the factor stays unscaled.
-std::vector<double> gltfEmissiveStrengths(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0) {  // .glb: header, then the JSON chunk
-    std::uint32_t length = 0;
-    std::memcpy(&length, text.data() + 12, 4);
-    if (text.compare(16, 4, "JSON") != 0 || length > text.size() - 20) return {};
-    text = text.substr(20, length);
-  }
-  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  std::vector<double> strengths;
-  if (!doc.is_object() || !doc.contains("materials") || !doc["materials"].is_array()) return strengths;
-  for (const auto& m : doc["materials"]) {
-    double strength = 1;
-    if (m.is_object() && m.contains("extensions") && m["extensions"].is_object()) {
-      const auto& ext = m["extensions"];
-      if (ext.contains("KHR_materials_emissive_strength") && ext["KHR_materials_emissive_strength"].is_object()) {
-        const auto& e = ext["KHR_materials_emissive_strength"];
-        if (e.contains("emissiveStrength") && e["emissiveStrength"].is_number()) strength = e["emissiveStrength"].get<double>();
-      }
-    }
-    strengths.push_back(strength);
-  }
-  return strengths;
-}
-
 struct Aggregate {
   std::size_t count = 0;
   std::string first;
@@ -143,6 +112,16 @@ class AssimpSceneReader {
     if (!fs::exists(path_, ec)) fail("cannot open scene file: no such file");
     if (!fs::is_regular_file(path_, ec)) fail("cannot open scene file: not a regular file");
     if (!std::ifstream(path_, std::ios::binary)) fail("cannot open scene file: it exists but cannot be read");
+
+    // A glTF file is parsed and its accessors checked before Assimp reads it: Assimp 5.2
+    // crashes on some broken ones, drops bad indices silently and allocates what a broken .glb
+    // chunk length says (gltf::Document). A problem Assimp reports itself without harm (a wrong
+    // JSON type, a missing .bin) is left to Assimp first, so its own message names the fault.
+    std::optional<std::string> gltfDeferred;
+    if (format_ == Format::Gltf) {
+      gltf_.emplace(readBytes(path_), file_);
+      gltfDeferred = checkGltfAccessors();
+    }
 
     // Assimp's logger is not created (DefaultLogger stays the NullLogger), so it prints nothing;
     // its errors come back through GetErrorString. No post-processing yet: the indices are
@@ -163,6 +142,8 @@ class AssimpSceneReader {
              " file (truncated or broken, or another format under this extension)");
       fail(std::string("cannot read it as ") + formatName(format_) + ": " + why);
     }
+    // Assimp read what the check could not follow, so some accessors went unchecked.
+    if (gltfDeferred) fail(*gltfDeferred);
     checkStructure(*scene);
     try {
       scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
@@ -177,6 +158,24 @@ class AssimpSceneReader {
 
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(file_, 0, message); }
+
+  static std::string readBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+  std::optional<std::string> checkGltfAccessors() const {
+    const fs::path dir = path_.parent_path();
+    return gltf_->checkAccessors([&dir](const std::string& uri) -> std::optional<std::string> {
+      // As Assimp 5.2 opens it: the uri as written (no percent-decoding), beside the file.
+      const fs::path p = dir / uri;
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec)) return std::nullopt;
+      std::ifstream file(p, std::ios::binary);
+      if (!file) return std::nullopt;
+      return std::string{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    });
+  }
 
   static std::string meshName(const aiScene& s, unsigned i) {
     const aiMesh* m = s.mMeshes[i];
@@ -405,8 +404,9 @@ class AssimpSceneReader {
       float strength = 1;
       if (am.Get(AI_MATKEY_EMISSIVE_INTENSITY, strength) == aiReturn_SUCCESS) {
         le = le * static_cast<double>(strength);
-      } else if (format_ == Format::Gltf) {
-        if (!gltfStrengths_) gltfStrengths_ = gltfEmissiveStrengths(path_);
+      } else if (gltf_) {
+        // Assimp 5.2 does not read KHR_materials_emissive_strength: the file's JSON says it.
+        if (!gltfStrengths_) gltfStrengths_ = gltf_->emissiveStrengths();
         if (index < gltfStrengths_->size()) le = le * (*gltfStrengths_)[index];
       }
       checkColour(le, "emissive colour", shown);
@@ -610,6 +610,7 @@ class AssimpSceneReader {
   std::map<unsigned, std::uint32_t> sceneMaterial_;        // Assimp material -> Scene::materials
   std::set<std::string> usedNames_;
   std::optional<std::uint32_t> defaultSlot_;
+  std::optional<gltf::Document> gltf_;                // a glTF file's own JSON, parsed once
   std::optional<std::vector<double>> gltfStrengths_;  // read on the first emissive glTF material
   std::size_t pointClouds_ = 0, defaultUses_ = 0, clampedCount_ = 0, textureFailures_ = 0, points_ = 0, lines_ = 0;
   std::string clampedNames_, badTexture_;
