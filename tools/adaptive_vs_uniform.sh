@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # Adaptive meshes against the uniform mesh with the same faces, and against RenderPark's figures
 # (../shared/FACTS.md): writes docs/adaptive_vs_uniform.md (every figure in it comes from this
-# command). About 15 minutes on 2 cores once the two references are cached (computing them:
-# ~4 min for the Cornell box, ~3 min for the cube room).
+# command). About 15 minutes per seed on 2 cores once the two references are cached (computing
+# them: ~4 min for the Cornell box, ~3 min for the cube room).
 #
-#   tools/adaptive_vs_uniform.sh [OUT]   (default OUT: out/adaptive; $RADMESH: another binary)
+#   tools/adaptive_vs_uniform.sh [OUT]   (default OUT: out/adaptive; $RADMESH: another binary;
+#                                         $SEEDS: the seeds, default "1 2 3";
+#                                         ONLY_EXTRAS=1: only the runs after the main loop)
+#
+# Every run is repeated for each seed (`--seed S`, into OUT/seedS/); the page gives each mesh's
+# mean over the seeds with its range, and its ratio to the uniform mesh of the same seed.
 #
 # Every run: `radmesh refine SCENE --max-faces N --reference --reference-probes 20000
 # --reference-paths P --discretisation-lines 0 --rays R` with the Cornell box at RenderPark's
@@ -28,26 +33,36 @@ run() {  # scene faces tag refine-options...
   shift 3
   local paths=2048 rays=${rays:-1.25e6}
   [[ $scene == cube-room ]] && paths=512 rays=8e5
-  echo "== $scene $faces $tag" >&2
-  "$radmesh" refine "$scene" -q -o "$out/$scene-$faces-$tag.ply" --report "$out/$scene-$faces-$tag.json" \
+  # With ONLY_EXTRAS a run whose report is there already is kept (same seed, same output).
+  [[ -n ${ONLY_EXTRAS:-} && -f $out/seed$seed/$scene-$faces-$tag.json ]] && return
+  echo "== seed $seed: $scene $faces $tag" >&2
+  mkdir -p "$out/seed$seed"
+  "$radmesh" refine "$scene" -q -o "$out/seed$seed/$scene-$faces-$tag.ply" --report "$out/seed$seed/$scene-$faces-$tag.json" \
     --max-faces "$faces" --reference --reference-probes 20000 --reference-paths "$paths" \
-    --discretisation-lines 0 --rays "$rays" "$@"
+    --discretisation-lines 0 --rays "$rays" --seed "$seed" "$@"
 }
 
-for entry in "cornell-box 816" "cornell-box 1686" "cube-room 9526"; do
-  read -r scene faces <<<"$entry"
-  run "$scene" "$faces" uniform-averaged --oracle uniform --display-share 0 --vertex-rays 0
-  run "$scene" "$faces" uniform-gathered --oracle uniform --display-share 0 --vertex-rays 256
-  for oracle in power mi uniform; do
-    for share in 0.5 0.75; do
-      run "$scene" "$faces" "$oracle-display$share" --oracle "$oracle" --display-share "$share" --vertex-rays 256
+for seed in ${SEEDS:-1 2 3}; do
+  [[ -n ${ONLY_EXTRAS:-} ]] || for entry in "cornell-box 816" "cornell-box 1686" "cube-room 9526"; do
+    read -r scene faces <<<"$entry"
+    run "$scene" "$faces" uniform-averaged --oracle uniform --display-share 0 --vertex-rays 0
+    run "$scene" "$faces" uniform-gathered --oracle uniform --display-share 0 --vertex-rays 256
+    for oracle in power mi uniform; do
+      for share in 0.5 0.75; do
+        run "$scene" "$faces" "$oracle-display$share" --oracle "$oracle" --display-share "$share" --vertex-rays 256
+      done
     done
   done
-done
 
-# RenderPark's rays or fewer in all (radiosity + gather), at its leaf counts.
-rays=0.95e6 run cornell-box 816 power-display0.75-rays0.95e6 --oracle power --display-share 0.75 --vertex-rays 256
-rays=0.7e6 run cornell-box 1686 uniform-display0.5-rays0.7e6 --oracle uniform --display-share 0.5 --vertex-rays 256
+  # RenderPark's rays or fewer in all (radiosity + gather), at its leaf counts.
+  rays=0.95e6 run cornell-box 816 power-display0.75-rays0.95e6 --oracle power --display-share 0.75 --vertex-rays 256
+  rays=0.7e6 run cornell-box 1686 uniform-display0.5-rays0.7e6 --oracle uniform --display-share 0.5 --vertex-rays 256
+  # The default oracle and share (mi, 0.5) within RenderPark's rays too.
+  rays=0.95e6 run cornell-box 816 mi-display0.5-rays0.95e6 --oracle mi --display-share 0.5 --vertex-rays 256
+  rays=0.7e6 run cornell-box 1686 mi-display0.5-rays0.7e6 --oracle mi --display-share 0.5 --vertex-rays 256
+  # A smaller display share on the cube room, where 0.5 is the best of the loop above.
+  run cube-room 9526 power-display0.4 --oracle power --display-share 0.4 --vertex-rays 256
+done
 
 /usr/bin/python3 "$root/tools/adaptive_vs_uniform.py" "$out" "$root/docs"
 
