@@ -135,9 +135,9 @@ class Gatherer {
       const ElementId c = mesh_.firstChild(e);
       double spread = 0;
       for (ElementId k = 0; k < 4; ++k) {
-          const Rgb d = radiosity_[c + k] - radiosity_[e];
-          spread = std::max({spread, std::abs(d.r), std::abs(d.g), std::abs(d.b)});
-        }
+        const Rgb d = radiosity_[c + k] - radiosity_[e];
+        spread = std::max({spread, std::abs(d.r), std::abs(d.g), std::abs(d.b)});
+      }
       descend[e] = spread > kSourceVariation * radiosity_[e].maxComponent();
     }
     std::vector<std::size_t> coarse, firstPart{0};  // links to a split source, and their parts' ranges
@@ -172,19 +172,19 @@ class Gatherer {
     });
     stats_.oracleShadowRays += static_cast<std::uint64_t>(options_.kernelSamples) * coarse.size();
     stats_.linksSpreadOverSourceParts = coarse.size();
-    // Replaced in place, the leaf links appended: the order is fixed by the serial pass above.
+    // The part links are appended and the links they replace dropped: the order is fixed by the
+    // serial pass above.
     std::vector<bool> replaced(links_.size(), false);
     for (std::size_t c = 0; c < coarse.size(); ++c) {
       const GatherLink link = links_[coarse[c]];
       replaced[coarse[c]] = true;
       for (std::size_t p = firstPart[c]; p < firstPart[c + 1]; ++p)
         if (formFactors[p].mean != 0) {
-          // The parent's error per unit B, shared out as its form factor is (it is not
-          // re-checked again: this runs after the last refinement pass).
+          // The accepted link's oracle error and form-factor variance are shared out as its
+          // form factor is: the error is not re-checked (this runs after the last pass), and
+          // the parts' form-factor errors sum to the link's (their per-sample terms do), so
+          // their σ add up to its σ (GatherLink::formFactorVariance).
           const double share = link.formFactor > 0 ? formFactors[p].mean / link.formFactor : 0.0;
-          // The parent's error shared out the same way: the parts' errors sum to the parent's
-          // (their per-sample terms do), so a part's share of it stands for its error, and a
-          // group's add up linearly to the parent's σ (see GatherLink::formFactorVariance).
           links_.push_back({link.receiver, parts[p], formFactors[p].mean, link.formFactorVariance * share * share,
                             link.source, link.errorPerRadiosity * share});
         }

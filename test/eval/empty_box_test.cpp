@@ -57,11 +57,14 @@ TEST_P(EmptyCornellBox, EverySurfaceMatchesTheReference) {
   // default ε. The solver's standard error, per surface S of area A_S:
   //  - hmc: S receives ≈ (A_S/A)·R of each iteration's R rays (more with the later ones),
   //    so σ/B ≤ 1/sqrt((A_S/A)·R) (as in surface_means_test).
-  //  - gather: its noise is the links' form factors, from N stratified samples each; their
-  //    sample variances (GatherLink::formFactorVariance) overstate it several times over (the
-  //    strata), so the estimate used is empirical: the mean over K = 3 seeds, whose standard
-  //    error is the seeds' sample deviation / √K. (The seeds' means of mi and power move
-  //    by ~0.3 % from seed to seed; the issue's bias was 2–3 %.)
+  //  - gather: its noise is the links' form factors, from N stratified samples each. A bound
+  //    built from their sample variances (GatherLink::formFactorVariance), with an allowance
+  //    for the noise other surfaces pass on, came out several times the seeds' own spread:
+  //    too loose to see the issue's 2–3 % bias. So the estimate used is empirical: the mean
+  //    over K = 3 seeds, with standard error = the seeds' sample deviation / √K. (With mi and
+  //    power the surfaces move by ~0.3 % from seed to seed. Three seeds give that deviation
+  //    only 2 degrees of freedom, so it is rough; the seeds are fixed, so the test is
+  //    deterministic, and for mi and power the 1 % floor is what applies.)
   // Before the fixes of issue 10 the gather's ceiling was 2–3 % dark with mi and power at
   // σ ≈ 0.2 %; the uniform oracle in gather made 58 016 leaves instead of hmc's 1 712.
   const Case& c = GetParam();
@@ -108,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Solver::Gather, SmoothOracle{}, 10, "GatherSmooth10"},
                       Case{Solver::Gather, PowerOracle{}, 10, "GatherPower"},
                       Case{Solver::Gather, UniformOracle{}, 10, "GatherUniform"}),
-    [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<Case>& param) { return param.param.name; });
 
 }  // namespace
 }  // namespace radmesh
