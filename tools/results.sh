@@ -16,7 +16,9 @@
 # 4. Copies the charts and renders to data/results/SCENE/ and rewrites the text between
 #    docs/results.md's "results:begin" and "results:end" markers with tools/results_section.py.
 # Every figure in that part of docs/results.md comes from this command; nothing there is typed by hand.
-# About 20 minutes on 2 cores (the compare runs print their progress).
+# Over an hour: on 2 cores shared with a build, the Cornell box's first 87 runs (hmc) took 22 min
+# (up to 80 s each at 800 000 rays and 4000 faces), and the cube room's runs at 14 000 and
+# 28 000 faces are larger (the compare runs print their progress).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/results}"
