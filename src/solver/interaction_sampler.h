@@ -66,11 +66,10 @@ class InteractionSampler {
   /// The same samples as sampleFormFactor, split over `parts` (elements that tile the source,
   /// e.g. its leaves): formFactors[p].mean = (1/N) Σ_k V(x_k, y_k) · F(x_k → part p), with its
   /// variance (the parts share samples: their errors are correlated and sum to the source's).
-  /// Lambert's F is
-  /// additive over a tiling (the clipped parts tile the clipped source), so the parts sum to
-  /// sampleFormFactor's value: the link's total transport is unchanged, and its share of each
-  /// part follows the geometry seen from the receiver points rather than the parts' areas.
-  /// Cost: N shadow rays and N·parts Lambert sums.
+  /// Lambert's F is additive over a tiling (the clipped parts tile the clipped source), so the
+  /// parts sum to sampleFormFactor's value: the link's total transport is unchanged, and its
+  /// share of each part follows the geometry seen from the receiver points rather than the
+  /// parts' areas. Cost: N shadow rays and N·parts Lambert sums.
   void sampleFormFactorParts(ElementId receiver, ElementId source, std::uint64_t stream, std::span<const ElementId> parts,
                              std::span<FormFactorEstimate> formFactors, KernelScratch& scratch) const;
 
