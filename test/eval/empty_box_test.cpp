@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ostream>
 #include <map>
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include "eval/reference.h"
@@ -29,7 +29,8 @@ struct Case {
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 /// The empty box and its reference, computed once for the suite: 6000 probes (64 at least per
-/// patch) × 256 paths give each surface a luminance standard error ≈ 0.1 % of its mean.
+/// patch) × 256 paths give each surface a luminance standard error of 0.1–0.2 % of its mean
+/// (at 20 000 × 512 the ceiling's is 0.06 %, and it grows as 1/√(probes · paths)).
 class EmptyCornellBox : public ::testing::TestWithParam<Case> {
  protected:
   static void SetUpTestSuite() {
