@@ -59,6 +59,17 @@ RefineJob smallJob() {
   return job;
 }
 
+/// The key of the SettingError checkJob throws for `job`; "" when it accepts the job, so that
+/// the caller's EXPECT_EQ fails and says which key it expected.
+std::string refusedSetting(const RefineJob& job) {
+  try {
+    checkJob(job);
+  } catch (const SettingError& e) {
+    return e.key();
+  }
+  return "";
+}
+
 TEST(Pipeline, TheReportSerialisesTheTypedResult) {
   Scratch s;
   RefineJob job = smallJob();
@@ -301,12 +312,7 @@ TEST(Pipeline, SimplifyOnTheCornellBoxKeepsBoundariesAndColoursAndWritesWhatItMe
 
   // A lightmap is cut from the leaves, not from these triangles: refused before any work.
   job.lightmap = (dir.root / "l.exr").string();
-  try {
-    checkJob(job);
-    FAIL() << "simplify with a lightmap accepted";
-  } catch (const SettingError& e) {
-    EXPECT_EQ(e.key(), "simplify");
-  }
+  EXPECT_EQ(refusedSetting(job), "simplify");
 }
 
 TEST(Pipeline, ACancelledRunThrowsCancelledAndLeavesNoOutput) {
@@ -326,29 +332,14 @@ TEST(Pipeline, BadSettingsAreSettingErrorsNamingTheKeyBeforeAnyWork) {
   RefineJob job = smallJob();
   job.outputs = {"never-written.ply"};
   job.solver.kernelSamples = 1;
-  try {
-    checkJob(job);
-    FAIL() << "samples 1 accepted";
-  } catch (const SettingError& e) {
-    EXPECT_EQ(e.key(), "samples");
-  }
+  EXPECT_EQ(refusedSetting(job), "samples");
   job = smallJob();
   job.outputs = {"never-written.ply"};
   job.texelSize = 0.5;  // without a lightmap
-  try {
-    checkJob(job);
-    FAIL() << "texel size without a lightmap accepted";
-  } catch (const SettingError& e) {
-    EXPECT_EQ(e.key(), "texel_size");
-  }
+  EXPECT_EQ(refusedSetting(job), "texel_size");
   job.texelSize = 0;
   job.lightmapFloatBits = 32;  // without a lightmap: it would do nothing
-  try {
-    checkJob(job);
-    FAIL() << "lightmap_float without a lightmap accepted";
-  } catch (const SettingError& e) {
-    EXPECT_EQ(e.key(), "lightmap_float");
-  }
+  EXPECT_EQ(refusedSetting(job), "lightmap_float");
   job.lightmapFloatBits = 16;
   job.outputs = {"mesh.stl"};
   EXPECT_THROW(checkJob(job), UsageError);
