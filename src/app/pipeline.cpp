@@ -323,15 +323,16 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   }
   {
     char text[512];
-    std::snprintf(text, sizeof text,
-                  "refine %s (%zu patches)\n"
-                  "  solver %s, oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged,\n"
-                  "  min-area %g (relative), max-depth %d, seed %llu, threads %d",
-                  result.scenePath.string().c_str(), scene.patches.size(), std::string(solverName(job.solverKind)).c_str(),
-                  std::string(oracleName(options.oracle)).c_str(), options.epsilon, options.kernelSamples,
-                  static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations,
-                  options.monteCarlo.averagingIterations, options.minArea, options.maxDepth,
-                  static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
+    std::snprintf(
+        text, sizeof text,
+        "refine %s (%zu patches)\n"
+        "  solver %s, oracle %s, eps %g, samples %d, rays %llu, iterations <= %d + %d averaged (>= %llu rays per leaf),\n"
+        "  min-area %g (relative), max-depth %d, seed %llu, threads %d",
+        result.scenePath.string().c_str(), scene.patches.size(), std::string(solverName(job.solverKind)).c_str(),
+        std::string(oracleName(options.oracle)).c_str(), options.epsilon, options.kernelSamples,
+        static_cast<unsigned long long>(options.monteCarlo.rays), options.monteCarlo.iterations,
+        options.monteCarlo.averagingIterations, static_cast<unsigned long long>(options.monteCarlo.raysPerLeaf), options.minArea,
+        options.maxDepth, static_cast<unsigned long long>(options.seed), workerThreads(options.threads));
     log(text + std::string("\n  units: scene in ") + std::string(result.units.scene.name) +
         (result.units.source == "file"      ? " (from the scene file)"
          : result.units.source == "setting" ? " (scene_units)"

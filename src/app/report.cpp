@@ -84,11 +84,10 @@ json errorReport(const ErrorRecord& record) {
 
 /// The settings every report lists; texel_size, lightmap_float, max_faces and sky_rays join
 /// when the run used them.
-constexpr std::string_view kReportSettings[] = {"solver",     "oracle",      "eps",      "samples",     "rays",
-                                                "iterations", "average",     "min_area", "max_depth",   "seed",
-                                                "threads",    "triangulate", "exposure", "tonemap",     "scene_units",
-                                                "units",      "emission",    "sky",      "vertex_rays", "display_share",
-                                                "contact_cuts"};
+constexpr std::string_view kReportSettings[] = {
+    "solver",   "oracle",    "eps",  "samples",     "rays",          "iterations",  "average", "rays_per_leaf",
+    "min_area", "max_depth", "seed", "threads",     "triangulate",   "exposure",    "tonemap", "scene_units",
+    "units",    "emission",  "sky",  "vertex_rays", "display_share", "contact_cuts"};
 
 }  // namespace
 

@@ -133,7 +133,8 @@ const Setting kSettings[] = {
      .type = SettingType::Count,
      .min = solver_limits::kMinRays,
      .max = solver_limits::kMaxRays,
-     .help = "Radiosity rays of the first iteration; later ones scale with the unshot power",
+     .help = "Radiosity rays of the first iteration, and of each averaged one at least; the incremental ones\n"
+             "scale with the unshot power",
      .get = [](const RefineJob& j) { return json(j.solver.monteCarlo.rays); },
      .set = [](RefineJob& j, const json& v) { j.solver.monteCarlo.rays = v.get<std::uint64_t>(); }},
     {.key = "iterations",
@@ -152,6 +153,15 @@ const Setting kSettings[] = {
      .help = "Regular Jacobi iterations averaged in after the incremental ones (lower noise)",
      .get = [](const RefineJob& j) { return json(j.solver.monteCarlo.averagingIterations); },
      .set = [](RefineJob& j, const json& v) { j.solver.monteCarlo.averagingIterations = v.get<int>(); }},
+    {.key = "rays_per_leaf",
+     .flag = "--rays-per-leaf",
+     .type = SettingType::Count,
+     .min = static_cast<double>(solver_limits::kMinRaysPerLeaf),
+     .max = static_cast<double>(solver_limits::kMaxRaysPerLeaf),
+     .help = "Rays per leaf, at least, in each averaged iteration (max(rays, this x leaves)), so a finer\n"
+             "mesh is not a noisier one; 0: every averaged iteration shoots --rays (a fixed budget)",
+     .get = [](const RefineJob& j) { return json(j.solver.monteCarlo.raysPerLeaf); },
+     .set = [](RefineJob& j, const json& v) { j.solver.monteCarlo.raysPerLeaf = v.get<std::uint64_t>(); }},
     {.key = "min_area",
      .flag = "--min-area",
      .type = SettingType::Real,
@@ -253,7 +263,8 @@ const Setting kSettings[] = {
     {.key = "scene_units",
      .flag = "--scene-units",
      .type = SettingType::Choice,
-     .help = "Length unit of the scene's positions (auto: what the scene file says (an OBJ's '# radmesh units' line; glTF and COLLADA are metres, FBX its UnitScaleFactor), else metres)",
+     .help = "Length unit of the scene's positions (auto: what the scene file says (an OBJ's '# radmesh units' line; glTF and "
+             "COLLADA are metres, FBX its UnitScaleFactor), else metres)",
      .choices = sceneUnitChoices,
      .get = [](const RefineJob& j) { return json(j.sceneUnit ? std::string(j.sceneUnit->name) : std::string("auto")); },
      // The value is checked (one of the choices) before set() is called.
@@ -377,11 +388,10 @@ const Setting kSettings[] = {
 };
 
 constexpr std::string_view kManifestKeys[] = {
-    "oracle",         "solver",      "eps",   "samples",     "rays",          "iterations", "average",
-    "min_area",       "max_depth",   "seed",  "threads",     "exposure",      "tonemap",    "triangulate",
-    "max_faces",      "emission",    "sky",   "sky_rays",    "outputs",       "lightmap",   "texel_size",
-    "lightmap_float", "scene_units", "units", "vertex_rays", "display_share", "simplify",
-    "contact_cuts"};
+    "oracle",   "solver",      "eps",           "samples",  "rays",        "iterations", "average",        "rays_per_leaf",
+    "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
+    "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
+    "units",    "vertex_rays", "display_share", "simplify", "contact_cuts"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -140,18 +140,23 @@ class Solver {
     stats_.unshotPowerLeft = power(unshot);
 
     // Averaging phase: regular Jacobi steps B' = E + ρ·T(B) from the running average,
-    // averaged in; each is an independent estimate, so the noise falls as 1/sqrt(count).
-    int estimates = 1;
+    // averaged in. Each is an independent estimate whose variance falls as 1/rays, so each is
+    // weighted by its rays (the incremental phase's by the first iteration's): with equal
+    // rays this is the plain mean, and the noise falls as 1/sqrt(count). An iteration shoots
+    // at least raysPerLeaf per leaf, so a finer mesh is not a noisier one.
+    double weight = static_cast<double>(mc_.rays);
     for (int it = 0; it < mc_.averagingIterations; ++it) {
       checkCancel();
+      const std::uint64_t rays = averagingRays(mc_, mesh_.leafCount());
       shooting_ = radiosity_;
-      shoot(mc_.rays);
+      shoot(rays);
       std::vector<Rgb> gathered = pushReceived();
-      ++estimates;
+      weight += static_cast<double>(rays);
+      const double share = static_cast<double>(rays) / weight;  // exactly 1/count with equal rays
       for (ElementId e = 0; e < mesh_.elementCount(); ++e) {
         if (!mesh_.isLeaf(e)) continue;
         const Rgb estimate = source(e) + mesh_.material(e).reflectance * gathered[e];
-        radiosity_[e] += (estimate - radiosity_[e]) * (1.0 / estimates);
+        radiosity_[e] += (estimate - radiosity_[e]) * share;
       }
       pull(radiosity_);
       ++stats_.iterations;

@@ -1,6 +1,7 @@
 // Solver names and the one validation of SolverOptions against solver_limits.
 #include "solver/options.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +26,12 @@ std::optional<SolverKind> solverFromName(std::string_view name) {
 }
 
 std::span<const std::string_view> solverNames() { return kSolverNames; }
+
+std::uint64_t averagingRays(const MonteCarloOptions& mc, std::size_t leaves) {
+  // raysPerLeaf <= 1e6 and leaves < 2^32, so the product cannot overflow 64 bits.
+  const std::uint64_t perLeaf = mc.raysPerLeaf * static_cast<std::uint64_t>(leaves);
+  return std::max(mc.rays, std::min(perLeaf, solver_limits::kMaxRays));
+}
 
 namespace {
 
@@ -91,6 +98,10 @@ void validate(const SolverOptions& o) {
   if (!within(mc.averagingIterations, L::kMinAveragingIterations, L::kMaxAveragingIterations))
     fail("average", "must be between " + range(L::kMinAveragingIterations, L::kMaxAveragingIterations) + " (got " +
                         std::to_string(mc.averagingIterations) + ")");
+  if (!within(mc.raysPerLeaf, L::kMinRaysPerLeaf, L::kMaxRaysPerLeaf))
+    fail("rays_per_leaf", "must be between " + std::to_string(L::kMinRaysPerLeaf) + " and " +
+                              compactNumber(static_cast<double>(L::kMaxRaysPerLeaf)) + " (got " + std::to_string(mc.raysPerLeaf) +
+                              ")");
   if (!within(o.minArea, L::kMinMinArea, L::kMaxMinArea))  // false for NaN too
     fail("min_area", "must be between " + range(L::kMinMinArea, L::kMaxMinArea) + " (relative to the total scene area; got " +
                          shortNumber(o.minArea) + ")");

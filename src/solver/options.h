@@ -36,9 +36,19 @@ struct MonteCarloOptions {
   int iterations = 30;
   double unshotFraction = 1e-3;
   /// Regular Jacobi iterations after the incremental phase: each re-propagates the total
-  /// radiosity with `rays` rays; their results are averaged in, which lowers the noise.
+  /// radiosity with averagingRays() rays; their results are averaged in, weighted by their
+  /// rays (the incremental phase's estimate by `rays`), which lowers the noise.
   int averagingIterations = 2;
+  /// Rays per leaf element in each averaging iteration, at least: a mesh twice as fine gets
+  /// twice the rays, so its leaves' noise does not grow with their number. 0: every averaging
+  /// iteration shoots `rays` (a fixed budget). At the default, the Cornell box's default mesh
+  /// (609 solver leaves) still shoots `rays`; the cube room's (1254) 321 000 rays.
+  std::uint64_t raysPerLeaf = 256;
 };
+
+/// The rays of one averaging iteration on a mesh of `leaves` leaves: max(rays, raysPerLeaf ·
+/// leaves), at most solver_limits::kMaxRays.
+std::uint64_t averagingRays(const MonteCarloOptions& mc, std::size_t leaves);
 
 /// Gathering solver only (solveGathering).
 struct GatheringOptions {
@@ -92,6 +102,9 @@ inline constexpr int kMinIterations = 1;
 inline constexpr int kMaxIterations = 1000;
 inline constexpr int kMinAveragingIterations = 0;
 inline constexpr int kMaxAveragingIterations = 1000;
+/// MonteCarloOptions::raysPerLeaf: 0 is a fixed budget; 1e6 per leaf is far past any use.
+inline constexpr std::uint64_t kMinRaysPerLeaf = 0;
+inline constexpr std::uint64_t kMaxRaysPerLeaf = 1'000'000;
 /// Relative to the total scene area. It bounds the element count: at most 1/minArea leaves,
 /// so 1e-8 means at most 1e8 leaves (≈ 20 GB).
 inline constexpr double kMinMinArea = 1e-8;
@@ -122,7 +135,7 @@ inline constexpr int kMaxVertexRays = 2048;
 
 /// Checks options against solver_limits (ε must be positive and finite) and throws
 /// SettingError (core/error.h) naming the setting by its schema key: eps, samples, rays,
-/// iterations, average, min_area, max_depth, threads, max_elements, sky_rays, unshot_fraction,
+/// iterations, average, rays_per_leaf, min_area, max_depth, threads, max_elements, sky_rays, unshot_fraction,
 /// gather_tolerance, gather_iterations, gather_passes. Both solvers call it first.
 void validate(const SolverOptions& options);
 

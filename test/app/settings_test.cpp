@@ -196,7 +196,8 @@ TEST(SettingsSchema, RangesAreTheSolversRanges) {
   for (const Probe& p :
        {Probe{"samples", 2, 1024, 1, 1025}, Probe{"rays", 1, 1e10, 0, 1e10 + 1}, Probe{"iterations", 1, 1000, 0, 1001},
         Probe{"average", 0, 1000, -1, 1001}, Probe{"min_area", 1e-8, 1, 0.99e-8, 1.01}, Probe{"max_depth", 0, 24, -1, 25},
-        Probe{"threads", 0, 1024, -1, 1025}, Probe{"sky_rays", 1, 1e6, 0, 1e6 + 1}}) {
+        Probe{"threads", 0, 1024, -1, 1025}, Probe{"sky_rays", 1, 1e6, 0, 1e6 + 1},
+        Probe{"rays_per_leaf", 0, 1e6, -1, 1e6 + 1}}) {
     const Setting& s = setting(p.key);
     auto solverAccepts = [&](double x) {
       RefineJob job;

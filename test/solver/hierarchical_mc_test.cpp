@@ -197,6 +197,66 @@ TEST(HierarchicalMonteCarlo, LeavesDoNotGrowWithTheAveragingIterations) {
   EXPECT_LE(std::abs(b - a), 0.02 * a) << a << " leaves at 1 averaged iteration, " << b << " at 16";
 }
 
+TEST(AveragingRays, AreTheRaysOrRaysPerLeafTimesTheLeavesWhicheverIsMore) {
+  MonteCarloOptions mc;
+  mc.rays = 200000;
+  mc.raysPerLeaf = 128;
+  EXPECT_EQ(averagingRays(mc, 1000), 200000u);  // 128 000 < 200 000
+  EXPECT_EQ(averagingRays(mc, 10000), 1280000u);
+  mc.raysPerLeaf = 0;  // a fixed budget
+  EXPECT_EQ(averagingRays(mc, 10000), 200000u);
+  mc.raysPerLeaf = solver_limits::kMaxRaysPerLeaf;
+  EXPECT_EQ(averagingRays(mc, 0xFFFFFFF0u), solver_limits::kMaxRays);  // capped, no overflow
+}
+
+// The furnace (B = 2 on every leaf) refined to depth 3 (6 · 64 = 384 leaves) with few rays: the
+// averaged iterations then shoot raysPerLeaf per leaf, and the leaves' noise falls with them.
+TEST(HierarchicalMonteCarlo, AveragedIterationsShootRaysPerLeafAndLowerTheLeavesNoise) {
+  SolverOptions o;
+  o.oracle = PowerOracle{};
+  o.epsilon = 1e-12;  // split everything the depth allows
+  o.maxDepth = 3;
+  o.minArea = 1e-8;
+  o.monteCarlo.rays = 20000;
+  o.monteCarlo.raysPerLeaf = 2000;
+  o.monteCarlo.averagingIterations = 0;
+  const auto incremental = solve("furnace_cube", o);
+  ASSERT_EQ(incremental->mesh->leafCount(), 384u);
+  o.monteCarlo.averagingIterations = 1;
+  const auto averagedOnce = solve("furnace_cube", o);
+  // The same seed shoots the same incremental phase; the one averaged iteration adds
+  // max(20 000, 2000 · 384) rays, exactly.
+  EXPECT_EQ(averagedOnce->solution.stats.radiosityRays - incremental->solution.stats.radiosityRays, 2000u * 384u);
+
+  const auto leafNoise = [](const Solved& s) {  // RMS of B/2 − 1 over the leaves, and the mean
+    double squares = 0, sum = 0;
+    for (ElementId e : s.mesh->leaves()) {
+      const double d = s.solution.radiosity[e].r / 2.0 - 1.0;
+      squares += d * d;
+      sum += d;
+    }
+    const double n = static_cast<double>(s.mesh->leafCount());
+    return std::pair{std::sqrt(squares / n), sum / n};
+  };
+  o.monteCarlo.averagingIterations = 2;
+  o.monteCarlo.raysPerLeaf = 0;  // three estimates of ~20 000 rays: ~156 per leaf in all
+  const auto [fixedNoise, fixedBias] = leafNoise(*solve("furnace_cube", o));
+  o.monteCarlo.raysPerLeaf = 2000;  // 20 000 + 2 · 768 000 rays, each estimate weighted by its rays
+  const auto [perLeafNoise, perLeafBias] = leafNoise(*solve("furnace_cube", o));
+  // A leaf's variance falls as 1/rays: the expected ratio is sqrt(60 000 / 1 556 000) = 0.20
+  // (the averaged iterations also carry the earlier estimates' noise, but transported, i.e.
+  // averaged over the other leaves, so it adds little). The RMS over 384 leaves is itself
+  // known to about 1/sqrt(2·384) = 4 %, so 0.3 leaves room for the transported part only
+  // (measured: 0.198). Averaging the three estimates with equal weights instead would leave the
+  // first one's noise at a third: a ratio near 0.58.
+  EXPECT_LT(perLeafNoise, 0.3 * fixedNoise) << fixedNoise << " at a fixed budget, " << perLeafNoise << " per leaf";
+  // Weighting by rays keeps the estimate unbiased: the mean over 384 leaves of the per-leaf
+  // error is within 4 of its standard errors (the RMS / sqrt(384)) of 0, plus the ≤ 1e-3
+  // truncation of the incremental phase.
+  EXPECT_NEAR(perLeafBias, 0, 4 * perLeafNoise / std::sqrt(384.0) + 1e-3);
+  EXPECT_NEAR(fixedBias, 0, 4 * fixedNoise / std::sqrt(384.0) + 1e-3);
+}
+
 TEST(HierarchicalMonteCarlo, RejectsSettingsOutOfRangeNamingTheKey) {
   const auto bad = [](const char* key, const std::string& problem, auto change) {
     SolverOptions o;

@@ -62,6 +62,9 @@ TEST(SolverLimits, ValidateAcceptsTheBoundsAndRefusesBeyond) {
   refuses("iterations", [](SolverOptions& o) { o.monteCarlo.iterations = L::kMaxIterations + 1; });
   accepts([](SolverOptions& o) { o.monteCarlo.averagingIterations = L::kMinAveragingIterations; });
   refuses("average", [](SolverOptions& o) { o.monteCarlo.averagingIterations = L::kMaxAveragingIterations + 1; });
+  accepts([](SolverOptions& o) { o.monteCarlo.raysPerLeaf = L::kMinRaysPerLeaf; });
+  accepts([](SolverOptions& o) { o.monteCarlo.raysPerLeaf = L::kMaxRaysPerLeaf; });
+  refuses("rays_per_leaf", [](SolverOptions& o) { o.monteCarlo.raysPerLeaf = L::kMaxRaysPerLeaf + 1; });
   accepts([](SolverOptions& o) { o.minArea = L::kMinMinArea; });
   accepts([](SolverOptions& o) { o.minArea = L::kMaxMinArea; });
   refuses("min_area", [](SolverOptions& o) { o.minArea = L::kMinMinArea / 2; });

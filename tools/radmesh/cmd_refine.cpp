@@ -78,7 +78,8 @@ CommandRunner addRefineCommand(CLI::App& app) {
                          "SCENE is an OBJ file (with its MTL; Kd = reflectance, Ke = emitted radiance), a glTF 2.0\n"
                          "(.gltf/.glb), FBX, COLLADA (.dae), 3DS or PLY file (diffuse colour = reflectance, emissive\n"
                          "colour = emitted radiance), or a built-in scene name: cornell-box, cube-room, ...");
-  cmd->add_option("SCENE", args->job.scene, "scene file (.obj .gltf .glb .fbx .dae .3ds .ply) or built-in scene name")->required();
+  cmd->add_option("SCENE", args->job.scene, "scene file (.obj .gltf .glb .fbx .dae .3ds .ply) or built-in scene name")
+      ->required();
   cmd->add_option("-o,--output", args->job.outputs,
                   "Output mesh; format from the extension: .ply (binary, uchar colours +\n"
                   "linear float radiosity), .obj (v x y z r g b) or .glb (glTF 2.0\n"
@@ -87,11 +88,10 @@ CommandRunner addRefineCommand(CLI::App& app) {
       ->required();
   args->job.measureErrorIfCached = true;
   args->settings = std::make_unique<SettingOptions>();
-  args->settings->add(cmd,
-                      {"solver",      "oracle", "eps",      "samples",  "rays",     "iterations",  "average",      "min_area",
-                       "max_depth",   "seed",   "threads",  "exposure", "tonemap",  "max_faces",   "triangulate",  "simplify",
-                       "scene_units", "units",  "emission", "sky",      "sky_rays", "vertex_rays", "display_share",
-                       "contact_cuts"});
+  args->settings->add(cmd, {"solver",        "oracle",      "eps",           "samples",     "rays",    "iterations", "average",
+                            "rays_per_leaf", "min_area",    "max_depth",     "seed",        "threads", "exposure",   "tonemap",
+                            "max_faces",     "triangulate", "simplify",      "scene_units", "units",   "emission",   "sky",
+                            "sky_rays",      "vertex_rays", "display_share", "contact_cuts"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear EXR, one chart per patch) and its display PNG beside it (sRGB,\n"
                   "exposure and tone curve baked in); each -o X.obj then writes lightmap UVs (vt) and X.mtl with\n"

@@ -68,7 +68,9 @@ Camera sceneCamera(const std::string& sceneArgument, int view, const SceneLighti
   const fs::path path = app::resolveScene(sceneArgument);
   const Scene scene = readScene(path, lighting);
   if (scene.cameras.empty())
-    throw InputError(path.string(), 0, "the scene has no camera (an OBJ's '# radmesh camera' line, a glTF/FBX/COLLADA perspective camera); give --camera px py pz dx dy dz ux uy uz fov");
+    throw InputError(path.string(), 0,
+                     "the scene has no camera (an OBJ's '# radmesh camera' line, a glTF/FBX/COLLADA perspective camera); give "
+                     "--camera px py pz dx dy dz ux uy uz fov");
   if (view < 0 || static_cast<std::size_t>(view) >= scene.cameras.size())
     throw InputError(path.string(), 0,
                      "--view " + std::to_string(view) + ": the scene has " + std::to_string(scene.cameras.size()) +
@@ -186,12 +188,16 @@ CommandRunner addRenderCommand(CLI::App& app) {
                          "(T-vertices included) over their flat colours, and the Gouraud-shaded radiosity. INPUT is a .ply\n"
                          "written by `radmesh refine` (camera from --camera or --scene), or a SCENE, refined first with the\n"
                          "refine settings below and seen from its own camera.");
-  cmd->add_option("INPUT", args->input, "PLY mesh from `radmesh refine`, or a scene file (.obj .gltf .glb .fbx .dae .3ds) / built-in scene name")->required();
+  cmd->add_option("INPUT", args->input,
+                  "PLY mesh from `radmesh refine`, or a scene file (.obj .gltf .glb .fbx .dae .3ds) / built-in scene name")
+      ->required();
   cmd->add_option("-o,--output", args->output, "PNG image to write")->required();
   cmd->add_option("--mode", args->mode, "wireframe (flat colours + edges), gouraud, or both side by side (2W x H)")
       ->check(CLI::IsMember({"wireframe", "gouraud", "both"}))
       ->capture_default_str();
-  cmd->add_option("--view", args->view, "Which of the scene's cameras (from 0: its '# radmesh camera' lines, or a glTF/FBX/COLLADA file's cameras, in file order)")
+  cmd->add_option("--view", args->view,
+                  "Which of the scene's cameras (from 0: its '# radmesh camera' lines, or a glTF/FBX/COLLADA file's cameras, in "
+                  "file order)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--width", args->width, "Image width in pixels (per view)")->check(CLI::Range(1, 16384))->capture_default_str();
@@ -206,11 +212,11 @@ CommandRunner addRenderCommand(CLI::App& app) {
   // Display settings for either input; refine settings for a SCENE input only, with the same
   // meaning, defaults and checks as `radmesh refine`.
   args->shared.add(cmd, {"exposure", "tonemap", "threads"});
-  args->refineOnly.add(cmd,
-                       {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "min_area", "max_depth", "seed",
-                        "max_faces", "emission", "sky", "sky_rays", "vertex_rays", "display_share", "simplify",
-                        "contact_cuts"},
-                       "(SCENE input)");
+  args->refineOnly.add(
+      cmd,
+      {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "rays_per_leaf", "min_area", "max_depth", "seed",
+       "max_faces", "emission", "sky", "sky_rays", "vertex_rays", "display_share", "simplify", "contact_cuts"},
+      "(SCENE input)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
 }
