@@ -75,7 +75,7 @@ struct RefineJob {
   /// displayed radiosity at each vertex (solver/vertex_gather.h): half shadow rays towards the
   /// emitters, half bounce rays reading the solved leaves. 0: vertex values are area-weighted
   /// averages of the leaves around them.
-  int vertexRays = 256;
+  int vertexRays = 512;
   /// Share of the faces that the display refinement adds after the solve
   /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the
