@@ -104,7 +104,7 @@ const Setting kSettings[] = {
      .flag = "--solver",
      .type = SettingType::Choice,
      .help = "Solver: hmc (hierarchical Monte Carlo) or gather (deterministic Hanrahan-style link\n"
-             "refinement with Jacobi gathering; ignores rays, iterations, average)",
+             "refinement with Jacobi gathering; ignores rays, iterations, average, rays_per_leaf)",
      .choices = solverChoices,
      .get = [](const RefineJob& j) { return json(std::string(solverName(j.solverKind))); },
      .set = [](RefineJob& j, const json& v) { j.solverKind = *solverFromName(v.get<std::string>()); }},
