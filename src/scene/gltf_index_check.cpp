@@ -1,6 +1,7 @@
 // A glTF 2.0 file's own JSON: the accessor and index data check, KHR_materials_emissive_strength (see gltf_index_check.h).
 #include "scene/gltf_index_check.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <set>
@@ -112,7 +113,9 @@ struct Document::Impl {
   std::optional<std::pair<std::size_t, std::size_t>> bin;  // offset and length of the BIN chunk
 
   // Said as the Assimp reader says Assimp's own parse errors.
-  [[noreturn]] void fail(const std::string& message) const { throw InputError(file, 0, "cannot read it as glTF 2.0: " + message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError(file, 0, "cannot read it as glTF 2.0: " + message);
+  }
 
   void parse() {
     std::string_view text = bytes;
@@ -152,19 +155,24 @@ struct Document::Impl {
 
   // The JSON chunk of a GLB container (glTF 2.0 §4.4), the BIN chunk noted when it follows.
   std::string_view glbJson() {
-    if (bytes.size() < 20) fail("the .glb container is truncated: " + plural(bytes.size(), "byte", "bytes") + ", less than its header and first chunk header");
+    if (bytes.size() < 20)
+      fail("the .glb container is truncated: " + plural(bytes.size(), "byte", "bytes") +
+           ", less than its header and first chunk header");
     const std::uint32_t version = readU32(bytes, 4), length = readU32(bytes, 8);
     if (version != 2) fail("the .glb container has version " + std::to_string(version) + "; radmesh reads glTF 2.0 (version 2)");
     if (length > bytes.size())
-      fail("the .glb container is truncated: its header says " + plural(length, "byte", "bytes") + ", the file has " + std::to_string(bytes.size()));
+      fail("the .glb container is truncated: its header says " + plural(length, "byte", "bytes") + ", the file has " +
+           std::to_string(bytes.size()));
     const std::size_t end = length;
     const std::uint32_t jsonLength = readU32(bytes, 12);
     if (readU32(bytes, 16) != kChunkJson) fail("the .glb container's first chunk is not its JSON chunk");
-    if (jsonLength > end - 20) fail("the .glb JSON chunk (" + plural(jsonLength, "byte", "bytes") + ") reaches past the end of the container");
+    if (jsonLength > end - 20)
+      fail("the .glb JSON chunk (" + plural(jsonLength, "byte", "bytes") + ") reaches past the end of the container");
     const std::size_t next = 20 + static_cast<std::size_t>(jsonLength);
     if (end - next >= 8 && readU32(bytes, next + 4) == kChunkBin) {
       const std::uint32_t binLength = readU32(bytes, next);
-      if (binLength > end - next - 8) fail("the .glb BIN chunk (" + plural(binLength, "byte", "bytes") + ") reaches past the end of the container");
+      if (binLength > end - next - 8)
+        fail("the .glb BIN chunk (" + plural(binLength, "byte", "bytes") + ") reaches past the end of the container");
       bin = std::make_pair(next + 8, static_cast<std::size_t>(binLength));
     }
     return std::string_view(bytes).substr(20, jsonLength);
@@ -219,6 +227,7 @@ class AccessorChecker {
 
   // The first deferred problem (see Document::checkAccessors), or nullopt.
   std::optional<std::string> run() {
+    checkDataUriMediaTypes();
     // The index data first, so a bad index is reported with its mesh and primitive.
     deferring([&] {
       const auto meshes = doc_.find("meshes");
@@ -229,7 +238,8 @@ class AccessorChecker {
           const json& mesh = (*meshes)[m];
           if (!mesh.is_object()) defer("mesh " + std::to_string(m) + " is not an object");
           std::string meshName = "mesh " + std::to_string(m);
-          if (const auto name = mesh.find("name"); name != mesh.end() && name->is_string() && !name->get_ref<const std::string&>().empty())
+          if (const auto name = mesh.find("name");
+              name != mesh.end() && name->is_string() && !name->get_ref<const std::string&>().empty())
             meshName += " " + obj::inQuotes(name->get_ref<const std::string&>());
           const auto primitives = mesh.find("primitives");
           if (primitives == mesh.end()) fail(meshName + " has no \"primitives\"");
@@ -263,6 +273,36 @@ class AccessorChecker {
       check();
     } catch (const Deferred& d) {
       if (!deferred_) deferred_ = d.message;
+    }
+  }
+
+  // Assimp 5.2 leaks the decoded bytes of a buffer whose data: uri has a long media type (found
+  // by the fuzzer: 115 characters and more leak). glTF's media types are short printable ASCII
+  // (application/octet-stream, application/gltf-buffer, image/png, image/jpeg), so a data: uri
+  // of a buffer or image whose media type is longer than 64 characters or not printable ASCII
+  // is refused before Assimp reads it.
+  void checkDataUriMediaTypes() const {
+    constexpr std::size_t kMaxMediaType = 64;
+    for (const auto& [array, singular] : {std::pair{"buffers", "buffer"}, std::pair{"images", "image"}}) {
+      const auto it = doc_.find(array);
+      if (it == doc_.end() || !it->is_array()) continue;
+      for (std::size_t k = 0; k < it->size(); ++k) {
+        const json& entry = (*it)[k];
+        if (!entry.is_object()) continue;
+        const auto uri = entry.find("uri");
+        if (uri == entry.end() || !uri->is_string()) continue;
+        const std::string_view u = uri->get_ref<const std::string&>();
+        if (!u.starts_with("data:")) continue;
+        const std::size_t end = std::min(u.find_first_of(";,", 5), u.size());  // npos: no parameters, no data
+        const std::string_view type = u.substr(5, end - 5);
+        const std::string what = std::string(singular) + " " + std::to_string(k) + "'s data: uri";
+        if (type.size() > kMaxMediaType)
+          fail(what + " has a media type of " + std::to_string(type.size()) + " characters (at most " +
+               std::to_string(kMaxMediaType) +
+               "; glTF's are application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
+        for (const char c : type)
+          if (c < 0x21 || c > 0x7e) fail(what + " has a media type that is not printable ASCII");
+      }
     }
   }
 
@@ -327,7 +367,8 @@ class AccessorChecker {
   const json& element(const char* array, const char* singular, std::uint64_t index, const std::string& where) const {
     const auto it = doc_.find(array);
     const std::size_t n = it != doc_.end() && it->is_array() ? it->size() : 0;
-    if (index >= n) fail(where + ": " + singular + " " + std::to_string(index) + " does not exist (the file has " + std::to_string(n) + ")");
+    if (index >= n)
+      fail(where + ": " + singular + " " + std::to_string(index) + " does not exist (the file has " + std::to_string(n) + ")");
     const json& e = (*it)[index];
     if (!e.is_object()) defer(where + ": " + singular + " " + std::to_string(index) + " is not an object");
     return e;
@@ -335,14 +376,23 @@ class AccessorChecker {
 
   static unsigned componentSize(std::uint64_t componentType) {
     switch (componentType) {
-      case 5120: case 5121: return 1;  // (UNSIGNED_)BYTE
-      case 5122: case 5123: return 2;  // (UNSIGNED_)SHORT
-      case 5125: case 5126: return 4;  // UNSIGNED_INT, FLOAT
-      default: return 0;
+      case 5120:
+      case 5121:
+        return 1;  // (UNSIGNED_)BYTE
+      case 5122:
+      case 5123:
+        return 2;  // (UNSIGNED_)SHORT
+      case 5125:
+      case 5126:
+        return 4;  // UNSIGNED_INT, FLOAT
+      default:
+        return 0;
     }
   }
 
-  static bool isIndexType(std::uint64_t componentType) { return componentType == 5121 || componentType == 5123 || componentType == 5125; }
+  static bool isIndexType(std::uint64_t componentType) {
+    return componentType == 5121 || componentType == 5123 || componentType == 5125;
+  }
 
   // Bytes of one element of `type` with components of `size` bytes; 0 for an unknown type.
   // Matrix columns start on 4-byte boundaries (glTF 2.0 §3.6.2.4): MAT2/MAT3 of 1-byte and MAT3
@@ -385,7 +435,9 @@ class AccessorChecker {
         source = "its file " + obj::inQuotes(u);
         if (cached == loaded_.end()) {
           std::optional<std::string> content = load_ ? load_(u) : std::nullopt;
-          if (!content) defer(where + ": " + what + ": cannot open its file " + obj::inQuotes(u) + " (not beside the glTF file, or unreadable)");
+          if (!content)
+            defer(where + ": " + what + ": cannot open its file " + obj::inQuotes(u) +
+                  " (not beside the glTF file, or unreadable)");
           cached = loaded_.emplace(b, std::move(*content)).first;
         }
       }
@@ -397,8 +449,8 @@ class AccessorChecker {
       fail(where + ": " + what + " has no \"uri\"" + (glb_ ? " and is not the .glb BIN chunk" : ""));
     }
     if (data.size() < byteLength)
-      fail(where + ": " + what + " is truncated: " + source + " holds " + plural(data.size(), "byte", "bytes") + ", its byteLength says " +
-           std::to_string(byteLength));
+      fail(where + ": " + what + " is truncated: " + source + " holds " + plural(data.size(), "byte", "bytes") +
+           ", its byteLength says " + std::to_string(byteLength));
     return data.substr(0, byteLength);
   }
 
@@ -415,8 +467,9 @@ class AccessorChecker {
     const std::uint64_t length = requiredUint(view, "byteLength", where + ": " + what);
     const std::string_view buffer = bufferBytes(b, where);
     if (offset > buffer.size() || length > buffer.size() - offset)
-      fail(where + ": " + what + " (bytes " + std::to_string(offset) + " to " + std::to_string(offset) + " + " + std::to_string(length) +
-           ") reaches past the end of buffer " + std::to_string(b) + " (" + plural(buffer.size(), "byte", "bytes") + ")");
+      fail(where + ": " + what + " (bytes " + std::to_string(offset) + " to " + std::to_string(offset) + " + " +
+           std::to_string(length) + ") reaches past the end of buffer " + std::to_string(b) + " (" +
+           plural(buffer.size(), "byte", "bytes") + ")");
     return {buffer.substr(offset, length), uintMember(view, "byteStride", where + ": " + what)};
   }
 
@@ -437,12 +490,15 @@ class AccessorChecker {
     AccessorLayout l;
     const std::uint64_t componentType = requiredUint(accessor, "componentType", what);
     l.componentSize = componentSize(componentType);
-    if (l.componentSize == 0) fail(what + " has componentType " + std::to_string(componentType) + ", none of glTF's (5120-5123, 5125, 5126)");
+    if (l.componentSize == 0)
+      fail(what + " has componentType " + std::to_string(componentType) + ", none of glTF's (5120-5123, 5125, 5126)");
     const auto type = accessor.find("type");
     if (type == accessor.end()) fail(what + " has no \"type\"");
     if (!type->is_string()) defer(what + ": \"type\" is not a string");
     l.elementSize = elementSize(type->get_ref<const std::string&>(), l.componentSize);
-    if (l.elementSize == 0) fail(what + " has type " + obj::inQuotes(type->get_ref<const std::string&>()) + ", none of glTF's (SCALAR, VEC2-4, MAT2-4)");
+    if (l.elementSize == 0)
+      fail(what + " has type " + obj::inQuotes(type->get_ref<const std::string&>()) +
+           ", none of glTF's (SCALAR, VEC2-4, MAT2-4)");
     l.count = requiredUint(accessor, "count", what);
     l.offset = uintMember(accessor, "byteOffset", what).value_or(0);
     if (const auto bv = uintMember(accessor, "bufferView", what)) {
@@ -454,8 +510,9 @@ class AccessorChecker {
              plural(l.elementSize, "byte", "bytes"));
       if (!fits(l.offset, l.stride, l.count, l.elementSize, view.bytes.size()))
         fail(what + " (" + plural(l.count, "element", "elements") + " of " + plural(l.elementSize, "byte", "bytes") + ", " +
-             std::to_string(l.stride) + " apart, from byte " + std::to_string(l.offset) + ") reaches past the end of bufferView " +
-             std::to_string(*bv) + " (" + plural(view.bytes.size(), "byte", "bytes") + ")");
+             std::to_string(l.stride) + " apart, from byte " + std::to_string(l.offset) +
+             ") reaches past the end of bufferView " + std::to_string(*bv) + " (" + plural(view.bytes.size(), "byte", "bytes") +
+             ")");
     }
     // Sparse substitutions (glTF 2.0 §3.6.2.3): values replacing the base at given positions.
     if (const auto s = accessor.find("sparse"); s != accessor.end()) {
@@ -466,7 +523,8 @@ class AccessorChecker {
       if (si == s->end() || !si->is_object()) fail(swhat + " has no \"indices\" object");
       if (sv == s->end() || !sv->is_object()) fail(swhat + " has no \"values\" object");
       const std::uint64_t indexType = requiredUint(*si, "componentType", swhat + " indices");
-      if (!isIndexType(indexType)) fail(swhat + " indices have componentType " + std::to_string(indexType) + "; they are 5121, 5123 or 5125");
+      if (!isIndexType(indexType))
+        fail(swhat + " indices have componentType " + std::to_string(indexType) + "; they are 5121, 5123 or 5125");
       const unsigned indexSize = componentSize(indexType);
       const View iv = viewBytes(requiredUint(*si, "bufferView", swhat + " indices"), swhat + " indices");
       const View vv = viewBytes(requiredUint(*sv, "bufferView", swhat + " values"), swhat + " values");
@@ -493,7 +551,9 @@ class AccessorChecker {
   // 64 GB allocation (found by fuzz_gltf_reader).
   void checkMode(const json& primitive, const std::string& where) {
     const std::uint64_t mode = uintMember(primitive, "mode", where).value_or(4);
-    if (mode > 6) fail(where + " has mode " + std::to_string(mode) + ", none of glTF's (0-6: points, lines, line loop, line strip, triangles, strip, fan)");
+    if (mode > 6)
+      fail(where + " has mode " + std::to_string(mode) +
+           ", none of glTF's (0-6: points, lines, line loop, line strip, triangles, strip, fan)");
     std::uint64_t vertices = 0;  // what Assimp counts: the indices, else the positions
     const auto indices = primitive.find("indices");
     const auto attributes = primitive.find("attributes");
@@ -501,18 +561,24 @@ class AccessorChecker {
       vertices = requiredUint(element("accessors", "accessor", requiredUint(primitive, "indices", where), where), "count",
                               where + ": indices accessor");
     } else if (attributes != primitive.end() && attributes->is_object() && attributes->contains("POSITION")) {
-      vertices = requiredUint(element("accessors", "accessor", requiredUint(*attributes, "POSITION", where + ": attributes"), where),
-                              "count", where + ": POSITION accessor");
+      vertices =
+          requiredUint(element("accessors", "accessor", requiredUint(*attributes, "POSITION", where + ": attributes"), where),
+                       "count", where + ": POSITION accessor");
     }
     const std::uint64_t least = mode == 5 || mode == 6 ? 3 : mode == 2 || mode == 3 ? 2 : 0;
     if (vertices < least)
-      fail(where + ": a " + (mode == 5 ? "triangle strip" : mode == 6 ? "triangle fan" : mode == 2 ? "line loop" : "line strip") +
+      fail(where + ": a " +
+           (mode == 5   ? "triangle strip"
+            : mode == 6 ? "triangle fan"
+            : mode == 2 ? "line loop"
+                        : "line strip") +
            " needs " + std::to_string(least) + " vertices at least; it has " + std::to_string(vertices));
   }
 
   void checkPrimitive(const json& primitive, const std::string& where) {
     if (!primitive.is_object()) defer(where + " is not an object");
-    if (const auto ext = primitive.find("extensions"); ext != primitive.end() && ext->is_object() && ext->contains("KHR_draco_mesh_compression"))
+    if (const auto ext = primitive.find("extensions");
+        ext != primitive.end() && ext->is_object() && ext->contains("KHR_draco_mesh_compression"))
       return;
     checkMode(primitive, where);
     const auto indices = primitive.find("indices");
@@ -530,7 +596,8 @@ class AccessorChecker {
       fail(what + " is not of type \"SCALAR\"; indices are single numbers");
     const std::uint64_t componentType = requiredUint(accessor, "componentType", what);
     if (!isIndexType(componentType))
-      fail(what + " has componentType " + std::to_string(componentType) + "; indices are 5121, 5123 or 5125 (unsigned byte, short, int)");
+      fail(what + " has componentType " + std::to_string(componentType) +
+           "; indices are 5121, 5123 or 5125 (unsigned byte, short, int)");
     const AccessorLayout l = layout(a, what, true);
     if (l.count > 0 && vertices == 0)
       fail(where + ": it has " + plural(l.count, "index", "indices") + " but no vertex (its POSITION accessor's count is 0)");

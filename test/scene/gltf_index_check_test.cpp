@@ -28,7 +28,9 @@ std::string base64(const std::string& bytes) {
   static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    auto byte = [&](std::size_t k) { return k < bytes.size() ? static_cast<unsigned>(static_cast<unsigned char>(bytes[k])) : 0u; };
+    auto byte = [&](std::size_t k) {
+      return k < bytes.size() ? static_cast<unsigned>(static_cast<unsigned char>(bytes[k])) : 0u;
+    };
     const unsigned v = byte(i) << 16 | byte(i + 1) << 8 | byte(i + 2);
     out += kDigits[v >> 18 & 63];
     out += kDigits[v >> 12 & 63];
@@ -56,10 +58,12 @@ json square(const std::string& indexBytes, int componentType, std::size_t count,
       {"scene", 0},
       {"scenes", json::array({{{"nodes", {0}}}})},
       {"nodes", json::array({{{"mesh", 0}}})},
-      {"meshes", json::array({{{"name", "quad"}, {"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}})}}})},
-      {"accessors", json::array({{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
-                                  {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
-                                 {{"bufferView", 1}, {"componentType", componentType}, {"count", count}, {"type", "SCALAR"}}})},
+      {"meshes",
+       json::array({{{"name", "quad"}, {"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}})}}})},
+      {"accessors",
+       json::array(
+           {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
+            {{"bufferView", 1}, {"componentType", componentType}, {"count", count}, {"type", "SCALAR"}}})},
       {"bufferViews", json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
                                    {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", indexBytes.size()}}})},
       {"buffers", json::array({{{"byteLength", buffer.size()}}})},
@@ -106,7 +110,8 @@ struct Files {
 /// when it accepts the document.
 std::string problem(const std::string& bytes, Files& files, const std::string& name = "t.gltf") {
   try {
-    if (const std::optional<std::string> deferred = Document(bytes, name).checkAccessors(files.loader())) return "deferred: " + *deferred;
+    if (const std::optional<std::string> deferred = Document(bytes, name).checkAccessors(files.loader()))
+      return "deferred: " + *deferred;
   } catch (const InputError& e) {
     return e.what();
   }
@@ -127,7 +132,8 @@ TEST(GltfIndexCheck, RefusesAnIndexOutOfRangeInABinNamingMeshPrimitivePositionAn
   std::string bin;
   const json doc = squareU16({0, 1, 2, 0, 2, 4}, "t.bin", bin);  // 4 of 4 vertices: one past the end
   Files files{{{"t.bin", bin}}};
-  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 4 at position 5 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: mesh 0 'quad' primitive 0: index 4 at position 5 is out of range (the primitive has 4 vertices)");
 }
 
 TEST(GltfIndexCheck, ReportsTheFirstBadIndexByPosition) {
@@ -147,7 +153,38 @@ TEST(GltfIndexCheck, ReadsUnsignedByteIndicesFromADataUri) {
 
   doc = square(std::string{0, 1, 2, 0, 2, static_cast<char>(200)}, 5121, 6, "", buffer);
   doc["buffers"][0]["uri"] = dataUri(buffer);
-  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 200 at position 5 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: mesh 0 'quad' primitive 0: index 200 at position 5 is out of range (the primitive has 4 vertices)");
+}
+
+// Assimp 5.2 leaks a buffer's decoded bytes when its data: uri's media type is long (the glTF
+// fuzzer found it with 183 characters; from 115 on it leaks): such uris are refused first.
+TEST(GltfIndexCheck, RefusesADataUriWithALongOrNonAsciiMediaType) {
+  std::string buffer;
+  json doc = square(std::string{0, 1, 2, 0, 2, 3}, 5121, 6, "", buffer);
+  Files files;
+  const std::string payload = ";base64," + base64(buffer);
+  doc["buffers"][0]["uri"] = "data:" + std::string(64, 'a') + payload;  // 64: the longest accepted
+  EXPECT_EQ(problem(doc, files), "");
+  doc["buffers"][0]["uri"] = "data:" + std::string(115, 'a') + payload;
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: buffer 0's data: uri has a media type of 115 characters (at most 64; glTF's are "
+            "application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
+  doc["buffers"][0]["uri"] = "data:application/octet stream" + payload;
+  EXPECT_EQ(problem(doc, files), "t.gltf: buffer 0's data: uri has a media type that is not printable ASCII");
+  // The fuzzer's input: bytes that are not UTF-8 inside the media type. The JSON is read as
+  // Assimp reads it (each such byte one '?'), so the length is what refuses it.
+  doc["buffers"][0]["uri"] = "data:application/octet-streaQQm" + payload;
+  std::string text = doc.dump();
+  text.replace(text.find("QQ"), 2, std::string(100, '\xff'));
+  EXPECT_EQ(problem(text, files),
+            "t.gltf: buffer 0's data: uri has a media type of 124 characters (at most 64; glTF's are "
+            "application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
+  doc["buffers"][0]["uri"] = dataUri(buffer);
+  doc["images"] = json::array({{{"uri", "data:" + std::string(100, 'x') + ";base64,AAAA"}}});  // images too
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: image 0's data: uri has a media type of 100 characters (at most 64; glTF's are "
+            "application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
 }
 
 TEST(GltfIndexCheck, ReadsUnsignedIntIndicesFromTheGlbBinChunk) {
@@ -161,7 +198,8 @@ TEST(GltfIndexCheck, ReadsUnsignedIntIndicesFromTheGlbBinChunk) {
   EXPECT_EQ(problem(glb(doc, &bin), files, "t.glb"),
             "t.glb: mesh 0 'quad' primitive 0: index 65536 at position 5 is out of range (the primitive has 4 vertices)");
   // A .glb buffer 0 without uri and no BIN chunk has no bytes.
-  EXPECT_NE(problem(glb(doc, nullptr), files, "t.glb").find("buffer 0 has no \"uri\" and is not the .glb BIN chunk"), std::string::npos);
+  EXPECT_NE(problem(glb(doc, nullptr), files, "t.glb").find("buffer 0 has no \"uri\" and is not the .glb BIN chunk"),
+            std::string::npos);
 }
 
 TEST(GltfIndexCheck, RefusesATruncatedBinRatherThanReadingPastIt) {
@@ -169,7 +207,8 @@ TEST(GltfIndexCheck, RefusesATruncatedBinRatherThanReadingPastIt) {
   const json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);  // 60 bytes
   Files files{{{"t.bin", bin.substr(0, 50)}}};
   EXPECT_EQ(problem(doc, files),
-            "t.gltf: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0 is truncated: its file 't.bin' holds 50 bytes, its byteLength says 60");
+            "t.gltf: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0 is truncated: its file 't.bin' holds 50 bytes, its "
+            "byteLength says 60");
 }
 
 // Assimp names a missing .bin itself ("could not open referenced file"), and a member of the
@@ -179,7 +218,8 @@ TEST(GltfIndexCheck, DefersAMissingBinAndAWrongTypeButChecksTheRest) {
   json doc = squareU16({0, 1, 2}, "gone.bin", bin);
   Files files;
   EXPECT_EQ(problem(doc, files),
-            "deferred: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0: cannot open its file 'gone.bin' (not beside the glTF file, or unreadable)");
+            "deferred: mesh 0 'quad' primitive 0: indices accessor 1: buffer 0: cannot open its file 'gone.bin' (not beside the "
+            "glTF file, or unreadable)");
 
   doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
   files.byUri["t.bin"] = bin;
@@ -198,12 +238,16 @@ TEST(GltfIndexCheck, RefusesABufferViewOrAccessorReachingPastItsContainer) {
   json doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
   Files files{{{"t.bin", bin}}};
   doc["bufferViews"][1]["byteLength"] = 13;  // 48 + 13 > 60
-  EXPECT_NE(problem(doc, files).find("bufferView 1 (bytes 48 to 48 + 13) reaches past the end of buffer 0 (60 bytes)"), std::string::npos);
+  EXPECT_NE(problem(doc, files).find("bufferView 1 (bytes 48 to 48 + 13) reaches past the end of buffer 0 (60 bytes)"),
+            std::string::npos);
 
   doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
   doc["accessors"][1]["count"] = 7;  // 7 × 2 bytes > the view's 12
-  EXPECT_NE(problem(doc, files).find("indices accessor 1 (7 elements of 2 bytes, 2 apart, from byte 0) reaches past the end of bufferView 1 (12 bytes)"),
-            std::string::npos);
+  EXPECT_NE(
+      problem(doc, files)
+          .find(
+              "indices accessor 1 (7 elements of 2 bytes, 2 apart, from byte 0) reaches past the end of bufferView 1 (12 bytes)"),
+      std::string::npos);
 
   doc = squareU16({0, 1, 2, 0, 2, 3}, "t.bin", bin);
   doc["accessors"][1]["byteOffset"] = 2;  // 2 + 6 × 2 > 12
@@ -226,7 +270,8 @@ TEST(GltfIndexCheck, HonoursAccessorByteOffsetAndViewByteStride) {
   EXPECT_EQ(problem(doc, files), "");  // reads 0, 1, 2; skips the fillers
 
   doc["accessors"][1]["byteOffset"] = 0;  // now the fillers are the indices
-  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 999 at position 0 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: mesh 0 'quad' primitive 0: index 999 at position 0 is out of range (the primitive has 4 vertices)");
 
   doc["bufferViews"][1]["byteStride"] = 1;  // less than a 2-byte index
   EXPECT_NE(problem(doc, files).find("byteStride 1 is less than an element's 2 bytes"), std::string::npos);
@@ -246,9 +291,8 @@ TEST(GltfIndexCheck, SparseSubstitutionsAreCheckedInPlaceOfTheValuesTheyReplace)
     doc["buffers"][0]["byteLength"] = bin.size();
     doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 60}, {"byteLength", targets.size()}});
     doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 64}, {"byteLength", values.size() * 2}});
-    doc["accessors"][1]["sparse"] = {{"count", values.size()},
-                                     {"indices", {{"bufferView", 2}, {"componentType", 5121}}},
-                                     {"values", {{"bufferView", 3}}}};
+    doc["accessors"][1]["sparse"] = {
+        {"count", values.size()}, {"indices", {{"bufferView", 2}, {"componentType", 5121}}}, {"values", {{"bufferView", 3}}}};
     return doc;
   };
   std::string bin;
@@ -258,7 +302,8 @@ TEST(GltfIndexCheck, SparseSubstitutionsAreCheckedInPlaceOfTheValuesTheyReplace)
 
   doc = build({0, 1, 2, 0, 2, 3}, std::string{1}, {8}, bin);  // a bad substitution at position 1
   files.byUri["t.bin"] = bin;
-  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 8 at position 1 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: mesh 0 'quad' primitive 0: index 8 at position 1 is out of range (the primitive has 4 vertices)");
 
   doc = build({0, 1, 2, 0, 2, 3}, std::string{6}, {1}, bin);  // target 6 of 6 elements
   files.byUri["t.bin"] = bin;
@@ -269,7 +314,8 @@ TEST(GltfIndexCheck, SparseSubstitutionsAreCheckedInPlaceOfTheValuesTheyReplace)
   doc = build({0, 1, 2, 0, 2, 3}, std::string{2}, {5}, bin);
   files.byUri["t.bin"] = bin;
   doc["accessors"][1].erase("bufferView");
-  EXPECT_EQ(problem(doc, files), "t.gltf: mesh 0 'quad' primitive 0: index 5 at position 2 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(problem(doc, files),
+            "t.gltf: mesh 0 'quad' primitive 0: index 5 at position 2 is out of range (the primitive has 4 vertices)");
 }
 
 TEST(GltfIndexCheck, ChecksEveryAccessorsLayoutNotOnlyTheIndices) {
@@ -293,7 +339,8 @@ TEST(GltfIndexCheck, ChecksEveryAccessorsLayoutNotOnlyTheIndices) {
   unused.erase("skins");
   EXPECT_EQ(problem(unused, files), "");
   json animated = unused;  // an animation sampler's output is read
-  animated["animations"] = json::array({{{"samplers", json::array({{{"input", 0}, {"output", 2}}})}, {"channels", json::array()}}});
+  animated["animations"] =
+      json::array({{{"samplers", json::array({{{"input", 0}, {"output", 2}}})}, {"channels", json::array()}}});
   EXPECT_NE(problem(animated, files).find("accessor 2 (5 elements of 12 bytes"), std::string::npos);
 
   doc["accessors"][2]["type"] = "VEC5";
@@ -345,7 +392,8 @@ TEST(GltfIndexCheck, RefusesIndicesThatAreNotUnsignedScalars) {
   json doc = squareU16({0, 1, 2}, "t.bin", bin);
   Files files{{{"t.bin", bin}}};
   doc["accessors"][1]["componentType"] = 5126;
-  EXPECT_NE(problem(doc, files).find("indices accessor 1 has componentType 5126; indices are 5121, 5123 or 5125"), std::string::npos);
+  EXPECT_NE(problem(doc, files).find("indices accessor 1 has componentType 5126; indices are 5121, 5123 or 5125"),
+            std::string::npos);
   doc["accessors"][1]["componentType"] = 5123;
   doc["accessors"][1]["type"] = "VEC2";
   EXPECT_NE(problem(doc, files).find("indices accessor 1 is not of type \"SCALAR\""), std::string::npos);
@@ -356,13 +404,18 @@ TEST(GltfIndexCheck, RefusesIndicesThatAreNotUnsignedScalars) {
 
 TEST(GltfIndexCheck, RefusesBrokenContainersAndJson) {
   Files files;
-  EXPECT_NE(problem(std::string("{\"asset\": "), files).find("t.gltf: cannot read it as glTF 2.0: its JSON cannot be parsed: "), std::string::npos);
+  EXPECT_NE(problem(std::string("{\"asset\": "), files).find("t.gltf: cannot read it as glTF 2.0: its JSON cannot be parsed: "),
+            std::string::npos);
   EXPECT_NE(problem(std::string("[1, 2]"), files).find("its JSON is not an object"), std::string::npos);
   // nlohmann refuses a number past the double range with out_of_range, not parse_error.
-  EXPECT_NE(problem(std::string("{\"x\": 1e400}"), files).find("t.gltf: cannot read it as glTF 2.0: its JSON cannot be parsed: number overflow"), std::string::npos);
+  EXPECT_NE(problem(std::string("{\"x\": 1e400}"), files)
+                .find("t.gltf: cannot read it as glTF 2.0: its JSON cannot be parsed: number overflow"),
+            std::string::npos);
   std::string bin;
   const std::string whole = glb(squareU16({0, 1, 2}, "", bin), &bin);
-  EXPECT_NE(problem(whole.substr(0, 12), files, "t.glb").find("t.glb: cannot read it as glTF 2.0: the .glb container is truncated"), std::string::npos);
+  EXPECT_NE(
+      problem(whole.substr(0, 12), files, "t.glb").find("t.glb: cannot read it as glTF 2.0: the .glb container is truncated"),
+      std::string::npos);
   EXPECT_NE(problem(whole.substr(0, whole.size() - 4), files, "t.glb").find("its header says"), std::string::npos);
   std::string badChunk = whole;
   badChunk[14] = '\xff';  // the JSON chunk's length (bytes 12..15) now reaches past the end
@@ -381,10 +434,14 @@ TEST(GltfIndexCheck, ReadsTheJsonAsAssimpDoesThroughBadUtf8AndATrailingNul) {
   text.replace(text.find("QUAD_NAME"), 9, "qu\x9c\xC3(d\xED\xA0\x80");  // stray continuation, cut pair, surrogate
   EXPECT_EQ(problem(text, files), "");
   // Now something to find behind the bad bytes: the positions' sparse part lacks its values' view.
-  doc["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", {{"bufferVIEW", 1}}}};
+  doc["accessors"][0]["sparse"] = {
+      {"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", {{"bufferVIEW", 1}}}};
   text = doc.dump();
-  text.replace(text.find("bufferVIEW"), 10, "buff\x9c\x9c\xF5" "erView");
-  EXPECT_NE(problem(text, files).find("accessor 0 sparse values has no \"bufferView\""), std::string::npos) << problem(text, files);
+  text.replace(text.find("bufferVIEW"), 10,
+               "buff\x9c\x9c\xF5"
+               "erView");
+  EXPECT_NE(problem(text, files).find("accessor 0 sparse values has no \"bufferView\""), std::string::npos)
+      << problem(text, files);
   EXPECT_NE(problem(doc.dump() + std::string("\0{[garbage", 10), files).find("sparse values has no"), std::string::npos);
 }
 
@@ -399,30 +456,35 @@ TEST(GltfIndexCheck, TheFirstOfRepeatedKeysCountsAsInAssimp) {
   // The first "indices" names the POSITION accessor (VEC3): refused; the repeated one is fine.
   std::string first = text;
   first.replace(first.find(indices), indices.size(), "\"indices\":0,\"indices\":1");
-  EXPECT_NE(problem(first, files).find("indices accessor 0 is not of type \"SCALAR\""), std::string::npos) << problem(first, files);
+  EXPECT_NE(problem(first, files).find("indices accessor 0 is not of type \"SCALAR\""), std::string::npos)
+      << problem(first, files);
   std::string second = text;
   second.replace(second.find(indices), indices.size(), "\"indices\":1,\"indices\":0");
   EXPECT_EQ(problem(second, files), "");
   // Inside a skipped repeated value, keys of deeper objects do not leak into their parents.
   std::string nested = text;
-  nested.replace(nested.find(indices), indices.size(), "\"indices\":1,\"extras\":{\"a\":{\"indices\":5}},\"extras\":{\"indices\":7}");
+  nested.replace(nested.find(indices), indices.size(),
+                 "\"indices\":1,\"extras\":{\"a\":{\"indices\":5}},\"extras\":{\"indices\":7}");
   EXPECT_EQ(problem(nested, files), "");
 }
 
 TEST(GltfIndexCheck, RefusesJsonNestedDeeperThanAssimpsParserShouldRecurse) {
   Files files;
-  const std::string deep = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(1200, '[') + std::string(1200, ']') + "}";
-  EXPECT_NE(problem(deep, files).find("t.gltf: cannot read it as glTF 2.0: its JSON nests arrays and objects deeper than 1000 levels"),
-            std::string::npos);
-  const std::string fine = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(100, '[') + std::string(100, ']') + "}";
+  const std::string deep =
+      "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(1200, '[') + std::string(1200, ']') + "}";
+  EXPECT_NE(
+      problem(deep, files).find("t.gltf: cannot read it as glTF 2.0: its JSON nests arrays and objects deeper than 1000 levels"),
+      std::string::npos);
+  const std::string fine =
+      "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(100, '[') + std::string(100, ']') + "}";
   EXPECT_EQ(problem(fine, files), "");
 }
 
 TEST(GltfIndexCheck, ReadsEmissiveStrengthFromTheJsonOfAGltfAndAGlb) {
   std::string bin;
   json doc = squareU16({0, 1, 2}, "", bin);
-  doc["materials"] = json::array({{{"name", "a"}},
-                                  {{"name", "b"}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.5}}}}}}});
+  doc["materials"] = json::array(
+      {{{"name", "a"}}, {{"name", "b"}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.5}}}}}}});
   EXPECT_EQ(Document(doc.dump(), "t.gltf").emissiveStrengths(), (std::vector<double>{1, 4.5}));
   EXPECT_EQ(Document(glb(doc, &bin), "t.glb").emissiveStrengths(), (std::vector<double>{1, 4.5}));
 }
@@ -462,14 +524,16 @@ TEST_F(GltfIndexCheckOnDisk, ValidSquareReadsAndOneBadIndexIsRefusedNamingTheFil
   doc = squareU16({0, 1, 2, 0, 2, 7}, "bad.bin", bin);
   write("bad.bin", bin);
   const fs::path scene = write("bad.gltf", doc.dump());
-  EXPECT_EQ(refusal(scene), scene.string() + ": mesh 0 'quad' primitive 0: index 7 at position 5 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(refusal(scene),
+            scene.string() + ": mesh 0 'quad' primitive 0: index 7 at position 5 is out of range (the primitive has 4 vertices)");
 }
 
 TEST_F(GltfIndexCheckOnDisk, BadIndexInAGlbIsRefused) {
   std::string bin;
   const json doc = squareU16({0, 1, 2, 0, 2, 5}, "", bin);
   const fs::path scene = write("bad.glb", glb(doc, &bin));
-  EXPECT_EQ(refusal(scene), scene.string() + ": mesh 0 'quad' primitive 0: index 5 at position 5 is out of range (the primitive has 4 vertices)");
+  EXPECT_EQ(refusal(scene),
+            scene.string() + ": mesh 0 'quad' primitive 0: index 5 at position 5 is out of range (the primitive has 4 vertices)");
 }
 
 // The check runs before Assimp reads the file, so its messages (naming the buffer) come first.
@@ -486,7 +550,8 @@ TEST_F(GltfIndexCheckOnDisk, TruncatedBinAndAnAccessorPastItsViewAreRefused) {
   write("whole.bin", bin);
   doc["accessors"][1]["count"] = 9;  // 18 bytes from a 12-byte view, past the 60-byte buffer
   scene = write("past.gltf", doc.dump());
-  EXPECT_NE(refusal(scene).find("past.gltf: mesh 0 'quad' primitive 0: indices accessor 1 (9 elements"), std::string::npos) << refusal(scene);
+  EXPECT_NE(refusal(scene).find("past.gltf: mesh 0 'quad' primitive 0: indices accessor 1 (9 elements"), std::string::npos)
+      << refusal(scene);
 }
 
 // Assimp 5.2 follows a sparse part without its values' bufferView into a null pointer (found
@@ -495,7 +560,8 @@ TEST_F(GltfIndexCheckOnDisk, SparseWithoutItsValuesBufferViewIsRefusedBeforeAssi
   std::string bin;
   json doc = squareU16({0, 1, 2, 0, 2, 3}, "s.bin", bin);
   write("s.bin", bin);
-  doc["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", json::object()}};
+  doc["accessors"][0]["sparse"] = {
+      {"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", json::object()}};
   const fs::path scene = write("sparse.gltf", doc.dump());
   EXPECT_EQ(refusal(scene), scene.string() + ": accessor 0 sparse values has no \"bufferView\"");
 }
@@ -507,16 +573,19 @@ TEST_F(GltfIndexCheckOnDisk, BrokenContainerOrJsonIsRefusedBeforeAssimp) {
   std::string bytes = glb(squareU16({0, 1, 2}, "", bin), &bin);
   bytes[15] = '\x80';  // JSON chunk length + 2^31
   fs::path scene = write("huge.glb", bytes);
-  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: the .glb JSON chunk (")) << refusal(scene);
+  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: the .glb JSON chunk ("))
+      << refusal(scene);
   scene = write("cut.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [\n");
-  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: its JSON cannot be parsed: ")) << refusal(scene);
+  EXPECT_TRUE(refusal(scene).starts_with(scene.string() + ": cannot read it as glTF 2.0: its JSON cannot be parsed: "))
+      << refusal(scene);
 }
 
 // A missing .bin is Assimp's to name (the check defers it).
 TEST_F(GltfIndexCheckOnDisk, MissingBinKeepsAssimpsMessage) {
   std::string bin;
   const fs::path scene = write("nobin.gltf", squareU16({0, 1, 2}, "nowhere.bin", bin).dump());
-  EXPECT_EQ(refusal(scene), scene.string() + ": cannot read it as glTF 2.0: GLTF: could not open referenced file \"nowhere.bin\"");
+  EXPECT_EQ(refusal(scene),
+            scene.string() + ": cannot read it as glTF 2.0: GLTF: could not open referenced file \"nowhere.bin\"");
 }
 
 }  // namespace
