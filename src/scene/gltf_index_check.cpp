@@ -227,7 +227,7 @@ class AccessorChecker {
 
   // The first deferred problem (see Document::checkAccessors), or nullopt.
   std::optional<std::string> run() {
-    checkDataUriMediaTypes();
+    checkDataUris();
     // The index data first, so a bad index is reported with its mesh and primitive.
     deferring([&] {
       const auto meshes = doc_.find("meshes");
@@ -276,12 +276,12 @@ class AccessorChecker {
     }
   }
 
-  // Assimp 5.2 leaks the decoded bytes of a buffer whose data: uri has a long media type (found
-  // by the fuzzer: 115 characters and more leak). glTF's media types are short printable ASCII
-  // (application/octet-stream, application/gltf-buffer, image/png, image/jpeg), so a data: uri
-  // of a buffer or image whose media type is longer than 64 characters or not printable ASCII
-  // is refused before Assimp reads it.
-  void checkDataUriMediaTypes() const {
+  // Assimp 5.2 decodes a data: uri's base64 into a new[] buffer and leaks it when decoding then
+  // throws (found by the fuzzer): on a character that is not base64, and on a long media type
+  // (115 characters and more leak). So every data: uri of a buffer or image is checked first:
+  // its media type at most 64 printable ASCII characters (glTF's are application/octet-stream,
+  // application/gltf-buffer, image/png, image/jpeg), its base64 payload base64 only.
+  void checkDataUris() const {
     constexpr std::size_t kMaxMediaType = 64;
     for (const auto& [array, singular] : {std::pair{"buffers", "buffer"}, std::pair{"images", "image"}}) {
       const auto it = doc_.find(array);
@@ -302,6 +302,9 @@ class AccessorChecker {
                "; glTF's are application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
         for (const char c : type)
           if (c < 0x21 || c > 0x7e) fail(what + " has a media type that is not printable ASCII");
+        const std::size_t comma = u.find(',');
+        if (comma != std::string_view::npos && u.substr(0, comma).ends_with(";base64") && !base64Decoded(u.substr(comma + 1)))
+          fail(what + " holds a character that is not base64");
       }
     }
   }

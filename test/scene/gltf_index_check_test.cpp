@@ -157,9 +157,10 @@ TEST(GltfIndexCheck, ReadsUnsignedByteIndicesFromADataUri) {
             "t.gltf: mesh 0 'quad' primitive 0: index 200 at position 5 is out of range (the primitive has 4 vertices)");
 }
 
-// Assimp 5.2 leaks a buffer's decoded bytes when its data: uri's media type is long (the glTF
-// fuzzer found it with 183 characters; from 115 on it leaks): such uris are refused first.
-TEST(GltfIndexCheck, RefusesADataUriWithALongOrNonAsciiMediaType) {
+// Assimp 5.2 leaks a data: uri's decoded bytes when decoding throws: on a long media type (the
+// glTF fuzzer found it with 124 characters; from 115 on it leaks) and on a character that is
+// not base64 (found next). Such uris are refused first, in every buffer and image.
+TEST(GltfIndexCheck, RefusesADataUriWithALongOrNonAsciiMediaTypeOrNonBase64Data) {
   std::string buffer;
   json doc = square(std::string{0, 1, 2, 0, 2, 3}, 5121, 6, "", buffer);
   Files files;
@@ -180,8 +181,14 @@ TEST(GltfIndexCheck, RefusesADataUriWithALongOrNonAsciiMediaType) {
   EXPECT_EQ(problem(text, files),
             "t.gltf: buffer 0's data: uri has a media type of 124 characters (at most 64; glTF's are "
             "application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
+  // The second input: a '-' in the payload of a buffer that no index accessor reads.
   doc["buffers"][0]["uri"] = dataUri(buffer);
-  doc["images"] = json::array({{{"uri", "data:" + std::string(100, 'x') + ";base64,AAAA"}}});  // images too
+  doc["buffers"].push_back({{"byteLength", 3}, {"uri", "data:application/octet-stream;base64,AA-A"}});
+  EXPECT_EQ(problem(doc, files), "t.gltf: buffer 1's data: uri holds a character that is not base64");
+  doc["buffers"].erase(1);
+  doc["images"] = json::array({{{"uri", "data:image/png;base64,AA\"A"}}});
+  EXPECT_EQ(problem(doc, files), "t.gltf: image 0's data: uri holds a character that is not base64");
+  doc["images"] = json::array({{{"uri", "data:" + std::string(100, 'x') + ";base64,AAAA"}}});
   EXPECT_EQ(problem(doc, files),
             "t.gltf: image 0's data: uri has a media type of 100 characters (at most 64; glTF's are "
             "application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
