@@ -48,6 +48,30 @@ int base64Digit(char c) {
   return -1;
 }
 
+// Whether text is RFC 4648 base64, with or without '=' padding (what base64Decoded decodes).
+bool isBase64(std::string_view text) {
+  while (!text.empty() && text.back() == '=') text.remove_suffix(1);
+  return std::all_of(text.begin(), text.end(), [](char c) { return base64Digit(c) >= 0; });
+}
+
+// A data: uri ("data:" media type [";" parameters] "," payload) split as Assimp splits it.
+struct DataUri {
+  std::string_view mediaType;               // up to the first ';' or ','
+  bool base64 = false;                      // the part before the ',' ends with ";base64"
+  std::optional<std::string_view> payload;  // after the first ','; none without one
+};
+
+// `uri` starts with "data:".
+DataUri splitDataUri(std::string_view uri) {
+  DataUri d;
+  d.mediaType = uri.substr(5, std::min(uri.find_first_of(";,", 5), uri.size()) - 5);
+  if (const std::size_t comma = uri.find(','); comma != std::string_view::npos) {
+    d.base64 = uri.substr(0, comma).ends_with(";base64");
+    d.payload = uri.substr(comma + 1);
+  }
+  return d;
+}
+
 // RFC 4648 base64 with or without '=' padding; nullopt for any other character.
 std::optional<std::string> base64Decoded(std::string_view text) {
   while (!text.empty() && text.back() == '=') text.remove_suffix(1);
@@ -293,8 +317,8 @@ class AccessorChecker {
         if (uri == entry.end() || !uri->is_string()) continue;
         const std::string_view u = uri->get_ref<const std::string&>();
         if (!u.starts_with("data:")) continue;
-        const std::size_t end = std::min(u.find_first_of(";,", 5), u.size());  // npos: no parameters, no data
-        const std::string_view type = u.substr(5, end - 5);
+        const DataUri d = splitDataUri(u);
+        const std::string_view type = d.mediaType;
         const std::string what = std::string(singular) + " " + std::to_string(k) + "'s data: uri";
         if (type.size() > kMaxMediaType)
           fail(what + " has a media type of " + std::to_string(type.size()) + " characters (at most " +
@@ -302,9 +326,7 @@ class AccessorChecker {
                "; glTF's are application/octet-stream, application/gltf-buffer, image/png, image/jpeg)");
         for (const char c : type)
           if (c < 0x21 || c > 0x7e) fail(what + " has a media type that is not printable ASCII");
-        const std::size_t comma = u.find(',');
-        if (comma != std::string_view::npos && u.substr(0, comma).ends_with(";base64") && !base64Decoded(u.substr(comma + 1)))
-          fail(what + " holds a character that is not base64");
+        if (d.base64 && d.payload && !isBase64(*d.payload)) fail(what + " holds a character that is not base64");
       }
     }
   }
@@ -427,12 +449,10 @@ class AccessorChecker {
       if (u.starts_with("data:")) {
         source = "its data: uri";
         if (cached == loaded_.end()) {
-          const std::size_t comma = u.find(',');
-          if (comma == std::string::npos || !std::string_view(u).substr(0, comma).ends_with(";base64"))
-            fail(where + ": " + what + "'s data: uri is not base64-encoded (\"data:...;base64,...\")");
-          std::optional<std::string> decoded = base64Decoded(std::string_view(u).substr(comma + 1));
-          if (!decoded) fail(where + ": " + what + "'s data: uri holds a character that is not base64");
-          cached = loaded_.emplace(b, std::move(*decoded)).first;
+          const DataUri d = splitDataUri(u);
+          if (!d.payload || !d.base64) fail(where + ": " + what + "'s data: uri is not base64-encoded (\"data:...;base64,...\")");
+          // checkDataUris refused a payload with a character that is not base64.
+          cached = loaded_.emplace(b, *base64Decoded(*d.payload)).first;
         }
       } else {
         source = "its file " + obj::inQuotes(u);
