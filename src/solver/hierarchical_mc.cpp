@@ -16,6 +16,7 @@
 #include "core/sampling.h"
 #include "solver/decision_table.h"
 #include "solver/interaction_sampler.h"
+#include "solver/linear_source.h"
 #include "solver/solver_common.h"
 
 namespace radmesh {
@@ -208,6 +209,11 @@ class Solver {
       cdf[i + 1] = cdf[i] + (shooting_[leaves[i]] * mesh_.area(leaves[i])).maxComponent();
     const double total = cdf.back();
     if (!(total > 0)) return;
+    // The shooting radiosity's slope inside every leaf, for the rays' power at their origins.
+    if (mc_.linearSources)
+      gradients_ = radiosityGradients(mesh_, leaves, shooting_);
+    else
+      gradients_.assign(leaves.size(), RadiosityGradient{});
     // The decision table is NOT cleared: one decision per element pair for the whole solve.
     // Redrawn every iteration, a pair split as soon as any one of its noisy draws exceeded ε,
     // so the mesh grew with the iteration count (mi on the Cornell box: 810 leaves at
@@ -256,14 +262,31 @@ class Solver {
     const ElementId leaf = leaves[i];
     const double weight = cdf[i + 1] - cdf[i];
     if (!(weight > 0)) return;
-    const Vec3 origin = mesh_.samplePoint(leaf, rng.uniform(), rng.uniform());
+    // The origin: uniform on a flat leaf; on a sloped one with density ∝ its linear radiosity,
+    // so that every ray still carries the leaf's mean power A·B̄.
+    const RadiosityGradient& slope = gradients_[i];
+    const Rgb& mean = shooting_[leaf];
+    Vec3 origin;
+    Rgb b = mean;
+    if (slope.flat()) {
+      const double u1 = rng.uniform(), u2 = rng.uniform();
+      origin = mesh_.samplePoint(leaf, u1, u2);
+    } else {
+      const std::array<double, 4> u{rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform()};
+      origin = sampleLinearDensity(mesh_, leaf, slope, mean, u);
+      // The channels in their proportions at the origin, the sum kept at the mean's: the
+      // density follows the channel sum, each channel's expectation is its own A·B̄.
+      const Rgb atOrigin = slope.at(mean, origin - mesh_.centroid(leaf));
+      const double sum = atOrigin.sum();
+      if (sum > 0) b = atOrigin * (mean.sum() / sum);
+    }
     const Vec3& n = mesh_.normal(leaf);
     const double u1 = rng.uniform(), u2 = rng.uniform();
     const Vec3 direction = cosineDirection(n, u1, u2);
     const SurfaceHit hit = visibility_.closestHit(origin, n, direction);
     if (!hit.valid() || !hit.frontFacing) return;  // escaped or hit a back side: absorbed
-    // Power of the leaf A·B divided by its probability weight/total and the ray count.
-    ray.power = shooting_[leaf] * (mesh_.area(leaf) * total / (weight * static_cast<double>(rays)));
+    // Power of the leaf A·B̄ divided by its probability weight/total and the ray count.
+    ray.power = b * (mesh_.area(leaf) * total / (weight * static_cast<double>(rays)));
     ray.origin = origin;
     ray.hit = hit.point;
     ray.receiver = mesh_.topElement(hit.patch);
@@ -466,6 +489,7 @@ class Solver {
   std::vector<Rgb> radiosity_;          ///< B per element (leaves authoritative, interiors pulled)
   std::vector<Rgb> shooting_;           ///< radiosity propagated in the current iteration
   std::vector<Rgb> received_;           ///< irradiance deposited per element in this iteration
+  std::vector<RadiosityGradient> gradients_;  ///< slope of shooting_ per leaf of this shoot()
   DecisionTable table_;                 ///< oracle decisions, kept for the whole solve
   std::vector<std::uint32_t> active_;   ///< rays of the batch still descending
   std::vector<std::uint64_t> pairs_;    ///< pairs to evaluate this round

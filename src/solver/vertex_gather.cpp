@@ -49,6 +49,15 @@ PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility
     emitters_.patch.push_back(p);
     emitters_.cdf.push_back(emitters_.cdf.back() + power);
   }
+  const std::vector<ElementId> leaves = mesh.leaves();
+  solvedMean_.assign(mesh.elementCount(), Rgb{});
+  solvedGradient_.assign(mesh.elementCount(), RadiosityGradient{});
+  for (ElementId e : leaves) solvedMean_[e] = mesh.faceRadiosity(mesh.face(e));
+  if (options.linearLeaves) {
+    std::vector<RadiosityGradient> g;
+    tbb::task_arena(workerThreads(options.threads)).execute([&] { g = radiosityGradients(mesh, leaves, solvedMean_); });
+    for (std::size_t i = 0; i < leaves.size(); ++i) solvedGradient_[leaves[i]] = g[i];
+  }
 }
 
 GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
@@ -146,8 +155,9 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
       continue;
     }
     if (!hit.frontFacing) continue;
-    const ElementId leaf = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
-    const Rgb& bHit = mesh_.faceRadiosity(mesh_.face(leaf));
+    ElementId leaf = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
+    while (leaf >= solvedMean_.size()) leaf = mesh_.parent(leaf);
+    const Rgb bHit = solvedGradient_[leaf].at(solvedMean_[leaf], hit.point - mesh_.centroid(leaf));
     const Rgb& e = mesh_.material(leaf).emission;
     const Rgb reflected{std::max(0.0, bHit.r - e.r), std::max(0.0, bHit.g - e.g), std::max(0.0, bHit.b - e.b)};
     sum += reflected;

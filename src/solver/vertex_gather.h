@@ -9,6 +9,7 @@
 #include "core/cancel.h"
 #include "core/rgb.h"
 #include "mesh/radiosity_mesh.h"
+#include "solver/linear_source.h"
 #include "visibility/visibility.h"
 
 namespace radmesh {
@@ -21,6 +22,9 @@ struct VertexGatherOptions {
   /// Cosine-distributed rays per vertex that read the solved leaves they hit: the indirect
   /// light, one bounce from the hierarchical solution.
   int bounceRays = 64;
+  /// Read a bounce ray's hit as the hit leaf's limited linear radiosity at the hit point
+  /// (solver/linear_source.h) rather than the leaf's mean; false: the mean.
+  bool linearLeaves = true;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
 };
@@ -66,6 +70,10 @@ class PointGather {
   const Visibility& visibility_;
   VertexGatherOptions options_;
   Emitters emitters_;
+  /// The leaves' solved radiosity and its slope, by element id, as they were at construction:
+  /// a leaf split later (display refinement) is read through the solved leaf above it.
+  std::vector<Rgb> solvedMean_;
+  std::vector<RadiosityGradient> solvedGradient_;
 };
 
 /// What the gather cost.

@@ -1,0 +1,48 @@
+// Linear reconstruction of a piecewise-constant radiosity: a least-squares gradient per leaf,
+// so a source leaf can shoot the variation inside it rather than its flat mean.
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "core/rgb.h"
+#include "core/vec.h"
+#include "mesh/radiosity_mesh.h"
+
+namespace radmesh {
+
+/// d(r, g, b)/dx of one leaf's linear radiosity, in the leaf's plane; B(x) = B̄ + ∇B·(x − c),
+/// with c the leaf's centroid, so the linear function's mean over the leaf is B̄ exactly.
+struct RadiosityGradient {
+  std::array<Vec3, 3> channel{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+
+  /// B̄ + ∇B·offset, with offset = x − c.
+  Rgb at(const Rgb& mean, const Vec3& offset) const {
+    return {mean.r + channel[0].dot(offset), mean.g + channel[1].dot(offset), mean.b + channel[2].dot(offset)};
+  }
+  bool flat() const { return channel[0].isZero(0) && channel[1].isZero(0) && channel[2].isZero(0); }
+};
+
+/// The gradient of every leaf in `leaves` (same order) from the constant values `radiosity`
+/// (indexed by element): a least-squares plane through the centroids of the leaf and of its
+/// neighbours that share a vertex with it, lie in its plane and have its material (a crease or
+/// a material boundary is a real discontinuity, not a slope), each weighted by 1/distance².
+/// The slope is then scaled down until the plane is non-negative at every corner of the leaf,
+/// so B(x) >= 0 over it. A leaf with fewer than two such neighbours in independent directions
+/// stays constant; a linear field is reproduced exactly wherever it is non-negative.
+std::vector<RadiosityGradient> radiosityGradients(const RadiosityMesh& mesh, std::span<const ElementId> leaves,
+                                                  std::span<const Rgb> radiosity);
+
+/// A point of leaf e drawn with density proportional to s(x), the channel sum of the leaf's
+/// linear radiosity B̄ + ∇B·(x − c) (non-negative over the leaf, as radiosityGradients makes
+/// it), from four uniforms in [0, 1). A linear function on a triangle is Σ s_i·λ_i over its
+/// corners' values s_i, so the density is a mixture: a triangle of the leaf by its integral of
+/// s, one of its corners i by s_i, then λ_i from Beta(2, 2) (the uniform triangle's marginal
+/// 2(1 − λ) times λ) and the rest of the point uniform on the opposite segment. With these
+/// origins a ray that carries A·s̄ (split over the channels as B(x)/s(x)) shoots the linear
+/// radiosity with the constant leaf's per-ray power. A flat leaf: uniform, as samplePoint.
+Vec3 sampleLinearDensity(const RadiosityMesh& mesh, ElementId e, const RadiosityGradient& gradient, const Rgb& mean,
+                         const std::array<double, 4>& u);
+
+}  // namespace radmesh
