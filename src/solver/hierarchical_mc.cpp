@@ -210,10 +210,12 @@ class Solver {
     const double total = cdf.back();
     if (!(total > 0)) return;
     // The shooting radiosity's slope inside every leaf, for the rays' power at their origins.
-    if (mc_.linearSources)
+    if (mc_.linearSources) {
       gradients_ = radiosityGradients(mesh_, leaves, shooting_);
-    else
+      densities_ = linearDensities(mesh_, leaves, gradients_, shooting_);
+    } else {
       gradients_.assign(leaves.size(), RadiosityGradient{});
+    }
     // The decision table is NOT cleared: one decision per element pair for the whole solve.
     // Redrawn every iteration, a pair split as soon as any one of its noisy draws exceeded ε,
     // so the mesh grew with the iteration count (mi on the Cornell box: 810 leaves at
@@ -272,8 +274,9 @@ class Solver {
       const double u1 = rng.uniform(), u2 = rng.uniform();
       origin = mesh_.samplePoint(leaf, u1, u2);
     } else {
-      const std::array<double, 4> u{rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform()};
-      origin = sampleLinearDensity(mesh_, leaf, slope, mean, u);
+      const std::array<double, 6> u{rng.uniform(), rng.uniform(), rng.uniform(),
+                                    rng.uniform(), rng.uniform(), rng.uniform()};
+      origin = sampleLinearDensity(mesh_, leaf, densities_[i], u);
       // The channels in their proportions at the origin, the sum kept at the mean's: the
       // density follows the channel sum, each channel's expectation is its own A·B̄.
       const Rgb atOrigin = slope.at(mean, origin - mesh_.centroid(leaf));
@@ -490,6 +493,7 @@ class Solver {
   std::vector<Rgb> shooting_;           ///< radiosity propagated in the current iteration
   std::vector<Rgb> received_;           ///< irradiance deposited per element in this iteration
   std::vector<RadiosityGradient> gradients_;  ///< slope of shooting_ per leaf of this shoot()
+  std::vector<LinearDensity> densities_;      ///< and its corner values, for the ray origins
   DecisionTable table_;                 ///< oracle decisions, kept for the whole solve
   std::vector<std::uint32_t> active_;   ///< rays of the batch still descending
   std::vector<std::uint64_t> pairs_;    ///< pairs to evaluate this round

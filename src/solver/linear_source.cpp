@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -88,50 +87,67 @@ RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<c
   return gradient;
 }
 
-/// The Beta(2, 2) quantile: the root in [0, 1] of 3t² − 2t³ = u (the trigonometric root of the
-/// depressed cubic in t − 1/2).
-double beta22Quantile(double u) {
-  const double theta = std::acos(std::clamp(1.0 - 2.0 * u, -1.0, 1.0));
-  return 0.5 + std::cos((theta - 2.0 * std::numbers::pi) / 3.0);
+/// Beta(2, 2), the density 6t(1 − t): the median of three uniforms.
+double beta22(double a, double b, double c) { return std::max(std::min(a, b), std::min(std::max(a, b), c)); }
+
+/// A point of triangle (p0, p1, p2) with density ∝ the linear function of corner values s[0..2]
+/// (not all zero): corner i by `pick`, λ_i = `lambda` (Beta(2, 2)), the rest at `along` on the
+/// opposite side.
+Vec3 sampleLinearTriangle(const Vec3& p0, const Vec3& p1, const Vec3& p2, double s0, double s1, double s2, double pick,
+                          double lambda, double along) {
+  const double target = pick * (s0 + s1 + s2);
+  const Vec3 *a = &p0, *b = &p1, *c = &p2;
+  if (target >= s0 + s1) {
+    a = &p2, b = &p0, c = &p1;
+  } else if (target >= s0) {
+    a = &p1, b = &p2, c = &p0;
+  }
+  return *a * lambda + (*b + (*c - *b) * along) * (1.0 - lambda);
 }
 
-/// A point of triangle (p[0], p[1], p[2]) with density ∝ the linear function of corner
-/// values s[0..2] (not all zero), from two uniforms and one more for the corner choice.
-Vec3 sampleLinearTriangle(const std::array<Vec3, 3>& p, const std::array<double, 3>& s, double pick, double u1, double u2) {
-  const double total = s[0] + s[1] + s[2];
-  int i = 0;
-  double target = pick * total;
-  while (i < 2 && target >= s[i]) target -= s[i++];
-  const double lambda = beta22Quantile(u1);
-  const Vec3& a = p[i];
-  const Vec3& b = p[(i + 1) % 3];
-  const Vec3& c = p[(i + 2) % 3];
-  return a * lambda + (b + (c - b) * u2) * (1.0 - lambda);
+LinearDensity densityOf(const RadiosityMesh& mesh, ElementId e, const RadiosityGradient& gradient, const Rgb& mean) {
+  LinearDensity d;
+  const Vec3 c = mesh.centroid(e);
+  const int n = mesh.cornerCount(e);
+  std::array<Vec3, 4> p;
+  for (int k = 0; k < n; ++k) {
+    p[k] = mesh.corner(e, k);
+    d.corner[k] = std::max(0.0, gradient.at(mean, p[k] - c).sum());  // >= 0 already; rounding aside
+  }
+  if (n == 4) {
+    // A quad as triangles (0, 1, 2) and (0, 2, 3), as samplePoint splits it: each's ∫s is its
+    // area times the mean of its corner values.
+    const Vec3& normal = mesh.normal(e);
+    const double a1 = 0.5 * std::abs((p[1] - p[0]).cross(p[2] - p[0]).dot(normal));
+    const double a2 = 0.5 * std::abs((p[2] - p[0]).cross(p[3] - p[0]).dot(normal));
+    const double w1 = a1 * (d.corner[0] + d.corner[1] + d.corner[2]), w2 = a2 * (d.corner[0] + d.corner[2] + d.corner[3]);
+    d.firstTriangle = w1 + w2 > 0 ? w1 / (w1 + w2) : 1.0;
+  }
+  return d;
 }
 
 }  // namespace
 
-Vec3 sampleLinearDensity(const RadiosityMesh& mesh, ElementId e, const RadiosityGradient& gradient, const Rgb& mean,
-                         const std::array<double, 4>& u) {
-  if (gradient.flat()) return mesh.samplePoint(e, u[0], u[1]);
-  const Vec3 c = mesh.centroid(e);
-  const int n = mesh.cornerCount(e);
-  std::array<Vec3, 4> p;
-  std::array<double, 4> s{};
-  for (int k = 0; k < n; ++k) {
-    p[k] = mesh.corner(e, k);
-    s[k] = std::max(0.0, gradient.at(mean, p[k] - c).sum());  // >= 0 already; rounding aside
+Vec3 sampleLinearDensity(const RadiosityMesh& mesh, ElementId e, const LinearDensity& density,
+                         const std::array<double, 6>& u) {
+  const std::array<double, 4>& s = density.corner;
+  const double lambda = beta22(u[2], u[3], u[4]);
+  if (mesh.cornerCount(e) == 4 && u[0] >= density.firstTriangle) {
+    if (!(s[0] + s[2] + s[3] > 0)) return mesh.samplePoint(e, u[0], u[5]);
+    return sampleLinearTriangle(mesh.corner(e, 0), mesh.corner(e, 2), mesh.corner(e, 3), s[0], s[2], s[3], u[1], lambda, u[5]);
   }
-  if (n == 3) return sampleLinearTriangle({p[0], p[1], p[2]}, {s[0], s[1], s[2]}, u[0], u[1], u[2]);
-  // A quad as triangles (0, 1, 2) and (0, 2, 3), as samplePoint splits it: the first by its
-  // share of ∫s, which is its area times the mean of its corner values.
-  const Vec3& normal = mesh.normal(e);
-  const double a1 = 0.5 * std::abs((p[1] - p[0]).cross(p[2] - p[0]).dot(normal));
-  const double a2 = 0.5 * std::abs((p[2] - p[0]).cross(p[3] - p[0]).dot(normal));
-  const double w1 = a1 * (s[0] + s[1] + s[2]), w2 = a2 * (s[0] + s[2] + s[3]);
-  if (!(w1 + w2 > 0)) return mesh.samplePoint(e, u[0], u[1]);
-  if (u[3] * (w1 + w2) < w1) return sampleLinearTriangle({p[0], p[1], p[2]}, {s[0], s[1], s[2]}, u[0], u[1], u[2]);
-  return sampleLinearTriangle({p[0], p[2], p[3]}, {s[0], s[2], s[3]}, u[0], u[1], u[2]);
+  if (!(s[0] + s[1] + s[2] > 0)) return mesh.samplePoint(e, u[0], u[5]);
+  return sampleLinearTriangle(mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2), s[0], s[1], s[2], u[1], lambda, u[5]);
+}
+
+std::vector<LinearDensity> linearDensities(const RadiosityMesh& mesh, std::span<const ElementId> leaves,
+                                           std::span<const RadiosityGradient> gradients, std::span<const Rgb> radiosity) {
+  std::vector<LinearDensity> densities(leaves.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 256), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i)
+      if (!gradients[i].flat()) densities[i] = densityOf(mesh, leaves[i], gradients[i], radiosity[leaves[i]]);
+  });
+  return densities;
 }
 
 std::vector<RadiosityGradient> radiosityGradients(const RadiosityMesh& mesh, std::span<const ElementId> leaves,

@@ -34,15 +34,26 @@ struct RadiosityGradient {
 std::vector<RadiosityGradient> radiosityGradients(const RadiosityMesh& mesh, std::span<const ElementId> leaves,
                                                   std::span<const Rgb> radiosity);
 
-/// A point of leaf e drawn with density proportional to s(x), the channel sum of the leaf's
-/// linear radiosity B̄ + ∇B·(x − c) (non-negative over the leaf, as radiosityGradients makes
-/// it), from four uniforms in [0, 1). A linear function on a triangle is Σ s_i·λ_i over its
-/// corners' values s_i, so the density is a mixture: a triangle of the leaf by its integral of
-/// s, one of its corners i by s_i, then λ_i from Beta(2, 2) (the uniform triangle's marginal
-/// 2(1 − λ) times λ) and the rest of the point uniform on the opposite segment. With these
-/// origins a ray that carries A·s̄ (split over the channels as B(x)/s(x)) shoots the linear
-/// radiosity with the constant leaf's per-ray power. A flat leaf: uniform, as samplePoint.
-Vec3 sampleLinearDensity(const RadiosityMesh& mesh, ElementId e, const RadiosityGradient& gradient, const Rgb& mean,
-                         const std::array<double, 4>& u);
+/// What drawing points from one leaf's linear radiosity needs, computed once per leaf and
+/// iteration: s, the channel sum of B̄ + ∇B·(x − c), at the leaf's corners (non-negative, as
+/// radiosityGradients makes it), and the share of ∫s on a quad's first triangle (0, 1, 2).
+struct LinearDensity {
+  std::array<double, 4> corner{};
+  double firstTriangle = 1;  ///< 1 for a triangle
+};
+
+/// The LinearDensity of every leaf in `leaves` (same order) with its gradient and mean.
+std::vector<LinearDensity> linearDensities(const RadiosityMesh& mesh, std::span<const ElementId> leaves,
+                                           std::span<const RadiosityGradient> gradients, std::span<const Rgb> radiosity);
+
+/// A point of leaf e drawn with density proportional to s(x), from six uniforms in [0, 1). A
+/// linear function on a triangle is Σ s_i·λ_i over its corners' values s_i, so the density is
+/// a mixture: a triangle of the leaf by its integral of s (u0), one of its corners i by s_i
+/// (u1), then λ_i from Beta(2, 2) (the uniform triangle's marginal 2(1 − λ) times λ; the
+/// median of u2, u3, u4) and the rest of the point uniform on the opposite segment (u5). With
+/// these origins a ray that carries A·s̄ (split over the channels as B(x)/s(x)) shoots the
+/// linear radiosity with the constant leaf's per-ray power. Corners all 0: uniform.
+Vec3 sampleLinearDensity(const RadiosityMesh& mesh, ElementId e, const LinearDensity& density,
+                         const std::array<double, 6>& u);
 
 }  // namespace radmesh

@@ -200,12 +200,17 @@ TEST(LinearSource, OriginsFollowTheLinearRadiosity) {
   const Moments t2 = triangleMoments(p[0], p[2], p[3], f[0], f[2], f[3]);
   const Vec3 expected = (t1.first + t2.first) / (t1.mass + t2.mass);
 
+  const std::vector<ElementId> leaf{e};
+  const std::vector<RadiosityGradient> slope{g};
+  std::vector<Rgb> b(mesh.elementCount());
+  b[e] = mean;
+  const LinearDensity density = linearDensities(mesh, leaf, slope, b)[0];
   constexpr int kPoints = 200000;
   RandomStream rng(7, 0, 0);
   Vec3 sum = Vec3::Zero(), squares = Vec3::Zero();
   for (int i = 0; i < kPoints; ++i) {
-    const std::array<double, 4> u{rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform()};
-    const Vec3 x = sampleLinearDensity(mesh, e, g, mean, u);
+    const std::array<double, 6> u{rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform()};
+    const Vec3 x = sampleLinearDensity(mesh, e, density, u);
     sum += x;
     squares += x.cwiseProduct(x);
   }
