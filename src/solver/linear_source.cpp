@@ -74,8 +74,10 @@ RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<c
     // (Barth-Jespersen) would: that keeps no new extrema, but it flattens a leaf at a surface's
     // edge wherever the light rises or falls towards it (it is the extreme of its neighbours), such as the floor's leaves
     // along a block's base, which are the ones whose slope a dark face beside them sees.
-    // Measured on the Cornell box (8e5 rays, seeds 1-6), positivity alone left the worst
-    // block face 3.2 % bright against 4.7 % with the limiter (6.1 % for constant leaves).
+    // Measured on the Cornell box (8e5 rays, seeds 1-6, in the commit that made this), the
+    // worst block face came out 3.2 % bright with positivity alone against 4.7 % with the
+    // limiter (6.1 % with constant leaves), and the default refine's Gouraud error was lower
+    // for every seed of 1-3.
     const double b = channel(mean, k);
     double limit = 1.0;
     for (int j = 0; j < corners; ++j) {
