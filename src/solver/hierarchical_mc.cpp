@@ -211,7 +211,7 @@ class Solver {
     if (!(total > 0)) return;
     // The shooting radiosity's slope inside every leaf, for the rays' power at their origins.
     if (mc_.linearSources) {
-      gradients_ = radiosityGradients(mesh_, leaves, shooting_);
+      gradients_ = radiosityGradients(mesh_, leaves, shooting_, SlopeLimit::NonNegative);
       densities_ = linearDensities(mesh_, leaves, gradients_, shooting_);
     } else {
       gradients_.assign(leaves.size(), RadiosityGradient{});

@@ -1,8 +1,9 @@
-// Least-squares radiosity gradients over the leaves' vertex neighbourhoods, kept non-negative.
+// Least-squares radiosity gradients over the leaves' vertex neighbourhoods, limited; the sampler of their density.
 #include "solver/linear_source.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -28,7 +29,7 @@ bool sameSurface(const RadiosityMesh& mesh, ElementId e, ElementId m) {
   return std::abs(offset.dot(n)) <= 1e-5 * offset.norm();
 }
 
-RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<const Rgb> radiosity) {
+RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<const Rgb> radiosity, SlopeLimit slopeLimit) {
   const SurfaceMesh& surface = mesh.surface();
   std::array<ElementId, kMaxNeighbours> neighbours;
   int count = 0;
@@ -52,6 +53,8 @@ RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<c
   const Rgb& mean = radiosity[e];
   double m11 = 0, m12 = 0, m22 = 0;
   std::array<Vec2, 3> rhs{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+  std::array<double, 3> lowest{}, highest{};  // over the leaf and its neighbours
+  for (int k = 0; k < 3; ++k) lowest[k] = highest[k] = channel(mean, k);
   for (int i = 0; i < count; ++i) {
     const Vec3 offset = mesh.centroid(neighbours[i]) - c;
     const Vec2 d(offset.dot(t1), offset.dot(t2));
@@ -59,7 +62,12 @@ RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<c
     m11 += w * d.x() * d.x();
     m12 += w * d.x() * d.y();
     m22 += w * d.y() * d.y();
-    for (int k = 0; k < 3; ++k) rhs[k] += w * (channel(radiosity[neighbours[i]], k) - channel(mean, k)) * d;
+    for (int k = 0; k < 3; ++k) {
+      const double value = channel(radiosity[neighbours[i]], k);
+      rhs[k] += w * (value - channel(mean, k)) * d;
+      lowest[k] = std::min(lowest[k], value);
+      highest[k] = std::max(highest[k], value);
+    }
   }
   // The weights make M dimensionless; neighbours along one line only leave it singular.
   const double det = m11 * m22 - m12 * m12;
@@ -69,20 +77,24 @@ RadiosityGradient gradientOf(const RadiosityMesh& mesh, ElementId e, std::span<c
   for (int k = 0; k < 3; ++k) {
     const Vec2 g((m22 * rhs[k].x() - m12 * rhs[k].y()) / det, (m11 * rhs[k].y() - m12 * rhs[k].x()) / det);
     Vec3 slope = g.x() * t1 + g.y() * t2;
-    // Scaled down as far as needed to keep the channel non-negative at every corner (and so
-    // over the whole convex hull of the leaf). Not limited further, as a flux limiter
-    // (Barth-Jespersen) would: that keeps no new extrema, but it flattens a leaf at a surface's
-    // edge wherever the light rises or falls towards it (it is the extreme of its neighbours), such as the floor's leaves
-    // along a block's base, which are the ones whose slope a dark face beside them sees.
-    // Measured on the Cornell box (8e5 rays, seeds 1-6, in the commit that made this), the
-    // worst block face came out 3.2 % bright with positivity alone against 4.7 % with the
-    // limiter (6.1 % with constant leaves), and the default refine's Gouraud error was lower
-    // for every seed of 1-3.
+    // The largest fraction of the slope that keeps every corner (and so the whole convex hull
+    // of the leaf) at or above 0, or with WithinNeighbours within [lowest, highest]. The
+    // source uses NonNegative: a flux limiter flattens a leaf at a surface's edge wherever
+    // the light rises or falls towards it (it is the extreme of its neighbours), such as the
+    // floor's leaves along a block's base, which are the ones whose slope a dark face beside
+    // them sees. Measured on the Cornell box (8e5 rays, seeds 1-6, in the commit that made
+    // this), the worst block face came out 3.2 % bright with NonNegative sources against
+    // 4.7 % with the limiter (6.1 % with constant leaves).
     const double b = channel(mean, k);
+    const double floor = slopeLimit == SlopeLimit::WithinNeighbours ? lowest[k] : 0.0;
+    const double ceiling = slopeLimit == SlopeLimit::WithinNeighbours ? highest[k] : std::numeric_limits<double>::infinity();
     double limit = 1.0;
     for (int j = 0; j < corners; ++j) {
       const double delta = slope.dot(mesh.corner(e, j) - c);
-      if (delta < 0) limit = std::min(limit, b / -delta);
+      if (delta < 0)
+        limit = std::min(limit, (b - floor) / -delta);
+      else if (delta > 0)
+        limit = std::min(limit, (ceiling - b) / delta);
     }
     gradient.channel[k] = slope * std::max(limit, 0.0);
   }
@@ -153,10 +165,10 @@ std::vector<LinearDensity> linearDensities(const RadiosityMesh& mesh, std::span<
 }
 
 std::vector<RadiosityGradient> radiosityGradients(const RadiosityMesh& mesh, std::span<const ElementId> leaves,
-                                                  std::span<const Rgb> radiosity) {
+                                                  std::span<const Rgb> radiosity, SlopeLimit limit) {
   std::vector<RadiosityGradient> gradients(leaves.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 256), [&](const auto& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) gradients[i] = gradientOf(mesh, leaves[i], radiosity);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) gradients[i] = gradientOf(mesh, leaves[i], radiosity, limit);
   });
   return gradients;
 }

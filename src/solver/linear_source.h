@@ -24,15 +24,27 @@ struct RadiosityGradient {
   bool flat() const { return channel[0].isZero(0) && channel[1].isZero(0) && channel[2].isZero(0); }
 };
 
+/// How far a leaf's slope may go (radiosityGradients).
+enum class SlopeLimit {
+  /// Scaled down only until every corner is non-negative. For a source: its integral keeps
+  /// the mean whatever the slope, and a leaf at a surface's edge keeps the slope its
+  /// neighbours show (the floor leaves along a block's base).
+  NonNegative,
+  /// Also no corner beyond the smallest or largest value among the leaf and its neighbours
+  /// (Barth-Jespersen). For point reads: an unlimited slope extrapolates past a leaf's
+  /// neighbours where the light changes fastest, at a contact shadow.
+  WithinNeighbours,
+};
+
 /// The gradient of every leaf in `leaves` (same order) from the constant values `radiosity`
 /// (indexed by element): a least-squares plane through the centroids of the leaf and of its
 /// neighbours that share a vertex with it, lie in its plane and have its material (a crease or
-/// a material boundary is a real discontinuity, not a slope), each weighted by 1/distance².
-/// The slope is then scaled down until the plane is non-negative at every corner of the leaf,
-/// so B(x) >= 0 over it. A leaf with fewer than two such neighbours in independent directions
-/// stays constant; a linear field is reproduced exactly wherever it is non-negative.
+/// a material boundary is a real discontinuity, not a slope), each weighted by 1/distance²,
+/// then scaled down as `limit` says, so B(x) >= 0 over the leaf either way. A leaf with fewer
+/// than two such neighbours in independent directions stays constant; with NonNegative a
+/// linear field is reproduced exactly wherever it is non-negative.
 std::vector<RadiosityGradient> radiosityGradients(const RadiosityMesh& mesh, std::span<const ElementId> leaves,
-                                                  std::span<const Rgb> radiosity);
+                                                  std::span<const Rgb> radiosity, SlopeLimit limit);
 
 /// What drawing points from one leaf's linear radiosity needs, computed once per leaf and
 /// iteration: s, the channel sum of B̄ + ∇B·(x − c), at the leaf's corners (non-negative, as

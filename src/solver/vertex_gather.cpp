@@ -55,7 +55,11 @@ PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility
   for (ElementId e : leaves) solvedMean_[e] = mesh.faceRadiosity(mesh.face(e));
   if (options.linearLeaves) {
     std::vector<RadiosityGradient> g;
-    tbb::task_arena(workerThreads(options.threads)).execute([&] { g = radiosityGradients(mesh, leaves, solvedMean_); });
+    // Limited to the neighbours' range: a point read near a contact shadow must not take an
+    // unlimited slope's extrapolation (measured on the Cornell box, default refine, seeds
+    // 1-3: the short block's displayed -z face -4.4 % with NonNegative, -0.1 % with this).
+    tbb::task_arena(workerThreads(options.threads)).execute(
+        [&] { g = radiosityGradients(mesh, leaves, solvedMean_, SlopeLimit::WithinNeighbours); });
     for (std::size_t i = 0; i < leaves.size(); ++i) solvedGradient_[leaves[i]] = g[i];
   }
 }

@@ -22,8 +22,9 @@ struct VertexGatherOptions {
   /// Cosine-distributed rays per vertex that read the solved leaves they hit: the indirect
   /// light, one bounce from the hierarchical solution.
   int bounceRays = 64;
-  /// Read a bounce ray's hit as the hit leaf's limited linear radiosity at the hit point
-  /// (solver/linear_source.h) rather than the leaf's mean; false: the mean.
+  /// Read a bounce ray's hit as the hit leaf's linear radiosity at the hit point, its slope
+  /// limited to its neighbours' range (solver/linear_source.h), rather than the leaf's mean;
+  /// false: the mean.
   bool linearLeaves = true;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores

@@ -1,5 +1,6 @@
-// Tests of the leaves' limited linear radiosity (solver/linear_source.h): exact on a linear
-// field, mean-preserving, within its neighbours at a jump, blind across creases and materials.
+// Tests of the leaves' linear radiosity (solver/linear_source.h): exact on a linear field,
+// mean-preserving, non-negative or within its neighbours at a jump, blind across creases and
+// materials, and ray origins that follow it.
 #include "solver/linear_source.h"
 
 #include <gtest/gtest.h>
@@ -73,7 +74,7 @@ TEST(LinearSource, RecoversALinearField) {
   const auto b = sampled(mesh, leaves, [](const Vec3& x) {
     return Rgb{1 + 2 * x.x() + x.z(), 3 - x.x(), 0.5 + 0.25 * x.z()};
   });
-  const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b);
+  const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b, SlopeLimit::NonNegative);
   const std::array<Vec3, 3> exact{Vec3(2, 0, 1), Vec3(-1, 0, 0), Vec3(0, 0, 0.25)};
   for (std::size_t i = 0; i < leaves.size(); ++i)
     for (int c = 0; c < 3; ++c) EXPECT_LT((g[i].channel[c] - exact[c]).norm(), 1e-5) << "leaf " << leaves[i] << " channel " << c;
@@ -91,7 +92,7 @@ TEST(LinearSource, KeepsTheLeafMeanExactly) {
   splitUniformly(mesh, 0, 2);
   const std::vector<ElementId> leaves = mesh.leaves();
   const auto b = sampled(mesh, leaves, [](const Vec3& x) { return Rgb::grey(10 + 4 * x.x() - 3 * x.z()); });
-  const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b);
+  const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b, SlopeLimit::NonNegative);
   int sloped = 0;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     const ElementId e = leaves[i];
@@ -116,7 +117,7 @@ TEST(LinearSource, StaysNonNegativeAtAShadowEdge) {
   splitUniformly(mesh, 0, 3);
   const std::vector<ElementId> leaves = mesh.leaves();
   const auto b = sampled(mesh, leaves, [](const Vec3& x) { return Rgb::grey(x.x() < 0.5 ? 1.0 : 0.01); });
-  const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b);
+  const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b, SlopeLimit::NonNegative);
   int scaled = 0;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     const ElementId e = leaves[i];
@@ -129,6 +130,42 @@ TEST(LinearSource, StaysNonNegativeAtAShadowEdge) {
     if (g[i].channel[0].norm() > 0 && darkest < 1e-9) ++scaled;
   }
   EXPECT_GT(scaled, 0);  // some slope was steep enough to need the scaling
+}
+
+TEST(LinearSource, WithinNeighboursMakesNoNewExtremum) {
+  // A shadow edge across two leaves: lit 1 for x < 0.375, then 0.7 and 0.4 on the two columns
+  // the edge crosses, shadowed 0.1 beyond. With WithinNeighbours (the vertex gather's point
+  // reads) no corner leaves [0.1, 1] and the two columns beside the edge, each the extreme of
+  // its neighbours, stay flat, while the crossed columns keep a slope. With NonNegative (the
+  // sources) those two columns do slope, which is the difference the limit makes.
+  const Scene s = scene(kFloor);
+  RadiosityMesh mesh(s);
+  splitUniformly(mesh, 0, 3);
+  const std::vector<ElementId> leaves = mesh.leaves();
+  const auto b = sampled(mesh, leaves, [](const Vec3& x) {
+    return Rgb::grey(x.x() < 0.375 ? 1.0 : x.x() < 0.5 ? 0.7 : x.x() < 0.625 ? 0.4 : 0.1);
+  });
+  const std::vector<RadiosityGradient> limited = radiosityGradients(mesh, leaves, b, SlopeLimit::WithinNeighbours);
+  const std::vector<RadiosityGradient> free = radiosityGradients(mesh, leaves, b, SlopeLimit::NonNegative);
+  int crossedSloped = 0, besideSlopedFree = 0;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    const ElementId e = leaves[i];
+    const double x = mesh.centroid(e).x();
+    for (int k = 0; k < mesh.cornerCount(e); ++k) {
+      const double value = limited[i].at(b[e], mesh.corner(e, k) - mesh.centroid(e)).r;
+      EXPECT_GE(value, 0.1 - 1e-12) << "leaf " << e << " corner " << k;
+      EXPECT_LE(value, 1.0 + 1e-12) << "leaf " << e << " corner " << k;
+    }
+    const bool beside = std::abs(x - 0.3125) < 1e-6 || std::abs(x - 0.6875) < 1e-6;
+    const bool crossed = std::abs(x - 0.4375) < 1e-6 || std::abs(x - 0.5625) < 1e-6;
+    if (beside) {
+      EXPECT_EQ(limited[i].channel[0].norm(), 0.0) << "leaf " << e;
+      if (free[i].channel[0].norm() > 0) ++besideSlopedFree;
+    }
+    if (crossed && limited[i].channel[0].norm() > 0) ++crossedSloped;
+  }
+  EXPECT_EQ(crossedSloped, 16);
+  EXPECT_EQ(besideSlopedFree, 16);
 }
 
 TEST(LinearSource, ACreaseOrAMaterialBoundaryIsNotASlope) {
@@ -148,7 +185,7 @@ TEST(LinearSource, ACreaseOrAMaterialBoundaryIsNotASlope) {
     std::vector<Rgb> b(mesh.elementCount());
     const std::array<double, 3> value{1, 5, 3};
     for (const ElementId e : leaves) b[e] = Rgb::grey(value[mesh.patch(e)]);
-    const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b);
+    const std::vector<RadiosityGradient> g = radiosityGradients(mesh, leaves, b, SlopeLimit::NonNegative);
     int sloped = 0;
     for (std::size_t i = 0; i < leaves.size(); ++i) {
       if (g[i].channel[0].norm() == 0) continue;
