@@ -79,6 +79,9 @@ class RadiosityMesh {
 
   /// Point uniformly distributed by area on e, from two uniform numbers in [0, 1).
   Vec3 samplePoint(ElementId e, double u1, double u2) const;
+  /// A quad's area share of its first triangle (c0, c1, c2), the split samplePoint uses; 1 for
+  /// a triangle.
+  double firstTriangleFraction(ElementId e) const { return firstTriangleFraction_[e]; }
 
   /// Splits leaf e into four children (quads: at edge midpoints and centre; triangles: at edge
   /// midpoints) by splitting its OpenMesh face in place; reuses midpoint vertices a neighbour

@@ -123,18 +123,13 @@ LinearDensity densityOf(const RadiosityMesh& mesh, ElementId e, const RadiosityG
   LinearDensity d;
   const Vec3 c = mesh.centroid(e);
   const int n = mesh.cornerCount(e);
-  std::array<Vec3, 4> p;
-  for (int k = 0; k < n; ++k) {
-    p[k] = mesh.corner(e, k);
-    d.corner[k] = std::max(0.0, gradient.at(mean, p[k] - c).sum());  // >= 0 already; rounding aside
-  }
+  for (int k = 0; k < n; ++k)
+    d.corner[k] = std::max(0.0, gradient.at(mean, mesh.corner(e, k) - c).sum());  // >= 0 already; rounding aside
   if (n == 4) {
     // A quad as triangles (0, 1, 2) and (0, 2, 3), as samplePoint splits it: each's ∫s is its
     // area times the mean of its corner values.
-    const Vec3& normal = mesh.normal(e);
-    const double a1 = 0.5 * std::abs((p[1] - p[0]).cross(p[2] - p[0]).dot(normal));
-    const double a2 = 0.5 * std::abs((p[2] - p[0]).cross(p[3] - p[0]).dot(normal));
-    const double w1 = a1 * (d.corner[0] + d.corner[1] + d.corner[2]), w2 = a2 * (d.corner[0] + d.corner[2] + d.corner[3]);
+    const double f = mesh.firstTriangleFraction(e);
+    const double w1 = f * (d.corner[0] + d.corner[1] + d.corner[2]), w2 = (1 - f) * (d.corner[0] + d.corner[2] + d.corner[3]);
     d.firstTriangle = w1 + w2 > 0 ? w1 / (w1 + w2) : 1.0;
   }
   return d;
