@@ -187,6 +187,10 @@ struct Document::Impl {
     if (length > bytes.size())
       fail("the .glb container is truncated: its header says " + plural(length, "byte", "bytes") + ", the file has " +
            std::to_string(bytes.size()));
+    // A header length below the two headers would make every bound below wrap around.
+    if (length < 20)
+      fail("the .glb container's header says it is " + plural(length, "byte", "bytes") +
+           " long, less than its header and first chunk header (20 bytes)");
     const std::size_t end = length;
     const std::uint32_t jsonLength = readU32(bytes, 12);
     if (readU32(bytes, 16) != kChunkJson) fail("the .glb container's first chunk is not its JSON chunk");

@@ -427,6 +427,13 @@ TEST(GltfIndexCheck, RefusesBrokenContainersAndJson) {
   std::string badChunk = whole;
   badChunk[14] = '\xff';  // the JSON chunk's length (bytes 12..15) now reaches past the end
   EXPECT_NE(problem(badChunk, files, "t.glb").find("the .glb JSON chunk"), std::string::npos);
+  // fuzz_gltf_reader found a header length below 20: every chunk bound wrapped round and the
+  // BIN chunk's header was read far past the file.
+  std::string shortHeader = whole;
+  shortHeader[8] = '\x10';  // the container's length (bytes 8..11) is now 16
+  shortHeader[9] = shortHeader[10] = shortHeader[11] = '\0';
+  EXPECT_NE(problem(shortHeader, files, "t.glb").find("header says it is 16 bytes long, less than its header"),
+            std::string::npos);
 }
 
 // Assimp's rapidjson reads up to a NUL and does not validate UTF-8; the check must see the same
