@@ -510,10 +510,30 @@ class AccessorChecker {
     return span <= available;
   }
 
+  // Assimp 5.2 reads a sparse part's views whatever else is wrong with its accessor (a
+  // componentType of the wrong JSON type is left at its default, and it reads on), so a missing
+  // or mistyped view is refused here, before anything the check would only defer (found by
+  // fuzz_gltf_reader: a sparse "componentType": 5.121 beside values without a "bufferView").
+  void requireSparseViews(const json& accessor, const std::string& what) const {
+    const auto s = accessor.find("sparse");
+    if (s == accessor.end()) return;
+    const std::string swhat = what + " sparse";
+    if (!s->is_object()) fail(swhat + " is not an object");
+    for (const char* part : {"indices", "values"}) {
+      const auto p = s->find(part);
+      if (p == s->end() || !p->is_object()) fail(swhat + " has no \"" + part + "\" object");
+      const auto view = p->find("bufferView");
+      if (view == p->end()) fail(swhat + " " + part + " has no \"bufferView\"");
+      if (!view->is_number_unsigned()) fail(swhat + " " + part + ": \"bufferView\" is not a non-negative integer");
+      element("bufferViews", "bufferView", view->get<std::uint64_t>(), swhat + " " + part);
+    }
+  }
+
   // Accessor a's layout, every range checked; `what` names it in messages. The sparse values are
   // read (as unsigned scalars) only when `readSparseValues`, for an index accessor.
   AccessorLayout layout(std::uint64_t a, const std::string& what, bool readSparseValues) {
     const json& accessor = element("accessors", "accessor", a, what);
+    requireSparseViews(accessor, what);
     AccessorLayout l;
     const std::uint64_t componentType = requiredUint(accessor, "componentType", what);
     l.componentSize = componentSize(componentType);

@@ -578,6 +578,16 @@ TEST_F(GltfIndexCheckOnDisk, SparseWithoutItsValuesBufferViewIsRefusedBeforeAssi
       {"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", json::object()}};
   const fs::path scene = write("sparse.gltf", doc.dump());
   EXPECT_EQ(refusal(scene), scene.string() + ": accessor 0 sparse values has no \"bufferView\"");
+  // A member of the wrong JSON type elsewhere in the accessor (which alone the check leaves to
+  // Assimp) must not skip the sparse check: Assimp reads on into the missing view (fuzz finding:
+  // the sparse indices' componentType was 5.121).
+  doc["accessors"][0]["sparse"]["indices"]["componentType"] = 5.121;
+  doc["accessors"][0]["componentType"] = "5126";
+  const fs::path mistyped = write("mistyped.gltf", doc.dump());
+  EXPECT_EQ(refusal(mistyped), mistyped.string() + ": accessor 0 sparse values has no \"bufferView\"");
+  doc["accessors"][0]["sparse"]["values"]["bufferView"] = 7;
+  const fs::path absent = write("absent.gltf", doc.dump());
+  EXPECT_EQ(refusal(absent), absent.string() + ": accessor 0 sparse values: bufferView 7 does not exist (the file has 2)");
 }
 
 // Assimp 5.2 allocates what a .glb's JSON chunk length says (2 GB here, found by
