@@ -24,7 +24,6 @@
 #include "io/png_writer.h"
 #include "io/writers.h"
 #include "mesh/simplify.h"
-#include "scene/scene_reader.h"
 #include "solver/display_refine.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
@@ -57,11 +56,11 @@ struct OutputContext {
   /// chart and lightmapUv filled), nullptr otherwise.
   const Lightmap* lightmap = nullptr;
   /// Where the lightmap's EXR and its display PNG are written (empty without one).
-  std::filesystem::path lightmapPath, lightmapPngPath;
+  std::filesystem::path lightmapPath{}, lightmapPngPath{};
   /// The PNG's bytes, embedded in a .glb (empty without a lightmap).
-  std::vector<unsigned char> lightmapPng;
+  std::vector<unsigned char> lightmapPng{};
   /// This output's length unit (position scale from the scene's unit, and its name).
-  MeshFileOptions file;
+  MeshFileOptions file{};
 };
 
 /// One output format: its extension, the function that writes it atomically, and the unit its
@@ -298,10 +297,11 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
 
   RefineResult result;
   result.scenePath = resolveScene(job.scene);
-  Scene scene = readScene(result.scenePath, job.lighting);
+  PreparedScene prepared = readPreparedScene(result.scenePath, job.lighting, job.contactCuts);
+  Scene& scene = prepared.scene;
   for (const auto& warning : scene.warnings) log("warning: " + warning);
-  result.patchesRead = scene.patches.size();
-  result.preparation = prepareScene(scene, job.contactCuts);
+  result.patchesRead = prepared.patchesRead;
+  result.preparation = prepared.preparation;
   if (const std::string line = result.preparation.summary(); !line.empty()) log(line);
   result.sceneName = scene.name;
   result.sceneOrigin = scene.origin;
@@ -454,7 +454,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   WrittenFiles written;
   // The lightmap is baked once and shared by every output that uses it.
   std::optional<Lightmap> lightmap;
-  std::vector<unsigned char> lightmapPng;
+  std::vector<unsigned char> lightmapPng{};
   if (!job.lightmap.empty()) {
     const auto tl = std::chrono::steady_clock::now();
     LightmapOptions lightmapOptions;
@@ -498,13 +498,20 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     // Half floats end at 65504: a brighter texel (an emitter of Ke 30000 has B = 94 248) would
     // be stored as 65504 without a word; say so, and how to keep it.
     const HalfOverflow overflow = halfOverflow(lightmap->texels);
-    result.lightmap = LightmapRecord{job.lightmap,           lightmap->width,   lightmap->height,        lightmap->texelSize,
-                                     job.texelSize == 0,     lightmap->padding, lightmap->charts.size(), lightmap->chartTexels,
-                                     lightmap->gutterTexels, seconds(tl)};
-    result.lightmap->png = lightmapPngPath(job.lightmap).string();
-    result.lightmap->floatBits = job.lightmapFloatBits;
-    result.lightmap->largestRadiosity = overflow.largest;
-    result.lightmap->clampedTexels = job.lightmapFloatBits == 16 ? overflow.texels : 0;
+    result.lightmap = LightmapRecord{.file = job.lightmap,
+                                     .width = lightmap->width,
+                                     .height = lightmap->height,
+                                     .texelSize = lightmap->texelSize,
+                                     .texelSizeAutomatic = job.texelSize == 0,
+                                     .padding = lightmap->padding,
+                                     .charts = lightmap->charts.size(),
+                                     .chartTexels = lightmap->chartTexels,
+                                     .gutterTexels = lightmap->gutterTexels,
+                                     .seconds = seconds(tl),
+                                     .floatBits = job.lightmapFloatBits,
+                                     .largestRadiosity = overflow.largest,
+                                     .clampedTexels = job.lightmapFloatBits == 16 ? overflow.texels : 0,
+                                     .png = lightmapPngPath(job.lightmap).string()};
     if (result.lightmap->clampedTexels > 0) {
       char text[320];
       std::snprintf(text, sizeof text,
@@ -518,7 +525,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   lightmap->texelSize, job.texelSize > 0 ? "given" : "automatic", lightmap->charts.size());
     log(text);
   }
-  OutputContext context{job, shownPolygons, shownTriangles, display, nullptr, {}, {}};
+  OutputContext context{.job = job, .polygons = shownPolygons, .triangles = shownTriangles, .display = display};
   if (lightmap) {
     context.lightmap = &*lightmap;
     context.lightmapPath = job.lightmap;

@@ -1,9 +1,10 @@
-// prepareScene(): cutAtContacts, then the hidden pieces found by a ray fan and removed.
+// prepareScene(): cutAtContacts, then the hidden pieces found by a ray fan and removed; readPreparedScene().
 #include "app/scene_preparation.h"
 
 #include <cstdio>
 
 #include "scene/contact_cuts.h"
+#include "scene/scene_reader.h"
 #include "visibility/inside_solids.h"
 #include "visibility/visibility.h"
 
@@ -36,6 +37,14 @@ ScenePreparation prepareScene(Scene& scene, bool contactCuts) {
   for (std::uint32_t p : hidden) done.hiddenArea += scene.patches[p].area;
   removePatches(scene, hidden);
   return done;
+}
+
+PreparedScene readPreparedScene(const std::filesystem::path& path, const SceneLighting& lighting, bool contactCuts) {
+  PreparedScene out;
+  out.scene = readScene(path, lighting);
+  out.patchesRead = out.scene.patches.size();
+  out.preparation = prepareScene(out.scene, contactCuts);
+  return out;
 }
 
 }  // namespace radmesh::app

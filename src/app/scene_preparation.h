@@ -2,8 +2,10 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
 
+#include "scene/lighting.h"
 #include "scene/scene.h"
 
 namespace radmesh::app {
@@ -25,5 +27,17 @@ struct ScenePreparation {
 /// command that meshes or measures a scene calls it the same way, so a reference and a mesh of
 /// the same scene and settings see the same patches. Cost: an Embree build when anything was cut.
 ScenePreparation prepareScene(Scene& scene, bool contactCuts);
+
+/// A scene file read (readScene, with the lighting added) and prepared (prepareScene).
+struct PreparedScene {
+  Scene scene;
+  std::size_t patchesRead = 0;  ///< patches in the file, before the preparation
+  ScenePreparation preparation;
+};
+
+/// Reads and prepares the scene at `path` as every command that meshes or measures it does, so a
+/// reference and a mesh of the same scene file and settings see the same patches. Throws
+/// InputError for a file that cannot be read.
+PreparedScene readPreparedScene(const std::filesystem::path& path, const SceneLighting& lighting, bool contactCuts);
 
 }  // namespace radmesh::app

@@ -28,11 +28,11 @@
 #include "app/pipeline.h"
 #include "app/report.h"
 #include "app/scene_lookup.h"
+#include "app/scene_preparation.h"
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "eval/reference_cache.h"
-#include "scene/scene_reader.h"
 #include "setting_options.h"
 #include "visibility/visibility.h"
 
@@ -326,8 +326,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   bool cached = false;
   std::string sceneName;
   {
-    Scene scene = readScene(scenePath);
-    app::prepareScene(scene, app::RefineJob{}.contactCuts);  // as the compared refine runs see it
+    const app::RefineJob runs;  // as the compared refine runs see the scene
+    const Scene scene = app::readPreparedScene(scenePath, runs.lighting, runs.contactCuts).scene;
     sceneName = scene.name;
     const Visibility visibility(scene);
     reference = cachedReference(scene, visibility, args.reference, cache, cached);

@@ -11,7 +11,6 @@
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "eval/reference_cache.h"
-#include "scene/scene_reader.h"
 #include "setting_options.h"
 #include "visibility/visibility.h"
 
@@ -36,9 +35,10 @@ int runReference(ReferenceArguments& args) {
   args.options = job.reference;
   args.options.threads = job.solver.threads;  // the run's threads: the reference's too
   const std::filesystem::path scenePath = app::resolveScene(args.scene);
-  Scene scene = readScene(scenePath, job.lighting);
   // The same patches as `refine` of this scene meshes, so its run finds this reference.
-  const app::ScenePreparation preparation = app::prepareScene(scene, job.contactCuts);
+  app::PreparedScene prepared = app::readPreparedScene(scenePath, job.lighting, job.contactCuts);
+  const Scene& scene = prepared.scene;
+  const app::ScenePreparation& preparation = prepared.preparation;
   if (!args.quiet && !preparation.summary().empty()) std::fprintf(stderr, "radmesh: %s\n", preparation.summary().c_str());
   const Visibility visibility(scene);
   const std::filesystem::path cache = args.cache.empty() ? defaultCacheDirectory() : std::filesystem::path(args.cache);
