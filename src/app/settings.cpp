@@ -20,6 +20,16 @@ namespace radmesh::app {
 
 using nlohmann::json;
 
+std::vector<std::string> commaItems(std::string_view text) {
+  std::vector<std::string> items;
+  while (true) {
+    const std::size_t comma = text.find(',');
+    items.emplace_back(text.substr(0, comma));
+    if (comma == std::string_view::npos) return items;
+    text.remove_prefix(comma + 1);
+  }
+}
+
 namespace {
 
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
@@ -68,7 +78,13 @@ std::vector<std::string> formatChoices() {
 /// eps's default: the oracle's own, from each oracle's defaultEpsilon.
 std::string oracleDefaults() {
   std::string text = "the oracle's:";
-  for (auto name : oracleNames()) text += " " + std::string(name) + " " + shortNumber(defaultEpsilon(*oracleFromName(name)));
+  // Appended piece by piece: GCC 12 gives a false -Wrestrict warning on " " + std::string&& here.
+  for (auto name : oracleNames()) {
+    text += ' ';
+    text += name;
+    text += ' ';
+    text += shortNumber(defaultEpsilon(*oracleFromName(name)));
+  }
   return text;
 }
 
@@ -413,17 +429,12 @@ bool isWholeNumberType(SettingType t) { return t == SettingType::Count || t == S
 /// "R,G,B" (or "V") as the JSON the Colour check takes; nullopt when it is not 1 or 3 numbers.
 std::optional<json> colourFromText(const std::string& text) {
   json channels = json::array();
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string& item : commaItems(text)) {
     double value = 0;
     const char* end = item.data() + item.size();
     const auto [stop, error] = std::from_chars(item.data(), end, value);
     if (item.empty() || error != std::errc() || stop != end) return std::nullopt;
     channels.push_back(value);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   if (channels.size() == 1) return channels[0];  // grey, as JSON writes it
   if (channels.size() != 3) return std::nullopt;
@@ -546,14 +557,9 @@ json valueFromText(const Setting& s, const std::string& text) {
       throw SettingError(std::string(s.key), "must be true or false" + quoted);
     case SettingType::Formats: {
       json list = json::array();
-      std::size_t start = 0;
-      while (true) {
-        const std::size_t comma = text.find(',', start);
-        const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      for (const std::string& item : commaItems(text)) {
         if (item.empty()) throw SettingError(std::string(s.key), "has an empty item" + quoted);
         list.push_back(item);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
       }
       return checkedValue(s, list);
     }

@@ -79,6 +79,10 @@ nlohmann::json checkedValue(const Setting& s, const nlohmann::json& value);
 /// in exponent notation, choices by name, Formats comma-separated, Flag "true"/"false".
 /// Throws SettingError(key, problem). NamedColours: one "NAME=R,G,B" item.
 nlohmann::json valueFromText(const Setting& s, const std::string& text);
+/// The items of a comma-separated text ("a,,b" gives "a", "", "b"; "" gives one empty item):
+/// the one splitter of colours, format lists and compare's option lists, whose callers name an
+/// empty item in their own words.
+std::vector<std::string> commaItems(std::string_view text);
 /// Whether the setting may be given several times on the command line (NamedColours).
 bool isRepeatable(const Setting& s);
 /// All occurrences of a repeatable setting as one checked value (NamedColours: one object; a

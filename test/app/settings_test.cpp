@@ -124,6 +124,16 @@ TEST(SettingsSchema, NamedColoursParseOneItemPerOccurrenceAndAreRefusedTheSameWa
   EXPECT_EQ(emission.get(job), json({{"a", {1.0, 1.0, 1.0}}, {"b", {1.0, 2.0, 3.0}}}));
 }
 
+TEST(SettingsSchema, CommaItemsKeepEveryItemEmptyOnesIncluded) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(app::commaItems("ply,obj,glb"), (V{"ply", "obj", "glb"}));
+  EXPECT_EQ(app::commaItems("0.5"), (V{"0.5"}));
+  // Empty items stay, so each caller can refuse them with its own message.
+  EXPECT_EQ(app::commaItems(""), (V{""}));
+  EXPECT_EQ(app::commaItems("a,,b,"), (V{"a", "", "b", ""}));
+  EXPECT_EQ(app::commaItems(",a"), (V{"", "a"}));
+}
+
 TEST(SettingsSchema, ColourIsThreeChannelsOrOneGreyFromTextAndJsonAlike) {
   const Setting& sky = setting("sky");
   EXPECT_FALSE(isRepeatable(sky));

@@ -98,10 +98,7 @@ std::vector<json> SettingOptions::list(std::string_view key) const {
     if (!b->isList || b->setting->key != key || b->option->count() == 0) continue;
     std::vector<json> values;
     const std::string& text = b->text;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = text.find(',', start);
-      const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    for (const std::string& item : app::commaItems(text)) {
       if (item.empty()) throw UsageError(b->flag + ": empty item in '" + text + "'");
       try {
         values.push_back(app::valueFromText(*b->setting, item));
@@ -110,8 +107,6 @@ std::vector<json> SettingOptions::list(std::string_view key) const {
       }
       for (std::size_t k = 0; k + 1 < values.size(); ++k)
         if (values[k] == values.back()) throw UsageError(b->flag + ": " + item + " is listed twice");
-      if (comma == std::string::npos) break;
-      start = comma + 1;
     }
     return values;
   }
