@@ -164,6 +164,20 @@ Vec3 RadiosityMesh::samplePoint(ElementId e, double u1, double u2) const {
   return a * (1.0 - s) + b * (s * (1.0 - u2)) + c * (s * u2);
 }
 
+double RadiosityMesh::smallestChildArea(ElementId e) const {
+  if (cornerCount(e) != 4) return area_[e] * 0.25;
+  // Child k of split() is the quad (c_k, m_k, g, m_{k-1}), with m the edge midpoints and g the
+  // corners' mean. A planar quad's area is |(p2 - p0) x (p3 - p1) . n| / 2, and here
+  // p2 - p0 = g - c_k and p3 - p1 = m_{k-1} - m_k = (c_{k-1} - c_{k+1}) / 2.
+  const std::array<Vec3, 4> c{corner(e, 0), corner(e, 1), corner(e, 2), corner(e, 3)};
+  const Vec3 g = (c[0] + c[1] + c[2] + c[3]) * 0.25;
+  const Vec3& n = normal(e);
+  double smallest = area_[e];
+  for (int k = 0; k < 4; ++k)
+    smallest = std::min(smallest, std::abs((g - c[k]).cross(c[(k + 3) % 4] - c[(k + 1) % 4]).dot(n)) * 0.25);
+  return smallest;
+}
+
 double RadiosityMesh::computeFirstTriangleFraction(ElementId e) const {
   if (cornerCount(e) != 4) return 1.0;
   const Vec3 a = corner(e, 0), b = corner(e, 1), c = corner(e, 2), d = corner(e, 3);

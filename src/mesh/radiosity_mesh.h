@@ -83,6 +83,11 @@ class RadiosityMesh {
   /// a triangle.
   double firstTriangleFraction(ElementId e) const { return firstTriangleFraction_[e]; }
 
+  /// Area of the smallest of the four children split(e) would make, in world units²: area/4
+  /// for a triangle (its children are congruent); for a quad, whose children differ (a
+  /// trapezoid's smallest is down to half of area/4), computed from the corners.
+  double smallestChildArea(ElementId e) const;
+
   /// Splits leaf e into four children (quads: at edge midpoints and centre; triangles: at edge
   /// midpoints) by splitting its OpenMesh face in place; reuses midpoint vertices a neighbour
   /// already made, so the mesh stays conforming. Returns the first child. Precondition: isLeaf(e).

@@ -42,7 +42,7 @@ inline std::uint64_t pairKey(ElementId receiver, ElementId source) {
 }
 
 /// The limits that hold for every oracle and both solvers: an element may be split when it is
-/// above the maximum depth, its children would be at least the minimum area (relative to the
+/// above the maximum depth, each of its children would be at least the minimum area (relative to the
 /// scene area, here made absolute), and the four new elements fit the element budget.
 class RefinementLimits {
  public:
@@ -51,7 +51,9 @@ class RefinementLimits {
 
   /// Whether e may be split: false for every element once the budget is reached.
   bool splittable(const RadiosityMesh& mesh, ElementId e) const {
-    return !budgetReached_ && mesh.depth(e) < maxDepth_ && mesh.area(e) * 0.25 >= minArea_;
+    // area/4 (the children's mean) first: it bounds the smallest child from above and is free.
+    return !budgetReached_ && mesh.depth(e) < maxDepth_ && mesh.area(e) * 0.25 >= minArea_ &&
+           mesh.smallestChildArea(e) >= minArea_;
   }
   /// The oracle's view of the pair's limits (for decideRefinement).
   SplitLimits splitLimits(const RadiosityMesh& mesh, ElementId receiver, ElementId source) const {

@@ -141,6 +141,30 @@ TEST(RadiosityMesh, SampledPointsAreUniformByArea) {
   EXPECT_NEAR(left, expected, 5 * sigma);
 }
 
+TEST(RadiosityMesh, SmallestChildAreaIsTheSmallestOfTheChildrenSplitMakes) {
+  // The trapezoid with parallel sides 1 (z = 0) and 2 (z = -1), area 1.5: split at its edge
+  // midpoints and centre, the two children on the short side have area (3·1 + 2)/16 = 5/16 and
+  // the two on the long side (1 + 3·2)/16 = 7/16 (a trapezoid of sides a, b, height h gives
+  // (3a + b)h/16 and (a + 3b)h/16), against a mean of 1.5/4 = 6/16.
+  Scene s;
+  s.materials.push_back({"white", Rgb::grey(0.5), Rgb{}});
+  s.positions = {{0, 0, 0}, {0, 0, -1}, {2, 0, -1}, {1, 0, 0}};
+  s.patches.push_back(makePatch(s, {0, 3, 2, 1}));
+  s.positions.insert(s.positions.end(), {{5, 0, 0}, {7, 0, 0}, {5, 0, -2}});  // a triangle: congruent children
+  s.patches.push_back(makePatch(s, {4, 5, 6}));
+  RadiosityMesh mesh(s);
+  const double predicted = mesh.smallestChildArea(0), triangle = mesh.smallestChildArea(1);
+  EXPECT_NEAR(predicted, 5.0 / 16.0, 1e-12);
+  EXPECT_NEAR(triangle, 0.5, 1e-12);  // area 2
+  for (ElementId e : {ElementId{0}, ElementId{1}}) {
+    const double expected = e == 0 ? predicted : triangle;
+    const ElementId first = mesh.split(e);
+    double smallest = mesh.area(e);
+    for (ElementId c = first; c < first + 4; ++c) smallest = std::min(smallest, mesh.area(c));
+    EXPECT_NEAR(smallest, expected, 1e-12) << "element " << e;
+  }
+}
+
 TEST(RadiosityMesh, ThousandsOfRandomSplitsKeepTheMeshValidAndCrackFree) {
   const Scene s = makeScene();
   RadiosityMesh mesh(s);
