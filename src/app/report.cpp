@@ -149,7 +149,8 @@ json reportJson(const RefineResult& r) {
     report["display_refine"] = {{"splits", r.displayRefine->splits},
                                 {"rounds", r.displayRefine->rounds},
                                 {"rays", r.displayRefine->rays},
-                                {"seconds", r.displayRefine->seconds}};
+                                {"seconds", r.displayRefine->seconds},
+                                {"stop", r.displayRefine->stop == DisplayRefineStop::Budget ? "budget" : "none_measurable"}};
   json outputUnits = json::array();
   for (const auto& o : r.units.outputs) outputUnits.push_back({{"file", o.file}, {"unit", o.unit}, {"scale", o.scale}});
   report["units"] = {{"scene", std::string(r.units.scene.name)},

@@ -110,7 +110,10 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     std::vector<ElementId> candidates;
     for (ElementId e : leaves)
       if (error[e] > 0) candidates.push_back(e);
-    if (candidates.empty()) break;
+    if (candidates.empty()) {
+      done.stop = DisplayRefineStop::NoneMeasurable;
+      break;
+    }
     const std::size_t take = std::min({room, candidates.size(), std::max<std::size_t>(1, leaves.size() / 4)});
     std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take), candidates.end(),
                       [&](ElementId a, ElementId b) { return error[a] != error[b] ? error[a] > error[b] : a < b; });

@@ -26,10 +26,17 @@ struct DisplayRefineOptions {
   int maxDepth = 24;
 };
 
+/// Why refineForDisplay() stopped.
+enum class DisplayRefineStop {
+  Budget,           ///< the next round would pass targetLeaves (or no room was left from the start)
+  NoneMeasurable,   ///< no splittable leaf's estimated display error is above its noise
+};
+
 /// What refineForDisplay() did.
 struct DisplayRefineStats {
   std::size_t splits = 0;
   int rounds = 0;
+  DisplayRefineStop stop = DisplayRefineStop::Budget;
   std::uint64_t rays = 0;  ///< gather rays, test points and vertices
   double seconds = 0;
 };

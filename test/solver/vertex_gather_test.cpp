@@ -167,6 +167,7 @@ TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
   EXPECT_LE(mesh.leafCount(), options.targetLeaves);
   EXPECT_GT(mesh.leafCount(), options.targetLeaves - 3);
   EXPECT_EQ(stats.splits * 3 + scene.patches.size(), mesh.leafCount());
+  EXPECT_EQ(stats.stop, DisplayRefineStop::Budget);
   double nearArea = 0, farArea = 0;
   int nearCount = 0, farCount = 0;
   for (ElementId e : mesh.leaves()) {
@@ -184,6 +185,29 @@ TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
   ASSERT_GT(nearCount, 0);
   ASSERT_GT(farCount, 0);
   EXPECT_LT(nearArea / nearCount, 0.25 * farArea / farCount);
+}
+
+TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
+  // parallel_squares' receiver alone under a sky of B_sky = 1: every bounce ray escapes, so the
+  // gathered radiosity is ρ·B_sky = 0.5 exactly at every point, with zero variance, and the
+  // Gouraud surface is exact. No leaf has an error to split for, whatever the budget.
+  Scene scene = loadScene("parallel_squares");
+  for (Material& m : scene.materials) m.emission = Rgb{};
+  scene.patches.resize(1);  // the receiver; the square above it goes
+  scene.sky = Rgb::grey(1);
+  RadiosityMesh mesh(scene);
+  splitTwice(mesh, 0);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  DisplayRefineOptions options;
+  options.targetLeaves = 100;
+  DisplayRefineStats stats;
+  const std::vector<Rgb> b = refineForDisplay(mesh, visibility, options, &stats);
+  EXPECT_EQ(stats.splits, 0u);
+  EXPECT_EQ(mesh.leafCount(), 16u);
+  EXPECT_EQ(stats.stop, DisplayRefineStop::NoneMeasurable);
+  for (std::size_t v = 0; v < b.size(); ++v)
+    if (vertexPosition(mesh, v).y() < 0.5) EXPECT_DOUBLE_EQ(b[v].r, 0.5) << "receiver vertex " << v;
 }
 
 TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {

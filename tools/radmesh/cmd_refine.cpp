@@ -47,9 +47,14 @@ int runRefine(RefineArguments& args) {
     std::printf("  face budget %zu: %zu faces; the solver's eps %.6g gives %zu of its %zu (%zu trial solves, %.3f s)\n",
                 r.faceBudget->target, r.faceBudget->faces, r.faceBudget->epsilon, r.faceBudget->solverFaces,
                 r.faceBudget->solverTarget, r.faceBudget->trials.size(), r.faceBudget->seconds);
-  if (r.displayRefine)
+  if (r.displayRefine) {
     std::printf("  display refinement: %zu splits in %d rounds, %.2f M gather rays, %.3f s\n", r.displayRefine->splits,
                 r.displayRefine->rounds, static_cast<double>(r.displayRefine->rays) * 1e-6, r.displayRefine->seconds);
+    // Say why a face budget was not spent: asked for N faces, the user would otherwise guess.
+    if (r.displayRefine->stop == DisplayRefineStop::NoneMeasurable)
+      std::printf("    stopped before its budget: no leaf's display error is above the gather's noise%s\n",
+                  r.faceBudget ? " (more faces would model noise, not light)" : "");
+  }
   if (r.vertexGather)
     std::printf("  vertex gather: %.2f M rays, %.3f s\n", static_cast<double>(r.vertexGather->rays) * 1e-6,
                 r.vertexGather->seconds);
