@@ -454,7 +454,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   WrittenFiles written;
   // The lightmap is baked once and shared by every output that uses it.
   std::optional<Lightmap> lightmap;
-  std::vector<unsigned char> lightmapPng{};
+  std::vector<unsigned char> lightmapPng;
   if (!job.lightmap.empty()) {
     const auto tl = std::chrono::steady_clock::now();
     LightmapOptions lightmapOptions;

@@ -28,8 +28,8 @@ struct DisplayRefineOptions {
 
 /// Why refineForDisplay() stopped.
 enum class DisplayRefineStop {
-  Budget,           ///< the next round would pass targetLeaves (or no room was left from the start)
-  NoneMeasurable,   ///< no splittable leaf's estimated display error is above its noise
+  Budget,          ///< no further split fits targetLeaves (each adds 3 leaves)
+  NoneMeasurable,  ///< no splittable leaf's estimated display error is above its noise
 };
 
 /// What refineForDisplay() did.

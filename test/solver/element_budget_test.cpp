@@ -123,15 +123,18 @@ TEST_P(MinimumArea, BoundsEveryChildATrapezoidsSmallestToo) {
     const auto s = test::solve(scene, GetParam(), o);
     std::size_t floorLeaves = 0;
     for (ElementId e : s->mesh->leaves()) {
-      if (s->mesh->depth(e) > 0) EXPECT_GE(s->mesh->area(e), smallest * (1 - 1e-12)) << "leaf " << e;
+      if (s->mesh->depth(e) > 0) {
+        EXPECT_GE(s->mesh->area(e), smallest * (1 - 1e-12)) << "leaf " << e;
+      }
       floorLeaves += s->mesh->patch(e) == 0;
     }
     // At 0.3 the floor stays whole (its smallest child would be 0.206); at 0.1 it is refined
     // (so the limit does not simply stop everything).
-    if (smallest == 0.3)
+    if (smallest == 0.3) {
       EXPECT_EQ(floorLeaves, 1u);
-    else
+    } else {
       EXPECT_GT(floorLeaves, 4u);
+    }
   }
 }
 

@@ -206,8 +206,11 @@ TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
   EXPECT_EQ(stats.splits, 0u);
   EXPECT_EQ(mesh.leafCount(), 16u);
   EXPECT_EQ(stats.stop, DisplayRefineStop::NoneMeasurable);
-  for (std::size_t v = 0; v < b.size(); ++v)
-    if (vertexPosition(mesh, v).y() < 0.5) EXPECT_DOUBLE_EQ(b[v].r, 0.5) << "receiver vertex " << v;
+  for (std::size_t v = 0; v < b.size(); ++v) {
+    if (vertexPosition(mesh, v).y() < 0.5) {
+      EXPECT_DOUBLE_EQ(b[v].r, 0.5) << "receiver vertex " << v;
+    }
+  }
 }
 
 TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {
