@@ -139,7 +139,7 @@ TEST_P(MinimumArea, BoundsEveryChildATrapezoidsSmallestToo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, MinimumArea, ::testing::Values(test::Solver::Hmc, test::Solver::Gather),
-                         [](const auto& info) { return info.param == test::Solver::Hmc ? "hmc" : "gather"; });
+                         [](const auto& run) { return run.param == test::Solver::Hmc ? "hmc" : "gather"; });
 
 TEST(ElementBudget, ZeroIsRefused) {
   SolverOptions o;
