@@ -87,6 +87,11 @@ class RadiosityMesh {
   /// for a triangle (its children are congruent); for a quad, whose children differ (a
   /// trapezoid's smallest is down to half of area/4), computed from the corners.
   double smallestChildArea(ElementId e) const;
+  /// Whether every child split(e) would make has at least `minArea` (world units²): area/4,
+  /// the children's mean, is tested first, as it bounds the smallest from above for free.
+  bool childrenAtLeast(ElementId e, double minArea) const {
+    return area_[e] * 0.25 >= minArea && smallestChildArea(e) >= minArea;
+  }
 
   /// Splits leaf e into four children (quads: at edge midpoints and centre; triangles: at edge
   /// midpoints) by splitting its OpenMesh face in place; reuses midpoint vertices a neighbour

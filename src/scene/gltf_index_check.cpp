@@ -563,12 +563,10 @@ class AccessorChecker {
     }
     // Sparse substitutions (glTF 2.0 §3.6.2.3): values replacing the base at given positions.
     if (const auto s = accessor.find("sparse"); s != accessor.end()) {
+      // requireSparseViews has checked the part and its two views' presence and type.
       const std::string swhat = what + " sparse";
-      if (!s->is_object()) defer(swhat + " is not an object");
       const std::uint64_t n = requiredUint(*s, "count", swhat);
       const auto si = s->find("indices"), sv = s->find("values");
-      if (si == s->end() || !si->is_object()) fail(swhat + " has no \"indices\" object");
-      if (sv == s->end() || !sv->is_object()) fail(swhat + " has no \"values\" object");
       const std::uint64_t indexType = requiredUint(*si, "componentType", swhat + " indices");
       if (!isIndexType(indexType))
         fail(swhat + " indices have componentType " + std::to_string(indexType) + "; they are 5121, 5123 or 5125");

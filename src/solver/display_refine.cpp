@@ -27,9 +27,7 @@ constexpr std::uint64_t kTestPointStream = 1ull << 63;  // test points' streams,
 /// may not be split.
 double displayError(const RadiosityMesh& mesh, const PointGather& gather, const DisplayRefineOptions& options,
                     std::span<const GatherSample> vertex, ElementId e, std::uint64_t& rays) {
-  if (mesh.depth(e) >= options.maxDepth || mesh.area(e) * 0.25 < options.minChildArea ||
-      mesh.smallestChildArea(e) < options.minChildArea)
-    return -1;
+  if (mesh.depth(e) >= options.maxDepth || !mesh.childrenAtLeast(e, options.minChildArea)) return -1;
   const int n = mesh.cornerCount(e);
   std::array<Vec3, 4> corner;
   std::array<const GatherSample*, 4> value;

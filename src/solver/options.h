@@ -45,8 +45,9 @@ struct MonteCarloOptions {
   /// (609 solver leaves) still shoots `rays`; the cube room's (1254) 321 000 rays.
   std::uint64_t raysPerLeaf = 256;
   /// Shoot each leaf's radiosity as a linear function (solver/linear_source.h; its slope scaled
-  /// down only to stay non-negative) instead of its constant mean: a floor leaf that reaches into a shadow shoots less from its dark
-  /// side, so what it lights beside that side (a block's unlit face) is not over-lit. The mean
+  /// down only to stay non-negative) instead of its constant mean: a floor leaf that reaches
+  /// into a shadow shoots less from its dark side, so what it lights beside that side (a
+  /// block's unlit face) is not over-lit. The mean
   /// is kept exactly, so the shot power is unchanged in expectation. false: constant leaves.
   bool linearSources = true;
 };

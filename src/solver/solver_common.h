@@ -51,9 +51,7 @@ class RefinementLimits {
 
   /// Whether e may be split: false for every element once the budget is reached.
   bool splittable(const RadiosityMesh& mesh, ElementId e) const {
-    // area/4 (the children's mean) first: it bounds the smallest child from above and is free.
-    return !budgetReached_ && mesh.depth(e) < maxDepth_ && mesh.area(e) * 0.25 >= minArea_ &&
-           mesh.smallestChildArea(e) >= minArea_;
+    return !budgetReached_ && mesh.depth(e) < maxDepth_ && mesh.childrenAtLeast(e, minArea_);
   }
   /// The oracle's view of the pair's limits (for decideRefinement).
   SplitLimits splitLimits(const RadiosityMesh& mesh, ElementId receiver, ElementId source) const {

@@ -31,6 +31,16 @@ void splitTwice(RadiosityMesh& mesh, std::uint32_t p) {
   for (int k = 0; k < 4; ++k) mesh.split(first + k);
 }
 
+/// parallel_squares with its emitter switched off under a sky of B_sky = 1 (Scene::sky); with
+/// `withSquare` false the square above the receiver is gone too.
+Scene parallelSquaresUnderASky(bool withSquare) {
+  Scene scene = loadScene("parallel_squares");
+  for (Material& m : scene.materials) m.emission = Rgb{};
+  if (!withSquare) scene.patches.resize(1);  // the receiver only
+  scene.sky = Rgb::grey(1);
+  return scene;
+}
+
 Vec3 vertexPosition(const RadiosityMesh& mesh, std::size_t v) {
   const auto& p = mesh.surface().point(mesh.surface().vertex_handle(static_cast<unsigned>(v)));
   return {p[0], p[1], p[2]};
@@ -125,9 +135,7 @@ TEST(VertexGather, EscapingBounceRaysSeeTheSky) {
   // parallel_squares with its emitter switched off and a sky of B_sky = 1 (Scene::sky): at a
   // receiver point x the bounce rays that escape bring B_sky, those that hit the black square
   // above bring 0, so B(x) = ρ·B_sky·(1 − F(x→square)), F by Lambert's formula.
-  Scene scene = loadScene("parallel_squares");
-  for (Material& m : scene.materials) m.emission = Rgb{};
-  scene.sky = Rgb::grey(1);
+  const Scene scene = parallelSquaresUnderASky(true);
   RadiosityMesh mesh(scene);
   splitTwice(mesh, 0);
   storeEmission(mesh);  // all zero: nothing emits
@@ -191,10 +199,7 @@ TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
   // parallel_squares' receiver alone under a sky of B_sky = 1: every bounce ray escapes, so the
   // gathered radiosity is ρ·B_sky = 0.5 exactly at every point, with zero variance, and the
   // Gouraud surface is exact. No leaf has an error to split for, whatever the budget.
-  Scene scene = loadScene("parallel_squares");
-  for (Material& m : scene.materials) m.emission = Rgb{};
-  scene.patches.resize(1);  // the receiver; the square above it goes
-  scene.sky = Rgb::grey(1);
+  const Scene scene = parallelSquaresUnderASky(false);
   RadiosityMesh mesh(scene);
   splitTwice(mesh, 0);
   storeEmission(mesh);
