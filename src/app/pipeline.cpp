@@ -382,6 +382,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     VertexGatherOptions gather;
     gather.lightSamples = job.vertexRays / 2;
     gather.bounceRays = job.vertexRays - gather.lightSamples;
+    gather.nearHitRadius = job.nearHitRadius;
     gather.seed = options.seed;
     gather.threads = options.threads;
     if (job.displayShare > 0) {

@@ -76,6 +76,12 @@ struct RefineJob {
   /// emitters, half bounce rays reading the solved leaves. 0: vertex values are area-weighted
   /// averages of the leaves around them.
   int vertexRays = 512;
+  /// VertexGatherOptions::nearHitRadius of the vertex gather and the display refinement:
+  /// bounce rays landing closer than this × √(hit leaf's area) gather again where they land.
+  /// 0: off (the default: on the Cornell box it halves the displayed block faces' bias and
+  /// lowers the concave-edge error 8 %, for 1.9× the gather's rays; on the cube room it gains
+  /// nothing measurable).
+  double nearHitRadius = 0;
   /// Share of the faces that the display refinement adds after the solve
   /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the

@@ -222,6 +222,16 @@ const Setting kSettings[] = {
              "towards the lights, half one bounce off the solved leaves); 0: average the leaves around it",
      .get = [](const RefineJob& j) { return json(j.vertexRays); },
      .set = [](RefineJob& j, const json& v) { j.vertexRays = v.get<int>(); }},
+    {.key = "near_hit_radius",
+     .flag = "--near-hit-radius",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 16,
+     .help = "Bounce rays of the vertex gather that land closer than this x sqrt(area of the face hit)\n"
+             "gather again where they land (4 shadow + 4 bounce rays) instead of reading that face's solved\n"
+             "value: right next to contacts and concave edges, for up to 2x the gather's rays. 0: off",
+     .get = [](const RefineJob& j) { return json(j.nearHitRadius); },
+     .set = [](RefineJob& j, const json& v) { j.nearHitRadius = v.get<double>(); }},
     {.key = "display_share",
      .flag = "--display-share",
      .type = SettingType::Real,
@@ -407,7 +417,7 @@ constexpr std::string_view kManifestKeys[] = {
     "oracle",   "solver",      "eps",           "samples",  "rays",        "iterations", "average",        "rays_per_leaf",
     "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
     "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
-    "units",    "vertex_rays", "display_share", "simplify", "contact_cuts"};
+    "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

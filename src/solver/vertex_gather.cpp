@@ -22,6 +22,8 @@ namespace radmesh {
 
 namespace {
 
+constexpr std::uint64_t kNearHitStream = 0x6E656172;  // "near": near-hit gathers' streams, apart from x's own
+
 /// Sum and sum of squares of per-sample luminances, for the variance of their mean.
 struct LuminanceMoments {
   double sum = 0, squares = 0;
@@ -71,17 +73,16 @@ GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::u
   const Material& material = scene.materials[p.material];
   Rgb hDirect, hIndirect;
   double vDirect = 0, vIndirect = 0;
-  direct(x, p.normal, material.reflectance, streamA, streamB, hDirect, vDirect, rays);
-  indirect(x, p.normal, material.reflectance, streamA, streamB, hIndirect, vIndirect, rays);
+  direct(x, p.normal, material.reflectance, options_.lightSamples, streamA, streamB, hDirect, vDirect, rays);
+  indirect(x, p.normal, material.reflectance, options_.bounceRays, streamA, streamB, true, hIndirect, vIndirect, rays);
   return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
 }
 
 // Next-event estimate over the emitters: E·G/p_area per shadow ray, where the emitter is
 // chosen by power and the point uniformly on it. The N samples are a Latin hypercube over
 // (emitter and first coordinate, second coordinate), which keeps penumbrae smooth at small N.
-void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h,
-                         double& variance, std::uint64_t& rays) const {
-  const int count = options_.lightSamples;
+void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b,
+                         Rgb& h, double& variance, std::uint64_t& rays) const {
   if (count <= 0 || emitters_.patch.empty()) return;
   const Scene& scene = mesh_.scene();
   RandomStream rng(options_.seed ^ 0x6C69676874ull, a, b);
@@ -134,9 +135,8 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, s
 // Reflected radiosity B − E of the leaves hit by stratified cosine rays, and the sky's B_sky
 // for the rays that escape; a cosine ray of radiosity B' contributes B' to H (pdf cosθ/π
 // against the kernel cosθ/π).
-void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h,
-                           double& variance, std::uint64_t& rays) const {
-  const int count = options_.bounceRays;
+void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b,
+                           bool gatherNearHits, Rgb& h, double& variance, std::uint64_t& rays) const {
   if (count <= 0) return;
   RandomStream rng(options_.seed ^ 0x626F756E6365ull, a, b);
   const int m = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(count))));
@@ -161,9 +161,26 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
     if (!hit.frontFacing) continue;
     ElementId leaf = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
     while (leaf >= solvedMean_.size()) leaf = mesh_.parent(leaf);
-    const Rgb bHit = solvedGradient_[leaf].at(solvedMean_[leaf], hit.point - mesh_.centroid(leaf));
-    const Rgb& e = mesh_.material(leaf).emission;
-    const Rgb reflected{std::max(0.0, bHit.r - e.r), std::max(0.0, bHit.g - e.g), std::max(0.0, bHit.b - e.b)};
+    Rgb reflected;
+    const double near = options_.nearHitRadius;
+    if (gatherNearHits && near > 0 && hit.distance * hit.distance < near * near * mesh_.area(leaf)) {
+      // Near hit: the leaf's value is its mean, but these rays land on its part nearest x
+      // (at a concave edge, a contact, a shadow's edge), so gather the radiosity there.
+      const Material& hitMaterial = mesh_.material(leaf);
+      const Vec3& hitNormal = mesh_.normal(leaf);
+      const std::uint64_t nearStream = a ^ (kNearHitStream << 40), sample = (b << 16) | static_cast<std::uint64_t>(s);
+      Rgb hitDirect, hitIndirect;
+      double unusedVariance = 0;  // the outer moments see this estimate's noise through its value
+      direct(hit.point, hitNormal, hitMaterial.reflectance, options_.nearHitLightSamples, nearStream, sample, hitDirect,
+             unusedVariance, rays);
+      indirect(hit.point, hitNormal, hitMaterial.reflectance, options_.nearHitBounceRays, nearStream, sample, false,
+               hitIndirect, unusedVariance, rays);
+      reflected = hitMaterial.reflectance * (hitDirect + hitIndirect);
+    } else {
+      const Rgb bHit = solvedGradient_[leaf].at(solvedMean_[leaf], hit.point - mesh_.centroid(leaf));
+      const Rgb& e = mesh_.material(leaf).emission;
+      reflected = {std::max(0.0, bHit.r - e.r), std::max(0.0, bHit.g - e.g), std::max(0.0, bHit.b - e.b)};
+    }
     sum += reflected;
     moments.add((reflectance * reflected).luminance());
   }

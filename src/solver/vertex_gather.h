@@ -26,6 +26,16 @@ struct VertexGatherOptions {
   /// limited to its neighbours' range (solver/linear_source.h), rather than the leaf's mean;
   /// false: the mean.
   bool linearLeaves = true;
+  /// A bounce ray that hits a leaf closer than nearHitRadius × √(leaf area) takes the
+  /// radiosity gathered at the hit point (nearHitLightSamples shadow rays, nearHitBounceRays
+  /// bounce rays read off the leaves) instead of the leaf's value. Why: the rays from a point
+  /// beside a concave edge or a contact land on the part of the adjacent leaf nearest it, whose
+  /// radiosity neither the leaf's mean nor its limited slope gives (measured on the Cornell box,
+  /// seeds 1-4: the short block's displayed -x face +1.6 % with leaf reads, +0.6 % with this;
+  /// concave-edge error −8 %, for 1.9× the rays). 0: always read the leaf (the default).
+  double nearHitRadius = 0;
+  int nearHitLightSamples = 4;
+  int nearHitBounceRays = 4;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
 };
@@ -52,7 +62,8 @@ class PointGather {
   PointGather(const RadiosityMesh& mesh, const Visibility& visibility, const VertexGatherOptions& options);
   /// B at point x on input patch `patch` (x on the patch's plane and inside it: nudge points on
   /// its boundary inwards). The samples are a pure function of (seed, streamA, streamB). Adds
-  /// the rays it traced to `rays`. Cost: options.lightSamples + options.bounceRays rays.
+  /// the rays it traced to `rays`. Cost: options.lightSamples + options.bounceRays rays, plus
+  /// nearHitLightSamples + nearHitBounceRays for each near hit.
   GatherSample radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
                            std::uint64_t& rays) const;
 
@@ -62,10 +73,12 @@ class PointGather {
     std::vector<double> cdf{0.0};  ///< cdf[k+1] − cdf[k]: power (max channel of E·A) of emitter k
   };
   /// H_direct and its luminance variance (of the mean), weighted by the receiver's ρ.
-  void direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h, double& variance,
-              std::uint64_t& rays) const;
-  void indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, std::uint64_t a, std::uint64_t b, Rgb& h, double& variance,
-                std::uint64_t& rays) const;
+  void direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b, Rgb& h,
+              double& variance, std::uint64_t& rays) const;
+  /// H_indirect over `count` cosine rays; gatherNearHits: near hits gather at the hit point
+  /// (one level: the gathers there read the leaves).
+  void indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b,
+                bool gatherNearHits, Rgb& h, double& variance, std::uint64_t& rays) const;
 
   const RadiosityMesh& mesh_;
   const Visibility& visibility_;
@@ -110,7 +123,8 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
 /// evaluation point is nudged 1e-3 of the way into the largest such face, so that rays towards
 /// a surface meeting at the vertex hit it instead of slipping past its edge. Randomness is a
 /// pure function of (seed, vertex, sample), so the result does not depend on the threads.
-/// Checks `cancel` between blocks of vertices. Cost: V × (lightSamples + bounceRays) rays.
+/// Checks `cancel` between blocks of vertices. Cost: V × (lightSamples + bounceRays) rays, plus
+/// (nearHitLightSamples + nearHitBounceRays) per near hit (VertexGatherOptions::nearHitRadius).
 std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibility& visibility,
                                        const VertexGatherOptions& options, VertexGatherStats* stats = nullptr,
                                        const CancelToken* cancel = nullptr);

@@ -158,6 +158,65 @@ TEST(VertexGather, EscapingBounceRaysSeeTheSky) {
   }
 }
 
+TEST(VertexGather, NearHitsGatherWhereTheyLandNotTheLeafsValue) {
+  // perpendicular_squares with its wall's emission off (wall ρ_w = 0.5, floor ρ_f = 0.5), lit
+  // by a sky of B_sky = 1, every leaf storing 0 (one leaf per square). At x on the wall, a
+  // bounce ray that escapes brings 1; one that hits the floor at y is a near hit at radius 2
+  // (|x − y| < 1.5 < 2·√1), so it brings the radiosity gathered at y, whose bounce rays escape (1) or read
+  // the wall's stored 0: ρ_f·(1 − F(y→wall)). So
+  //   B(x) = ρ_w·[1 − F(x→floor) + ρ_f·(F(x→floor) − ∫ F(y→wall)·K(x, y) dy)],
+  // F by Lambert's formula, the integral by the midpoint rule. Reading the floor's leaf (radius
+  // 0) gives ρ_w·(1 − F(x→floor)) instead: the light the floor reflects is lost.
+  Scene scene = loadScene("perpendicular_squares");
+  const std::uint32_t floor = 0, wall = 1;
+  Material& wallMaterial = scene.materials[scene.patches[wall].material];
+  wallMaterial.emission = Rgb{};
+  wallMaterial.reflectance = Rgb::grey(0.5);
+  scene.sky = Rgb::grey(1);
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);  // all zero: nothing emits
+  const Visibility visibility(scene);
+
+  const Vec3 x(0, 0.25, 0.5), wallNormal(1, 0, 0), up(0, 1, 0);
+  std::vector<Vec3> floorCorners, wallCorners;
+  for (int k = 0; k < 4; ++k) {
+    floorCorners.push_back(scene.corner(scene.patches[floor], k));
+    wallCorners.push_back(scene.corner(scene.patches[wall], k));
+  }
+  const double fFloor = pointToPolygonFormFactor(x, wallNormal, floorCorners);
+  auto seenWall = [&](int n) {  // ∫ F(y→wall)·K(x, y) dy over the floor, midpoint rule n×n
+    double sum = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec3 y((i + 0.5) / n, 0, (j + 0.5) / n);
+        sum += pointToPolygonFormFactor(y, up, wallCorners) * pointKernel(x, wallNormal, y, up);
+      }
+    return sum / (static_cast<double>(n) * n);
+  };
+  const double fine = seenWall(200);
+  // The rule's error: the change from halving its cells bounds it (the error falls as the
+  // cell size squared, so the 200×200 rule is within a third of that change).
+  const double quadrature = std::abs(fine - seenWall(100));
+  const double exact = 0.5 * (1 - fFloor + 0.5 * (fFloor - fine));
+
+  VertexGatherOptions options;
+  options.lightSamples = 0;
+  options.bounceRays = 16384;
+  options.nearHitRadius = 2;
+  // Each bounce ray brings a value in [0, 1], so its standard deviation is at most 0.5 and the
+  // mean's 0.5/√N for independent rays (the strata only lower it): 4σ of ρ_w·H.
+  const double tolerance = 0.5 * 4 * 0.5 / std::sqrt(static_cast<double>(options.bounceRays)) + 0.5 * quadrature;
+  std::uint64_t rays = 0;
+  const GatherSample near = PointGather(mesh, visibility, options).radiosityAt(x, wall, 0, 0, rays);
+  EXPECT_NEAR(near.radiosity.r, exact, tolerance);
+  EXPECT_GT(rays, static_cast<std::uint64_t>(options.bounceRays));  // the near hits' own rays
+
+  options.nearHitRadius = 0;  // read the floor's stored 0
+  const GatherSample read = PointGather(mesh, visibility, options).radiosityAt(x, wall, 0, 0, rays);
+  EXPECT_NEAR(read.radiosity.r, 0.5 * (1 - fFloor), tolerance);
+  EXPECT_GT(std::abs(near.radiosity.r - read.radiosity.r), 2 * tolerance);  // the two tell apart
+}
+
 TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
   // small_occluder from its unsplit floor: the only sharp detail is the occluder's shadow
   // (penumbra within |x|, |z| < 0.2); away from it the direct light varies slowly. Leaves near
