@@ -580,7 +580,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     record.reference = {reference.probes.size(), reference.rays, reference.seconds, cached};
     record.edgeBand = regions.edgeBand;
     record.emitterSamples = regionOptions.emitterSamples;
-    record.surfaces = surfaceMeans(mesh, reference);
+    record.surfaces = surfaceMeans(mesh, reference, record.error.gouraudAtProbes);
     if (job.discretisationLines != 0 && job.measureError) {
       // Δ = (Ic − Id)/Ic from global lines (eval/discretisation.h). Automatic count: Id's
       // plug-in bias grows with the leaf pairs per line; on the Cornell box 16 M lines (~7 s)

@@ -32,8 +32,9 @@ json regionsReport(const MeshError& e) {
   return out;
 }
 
-/// Per planar surface: mean B of the mesh and of the reference (RGB and luminance), the
-/// reference's standard error, and their relative difference in luminance.
+/// Per planar surface: mean B of the mesh (solution: the leaves; displayed: the Gouraud surface)
+/// and of the reference (RGB and luminance), the reference's standard error, and their relative
+/// differences in luminance.
 json surfacesReport(const std::vector<SurfaceMean>& surfaces) {
   json out = json::array();
   auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
@@ -49,6 +50,12 @@ json surfacesReport(const std::vector<SurfaceMean>& surfaces) {
                    {"reference_luminance_standard_error", m.referenceLuminanceStandardError},
                    {"relative_difference", m.relativeDifference},
                    {"standard_errors", m.standardErrors}});
+  for (std::size_t i = 0; i < surfaces.size(); ++i)
+    if (const auto& d = surfaces[i].displayed) {
+      out[i]["displayed"] = rgb(*d);
+      out[i]["displayed_luminance"] = d->luminance();
+      out[i]["displayed_relative_difference"] = surfaces[i].displayedRelativeDifference;
+    }
   return out;
 }
 

@@ -142,13 +142,16 @@ MeshError accumulateErrors(const RadiosityMesh& mesh, const Reference& reference
   std::vector<std::size_t> regionProbes(regionCount, 0);
   std::vector<double> regionArea(regionCount, 0.0), regionNoise(regionCount, 0.0), regionNorm(regionCount, 0.0);
   double noise = 0, norm = 0, weightedLuminance = 0, totalWeight = 0;
+  MeshError out;
+  out.gouraudAtProbes.resize(reference.probes.size());
   for (std::size_t k = 0; k < reference.probes.size(); ++k) {
     const Probe& probe = reference.probes[k];
+    const auto [flatValue, gouraudValue] = evaluate(k);
+    out.gouraudAtProbes[k] = gouraudValue;
     // Emitters are left out: their emission is known exactly and, being far brighter, it would
     // dominate the norm and hide the error of the lighting itself.
     if (mesh.material(mesh.topElement(probe.patch)).isEmitter()) continue;
     const Rgb& ref = reference.radiosity[k];
-    const auto [flatValue, gouraudValue] = evaluate(k);
     const double se = reference.standardError[k].luminance();
     flat.add(flatValue, ref, probe.area);
     gouraud.add(gouraudValue, ref, probe.area);
@@ -167,7 +170,6 @@ MeshError accumulateErrors(const RadiosityMesh& mesh, const Reference& reference
     totalWeight += probe.area;
   }
   const double meanLuminance = totalWeight > 0 ? weightedLuminance / totalWeight : 0;
-  MeshError out;
   out.flat = flat.finish(meanLuminance);
   out.gouraud = gouraud.finish(meanLuminance);
   out.referenceNoise = norm > 0 ? std::sqrt(noise / norm) : 0;

@@ -40,6 +40,9 @@ struct MeshError {
   ErrorMetrics flat;
   ErrorMetrics gouraud;
   double referenceNoise = 0;
+  /// The Gouraud (displayed) radiosity at every reference probe, emitters' included, in the
+  /// reference's probe order: for per-surface means of what is displayed (eval/surface_means.h).
+  std::vector<Rgb> gouraudAtProbes;
   /// Per region name ("penumbra", "concave_edges", "open_lit_floor"); empty unless the probes
   /// were classified (meshError overload with ProbeRegions). The p95 of a region is relative to
   /// the whole scene's mean luminance, so regions compare on one scale.

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace radmesh {
 namespace {
@@ -63,14 +65,19 @@ std::vector<PlanarSurface> planarSurfaces(const Scene& scene) {
   return surfaces;
 }
 
-std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference& reference) {
+std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference& reference,
+                                      std::span<const Rgb> displayedAtProbes) {
+  const bool withDisplayed = !displayedAtProbes.empty();
+  if (withDisplayed && displayedAtProbes.size() != reference.probes.size())
+    throw std::invalid_argument("surfaceMeans: " + std::to_string(displayedAtProbes.size()) + " displayed values for " +
+                                std::to_string(reference.probes.size()) + " probes");
   const Scene& scene = mesh.scene();
   const std::vector<PlanarSurface> surfaces = planarSurfaces(scene);
   std::vector<std::size_t> surfaceOfPatch(scene.patches.size());
   for (std::size_t s = 0; s < surfaces.size(); ++s)
     for (const std::uint32_t p : surfaces[s].patches) surfaceOfPatch[p] = s;
   const std::size_t n = surfaces.size();
-  std::vector<Rgb> solution(n), referenceSum(n), variance(n);
+  std::vector<Rgb> solution(n), referenceSum(n), variance(n), displayedSum(n);
   std::vector<double> solutionArea(n, 0.0), probeArea(n, 0.0);
   std::vector<std::size_t> probes(n, 0);
   for (const ElementId e : mesh.leaves()) {
@@ -82,6 +89,7 @@ std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference
     const Probe& probe = reference.probes[k];
     const std::size_t s = surfaceOfPatch.at(probe.patch);
     referenceSum[s] += reference.radiosity[k] * probe.area;
+    if (withDisplayed) displayedSum[s] += displayedAtProbes[k] * probe.area;
     const Rgb& se = reference.standardError[k];
     variance[s] += Rgb{se.r * se.r, se.g * se.g, se.b * se.b} * (probe.area * probe.area);
     probeArea[s] += probe.area;
@@ -102,6 +110,10 @@ std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference
     m.referenceLuminanceStandardError = se;
     m.relativeDifference = lr > 0 ? (ls - lr) / lr : 0.0;
     m.standardErrors = se > 0 ? std::abs(ls - lr) / se : 0.0;
+    if (withDisplayed) {
+      m.displayed = displayedSum[s] * (1.0 / probeArea[s]);
+      m.displayedRelativeDifference = lr > 0 ? (m.displayed->luminance() - lr) / lr : 0.0;
+    }
     out.push_back(std::move(m));
   }
   return out;

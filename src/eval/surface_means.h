@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,11 +50,20 @@ struct SurfaceMean {
   /// |solution − reference| in luminance over referenceLuminanceStandardError.
   double standardErrors = 0;
   std::size_t probes = 0;
+  /// The displayed (Gouraud) radiosity's mean over the surface's probes, Σ a_k G_k / Σ a_k,
+  /// with the reference's weights (so the reference's placement noise cancels), and its
+  /// (displayed − reference)/reference in luminance; present when surfaceMeans() was given
+  /// the displayed values. What a viewer sees, beside `solution`, the solver's own values.
+  std::optional<Rgb> displayed;
+  double displayedRelativeDifference = 0;
 };
 
 /// Mean radiosity per planar surface of the mesh's stored face radiosity (storeRadiosity) and of
-/// the reference (whose probes must belong to mesh.scene()). Surfaces without probes are left
-/// out. Cost O(elements + probes + patches × surfaces).
-std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference& reference);
+/// the reference (whose probes must belong to mesh.scene()); with `displayedAtProbes` (one per
+/// reference probe, e.g. MeshError::gouraudAtProbes) also of the displayed radiosity
+/// (std::invalid_argument on a size mismatch). Surfaces without probes are left out.
+/// Cost O(elements + probes + patches × surfaces).
+std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference& reference,
+                                      std::span<const Rgb> displayedAtProbes = {});
 
 }  // namespace radmesh

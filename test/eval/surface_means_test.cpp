@@ -9,6 +9,7 @@
 
 #include "formfactor/formfactor.h"
 #include "scene/obj_reader.h"
+#include "eval/error.h"
 #include "solver/hierarchical_mc.h"
 
 namespace radmesh {
@@ -30,6 +31,46 @@ TEST(PlanarSurfaces, GroupCoplanarPatchesOfOneMaterial) {
   EXPECT_EQ(planarSurfaces(loadScene("cornell_empty")).size(), 6u);
   // The two lamp quads are coplanar and one material but face opposite ways: two surfaces.
   EXPECT_EQ(planarSurfaces(loadScene("two_sided_lamp")).size(), 8u);
+}
+
+TEST(SurfaceMeans, DisplayedMeanIsTheProbesWeightedMeanOfWhatIsShown) {
+  // parallel_squares' receiver, unsplit, stores 1.5 (the flat solution), while its displayed
+  // (Gouraud) surface is the linear field 1 + 0.2·x from its vertex values, which the fan
+  // reproduces exactly. The reference says 1.0 at every probe. So the displayed mean is
+  // Σ a_k (1 + 0.2·x_k) / Σ a_k over the receiver's probes, to rounding, and its relative
+  // difference that minus 1 (near 0.1); the solution's stays (1.5 − 1)/1.
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  const std::uint32_t receiver = scene.materials[scene.patches[0].material].isEmitter() ? 1 : 0;
+  std::vector<Rgb> radiosity(mesh.elementCount(), Rgb::grey(7));
+  radiosity[receiver] = Rgb::grey(1.5);
+  mesh.storeRadiosity(radiosity);
+  std::vector<Rgb> vertexValues;
+  for (auto v : mesh.surface().vertices()) vertexValues.push_back(Rgb::grey(1 + 0.2 * mesh.surface().point(v)[0]));
+  const ExportMesh exported = mesh.toExportMesh(vertexValues);
+  Reference ref;
+  double weighted = 0, weight = 0;
+  for (const Probe& p : stratifiedProbes(scene, 64, 16, 5)) {
+    ref.probes.push_back(p);
+    ref.radiosity.push_back(Rgb::grey(p.patch == receiver ? 1.0 : 7.0));
+    ref.standardError.push_back(Rgb::grey(0.01));
+    if (p.patch == receiver) {
+      weighted += p.area * (1 + 0.2 * p.point.x());
+      weight += p.area;
+    }
+  }
+  const MeshError e = meshError(mesh, exported, ref);
+  ASSERT_EQ(e.gouraudAtProbes.size(), ref.probes.size());
+  const auto means = surfaceMeans(mesh, ref, e.gouraudAtProbes);
+  const auto shown = std::find_if(means.begin(), means.end(), [&](const SurfaceMean& m) { return m.name.rfind("receiver", 0) == 0; });
+  ASSERT_NE(shown, means.end());
+  ASSERT_TRUE(shown->displayed.has_value());
+  EXPECT_NEAR(shown->displayed->luminance(), weighted / weight, 1e-12);
+  EXPECT_NEAR(shown->displayedRelativeDifference, weighted / weight - 1, 1e-12);
+  EXPECT_NEAR(shown->relativeDifference, 0.5, 1e-12);
+  // Without the displayed values there is no displayed mean; with the wrong count, an error.
+  EXPECT_FALSE(surfaceMeans(mesh, ref).front().displayed.has_value());
+  EXPECT_THROW(surfaceMeans(mesh, ref, std::span(e.gouraudAtProbes).first(3)), std::invalid_argument);
 }
 
 /// Wall point behind the lamp's centre, the lamp's quad facing it, and the room's constants.

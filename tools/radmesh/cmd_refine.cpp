@@ -1,4 +1,5 @@
 // `radmesh refine`: scene -> hierarchical radiosity with an oracle -> lit mesh files.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -65,6 +66,21 @@ int runRefine(RefineArguments& args) {
         r.error->error.flat.relativeL2Luminance, r.error->error.gouraud.relativeL2Luminance,
         app::noiseCorrected(r.error->error.gouraud, r.error->error.referenceNoise), r.error->error.referenceNoise,
         r.job.measureError ? "" : " (the cached reference; --reference to always measure)");
+  if (r.error && !r.error->surfaces.empty()) {
+    // The surface furthest off, displayed and solved: a surface uniformly too dark is a
+    // transport error the L2 figure above mixes with everything else.
+    const SurfaceMean* displayed = nullptr;
+    const SurfaceMean* solved = nullptr;
+    for (const SurfaceMean& m : r.error->surfaces) {
+      if (m.displayed && (!displayed || std::abs(m.displayedRelativeDifference) > std::abs(displayed->displayedRelativeDifference)))
+        displayed = &m;
+      if (!solved || std::abs(m.relativeDifference) > std::abs(solved->relativeDifference)) solved = &m;
+    }
+    if (displayed)
+      std::printf("    per surface, furthest from the reference: displayed %+.1f %% (%s), solved leaves %+.1f %% (%s)\n",
+                  100 * displayed->displayedRelativeDifference, displayed->name.c_str(), 100 * solved->relativeDifference,
+                  solved->name.c_str());
+  }
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
                 r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
