@@ -383,6 +383,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     gather.lightSamples = job.vertexRays / 2;
     gather.bounceRays = job.vertexRays - gather.lightSamples;
     gather.nearHitRadius = job.nearHitRadius;
+    gather.fitPointsPerFace = job.vertexFit;
     gather.seed = options.seed;
     gather.threads = options.threads;
     if (job.displayShare > 0) {

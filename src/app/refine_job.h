@@ -82,6 +82,10 @@ struct RefineJob {
   /// lowers the concave-edge error 8 %, for 1.9× the gather's rays; on the cube room it gains
   /// nothing measurable).
   double nearHitRadius = 0;
+  /// Points per leaf face gathered for the vertex fit (solver/vertex_fit.h): vertex values
+  /// that are the least-squares fit of the radiosity gathered over the faces, not the
+  /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0.
+  int vertexFit = 4;
   /// Share of the faces that the display refinement adds after the solve
   /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the

@@ -232,6 +232,16 @@ const Setting kSettings[] = {
              "value: right next to contacts and concave edges, for up to 2x the gather's rays. 0: off",
      .get = [](const RefineJob& j) { return json(j.nearHitRadius); },
      .set = [](RefineJob& j, const json& v) { j.nearHitRadius = v.get<double>(); }},
+    {.key = "vertex_fit",
+     .flag = "--vertex-fit",
+     .type = SettingType::Integer,
+     .min = 0,
+     .max = 64,
+     .help = "Points per face where the radiosity is also gathered, so each vertex value is the least-squares\n"
+             "fit of the light over its faces (not the light at the vertex alone: right beside contacts and\n"
+             "shadow edges a face shows its own mean); 0: the value at the vertex. Needs --vertex-rays > 0",
+     .get = [](const RefineJob& j) { return json(j.vertexFit); },
+     .set = [](RefineJob& j, const json& v) { j.vertexFit = v.get<int>(); }},
     {.key = "display_share",
      .flag = "--display-share",
      .type = SettingType::Real,
@@ -417,7 +427,8 @@ constexpr std::string_view kManifestKeys[] = {
     "oracle",   "solver",      "eps",           "samples",  "rays",        "iterations", "average",        "rays_per_leaf",
     "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
     "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
-    "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius"};
+    "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius",
+    "vertex_fit"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

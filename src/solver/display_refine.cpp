@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/threads.h"
+#include "solver/vertex_fit.h"
 
 namespace radmesh {
 
@@ -122,6 +123,12 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     ++done.rounds;
   }
 
+  // The final mesh's vertex values: fitted to the radiosity gathered over its faces.
+  if (options.gather.fitPointsPerFace > 0)
+    fitVertexValuesByGather(
+        mesh, gather,
+        {.pointsPerFace = options.gather.fitPointsPerFace, .seed = options.gather.seed, .threads = options.gather.threads},
+        vertex, done.rays, cancel);
   std::vector<Rgb> radiosity(vertex.size());
   for (std::size_t v = 0; v < vertex.size(); ++v) radiosity[v] = vertex[v].radiosity;
   // A leaf this pass made holds its parent's solved mean, which is not its own: give it the

@@ -52,9 +52,10 @@ struct DisplayRefineStats {
 /// noise does not attract splits. Rounds split the largest estimates (at most a quarter of
 /// the leaves per round, so new leaves are judged before the budget is spent on one place);
 /// children inherit the leaf's solved radiosity while the pass gathers (bounce rays read it),
-/// and at the end each new leaf's face radiosity becomes the mean of its gathered corners.
+/// and at the end (after the vertex fit, when gather.fitPointsPerFace > 0: vertex_fit.h) each
+/// new leaf's face radiosity becomes the mean of its corners' values.
 /// Deterministic for a seed whatever the threads. Cost per round: (new vertices + 4 × new
-/// leaves) × (lightSamples + bounceRays) rays.
+/// leaves) × (lightSamples + bounceRays) rays; the fit, leaves × fitPointsPerFace more.
 std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibility, const DisplayRefineOptions& options,
                                   DisplayRefineStats* stats = nullptr, const CancelToken* cancel = nullptr);
 

@@ -17,6 +17,7 @@
 #include "core/sampling.h"
 #include "core/threads.h"
 #include "formfactor/formfactor.h"
+#include "solver/vertex_fit.h"
 
 namespace radmesh {
 
@@ -273,7 +274,12 @@ std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibili
   std::iota(all.begin(), all.end(), 0u);
   std::vector<GatherSample> samples(vertexCount);
   std::uint64_t rays = 0;
-  gatherVertices(mesh, PointGather(mesh, visibility, options), options, all, samples, rays, cancel);
+  const PointGather gather(mesh, visibility, options);
+  gatherVertices(mesh, gather, options, all, samples, rays, cancel);
+  if (options.fitPointsPerFace > 0)
+    fitVertexValuesByGather(mesh, gather,
+                            {.pointsPerFace = options.fitPointsPerFace, .seed = options.seed, .threads = options.threads},
+                            samples, rays, cancel);
   std::vector<Rgb> radiosity(vertexCount);
   for (std::size_t v = 0; v < vertexCount; ++v) radiosity[v] = samples[v].radiosity;
   if (stats) {

@@ -14,7 +14,8 @@
 
 namespace radmesh {
 
-/// Settings of gatherVertexRadiosity(); the defaults are the ones `refine` uses.
+/// Settings of gatherVertexRadiosity(); the defaults are the ones `refine` uses, except
+/// fitPointsPerFace.
 struct VertexGatherOptions {
   /// Shadow rays per vertex towards the emitters (stratified over the emitters' power and
   /// area): the direct light, which makes shadows and the falloff near lights.
@@ -36,6 +37,10 @@ struct VertexGatherOptions {
   double nearHitRadius = 0;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
+  /// Gathered points per leaf face for the vertex fit (solver/vertex_fit.h): the vertex values
+  /// become the least-squares fit of the radiosity gathered over the faces and at the
+  /// vertices. 0: the radiosity at each vertex (the library's default; refine's is 4).
+  int fitPointsPerFace = 0;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
 };
@@ -123,6 +128,7 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
 /// evaluation point is nudged 1e-3 of the way into the largest such face, so that rays towards
 /// a surface meeting at the vertex hit it instead of slipping past its edge. Randomness is a
 /// pure function of (seed, vertex, sample), so the result does not depend on the threads.
+/// With options.fitPointsPerFace > 0 the values are then fitted (solver/vertex_fit.h).
 /// Checks `cancel` between blocks of vertices. Cost: V × (lightSamples + bounceRays) rays, plus
 /// (nearHitLightSamples + nearHitBounceRays) per near hit (VertexGatherOptions::nearHitRadius).
 std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibility& visibility,

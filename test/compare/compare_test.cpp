@@ -253,7 +253,7 @@ TEST(Compare, QuickRunWritesConsistentResults) {
     EXPECT_NEAR(std::stod(csv[i + 1][column["penumbra_gouraud_rel_l2_luminance"]]),
                 penumbra["gouraud"]["rel_l2_luminance"].get<double>(), 1e-8);  // CSV keeps 9 digits
   }
-  EXPECT_EQ(json["reference"]["paths_per_probe"], 64);
+  EXPECT_EQ(json["reference"]["paths_per_probe"], 256);  // --quick's
   EXPECT_GE(json["reference"]["probes"].get<int>(), 2000);
   EXPECT_GT(json["machine"]["nproc"].get<int>(), 0);
   // The summary table has a line per (oracle, samples).

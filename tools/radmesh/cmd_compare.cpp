@@ -519,7 +519,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
   cmd->add_option("SCENE", args->scene, "scene file (.obj .gltf .glb .fbx .dae .3ds .ply) or built-in scene name")->required();
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->required();
   cmd->add_flag("--quick", args->quick,
-                "Small run for tests: budgets 300, 1 seed, 20000 rays, reference 2000 probes x 64 paths\n"
+                "Small run for tests: budgets 300, 1 seed, 20000 rays, reference 2000 probes x 256 paths\n"
                 "(explicit options still win)");
   // Lists of schema settings: each item is checked as refine checks the one value.
   options->addList(cmd, "oracle", "--oracles", "Oracles, comma-separated (default mi,power,smooth)");
@@ -532,7 +532,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
   options->addList(cmd, "rays", "--rays",
                    "hmc's radiosity rays of the first iteration, comma-separated, one run per value (default 200000;\n"
                    "--quick 20000; gather shoots none and runs once)");
-  options->add(cmd, {"reference_probes", "reference_paths"}, "(compare: default 20000 probes x 512 paths; --quick 2000 x 64)");
+  options->add(cmd, {"reference_probes", "reference_paths"}, "(compare: default 20000 probes x 512 paths; --quick 2000 x 256)");
   cmd->add_option("--reference-cache", args->referenceCache,
                   "Reference cache directory (default: $RADMESH_CACHE_DIR, $XDG_CACHE_HOME/radmesh or ~/.cache/radmesh)");
   options->add(cmd, {"threads"});
@@ -547,7 +547,7 @@ CommandRunner addCompareCommand(CLI::App& app) {
       a.seeds = 1;
       a.rays = {20000};
       a.reference.probes = 2000;
-      a.reference.pathsPerProbe = 64;
+      a.reference.pathsPerProbe = 256;  // its noise (0.042) below every quick run's Gouraud error (>= 0.050)
     }
     if (*seeds) a.seeds = **seeds;
     return runCompare(std::move(a), *options);

@@ -1,0 +1,198 @@
+// Vertex fit: least-squares vertex values from radiosity gathered over every face.
+#include "solver/vertex_fit.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/random.h"
+#include "core/threads.h"
+
+namespace radmesh {
+
+namespace {
+
+constexpr std::uint64_t kFitStream = 1ull << 60;  // apart from vertices' (v) and test points' (1 << 63)
+constexpr int kMaxCorners = 32;                   // a leaf face's corners, T-vertices included
+
+/// A leaf face's polygon (OpenMesh vertex order) and its fan centre (area centroid).
+struct FacePolygon {
+  std::array<std::uint32_t, kMaxCorners> vertex{};
+  std::array<Vec3, kMaxCorners> position;
+  int n = 0;
+  Vec3 centre = Vec3::Zero();
+};
+
+FacePolygon polygonOf(const RadiosityMesh& mesh, ElementId e) {
+  const SurfaceMesh& surface = mesh.surface();
+  FacePolygon poly;
+  for (auto v : surface.fv_range(mesh.face(e))) {
+    if (poly.n == kMaxCorners)
+      throw std::logic_error("fitVertexValues: a leaf face with more than " + std::to_string(kMaxCorners) + " corners");
+    const auto& p = surface.point(v);
+    poly.vertex[poly.n] = static_cast<std::uint32_t>(v.idx());
+    poly.position[poly.n] = Vec3(p[0], p[1], p[2]);
+    ++poly.n;
+  }
+  const Vec3& normal = mesh.normal(e);
+  double area = 0;
+  Vec3 weighted = Vec3::Zero();
+  for (int k = 1; k + 1 < poly.n; ++k) {
+    const double a = (poly.position[k] - poly.position[0]).cross(poly.position[k + 1] - poly.position[0]).dot(normal);
+    area += a;
+    weighted += (poly.position[0] + poly.position[k] + poly.position[k + 1]) * (a / 3);
+  }
+  poly.centre = area > 0 ? Vec3(weighted / area) : poly.position[0];
+  return poly;
+}
+
+/// φ_j(x) of every corner j: the barycentric weights of x in the fan triangle (centre, v_k,
+/// v_k+1) that holds it (largest smallest weight, negatives clamped), the centre's weight
+/// shared equally by the corners (its value is their mean).
+void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::array<double, kMaxCorners>& phi) {
+  std::fill(phi.begin(), phi.begin() + poly.n, 0.0);
+  double best = -std::numeric_limits<double>::infinity();
+  int bestK = 0;
+  std::array<double, 3> bestW{1, 0, 0};
+  for (int k = 0; k < poly.n; ++k) {
+    const Vec3& a = poly.centre;
+    const Vec3& b = poly.position[k];
+    const Vec3& c = poly.position[(k + 1) % poly.n];
+    const double total = (b - a).cross(c - a).dot(normal);
+    if (!(std::abs(total) > 0)) continue;  // a T-vertex's collinear neighbours
+    const std::array<double, 3> w{(b - x).cross(c - x).dot(normal) / total, (c - x).cross(a - x).dot(normal) / total,
+                                  (a - x).cross(b - x).dot(normal) / total};
+    const double smallest = std::min({w[0], w[1], w[2]});
+    if (smallest > best) best = smallest, bestK = k, bestW = w;
+  }
+  for (double& w : bestW) w = std::max(w, 0.0);
+  const double sum = bestW[0] + bestW[1] + bestW[2];
+  for (double& w : bestW) w /= sum;
+  for (int j = 0; j < poly.n; ++j) phi[j] += bestW[0] / poly.n;
+  phi[bestK] += bestW[1];
+  phi[(bestK + 1) % poly.n] += bestW[2];
+}
+
+}  // namespace
+
+std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options) {
+  const int count = std::max(0, options.pointsPerFace);
+  const int m = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(count))));
+  std::vector<Vec3> points(leaves.size() * static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    RandomStream rng(options.seed ^ 0x666974ull, kFitStream | leaves[i]);
+    for (int k = 0; k < count; ++k) {
+      // Jittered m×m strata first, the remainder unstratified.
+      double u1 = rng.uniform(), u2 = rng.uniform();
+      if (k < m * m) {
+        u1 = (k / m + u1) / m;
+        u2 = (k % m + u2) / m;
+      }
+      points[i * count + k] = mesh.samplePoint(leaves[i], u1, u2);
+    }
+  }
+  return points;
+}
+
+void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options,
+                     std::span<const Vec3> points, std::span<const Rgb> values, std::span<GatherSample> vertexValues) {
+  const std::size_t count = static_cast<std::size_t>(std::max(0, options.pointsPerFace));
+  if (points.size() != leaves.size() * count || values.size() != points.size())
+    throw std::invalid_argument("fitVertexValues: " + std::to_string(points.size()) + " points and " +
+                                std::to_string(values.size()) + " values for " + std::to_string(leaves.size()) + " leaves × " +
+                                std::to_string(count));
+  if (vertexValues.size() != mesh.surface().n_vertices())
+    throw std::invalid_argument("fitVertexValues: " + std::to_string(vertexValues.size()) + " vertex values for " +
+                                std::to_string(mesh.surface().n_vertices()) + " vertices");
+  using Index = Eigen::Index;
+  const auto vertexCount = static_cast<Index>(vertexValues.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(vertexCount, 3);
+  std::array<double, kMaxCorners> phi{};
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    const ElementId e = leaves[i];
+    const FacePolygon poly = polygonOf(mesh, e);
+    const double weight = mesh.area(e) / static_cast<double>(count + static_cast<std::size_t>(poly.n));
+    auto addSample = [&](const Rgb& b) {
+      for (int a = 0; a < poly.n; ++a) {
+        if (phi[a] == 0) continue;
+        const auto row = static_cast<Index>(poly.vertex[a]);
+        rhs(row, 0) += weight * phi[a] * b.r;
+        rhs(row, 1) += weight * phi[a] * b.g;
+        rhs(row, 2) += weight * phi[a] * b.b;
+        for (int c = 0; c < poly.n; ++c)
+          if (phi[c] != 0) triplets.emplace_back(row, static_cast<Index>(poly.vertex[c]), weight * phi[a] * phi[c]);
+      }
+    };
+    for (std::size_t k = 0; k < count; ++k) {
+      basisAt(poly, mesh.normal(e), points[i * count + k], phi);
+      addSample(values[i * count + k]);
+    }
+    for (int a = 0; a < poly.n; ++a) {  // the corners' own gathered values
+      std::fill(phi.begin(), phi.begin() + poly.n, 0.0);
+      phi[a] = 1;
+      addSample(vertexValues[poly.vertex[a]].radiosity);
+    }
+  }
+  // A vertex on no leaf face: a unit row that keeps its value.
+  std::vector<bool> covered(vertexValues.size(), false);
+  for (const auto& t : triplets) covered[static_cast<std::size_t>(t.row())] = true;
+  for (std::size_t v = 0; v < vertexValues.size(); ++v)
+    if (!covered[v]) {
+      const auto row = static_cast<Index>(v);
+      triplets.emplace_back(row, row, 1.0);
+      rhs(row, 0) = vertexValues[v].radiosity.r;
+      rhs(row, 1) = vertexValues[v].radiosity.g;
+      rhs(row, 2) = vertexValues[v].radiosity.b;
+    }
+  Eigen::SparseMatrix<double> normal(vertexCount, vertexCount);
+  normal.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
+  // Symmetric positive definite: every vertex has its own sample (φ = 1 there) with weight > 0.
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("fitVertexValues: the normal equations did not factorise");
+  const Eigen::MatrixXd fitted = solver.solve(rhs);
+  for (Index v = 0; v < vertexCount; ++v)
+    vertexValues[static_cast<std::size_t>(v)].radiosity = {std::max(0.0, fitted(v, 0)), std::max(0.0, fitted(v, 1)),
+                                                           std::max(0.0, fitted(v, 2))};
+}
+
+void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
+                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel) {
+  const std::vector<ElementId> leaves = mesh.leaves();
+  const std::vector<Vec3> points = vertexFitPoints(mesh, leaves, options);
+  const std::size_t count = static_cast<std::size_t>(std::max(0, options.pointsPerFace));
+  std::vector<Rgb> values(points.size());
+  std::vector<std::uint64_t> traced(leaves.size(), 0);
+  std::atomic<bool> stop{false};
+  tbb::task_arena(workerThreads(options.threads)).execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 16), [&](const auto& range) {
+      if (stop.load(std::memory_order_relaxed)) return;
+      if (cancel && cancel->cancelled()) {
+        stop = true;
+        return;
+      }
+      for (std::size_t i = range.begin(); i != range.end(); ++i)
+        for (std::size_t k = 0; k < count; ++k)
+          values[i * count + k] = gather
+                                      .radiosityAt(points[i * count + k], mesh.patch(leaves[i]), kFitStream | leaves[i],
+                                                   static_cast<std::uint64_t>(k), traced[i])
+                                      .radiosity;
+    });
+  });
+  if (cancel) cancel->check();
+  rays += std::accumulate(traced.begin(), traced.end(), std::uint64_t{0});
+  fitVertexValues(mesh, leaves, options, points, values, vertexValues);
+}
+
+}  // namespace radmesh

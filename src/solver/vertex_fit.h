@@ -1,0 +1,56 @@
+// Vertex fit: vertex values whose displayed (Gouraud) surface is the least-squares fit of the
+// radiosity gathered over every face, rather than the radiosity at the vertices themselves.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/cancel.h"
+#include "core/rgb.h"
+#include "mesh/radiosity_mesh.h"
+#include "solver/vertex_gather.h"
+
+namespace radmesh {
+
+/// Settings of the vertex fit.
+struct VertexFitOptions {
+  /// Points per leaf face, stratified over its area (jittered √K × √K), where B is gathered.
+  int pointsPerFace = 4;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+};
+
+/// The points where fitVertexValues() wants the radiosity: options.pointsPerFace per leaf,
+/// leaf-major in `leaves` order, uniformly distributed by area within each leaf (jittered
+/// strata). A pure function of (seed, leaf id, index). Cost O(leaves × points).
+std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options);
+
+/// Replaces `vertexValues` (one per OpenMesh vertex: the radiosity gathered at each vertex) by
+/// the values v minimising Σ_f Σ_{samples s of f} w_f (G_v(x_s) − B_s)², where the samples of
+/// leaf face f are its vertexFitPoints and its corners (their gathered values), each standing
+/// for area_f / (points + corners), and G_v is the face's fan (centre value = its corners'
+/// mean: the PolygonFan of a face without T-vertices) interpolating v. That is the
+/// least-squares (L2) projection of the gathered field onto the displayed surfaces, by a
+/// quadrature, and it is what the displayed error measures.
+///
+/// Why: a vertex value that is the radiosity at the vertex is right only where the field is
+/// linear across the faces around it. Where a face does not resolve the field (a contact
+/// shadow under a seat that a leg's top vertex sees, the steep rise of a dark face towards a
+/// floor), interpolating point values shows the wrong mean over the whole face; the fit shows
+/// the face's gathered light (measured: the default refine's corrected Gouraud error −20 % on
+/// the Cornell box, −11 % on the cube room; README). Values are clamped to ≥ 0 per channel.
+/// `values` holds B at `points` (same order, from vertexFitPoints with the same leaves and
+/// options). Solved by a sparse LDLᵀ factorisation (Eigen) of the normal equations, one per
+/// mesh; a vertex on no leaf face keeps its value. Cost O(samples × corners² + factorisation).
+void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options,
+                     std::span<const Vec3> points, std::span<const Rgb> values, std::span<GatherSample> vertexValues);
+
+/// vertexFitPoints() of every leaf, B there by `gather` (in parallel, streams apart from the
+/// vertices' and the display refinement's), then fitVertexValues(). Adds the rays traced to
+/// `rays`; throws Cancelled when `cancel` is set. Deterministic for a seed whatever the threads.
+/// Cost: leaves × pointsPerFace point gathers.
+void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
+                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel = nullptr);
+
+}  // namespace radmesh

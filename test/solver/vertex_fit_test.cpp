@@ -1,0 +1,141 @@
+// Tests of the vertex fit: least-squares vertex values from radiosity sampled over the faces.
+#include "solver/vertex_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "eval/error.h"
+#include "scene/obj_reader.h"
+
+namespace radmesh {
+namespace {
+
+Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+
+/// parallel_squares with its receiver (patch 0, the unit square y = 0) split twice: 16 leaves,
+/// 25 vertices, no T-vertices.
+struct SplitReceiver {
+  Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh{scene};
+  SplitReceiver() {
+    const ElementId first = mesh.split(mesh.topElement(0));
+    for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  }
+  std::vector<ElementId> receiverLeaves() const {
+    std::vector<ElementId> out;
+    for (ElementId e : mesh.leaves())
+      if (mesh.patch(e) == 0) out.push_back(e);
+    return out;
+  }
+  Vec3 vertex(std::size_t v) const {
+    const auto& p = mesh.surface().point(mesh.surface().vertex_handle(static_cast<unsigned>(v)));
+    return {p[0], p[1], p[2]};
+  }
+  /// Every vertex's value from a field.
+  template <class Field>
+  std::vector<GatherSample> atVertices(Field&& b) const {
+    std::vector<GatherSample> out(mesh.surface().n_vertices());
+    for (std::size_t v = 0; v < out.size(); ++v) out[v].radiosity = Rgb::grey(b(vertex(v)));
+    return out;
+  }
+};
+
+TEST(VertexFit, ALinearFieldIsKeptExactly) {
+  // B = 1 + 0.3 x − 0.2 z is in the span of the fans (a parallelogram's centre value, the
+  // corners' mean, is then B at its centre), and every sample agrees with it, so the least
+  // squares residual is zero at B's own vertex values: the fit must return them, to rounding.
+  const SplitReceiver r;
+  auto field = [](const Vec3& x) { return 1 + 0.3 * x.x() - 0.2 * x.z(); };
+  const std::vector<ElementId> leaves = r.receiverLeaves();
+  VertexFitOptions options;
+  options.pointsPerFace = 9;
+  const std::vector<Vec3> points = vertexFitPoints(r.mesh, leaves, options);
+  ASSERT_EQ(points.size(), leaves.size() * 9);
+  std::vector<Rgb> values;
+  for (const Vec3& p : points) values.push_back(Rgb::grey(field(p)));
+  std::vector<GatherSample> v = r.atVertices(field);
+  fitVertexValues(r.mesh, leaves, options, points, values, v);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (r.vertex(k).y() > 0.5) continue;  // the emitter's vertices: on no listed leaf, kept
+    EXPECT_NEAR(v[k].radiosity.r, field(r.vertex(k)), 1e-9) << "vertex at " << r.vertex(k).transpose();
+  }
+}
+
+TEST(VertexFit, FitsAKinkBetterThanThePointValuesAndKeepsTheMean) {
+  // B = 0.1 + max(0, x − 0.4) has a kink inside the second column of faces (x in [0.25, 0.5]),
+  // where the point values interpolate a straight line under the true field. The fit minimises
+  // the sampled squared error, so on a dense grid its error must be below the interpolation's,
+  // and the mean of its displayed surface nearer B's mean (0.1 + 0.18 = 0.28) than theirs.
+  SplitReceiver r;
+  auto field = [](const Vec3& x) { return 0.1 + std::max(0.0, x.x() - 0.4); };
+  const std::vector<ElementId> leaves = r.receiverLeaves();
+  VertexFitOptions options;
+  options.pointsPerFace = 16;
+  const std::vector<Vec3> points = vertexFitPoints(r.mesh, leaves, options);
+  std::vector<Rgb> values;
+  for (const Vec3& p : points) values.push_back(Rgb::grey(field(p)));
+  const std::vector<GatherSample> pointValues = r.atVertices(field);
+  std::vector<GatherSample> fitted = pointValues;
+  fitVertexValues(r.mesh, leaves, options, points, values, fitted);
+
+  auto displayedError = [&](const std::vector<GatherSample>& v, double& mean) {
+    std::vector<Rgb> b;
+    for (const GatherSample& s : v) b.push_back(s.radiosity);
+    r.mesh.storeRadiosity(std::vector<Rgb>(r.mesh.elementCount(), Rgb::grey(0.28)));
+    const ExportMesh exported = r.mesh.toExportMesh(b);
+    double squares = 0, sum = 0;
+    constexpr int n = 100;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec3 x((i + 0.5) / n, 0, (j + 0.5) / n);
+        const ElementId leaf = r.mesh.leafContaining(r.mesh.topElement(0), x);
+        const double g = gouraudRadiosity(r.mesh, exported, leaf, x).r;
+        squares += (g - field(x)) * (g - field(x));
+        sum += g;
+      }
+    mean = sum / (n * n);
+    return std::sqrt(squares / (n * n));
+  };
+  double fittedMean = 0, pointMean = 0;
+  const double fittedError = displayedError(fitted, fittedMean);
+  const double pointError = displayedError(pointValues, pointMean);
+  EXPECT_LT(fittedError, pointError);
+  // The exact mean of B over the square: 0.1 + ∫_0.4^1 (x − 0.4) dx = 0.1 + 0.18.
+  EXPECT_LT(std::abs(fittedMean - 0.28), std::abs(pointMean - 0.28));
+}
+
+TEST(VertexFit, RefusesMismatchedInputs) {
+  SplitReceiver r;
+  const std::vector<ElementId> leaves = r.receiverLeaves();
+  VertexFitOptions options;
+  const std::vector<Vec3> points = vertexFitPoints(r.mesh, leaves, options);
+  std::vector<Rgb> values(points.size());
+  std::vector<GatherSample> v(r.mesh.surface().n_vertices());
+  EXPECT_THROW(fitVertexValues(r.mesh, leaves, options, points, std::span(values).first(3), v), std::invalid_argument);
+  EXPECT_THROW(fitVertexValues(r.mesh, leaves, options, points, values, std::span(v).first(3)), std::invalid_argument);
+}
+
+TEST(VertexFit, SameSeedSameValuesWhateverTheThreads) {
+  const Scene scene = loadScene("small_occluder");
+  RadiosityMesh mesh(scene);
+  const ElementId first = mesh.split(mesh.topElement(0));
+  for (int k = 0; k < 4; ++k) mesh.split(first + k);
+  std::vector<Rgb> b(mesh.elementCount());
+  for (ElementId e = 0; e < mesh.elementCount(); ++e) b[e] = mesh.material(e).emission;
+  mesh.storeRadiosity(b);
+  const Visibility visibility(scene);
+  VertexGatherOptions one, two;
+  one.fitPointsPerFace = two.fitPointsPerFace = 4;
+  one.threads = 1;
+  two.threads = 2;
+  const std::vector<Rgb> a = gatherVertexRadiosity(mesh, visibility, one);
+  EXPECT_EQ(a, gatherVertexRadiosity(mesh, visibility, two));
+  VertexGatherOptions plain = one;
+  plain.fitPointsPerFace = 0;
+  EXPECT_NE(a, gatherVertexRadiosity(mesh, visibility, plain));  // the fit changed something
+}
+
+}  // namespace
+}  // namespace radmesh
