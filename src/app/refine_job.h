@@ -78,9 +78,8 @@ struct RefineJob {
   int vertexRays = 512;
   /// VertexGatherOptions::nearHitRadius of the vertex gather and the display refinement:
   /// bounce rays landing closer than this × √(hit leaf's area) gather again where they land.
-  /// 0: off (the default: on the Cornell box it halves the displayed block faces' bias and
-  /// lowers the concave-edge error 8 %, for 1.9× the gather's rays; on the cube room it gains
-  /// nothing measurable).
+  /// 0: off, the default (with the vertex fit, R = 2 lowers the Cornell box's error 7 % and its
+  /// concave-edge error 21 %, the cube room's 3.5 %, for 2× the gather's rays; README).
   double nearHitRadius = 0;
   /// Points per leaf face gathered for the vertex fit (solver/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the

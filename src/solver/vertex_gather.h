@@ -32,8 +32,9 @@ struct VertexGatherOptions {
   /// bounce rays read off the leaves) instead of the leaf's value. Why: the rays from a point
   /// beside a concave edge or a contact land on the part of the adjacent leaf nearest it, whose
   /// radiosity neither the leaf's mean nor its limited slope gives (measured on the Cornell box,
-  /// seeds 1-4: the short block's displayed -x face +1.6 % with leaf reads, +0.6 % with this;
-  /// concave-edge error −8 %, for 1.9× the rays). 0: always read the leaf (the default).
+  /// seeds 1-4, R = 2, with the vertex fit: concave-edge error −21 %, the short block's
+  /// displayed faces within 1 % but one, for 2× the rays; README). 0: always read the leaf (the
+  /// default).
   double nearHitRadius = 0;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
