@@ -32,9 +32,9 @@ struct VertexGatherOptions {
   /// bounce rays read off the leaves) instead of the leaf's value. Why: the rays from a point
   /// beside a concave edge or a contact land on the part of the adjacent leaf nearest it, whose
   /// radiosity neither the leaf's mean nor its limited slope gives (measured on the Cornell box,
-  /// seeds 1-4, R = 2, with the vertex fit: concave-edge error −21 %, the short block's
-  /// displayed faces within 1 % but one, for 2× the rays; README). 0: always read the leaf (the
-  /// default).
+  /// seeds 1-4, R = 2, with the vertex fit: concave-edge error −21 %, the blocks' displayed
+  /// faces within 1 % of the reference in 38 of 40 (face, seed) pairs, for 2× the rays; README).
+  /// 0: always read the leaf (the default).
   double nearHitRadius = 0;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
