@@ -24,27 +24,26 @@ namespace radmesh {
 namespace {
 
 constexpr std::uint64_t kFitStream = 1ull << 60;  // apart from vertices' (v) and test points' (1 << 63)
-constexpr int kMaxCorners = 32;                   // a leaf face's corners, T-vertices included
 
-/// A leaf face's polygon (OpenMesh vertex order) and its fan centre (area centroid).
+/// A leaf face's polygon (OpenMesh vertex order, T-vertices included: any number of corners)
+/// and its fan centre (area centroid). Reused from face to face, so its storage is kept.
 struct FacePolygon {
-  std::array<std::uint32_t, kMaxCorners> vertex{};
-  std::array<Vec3, kMaxCorners> position;
+  std::vector<std::uint32_t> vertex;
+  std::vector<Vec3> position;
   int n = 0;
   Vec3 centre = Vec3::Zero();
 };
 
-FacePolygon polygonOf(const RadiosityMesh& mesh, ElementId e) {
+void polygonOf(const RadiosityMesh& mesh, ElementId e, FacePolygon& poly) {
   const SurfaceMesh& surface = mesh.surface();
-  FacePolygon poly;
+  poly.vertex.clear();
+  poly.position.clear();
   for (auto v : surface.fv_range(mesh.face(e))) {
-    if (poly.n == kMaxCorners)
-      throw std::logic_error("fitVertexValues: a leaf face with more than " + std::to_string(kMaxCorners) + " corners");
     const auto& p = surface.point(v);
-    poly.vertex[poly.n] = static_cast<std::uint32_t>(v.idx());
-    poly.position[poly.n] = Vec3(p[0], p[1], p[2]);
-    ++poly.n;
+    poly.vertex.push_back(static_cast<std::uint32_t>(v.idx()));
+    poly.position.emplace_back(p[0], p[1], p[2]);
   }
+  poly.n = static_cast<int>(poly.vertex.size());
   const Vec3& normal = mesh.normal(e);
   double area = 0;
   Vec3 weighted = Vec3::Zero();
@@ -54,14 +53,13 @@ FacePolygon polygonOf(const RadiosityMesh& mesh, ElementId e) {
     weighted += (poly.position[0] + poly.position[k] + poly.position[k + 1]) * (a / 3);
   }
   poly.centre = area > 0 ? Vec3(weighted / area) : poly.position[0];
-  return poly;
 }
 
 /// φ_j(x) of every corner j: the barycentric weights of x in the fan triangle (centre, v_k,
 /// v_k+1) that holds it (largest smallest weight, negatives clamped), the centre's weight
 /// shared equally by the corners (its value is their mean).
-void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::array<double, kMaxCorners>& phi) {
-  std::fill(phi.begin(), phi.begin() + poly.n, 0.0);
+void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::vector<double>& phi) {
+  phi.assign(static_cast<std::size_t>(poly.n), 0.0);
   double best = -std::numeric_limits<double>::infinity();
   int bestK = 0;
   std::array<double, 3> bestW{1, 0, 0};
@@ -119,10 +117,11 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
   const auto vertexCount = static_cast<Index>(vertexValues.size());
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(vertexCount, 3);
-  std::array<double, kMaxCorners> phi{};
+  FacePolygon poly;
+  std::vector<double> phi;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     const ElementId e = leaves[i];
-    const FacePolygon poly = polygonOf(mesh, e);
+    polygonOf(mesh, e, poly);
     const double weight = mesh.area(e) / static_cast<double>(count + static_cast<std::size_t>(poly.n));
     auto addSample = [&](const Rgb& b) {
       for (int a = 0; a < poly.n; ++a) {
@@ -140,7 +139,7 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
       addSample(values[i * count + k]);
     }
     for (int a = 0; a < poly.n; ++a) {  // the corners' own gathered values
-      std::fill(phi.begin(), phi.begin() + poly.n, 0.0);
+      phi.assign(static_cast<std::size_t>(poly.n), 0.0);
       phi[a] = 1;
       addSample(vertexValues[poly.vertex[a]].radiosity);
     }

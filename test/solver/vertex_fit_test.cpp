@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -104,6 +105,37 @@ TEST(VertexFit, FitsAKinkBetterThanThePointValuesAndKeepsTheMean) {
   EXPECT_LT(fittedError, pointError);
   // The exact mean of B over the square: 0.1 + ∫_0.4^1 (x − 0.4) dx = 0.1 + 0.18.
   EXPECT_LT(std::abs(fittedMean - 0.28), std::abs(pointMean - 0.28));
+}
+
+TEST(VertexFit, AFaceWithManyTVerticesKeepsAConstantField) {
+  // The receiver split once, then its first child five levels more: the unsplit children beside
+  // it carry 31 T-vertices along that edge (35 corners). A constant field is in the span of any
+  // fan, and every sample agrees with it, so the fit must return it at every vertex.
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  const ElementId first = mesh.split(mesh.topElement(0));
+  std::vector<ElementId> level{first};
+  for (int depth = 0; depth < 5; ++depth) {
+    std::vector<ElementId> next;
+    for (ElementId e : level) {
+      const ElementId c = mesh.split(e);
+      for (int k = 0; k < 4; ++k) next.push_back(c + k);
+    }
+    level = next;
+  }
+  std::size_t mostCorners = 0;
+  for (ElementId e : mesh.leaves()) mostCorners = std::max<std::size_t>(mostCorners, mesh.surface().valence(mesh.face(e)));
+  ASSERT_GT(mostCorners, 32u);
+  std::vector<ElementId> leaves;
+  for (ElementId e : mesh.leaves())
+    if (mesh.patch(e) == 0) leaves.push_back(e);
+  VertexFitOptions options;
+  const std::vector<Vec3> points = vertexFitPoints(mesh, leaves, options);
+  const std::vector<Rgb> values(points.size(), Rgb::grey(0.7));
+  std::vector<GatherSample> v(mesh.surface().n_vertices());
+  for (GatherSample& g : v) g.radiosity = Rgb::grey(0.7);
+  fitVertexValues(mesh, leaves, options, points, values, v);
+  for (const GatherSample& g : v) EXPECT_NEAR(g.radiosity.r, 0.7, 1e-9);
 }
 
 TEST(VertexFit, RefusesMismatchedInputs) {
