@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -118,31 +118,36 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(vertexCount, 3);
   FacePolygon poly;
-  std::vector<double> phi;
+  std::vector<double> phi, local;  // local: the face's n×n block of Σ w φφᵀ
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     const ElementId e = leaves[i];
     polygonOf(mesh, e, poly);
-    const double weight = mesh.area(e) / static_cast<double>(count + static_cast<std::size_t>(poly.n));
+    const auto n = static_cast<std::size_t>(poly.n);
+    const double weight = mesh.area(e) / static_cast<double>(count + n);
+    local.assign(n * n, 0.0);
     auto addSample = [&](const Rgb& b) {
-      for (int a = 0; a < poly.n; ++a) {
+      for (std::size_t a = 0; a < n; ++a) {
         if (phi[a] == 0) continue;
         const auto row = static_cast<Index>(poly.vertex[a]);
         rhs(row, 0) += weight * phi[a] * b.r;
         rhs(row, 1) += weight * phi[a] * b.g;
         rhs(row, 2) += weight * phi[a] * b.b;
-        for (int c = 0; c < poly.n; ++c)
-          if (phi[c] != 0) triplets.emplace_back(row, static_cast<Index>(poly.vertex[c]), weight * phi[a] * phi[c]);
+        for (std::size_t c = 0; c < n; ++c) local[a * n + c] += weight * phi[a] * phi[c];
       }
     };
     for (std::size_t k = 0; k < count; ++k) {
       basisAt(poly, mesh.normal(e), points[i * count + k], phi);
       addSample(values[i * count + k]);
     }
-    for (int a = 0; a < poly.n; ++a) {  // the corners' own gathered values
-      phi.assign(static_cast<std::size_t>(poly.n), 0.0);
+    for (std::size_t a = 0; a < n; ++a) {  // the corners' own gathered values
+      phi.assign(n, 0.0);
       phi[a] = 1;
       addSample(vertexValues[poly.vertex[a]].radiosity);
     }
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t c = 0; c < n; ++c)
+        if (local[a * n + c] != 0)
+          triplets.emplace_back(static_cast<Index>(poly.vertex[a]), static_cast<Index>(poly.vertex[c]), local[a * n + c]);
   }
   // A vertex on no leaf face: a unit row that keeps its value.
   std::vector<bool> covered(vertexValues.size(), false);
@@ -157,10 +162,25 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
     }
   Eigen::SparseMatrix<double> normal(vertexCount, vertexCount);
   normal.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
-  // Symmetric positive definite: every vertex has its own sample (φ = 1 there) with weight > 0.
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("fitVertexValues: the normal equations did not factorise");
-  const Eigen::MatrixXd fitted = solver.solve(rhs);
+  // Symmetric positive definite, and well conditioned once its diagonal is scaled out: every
+  // vertex has its own sample (φ = 1 there) with weight > 0, and a row's off-diagonal entries
+  // come from the few faces around it. So conjugate gradients with the diagonal as
+  // preconditioner converge in a few dozen iterations at any mesh size, in O(nonzeros) memory
+  // (a factorisation's fill-in grows faster). Started from the point values; serial, so the
+  // result does not depend on the threads.
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver;
+  solver.setTolerance(1e-10);
+  solver.setMaxIterations(1000);
+  solver.compute(normal);
+  Eigen::MatrixXd start(vertexCount, 3);
+  for (Index v = 0; v < vertexCount; ++v) {
+    const Rgb& b = vertexValues[static_cast<std::size_t>(v)].radiosity;
+    start(v, 0) = b.r, start(v, 1) = b.g, start(v, 2) = b.b;
+  }
+  const Eigen::MatrixXd fitted = solver.solveWithGuess(rhs, start);
+  if (solver.info() != Eigen::Success)
+    throw std::runtime_error("fitVertexValues: conjugate gradients did not converge in " +
+                             std::to_string(solver.maxIterations()) + " iterations");
   for (Index v = 0; v < vertexCount; ++v)
     vertexValues[static_cast<std::size_t>(v)].radiosity = {std::max(0.0, fitted(v, 0)), std::max(0.0, fitted(v, 1)),
                                                            std::max(0.0, fitted(v, 2))};
