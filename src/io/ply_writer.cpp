@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "io/writers.h"
 #include "surface/export_mesh_check.h"
+#include "surface/polygon_fan.h"
 
 namespace radmesh {
 namespace {
@@ -67,12 +68,25 @@ void checkMeshFileOptions(const MeshFileOptions& options, const std::string& con
 
 void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const DisplayMapping& display,
               const MeshFileOptions& options) {
-  // The list count is a uchar, so a face with more than 255 vertices cannot be represented.
-  detail::checkExportMesh(mesh, path.string(), 255);
+  detail::checkExportMesh(mesh, path.string(), std::numeric_limits<std::size_t>::max());
   detail::checkMeshFileOptions(options, path.string());
-  if (mesh.positions.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
-    throw std::runtime_error(path.string() + ": " + std::to_string(mesh.positions.size()) +
-                             " vertices do not fit PLY int indices");
+  // The list count is a uchar (what MeshLab and most readers expect), so a face with more than
+  // 255 corners (a large leaf whose edges carry the T-vertices of many small neighbours) is
+  // written as its fan: its PolygonFan centre becomes one more vertex, and the face n triangles
+  // (centre, v_k, v_k+1) with the face's colour. That is the surface every output displays.
+  std::vector<std::uint32_t> fanned;
+  std::vector<PolygonFan> fans;
+  std::size_t fanTriangles = 0;
+  for (std::size_t f = 0; f < mesh.faceCount(); ++f)
+    if (mesh.faceStart[f + 1] - mesh.faceStart[f] > 255) {
+      fanned.push_back(static_cast<std::uint32_t>(f));
+      fans.push_back(fanOf(mesh, f));
+      fanTriangles += mesh.faceStart[f + 1] - mesh.faceStart[f];
+    }
+  const std::size_t vertexCount = mesh.positions.size() + fanned.size();
+  const std::size_t faceCount = mesh.faceCount() - fanned.size() + fanTriangles;
+  if (vertexCount > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    throw std::runtime_error(path.string() + ": " + std::to_string(vertexCount) + " vertices do not fit PLY int indices");
   }
 
   AtomicFile file(path, /*binary=*/true);
@@ -86,7 +100,10 @@ void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const D
          "comment red/green/blue: sRGB 8-bit, exposure "
       << display.exposure << " on radiance B/pi, tonemap " << toneCurveName(display.curve) << "; radiosity_*: linear radiosity\n";
   if (!options.unit.empty()) out << "comment units: " << options.unit << "\n";
-  out << "element vertex " << mesh.positions.size()
+  if (!fanned.empty())
+    out << "comment " << fanned.size() << " faces of more than 255 corners written as their fans (centre vertices "
+        << mesh.positions.size() << " and on)\n";
+  out << "element vertex " << vertexCount
       << "\n"
          "property float x\n"
          "property float y\n"
@@ -98,7 +115,7 @@ void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const D
          "property float radiosity_g\n"
          "property float radiosity_b\n"
          "element face "
-      << mesh.faceCount()
+      << faceCount
       << "\n"
          "property list uchar int vertex_indices\n"
          "property uchar red\n"
@@ -118,9 +135,31 @@ void writePly(const std::filesystem::path& path, const ExportMesh& mesh, const D
     colourAndRadiosity(buffer, display, mesh.vertexRadiosity[v]);
     buffer.flushIfFull();
   }
+  for (const PolygonFan& fan : fans) {
+    const Vec3 p = (fan.centre + options.positionOffset) * options.positionScale;
+    buffer.f32(static_cast<float>(p.x()));
+    buffer.f32(static_cast<float>(p.y()));
+    buffer.f32(static_cast<float>(p.z()));
+    colourAndRadiosity(buffer, display, fan.centreRadiosity);
+    buffer.flushIfFull();
+  }
+  std::size_t nextFanned = 0;
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
     const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
-    buffer.u8(static_cast<std::uint8_t>(end - begin));  // checked above: 3..255
+    if (nextFanned < fanned.size() && fanned[nextFanned] == f) {
+      const auto centre = static_cast<std::int32_t>(mesh.positions.size() + nextFanned);
+      for (std::uint32_t i = begin; i < end; ++i) {
+        buffer.u8(3);
+        buffer.i32(centre);
+        buffer.i32(static_cast<std::int32_t>(mesh.faceVertices[i]));
+        buffer.i32(static_cast<std::int32_t>(mesh.faceVertices[i + 1 < end ? i + 1 : begin]));
+        colourAndRadiosity(buffer, display, mesh.faceRadiosity[f]);
+        buffer.flushIfFull();
+      }
+      ++nextFanned;
+      continue;
+    }
+    buffer.u8(static_cast<std::uint8_t>(end - begin));  // 3..255: larger faces are fanned above
     for (std::uint32_t i = begin; i < end; ++i) buffer.i32(static_cast<std::int32_t>(mesh.faceVertices[i]));
     colourAndRadiosity(buffer, display, mesh.faceRadiosity[f]);
     buffer.flushIfFull();

@@ -127,7 +127,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
   if (options.gather.fitPointsPerFace > 0)
     fitVertexValuesByGather(
         mesh, gather,
-        {.pointsPerFace = options.gather.fitPointsPerFace, .seed = options.gather.seed, .threads = options.gather.threads},
+        fitOptions(options.gather),
         vertex, done.rays, cancel);
   std::vector<Rgb> radiosity(vertex.size());
   for (std::size_t v = 0; v < vertex.size(); ++v) radiosity[v] = vertex[v].radiosity;

@@ -84,6 +84,16 @@ void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::ve
 
 }  // namespace
 
+VertexFitOptions fitOptions(const VertexGatherOptions& options) {
+  VertexFitOptions fit;
+  fit.pointsPerFace = options.fitPointsPerFace;
+  fit.lightSamples = options.lightSamples;
+  fit.bounceRays = options.bounceRays;
+  fit.seed = options.seed;
+  fit.threads = options.threads;
+  return fit;
+}
+
 std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options) {
   const int count = std::max(0, options.pointsPerFace);
   const int m = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(count))));
@@ -205,7 +215,8 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
         for (std::size_t k = 0; k < count; ++k)
           values[i * count + k] = gather
                                       .radiosityAt(points[i * count + k], mesh.patch(leaves[i]), kFitStream | leaves[i],
-                                                   static_cast<std::uint64_t>(k), traced[i])
+                                                   static_cast<std::uint64_t>(k), options.lightSamples,
+                                                   options.bounceRays, traced[i])
                                       .radiosity;
     });
   });

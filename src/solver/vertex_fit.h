@@ -17,9 +17,18 @@ namespace radmesh {
 struct VertexFitOptions {
   /// Points per leaf face, stratified over its area (jittered √K × √K), where B is gathered.
   int pointsPerFace = 4;
+  /// Rays per point: shadow rays towards the emitters and bounce rays (the point gather's).
+  int lightSamples = 256;
+  int bounceRays = 256;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
 };
+
+/// The fit's settings from a vertex gather's: options.fitPointsPerFace points per face, each
+/// gathered with the vertices' rays (a quarter or a half of them raised the Cornell box's
+/// corrected error from 0.0118-0.0130 to 0.0130-0.0139 or 0.0121-0.0139, seeds 1-4), so the
+/// fit costs fitPointsPerFace vertex gathers per leaf.
+VertexFitOptions fitOptions(const VertexGatherOptions& options);
 
 /// The points where fitVertexValues() wants the radiosity: options.pointsPerFace per leaf,
 /// leaf-major in `leaves` order, uniformly distributed by area within each leaf (jittered

@@ -69,13 +69,18 @@ PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility
 
 GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
                                       std::uint64_t& rays) const {
+  return radiosityAt(x, patch, streamA, streamB, options_.lightSamples, options_.bounceRays, rays);
+}
+
+GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
+                                      int lightSamples, int bounceRays, std::uint64_t& rays) const {
   const Scene& scene = mesh_.scene();
   const Patch& p = scene.patches[patch];
   const Material& material = scene.materials[p.material];
   Rgb hDirect, hIndirect;
   double vDirect = 0, vIndirect = 0;
-  direct(x, p.normal, material.reflectance, options_.lightSamples, streamA, streamB, hDirect, vDirect, rays);
-  indirect(x, p.normal, material.reflectance, options_.bounceRays, streamA, streamB, true, hIndirect, vIndirect, rays);
+  direct(x, p.normal, material.reflectance, lightSamples, streamA, streamB, hDirect, vDirect, rays);
+  indirect(x, p.normal, material.reflectance, bounceRays, streamA, streamB, true, hIndirect, vIndirect, rays);
   return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
 }
 
@@ -278,7 +283,7 @@ std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibili
   gatherVertices(mesh, gather, options, all, samples, rays, cancel);
   if (options.fitPointsPerFace > 0)
     fitVertexValuesByGather(mesh, gather,
-                            {.pointsPerFace = options.fitPointsPerFace, .seed = options.seed, .threads = options.threads},
+                            fitOptions(options),
                             samples, rays, cancel);
   std::vector<Rgb> radiosity(vertexCount);
   for (std::size_t v = 0; v < vertexCount; ++v) radiosity[v] = samples[v].radiosity;

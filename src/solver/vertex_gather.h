@@ -72,6 +72,9 @@ class PointGather {
   /// nearHitLightSamples + nearHitBounceRays for each near hit.
   GatherSample radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
                            std::uint64_t& rays) const;
+  /// The same with `lightSamples` shadow and `bounceRays` bounce rays instead of the options'.
+  GatherSample radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB, int lightSamples,
+                           int bounceRays, std::uint64_t& rays) const;
 
  private:
   struct Emitters {

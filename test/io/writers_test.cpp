@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "surface/polygon_fan.h"
 #include "test_dir.h"
 
 namespace radmesh {
@@ -313,21 +314,39 @@ TEST(WritePly, LargeMeshCrossesChunkBoundariesIntact) {
   expectPlyMatches(parsePly(readFile(path)), mesh, 2.0);
 }
 
-TEST(WritePly, FaceWithMoreThan255VerticesThrowsAndWritesNothing) {
+TEST(WritePly, FaceWithMoreThan255VerticesIsWrittenAsItsFan) {
+  // A PLY list count is a uchar. A 256-gon (a large leaf whose edges carry many neighbours'
+  // T-vertices) is written as its PolygonFan: one more vertex at its area centroid with the
+  // fan's centre value, and 256 triangles (centre, v_k, v_k+1) in the face's colour. A 255-gon
+  // is still one face.
   ScratchDirectory dir;
   ExportMesh mesh;
-  std::vector<std::uint32_t> ring;
   for (std::uint32_t i = 0; i < 256; ++i) {
     const double angle = 2 * kPi * i / 256;
     mesh.positions.emplace_back(std::cos(angle), std::sin(angle), 0);
-    mesh.vertexRadiosity.push_back(Rgb::grey(1));
+    mesh.vertexRadiosity.push_back(Rgb::grey(i % 2 ? 1.0 : 0.5));
     mesh.faceVertices.push_back(i);
   }
   mesh.faceStart.push_back(256);
-  mesh.faceRadiosity.push_back(Rgb::grey(1));
-  EXPECT_THROW(writePly(dir.path() / "ring.ply", mesh, DisplayMapping{}), std::runtime_error);
-  EXPECT_TRUE(dir.entries().empty());
-  // 255 vertices is still representable.
+  mesh.faceRadiosity.push_back(Rgb::grey(0.75));
+  writePly(dir.path() / "ring.ply", mesh, DisplayMapping{});
+  const auto ply = parsePly(readFile(dir.path() / "ring.ply"));
+  ASSERT_EQ(ply.element("vertex").values.size(), 257u);
+  ASSERT_EQ(ply.element("face").values.size(), 256u);
+  const PolygonFan fan = fanOf(mesh, 0);
+  const auto& centre = ply.element("vertex").values[256];
+  EXPECT_NEAR(centre[0][0], 0, 1e-6);  // the regular 256-gon's centroid is its centre
+  EXPECT_NEAR(centre[1][0], 0, 1e-6);
+  EXPECT_FLOAT_EQ(static_cast<float>(centre[6][0]), static_cast<float>(fan.centreRadiosity.r));
+  for (std::size_t k = 0; k < 256; ++k) {
+    const auto& face = ply.element("face").values[k];
+    ASSERT_EQ(face[0].size(), 3u);
+    EXPECT_EQ(face[0][0], 256);
+    EXPECT_EQ(face[0][1], static_cast<double>(k));
+    EXPECT_EQ(face[0][2], static_cast<double>((k + 1) % 256));
+    EXPECT_FLOAT_EQ(static_cast<float>(face[4][0]), 0.75f);  // radiosity_r: the face's
+  }
+  // 255 vertices is still one face.
   mesh.positions.pop_back();
   mesh.vertexRadiosity.pop_back();
   mesh.faceVertices.pop_back();
