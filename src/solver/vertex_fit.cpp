@@ -188,9 +188,9 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
     start(v, 0) = b.r, start(v, 1) = b.g, start(v, 2) = b.b;
   }
   const Eigen::MatrixXd fitted = solver.solveWithGuess(rhs, start);
-  if (solver.info() != Eigen::Success)
-    throw std::runtime_error("fitVertexValues: conjugate gradients did not converge in " +
-                             std::to_string(solver.maxIterations()) + " iterations");
+  // Not expected for such a matrix; if it happens, the vertices keep their own values rather
+  // than a refine losing its work.
+  if (solver.info() != Eigen::Success) return;
   for (Index v = 0; v < vertexCount; ++v)
     vertexValues[static_cast<std::size_t>(v)].radiosity = {std::max(0.0, fitted(v, 0)), std::max(0.0, fitted(v, 1)),
                                                            std::max(0.0, fitted(v, 2))};

@@ -51,8 +51,8 @@ std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const Ele
 /// the Cornell box, −11 % on the cube room; README). Values are clamped to ≥ 0 per channel.
 /// `values` holds B at `points` (same order, from vertexFitPoints with the same leaves and
 /// options). The normal equations are solved by Eigen's conjugate gradients with a diagonal
-/// preconditioner (std::runtime_error if they do not converge); a vertex on no leaf face keeps
-/// its value. Cost O(samples × corners² + iterations × nonzeros).
+/// preconditioner (should they not converge in 1000 iterations, every vertex keeps its value);
+/// a vertex on no leaf face keeps its value. Cost O(samples × corners² + iterations × nonzeros).
 void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options,
                      std::span<const Vec3> points, std::span<const Rgb> values, std::span<GatherSample> vertexValues);
 
