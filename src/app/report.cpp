@@ -38,24 +38,25 @@ json regionsReport(const MeshError& e) {
 json surfacesReport(const std::vector<SurfaceMean>& surfaces) {
   json out = json::array();
   auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
-  for (const SurfaceMean& m : surfaces)
-    out.push_back({{"name", m.name},
-                   {"area", m.area},
-                   {"probes", m.probes},
-                   {"solution", rgb(m.solution)},
-                   {"reference", rgb(m.reference)},
-                   {"reference_standard_error", rgb(m.referenceStandardError)},
-                   {"solution_luminance", m.solution.luminance()},
-                   {"reference_luminance", m.reference.luminance()},
-                   {"reference_luminance_standard_error", m.referenceLuminanceStandardError},
-                   {"relative_difference", m.relativeDifference},
-                   {"standard_errors", m.standardErrors}});
-  for (std::size_t i = 0; i < surfaces.size(); ++i)
-    if (const auto& d = surfaces[i].displayed) {
-      out[i]["displayed"] = rgb(*d);
-      out[i]["displayed_luminance"] = d->luminance();
-      out[i]["displayed_relative_difference"] = surfaces[i].displayedRelativeDifference;
+  for (const SurfaceMean& m : surfaces) {
+    json surface = {{"name", m.name},
+                    {"area", m.area},
+                    {"probes", m.probes},
+                    {"solution", rgb(m.solution)},
+                    {"reference", rgb(m.reference)},
+                    {"reference_standard_error", rgb(m.referenceStandardError)},
+                    {"solution_luminance", m.solution.luminance()},
+                    {"reference_luminance", m.reference.luminance()},
+                    {"reference_luminance_standard_error", m.referenceLuminanceStandardError},
+                    {"relative_difference", m.relativeDifference},
+                   {"standard_errors", m.standardErrors}};
+    if (m.displayed) {
+      surface["displayed"] = rgb(*m.displayed);
+      surface["displayed_luminance"] = m.displayed->luminance();
+      surface["displayed_relative_difference"] = m.displayedRelativeDifference;
     }
+    out.push_back(std::move(surface));
+  }
   return out;
 }
 

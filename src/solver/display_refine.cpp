@@ -125,10 +125,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
 
   // The final mesh's vertex values: fitted to the radiosity gathered over its faces.
   if (options.gather.fitPointsPerFace > 0)
-    fitVertexValuesByGather(
-        mesh, gather,
-        fitOptions(options.gather),
-        vertex, done.rays, cancel);
+    fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.rays, cancel);
   std::vector<Rgb> radiosity(vertex.size());
   for (std::size_t v = 0; v < vertex.size(); ++v) radiosity[v] = vertex[v].radiosity;
   // A leaf this pass made holds its parent's solved mean, which is not its own: give it the

@@ -18,6 +18,7 @@
 
 #include "core/random.h"
 #include "core/threads.h"
+#include "surface/polygon_fan.h"
 
 namespace radmesh {
 
@@ -63,20 +64,17 @@ void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::ve
   double best = -std::numeric_limits<double>::infinity();
   int bestK = 0;
   std::array<double, 3> bestW{1, 0, 0};
+  FanTriangle t;
+  std::array<double, 3> w{};
   for (int k = 0; k < poly.n; ++k) {
-    const Vec3& a = poly.centre;
-    const Vec3& b = poly.position[k];
-    const Vec3& c = poly.position[(k + 1) % poly.n];
-    const double total = (b - a).cross(c - a).dot(normal);
-    if (!(std::abs(total) > 0)) continue;  // a T-vertex's collinear neighbours
-    const std::array<double, 3> w{(b - x).cross(c - x).dot(normal) / total, (c - x).cross(a - x).dot(normal) / total,
-                                  (a - x).cross(b - x).dot(normal) / total};
+    t.position = {poly.centre, poly.position[k], poly.position[(k + 1) % poly.n]};
+    if (!fanWeights(t, x, normal, w)) continue;  // a T-vertex's collinear neighbours
     const double smallest = std::min({w[0], w[1], w[2]});
     if (smallest > best) best = smallest, bestK = k, bestW = w;
   }
-  for (double& w : bestW) w = std::max(w, 0.0);
+  for (double& b : bestW) b = std::max(b, 0.0);
   const double sum = bestW[0] + bestW[1] + bestW[2];
-  for (double& w : bestW) w /= sum;
+  for (double& b : bestW) b /= sum;
   for (int j = 0; j < poly.n; ++j) phi[j] += bestW[0] / poly.n;
   phi[bestK] += bestW[1];
   phi[(bestK + 1) % poly.n] += bestW[2];
