@@ -39,7 +39,10 @@ lines = ["# Adaptive against uniform, at equal faces", "",
          "Written by `tools/adaptive_vs_uniform.sh`; do not edit by hand. Error: relative L2 of luminance",
          "against the path-traced reference (Gouraud, i.e. as displayed; *corrected*: with the reference's",
          "own noise removed in quadrature). *vs uniform*: corrected Gouraud error over the gathered",
-         "uniform mesh's at the same budget and seed. Rays: radiosity + oracle + gather.",
+         "uniform mesh's at the same budget and seed. Rays: radiosity + oracle + gather. Mesh names: the",
+         "solver's oracle; displayS: display share S; raysR: first-iteration rays R; vN: N vertex rays (else",
+         "512); nh0-vp0: no near-hit gathers and no precision pass (`--near-hit-radius 0 --vertex-precision 0`);",
+         "otherwise refine's defaults.",
          f"Every figure is the mean over seeds {', '.join(map(str, seeds))} (`--seed`); ranges are min–max over them.", ""]
 for key in sorted({(r["scene"], r["budget"]) for r in rows}):
     group = [r for r in rows if (r["scene"], r["budget"]) == key]

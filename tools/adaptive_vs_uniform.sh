@@ -20,8 +20,9 @@
 #     default; $VERTEX_RAYS sets another);
 #   - power, mi (10 samples) and uniform as the solver's oracle, with the display refinement
 #     spending 0.5 or 0.75 of the faces (`--display-share`), vertex rays as above;
-#   - on the Cornell box, the best of those with fewer radiosity rays (0.95e6, 0.7e6) and 256
-#     vertex rays, so that radiosity + gather rays stay within RenderPark's 5.03 M.
+#   - on the Cornell box, the best of those with fewer radiosity rays (0.75e6, 0.3e6), 256
+#     vertex rays and neither near-hit gathers nor the precision pass (`--near-hit-radius 0
+#     --vertex-precision 0`), so that radiosity + gather rays stay within RenderPark's 5.03 M.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/adaptive}"
@@ -58,12 +59,13 @@ for seed in ${SEEDS:-1 2 3}; do
 
   # RenderPark's rays or fewer in all (radiosity + gather, vertex fit included), at its leaf
   # counts: 256 vertex rays (512 would spend 2.1 M and 4.2 M of the 5.03 M on the gather alone),
-  # and first-iteration rays cut until the total fits (seed 1: 4.85 M and 4.95 M).
-  rays=0.75e6 run cornell-box 816 power-display0.75-rays0.75e6-v256 --oracle power --display-share 0.75 --vertex-rays 256
-  rays=0.3e6 run cornell-box 1686 uniform-display0.5-rays0.3e6-v256 --oracle uniform --display-share 0.5 --vertex-rays 256
+  # no near-hit gathers or precision pass (they double the gather's rays and more), and
+  # first-iteration rays cut until the total fits (seed 1: 4.85 M and 4.95 M).
+  rays=0.75e6 run cornell-box 816 power-display0.75-rays0.75e6-v256-nh0-vp0 --oracle power --display-share 0.75 --vertex-rays 256 --near-hit-radius 0 --vertex-precision 0
+  rays=0.3e6 run cornell-box 1686 uniform-display0.5-rays0.3e6-v256-nh0-vp0 --oracle uniform --display-share 0.5 --vertex-rays 256 --near-hit-radius 0 --vertex-precision 0
   # The default oracle and share (mi, 0.5) within RenderPark's rays too.
-  rays=0.75e6 run cornell-box 816 mi-display0.5-rays0.75e6-v256 --oracle mi --display-share 0.5 --vertex-rays 256
-  rays=0.3e6 run cornell-box 1686 mi-display0.5-rays0.3e6-v256 --oracle mi --display-share 0.5 --vertex-rays 256
+  rays=0.75e6 run cornell-box 816 mi-display0.5-rays0.75e6-v256-nh0-vp0 --oracle mi --display-share 0.5 --vertex-rays 256 --near-hit-radius 0 --vertex-precision 0
+  rays=0.3e6 run cornell-box 1686 mi-display0.5-rays0.3e6-v256-nh0-vp0 --oracle mi --display-share 0.5 --vertex-rays 256 --near-hit-radius 0 --vertex-precision 0
   # A smaller display share on the cube room, where 0.5 is the best of the loop above.
   run cube-room 9526 power-display0.4 --oracle power --display-share 0.4 --vertex-rays "$vertex_rays"
   run cube-room 9526 mi-display0.4 --oracle mi --display-share 0.4 --vertex-rays "$vertex_rays"

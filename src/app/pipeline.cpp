@@ -384,6 +384,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     gather.bounceRays = job.vertexRays - gather.lightSamples;
     gather.nearHitRadius = job.nearHitRadius;
     gather.fitPointsPerFace = job.vertexFit;
+    gather.relativeError = job.vertexPrecision;
     gather.seed = options.seed;
     gather.threads = options.threads;
     if (job.displayShare > 0) {
@@ -415,6 +416,11 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
 
   t0 = std::chrono::steady_clock::now();
   ExportMesh polygons = mesh.toExportMesh(vertexRadiosity);
+  // With gathered vertex values, each leaf's (flat) radiosity becomes the mean of what is
+  // displayed over it: a final gather, so flat and smooth outputs agree and the solver's
+  // per-leaf noise leaves the flat colours too (Cornell box, seeds 1-4: flat error
+  // 0.0681-0.0700 -> 0.0646-0.0667; README).
+  if (!vertexRadiosity.empty()) mesh.storeDisplayedMeans(polygons);
   // Exposure from the leaf faces (emitters excluded); the export's faces come in the mesh's
   // face order.
   std::unique_ptr<bool[]> emitter(new bool[polygons.faceCount()]);

@@ -232,6 +232,16 @@ const Setting kSettings[] = {
              "value: right next to contacts and concave edges, for up to 2x the gather's rays. 0: off",
      .get = [](const RefineJob& j) { return json(j.nearHitRadius); },
      .set = [](RefineJob& j, const json& v) { j.nearHitRadius = v.get<double>(); }},
+    {.key = "vertex_precision",
+     .flag = "--vertex-precision",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 1,
+     .help = "Relative standard error asked of each gathered point (vertex, fit point, display test point):\n"
+             "noisier ones, on small dark faces say, are gathered again afresh with up to 16x the rays, the\n"
+             "noisiest first, within as many rays again as the first estimates took. 0: one estimate each",
+     .get = [](const RefineJob& j) { return json(j.vertexPrecision); },
+     .set = [](RefineJob& j, const json& v) { j.vertexPrecision = v.get<double>(); }},
     {.key = "vertex_fit",
      .flag = "--vertex-fit",
      .type = SettingType::Integer,
@@ -428,7 +438,7 @@ constexpr std::string_view kManifestKeys[] = {
     "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
     "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
     "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius",
-    "vertex_fit"};
+    "vertex_fit", "vertex_precision"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "surface/conformity.h"
+#include "surface/polygon_fan.h"
 
 namespace radmesh {
 
@@ -319,6 +320,18 @@ ExportMesh RadiosityMesh::toExportMesh(std::span<const Rgb> vertexRadiosity) con
   // Surfaces share no vertices, so a crease or material boundary is split at different points
   // on its two sides; give each side the other's points (colours interpolated on its own side).
   return conformed(out);
+}
+
+void RadiosityMesh::storeDisplayedMeans(ExportMesh& polygons) {
+  if (polygons.faceCount() != mesh_.n_faces())
+    throw std::invalid_argument("storeDisplayedMeans: " + std::to_string(polygons.faceCount()) + " faces for " +
+                                std::to_string(mesh_.n_faces()));
+  std::size_t i = 0;
+  for (auto f : mesh_.faces()) {
+    const Rgb mean = fanMean(polygons, i, fanOf(polygons, i));
+    mesh_.property(faceRadiosity_, f) = mean;
+    polygons.faceRadiosity[i++] = mean;
+  }
 }
 
 double RadiosityMesh::bytesPerLeaf() const {

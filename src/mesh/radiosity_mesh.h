@@ -117,6 +117,12 @@ class RadiosityMesh {
   /// interpolated along the edge on the face's own side), so no triangulation has a T-junction.
   ExportMesh toExportMesh(std::span<const Rgb> vertexRadiosity = {}) const;
 
+  /// Stores on every face the mean of its displayed (Gouraud) radiosity, fanMean() of the same
+  /// face of `polygons`, and puts the same value in polygons.faceRadiosity. Precondition:
+  /// `polygons` is toExportMesh() of this mesh as it is (std::invalid_argument on a face-count
+  /// mismatch). Cost O(face corners).
+  void storeDisplayedMeans(ExportMesh& polygons);
+
   /// Approximate bytes held per leaf element (hierarchy arrays + OpenMesh), for the report.
   double bytesPerLeaf() const;
 

@@ -3,17 +3,15 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "core/threads.h"
+#include "solver/parallel_blocks.h"
 #include "solver/vertex_fit.h"
 
 namespace radmesh {
@@ -23,12 +21,19 @@ namespace {
 constexpr double kUnknown = -std::numeric_limits<double>::infinity();
 constexpr std::uint64_t kTestPointStream = 1ull << 63;  // test points' streams, apart from vertices'
 
-/// Estimated squared display error of leaf e (area × mean squared luminance error at the
-/// points its split would add, noise removed), from its corners' gathered values; −1 when it
-/// may not be split.
-double displayError(const RadiosityMesh& mesh, const PointGather& gather, const DisplayRefineOptions& options,
-                    std::span<const GatherSample> vertex, ElementId e, std::uint64_t& rays) {
-  if (mesh.depth(e) >= options.maxDepth || !mesh.childrenAtLeast(e, options.minChildArea)) return -1;
+constexpr int kMaxTestPoints = 5;  // a quad's four edge midpoints and its centre
+
+/// The points a leaf's split would add (edge midpoints, a quad's centre), nudged inside, with
+/// the Gouraud surface's luminance there (the mean of the corners it blends) and that value's
+/// noise variance (from the corners' gathered variances).
+struct TestPoints {
+  int count = 0;
+  std::array<Vec3, kMaxTestPoints> point;
+  std::array<double, kMaxTestPoints> interpolated, interpolationVariance;
+};
+
+TestPoints testPointsOf(const RadiosityMesh& mesh, std::span<const GatherSample> vertex, ElementId e) {
+  TestPoints t;
   const int n = mesh.cornerCount(e);
   std::array<Vec3, 4> corner;
   std::array<const GatherSample*, 4> value;
@@ -37,21 +42,16 @@ double displayError(const RadiosityMesh& mesh, const PointGather& gather, const 
     value[k] = &vertex[static_cast<std::size_t>(mesh.cornerVertex(e, k))];
   }
   const Vec3 centroid = mesh.centroid(e);
-  const std::uint32_t patch = mesh.patch(e);
-  double sum = 0;
-  int points = 0;
-  auto test = [&](const Vec3& p, double interpolated, double interpolationVariance) {
-    const GatherSample g =
-        gather.radiosityAt(nudgedInside(p, centroid), patch, kTestPointStream | e, static_cast<std::uint64_t>(points), rays);
-    const double d = g.radiosity.luminance() - interpolated;
-    sum += std::max(0.0, d * d - g.luminanceVariance - interpolationVariance);
-    ++points;
+  auto add = [&](const Vec3& p, double interpolated, double variance) {
+    t.point[t.count] = nudgedInside(p, centroid);
+    t.interpolated[t.count] = interpolated;
+    t.interpolationVariance[t.count++] = variance;
   };
   for (int k = 0; k < n; ++k) {
     const GatherSample& a = *value[k];
     const GatherSample& b = *value[(k + 1) % n];
-    test((corner[k] + corner[(k + 1) % n]) * 0.5, 0.5 * (a.radiosity.luminance() + b.radiosity.luminance()),
-         0.25 * (a.luminanceVariance + b.luminanceVariance));
+    add((corner[k] + corner[(k + 1) % n]) * 0.5, 0.5 * (a.radiosity.luminance() + b.radiosity.luminance()),
+        0.25 * (a.luminanceVariance + b.luminanceVariance));
   }
   if (n == 4) {
     double mean = 0, variance = 0;
@@ -59,9 +59,20 @@ double displayError(const RadiosityMesh& mesh, const PointGather& gather, const 
       mean += 0.25 * value[k]->radiosity.luminance();
       variance += 0.0625 * value[k]->luminanceVariance;
     }
-    test((corner[0] + corner[1] + corner[2] + corner[3]) * 0.25, mean, variance);
+    add((corner[0] + corner[1] + corner[2] + corner[3]) * 0.25, mean, variance);
   }
-  return mesh.area(e) * sum / points;
+  return t;
+}
+
+/// Estimated squared display error of a leaf of area `area` from its test points and the
+/// radiosity gathered there: area × mean squared luminance error, noise removed.
+double displayError(double area, const TestPoints& t, std::span<const GatherSample> gathered) {
+  double sum = 0;
+  for (int k = 0; k < t.count; ++k) {
+    const double d = gathered[k].radiosity.luminance() - t.interpolated[k];
+    sum += std::max(0.0, d * d - gathered[k].luminanceVariance - t.interpolationVariance[k]);
+  }
+  return area * sum / t.count;
 }
 
 }  // namespace
@@ -95,15 +106,47 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     std::vector<ElementId> unknown;
     for (ElementId e : leaves)
       if (error[e] == kUnknown) unknown.push_back(e);
-    std::vector<std::uint64_t> rays(unknown.size(), 0);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, unknown.size(), 16), [&](const auto& range) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i)
-          error[unknown[i]] = displayError(mesh, gather, options, vertex, unknown[i], rays[i]);
+    // The splittable leaves' test points, gathered (then the precision pass over them).
+    std::vector<ElementId> tested;
+    for (ElementId e : unknown) {
+      if (mesh.depth(e) >= options.maxDepth || !mesh.childrenAtLeast(e, options.minChildArea))
+        error[e] = -1;
+      else
+        tested.push_back(e);
+    }
+    std::vector<TestPoints> points(tested.size());
+    std::vector<std::size_t> first(tested.size() + 1, 0);  // leaf i's samples: [first[i], first[i + 1])
+    for (std::size_t i = 0; i < tested.size(); ++i) {
+      points[i] = testPointsOf(mesh, vertex, tested[i]);
+      first[i + 1] = first[i] + static_cast<std::size_t>(points[i].count);
+    }
+    std::vector<GatherSample> gathered(first.back());
+    std::vector<int> factor(gathered.size(), 1);
+    std::vector<std::uint64_t> rays(tested.size(), 0);
+    auto pass = [&](std::uint64_t streamTag) {
+      parallelBlocks(arena, tested.size(), 16, cancel, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i != end; ++i) {
+          const ElementId e = tested[i];
+          for (int k = 0; k < points[i].count; ++k) {
+            const std::size_t p = first[i] + static_cast<std::size_t>(k);
+            if (factor[p] > 0)
+              gathered[p] = gather.radiosityAt(points[i].point[k], mesh.patch(e), kTestPointStream | e,
+                                               static_cast<std::uint64_t>(k) | streamTag, options.gather.lightSamples * factor[p],
+                                               options.gather.bounceRays * factor[p], rays[i]);
+          }
+        }
       });
-    });
+    };
+    pass(0);
+    if (options.gather.relativeError > 0) {
+      factor = precisionPassFactors(gathered, options.gather.relativeError, options.gather.maxRayFactor,
+                                    options.gather.precisionBudget);
+      pass(kPrecisionStream);
+    }
+    for (std::size_t i = 0; i < tested.size(); ++i)
+      error[tested[i]] = displayError(mesh.area(tested[i]), points[i],
+                                      std::span(gathered).subspan(first[i], first[i + 1] - first[i]));
     done.rays += std::accumulate(rays.begin(), rays.end(), std::uint64_t{0});
-    if (cancel) cancel->check();
 
     // The largest estimates, ties by id (deterministic), at most a quarter of the leaves.
     std::vector<ElementId> candidates;

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -12,12 +11,11 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "core/random.h"
 #include "core/threads.h"
+#include "solver/parallel_blocks.h"
 #include "surface/polygon_fan.h"
 
 namespace radmesh {
@@ -87,6 +85,9 @@ VertexFitOptions fitOptions(const VertexGatherOptions& options) {
   fit.pointsPerFace = options.fitPointsPerFace;
   fit.lightSamples = options.lightSamples;
   fit.bounceRays = options.bounceRays;
+  fit.relativeError = options.relativeError;
+  fit.maxRayFactor = options.maxRayFactor;
+  fit.precisionBudget = options.precisionBudget;
   fit.seed = options.seed;
   fit.threads = options.threads;
   return fit;
@@ -199,27 +200,31 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
   const std::vector<ElementId> leaves = mesh.leaves();
   const std::vector<Vec3> points = vertexFitPoints(mesh, leaves, options);
   const std::size_t count = static_cast<std::size_t>(std::max(0, options.pointsPerFace));
-  std::vector<Rgb> values(points.size());
+  std::vector<GatherSample> samples(points.size());
   std::vector<std::uint64_t> traced(leaves.size(), 0);
-  std::atomic<bool> stop{false};
-  tbb::task_arena(workerThreads(options.threads)).execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 16), [&](const auto& range) {
-      if (stop.load(std::memory_order_relaxed)) return;
-      if (cancel && cancel->cancelled()) {
-        stop = true;
-        return;
-      }
-      for (std::size_t i = range.begin(); i != range.end(); ++i)
-        for (std::size_t k = 0; k < count; ++k)
-          values[i * count + k] = gather
-                                      .radiosityAt(points[i * count + k], mesh.patch(leaves[i]), kFitStream | leaves[i],
-                                                   static_cast<std::uint64_t>(k), options.lightSamples,
-                                                   options.bounceRays, traced[i])
-                                      .radiosity;
+  std::vector<int> factor(points.size(), 1);
+  tbb::task_arena arena(workerThreads(options.threads));
+  // One pass over the points with factor > 0 (the first with every factor 1).
+  auto pass = [&](std::uint64_t streamTag) {
+    parallelBlocks(arena, leaves.size(), 16, cancel, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i)
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::size_t p = i * count + k;
+          if (factor[p] > 0)
+            samples[p] = gather.radiosityAt(points[p], mesh.patch(leaves[i]), kFitStream | leaves[i],
+                                            static_cast<std::uint64_t>(k) | streamTag, options.lightSamples * factor[p],
+                                            options.bounceRays * factor[p], traced[i]);
+        }
     });
-  });
-  if (cancel) cancel->check();
+  };
+  pass(0);
+  if (options.relativeError > 0) {
+    factor = precisionPassFactors(samples, options.relativeError, options.maxRayFactor, options.precisionBudget);
+    pass(kPrecisionStream);
+  }
   rays += std::accumulate(traced.begin(), traced.end(), std::uint64_t{0});
+  std::vector<Rgb> values(points.size());
+  for (std::size_t p = 0; p < points.size(); ++p) values[p] = samples[p].radiosity;
   fitVertexValues(mesh, leaves, options, points, values, vertexValues);
 }
 

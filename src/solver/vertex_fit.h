@@ -20,6 +20,10 @@ struct VertexFitOptions {
   /// Rays per point: shadow rays towards the emitters and bounce rays (the point gather's).
   int lightSamples = 256;
   int bounceRays = 256;
+  /// The precision pass over the points (VertexGatherOptions::relativeError and after).
+  double relativeError = 0;
+  int maxRayFactor = 16;
+  double precisionBudget = 1;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
 };
@@ -57,9 +61,10 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
                      std::span<const Vec3> points, std::span<const Rgb> values, std::span<GatherSample> vertexValues);
 
 /// vertexFitPoints() of every leaf, B there by `gather` (in parallel, streams apart from the
-/// vertices' and the display refinement's), then fitVertexValues(). Adds the rays traced to
-/// `rays`; throws Cancelled when `cancel` is set. Deterministic for a seed whatever the threads.
-/// Cost: leaves × pointsPerFace point gathers.
+/// vertices' and the display refinement's), the precision pass over those points
+/// (options.relativeError, precisionPassFactors), then fitVertexValues(). Adds the rays traced
+/// to `rays`; throws Cancelled when `cancel` is set. Deterministic for a seed whatever the
+/// threads. Cost: leaves × pointsPerFace point gathers, (1 + precisionBudget)× at most.
 void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
                              std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel = nullptr);
 

@@ -4,19 +4,18 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "core/random.h"
 #include "core/sampling.h"
 #include "core/threads.h"
 #include "formfactor/formfactor.h"
+#include "solver/parallel_blocks.h"
 #include "solver/vertex_fit.h"
 
 namespace radmesh {
@@ -237,37 +236,72 @@ int sidesOf(const RadiosityMesh& mesh, SurfaceMesh::VertexHandle v, std::array<V
 
 }  // namespace
 
+std::vector<int> precisionPassFactors(std::span<const GatherSample> first, double relativeError, int maxRayFactor,
+                                      double budget) {
+  std::vector<int> factor(first.size(), 0);
+  if (!(relativeError > 0) || maxRayFactor < 2) return factor;
+  std::vector<double> wanted(first.size(), 0);
+  std::vector<std::size_t> noisy;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    const double target = relativeError * first[i].radiosity.luminance();
+    if (!(first[i].luminanceVariance > target * target)) continue;
+    wanted[i] = target > 0 ? first[i].luminanceVariance / (target * target) : std::numeric_limits<double>::infinity();
+    noisy.push_back(i);
+  }
+  std::sort(noisy.begin(), noisy.end(),
+            [&](std::size_t a, std::size_t b) { return wanted[a] != wanted[b] ? wanted[a] > wanted[b] : a < b; });
+  double left = budget * static_cast<double>(first.size());
+  for (std::size_t i : noisy) {
+    const int k = static_cast<int>(std::min<double>({static_cast<double>(maxRayFactor), std::ceil(wanted[i]), std::floor(left)}));
+    if (k < 2) break;
+    factor[i] = k;
+    left -= k;
+  }
+  return factor;
+}
+
+namespace {
+
+/// B at OpenMesh vertex v: the area-weighted mean over the planes meeting there, each
+/// gathered with `factor` × the options' rays on streams (v, side | streamTag).
+GatherSample gatherVertex(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
+                          std::uint32_t v, int factor, std::uint64_t streamTag, std::uint64_t& rays) {
+  std::array<VertexSide, kMaxSides> sides;
+  const int count = sidesOf(mesh, mesh.surface().vertex_handle(v), sides);
+  Rgb weighted;
+  double weight = 0, variance = 0;
+  for (int s = 0; s < count; ++s) {
+    const GatherSample b = gather.radiosityAt(sides[s].point, sides[s].patch, v, static_cast<std::uint64_t>(s) | streamTag,
+                                              options.lightSamples * factor, options.bounceRays * factor, rays);
+    weighted += b.radiosity * sides[s].area;
+    variance += b.luminanceVariance * sides[s].area * sides[s].area;
+    weight += sides[s].area;
+  }
+  return weight > 0 ? GatherSample{weighted * (1.0 / weight), variance / (weight * weight)} : GatherSample{};
+}
+
+}  // namespace
+
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
                     const CancelToken* cancel) {
-  const SurfaceMesh& surface = mesh.surface();
   std::vector<std::uint64_t> traced(vertices.size(), 0);
-  std::atomic<bool> stop{false};
+  std::vector<int> factor(vertices.size(), 1);
   tbb::task_arena arena(workerThreads(options.threads));
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 64), [&](const auto& range) {
-      if (stop.load(std::memory_order_relaxed)) return;
-      if (cancel && cancel->cancelled()) {
-        stop = true;
-        return;
-      }
-      std::array<VertexSide, kMaxSides> sides;
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        const std::uint32_t v = vertices[i];
-        const int count = sidesOf(mesh, surface.vertex_handle(v), sides);
-        Rgb weighted;
-        double weight = 0, variance = 0;
-        for (int s = 0; s < count; ++s) {
-          const GatherSample b = gather.radiosityAt(sides[s].point, sides[s].patch, v, static_cast<std::uint64_t>(s), traced[i]);
-          weighted += b.radiosity * sides[s].area;
-          variance += b.luminanceVariance * sides[s].area * sides[s].area;
-          weight += sides[s].area;
-        }
-        out[v] = weight > 0 ? GatherSample{weighted * (1.0 / weight), variance / (weight * weight)} : GatherSample{};
-      }
+  // One pass over the vertices with factor[i] > 0 (the first with every factor 1).
+  auto pass = [&](std::uint64_t streamTag) {
+    parallelBlocks(arena, vertices.size(), 64, cancel, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i)
+        if (factor[i] > 0) out[vertices[i]] = gatherVertex(mesh, gather, options, vertices[i], factor[i], streamTag, traced[i]);
     });
-  });
-  if (cancel) cancel->check();
+  };
+  pass(0);
+  if (options.relativeError > 0) {
+    std::vector<GatherSample> first(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) first[i] = out[vertices[i]];
+    factor = precisionPassFactors(first, options.relativeError, options.maxRayFactor, options.precisionBudget);
+    pass(kPrecisionStream);
+  }
   rays += std::accumulate(traced.begin(), traced.end(), std::uint64_t{0});
 }
 

@@ -15,7 +15,7 @@
 namespace radmesh {
 
 /// Settings of gatherVertexRadiosity(); the defaults are the ones `refine` uses, except
-/// fitPointsPerFace.
+/// nearHitRadius and fitPointsPerFace (refine: 2 and 4), which are off here.
 struct VertexGatherOptions {
   /// Shadow rays per vertex towards the emitters (stratified over the emitters' power and
   /// area): the direct light, which makes shadows and the falloff near lights.
@@ -34,7 +34,7 @@ struct VertexGatherOptions {
   /// radiosity neither the leaf's mean nor its limited slope gives (measured on the Cornell box,
   /// seeds 1-4, R = 2, with the vertex fit: concave-edge error −21 %, the blocks' displayed
   /// faces within 1 % of the reference in 38 of 40 (face, seed) pairs, for 2× the rays; README).
-  /// 0: always read the leaf (the default).
+  /// 0: always read the leaf.
   double nearHitRadius = 0;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
@@ -42,6 +42,17 @@ struct VertexGatherOptions {
   /// become the least-squares fit of the radiosity gathered over the faces and at the
   /// vertices. 0: the radiosity at each vertex (the library's default; refine's is 4).
   int fitPointsPerFace = 0;
+  /// The precision pass (precisionPassFactors) over the vertices and the fit's points: a point
+  /// whose first estimate's standard error exceeds relativeError × its luminance is gathered
+  /// again, afresh, with more rays. Why: the rays follow the light, so a small dark face (the
+  /// side of a block facing away from the lamp) gets as many rays as a bright one, for a larger
+  /// relative error. 0: one estimate per point.
+  double relativeError = 0;
+  /// At most this many times the first estimate's rays per point in the pass.
+  int maxRayFactor = 16;
+  /// The pass's rays, at most, as a multiple of the first estimates' (so the gather costs at
+  /// most 1 + precisionBudget times its rays, whatever the scene).
+  double precisionBudget = 1;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
 };
@@ -99,6 +110,21 @@ class PointGather {
   std::vector<RadiosityGradient> solvedGradient_;
 };
 
+/// Added to a point's second stream id for its estimate in the precision pass (fresh samples).
+inline constexpr std::uint64_t kPrecisionStream = 1ull << 40;
+
+/// Ray multipliers of the precision pass over points whose first estimates are `first`: for
+/// each point 0 (keep the first estimate) or k >= 2 (gather it again afresh with k × its rays
+/// and keep only that estimate). A point wants k = ⌈σ² / (relativeError·L)²⌉ (σ² the first
+/// estimate's luminanceVariance, L its luminance; maxRayFactor where L = 0 < σ²), capped at
+/// maxRayFactor; the noisiest relative to that target go first (ties by index) while the
+/// multipliers sum to at most budget × the point count. Keeping only the fresh estimate keeps
+/// the value independent of the choice (keeping the first too would bias: a low first estimate
+/// has the larger relative error, so it is the one replaced). A pure function; all 0 when
+/// relativeError <= 0 or maxRayFactor < 2. Cost O(n log n).
+std::vector<int> precisionPassFactors(std::span<const GatherSample> first, double relativeError, int maxRayFactor,
+                                      double budget);
+
 /// What the gather cost.
 struct VertexGatherStats {
   std::uint64_t rays = 0;  ///< shadow rays + bounce rays
@@ -107,7 +133,7 @@ struct VertexGatherStats {
 
 /// Gathers the OpenMesh vertices listed in `vertices` into out[v] (out has one entry per
 /// OpenMesh vertex; others are left alone), as gatherVertexRadiosity() does for all of them,
-/// in parallel (options.threads). Adds the rays traced to `rays`. Throws Cancelled when
+/// in parallel (options.threads), then the precision pass over them (options.relativeError). Adds the rays traced to `rays`. Throws Cancelled when
 /// `cancel` is set.
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,

@@ -134,6 +134,23 @@ Rgb interpolate(const FanTriangle& t, const Vec3& p, const Vec3& normal) {
   return blend(w, t);
 }
 
+Rgb fanMean(const ExportMesh& mesh, std::size_t face, const PolygonFan& fan) {
+  const std::size_t triangles = fanTriangleCount(mesh.faceStart[face + 1] - mesh.faceStart[face]);
+  Rgb weighted;
+  double area = 0;
+  for (std::size_t k = 0; k < triangles; ++k) {
+    const FanTriangle t = fanTriangle(mesh, face, fan, k);
+    const double a = 0.5 * (t.position[1] - t.position[0]).cross(t.position[2] - t.position[0]).norm();
+    weighted += (t.radiosity[0] + t.radiosity[1] + t.radiosity[2]) * (a / 3);
+    area += a;
+  }
+  if (area > 0) return weighted * (1.0 / area);
+  Rgb sum;
+  const std::size_t n = mesh.faceStart[face + 1] - mesh.faceStart[face];
+  for (std::size_t k = 0; k < n; ++k) sum += mesh.vertexRadiosity[mesh.faceVertices[mesh.faceStart[face] + k]];
+  return sum * (1.0 / static_cast<double>(n));
+}
+
 Rgb fanRadiosity(const ExportMesh& mesh, std::size_t face, const PolygonFan& fan, const Vec3& p, const Vec3& normal) {
   const std::size_t triangles = fanTriangleCount(mesh.faceStart[face + 1] - mesh.faceStart[face]);
   double bestMin = -std::numeric_limits<double>::max();

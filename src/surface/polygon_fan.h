@@ -52,6 +52,11 @@ FanTriangle fanTriangle(const ExportMesh& mesh, std::size_t face, const PolygonF
 /// Returns false (w untouched) for a degenerate triangle. Cost O(1).
 bool fanWeights(const FanTriangle& t, const Vec3& p, const Vec3& normal, std::array<double, 3>& w);
 
+/// Mean of the Gouraud radiosity over face `face` (whose fan is `fan`): the fan triangles'
+/// corner means weighted by their areas; for a face of zero area, its corners' mean. What a
+/// viewer sees of the face, on average. Cost O(corners).
+Rgb fanMean(const ExportMesh& mesh, std::size_t face, const PolygonFan& fan);
+
 /// Linear radiosity at point p of fan triangle t: the barycentric blend of its corner values,
 /// with negative weights (p a rounding error outside) clamped to 0 and the rest renormalised, so
 /// the result is always a convex blend of the corners. A degenerate triangle gives corner 0's

@@ -234,5 +234,35 @@ TEST(RadiosityMesh, ExportAveragesVertexRadiosityWithinASurfaceOnly) {
   EXPECT_DOUBLE_EQ(out.vertexRadiosity[0].r, 3.0);
 }
 
+TEST(RadiosityMesh, StoredDisplayedMeansAreTheMeansOfTheLinearFieldShown) {
+  // Vertex values of a linear field f = 1 + x + 2y + 3z: every face's displayed mean is f at
+  // its area centroid (the fan reproduces a linear field), and both the mesh's face property
+  // and the export's face value become it, whatever the solver stored there before (7).
+  const Scene s = makeScene();
+  RadiosityMesh mesh(s);
+  mesh.split(0);  // floor quad 0 into four: quad 1 gets a T-vertex on their shared edge
+  mesh.storeRadiosity(std::vector<Rgb>(mesh.elementCount(), Rgb::grey(7)));
+  auto field = [](const Vec3& p) { return Rgb::grey(1 + p.x() + 2 * p.y() + 3 * p.z()); };
+  std::vector<Rgb> vertexValues;
+  for (auto v : mesh.surface().vertices()) {
+    const auto& q = mesh.surface().point(v);
+    vertexValues.push_back(field(Vec3(q[0], q[1], q[2])));
+  }
+  ExportMesh polygons = mesh.toExportMesh(vertexValues);
+  mesh.storeDisplayedMeans(polygons);
+  std::size_t i = 0;
+  for (auto f : mesh.surface().faces()) {
+    const ElementId e = mesh.elementOfFace(f);
+    // Tolerance: centroid() is cached in single precision, 2^-24 relative on coordinates <= 3,
+    // so f there is off by up to (1 + 2 + 3) x 3 x 6e-8 = 1.1e-6; the fan's own rounding is far below.
+    EXPECT_NEAR(mesh.faceRadiosity(f).r, field(mesh.centroid(e)).r, 2e-6) << "face " << i;
+    EXPECT_EQ(polygons.faceRadiosity[i], mesh.faceRadiosity(f));
+    ++i;
+  }
+  EXPECT_EQ(i, 7u);  // 4 children + quad 1 + triangle + wall
+  ExportMesh other = RadiosityMesh(s).toExportMesh();
+  EXPECT_THROW(mesh.storeDisplayedMeans(other), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace radmesh

@@ -46,6 +46,23 @@ Vec3 vertexPosition(const RadiosityMesh& mesh, std::size_t v) {
   return {p[0], p[1], p[2]};
 }
 
+/// A bound on the standard deviation of the direct light's estimate at receiver point x of
+/// parallel_squares (the unit emitter, E = 1, one above) from n shadow rays: each ray gives
+/// E·G(x, y)·A (y uniform on the emitter, A = 1), a value within [min G, max G], so its
+/// standard deviation is at most (max − min)/2 (Popoviciu) and the mean's (max − min)/(2√n)
+/// for independent samples (the Latin hypercube only lowers it). Bounds of G from a 21×21 grid
+/// plus the corners, ×1.1 for the grid's gaps.
+double directLightSigma(const Vec3& x, double n) {
+  double low = 1e9, high = 0;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 20; ++j) {
+      const double g = pointKernel(x, Vec3(0, 1, 0), Vec3(i / 20.0, 1, j / 20.0), Vec3(0, -1, 0));
+      low = std::min(low, g);
+      high = std::max(high, g);
+    }
+  return 1.1 * (high - low) / (2 * std::sqrt(n));
+}
+
 TEST(VertexGather, DirectLightAtEveryVertexMatchesLambertsFormula) {
   // parallel_squares: a black unit emitter (E = 1) 1 above a receiver with ρ = 0.5. Nothing
   // else reflects, so at a receiver point x: B(x) = ρ·E·F(x→emitter), F by Lambert's formula,
@@ -75,19 +92,8 @@ TEST(VertexGather, DirectLightAtEveryVertexMatchesLambertsFormula) {
     ++receiverVertices;
     const Vec3 up(0, 1, 0);
     const double f = pointToPolygonFormFactor(x, up, emitter);
-    // Tolerance: each shadow ray gives E·G(x, y)·A (the emitter point y uniform, A = 1), a
-    // value within [min G, max G] over the emitter, so its standard deviation is at most
-    // (max − min)/2 (Popoviciu) and the mean's (max − min)/(2√N) for independent samples (the
-    // Latin hypercube only lowers it). Bounds of G from a 21×21 grid plus the corners, ×1.1
-    // for the grid's gaps. 4σ, plus the 1e-3 nudge into the face: |∇F|·|Δx| < 1e-3.
-    double low = 1e9, high = 0;
-    for (int i = 0; i <= 20; ++i)
-      for (int j = 0; j <= 20; ++j) {
-        const double g = pointKernel(x, up, Vec3(i / 20.0, 1, j / 20.0), Vec3(0, -1, 0));
-        low = std::min(low, g);
-        high = std::max(high, g);
-      }
-    const double sigma = 1.1 * (high - low) / (2 * std::sqrt(n));
+    // Tolerance: 4σ (directLightSigma), plus the 1e-3 nudge into the face: |∇F|·|Δx| < 1e-3.
+    const double sigma = directLightSigma(x, n);
     EXPECT_NEAR(b[v].r, 0.5 * f, 0.5 * (4 * sigma) + 1e-3) << "receiver vertex at " << x.transpose();
     EXPECT_EQ(b[v].r, b[v].g);  // grey scene
   }
@@ -290,6 +296,66 @@ TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {
     return std::make_pair(mesh.leaves(), b);
   };
   EXPECT_EQ(run(1), run(2));
+}
+
+TEST(VertexGather, PrecisionPassAsksForTheRaysThatReachTheTarget) {
+  // Luminance 1 (grey): a point with σ² = 0.01 (10 % error) wants (0.1/0.05)² = 4× the rays
+  // for 5 %; σ² = 0.0009 (3 %) is precise enough; σ² = 1 wants 400×, capped at 16; a point of
+  // luminance 0 with any noise wants the cap; one with none is left alone.
+  const std::vector<GatherSample> first = {
+      {Rgb::grey(1), 0.01}, {Rgb::grey(1), 0.0009}, {Rgb::grey(1), 1.0}, {Rgb{}, 1e-6}, {Rgb{}, 0}};
+  EXPECT_EQ(precisionPassFactors(first, 0.05, 16, 100), (std::vector<int>{4, 0, 16, 16, 0}));
+  // σ² just above the target: ⌈1.0000001⌉ = 2, the least a fresh estimate is worth.
+  EXPECT_EQ(precisionPassFactors(std::vector<GatherSample>{{Rgb::grey(1), 0.0025 * 1.0000001}}, 0.05, 16, 100),
+            (std::vector<int>{2}));
+  // Off: no target, or no multiplier above 1.
+  EXPECT_EQ(precisionPassFactors(first, 0, 16, 100), (std::vector<int>(5, 0)));
+  EXPECT_EQ(precisionPassFactors(first, 0.05, 1, 100), (std::vector<int>(5, 0)));
+}
+
+TEST(VertexGather, PrecisionPassSpendsItsBudgetOnTheNoisiestFirst) {
+  // Budget 2 × 5 points = 10 estimates' rays: the two luminance-0 points (infinitely noisy
+  // relative to any target; ties by index) take 8 of them at the cap 4, then the 10 % point
+  // wants 4 but 2 are left, so it gets 2; nothing is left for the 6 % point (wants 2).
+  const std::vector<GatherSample> first = {
+      {Rgb::grey(1), 0.0036}, {Rgb{}, 1e-6}, {Rgb::grey(1), 0.01}, {Rgb{}, 1e-6}, {Rgb::grey(1), 0.0001}};
+  EXPECT_EQ(precisionPassFactors(first, 0.05, 4, 2), (std::vector<int>{0, 4, 2, 4, 0}));
+}
+
+TEST(VertexGather, NoisyVerticesAreGatheredAgainAfreshWithMoreRays) {
+  // parallel_squares, direct light only (as in the Lambert test above), 8 shadow rays: the
+  // receiver's vertices have a relative error of ~10 % (G varies by a factor ~2 over the
+  // emitter), so asking for 1 % with room for all re-gathers each with 16 × 8 rays, and its
+  // value is the fresh estimate's: within 4σ of Lambert's formula for 128 rays (σ bounded from
+  // G's range, as above). The emitter's vertices (B = E, no noise) are not gathered again.
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  splitTwice(mesh, 0);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  std::vector<Vec3> emitter;
+  for (int k = 0; k < 4; ++k) emitter.push_back(scene.corner(scene.patches[1], k));
+  VertexGatherOptions options;
+  options.lightSamples = 8;
+  options.bounceRays = 0;
+  options.relativeError = 0.01;
+  options.maxRayFactor = 16;
+  options.precisionBudget = 16;
+  VertexGatherStats stats;
+  const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, options, &stats);
+  int receiverVertices = 0;
+  for (std::size_t v = 0; v < b.size(); ++v) {
+    const Vec3 x = vertexPosition(mesh, v);
+    if (x.y() > 0.5) continue;
+    ++receiverVertices;
+    const double sigma = directLightSigma(x, 128);
+    EXPECT_NEAR(b[v].r, 0.5 * pointToPolygonFormFactor(x, Vec3(0, 1, 0), emitter), 0.5 * (4 * sigma) + 1e-3)
+        << "receiver vertex at " << x.transpose();
+  }
+  ASSERT_EQ(receiverVertices, 25);
+  // The emitter's vertices cast no shadow rays (none of the emitter faces them); each
+  // receiver vertex casts 8 then 16 × 8.
+  EXPECT_EQ(stats.rays, 25u * (8u + 16u * 8u));
 }
 
 }  // namespace

@@ -182,5 +182,28 @@ TEST(PolygonFan, TriangulatedWritesTheFanCentreExactly) {
   }
 }
 
+TEST(PolygonFan, MeanOfALinearFieldIsItsValueAtTheAreaCentroid) {
+  // The mean of a linear field over a polygon is its value at the area centroid, and the fan
+  // reproduces a linear field exactly (test above), so fanMean must give linearField(centroid),
+  // (83/51, 61/51) for skewQuad's outline, up to double rounding. The vertex mean, which
+  // weights the T-vertex like a corner, is measurably different.
+  ExportMesh mesh = skewQuad();
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) mesh.vertexRadiosity[v] = linearField(mesh.positions[v]);
+  const Rgb mean = fanMean(mesh, 0, fanOf(mesh, 0));
+  expectNear(mean, linearField(Vec3(83.0 / 51, 61.0 / 51, 0)), 1e-12);
+  Rgb vertexMean;
+  for (const Rgb& b : mesh.vertexRadiosity) vertexMean += b * (1.0 / 5);
+  EXPECT_GT(std::abs(vertexMean.r - mean.r), 0.05);
+}
+
+TEST(PolygonFan, MeanOverATriangleIsItsCornersMean) {
+  // Any values on a triangle: the linear interpolant's mean is the corners' mean (exact).
+  ExportMesh mesh;
+  mesh.positions = {{0, 0, 0}, {5, 1, 0}, {1, 4, 0}};
+  mesh.vertexRadiosity = {Rgb(1, 0, 9), Rgb(4, 2, 0), Rgb(7, 1, 3)};
+  addFace(mesh, {0, 1, 2}, Rgb::grey(1));
+  expectNear(fanMean(mesh, 0, fanOf(mesh, 0)), Rgb(4, 1, 4), 1e-12);
+}
+
 }  // namespace
 }  // namespace radmesh
