@@ -85,8 +85,8 @@ struct RefineJob {
   /// point) whose standard error exceeds this × its luminance is gathered again afresh with up
   /// to 16× the rays, the noisiest first, within the rays of the first estimates again (so at
   /// most 2× the gather's rays). 0: off, the default (0.05 brings the Cornell box's block faces
-  /// within about 1 % of the reference and lowers its error 8 %, for 1.65× the gather's rays,
-  /// the furnace cube 2.2×, every test scene of the suite up to 4×; README).
+  /// within about 1 % of the reference and lowers its error 8 %, for 1.65× the gather's rays;
+  /// the furnace cube's 2.2×, the test suite's refines 2.1-2.9× slower; README).
   double vertexPrecision = 0;
   /// Points per leaf face gathered for the vertex fit (solver/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the
