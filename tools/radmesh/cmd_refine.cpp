@@ -67,7 +67,8 @@ int runRefine(RefineArguments& args) {
         app::noiseCorrected(r.error->error.gouraud, r.error->error.referenceNoise), r.error->error.referenceNoise,
         r.job.measureError ? "" : " (the cached reference; --reference to always measure)");
   if (r.error && !r.error->surfaces.empty()) {
-    // The surface furthest off, displayed and solved: a surface uniformly too dark is a
+    // The surface furthest off, displayed and as the flat faces store it (the solver's values,
+    // or with the vertex gather the displayed means): a surface uniformly too dark is a
     // transport error the L2 figure above mixes with everything else.
     const SurfaceMean* displayed = nullptr;
     const SurfaceMean* solved = nullptr;
@@ -77,7 +78,7 @@ int runRefine(RefineArguments& args) {
       if (!solved || std::abs(m.relativeDifference) > std::abs(solved->relativeDifference)) solved = &m;
     }
     if (displayed)
-      std::printf("    per surface, furthest from the reference: displayed %+.1f %% (%s), solved leaves %+.1f %% (%s)\n",
+      std::printf("    per surface, furthest from the reference: displayed %+.1f %% (%s), flat faces %+.1f %% (%s)\n",
                   100 * displayed->displayedRelativeDifference, displayed->name.c_str(), 100 * solved->relativeDifference,
                   solved->name.c_str());
   }
