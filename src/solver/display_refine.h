@@ -49,9 +49,10 @@ struct DisplayRefineStats {
 /// for a quad, the centre): there the Gouraud surface is the mean of the corner values, and
 /// the gathered radiosity says what it should be. The estimate is area × mean over the points
 /// of (Δ luminance)² minus the noise variance of Δ (the gather's sample variances), so pure
-/// noise does not attract splits. The vertices and the test points each get the precision pass
-/// (gather.relativeError, precisionPassFactors). Rounds split the largest estimates (at most a quarter of
-/// the leaves per round, so new leaves are judged before the budget is spent on one place);
+/// noise does not attract splits. The vertices and the test points each get the precision
+/// pass (gather.relativeError, precisionPassFactors). Rounds split the largest estimates (at
+/// most a quarter of the leaves per round, so new leaves are judged before the budget is spent
+/// on one place);
 /// children inherit the leaf's solved radiosity while the pass gathers (bounce rays read it),
 /// and at the end (after the vertex fit, when gather.fitPointsPerFace > 0: vertex_fit.h) each
 /// new leaf's face radiosity becomes the mean of its corners' values.

@@ -42,7 +42,8 @@ struct VertexGatherOptions {
   /// become the least-squares fit of the radiosity gathered over the faces and at the
   /// vertices. 0: the radiosity at each vertex (the library's default; refine's is 4).
   int fitPointsPerFace = 0;
-  /// The precision pass (precisionPassFactors) over the vertices and the fit's points: a point
+  /// The precision pass (precisionPassFactors) over the vertices, the fit's points and the
+  /// display refinement's test points, each set on its own: a point
   /// whose first estimate's standard error exceeds relativeError × its luminance is gathered
   /// again, afresh, with more rays. Why: the rays follow the light, so a small dark face (the
   /// side of a block facing away from the lamp) gets as many rays as a bright one, for a larger
@@ -133,8 +134,8 @@ struct VertexGatherStats {
 
 /// Gathers the OpenMesh vertices listed in `vertices` into out[v] (out has one entry per
 /// OpenMesh vertex; others are left alone), as gatherVertexRadiosity() does for all of them,
-/// in parallel (options.threads), then the precision pass over them (options.relativeError). Adds the rays traced to `rays`. Throws Cancelled when
-/// `cancel` is set.
+/// in parallel (options.threads), then the precision pass over them (options.relativeError).
+/// Adds the rays traced to `rays`. Throws Cancelled when `cancel` is set.
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
                     const CancelToken* cancel = nullptr);
