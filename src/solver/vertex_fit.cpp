@@ -25,10 +25,12 @@ namespace {
 constexpr std::uint64_t kFitStream = 1ull << 60;  // apart from vertices' (v) and test points' (1 << 63)
 
 /// A leaf face's polygon (OpenMesh vertex order, T-vertices included: any number of corners)
-/// and its fan centre (area centroid). Reused from face to face, so its storage is kept.
+/// and its fan centre (area centroid) with the centre value's weight of every corner, as the
+/// display computes them (FanCentreWeights). Reused from face to face, so its storage is kept.
 struct FacePolygon {
   std::vector<std::uint32_t> vertex;
   std::vector<Vec3> position;
+  std::vector<double> centreWeight;
   int n = 0;
   Vec3 centre = Vec3::Zero();
 };
@@ -52,11 +54,15 @@ void polygonOf(const RadiosityMesh& mesh, ElementId e, FacePolygon& poly) {
     weighted += (poly.position[0] + poly.position[k] + poly.position[k + 1]) * (a / 3);
   }
   poly.centre = area > 0 ? Vec3(weighted / area) : poly.position[0];
+  const FanCentreWeights weight = fanCentreWeights(
+      poly.vertex.size(), [&](std::size_t i) -> const Vec3& { return poly.position[i]; }, normal, poly.centre);
+  poly.centreWeight.clear();
+  for (const Vec3& p : poly.position) poly.centreWeight.push_back(weight(p));
 }
 
 /// φ_j(x) of every corner j: the barycentric weights of x in the fan triangle (centre, v_k,
 /// v_k+1) that holds it (largest smallest weight, negatives clamped), the centre's weight
-/// shared equally by the corners (its value is their mean).
+/// shared by the corners as the display's centre value is (poly.centreWeight; unclamped).
 void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::vector<double>& phi) {
   phi.assign(static_cast<std::size_t>(poly.n), 0.0);
   double best = -std::numeric_limits<double>::infinity();
@@ -73,7 +79,7 @@ void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::ve
   for (double& b : bestW) b = std::max(b, 0.0);
   const double sum = bestW[0] + bestW[1] + bestW[2];
   for (double& b : bestW) b /= sum;
-  for (int j = 0; j < poly.n; ++j) phi[j] += bestW[0] / poly.n;
+  for (int j = 0; j < poly.n; ++j) phi[j] += bestW[0] * poly.centreWeight[j];
   phi[bestK] += bestW[1];
   phi[(bestK + 1) % poly.n] += bestW[2];
 }

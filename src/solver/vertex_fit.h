@@ -42,8 +42,8 @@ std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const Ele
 /// Replaces `vertexValues` (one per OpenMesh vertex: the radiosity gathered at each vertex) by
 /// the values v minimising Σ_f Σ_{samples s of f} w_f (G_v(x_s) − B_s)², where the samples of
 /// leaf face f are its vertexFitPoints and its corners (their gathered values), each standing
-/// for area_f / (points + corners), and G_v is the face's fan (centre value = its corners'
-/// mean: the PolygonFan of a face without T-vertices) interpolating v. That is the
+/// for area_f / (points + corners), and G_v is the face's fan interpolating v, its centre value
+/// the display's (FanCentreWeights, without PolygonFan's clamp). That is the
 /// least-squares (L2) projection of the gathered field onto the displayed surfaces, by a
 /// quadrature, and it is what the displayed error measures.
 ///

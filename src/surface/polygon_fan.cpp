@@ -18,38 +18,18 @@ Rgb blend(std::array<double, 3> w, const FanTriangle& t) {
   return (t.radiosity[0] * w[0] + t.radiosity[1] * w[1] + t.radiosity[2] * w[2]) * (1.0 / sum);
 }
 
-/// The polygon's vertex values fitted by least squares with a linear function of the position
-/// in its plane, evaluated at `centre`: the fit passes through (vertexMean, meanValue), so it is
-/// meanValue + ∇B·(centre − vertexMean). A linear field is reproduced exactly, whatever
-/// T-vertices one side carries (the plain mean drifts towards that side's values). Clamped per
-/// channel to the vertex values' range, so a curved field cannot overshoot; a polygon whose
-/// vertices are collinear keeps the mean.
-Rgb centreValue(const ExportMesh& mesh, const std::uint32_t* corner, std::size_t n, const Vec3& normal, const Vec3& vertexMean,
-                const Vec3& centre, const Rgb& meanValue) {
-  Vec3 t, b;
-  basisAround(normal, t, b);
-  double suu = 0, suv = 0, svv = 0;
-  Rgb su, sv, low = mesh.vertexRadiosity[corner[0]], high = low;
+/// The fan centre's value: FanCentreWeights' plane through the corner values, at the centre.
+/// Clamped per channel to the corner values' range, so a curved field cannot overshoot.
+Rgb centreValue(const ExportMesh& mesh, const std::uint32_t* corner, std::size_t n, const Vec3& normal, const Vec3& centre) {
+  const FanCentreWeights weight =
+      fanCentreWeights(n, [&](std::size_t i) -> const Vec3& { return mesh.positions[corner[i]]; }, normal, centre);
+  Rgb value, low = mesh.vertexRadiosity[corner[0]], high = low;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 d = mesh.positions[corner[i]] - vertexMean;
-    const double u = d.dot(t), v = d.dot(b);
-    const Rgb& value = mesh.vertexRadiosity[corner[i]];
-    const Rgb dv = value - meanValue;
-    suu += u * u;
-    suv += u * v;
-    svv += v * v;
-    su += dv * u;
-    sv += dv * v;
-    low = {std::min(low.r, value.r), std::min(low.g, value.g), std::min(low.b, value.b)};
-    high = {std::max(high.r, value.r), std::max(high.g, value.g), std::max(high.b, value.b)};
+    const Rgb& v = mesh.vertexRadiosity[corner[i]];
+    value += v * weight(mesh.positions[corner[i]]);
+    low = {std::min(low.r, v.r), std::min(low.g, v.g), std::min(low.b, v.b)};
+    high = {std::max(high.r, v.r), std::max(high.g, v.g), std::max(high.b, v.b)};
   }
-  const double det = suu * svv - suv * suv;
-  if (!(det > 1e-12 * (suu + svv) * (suu + svv))) return meanValue;
-  const Vec3 d = centre - vertexMean;
-  const double u = d.dot(t), v = d.dot(b);
-  // ∇B·(u, v) with ∇B = S⁻¹ (su, sv), S = [[suu, suv], [suv, svv]].
-  const double wu = (svv * u - suv * v) / det, wv = (suu * v - suv * u) / det;
-  const Rgb value = meanValue + su * wu + sv * wv;
   return {std::clamp(value.r, low.r, high.r), std::clamp(value.g, low.g, high.g), std::clamp(value.b, low.b, high.b)};
 }
 
@@ -89,7 +69,7 @@ PolygonFan fanOf(const ExportMesh& mesh, std::size_t face) {
     }
     // A degenerate (zero-area) polygon keeps the vertex mean rather than dividing by ~0.
     if (areaSum > 0) fan.centre = weighted / areaSum;
-    fan.centreRadiosity = centreValue(mesh, corner, n, normal, vertexMean, fan.centre, fan.centreRadiosity);
+    fan.centreRadiosity = centreValue(mesh, corner, n, normal, fan.centre);
   }
   return fan;
 }

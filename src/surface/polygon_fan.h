@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/rgb.h"
+#include "core/sampling.h"
 #include "core/vec.h"
 #include "surface/export_mesh.h"
 
@@ -25,6 +26,53 @@ struct PolygonFan {
   Vec3 centre = Vec3::Zero();  ///< area centroid, world units (computed for triangles too)
   Rgb centreRadiosity;         ///< linear fit of the vertex radiosities at the centre, linear RGB
 };
+
+/// The fan centre's value as a linear function of the corner values, before PolygonFan clamps
+/// it: the least-squares plane through the corners' (position, value) pairs evaluated at the
+/// centre, Σ_j weight(p_j) v_j with Σ_j weight(p_j) = 1. The display (fanOf) and the vertex fit
+/// (solver/vertex_fit.h) both use it, so the fit optimises the surface that is shown (a fit
+/// that took the corners' mean instead fitted, on the Cornell box's short block top, a surface
+/// 0.3 % brighter than the one shown; README). A triangle's or parallelogram's weights are all
+/// 1/n.
+struct FanCentreWeights {
+  Vec3 vertexMean = Vec3::Zero(), t = Vec3::Zero(), b = Vec3::Zero();  ///< in-plane frame at the corners' mean
+  double wu = 0, wv = 0;                                                ///< S⁻¹ (centre − vertexMean) in that frame
+  double mean = 0;                                                      ///< 1/n
+  /// Weight of the corner at `corner`. Cost O(1).
+  double operator()(const Vec3& corner) const {
+    const Vec3 d = corner - vertexMean;
+    return mean + d.dot(t) * wu + d.dot(b) * wv;
+  }
+};
+
+/// FanCentreWeights of a polygon with n >= 1 corners at position(0..n−1), in the plane of unit
+/// `normal`, for the fan centre `centre`. Corners that are collinear (no plane through them)
+/// get the plain mean's 1/n. Cost O(n), no allocation.
+template <class PositionAt>
+FanCentreWeights fanCentreWeights(std::size_t n, PositionAt position, const Vec3& normal, const Vec3& centre) {
+  FanCentreWeights w;
+  w.mean = 1.0 / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) w.vertexMean += position(i);
+  w.vertexMean *= w.mean;
+  basisAround(normal, w.t, w.b);
+  double suu = 0, suv = 0, svv = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = position(i) - w.vertexMean;
+    const double u = d.dot(w.t), v = d.dot(w.b);
+    suu += u * u;
+    suv += u * v;
+    svv += v * v;
+  }
+  const double det = suu * svv - suv * suv;
+  if (!(det > 1e-12 * (suu + svv) * (suu + svv))) return w;
+  const Vec3 d = centre - w.vertexMean;
+  const double u = d.dot(w.t), v = d.dot(w.b);
+  // The plane's gradient is S⁻¹ Σ_j (v_j − v̄)(u_j, v_j), S = [[suu, suv], [suv, svv]]; at the
+  // centre it adds (v_j − v̄)·(u_j, v_j)·S⁻¹(u, v), and Σ_j (u_j, v_j) = 0 drops the v̄ term.
+  w.wu = (svv * u - suv * v) / det;
+  w.wv = (suu * v - suv * u) / det;
+  return w;
+}
 
 /// Fan of face `face` of `mesh`. Precondition: face < mesh.faceCount() with >= 3 valid corners
 /// (checkExportMesh). Cost O(corners).

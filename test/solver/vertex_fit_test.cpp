@@ -107,6 +107,87 @@ TEST(VertexFit, FitsAKinkBetterThanThePointValuesAndKeepsTheMean) {
   EXPECT_LT(std::abs(fittedMean - 0.28), std::abs(pointMean - 0.28));
 }
 
+/// parallel_squares with its receiver split once and its first child twice more: the three
+/// unsplit children beside it carry T-vertices (5 or 6 corners each).
+struct TVertexReceiver {
+  Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh{scene};
+  std::vector<ElementId> leaves;
+  TVertexReceiver() {
+    const ElementId first = mesh.split(mesh.topElement(0));
+    const ElementId second = mesh.split(first);
+    for (int k = 0; k < 4; ++k) mesh.split(second + k);
+    for (ElementId e : mesh.leaves())
+      if (mesh.patch(e) == 0) leaves.push_back(e);
+  }
+  Vec3 vertex(std::size_t v) const {
+    const auto& p = mesh.surface().point(mesh.surface().vertex_handle(static_cast<unsigned>(v)));
+    return {p[0], p[1], p[2]};
+  }
+};
+
+TEST(VertexFit, ALinearFieldIsKeptExactlyOnFacesWithTVertices) {
+  // The display's fan centre carries the least-squares plane through a face's corners, which
+  // reproduces a linear field whatever T-vertices the face has; the fit uses the same centre
+  // weights, so B = 1 + 0.3 x − 0.2 z is in the span and every sample agrees with it: the fit
+  // must return B's own vertex values, to rounding. (With the corners' mean as the centre, the
+  // T-vertex faces' centres leave the plane and the fit bends to compensate.)
+  TVertexReceiver r;
+  std::size_t mostCorners = 0;
+  for (ElementId e : r.leaves) mostCorners = std::max<std::size_t>(mostCorners, r.mesh.surface().valence(r.mesh.face(e)));
+  ASSERT_GE(mostCorners, 5u);
+  auto field = [](const Vec3& x) { return 1 + 0.3 * x.x() - 0.2 * x.z(); };
+  VertexFitOptions options;
+  const std::vector<Vec3> points = vertexFitPoints(r.mesh, r.leaves, options);
+  std::vector<Rgb> values;
+  for (const Vec3& p : points) values.push_back(Rgb::grey(field(p)));
+  std::vector<GatherSample> v(r.mesh.surface().n_vertices());
+  for (std::size_t k = 0; k < v.size(); ++k) v[k].radiosity = Rgb::grey(field(r.vertex(k)));  // the corners' samples
+  fitVertexValues(r.mesh, r.leaves, options, points, values, v);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (r.vertex(k).y() > 0.5) continue;  // the emitter's vertices: on no listed leaf, kept
+    EXPECT_NEAR(v[k].radiosity.r, field(r.vertex(k)), 1e-9) << "vertex at " << r.vertex(k).transpose();
+  }
+}
+
+TEST(VertexFit, TheDisplayedSurfaceKeepsTheSamplesMeanOnFacesWithTVertices) {
+  // At the least-squares optimum the residual is orthogonal to every basis function, so to their
+  // sum, 1: Σ_samples w (G(x_s) − B_s) = 0, with G the surface the fit assumes. Evaluated with
+  // the surface the display shows (toExportMesh, gouraudRadiosity), this holds only if the two
+  // are the same surface. B = 0.5 + 0.4 x² z is curved, mildly enough that no fan centre
+  // reaches PolygonFan's clamp. Rounding: conjugate gradients to a relative residual of 1e-10.
+  TVertexReceiver r;
+  auto field = [](const Vec3& x) { return 0.5 + 0.4 * x.x() * x.x() * x.z(); };
+  VertexFitOptions options;
+  const std::vector<Vec3> points = vertexFitPoints(r.mesh, r.leaves, options);
+  std::vector<Rgb> values;
+  for (const Vec3& p : points) values.push_back(Rgb::grey(field(p)));
+  std::vector<GatherSample> gathered(r.mesh.surface().n_vertices());
+  for (std::size_t k = 0; k < gathered.size(); ++k) gathered[k].radiosity = Rgb::grey(field(r.vertex(k)));
+  std::vector<GatherSample> fitted = gathered;
+  fitVertexValues(r.mesh, r.leaves, options, points, values, fitted);
+  std::vector<Rgb> b;
+  for (const GatherSample& g : fitted) b.push_back(g.radiosity);
+  const ExportMesh exported = r.mesh.toExportMesh(b);
+  double residual = 0, total = 0;
+  const auto count = static_cast<std::size_t>(options.pointsPerFace);
+  for (std::size_t i = 0; i < r.leaves.size(); ++i) {
+    const ElementId e = r.leaves[i];
+    const double w = r.mesh.area(e) / static_cast<double>(count + r.mesh.surface().valence(r.mesh.face(e)));
+    for (std::size_t k = 0; k < count; ++k) {
+      const Vec3& x = points[i * count + k];
+      residual += w * (gouraudRadiosity(r.mesh, exported, e, x).r - values[i * count + k].r);
+      total += w * values[i * count + k].r;
+    }
+    for (auto vh : r.mesh.surface().fv_range(r.mesh.face(e))) {
+      const auto v = static_cast<std::size_t>(vh.idx());
+      residual += w * (fitted[v].radiosity.r - gathered[v].radiosity.r);
+      total += w * gathered[v].radiosity.r;
+    }
+  }
+  EXPECT_NEAR(residual / total, 0.0, 1e-8);
+}
+
 TEST(VertexFit, AFaceWithManyTVerticesKeepsAConstantField) {
   // The receiver split once, then its first child five levels more: the unsplit children beside
   // it carry 31 T-vertices along that edge (35 corners). A constant field is in the span of any

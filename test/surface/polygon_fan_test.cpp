@@ -70,6 +70,29 @@ TEST(PolygonFan, ReproducesALinearFieldOnAPolygonWithTVertices) {
   EXPECT_GT(std::abs(mean.r - linearField(fan.centre).r), 0.05);
 }
 
+TEST(PolygonFan, CentreWeightsAreTheCentreValueAsALinearFunctionOfTheCorners) {
+  // The skew quad's corners carry values that are not linear in the position, and no channel
+  // reaches the clamp: the centre value must be Σ_j weight(p_j) v_j per channel, the weights
+  // must sum to 1, and at the vertex mean (not this face's centre) they must be 1/n each.
+  const ExportMesh mesh = skewQuad();
+  const PolygonFan fan = fanOf(mesh, 0);
+  auto position = [&](std::size_t i) -> const Vec3& { return mesh.positions[i]; };
+  const FanCentreWeights weight = fanCentreWeights(5, position, kUp, fan.centre);
+  Rgb combined;
+  double sum = 0;
+  for (std::size_t i = 0; i < 5; ++i) {
+    combined += mesh.vertexRadiosity[i] * weight(mesh.positions[i]);
+    sum += weight(mesh.positions[i]);
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  // Clamping would show as a channel at a corner value's bound; make sure none is there.
+  ASSERT_GT(fan.centreRadiosity.r, 1.0 + 1e-6);
+  ASSERT_LT(fan.centreRadiosity.r, 5.0 - 1e-6);
+  expectNear(combined, fan.centreRadiosity, 1e-12);
+  const FanCentreWeights atMean = fanCentreWeights(5, position, kUp, Vec3(9.0 / 5, 1, 0));
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(atMean(mesh.positions[i]), 0.2, 1e-12);
+}
+
 TEST(PolygonFan, CentreValueStaysWithinTheVertexValues) {
   // A curved field (one high corner) must not make the fitted centre overshoot: it is clamped
   // per channel to the range of the face's vertex values.
