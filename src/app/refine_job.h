@@ -79,15 +79,17 @@ struct RefineJob {
   /// VertexGatherOptions::nearHitRadius of the vertex gather and the display refinement:
   /// bounce rays landing closer than this × √(hit leaf's area) gather again where they land.
   /// 0: off (with the vertex fit, R = 2 lowers the Cornell box's error 7 % and its concave-edge
-  /// error 21 %, the cube room's 3.5 %, for 2× the gather's rays; README).
-  double nearHitRadius = 2;
+  /// error 21 %, the cube room's 3.5 %, for 2× the gather's rays; R = 4 brings the blocks'
+  /// faces within 1 % in 78 of 80 (face, seed) pairs with the precision pass, against 75 at
+  /// R = 2, for 1.35× the rays; README).
+  double nearHitRadius = 4;
   /// VertexGatherOptions::relativeError: a gathered point (vertex, fit point, display test
   /// point) whose standard error exceeds this × its luminance is gathered again afresh with up
   /// to 16× the rays, the noisiest first, within the rays of the first estimates again (so at
-  /// most 2× the gather's rays). 0: off, the default (0.05 brings the Cornell box's block faces
-  /// within about 1 % of the reference and lowers its error 8 %, for 1.65× the gather's rays;
-  /// the furnace cube's 2.2×, the test suite's refines 2.1-2.9× slower; README).
-  double vertexPrecision = 0;
+  /// most 2× the gather's rays). 0: off (0.05 lowers the Cornell box's error 8 % for 1.65×
+  /// the gather's rays; with R = 4, 2.3× those of R = 2 without the pass, the furnace cube's
+  /// 2.9×; README).
+  double vertexPrecision = 0.05;
   /// Points per leaf face gathered for the vertex fit (solver/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the
   /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0.
