@@ -155,7 +155,7 @@ struct RunResult {
 };
 
 /// The solver settings of a run: the OBJ models are small (at most 3732 patches) and get 20000
-/// rays and the vertex gather without its near-hit gathers and precision pass (which double
+/// rays and the vertex gather without its near-hit gathers and precision pass (which take 2-4x
 /// its rays), a few seconds at most. The glTF models reach 110 000 patches, where the per-element
 /// costs dominate (sky estimate, averaging, vertex gather); this checks reading and a solve
 /// that runs, not accuracy, so one iteration of 5000 rays, 4 sky rays per element, no averaging,

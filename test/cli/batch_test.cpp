@@ -151,7 +151,7 @@ void copySquares(const fs::path& dir, const std::string& stem) {
 
 // Small solves: ~0.1 s each. The scenes' results do not matter here, only what batch does.
 // Settings for tests of the batch's bookkeeping, not of accuracy: few rays, and the vertex
-// gather without its near-hit gathers and precision pass (which double its rays).
+// gather without its near-hit gathers and precision pass (which take 2-4x its rays).
 const json kFast = {{"rays", 3000}, {"average", 0}, {"iterations", 5}, {"near_hit_radius", 0}, {"vertex_precision", 0}};
 
 TEST(Batch, BrokenSceneFailsAloneRerunSkipsAndAnEditReruns) {
