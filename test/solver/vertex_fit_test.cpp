@@ -107,8 +107,9 @@ TEST(VertexFit, FitsAKinkBetterThanThePointValuesAndKeepsTheMean) {
   EXPECT_LT(std::abs(fittedMean - 0.28), std::abs(pointMean - 0.28));
 }
 
-/// parallel_squares with its receiver split once and its first child twice more: the three
-/// unsplit children beside it carry T-vertices (5 or 6 corners each).
+/// parallel_squares with its receiver split once and its first child twice more (a 4 × 4
+/// grid): the two unsplit children beside that grid carry its vertices along the shared sides
+/// as T-vertices.
 struct TVertexReceiver {
   Scene scene = loadScene("parallel_squares");
   RadiosityMesh mesh{scene};
