@@ -86,14 +86,16 @@ struct RefineJob {
   /// VertexGatherOptions::relativeError: a gathered point (vertex, fit point, display test
   /// point) whose standard error exceeds this × its luminance is gathered again afresh with up
   /// to 16× the rays, the noisiest first, within the rays of the first estimates again (so at
-  /// most 2× the gather's rays). 0: off (0.05 lowers the Cornell box's error 8 % for 1.65×
-  /// the gather's rays; with R = 4, 2.3× those of R = 2 without the pass, the furnace cube's
-  /// 2.9×; README).
-  double vertexPrecision = 0.05;
+  /// most 2× the gather's rays). 0: off, the default (with 4 fit points per face, 0.05 lowered
+  /// the Cornell box's error 8 % for 1.65× the gather's rays; 16 fit points without it do
+  /// better for fewer rays; README).
+  double vertexPrecision = 0;
   /// Points per leaf face gathered for the vertex fit (solver/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the
-  /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0.
-  int vertexFit = 4;
+  /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0. 16, not 4: the Cornell
+  /// box's corrected error −20 % and its blocks' faces within 1 % in every run, for 1.3× the
+  /// rays of 4 points with the precision pass (README).
+  int vertexFit = 16;
   /// Share of the faces that the display refinement adds after the solve
   /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the

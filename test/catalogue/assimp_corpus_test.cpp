@@ -155,13 +155,13 @@ struct RunResult {
 };
 
 /// The solver settings of a run: the OBJ models are small (at most 3732 patches) and get 20000
-/// rays and the vertex gather without its near-hit gathers and precision pass (which take 2-4x
-/// its rays), a few seconds at most. The glTF models reach 110 000 patches, where the per-element
+/// rays and the vertex gather without its near-hit gathers and with 4 fit points per face (the
+/// defaults take 3-6x its rays), a few seconds at most. The glTF models reach 110 000 patches, where the per-element
 /// costs dominate (sky estimate, averaging, vertex gather); this checks reading and a solve
 /// that runs, not accuracy, so one iteration of 5000 rays, 4 sky rays per element, no averaging,
 /// no vertex gather and one level of refinement keep the biggest model at a few seconds.
 std::string solverSettings(const fs::path& scene) {
-  if (scene.extension() == ".obj") return " --rays 20000 --near-hit-radius 0 --vertex-precision 0";
+  if (scene.extension() == ".obj") return " --rays 20000 --near-hit-radius 0 --vertex-precision 0 --vertex-fit 4";
   return " --rays 5000 --iterations 1 --average 0 --sky-rays 4 --vertex-rays 0 --max-depth 1";
 }
 

@@ -151,8 +151,10 @@ void copySquares(const fs::path& dir, const std::string& stem) {
 
 // Small solves: ~0.1 s each. The scenes' results do not matter here, only what batch does.
 // Settings for tests of the batch's bookkeeping, not of accuracy: few rays, and the vertex
-// gather without its near-hit gathers and precision pass (which take 2-4x its rays).
-const json kFast = {{"rays", 3000}, {"average", 0}, {"iterations", 5}, {"near_hit_radius", 0}, {"vertex_precision", 0}};
+// gather without its near-hit gathers and with 4 fit points per face (the defaults take 3-6x
+// its rays).
+const json kFast = {{"rays", 3000},           {"average", 0},          {"iterations", 5},
+                    {"near_hit_radius", 0},   {"vertex_precision", 0}, {"vertex_fit", 4}};
 
 TEST(Batch, BrokenSceneFailsAloneRerunSkipsAndAnEditReruns) {
   Scratch s;
@@ -439,8 +441,8 @@ TEST(Batch, EmissionInAManifestIsTheRefineOption) {
   const RunResult b = run(s, {"batch", "in/m.json", "-o", "out/b"});
   ASSERT_EQ(b.exitCode, 0) << describe(b);
   const RunResult r = run(s, {"refine", "in/dark.obj", "--emission", "emitter=1,1,1", "--rays", "3000", "--average", "0",
-                              "--iterations", "5", "--near-hit-radius", "0", "--vertex-precision", "0", "-q", "-o",
-                              "out/r.ply"});  // kFast
+                              "--iterations", "5", "--near-hit-radius", "0", "--vertex-precision", "0", "--vertex-fit",
+                              "4", "-q", "-o", "out/r.ply"});  // kFast
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   EXPECT_EQ(readFile(s.out() / "b/dark/dark.ply"), readFile(s.out() / "r.ply"));
   // A colour that is not one is an input error naming the entry and the key.

@@ -350,8 +350,9 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 // Small settings keep every run well under a second: 20000 first-iteration rays on the
 // Cornell box take ~0.05 s on one core.
 // Settings for tests of the command line, not of accuracy: fewer rays, and the vertex gather
-// without its near-hit gathers and precision pass (which take 2-4x its rays).
-const std::vector<std::string> kFast = {"--rays", "20000", "--near-hit-radius", "0", "--vertex-precision", "0"};
+// without its near-hit gathers and with 4 fit points per face (the defaults take 3-6x its rays).
+const std::vector<std::string> kFast = {"--rays",           "20000", "--near-hit-radius", "0",
+                                        "--vertex-precision", "0",   "--vertex-fit",      "4"};
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
