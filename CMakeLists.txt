@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RADMESH_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(RADMESH_BUILD_BENCHMARKS "Build the Google Benchmark suite under test/bench" ON)
+option(RADMESH_BUILD_E2E_TESTS "Build the end-to-end tests (test/cli, test/compare, test/catalogue: the executable on whole scenes; ctest label e2e)" ON)
 option(RADMESH_BUILD_FUZZERS "Build the libFuzzer targets under test/fuzz (needs clang; see the fuzz preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -21,7 +22,7 @@ set(RADMESH_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 # The modules, in dependency order (README "Layout"): src/<module> is the library
 # radmesh::<module>, test/<module> its tests. One list, so src/ and test/ cannot drift apart;
 # add_subdirectory fails on a missing folder, so a misnamed module is a configure error.
-set(RADMESH_MODULES core scene formfactor oracle surface mesh visibility solver io eval lightmap render app)
+set(RADMESH_MODULES core scene formfactor oracle surface mesh visibility solver display io eval lightmap render app)
 
 add_subdirectory(src)
 add_subdirectory(tools)

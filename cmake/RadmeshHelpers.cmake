@@ -18,13 +18,20 @@ function(radmesh_add_library name)
   radmesh_set_warnings(radmesh_${name})
 endfunction()
 
-# radmesh_add_test(NAME SOURCES a_test.cpp ... DEPS target ...)
+# radmesh_add_test(NAME SOURCES a_test.cpp ... DEPS target ... [LABELS label ...])
+# LABELS become every discovered test's CTest labels: "e2e" marks the tests that run the
+# radmesh executable end to end (test/cli, test/compare, test/catalogue), which the test command
+# runs once, in Release; the sanitizer run takes the unit tests (ctest -LE e2e).
 function(radmesh_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
   target_compile_definitions(test_${name} PRIVATE
     RADMESH_DATA_DIR="${RADMESH_DATA_DIR}" RADMESH_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
   radmesh_set_warnings(test_${name})
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_LABELS)
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()

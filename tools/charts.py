@@ -4,9 +4,9 @@
 usage: /usr/bin/python3 tools/charts.py DIR/results.csv OUTDIR
 
 Writes (atomically: a temporary file renamed into place) OUTDIR/
-  error_vs_time.png   Gouraud error against the final solve's seconds
+  error_vs_time.png   Gouraud error against the run's whole wall time (every stage: solve, face-budget trials, display pass, output)
   error_vs_faces.png  Gouraud error against leaf faces
-  error_vs_rays.png   Gouraud error against total rays (radiosity + oracle shadow rays)
+  error_vs_rays.png   Gouraud error against total rays (radiosity, oracle, face-budget trials, display-pass gather)
   stability.png       Gouraud error per budget for 4 vs 10 samples: median over seeds, IQR whiskers
   faces_vs_eps.png    faces against the eps the search found
 One marker set per (solver, oracle, samples[, rays when hmc ran at several ray counts]). Exit codes: 0 ok, 1 bad input, 3 no matplotlib.
@@ -22,7 +22,7 @@ def load(path):
     if not rows:
         raise ValueError(f"{path}: no runs")
     for r in rows:
-        for key in ("eps", "faces", "budget", "total_rays", "seconds_solve", "gouraud_rel_l2_luminance",
+        for key in ("eps", "faces", "budget", "total_rays", "seconds_total", "gouraud_rel_l2_luminance",
                     "flat_rel_l2_luminance", "reference_noise"):
             r[key] = float(r[key])
     return rows
@@ -119,9 +119,9 @@ def main(argv):
         save(fig, outdir, name)
         plt.close(fig)
 
-    scatter("seconds_solve", "time (s, final solve)", "error_vs_time.png", True)
+    scatter("seconds_total", "time (s, whole run: every stage)", "error_vs_time.png", True)
     scatter("faces", "faces (leaves)", "error_vs_faces.png", True)
-    scatter("total_rays", "total rays (radiosity + oracle shadow rays)", "error_vs_rays.png", True)
+    scatter("total_rays", "total rays (solve, oracle, trials, display-pass gather)", "error_vs_rays.png", True)
 
     # Stability: per budget, per oracle (and samples), median and IQR over seeds.
     budgets = sorted({r["budget"] for r in rows})

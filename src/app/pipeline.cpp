@@ -24,7 +24,7 @@
 #include "io/png_writer.h"
 #include "io/writers.h"
 #include "mesh/simplify.h"
-#include "solver/display_refine.h"
+#include "display/display_refine.h"
 #include "solver/face_budget.h"
 #include "solver/solve.h"
 #include "surface/triangulate.h"
@@ -188,6 +188,7 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
   budget.initialEpsilon = std::clamp(options.epsilon, budget.minEpsilon, budget.maxEpsilon);
   const auto start = std::chrono::steady_clock::now();
   SolvedMesh current;
+  std::vector<FaceBudgetTrialRecord> trialCosts;  // in call order, as result.trials
   const FaceBudgetResult result = findFaceBudgetEpsilon(
       budget,
       [&](double eps) {
@@ -196,6 +197,8 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
         current.mesh = std::make_unique<RadiosityMesh>(scene);
         current.solution = runSolver(job, *current.mesh, visibility, trial, callbacks);
         const std::size_t leaves = current.mesh->leafCount();
+        const SolverStats& stats = current.solution.stats;
+        trialCosts.push_back({eps, leaves, stats.radiosityRays + stats.oracleShadowRays, stats.secondsTotal});
         if (callbacks.log) {
           char text[160];
           std::snprintf(text, sizeof text, "face budget %zu: eps %.6g -> %zu faces", target, eps, leaves);
@@ -216,7 +219,12 @@ SolvedMesh solveMesh(const RefineJob& job, const Scene& scene, const fs::path& s
   record.target = record.solverTarget = target;
   record.epsilon = options.epsilon;
   record.faces = record.solverFaces = result.trials[*result.best].faces;
-  for (const auto& t : result.trials) record.trials.push_back({t.epsilon, t.faces});
+  record.trials = trialCosts;
+  for (std::size_t i = 0; i < record.trials.size(); ++i)
+    if (i != *result.best) {
+      record.searchRays += record.trials[i].rays;
+      record.searchSeconds += record.trials[i].seconds;
+    }
   record.seconds = seconds(start);
   best.faceBudget = std::move(record);
   return best;
@@ -378,6 +386,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
                   job.displayShare);
     log(text);
   }
+  const auto displayStart = std::chrono::steady_clock::now();
   if (job.vertexRays > 0) {
     VertexGatherOptions gather;
     gather.lightSamples = job.vertexRays / 2;
@@ -385,6 +394,9 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     gather.nearHitRadius = job.nearHitRadius;
     gather.fitPointsPerFace = job.vertexFit;
     gather.relativeError = job.vertexPrecision;
+    gather.adaptiveError = job.vertexError;
+    gather.fitRaysPerPoint = job.fitRays;
+    gather.vertexBounceFactor = job.vertexBounceFactor;
     gather.seed = options.seed;
     gather.threads = options.threads;
     if (job.displayShare > 0) {
@@ -407,6 +419,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
       result.vertexGather = gatherStats;
     }
   }
+  result.seconds.display = seconds(displayStart);
   if (result.faceBudget) {
     result.faceBudget->target = *job.maxFaces;
     result.faceBudget->faces = mesh.leafCount();
@@ -559,6 +572,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     if (lightmap && lowerExtension(out) == ".obj") written.paths.push_back(lightmapMtlPath(path));
   }
   result.seconds.write = seconds(t0);
+  result.seconds.meshing = seconds(start);
 
   const fs::path cache = job.referenceCache.empty() ? defaultCacheDirectory() : fs::path(job.referenceCache);
   std::optional<Reference> present;

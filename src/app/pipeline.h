@@ -21,8 +21,8 @@
 #include "mesh/radiosity_mesh.h"
 #include "mesh/simplify.h"
 #include "scene/scene.h"
-#include "solver/display_refine.h"
-#include "solver/vertex_gather.h"
+#include "display/display_refine.h"
+#include "display/vertex_gather.h"
 #include "surface/display.h"
 #include "surface/export_mesh.h"
 
@@ -56,6 +56,8 @@ SolverOptions checkJob(const RefineJob& job);
 struct FaceBudgetTrialRecord {
   double epsilon = 0;
   std::size_t faces = 0;
+  std::uint64_t rays = 0;  ///< the trial's radiosity + oracle shadow rays
+  double seconds = 0;      ///< the trial's solve
 };
 
 /// The face budget's search, when RefineJob::maxFaces is set.
@@ -68,6 +70,10 @@ struct FaceBudgetRecord {
   std::size_t solverFaces = 0;  ///< leaves of the chosen trial
   std::vector<FaceBudgetTrialRecord> trials;
   double seconds = 0;
+  /// The trials not kept (every trial but the chosen one, whose solve is the run's): rays and
+  /// seconds that no mesh shows but the run spent.
+  std::uint64_t searchRays = 0;
+  double searchSeconds = 0;
 };
 
 /// The display-mesh simplification, when RefineJob::simplify > 0.
@@ -139,6 +145,10 @@ struct UnitsRecord {
 /// Wall-clock seconds of the run's phases.
 struct RunTimes {
   double read = 0, build = 0, write = 0, total = 0;
+  double display = 0;  ///< the display pass: vertex gather, display refinement, vertex fit
+  /// Start to the last output written: every stage of the meshing, the evaluation against the
+  /// reference (total − meshing) left out.
+  double meshing = 0;
 };
 
 /// What a run did, typed. reportJson() (report.h) serialises it.

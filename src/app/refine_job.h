@@ -72,7 +72,7 @@ struct RefineJob {
   std::string lightmap;
   double texelSize = 0;
   /// Rays per vertex (and plane meeting there) of the vertex gather that evaluates the
-  /// displayed radiosity at each vertex (solver/vertex_gather.h): half shadow rays towards the
+  /// displayed radiosity at each vertex (display/vertex_gather.h): half shadow rays towards the
   /// emitters, half bounce rays reading the solved leaves. 0: vertex values are area-weighted
   /// averages of the leaves around them.
   int vertexRays = 512;
@@ -90,14 +90,24 @@ struct RefineJob {
   /// the Cornell box's error 8 % for 1.65× the gather's rays; 16 fit points without it do
   /// better for fewer rays; README).
   double vertexPrecision = 0;
-  /// Points per leaf face gathered for the vertex fit (solver/vertex_fit.h): vertex values
+  /// VertexGatherOptions::adaptiveError: each gathered point's stopping rule (a pilot, then
+  /// the rays that bring its standard error to this × its luminance, at most vertexRays;
+  /// fit points at 2× it, at most fitRays). 0: every point gets every ray.
+  double vertexError = 0;
+  /// Rays per fit point (VertexGatherOptions::fitRaysPerPoint); 0: vertexRays.
+  int fitRays = 0;
+  /// VertexGatherOptions::vertexBounceFactor: the mesh vertices' bounce rays, × vertexRays / 2.
+  /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error
+  /// at 0.66× the rays of 6312ffd's defaults (README "Performance").
+  int vertexBounceFactor = 4;
+  /// Points per leaf face gathered for the vertex fit (display/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the
   /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0. 16, not 4: the Cornell
   /// box's corrected error −20 % and its blocks' faces within 1 % in every run, for 1.3× the
   /// rays of 4 points with the precision pass (README).
   int vertexFit = 16;
   /// Share of the faces that the display refinement adds after the solve
-  /// (solver/display_refine.h), splitting where the Gouraud surface is furthest from the
+  /// (display/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the
   /// refinement grows the solved mesh by 1/(1 − share). 0: none. Needs vertexRays > 0.
   double displayShare = 0.5;

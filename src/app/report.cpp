@@ -96,12 +96,40 @@ constexpr std::string_view kReportSettings[] = {
     "solver",   "oracle",    "eps",  "samples",     "rays",          "iterations",  "average", "rays_per_leaf",
     "min_area", "max_depth", "seed", "threads",     "triangulate",   "exposure",    "tonemap", "scene_units",
     "units",    "emission",  "sky",  "vertex_rays", "display_share", "contact_cuts", "near_hit_radius", "vertex_fit",
-    "vertex_precision"};
+    "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor"};
 
 }  // namespace
 
 double noiseCorrected(const ErrorMetrics& m, double noise) {
   return std::sqrt(std::max(0.0, m.relativeL2Luminance * m.relativeL2Luminance - noise * noise));
+}
+
+RunCost runCost(const RefineResult& r) {
+  RunCost c;
+  const SolverStats& s = r.stats;
+  c.radiosityRays = s.radiosityRays;
+  c.skyRays = s.skyRays;
+  c.oracleRays = s.oracleShadowRays;
+  if (r.faceBudget) {
+    c.searchRays = r.faceBudget->searchRays;
+    c.searchSeconds = r.faceBudget->searchSeconds;
+  }
+  if (r.displayRefine) {
+    c.vertexRays = r.displayRefine->vertexRays;
+    c.testPointRays = r.displayRefine->testPointRays;
+    c.fitPointRays = r.displayRefine->fitPointRays;
+  } else if (r.vertexGather) {
+    c.vertexRays = r.vertexGather->vertexRays;
+    c.fitPointRays = r.vertexGather->fitPointRays;
+  }
+  c.readSeconds = r.seconds.read;
+  c.buildSeconds = r.seconds.build;
+  c.solveSeconds = s.secondsTotal;
+  c.displaySeconds = r.seconds.display;
+  c.totalSeconds = r.seconds.meshing;
+  c.outputSeconds = std::max(0.0, c.totalSeconds - c.readSeconds - c.buildSeconds - c.solveSeconds - c.searchSeconds -
+                                      c.displaySeconds);
+  return c;
 }
 
 json reportJson(const RefineResult& r) {
@@ -158,6 +186,9 @@ json reportJson(const RefineResult& r) {
     report["display_refine"] = {{"splits", r.displayRefine->splits},
                                 {"rounds", r.displayRefine->rounds},
                                 {"rays", r.displayRefine->rays},
+                                {"vertex_rays", r.displayRefine->vertexRays},
+                                {"test_point_rays", r.displayRefine->testPointRays},
+                                {"fit_point_rays", r.displayRefine->fitPointRays},
                                 {"seconds", r.displayRefine->seconds},
                                 {"stop", r.displayRefine->stop == DisplayRefineStop::Budget ? "budget" : "none_measurable"}};
   json outputUnits = json::array();
@@ -185,7 +216,8 @@ json reportJson(const RefineResult& r) {
   }
   if (r.faceBudget) {
     json trials = json::array();
-    for (const auto& t : r.faceBudget->trials) trials.push_back({{"eps", t.epsilon}, {"faces", t.faces}});
+    for (const auto& t : r.faceBudget->trials)
+      trials.push_back({{"eps", t.epsilon}, {"faces", t.faces}, {"rays", t.rays}, {"seconds", t.seconds}});
     report["face_budget"] = {
         {"target", r.faceBudget->target},  {"solver_target", r.faceBudget->solverTarget}, {"eps", r.faceBudget->epsilon},
         {"faces", r.faceBudget->faces},    {"solver_faces", r.faceBudget->solverFaces},   {"trials", std::move(trials)},
@@ -203,6 +235,25 @@ json reportJson(const RefineResult& r) {
                           {"seconds", m.seconds}};
   }
   if (r.error) report["error"] = errorReport(*r.error);
+  const RunCost c = runCost(r);
+  report["cost"] = {{"rays",
+                     {{"radiosity", c.radiosityRays},
+                      {"sky", c.skyRays},
+                      {"oracle", c.oracleRays},
+                      {"face_budget_search", c.searchRays},
+                      {"gather_vertices", c.vertexRays},
+                      {"gather_test_points", c.testPointRays},
+                      {"gather_fit_points", c.fitPointRays},
+                      {"gather", c.gatherRays()},
+                      {"total", c.totalRays()}}},
+                    {"seconds",
+                     {{"read", c.readSeconds},
+                      {"build", c.buildSeconds},
+                      {"solve", c.solveSeconds},
+                      {"face_budget_search", c.searchSeconds},
+                      {"display_pass", c.displaySeconds},
+                      {"output", c.outputSeconds},
+                      {"total", c.totalSeconds}}}};
   if (sky) {
     // The sky's rays are radiosity rays too (counts.radiosity_rays includes them).
     report["counts"]["sky_rays"] = s.skyRays;

@@ -218,10 +218,39 @@ const Setting kSettings[] = {
      .type = SettingType::Integer,
      .min = solver_limits::kMinVertexRays,
      .max = solver_limits::kMaxVertexRays,
-     .help = "Rays per mesh vertex that evaluate the displayed radiosity at the vertex itself (half\n"
-             "towards the lights, half one bounce off the solved leaves); 0: average the leaves around it",
+     .help = "Rays per gathered point of the display pass (half towards the lights, half one bounce off the\n"
+             "solved leaves): mesh vertices (with --vertex-bounce-factor x the bounce rays), display test\n"
+             "points and fit points. 0: no gather, vertices average the leaves around them",
      .get = [](const RefineJob& j) { return json(j.vertexRays); },
      .set = [](RefineJob& j, const json& v) { j.vertexRays = v.get<int>(); }},
+    {.key = "vertex_error",
+     .flag = "--vertex-error",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 1,
+     .help = "A stopping rule for every gathered point: a 32-ray pilot measures its noise, then it is gathered\n"
+             "afresh with just the rays (at most its full count) whose standard error is this x its luminance.\n"
+             "0: off, every point gets its full count (on the Cornell box the rule saved no rays at equal error)",
+     .get = [](const RefineJob& j) { return json(j.vertexError); },
+     .set = [](RefineJob& j, const json& v) { j.vertexError = v.get<double>(); }},
+    {.key = "fit_rays",
+     .flag = "--fit-rays",
+     .type = SettingType::Integer,
+     .min = 0,
+     .max = solver_limits::kMaxVertexRays,
+     .help = "Rays per fit point at most (--vertex-fit); fewer than a vertex's, as the fit averages them.\n"
+             "0: --vertex-rays",
+     .get = [](const RefineJob& j) { return json(j.fitRays); },
+     .set = [](RefineJob& j, const json& v) { j.fitRays = v.get<int>(); }},
+    {.key = "vertex_bounce_factor",
+     .flag = "--vertex-bounce-factor",
+     .type = SettingType::Integer,
+     .min = 1,
+     .max = 64,
+     .help = "Mesh vertices trace this x the bounce rays of other gathered points: every face around a\n"
+             "vertex shows its value, and the fit's near hits read it",
+     .get = [](const RefineJob& j) { return json(j.vertexBounceFactor); },
+     .set = [](RefineJob& j, const json& v) { j.vertexBounceFactor = v.get<int>(); }},
     {.key = "near_hit_radius",
      .flag = "--near-hit-radius",
      .type = SettingType::Real,
@@ -438,7 +467,7 @@ constexpr std::string_view kManifestKeys[] = {
     "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
     "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
     "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius",
-    "vertex_fit", "vertex_precision"};
+    "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -132,7 +132,7 @@ inline constexpr int kMinGatherIterations = 1;
 inline constexpr int kMaxGatherIterations = 100000;
 inline constexpr int kMinGatherPasses = 1;
 inline constexpr int kMaxGatherPasses = 1000;
-/// Rays per vertex of the vertex gather (solver/vertex_gather.h); 0 turns it off (vertex
+/// Rays per vertex of the vertex gather (display/vertex_gather.h); 0 turns it off (vertex
 /// values are then area-weighted averages of the leaves around them). The direct-light half
 /// is bounded by its stratum table (1024).
 inline constexpr int kMinVertexRays = 0;

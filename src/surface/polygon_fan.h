@@ -30,7 +30,7 @@ struct PolygonFan {
 /// The fan centre's value as a linear function of the corner values, before PolygonFan clamps
 /// it: the least-squares plane through the corners' (position, value) pairs evaluated at the
 /// centre, Σ_j weight(p_j) v_j with Σ_j weight(p_j) = 1. The display (fanOf) and the vertex fit
-/// (solver/vertex_fit.h) both use it, so the fit optimises the surface that is shown (a fit
+/// (display/vertex_fit.h) both use it, so the fit optimises the surface that is shown (a fit
 /// that took the corners' mean instead fitted, on the Cornell box's short block top, a surface
 /// 0.3 % brighter than the one shown; README). A triangle's or parallelogram's weights are all
 /// 1/n.

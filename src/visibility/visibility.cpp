@@ -5,6 +5,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -234,18 +235,31 @@ SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal, 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return SurfaceHit{};
+  return finishHit(origin, start, direction, rh.ray.tfar, rh.hit.primID);
+}
 
-  SurfaceHit hit;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
-  if (direction.dot(impl_->patchNormal[impl_->patchOfTriangle[rh.hit.primID]]) >= 0) {
+SurfaceHit Visibility::finishHit(const Vec3& origin, const Vec3& start, const Vec3& direction, float tfar,
+                                 unsigned primID) const {
+  if (direction.dot(impl_->patchNormal[impl_->patchOfTriangle[primID]]) >= 0) {
     // A back side. A two-sided lamp or panel modelled as two opposite polygons in one place
     // has a front-facing twin at the same distance, and which of the two Embree reports is
     // arbitrary; the ray meets the twin's front, so that is the hit (issue 10: with the back
     // one, the reference lost a quarter of the direct light behind such a lamp). Re-query a
     // window of ±4ε around the hit with back sides filtered out; a back side with no twin
     // keeps its hit. Costs one more ray per back-side hit only, which closed scenes rarely have.
-    const float t = rh.ray.tfar, window = static_cast<float>(4 * epsilon_);
-    RTCRayHit twin = rh;
+    const float t = tfar, window = static_cast<float>(4 * epsilon_);
+    RTCRayHit twin;
+    twin.ray.org_x = static_cast<float>(start.x());
+    twin.ray.org_y = static_cast<float>(start.y());
+    twin.ray.org_z = static_cast<float>(start.z());
+    twin.ray.dir_x = static_cast<float>(direction.x());
+    twin.ray.dir_y = static_cast<float>(direction.y());
+    twin.ray.dir_z = static_cast<float>(direction.z());
+    twin.ray.time = 0.0f;
+    twin.ray.mask = kAllRays;
+    twin.ray.id = 0;
+    twin.ray.flags = 0;
     twin.ray.tnear = std::max(0.0f, t - window);
     twin.ray.tfar = t + window;
     twin.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -261,17 +275,21 @@ SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal, 
       // Only a true twin: opposite normal, and its plane through the back hit. Near a box's
       // edge the ray's next hit, the inner side of the adjacent face, also falls inside the
       // window; taking it would let light through the edge (Watertight test).
-      const std::uint32_t back = impl_->patchOfTriangle[rh.hit.primID];
+      const std::uint32_t back = impl_->patchOfTriangle[primID];
       const std::uint32_t other = impl_->patchOfTriangle[twin.hit.primID];
       const Vec3& nb = impl_->patchNormal[back];
       const Vec3& nw = impl_->patchNormal[other];
       const Vec3 backPoint = start + static_cast<double>(t) * direction;
-      if (nw.dot(nb) < -(1 - 1e-6) && std::abs(nw.dot(backPoint) - impl_->patchPlaneOffset[other]) <= 2 * epsilon_) rh = twin;
+      if (nw.dot(nb) < -(1 - 1e-6) && std::abs(nw.dot(backPoint) - impl_->patchPlaneOffset[other]) <= 2 * epsilon_) {
+        tfar = twin.ray.tfar;
+        primID = twin.hit.primID;
+      }
     }
   }
-  hit.patch = impl_->patchOfTriangle[rh.hit.primID];
+  SurfaceHit hit;
+  hit.patch = impl_->patchOfTriangle[primID];
   const Vec3& n = impl_->patchNormal[hit.patch];
-  Vec3 point = start + static_cast<double>(rh.ray.tfar) * direction;
+  Vec3 point = start + static_cast<double>(tfar) * direction;
   // The float hit point is off the plane by float rounding; put it back on the plane so the
   // caller's (u, v) lookup on the patch is exact up to double rounding.
   point -= (n.dot(point) - impl_->patchPlaneOffset[hit.patch]) * n;
@@ -279,6 +297,49 @@ SurfaceHit Visibility::closestHit(const Vec3& origin, const Vec3& originNormal, 
   hit.distance = (point - origin).norm();
   hit.frontFacing = direction.dot(n) < 0;
   return hit;
+}
+
+void Visibility::closestHits(std::span<const SurfaceRay> rays, std::span<SurfaceHit> out) const {
+  if (out.size() != rays.size()) throw std::invalid_argument("Visibility::closestHits: out.size() must equal rays.size()");
+  constexpr std::size_t kPacket = 16;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[kPacket];
+  std::array<Vec3, kPacket> start;
+  for (std::size_t base = 0; base < rays.size(); base += kPacket) {
+    const std::size_t count = std::min(kPacket, rays.size() - base);
+    for (std::size_t k = 0; k < kPacket; ++k) {
+      valid[k] = 0;  // 0 = lane ignored by Embree, -1 = lane traced
+      if (k >= count) continue;
+      const SurfaceRay& r = rays[base + k];
+      // As closestHit: lift to the side the ray leaves into.
+      const double side = r.direction.dot(r.originNormal) >= -kTangent ? 1.0 : -1.0;
+      start[k] = r.origin + (side * epsilon_) * r.originNormal;
+      packet.ray.org_x[k] = static_cast<float>(start[k].x());
+      packet.ray.org_y[k] = static_cast<float>(start[k].y());
+      packet.ray.org_z[k] = static_cast<float>(start[k].z());
+      packet.ray.dir_x[k] = static_cast<float>(r.direction.x());
+      packet.ray.dir_y[k] = static_cast<float>(r.direction.y());
+      packet.ray.dir_z[k] = static_cast<float>(r.direction.z());
+      packet.ray.tnear[k] = 0.0f;
+      packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
+      packet.ray.time[k] = 0.0f;
+      packet.ray.mask[k] = kAllRays;
+      packet.ray.id[k] = static_cast<unsigned>(k);
+      packet.ray.flags[k] = 0;
+      packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      valid[k] = -1;
+    }
+    rtcIntersect16(valid, impl_->scene, &context, &packet);
+    for (std::size_t k = 0; k < count; ++k)
+      out[base + k] = packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID
+                          ? SurfaceHit{}
+                          : finishHit(rays[base + k].origin, start[k], rays[base + k].direction, packet.ray.tfar[k],
+                                      packet.hit.primID[k]);
+  }
 }
 
 void Visibility::visible(std::span<const Segment> segments, std::span<std::uint8_t> out) const {

@@ -22,6 +22,12 @@ struct SurfaceHit {
   bool valid() const { return patch != kNoPatch; }
 };
 
+/// A ray leaving a surface, for Visibility::closestHits().
+struct SurfaceRay {
+  Vec3 origin, originNormal;  ///< point on a surface and that surface's unit normal
+  Vec3 direction;             ///< unit
+};
+
 /// A shadow-ray query between a point on a receiver and a point on a source.
 struct Segment {
   Vec3 from, fromNormal;  ///< receiver point and its unit normal (for the self-hit offset)
@@ -45,6 +51,12 @@ class Visibility {
   /// Thread-safe.
   SurfaceHit closestHit(const Vec3& origin, const Vec3& originNormal, const Vec3& direction) const;
 
+  /// closestHit() of each ray, traced in 16-wide packets (rtcIntersect16): out[k] is
+  /// closestHit(rays[k].origin, rays[k].originNormal, rays[k].direction), the same rules
+  /// (lift, back-side twins). out.size() == rays.size(). Thread-safe. Why: the gathers trace
+  /// their bounce rays in batches, and a packet call costs less per ray than 16 single calls.
+  void closestHits(std::span<const SurfaceRay> rays, std::span<SurfaceHit> out) const;
+
   /// Visibility of each segment: out[k] = 1 when nothing blocks segments[k], else 0.
   /// Uses 16-wide packet calls; out.size() == segments.size(). Thread-safe.
   void visible(std::span<const Segment> segments, std::span<std::uint8_t> out) const;
@@ -58,6 +70,9 @@ class Visibility {
 
  private:
   struct Impl;
+  /// The hit of a traced ray (hit fields of a single-ray RTCRayHit, tfar its distance from
+  /// `start`): the back-side twin re-query, the point put back on its patch's plane.
+  SurfaceHit finishHit(const Vec3& origin, const Vec3& start, const Vec3& direction, float tfar, unsigned primID) const;
   std::unique_ptr<Impl> impl_;
   double epsilon_ = 0;
 };

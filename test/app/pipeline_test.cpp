@@ -91,6 +91,16 @@ TEST(Pipeline, TheReportSerialisesTheTypedResult) {
   EXPECT_EQ(report["settings"]["rays"], 5000);
   EXPECT_EQ(report["exposure"], r.exposure);
   EXPECT_TRUE(fs::exists(s.root / "a.ply") && fs::exists(s.root / "a.obj"));
+  // The cost block: the run's every stage, and the stages as the typed result has them.
+  const RunCost c = runCost(r);
+  ASSERT_TRUE(r.displayRefine.has_value()) << "refine's defaults run the display pass";
+  EXPECT_GT(c.gatherRays(), 0u);
+  EXPECT_EQ(c.gatherRays(), r.displayRefine->rays);
+  EXPECT_EQ(report["cost"]["rays"]["total"], c.totalRays());
+  EXPECT_EQ(report["cost"]["rays"]["total"].get<std::uint64_t>(),
+            r.stats.radiosityRays + r.stats.oracleShadowRays + r.displayRefine->rays);
+  EXPECT_GE(report["cost"]["seconds"]["total"].get<double>(), r.stats.secondsTotal + r.seconds.display);
+  EXPECT_LE(report["cost"]["seconds"]["total"].get<double>(), r.seconds.total);
 }
 
 TEST(Pipeline, TheToneCurveReachesTheFilesAndTheClippedAreaTheReport) {

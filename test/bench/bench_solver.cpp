@@ -21,9 +21,9 @@
 #include "oracle/oracle.h"
 #include "scene/obj_reader.h"
 #include "scene/scene.h"
-#include "solver/display_refine.h"
+#include "display/display_refine.h"
 #include "solver/hierarchical_mc.h"
-#include "solver/vertex_gather.h"
+#include "display/vertex_gather.h"
 #include "visibility/visibility.h"
 
 namespace radmesh {

@@ -3,7 +3,8 @@ radmesh_add_test(cli
   SOURCES cli_test.cpp batch_test.cpp failures_test.cpp conformity_test.cpp crack_test.cpp
     triangle_files.cpp crack_raster.cpp  # helpers: exported meshes read back; the GPU-like rasteriser
   DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF  # tinygltf reads .glb outputs back
-    radmesh::scene)  # the crack test's cameras and rim: Scene::cameras of the built-in scenes
+    radmesh::scene  # the crack test's cameras and rim: Scene::cameras of the built-in scenes
+  LABELS e2e)
 target_compile_definitions(test_cli PRIVATE
   RADMESH_EXE="$<TARGET_FILE:radmesh>" RADMESH_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_cli radmesh)

@@ -126,12 +126,16 @@ const std::vector<std::string> kHeader{"scene",
                                        "radiosity_rays",
                                        "oracle_rays",
                                        "oracle_evaluations",
+                                       "search_rays",
+                                       "gather_rays",
                                        "total_rays",
                                        "seconds_trace",
                                        "seconds_oracle",
                                        "seconds_refine",
                                        "seconds_solve",
                                        "seconds_search",
+                                       "seconds_display",
+                                       "seconds_total",
                                        "bytes_per_leaf",
                                        "mesh_bytes",
                                        "max_rss_bytes",
@@ -201,7 +205,16 @@ TEST(Compare, QuickRunWritesConsistentResults) {
                   faces, budget);
     }
     EXPECT_GT(num("eps"), 0) << "row " << i;
-    EXPECT_DOUBLE_EQ(num("total_rays"), num("radiosity_rays") + num("oracle_rays"));
+    // total_rays counts every stage (app::RunCost): the kept solve, its oracle, the face-budget
+    // trials that were not kept, and the display pass's gather.
+    EXPECT_DOUBLE_EQ(num("total_rays"),
+                     num("radiosity_rays") + num("oracle_rays") + num("search_rays") + num("gather_rays"));
+    // The runs have the display pass (refine's defaults), so it traced rays; a search of more
+    // than one trial threw trials away, and their rays are not the kept solve's.
+    EXPECT_GT(num("gather_rays"), 0) << "row " << i;
+    if (num("trials") > 1) EXPECT_GT(num("search_rays"), 0) << "row " << i;
+    // The whole run's seconds hold the kept solve's and the display pass's.
+    EXPECT_GE(num("seconds_total"), num("seconds_solve") + num("seconds_display")) << "row " << i;
     if (at("solver") == "hmc") {
       EXPECT_GT(num("radiosity_rays"), 0) << "row " << i;
       // hmc's power oracle traces no shadow rays; mi and smooth trace samples per evaluation.

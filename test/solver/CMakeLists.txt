@@ -1,1 +1,1 @@
-radmesh_add_test(solver SOURCES hierarchical_mc_test.cpp gathering_test.cpp transport_test.cpp face_budget_test.cpp element_budget_test.cpp options_test.cpp sky_test.cpp vertex_gather_test.cpp vertex_fit_test.cpp linear_source_test.cpp parallel_blocks_test.cpp DEPS radmesh::solver radmesh::scene radmesh::eval)
+radmesh_add_test(solver SOURCES hierarchical_mc_test.cpp gathering_test.cpp transport_test.cpp face_budget_test.cpp element_budget_test.cpp options_test.cpp sky_test.cpp linear_source_test.cpp DEPS radmesh::solver radmesh::scene radmesh::eval)

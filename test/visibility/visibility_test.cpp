@@ -478,6 +478,40 @@ TEST(Visibility, VisibleAgreesWithClosestHit) {
   EXPECT_LT(blocked, 19000);
 }
 
+TEST(Visibility, PacketClosestHitsAreTheSingleRayHits) {
+  // closestHits traces 16-wide packets; each lane must be the hit closestHit finds for the same
+  // ray (same patch, same side, the same point to float rounding of the hit distance, which
+  // both put back on the patch's plane). About 20 000 rays (not a multiple of 16: the last packet is
+  // partial) from random points of the furnished room's patches, in their segments' directions.
+  const Scene s = furnishedRoom();
+  const Visibility vis(s);
+  const auto segs = randomSegments(s, 20000, 33, nullptr);
+  std::vector<SurfaceRay> rays;
+  for (const Segment& g : segs) {
+    const double length = (g.to - g.from).norm();
+    if (length > 10 * vis.epsilon()) rays.push_back({g.from, g.fromNormal, (g.to - g.from) / length});
+  }
+  if (rays.size() % 16 == 0) rays.pop_back();  // keep the last packet partial
+  std::vector<SurfaceHit> packet(rays.size());
+  vis.closestHits(rays, packet);
+  int escaped = 0;
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    const SurfaceHit single = vis.closestHit(rays[k].origin, rays[k].originNormal, rays[k].direction);
+    ASSERT_EQ(packet[k].valid(), single.valid()) << "ray " << k;
+    if (!single.valid()) {
+      ++escaped;
+      continue;
+    }
+    EXPECT_EQ(packet[k].patch, single.patch) << "ray " << k;
+    EXPECT_EQ(packet[k].frontFacing, single.frontFacing) << "ray " << k;
+    // Float hit distances: relative rounding 2^-24 of a distance within the room (≤ 7.1).
+    EXPECT_LT((packet[k].point - single.point).norm(), 1e-5) << "ray " << k;
+  }
+  // The room is closed and every ray aims at a point on a patch: (nearly) every ray hits.
+  EXPECT_LT(escaped, static_cast<int>(rays.size() / 100));
+  EXPECT_THROW(vis.closestHits(rays, std::span(packet).first(3)), std::invalid_argument);
+}
+
 TEST(Visibility, TwoThreadsGiveSameResultsAsOne) {
   const Scene s = furnishedRoom();
   const Visibility vis(s);

@@ -232,6 +232,7 @@ const char* statusName(Status s) {
 struct Outcome {
   Status status = Status::Pending;
   std::optional<std::uint64_t> faces;
+  std::optional<std::uint64_t> rays;  ///< every ray of the run (app::RunCost); empty when skipped
   double seconds = 0;
   std::string error;
 };
@@ -258,6 +259,7 @@ class Progress {
       json line = {{"event", kind}, {"scene", scene}, {"index", index}, {"total", total_}};
       if (outcome) line["seconds"] = outcome->seconds;
       if (outcome && outcome->faces) line["faces"] = *outcome->faces;
+      if (outcome && outcome->rays) line["rays"] = *outcome->rays;
       if (outcome && !outcome->error.empty()) line["error"] = outcome->error;
       std::fprintf(stderr, "%s\n", line.dump().c_str());
       std::fflush(stderr);
@@ -466,6 +468,7 @@ int runBatch(BatchArguments& args) {
         fs::remove(dir / "error.txt", ec);
         outcome.status = Status::Done;
         outcome.faces = result.facesWritten;
+        outcome.rays = app::runCost(result).totalRays();
       }
     } catch (const Cancelled&) {
       outcome.status = Status::Interrupted;
@@ -504,13 +507,15 @@ int runBatch(BatchArguments& args) {
   std::size_t width = 5;
   for (const auto& s : selected) width = std::max(width, s.name.size());
   std::size_t counts[5] = {};
-  std::printf("%-*s  %-11s  %9s  %9s\n", static_cast<int>(width), "scene", "status", "faces", "seconds");
+  std::printf("%-*s  %-11s  %9s  %9s  %9s\n", static_cast<int>(width), "scene", "status", "faces", "M rays", "seconds");
   for (std::size_t i = 0; i < selected.size(); ++i) {
     const Outcome& o = outcomes[i];
     ++counts[static_cast<int>(o.status)];
     const std::string faces = o.faces ? std::to_string(*o.faces) : "-";
-    std::printf("%-*s  %-11s  %9s  %9.2f\n", static_cast<int>(width), selected[i].name.c_str(), statusName(o.status),
-                faces.c_str(), o.seconds);
+    char rays[32] = "-";
+    if (o.rays) std::snprintf(rays, sizeof rays, "%.2f", static_cast<double>(*o.rays) * 1e-6);
+    std::printf("%-*s  %-11s  %9s  %9s  %9.2f\n", static_cast<int>(width), selected[i].name.c_str(), statusName(o.status),
+                faces.c_str(), rays, o.seconds);
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - runStart).count();
   std::printf("%zu scenes: %zu done, %zu skipped, %zu failed", selected.size(), counts[1], counts[2], counts[3]);

@@ -127,12 +127,16 @@ const std::vector<std::string>& csvHeader() {
                                                "radiosity_rays",
                                                "oracle_rays",
                                                "oracle_evaluations",
+                                               "search_rays",
+                                               "gather_rays",
                                                "total_rays",
                                                "seconds_trace",
                                                "seconds_oracle",
                                                "seconds_refine",
                                                "seconds_solve",
                                                "seconds_search",
+                                               "seconds_display",
+                                               "seconds_total",
                                                "bytes_per_leaf",
                                                "mesh_bytes",
                                                "max_rss_bytes",
@@ -178,6 +182,7 @@ std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
   const MeshError& e = r.result.error->error;
   const auto faces = static_cast<std::size_t>(s.leaves);
   const double radiosityRays = static_cast<double>(s.radiosityRays), oracleRays = static_cast<double>(s.oracleShadowRays);
+  const app::RunCost cost = app::runCost(r.result);  // every stage's rays and seconds
   std::vector<std::string> v{sceneName,
                              r.solver,
                              r.oracle,
@@ -192,12 +197,16 @@ std::vector<std::string> row(const std::string& sceneName, const RunRecord& r) {
                              number(radiosityRays),
                              number(oracleRays),
                              number(static_cast<double>(s.oracleEvaluations)),
-                             number(radiosityRays + oracleRays),
+                             number(static_cast<double>(cost.searchRays)),
+                             number(static_cast<double>(cost.gatherRays())),
+                             number(static_cast<double>(cost.totalRays())),
                              number(s.secondsTrace),
                              number(s.secondsOracle),
                              number(s.secondsRefine),
                              number(s.secondsTotal),
                              number(fb.seconds),
+                             number(cost.displaySeconds),
+                             number(cost.totalSeconds),
                              number(s.bytesPerLeaf),
                              number(s.bytesPerLeaf * static_cast<double>(faces)),
                              number(r.maxRssBytes)};

@@ -30,8 +30,11 @@ int runRefine(RefineArguments& args) {
 
   const SolverStats& s = r.stats;
   const double solve = s.secondsTotal;
-  std::printf("%s: %llu leaves from %zu patches (%llu splits)\n", r.sceneName.c_str(), static_cast<unsigned long long>(s.leaves),
-              r.patches, static_cast<unsigned long long>(s.splits));
+  const std::size_t displaySplits = r.displayRefine ? r.displayRefine->splits : 0;
+  std::printf("%s: %llu leaves from %zu patches (%llu splits: %llu by the solver, %zu by the display refinement)\n",
+              r.sceneName.c_str(), static_cast<unsigned long long>(s.leaves), r.patches,
+              static_cast<unsigned long long>(s.splits + displaySplits), static_cast<unsigned long long>(s.splits),
+              displaySplits);
   std::printf("  radiosity rays %llu, oracle evaluations %llu, oracle shadow rays %llu, iterations %d\n",
               static_cast<unsigned long long>(s.radiosityRays), static_cast<unsigned long long>(s.oracleEvaluations),
               static_cast<unsigned long long>(s.oracleShadowRays), s.iterations);
@@ -49,8 +52,12 @@ int runRefine(RefineArguments& args) {
                 r.faceBudget->target, r.faceBudget->faces, r.faceBudget->epsilon, r.faceBudget->solverFaces,
                 r.faceBudget->solverTarget, r.faceBudget->trials.size(), r.faceBudget->seconds);
   if (r.displayRefine) {
-    std::printf("  display refinement: %zu splits in %d rounds, %.2f M gather rays, %.3f s\n", r.displayRefine->splits,
-                r.displayRefine->rounds, static_cast<double>(r.displayRefine->rays) * 1e-6, r.displayRefine->seconds);
+    std::printf("  display refinement: %zu splits in %d rounds, %.2f M gather rays (vertices %.2f M, test points %.2f M, "
+                "fit points %.2f M), %.3f s\n",
+                r.displayRefine->splits, r.displayRefine->rounds, static_cast<double>(r.displayRefine->rays) * 1e-6,
+                static_cast<double>(r.displayRefine->vertexRays) * 1e-6,
+                static_cast<double>(r.displayRefine->testPointRays) * 1e-6,
+                static_cast<double>(r.displayRefine->fitPointRays) * 1e-6, r.displayRefine->seconds);
     // Say why a face budget was not spent: asked for N faces, the user would otherwise guess.
     if (r.displayRefine->stop == DisplayRefineStop::NoneMeasurable)
       std::printf("    stopped before its budget: no leaf's display error is above the gather's noise%s\n",
@@ -59,6 +66,14 @@ int runRefine(RefineArguments& args) {
   if (r.vertexGather)
     std::printf("  vertex gather: %.2f M rays, %.3f s\n", static_cast<double>(r.vertexGather->rays) * 1e-6,
                 r.vertexGather->seconds);
+  // Every ray and second of the run, in one line (app::RunCost).
+  const app::RunCost c = app::runCost(r);
+  std::printf("  cost: %.2f M rays (solve %.2f M, oracle %.2f M, face-budget trials %.2f M, display pass %.2f M) in %.3f s\n"
+              "    (read %.3f, build %.3f, solve %.3f, trials %.3f, display pass %.3f, output %.3f)\n",
+              static_cast<double>(c.totalRays()) * 1e-6, static_cast<double>(c.radiosityRays) * 1e-6,
+              static_cast<double>(c.oracleRays) * 1e-6, static_cast<double>(c.searchRays) * 1e-6,
+              static_cast<double>(c.gatherRays()) * 1e-6, c.totalSeconds, c.readSeconds, c.buildSeconds, c.solveSeconds,
+              c.searchSeconds, c.displaySeconds, c.outputSeconds);
   if (r.error)
     std::printf(
         "  error vs reference (rel. L2 of luminance): flat %.4f, gouraud %.4f (%.4f without the reference's noise);\n"
@@ -113,7 +128,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   args->settings->add(cmd, {"solver",        "oracle",      "eps",           "samples",     "rays",    "iterations", "average",
                             "rays_per_leaf", "min_area",    "max_depth",     "seed",        "threads", "exposure",   "tonemap",
                             "max_faces",     "triangulate", "simplify",      "scene_units", "units",   "emission",   "sky",
-                            "sky_rays",      "vertex_rays", "near_hit_radius", "vertex_fit", "vertex_precision", "display_share", "contact_cuts"});
+                            "sky_rays",      "vertex_rays", "near_hit_radius", "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "display_share", "contact_cuts"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear EXR, one chart per patch) and its display PNG beside it (sRGB,\n"
                   "exposure and tone curve baked in); each -o X.obj then writes lightmap UVs (vt) and X.mtl with\n"

@@ -1,5 +1,5 @@
 // Display refinement: rounds of (gather new vertices, estimate new leaves, split the worst).
-#include "solver/display_refine.h"
+#include "display/display_refine.h"
 
 #include <algorithm>
 #include <array>
@@ -11,8 +11,8 @@
 #include <tbb/task_arena.h>
 
 #include "core/threads.h"
-#include "solver/parallel_blocks.h"
-#include "solver/vertex_fit.h"
+#include "display/parallel_blocks.h"
+#include "display/vertex_fit.h"
 
 namespace radmesh {
 
@@ -91,7 +91,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     vertex.resize(count);
     std::vector<std::uint32_t> fresh(count - gathered);
     std::iota(fresh.begin(), fresh.end(), static_cast<std::uint32_t>(gathered));
-    gatherVertices(mesh, gather, options.gather, fresh, vertex, done.rays, cancel);
+    gatherVertices(mesh, gather, options.gather, fresh, vertex, done.vertexRays, cancel);
     gathered = count;
   };
 
@@ -130,9 +130,10 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
           for (int k = 0; k < points[i].count; ++k) {
             const std::size_t p = first[i] + static_cast<std::size_t>(k);
             if (factor[p] > 0)
-              gathered[p] = gather.radiosityAt(points[i].point[k], mesh.patch(e), kTestPointStream | e,
-                                               static_cast<std::uint64_t>(k) | streamTag, options.gather.lightSamples * factor[p],
-                                               options.gather.bounceRays * factor[p], rays[i]);
+              gathered[p] = gather.adaptiveRadiosityAt(
+                  points[i].point[k], mesh.patch(e), kTestPointStream | e, static_cast<std::uint64_t>(k) | streamTag,
+                  options.gather.lightSamples * factor[p], options.gather.bounceRays * factor[p],
+                  options.gather.adaptiveError, rays[i]);
           }
         }
       });
@@ -146,7 +147,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     for (std::size_t i = 0; i < tested.size(); ++i)
       error[tested[i]] = displayError(mesh.area(tested[i]), points[i],
                                       std::span(gathered).subspan(first[i], first[i + 1] - first[i]));
-    done.rays += std::accumulate(rays.begin(), rays.end(), std::uint64_t{0});
+    done.testPointRays += std::accumulate(rays.begin(), rays.end(), std::uint64_t{0});
 
     // The largest estimates, ties by id (deterministic), at most a quarter of the leaves.
     std::vector<ElementId> candidates;
@@ -168,7 +169,8 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
 
   // The final mesh's vertex values: fitted to the radiosity gathered over its faces.
   if (options.gather.fitPointsPerFace > 0)
-    fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.rays, cancel);
+    fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.fitPointRays, cancel);
+  done.rays = done.vertexRays + done.testPointRays + done.fitPointRays;
   std::vector<Rgb> radiosity(vertex.size());
   for (std::size_t v = 0; v < vertex.size(); ++v) radiosity[v] = vertex[v].radiosity;
   // A leaf this pass made holds its parent's solved mean, which is not its own: give it the

@@ -1,12 +1,13 @@
 // Vertex gather: next-event estimation of the direct light plus one bounce read off the solved
 // leaves, at every vertex of the leaf mesh.
-#include "solver/vertex_gather.h"
+#include "display/vertex_gather.h"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 
 #include <tbb/task_arena.h>
@@ -15,8 +16,8 @@
 #include "core/sampling.h"
 #include "core/threads.h"
 #include "formfactor/formfactor.h"
-#include "solver/parallel_blocks.h"
-#include "solver/vertex_fit.h"
+#include "display/parallel_blocks.h"
+#include "display/vertex_fit.h"
 
 namespace radmesh {
 
@@ -81,6 +82,43 @@ GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::u
   direct(x, p.normal, material.reflectance, lightSamples, streamA, streamB, hDirect, vDirect, rays);
   indirect(x, p.normal, material.reflectance, bounceRays, streamA, streamB, true, hIndirect, vIndirect, rays);
   return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
+}
+
+AdaptiveRays adaptiveRays(double directVariancePerRay, double indirectVariancePerRay, double luminance, double relativeError,
+                          int minRays, int maxLight, int maxBounce) {
+  const double sd = std::sqrt(std::max(0.0, directVariancePerRay)), sb = std::sqrt(std::max(0.0, indirectVariancePerRay));
+  const double target = relativeError * luminance;
+  auto clampRays = [&](double n, int most) {
+    const int least = std::min(minRays, most);
+    if (!(n < most)) return most;  // also NaN and +inf (a dark point with noise)
+    return std::max(least, static_cast<int>(std::ceil(n)));
+  };
+  if (!(target > 0)) {
+    // No luminance to be relative to: a point that saw nothing gets the least, a noisy one the most.
+    return {sd > 0 ? maxLight : std::min(minRays, maxLight), sb > 0 ? maxBounce : std::min(minRays, maxBounce)};
+  }
+  const double v = target * target;
+  return {clampRays(sd * (sd + sb) / v, maxLight), clampRays(sb * (sd + sb) / v, maxBounce)};
+}
+
+GatherSample PointGather::adaptiveRadiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA,
+                                              std::uint64_t streamB, int maxLight, int maxBounce, double adaptiveError,
+                                              std::uint64_t& rays) const {
+  if (!(adaptiveError > 0)) return radiosityAt(x, patch, streamA, streamB, maxLight, maxBounce, rays);
+  const Scene& scene = mesh_.scene();
+  const Patch& p = scene.patches[patch];
+  const Material& material = scene.materials[p.material];
+  const int pilot = std::max(2, options_.pilotRays);
+  Rgb hDirect, hIndirect;
+  double vDirect = 0, vIndirect = 0;
+  const int pilotLight = std::min(pilot, maxLight), pilotBounce = std::min(pilot, maxBounce);
+  direct(x, p.normal, material.reflectance, pilotLight, streamA, streamB | kPilotStream, hDirect, vDirect, rays);
+  indirect(x, p.normal, material.reflectance, pilotBounce, streamA, streamB | kPilotStream, true, hIndirect, vIndirect,
+           rays);
+  const double luminance = (material.emission + material.reflectance * (hDirect + hIndirect)).luminance();
+  const AdaptiveRays n = adaptiveRays(vDirect * pilotLight, vIndirect * pilotBounce, luminance, adaptiveError, pilot,
+                                      maxLight, maxBounce);
+  return radiosityAt(x, patch, streamA, streamB, n.light, n.bounce, rays);
 }
 
 // Next-event estimate over the emitters: E·G/p_area per shadow ray, where the emitter is
@@ -148,14 +186,25 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
   const Rgb& sky = mesh_.scene().sky;
   Rgb sum;
   LuminanceMoments moments;
+  constexpr int kBatch = 16;  // one Embree packet
+  std::array<SurfaceRay, kBatch> batch;
+  std::array<SurfaceHit, kBatch> hits;
   for (int s = 0; s < count; ++s) {
-    // Jittered m×m strata first, the remainder unstratified.
-    double u1 = rng.uniform(), u2 = rng.uniform();
-    if (s < m * m) {
-      u1 = (s / m + u1) / m;
-      u2 = (s % m + u2) / m;
+    if (s % kBatch == 0) {
+      // The next batch's directions, drawn in sample order, traced as one packet.
+      const int used = std::min(kBatch, count - s);
+      for (int k = 0; k < used; ++k) {
+        // Jittered m×m strata first, the remainder unstratified.
+        double u1 = rng.uniform(), u2 = rng.uniform();
+        if (s + k < m * m) {
+          u1 = ((s + k) / m + u1) / m;
+          u2 = ((s + k) % m + u2) / m;
+        }
+        batch[k] = {x, n, cosineDirection(n, u1, u2)};
+      }
+      visibility_.closestHits(std::span(batch.data(), used), std::span(hits.data(), used));
     }
-    const SurfaceHit hit = visibility_.closestHit(x, n, cosineDirection(n, u1, u2));
+    const SurfaceHit& hit = hits[s % kBatch];
     ++rays;
     if (!hit.valid()) {
       // Escaped: the sky's radiance B_sky/π over the cosine-sampled hemisphere adds B_sky.
@@ -164,11 +213,17 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
       continue;
     }
     if (!hit.frontFacing) continue;
-    ElementId leaf = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
+    const ElementId current = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
+    ElementId leaf = current;
     while (leaf >= solvedMean_.size()) leaf = mesh_.parent(leaf);
     Rgb reflected;
     const double near = options_.nearHitRadius;
-    if (gatherNearHits && near > 0 && hit.distance * hit.distance < near * near * mesh_.area(leaf)) {
+    const bool nearHit = gatherNearHits && near > 0 && hit.distance * hit.distance < near * near * mesh_.area(leaf);
+    if (nearHit && !nearHitVertices_.empty()) {
+      const Rgb bCorners = interpolatedAtCorners(current, hit.point);
+      const Rgb& e = mesh_.material(current).emission;
+      reflected = {std::max(0.0, bCorners.r - e.r), std::max(0.0, bCorners.g - e.g), std::max(0.0, bCorners.b - e.b)};
+    } else if (nearHit) {
       // Near hit: the leaf's value is its mean, but these rays land on its part nearest x
       // (at a concave edge, a contact, a shadow's edge), so gather the radiosity there.
       const Material& hitMaterial = mesh_.material(leaf);
@@ -193,6 +248,36 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
   variance = moments.varianceOfMean(count);
 }
 
+CornerWeights cornerWeightsAt(const RadiosityMesh& mesh, ElementId e, const Vec3& p) {
+  const int n = mesh.cornerCount(e);
+  const Vec3& normal = mesh.normal(e);
+  const Vec3 c0 = mesh.corner(e, 0);
+  double best = -std::numeric_limits<double>::infinity();
+  CornerWeights out;
+  for (int k = 1; k + 1 < n; ++k) {
+    const Vec3 a = mesh.corner(e, k) - c0, b = mesh.corner(e, k + 1) - c0, d = p - c0;
+    const double area = a.cross(b).dot(normal);
+    if (!(std::abs(area) > 0)) continue;
+    const double wb = a.cross(d).dot(normal) / area, wa = d.cross(b).dot(normal) / area;
+    const std::array<double, 3> w{1 - wa - wb, wa, wb};
+    const double smallest = std::min({w[0], w[1], w[2]});
+    if (smallest > best) best = smallest, out.weight = w, out.corner = {0, k, k + 1};
+  }
+  double sum = 0;
+  for (double& w : out.weight) sum += (w = std::max(0.0, w));
+  if (!(sum > 0)) return CornerWeights{};
+  for (double& w : out.weight) w /= sum;
+  return out;
+}
+
+Rgb PointGather::interpolatedAtCorners(ElementId e, const Vec3& p) const {
+  const CornerWeights w = cornerWeightsAt(mesh_, e, p);
+  Rgb b;
+  for (int k = 0; k < 3; ++k)
+    b += nearHitVertices_[static_cast<std::size_t>(mesh_.cornerVertex(e, w.corner[k]))].radiosity * w.weight[k];
+  return b;
+}
+
 namespace {
 
 /// One plane meeting at a vertex: where to evaluate, on which patch, and the area of the
@@ -203,7 +288,11 @@ struct VertexSide {
   double area;
 };
 
-constexpr double kSamePlane = 1 - 1e-9;  // normals closer than this are one plane
+// Normals within 5° of each other are one plane: a tessellated curved surface (a terrain, a
+// CAD model's fillet) is gathered once per vertex, not once per facet, for an error of at
+// most 1 − cos 5° = 0.4 % in the cosine; the built-in scenes' planes meet at 90° or more.
+// Measured: README "Performance" (tools/scale_test.sh, WusonOBJ).
+const double kSamePlane = std::cos(5.0 * std::numbers::pi / 180.0);
 constexpr int kMaxSides = 8;             // more planes at one vertex than this share the last one
 
 /// The planes that meet at vertex v, with their evaluation points (at most kMaxSides).
@@ -271,8 +360,9 @@ GatherSample gatherVertex(const RadiosityMesh& mesh, const PointGather& gather, 
   Rgb weighted;
   double weight = 0, variance = 0;
   for (int s = 0; s < count; ++s) {
-    const GatherSample b = gather.radiosityAt(sides[s].point, sides[s].patch, v, static_cast<std::uint64_t>(s) | streamTag,
-                                              options.lightSamples * factor, options.bounceRays * factor, rays);
+    const GatherSample b =
+        gather.adaptiveRadiosityAt(sides[s].point, sides[s].patch, v, static_cast<std::uint64_t>(s) | streamTag,
+                                   options.lightSamples * factor, options.bounceRays * factor * std::max(1, options.vertexBounceFactor), options.adaptiveError, rays);
     weighted += b.radiosity * sides[s].area;
     variance += b.luminanceVariance * sides[s].area * sides[s].area;
     weight += sides[s].area;
@@ -312,17 +402,16 @@ std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibili
   std::vector<std::uint32_t> all(vertexCount);
   std::iota(all.begin(), all.end(), 0u);
   std::vector<GatherSample> samples(vertexCount);
-  std::uint64_t rays = 0;
+  std::uint64_t vertexRays = 0, fitPointRays = 0;
   const PointGather gather(mesh, visibility, options);
-  gatherVertices(mesh, gather, options, all, samples, rays, cancel);
-  if (options.fitPointsPerFace > 0)
-    fitVertexValuesByGather(mesh, gather,
-                            fitOptions(options),
-                            samples, rays, cancel);
+  gatherVertices(mesh, gather, options, all, samples, vertexRays, cancel);
+  if (options.fitPointsPerFace > 0) fitVertexValuesByGather(mesh, gather, fitOptions(options), samples, fitPointRays, cancel);
   std::vector<Rgb> radiosity(vertexCount);
   for (std::size_t v = 0; v < vertexCount; ++v) radiosity[v] = samples[v].radiosity;
   if (stats) {
-    stats->rays = rays;
+    stats->rays = vertexRays + fitPointRays;
+    stats->vertexRays = vertexRays;
+    stats->fitPointRays = fitPointRays;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return radiosity;

@@ -1,5 +1,5 @@
 // Tests of the vertex fit: least-squares vertex values from radiosity sampled over the faces.
-#include "solver/vertex_fit.h"
+#include "display/vertex_fit.h"
 
 #include <gtest/gtest.h>
 

@@ -2,6 +2,7 @@
 // (a final gather), instead of averaged from the constant leaves around it.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -38,10 +39,24 @@ struct VertexGatherOptions {
   double nearHitRadius = 0;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
-  /// Gathered points per leaf face for the vertex fit (solver/vertex_fit.h): the vertex values
+  /// Gathered points per leaf face for the vertex fit (display/vertex_fit.h): the vertex values
   /// become the least-squares fit of the radiosity gathered over the faces and at the
   /// vertices. 0: the radiosity at each vertex (the library's default; refine's is 4).
   int fitPointsPerFace = 0;
+  /// Rays per fit point (half shadow, half bounce rays; the most, with adaptiveError); 0: the
+  /// vertices' lightSamples + bounceRays.
+  int fitRaysPerPoint = 0;
+  /// The fit points' near hits read the radiosity interpolated from the hit leaf's gathered
+  /// corners instead of gathering where they land (VertexFitOptions::nearHitsFromVertices).
+  /// Why: the fit's points are 90 % of the display pass's points, and near hits 64 % of
+  /// their rays (Cornell box, default refine of 6312ffd); read off the vertices, the Cornell
+  /// box's default refine takes 0.66× the rays for the same raw Gouraud error (README
+  /// "Performance").
+  bool fitNearHitsFromVertices = true;
+  /// Mesh vertices (not test or fit points) trace this × bounceRays bounce rays. Why: a
+  /// vertex's value is shared by every face around it, is a sample of all of them in the fit,
+  /// and is what the fit points' near hits read; its noise costs more than a fit point's.
+  int vertexBounceFactor = 1;
   /// The precision pass (precisionPassFactors) over the vertices, the fit's points and the
   /// display refinement's test points, each set on its own: a point
   /// whose first estimate's standard error exceeds relativeError × its luminance is gathered
@@ -51,6 +66,16 @@ struct VertexGatherOptions {
   double relativeError = 0;
   /// At most this many times the first estimate's rays per point in the pass.
   int maxRayFactor = 16;
+  /// The stopping rule on each point's own standard error (PointGather::adaptiveRadiosityAt):
+  /// a pilot of pilotRays shadow and pilotRays bounce rays measures the point's variances,
+  /// then a fresh estimate gets just the rays that bring its standard error to
+  /// adaptiveError × its luminance, split between shadow and bounce rays by their spreads,
+  /// at least pilotRays and at most lightSamples / bounceRays of each. Why: in smooth,
+  /// fully lit or fully shadowed light a point's 512 rays buy nothing a tenth of them do not
+  /// (issue 23's measurements in README "Performance"). 0: every point gets lightSamples +
+  /// bounceRays (no pilot).
+  double adaptiveError = 0;
+  int pilotRays = 16;
   /// The pass's rays, at most, as a multiple of the first estimates' (so the gather costs at
   /// most 1 + precisionBudget times its rays, whatever the scene).
   double precisionBudget = 1;
@@ -72,6 +97,15 @@ struct GatherSample {
   double luminanceVariance = 0;
 };
 
+/// Where p lies in leaf e's corner fan (0, k, k + 1): its three corners (corner indices,
+/// 0 ≤ corner < cornerCount) and their barycentric weights (≥ 0, summing to 1; the
+/// triangle that holds p best, i.e. with the largest smallest weight, negatives clamped).
+struct CornerWeights {
+  std::array<int, 3> corner{0, 0, 0};
+  std::array<double, 3> weight{1, 0, 0};
+};
+CornerWeights cornerWeightsAt(const RadiosityMesh& mesh, ElementId e, const Vec3& p);
+
 /// Point evaluation of B = E + ρ·H off a solved mesh (radiosity stored on its faces): direct
 /// light by next-event estimation towards the emitters, one bounce read off the leaves. Thread
 /// safe; holds references to the mesh, the visibility and the options.
@@ -87,12 +121,36 @@ class PointGather {
   /// The same with `lightSamples` shadow and `bounceRays` bounce rays instead of the options'.
   GatherSample radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB, int lightSamples,
                            int bounceRays, std::uint64_t& rays) const;
+  /// From now on a near hit on a leaf takes the radiosity interpolated from the gathered
+  /// values of that leaf's corners (`vertexValues`, by OpenMesh vertex; held by reference, so
+  /// it must outlive the gathers) instead of gathering at the hit point: no rays. Why: the
+  /// fit's points are most of the display pass's point gathers, and their near hits most of
+  /// their rays; by the fit every vertex has been gathered, near hits included, and a leaf's
+  /// corners say how its radiosity runs towards a contact. Not thread safe: call it before
+  /// the gathers.
+  void readNearHitsFromVertices(std::span<const GatherSample> vertexValues) { nearHitVertices_ = vertexValues; }
+
+  /// B at x with the stopping rule (VertexGatherOptions::adaptiveError > 0; else as
+  /// radiosityAt with maxLight / maxBounce rays): a pilot of options.pilotRays shadow and
+  /// bounce rays on streams apart from the estimate's gives each kind's per-ray variance
+  /// s²_d, s²_b and the luminance L; the estimate is then gathered afresh with
+  ///   n_d = s_d (s_d + s_b) / V,  n_b = s_b (s_d + s_b) / V,   V = (adaptiveError · L)²
+  /// rays (the fewest rays whose variance s²_d/n_d + s²_b/n_b is V), each clamped to
+  /// [pilotRays, maxLight] and [pilotRays, maxBounce]. Only the fresh estimate is kept, so its
+  /// value does not depend on the choice of its ray count (unbiased given the leaves, as with
+  /// fixed counts); the pilot's rays are counted in `rays` too. Pure function of
+  /// (seed, streamA, streamB).
+  GatherSample adaptiveRadiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
+                                   int maxLight, int maxBounce, double adaptiveError, std::uint64_t& rays) const;
 
  private:
   struct Emitters {
     std::vector<std::uint32_t> patch;
     std::vector<double> cdf{0.0};  ///< cdf[k+1] − cdf[k]: power (max channel of E·A) of emitter k
   };
+  /// B at p on leaf e from its corners' values in nearHitVertices_ (piecewise linear over
+  /// the corner fan).
+  Rgb interpolatedAtCorners(ElementId e, const Vec3& p) const;
   /// H_direct and its luminance variance (of the mean), weighted by the receiver's ρ.
   void direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b, Rgb& h,
               double& variance, std::uint64_t& rays) const;
@@ -109,10 +167,24 @@ class PointGather {
   /// a leaf split later (display refinement) is read through the solved leaf above it.
   std::vector<Rgb> solvedMean_;
   std::vector<RadiosityGradient> solvedGradient_;
+  /// readNearHitsFromVertices(); empty: near hits gather.
+  std::span<const GatherSample> nearHitVertices_;
 };
 
 /// Added to a point's second stream id for its estimate in the precision pass (fresh samples).
 inline constexpr std::uint64_t kPrecisionStream = 1ull << 40;
+/// Added to a point's second stream id for the stopping rule's pilot (apart from the estimate).
+inline constexpr std::uint64_t kPilotStream = 1ull << 41;
+
+/// The stopping rule's ray counts (PointGather::adaptiveRadiosityAt) from a pilot's per-ray
+/// luminance variances of the direct and indirect parts and its luminance: the fewest rays
+/// whose estimate has variance (relativeError · luminance)², split by the parts' standard
+/// deviations, each clamped to [minRays, maxLight] / [minRays, maxBounce]. A pure function.
+struct AdaptiveRays {
+  int light = 0, bounce = 0;
+};
+AdaptiveRays adaptiveRays(double directVariancePerRay, double indirectVariancePerRay, double luminance, double relativeError,
+                          int minRays, int maxLight, int maxBounce);
 
 /// Ray multipliers of the precision pass over points whose first estimates are `first`: for
 /// each point 0 (keep the first estimate) or k >= 2 (gather it again afresh with k × its rays
@@ -128,7 +200,9 @@ std::vector<int> precisionPassFactors(std::span<const GatherSample> first, doubl
 
 /// What the gather cost.
 struct VertexGatherStats {
-  std::uint64_t rays = 0;  ///< shadow rays + bounce rays
+  std::uint64_t rays = 0;          ///< shadow rays + bounce rays: vertexRays + fitPointRays
+  std::uint64_t vertexRays = 0;    ///< at the vertices (near hits included)
+  std::uint64_t fitPointRays = 0;  ///< at the vertex fit's points
   double seconds = 0;
 };
 
@@ -154,12 +228,13 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
 /// The gathered value is the vertex's own, up to noise, and where the solution needs the
 /// detail most (direct light and shadows) it does not depend on the leaf sizes at all.
 ///
-/// A vertex where surfaces of different planes meet (a tessellated curved surface) is
-/// evaluated once per plane and the results averaged by the area of the faces on each; the
+/// A vertex where surfaces of different planes meet (normals more than 5° apart: a box's
+/// edge, not the facets of a tessellated curved surface) is evaluated once per plane and the
+/// results averaged by the area of the faces on each; the
 /// evaluation point is nudged 1e-3 of the way into the largest such face, so that rays towards
 /// a surface meeting at the vertex hit it instead of slipping past its edge. Randomness is a
 /// pure function of (seed, vertex, sample), so the result does not depend on the threads.
-/// With options.fitPointsPerFace > 0 the values are then fitted (solver/vertex_fit.h).
+/// With options.fitPointsPerFace > 0 the values are then fitted (display/vertex_fit.h).
 /// Checks `cancel` between blocks of vertices. Cost: V × (lightSamples + bounceRays) rays, plus
 /// (nearHitLightSamples + nearHitBounceRays) per near hit (VertexGatherOptions::nearHitRadius).
 std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibility& visibility,

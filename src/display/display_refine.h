@@ -8,7 +8,7 @@
 
 #include "core/cancel.h"
 #include "mesh/radiosity_mesh.h"
-#include "solver/vertex_gather.h"
+#include "display/vertex_gather.h"
 #include "visibility/visibility.h"
 
 namespace radmesh {
@@ -37,7 +37,10 @@ struct DisplayRefineStats {
   std::size_t splits = 0;
   int rounds = 0;
   DisplayRefineStop stop = DisplayRefineStop::Budget;
-  std::uint64_t rays = 0;  ///< gather rays, test points and vertices
+  std::uint64_t rays = 0;  ///< every gather ray: vertexRays + testPointRays + fitPointRays
+  std::uint64_t vertexRays = 0;     ///< the mesh vertices' gathers (near hits included)
+  std::uint64_t testPointRays = 0;  ///< the split tests' points
+  std::uint64_t fitPointRays = 0;   ///< the vertex fit's points
   double seconds = 0;
 };
 

@@ -1,5 +1,5 @@
 // Tests of parallelBlocks: every index once, and a set cancel token stops the loop with Cancelled.
-#include "solver/parallel_blocks.h"
+#include "display/parallel_blocks.h"
 
 #include <gtest/gtest.h>
 

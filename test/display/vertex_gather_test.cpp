@@ -1,16 +1,19 @@
 // Tests of the vertex gather (the displayed radiosity evaluated at each vertex) and of the
 // display refinement that splits where the Gouraud surface misses it.
-#include "solver/vertex_gather.h"
+#include "display/vertex_gather.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <numbers>
+#include <sstream>
 #include <vector>
 
 #include "formfactor/formfactor.h"
 #include "scene/obj_reader.h"
-#include "solver/display_refine.h"
+#include "display/display_refine.h"
 
 namespace radmesh {
 namespace {
@@ -356,6 +359,133 @@ TEST(VertexGather, NoisyVerticesAreGatheredAgainAfreshWithMoreRays) {
   // The emitter's vertices cast no shadow rays (none of the emitter faces them); each
   // receiver vertex casts 8 then 16 × 8.
   EXPECT_EQ(stats.rays, 25u * (8u + 16u * 8u));
+}
+
+}  // namespace
+}  // namespace radmesh
+
+namespace radmesh {
+namespace {
+
+/// Two unit quads meeting along the z axis with their normals `foldDegrees` apart, one grey
+/// material, a small emitter above: parsed from OBJ text (the reader shares the fold's two
+/// vertices when the normals are within its 0.999 cosine).
+Scene foldedQuads(double foldDegrees) {
+  const double a = foldDegrees * std::numbers::pi / 180;
+  std::ostringstream obj;
+  obj << "mtllib m.mtl\n"
+      << "v 0 0 0\nv 0 0 1\nv -1 0 1\nv -1 0 0\n"                                      // left quad, flat
+      << "v " << std::cos(a) << ' ' << std::sin(a) << " 0\nv " << std::cos(a) << ' ' << std::sin(a) << " 1\n"  // right, tilted up
+      << "v 0.2 2 0.2\nv 0.2 2 0.4\nv 0.4 2 0.4\nv 0.4 2 0.2\n"
+      << "usemtl grey\nf 1 4 3 2\nf 1 2 6 5\nusemtl light\nf 7 8 9 10\n";
+  std::istringstream in(obj.str());
+  return parseObj(in, "folded.obj", [](const std::string&) {
+    return std::make_unique<std::istringstream>("newmtl grey\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0 0 0\nKe 1 1 1\n");
+  });
+}
+
+/// Bounce rays the vertex gather traced over every vertex (no shadow rays, no near hits).
+std::uint64_t bounceRaysOverTheVertices(const Scene& scene, int bounceRays, int bounceFactor) {
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options;
+  options.lightSamples = 0;
+  options.bounceRays = bounceRays;
+  options.vertexBounceFactor = bounceFactor;
+  VertexGatherStats stats;
+  gatherVertexRadiosity(mesh, visibility, options, &stats);
+  return stats.vertexRays;
+}
+
+TEST(VertexGather, PlanesWithinFiveDegreesAreGatheredOnceAndSteeperFoldsPerPlane) {
+  // A 2° fold (the reader shares its vertices): 6 quad vertices + 4 emitter vertices, each
+  // gathered once, 8 bounce rays each. Before the 5° rule the fold's 2 vertices were gathered
+  // once per plane (12 gathers). A 4° fold is not shared by the reader (its 0.999 cosine is
+  // 2.56°): 8 vertices, each on one plane.
+  const Scene slight = foldedQuads(2);
+  ASSERT_EQ(slight.positions.size(), 10u) << "the reader shares the fold's vertices";
+  EXPECT_EQ(bounceRaysOverTheVertices(slight, 8, 1), 10u * 8);
+  const Scene steeper = foldedQuads(4);
+  ASSERT_EQ(steeper.positions.size(), 12u);
+  EXPECT_EQ(bounceRaysOverTheVertices(steeper, 8, 1), 12u * 8);
+}
+
+TEST(VertexGather, VerticesTraceTheBounceFactorTimesTheBounceRays) {
+  EXPECT_EQ(bounceRaysOverTheVertices(foldedQuads(2), 8, 3), 10u * 8 * 3);
+}
+
+TEST(AdaptiveRays, TheFewestRaysThatReachTheTargetSplitByTheParts) {
+  // Per-ray standard deviations s_d = 0.3, s_b = 0.4, luminance 1, target 10 %: V = 0.01,
+  // n_d = 0.3·0.7/0.01 = 21, n_b = 0.4·0.7/0.01 = 28, and s_d²/n_d + s_b²/n_b = V.
+  const AdaptiveRays n = adaptiveRays(0.09, 0.16, 1.0, 0.1, 16, 256, 256);
+  EXPECT_EQ(n.light, 21);
+  EXPECT_EQ(n.bounce, 28);
+  EXPECT_NEAR(0.09 / n.light + 0.16 / n.bounce, 0.01, 1e-12);
+  // A tighter target hits the caps; a noiseless point gets the least; a dark noisy one the most.
+  const AdaptiveRays capped = adaptiveRays(0.09, 0.16, 1.0, 0.01, 16, 256, 128);
+  EXPECT_EQ(capped.light, 256);
+  EXPECT_EQ(capped.bounce, 128);
+  const AdaptiveRays smooth = adaptiveRays(0, 0, 1.0, 0.05, 16, 256, 256);
+  EXPECT_EQ(smooth.light, 16);
+  EXPECT_EQ(smooth.bounce, 16);
+  const AdaptiveRays dark = adaptiveRays(0.01, 0, 0.0, 0.05, 16, 256, 256);
+  EXPECT_EQ(dark.light, 256);
+  EXPECT_EQ(dark.bounce, 16);
+}
+
+TEST(VertexGather, CornerWeightsReproduceALinearFieldOnAQuad) {
+  // Barycentric weights in the corner fan: Σ w_k c_k = p and Σ w_k = 1 for p inside, so any
+  // linear field is reproduced exactly (to rounding).
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  const ElementId e = mesh.topElement(0);
+  for (const Vec3& p : {Vec3(0.1, 0, 0.2), Vec3(0.9, 0, 0.8), Vec3(0.5, 0, 0.5), Vec3(0.7, 0, 0.05)}) {
+    const CornerWeights w = cornerWeightsAt(mesh, e, p);
+    Vec3 q = Vec3::Zero();
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GE(w.weight[k], 0);
+      q += mesh.corner(e, w.corner[k]) * w.weight[k];
+      sum += w.weight[k];
+    }
+    EXPECT_NEAR(sum, 1, 1e-12);
+    EXPECT_LT((q - p).norm(), 1e-12) << p.transpose();
+  }
+}
+
+TEST(VertexGather, NearHitsReadTheVerticesWhenAsked) {
+  // perpendicular_squares under a sky of B_sky = 1, nothing emitting, every vertex's gathered
+  // value set to 0.3. At x on the wall (ρ_w = 0.5) a bounce ray escapes (1) or hits the floor,
+  // always a near hit at radius 2, which now reads the floor's corners: 0.3. So
+  //   B(x) = ρ_w·(1 − F(x→floor) + 0.3·F(x→floor)),
+  // and the near hits trace no rays of their own.
+  Scene scene = loadScene("perpendicular_squares");
+  const std::uint32_t floor = 0, wall = 1;
+  Material& wallMaterial = scene.materials[scene.patches[wall].material];
+  wallMaterial.emission = Rgb{};
+  wallMaterial.reflectance = Rgb::grey(0.5);
+  scene.sky = Rgb::grey(1);
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  std::vector<Vec3> floorCorners;
+  for (int k = 0; k < 4; ++k) floorCorners.push_back(scene.corner(scene.patches[floor], k));
+  const Vec3 x(0, 0.25, 0.5);
+  const double fFloor = pointToPolygonFormFactor(x, Vec3(1, 0, 0), floorCorners);
+  VertexGatherOptions options;
+  options.lightSamples = 0;
+  options.bounceRays = 16384;
+  options.nearHitRadius = 2;
+  const std::vector<GatherSample> vertices(mesh.surface().n_vertices(), GatherSample{Rgb::grey(0.3), 0});
+  PointGather gather(mesh, visibility, options);
+  gather.readNearHitsFromVertices(vertices);
+  std::uint64_t rays = 0;
+  const GatherSample b = gather.radiosityAt(x, wall, 0, 0, rays);
+  EXPECT_EQ(rays, static_cast<std::uint64_t>(options.bounceRays)) << "near hits read, they do not gather";
+  // Each ray brings a value in [0.3, 1]: standard deviation ≤ 0.35, the mean's 0.35/√N for
+  // independent rays (the strata only lower it); 4σ of ρ_w·H.
+  EXPECT_NEAR(b.radiosity.r, 0.5 * (1 - fFloor + 0.3 * fFloor), 0.5 * 4 * 0.35 / std::sqrt(16384.0));
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "core/cancel.h"
 #include "core/rgb.h"
 #include "mesh/radiosity_mesh.h"
-#include "solver/vertex_gather.h"
+#include "display/vertex_gather.h"
 
 namespace radmesh {
 
@@ -20,6 +20,12 @@ struct VertexFitOptions {
   /// Rays per point: shadow rays towards the emitters and bounce rays (the point gather's).
   int lightSamples = 256;
   int bounceRays = 256;
+  /// The stopping rule per point (VertexGatherOptions::adaptiveError; lightSamples and
+  /// bounceRays are then the most): 0, a fixed count.
+  double adaptiveError = 0;
+  /// Near hits of the points read the vertices' gathered values
+  /// (PointGather::readNearHitsFromVertices) instead of gathering where they land.
+  bool nearHitsFromVertices = false;
   /// The precision pass over the points (VertexGatherOptions::relativeError and after).
   double relativeError = 0;
   int maxRayFactor = 16;
@@ -29,9 +35,10 @@ struct VertexFitOptions {
 };
 
 /// The fit's settings from a vertex gather's: options.fitPointsPerFace points per face, each
-/// gathered with the vertices' rays (a quarter or a half of them raised the Cornell box's
-/// corrected error from 0.0118-0.0130 to 0.0130-0.0139 or 0.0121-0.0139, seeds 1-4), so the
-/// fit costs fitPointsPerFace vertex gathers per leaf.
+/// gathered with options.fitRaysPerPoint rays (0: the vertices' lightSamples + bounceRays
+/// before their bounce factor; a quarter of them raised the Cornell box's raw Gouraud error
+/// 16 %, README "Performance"), their near hits read off the vertices when
+/// options.fitNearHitsFromVertices.
 VertexFitOptions fitOptions(const VertexGatherOptions& options);
 
 /// The points where fitVertexValues() wants the radiosity: options.pointsPerFace per leaf,

@@ -1,5 +1,5 @@
 // Vertex fit: least-squares vertex values from radiosity gathered over every face.
-#include "solver/vertex_fit.h"
+#include "display/vertex_fit.h"
 
 #include <algorithm>
 #include <array>
@@ -15,7 +15,7 @@
 
 #include "core/random.h"
 #include "core/threads.h"
-#include "solver/parallel_blocks.h"
+#include "display/parallel_blocks.h"
 #include "surface/polygon_fan.h"
 
 namespace radmesh {
@@ -89,8 +89,11 @@ void basisAt(const FacePolygon& poly, const Vec3& normal, const Vec3& x, std::ve
 VertexFitOptions fitOptions(const VertexGatherOptions& options) {
   VertexFitOptions fit;
   fit.pointsPerFace = options.fitPointsPerFace;
-  fit.lightSamples = options.lightSamples;
-  fit.bounceRays = options.bounceRays;
+  const int perPoint = options.fitRaysPerPoint > 0 ? options.fitRaysPerPoint : options.lightSamples + options.bounceRays;
+  fit.lightSamples = perPoint / 2;
+  fit.bounceRays = perPoint - fit.lightSamples;
+  fit.adaptiveError = options.adaptiveError;
+  fit.nearHitsFromVertices = options.fitNearHitsFromVertices;
   fit.relativeError = options.relativeError;
   fit.maxRayFactor = options.maxRayFactor;
   fit.precisionBudget = options.precisionBudget;
@@ -209,6 +212,8 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
   std::vector<GatherSample> samples(points.size());
   std::vector<std::uint64_t> traced(leaves.size(), 0);
   std::vector<int> factor(points.size(), 1);
+  PointGather fitGather = gather;  // its own copy: its near hits may read the vertices
+  if (options.nearHitsFromVertices) fitGather.readNearHitsFromVertices(vertexValues);
   tbb::task_arena arena(workerThreads(options.threads));
   // One pass over the points with factor > 0 (the first with every factor 1).
   auto pass = [&](std::uint64_t streamTag) {
@@ -217,9 +222,9 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
         for (std::size_t k = 0; k < count; ++k) {
           const std::size_t p = i * count + k;
           if (factor[p] > 0)
-            samples[p] = gather.radiosityAt(points[p], mesh.patch(leaves[i]), kFitStream | leaves[i],
-                                            static_cast<std::uint64_t>(k) | streamTag, options.lightSamples * factor[p],
-                                            options.bounceRays * factor[p], traced[i]);
+            samples[p] = fitGather.adaptiveRadiosityAt(points[p], mesh.patch(leaves[i]), kFitStream | leaves[i],
+                                                    static_cast<std::uint64_t>(k) | streamTag, options.lightSamples * factor[p],
+                                                    options.bounceRays * factor[p], options.adaptiveError, traced[i]);
         }
     });
   };
