@@ -570,6 +570,29 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
 // Issue 12's target: with the automatic exposure and the default tone curve, under 1 % of the
 // non-emitter area of either built-in scene has an 8-bit channel at 255; clip left 19 % (Cornell
 // box) and 8.5 % (cube room) at these settings, which also shows the measure sees clipping.
+TEST(Refine, QualityDraftSetsItsPresetAndExplicitOptionsOverrideIt) {
+  Scratch s;
+  const RunResult r = run(s, {"refine", "cornell-box", "-o", "out/a.ply", "--quality", "draft", "--vertex-rays", "64",
+                              "--report", "out/r.json"});
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  const nlohmann::json settings = readJson(s.out() / "r.json").at("settings");
+  // The preset's values (tools/radmesh/cmd_refine.cpp, applyDraftQuality) ...
+  EXPECT_EQ(settings.at("rays").get<long long>(), 20000);
+  EXPECT_EQ(settings.at("iterations").get<int>(), 4);
+  EXPECT_EQ(settings.at("average").get<int>(), 0);
+  EXPECT_EQ(settings.at("vertex_fit").get<int>(), 0);
+  EXPECT_EQ(settings.at("display_share").get<double>(), 0.0);
+  // ... but the option given beside it wins.
+  EXPECT_EQ(settings.at("vertex_rays").get<int>(), 64);
+  const nlohmann::json report = readJson(s.out() / "r.json");
+  EXPECT_FALSE(report.contains("display_refine")) << "draft runs no display refinement";
+
+  const RunResult bad = run(s, {"refine", "cornell-box", "-o", "out/b.ply", "--quality", "best"});
+  EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+  EXPECT_NE(bad.err.find("--quality"), std::string::npos) << describe(bad);
+  EXPECT_FALSE(fs::exists(s.out() / "b.ply"));
+}
+
 TEST(Refine, BuiltinScenesAtDefaultSettingsClipUnderOnePercent) {
   Scratch s;
   for (const std::string scene : {"cornell-box", "cube-room"}) {

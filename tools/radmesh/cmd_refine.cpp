@@ -18,10 +18,28 @@ namespace {
 struct RefineArguments {
   app::RefineJob job;
   bool quiet = false;
+  std::string quality = "default";
   std::unique_ptr<SettingOptions> settings;
 };
 
+/// --quality draft: a coarse answer fast. A short solve (20 000 first-iteration rays, 4
+/// iterations, none averaged, 16 rays per leaf) and a 32-ray vertex gather without the fit,
+/// the near hits or the display refinement. Measured on the Cornell box (one thread, whole
+/// process, docs/performance.md): raw Gouraud error 0.062 in 61 ms, where the default takes
+/// 1.6 s for 0.009 and RenderPark's port 0.228 s for 0.07 (../shared/FACTS.md).
+void applyDraftQuality(app::RefineJob& job) {
+  job.solver.monteCarlo.rays = 20000;
+  job.solver.monteCarlo.iterations = 4;
+  job.solver.monteCarlo.averagingIterations = 0;
+  job.solver.monteCarlo.raysPerLeaf = 16;
+  job.vertexRays = 32;
+  job.vertexFit = 0;
+  job.nearHitRadius = 0;
+  job.displayShare = 0;
+}
+
 int runRefine(RefineArguments& args) {
+  if (args.quality == "draft") applyDraftQuality(args.job);  // first: explicit options override it
   args.settings->applyTo(args.job);
   ProgressLine progressLine(!args.quiet);
   const app::RefineResult r = app::runJob(args.job, args.quiet ? app::JobCallbacks{} : consoleCallbacks(progressLine));
@@ -124,6 +142,13 @@ CommandRunner addRefineCommand(CLI::App& app) {
                   "Repeat for several.")
       ->required();
   args->job.measureErrorIfCached = true;
+  cmd->add_option("--quality", args->quality,
+                  "Preset: default, or draft for a coarse answer fast (--rays 20000 --iterations 4 --average 0\n"
+                  "--rays-per-leaf 16 --vertex-rays 32 --vertex-fit 0 --near-hit-radius 0 --display-share 0;\n"
+                  "on the Cornell box 0.06 raw error in 0.06 s against the default's 0.009 in 1.6 s). Options\n"
+                  "given beside it override its values")
+      ->check(CLI::IsMember({"default", "draft"}))
+      ->default_str("default");
   args->settings = std::make_unique<SettingOptions>();
   args->settings->add(cmd, {"solver",        "oracle",      "eps",           "samples",     "rays",    "iterations", "average",
                             "rays_per_leaf", "min_area",    "max_depth",     "seed",        "threads", "exposure",   "tonemap",
