@@ -19,7 +19,7 @@ include(RadmeshHelpers)
 # Where the built-in scenes live; the command line also looks next to the executable.
 set(RADMESH_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# The modules, in dependency order (README "Layout"): src/<module> is the library
+# The modules, in dependency order (docs/layout.md): src/<module> is the library
 # radmesh::<module>, test/<module> its tests. One list, so src/ and test/ cannot drift apart;
 # add_subdirectory fails on a missing folder, so a misnamed module is a configure error.
 set(RADMESH_MODULES core scene formfactor oracle surface mesh visibility solver display io eval lightmap render app)

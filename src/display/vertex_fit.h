@@ -37,7 +37,7 @@ struct VertexFitOptions {
 /// The fit's settings from a vertex gather's: options.fitPointsPerFace points per face, each
 /// gathered with options.fitRaysPerPoint rays (0: the vertices' lightSamples + bounceRays
 /// before their bounce factor; a quarter of them raised the Cornell box's raw Gouraud error
-/// 16 %, README "Performance"), their near hits read off the vertices when
+/// 16 %, docs/performance.md), their near hits read off the vertices when
 /// options.fitNearHitsFromVertices.
 VertexFitOptions fitOptions(const VertexGatherOptions& options);
 

@@ -291,7 +291,7 @@ struct VertexSide {
 // Normals within 5° of each other are one plane: a tessellated curved surface (a terrain, a
 // CAD model's fillet) is gathered once per vertex, not once per facet, for an error of at
 // most 1 − cos 5° = 0.4 % in the cosine; the built-in scenes' planes meet at 90° or more.
-// Measured: README "Performance" (tools/scale_test.sh, WusonOBJ).
+// Measured: docs/performance.md (tools/scale_test.sh, WusonOBJ).
 const double kSamePlane = std::cos(5.0 * std::numbers::pi / 180.0);
 constexpr int kMaxSides = 8;             // more planes at one vertex than this share the last one
 

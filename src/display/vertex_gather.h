@@ -72,7 +72,7 @@ struct VertexGatherOptions {
   /// adaptiveError × its luminance, split between shadow and bounce rays by their spreads,
   /// at least pilotRays and at most lightSamples / bounceRays of each. Why: in smooth,
   /// fully lit or fully shadowed light a point's 512 rays buy nothing a tenth of them do not
-  /// (issue 23's measurements in README "Performance"). 0: every point gets lightSamples +
+  /// (docs/performance.md). 0: every point gets lightSamples +
   /// bounceRays (no pilot).
   double adaptiveError = 0;
   int pilotRays = 16;

@@ -406,6 +406,41 @@ void BM_DisplayRefineCornell(benchmark::State& state) {
 }
 BENCHMARK(BM_DisplayRefineCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The whole display pass at refine's defaults (app::RefineJob: --vertex-rays 512, near-hit
+// radius 4, --vertex-bounce-factor 4, 16 fit points per face, the fit's near hits read off the
+// vertices): gather rays per second and per stage, against BM_EmbreeRawClosestCornell.
+void BM_DisplayPassDefaultsCornell(benchmark::State& state) {
+  const CornellWorkload& w = cornell();
+  static const SolvedCornell solved(w);
+  DisplayRefineOptions options;
+  options.gather.lightSamples = options.gather.bounceRays = 256;
+  options.gather.nearHitRadius = 4;
+  options.gather.vertexBounceFactor = 4;
+  options.gather.fitPointsPerFace = 16;
+  options.gather.threads = static_cast<int>(state.range(0));
+  options.targetLeaves = 2 * solved.mesh.leafCount();
+  options.minChildArea = 1e-5 * w.scene.totalArea();
+  DisplayRefineStats total;
+  for (auto _ : state) {
+    state.PauseTiming();
+    RadiosityMesh mesh = solved.mesh;
+    state.ResumeTiming();
+    DisplayRefineStats stats;
+    const std::vector<Rgb> b = refineForDisplay(mesh, w.visibility, options, &stats);
+    benchmark::DoNotOptimize(b.data());
+    total.rays += stats.rays;
+    total.vertexRays += stats.vertexRays;
+    total.testPointRays += stats.testPointRays;
+    total.fitPointRays += stats.fitPointRays;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["gather_rays_per_s"] = benchmark::Counter(static_cast<double>(total.rays), benchmark::Counter::kIsRate);
+  state.counters["vertex_rays"] = static_cast<double>(total.vertexRays) / n;
+  state.counters["test_point_rays"] = static_cast<double>(total.testPointRays) / n;
+  state.counters["fit_point_rays"] = static_cast<double>(total.fitPointRays) / n;
+}
+BENCHMARK(BM_DisplayPassDefaultsCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 void BM_SolverMemory(benchmark::State& state) {
   SolverOptions o;
   o.oracle = PowerOracle{};

@@ -167,6 +167,17 @@ TEST(VertexGather, EscapingBounceRaysSeeTheSky) {
   }
 }
 
+/// perpendicular_squares (floor patch 0, wall patch 1) with the wall's emission off and its
+/// ρ = 0.5 (the floor's is 0.5), lit by a sky of B_sky = 1.
+Scene perpendicularSquaresUnderASky() {
+  Scene scene = loadScene("perpendicular_squares");
+  Material& wallMaterial = scene.materials[scene.patches[1].material];
+  wallMaterial.emission = Rgb{};
+  wallMaterial.reflectance = Rgb::grey(0.5);
+  scene.sky = Rgb::grey(1);
+  return scene;
+}
+
 TEST(VertexGather, NearHitsGatherWhereTheyLandNotTheLeafsValue) {
   // perpendicular_squares with its wall's emission off (wall ρ_w = 0.5, floor ρ_f = 0.5), lit
   // by a sky of B_sky = 1, every leaf storing 0 (one leaf per square). At x on the wall, a
@@ -176,12 +187,8 @@ TEST(VertexGather, NearHitsGatherWhereTheyLandNotTheLeafsValue) {
   //   B(x) = ρ_w·[1 − F(x→floor) + ρ_f·(F(x→floor) − ∫ F(y→wall)·K(x, y) dy)],
   // F by Lambert's formula, the integral by the midpoint rule. Reading the floor's leaf (radius
   // 0) gives ρ_w·(1 − F(x→floor)) instead: the light the floor reflects is lost.
-  Scene scene = loadScene("perpendicular_squares");
+  const Scene scene = perpendicularSquaresUnderASky();
   const std::uint32_t floor = 0, wall = 1;
-  Material& wallMaterial = scene.materials[scene.patches[wall].material];
-  wallMaterial.emission = Rgb{};
-  wallMaterial.reflectance = Rgb::grey(0.5);
-  scene.sky = Rgb::grey(1);
   RadiosityMesh mesh(scene);
   storeEmission(mesh);  // all zero: nothing emits
   const Visibility visibility(scene);
@@ -460,12 +467,8 @@ TEST(VertexGather, NearHitsReadTheVerticesWhenAsked) {
   // always a near hit at radius 2, which now reads the floor's corners: 0.3. So
   //   B(x) = ρ_w·(1 − F(x→floor) + 0.3·F(x→floor)),
   // and the near hits trace no rays of their own.
-  Scene scene = loadScene("perpendicular_squares");
+  const Scene scene = perpendicularSquaresUnderASky();
   const std::uint32_t floor = 0, wall = 1;
-  Material& wallMaterial = scene.materials[scene.patches[wall].material];
-  wallMaterial.emission = Rgb{};
-  wallMaterial.reflectance = Rgb::grey(0.5);
-  scene.sky = Rgb::grey(1);
   RadiosityMesh mesh(scene);
   storeEmission(mesh);
   const Visibility visibility(scene);

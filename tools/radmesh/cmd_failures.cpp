@@ -26,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// One scene, the measure taken on its mesh and the verdict's threshold. The thresholds are
-/// the documented criteria of README "Where methods fail".
+/// the documented criteria of docs/results.md "Where methods fail".
 struct FailureScene {
   const char* scene;      ///< built-in scene name
   const char* criterion;  ///< the yes/no question, "yes" = the failure shows
@@ -196,7 +196,7 @@ CommandRunner addFailuresCommand(CLI::App& app) {
       "failures",
       "Where methods fail: every oracle (mi and smooth with 4 and 10 kernel samples, power) x seed on\n"
       "the scenes shared_edge, small_occluder, smooth_floor and symmetric_room, each with the oracle's\n"
-      "default eps (or --max-faces); says per run whether the scene's failure shows (README \"Where methods fail\").\n"
+      "default eps (or --max-faces); says per run whether the scene's failure shows (docs/results.md, \"Where methods fail\").\n"
       "Writes DIR/failures.csv and DIR/meshes/*.ply; prints a Markdown table of yes/no counts.");
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->capture_default_str();
   args->outputDir = "failures";
