@@ -98,7 +98,7 @@ struct RefineJob {
   int fitRays = 0;
   /// VertexGatherOptions::vertexBounceFactor: the mesh vertices' bounce rays, × vertexRays / 2.
   /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error
-  /// at 0.66× the rays of 6312ffd's defaults (docs/performance.md).
+  /// at 0.68× the rays of 6312ffd's defaults (docs/performance.md).
   int vertexBounceFactor = 4;
   /// Points per leaf face gathered for the vertex fit (display/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the

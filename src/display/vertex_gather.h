@@ -15,8 +15,9 @@
 
 namespace radmesh {
 
-/// Settings of gatherVertexRadiosity(); the defaults are the ones `refine` uses, except
-/// nearHitRadius and fitPointsPerFace (refine: 2 and 4), which are off here.
+/// Settings of gatherVertexRadiosity() and the display pass. `refine` sets its own
+/// (app::RefineJob: 256 + 256 rays, nearHitRadius 4, fitPointsPerFace 16, vertexBounceFactor 4);
+/// the defaults here are cheaper (64 + 64 rays, no near hits, no fit, factor 1) for tests.
 struct VertexGatherOptions {
   /// Shadow rays per vertex towards the emitters (stratified over the emitters' power and
   /// area): the direct light, which makes shadows and the falloff near lights.
@@ -50,7 +51,7 @@ struct VertexGatherOptions {
   /// corners instead of gathering where they land (VertexFitOptions::nearHitsFromVertices).
   /// Why: the fit's points are 90 % of the display pass's points, and near hits 64 % of
   /// their rays (Cornell box, default refine of 6312ffd); read off the vertices, the Cornell
-  /// box's default refine takes 0.66× the rays for the same raw Gouraud error (README
+  /// box's default refine takes 0.68× the rays for the same raw Gouraud error (README
   /// "Performance").
   bool fitNearHitsFromVertices = true;
   /// Mesh vertices (not test or fit points) trace this × bounceRays bounce rays. Why: a
