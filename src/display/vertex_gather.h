@@ -49,10 +49,10 @@ struct VertexGatherOptions {
   int fitRaysPerPoint = 0;
   /// The fit points' near hits read the radiosity interpolated from the hit leaf's gathered
   /// corners instead of gathering where they land (VertexFitOptions::nearHitsFromVertices).
-  /// Why: the fit's points are 90 % of the display pass's points, and near hits 64 % of
-  /// their rays (Cornell box, default refine of 6312ffd); read off the vertices, the Cornell
-  /// box's default refine takes 0.68× the rays for the same raw Gouraud error (README
-  /// "Performance").
+  /// Why: the fit's points are most of the display pass's points, and near hits were 64 % of
+  /// its rays (Cornell box, default refine of 6312ffd); read off the vertices, and with the
+  /// vertices' 4× bounce rays (vertexBounceFactor), the Cornell box's default refine takes
+  /// 0.68× the rays for the same raw Gouraud error (docs/performance.md).
   bool fitNearHitsFromVertices = true;
   /// Mesh vertices (not test or fit points) trace this × bounceRays bounce rays. Why: a
   /// vertex's value is shared by every face around it, is a sample of all of them in the fit,
