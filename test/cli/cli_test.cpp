@@ -1206,6 +1206,30 @@ TEST(Lightmap, RadiosityBeyondHalfFloatWarnsAndLightmapFloat32KeepsIt) {
   EXPECT_TRUE(contains(bad.err, "--lightmap-float must be 16 or 32 (got 24)")) << describe(bad);
 }
 
+TEST(Refine, TheDefaultCornellBoxStaysAsAccurateAsItWasMeasured) {
+  // A regression bound on the default pipeline's accuracy (issue 25), so that speed work
+  // cannot lose accuracy unseen. The default refine of the Cornell box, seeds 1-3, against a
+  // 2000-probe x 8192-path reference (noise 0.0074; computed once into the scratch cache, about
+  // 15 s on 2 cores). The bound, from the binary of 921120d over seeds 1-6 with this reference:
+  // raw Gouraud errors 0.01096 0.01186 0.01093 0.01216 0.01207 0.01128, mean 0.01154, sample
+  // standard deviation 0.00055, so the mean of 3 seeds has standard deviation 0.00055/sqrt(3) =
+  // 0.00032; the bound is the mean + 3 of those, 0.0125 (a 3-sigma one-sided bound; a change
+  // that makes the mesh 10 % worse, 0.0127, is past it). 6312ffd's mean over the same seeds was
+  // 0.01176. The run is deterministic, so a pass or a fail repeats for the same code.
+  Scratch s;
+  double sum = 0;
+  for (const char* seed : {"1", "2", "3"}) {
+    const RunResult r = run(s, {"refine", "cornell-box", "-q", "-o", "out/a.ply", "--report", "out/r.json", "--seed", seed,
+                                "--reference", "--reference-probes", "2000", "--reference-paths", "8192",
+                                "--discretisation-lines", "0", "--reference-cache", "cache"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    const nlohmann::json error = readJson(s.out() / "r.json").at("error");
+    EXPECT_NEAR(error.at("reference_noise").get<double>(), 0.0074, 0.0005) << "the reference the bound was derived with";
+    sum += error.at("gouraud").at("rel_l2_luminance").get<double>();
+  }
+  EXPECT_LT(sum / 3, 0.0125) << "the default Cornell box's mean raw Gouraud error over seeds 1-3";
+}
+
 TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
   // A tiny reference (cached under the scratch root, not in out/) keeps this fast; the
   // numbers' meaning is tested in test/eval, here that they reach the report consistently.
