@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RADMESH_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(RADMESH_BUILD_BENCHMARKS "Build the Google Benchmark suite under test/bench" ON)
+option(RADMESH_BUILD_TOOLS "Build the radmesh command line (tools/)" ON)
 option(RADMESH_BUILD_E2E_TESTS "Build the end-to-end tests (test/cli, test/compare, test/catalogue: the executable on whole scenes; ctest label e2e)" ON)
 option(RADMESH_BUILD_FUZZERS "Build the libFuzzer targets under test/fuzz (needs clang; see the fuzz preset)" OFF)
 
@@ -25,7 +26,11 @@ set(RADMESH_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(RADMESH_MODULES core scene formfactor oracle surface mesh visibility solver display io eval lightmap render app)
 
 add_subdirectory(src)
-add_subdirectory(tools)
+if(RADMESH_BUILD_TOOLS)
+  add_subdirectory(tools)
+elseif(RADMESH_BUILD_TESTS AND RADMESH_BUILD_E2E_TESTS)
+  message(FATAL_ERROR "RADMESH_BUILD_E2E_TESTS needs RADMESH_BUILD_TOOLS: the end-to-end tests run the radmesh executable")
+endif()
 
 if(RADMESH_BUILD_TESTS)
   enable_testing()

@@ -54,10 +54,10 @@ case "$mode" in
     # Every unit test (test/<module>) again under AddressSanitizer + UndefinedBehaviorSanitizer
     # (-O1, build/asan): any report aborts the test. The end-to-end tests (ctest label e2e:
     # test/cli, test/compare and test/catalogue run the executable on whole scenes) ran above,
-    # in Release, and the asan preset leaves them out (RADMESH_BUILD_E2E_TESTS OFF): at 10-20x
-    # the Release time they were most of the sanitizer run. The readers they feed bad input to
-    # are fuzzed under the sanitizers below. Suppressions (only for other libraries' reports,
-    # each with its reason) live in test/sanitizers/.
+    # in Release; the asan preset leaves them and the executable out (RADMESH_BUILD_E2E_TESTS,
+    # RADMESH_BUILD_TOOLS OFF): at 10-20x the Release time they were most of the sanitizer run.
+    # The readers they feed bad input to are fuzzed under the sanitizers below. Suppressions
+    # (only for other libraries' reports, each with its reason) live in test/sanitizers/.
     cmake --preset asan >/dev/null
     cmake --build --preset asan
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1 \
