@@ -49,6 +49,18 @@ struct Scratch {
   }
 };
 
+/// The display pass at a test's cost: these tests check what reaches the report and the files,
+/// not accuracy, so they pin a cheap gather (32 rays a point, 4 fit points a face, no near hits,
+/// no extra vertex bounce rays) and keep every stage of the pass running. At refine's defaults
+/// the furnace cube's display pass (every surface emits, so every point is noisy and the
+/// refinement spends its whole budget) took 7 s in Release and about 95 s under the sanitizers.
+void pinCheapDisplayPass(RefineJob& job) {
+  job.vertexRays = 32;
+  job.vertexFit = 4;
+  job.nearHitRadius = 0;
+  job.vertexBounceFactor = 1;
+}
+
 /// A small, fast job: the furnace cube (6 patches) at few rays.
 RefineJob smallJob() {
   RefineJob job;
@@ -56,6 +68,7 @@ RefineJob smallJob() {
   job.solver.monteCarlo.rays = 5000;
   job.solver.monteCarlo.averagingIterations = 0;
   job.solver.monteCarlo.iterations = 3;
+  pinCheapDisplayPass(job);
   return job;
 }
 
@@ -147,6 +160,7 @@ TEST(Pipeline, TheLightmapPngIsTheExrThroughTheExposureAndCurveItsHeaderNamesAnd
   RefineJob job;
   job.scene = "cornell-box";
   job.solver.monteCarlo.rays = 20000;
+  pinCheapDisplayPass(job);
   job.lightmap = (s.root / "l.exr").string();
   job.texelSize = 8;           // mm: a 1 000-texel-wide atlas would only be slower
   job.lightmapFloatBits = 32;  // the EXR then holds exactly the floats the PNG was made from

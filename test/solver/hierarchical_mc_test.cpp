@@ -101,6 +101,10 @@ TEST_P(SameSeed, SameResultForAnyThreadCount) {
     SolverOptions o;
     o.oracle = oracle;
     o.monteCarlo.rays = 50000;
+    // 64 rays per leaf in the averaged iterations, not 256: the refinement, the parallel
+    // shooting and the averaging all run as at the defaults, on fewer rays (12 solves of the
+    // cube room took 230 s under the sanitizers with 256).
+    o.monteCarlo.raysPerLeaf = 64;
     o.threads = 1;
     const auto one = solve(GetParam(), o);
     o.threads = 2;
