@@ -27,7 +27,7 @@ struct RunCost {
   double solveSeconds = 0;    ///< the kept solve
   double searchSeconds = 0;   ///< the other trial solves
   double displaySeconds = 0;  ///< the display pass
-  double outputSeconds = 0;   ///< the rest up to the last file written: export, simplify, lightmap, write
+  double outputSeconds = 0;   ///< the rest up to the last file written: export, simplify, lightmap, write (and what no stage timed)
   double totalSeconds = 0;    ///< start to the last file written (RunTimes::meshing)
 
   std::uint64_t gatherRays() const { return vertexRays + testPointRays + fitPointRays; }

@@ -212,7 +212,7 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
   std::vector<GatherSample> samples(points.size());
   std::vector<std::uint64_t> traced(leaves.size(), 0);
   std::vector<int> factor(points.size(), 1);
-  PointGather fitGather = gather;  // its own copy: its near hits may read the vertices
+  PointGather fitGather = gather;  // its own copy (sharing the solved leaves): its near hits may read the vertices
   if (options.nearHitsFromVertices) fitGather.readNearHitsFromVertices(vertexValues);
   tbb::task_arena arena(workerThreads(options.threads));
   // One pass over the points with factor > 0 (the first with every factor 1).

@@ -53,18 +53,21 @@ PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility
     emitters_.cdf.push_back(emitters_.cdf.back() + power);
   }
   const std::vector<ElementId> leaves = mesh.leaves();
-  solvedMean_.assign(mesh.elementCount(), Rgb{});
-  solvedGradient_.assign(mesh.elementCount(), RadiosityGradient{});
-  for (ElementId e : leaves) solvedMean_[e] = mesh.faceRadiosity(mesh.face(e));
+  auto solved = std::make_shared<SolvedLeaves>();
+  std::vector<Rgb>& solvedMean = solved->mean;
+  solvedMean.assign(mesh.elementCount(), Rgb{});
+  solved->gradient.assign(mesh.elementCount(), RadiosityGradient{});
+  for (ElementId e : leaves) solvedMean[e] = mesh.faceRadiosity(mesh.face(e));
   if (options.linearLeaves) {
     std::vector<RadiosityGradient> g;
     // Limited to the neighbours' range: a point read near a contact shadow must not take an
     // unlimited slope's extrapolation (measured on the Cornell box, default refine, seeds
     // 1-3: the short block's displayed -z face -4.4 % with NonNegative, -0.1 % with this).
     tbb::task_arena(workerThreads(options.threads)).execute(
-        [&] { g = radiosityGradients(mesh, leaves, solvedMean_, SlopeLimit::WithinNeighbours); });
-    for (std::size_t i = 0; i < leaves.size(); ++i) solvedGradient_[leaves[i]] = g[i];
+        [&] { g = radiosityGradients(mesh, leaves, solvedMean, SlopeLimit::WithinNeighbours); });
+    for (std::size_t i = 0; i < leaves.size(); ++i) solved->gradient[leaves[i]] = g[i];
   }
+  solved_ = std::move(solved);
 }
 
 GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
@@ -215,7 +218,7 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
     if (!hit.frontFacing) continue;
     const ElementId current = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
     ElementId leaf = current;
-    while (leaf >= solvedMean_.size()) leaf = mesh_.parent(leaf);
+    while (leaf >= solved_->mean.size()) leaf = mesh_.parent(leaf);
     Rgb reflected;
     const double near = options_.nearHitRadius;
     const bool nearHit = gatherNearHits && near > 0 && hit.distance * hit.distance < near * near * mesh_.area(leaf);
@@ -237,7 +240,7 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
                hitIndirect, unusedVariance, rays);
       reflected = hitMaterial.reflectance * (hitDirect + hitIndirect);
     } else {
-      const Rgb bHit = solvedGradient_[leaf].at(solvedMean_[leaf], hit.point - mesh_.centroid(leaf));
+      const Rgb bHit = solved_->gradient[leaf].at(solved_->mean[leaf], hit.point - mesh_.centroid(leaf));
       const Rgb& e = mesh_.material(leaf).emission;
       reflected = {std::max(0.0, bHit.r - e.r), std::max(0.0, bHit.g - e.g), std::max(0.0, bHit.b - e.b)};
     }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -166,8 +167,13 @@ class PointGather {
   Emitters emitters_;
   /// The leaves' solved radiosity and its slope, by element id, as they were at construction:
   /// a leaf split later (display refinement) is read through the solved leaf above it.
-  std::vector<Rgb> solvedMean_;
-  std::vector<RadiosityGradient> solvedGradient_;
+  struct SolvedLeaves {
+    std::vector<Rgb> mean;
+    std::vector<RadiosityGradient> gradient;
+  };
+  /// Shared, so a copy (the fit's, reading near hits off the vertices) costs no O(elements)
+  /// memory.
+  std::shared_ptr<const SolvedLeaves> solved_;
   /// readNearHitsFromVertices(); empty: near hits gather.
   std::span<const GatherSample> nearHitVertices_;
 };
