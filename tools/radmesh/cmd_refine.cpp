@@ -25,8 +25,9 @@ struct RefineArguments {
 /// --quality draft: a coarse answer fast. A short solve (20 000 first-iteration rays, 4
 /// iterations, none averaged, 16 rays per leaf) and a 32-ray vertex gather without the fit,
 /// the near hits or the display refinement. Measured on the Cornell box (one thread, whole
-/// process, docs/performance.md): raw Gouraud error 0.062 in 61 ms, where the default takes
-/// 1.6 s for 0.009 and RenderPark's port 0.228 s for 0.07 (../shared/FACTS.md).
+/// process, against the 20 000 × 2048-path reference of ../shared/FACTS.md; docs/performance.md):
+/// raw Gouraud error 0.062 in 64 ms, where the default gets 0.0166 (of which that reference's
+/// noise is 0.0147) and RenderPark's port needs 0.228 s for 0.07.
 void applyDraftQuality(app::RefineJob& job) {
   job.solver.monteCarlo.rays = 20000;
   job.solver.monteCarlo.iterations = 4;
@@ -145,8 +146,8 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--quality", args->quality,
                   "Preset: default, or draft for a coarse answer fast (--rays 20000 --iterations 4 --average 0\n"
                   "--rays-per-leaf 16 --vertex-rays 32 --vertex-fit 0 --near-hit-radius 0 --display-share 0;\n"
-                  "on the Cornell box 0.06 raw error in 0.06 s against the default's 0.009 in 1.6 s). Options\n"
-                  "given beside it override its values")
+                  "the Cornell box on one thread in 0.06 s, raw error 0.06 where the default gets 0.017, both\n"
+                  "against a 2048-path reference). Options given beside it override its values")
       ->check(CLI::IsMember({"default", "draft"}))
       ->default_str("default");
   args->settings = std::make_unique<SettingOptions>();
