@@ -383,40 +383,14 @@ void BM_VertexGatherCornell(benchmark::State& state) {
 }
 BENCHMARK(BM_VertexGatherCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-void BM_DisplayRefineCornell(benchmark::State& state) {
-  // Doubling the solved leaves (--display-share 0.5); a fresh copy of the solved mesh each time.
+/// refineForDisplay on a fresh copy of the solved Cornell box per iteration (the copy untimed),
+/// doubling its leaves (--display-share 0.5) with `gather` and state.range(0) threads; sets the
+/// gather's rays per second and, per iteration, its rays at each stage.
+void displayRefineCornell(benchmark::State& state, VertexGatherOptions gather) {
   const CornellWorkload& w = cornell();
   static const SolvedCornell solved(w);
   DisplayRefineOptions options;
-  options.gather.lightSamples = options.gather.bounceRays = 128;
-  options.gather.threads = static_cast<int>(state.range(0));
-  options.targetLeaves = 2 * solved.mesh.leafCount();
-  options.minChildArea = 1e-5 * w.scene.totalArea();
-  std::uint64_t rays = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    RadiosityMesh mesh = solved.mesh;
-    state.ResumeTiming();
-    DisplayRefineStats stats;
-    const std::vector<Rgb> b = refineForDisplay(mesh, w.visibility, options, &stats);
-    benchmark::DoNotOptimize(b.data());
-    rays += stats.rays;
-  }
-  state.counters["gather_rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_DisplayRefineCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-
-// The whole display pass at refine's defaults (app::RefineJob: --vertex-rays 512, near-hit
-// radius 4, --vertex-bounce-factor 4, 16 fit points per face, the fit's near hits read off the
-// vertices): gather rays per second and per stage, against BM_EmbreeRawClosestCornell.
-void BM_DisplayPassDefaultsCornell(benchmark::State& state) {
-  const CornellWorkload& w = cornell();
-  static const SolvedCornell solved(w);
-  DisplayRefineOptions options;
-  options.gather.lightSamples = options.gather.bounceRays = 256;
-  options.gather.nearHitRadius = 4;
-  options.gather.vertexBounceFactor = 4;
-  options.gather.fitPointsPerFace = 16;
+  options.gather = gather;
   options.gather.threads = static_cast<int>(state.range(0));
   options.targetLeaves = 2 * solved.mesh.leafCount();
   options.minChildArea = 1e-5 * w.scene.totalArea();
@@ -438,6 +412,25 @@ void BM_DisplayPassDefaultsCornell(benchmark::State& state) {
   state.counters["vertex_rays"] = static_cast<double>(total.vertexRays) / n;
   state.counters["test_point_rays"] = static_cast<double>(total.testPointRays) / n;
   state.counters["fit_point_rays"] = static_cast<double>(total.fitPointRays) / n;
+}
+
+void BM_DisplayRefineCornell(benchmark::State& state) {
+  VertexGatherOptions gather;
+  gather.lightSamples = gather.bounceRays = 128;
+  displayRefineCornell(state, gather);
+}
+BENCHMARK(BM_DisplayRefineCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The whole display pass at refine's defaults (app::RefineJob: --vertex-rays 512, near-hit
+// radius 4, --vertex-bounce-factor 4, 16 fit points per face, the fit's near hits read off the
+// vertices): gather rays per second and per stage, against BM_EmbreeRawClosestCornell.
+void BM_DisplayPassDefaultsCornell(benchmark::State& state) {
+  VertexGatherOptions gather;
+  gather.lightSamples = gather.bounceRays = 256;
+  gather.nearHitRadius = 4;
+  gather.vertexBounceFactor = 4;
+  gather.fitPointsPerFace = 16;
+  displayRefineCornell(state, gather);
 }
 BENCHMARK(BM_DisplayPassDefaultsCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
