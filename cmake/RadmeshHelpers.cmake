@@ -18,20 +18,32 @@ function(radmesh_add_library name)
   radmesh_set_warnings(radmesh_${name})
 endfunction()
 
-# radmesh_add_test(NAME SOURCES a_test.cpp ... DEPS target ... [LABELS label ...])
+# radmesh_add_test(NAME SOURCES a_test.cpp ... DEPS target ... [LABELS label ...] [ONE_PROCESS])
 # LABELS become every discovered test's CTest labels: "e2e" marks the tests that run the
 # radmesh executable end to end (test/cli, test/compare, test/catalogue), which the test command
-# runs once, in Release; the sanitizer run takes the unit tests (ctest -LE e2e).
+# runs once, in Release (their executables are what the target e2e_tests builds); the sanitizer
+# run takes the unit tests. ONE_PROCESS registers the whole executable as one CTest test (named
+# NAME) instead of one per discovered test: for a suite whose SetUpTestSuite fixture (e.g. a
+# path-traced reference) costs more than its tests, which would otherwise compute it once per
+# test, as CTest runs each discovered test in a process of its own.
 function(radmesh_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "ONE_PROCESS" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
   target_compile_definitions(test_${name} PRIVATE
     RADMESH_DATA_DIR="${RADMESH_DATA_DIR}" RADMESH_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
   radmesh_set_warnings(test_${name})
-  if(ARG_LABELS)
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND test_${name})
+    if(ARG_LABELS)
+      set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+    endif()
+  elseif(ARG_LABELS)
     gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
   else()
     gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
+  endif()
+  if("e2e" IN_LIST ARG_LABELS)
+    add_dependencies(e2e_tests test_${name})
   endif()
 endfunction()

@@ -49,15 +49,18 @@ case "$mode" in
       -o out/cornell_box.ply -o out/cornell_box.obj --report out/cornell_box.json
     ;;
   test)
-    cmake --build --preset release
-    ctest --preset release -j2
-    # Every unit test (test/<module>) again under AddressSanitizer + UndefinedBehaviorSanitizer
-    # (-O1, build/asan): any report aborts the test. The end-to-end tests (ctest label e2e:
-    # test/cli, test/compare and test/catalogue run the executable on whole scenes) ran above,
-    # in Release; the asan preset leaves them and the executable out (RADMESH_BUILD_E2E_TESTS,
-    # RADMESH_BUILD_TOOLS OFF): at 10-20x the Release time they were most of the sanitizer run.
-    # The readers they feed bad input to are fuzzed under the sanitizers below. Suppressions
-    # (only for other libraries' reports, each with its reason) live in test/sanitizers/.
+    # The end-to-end tests (ctest label e2e: test/cli, test/compare and test/catalogue run the
+    # executable on whole scenes) in Release, with the benchmarks built so that they cannot rot
+    # (not run: timings are no test). The unit tests run once, under the sanitizers below (a
+    # plain `cmake --build --preset release && ctest --preset release` runs them in Release too).
+    cmake --build --preset release --target e2e_tests radmesh_bench
+    ctest --preset release -L e2e -j2
+    # Every unit test (test/<module>) under AddressSanitizer + UndefinedBehaviorSanitizer (-O1,
+    # build/asan): any report aborts the test. The asan preset leaves the e2e tests and the
+    # executable out (RADMESH_BUILD_E2E_TESTS, RADMESH_BUILD_TOOLS OFF): at 10-20x the Release
+    # time they were most of the sanitizer run; the readers they feed bad input to are fuzzed
+    # under the sanitizers below. Suppressions (only for other libraries' reports, each with its
+    # reason) live in test/sanitizers/.
     cmake --preset asan >/dev/null
     cmake --build --preset asan
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1 \

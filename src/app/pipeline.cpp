@@ -291,6 +291,21 @@ SolverOptions checkJobFor(const RefineJob& job, bool outputsRequired) {
 
 SolverOptions checkJob(const RefineJob& job) { return checkJobFor(job, true); }
 
+VertexGatherOptions displayGatherOptions(const RefineJob& job, const SolverOptions& solver) {
+  VertexGatherOptions gather;
+  gather.lightSamples = job.vertexRays / 2;
+  gather.bounceRays = job.vertexRays - gather.lightSamples;
+  gather.nearHitRadius = job.nearHitRadius;
+  gather.fitPointsPerFace = job.vertexFit;
+  gather.relativeError = job.vertexPrecision;
+  gather.adaptiveError = job.vertexError;
+  gather.fitRaysPerPoint = job.fitRays;
+  gather.vertexBounceFactor = job.vertexBounceFactor;
+  gather.seed = solver.seed;
+  gather.threads = solver.threads;
+  return gather;
+}
+
 RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const RunRequests& requests) {
   const auto start = std::chrono::steady_clock::now();
   SolverOptions options = checkJobFor(job, !requests.keepPolygons);  // with a face budget, epsilon becomes the chosen one
@@ -388,17 +403,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   }
   const auto displayStart = std::chrono::steady_clock::now();
   if (job.vertexRays > 0) {
-    VertexGatherOptions gather;
-    gather.lightSamples = job.vertexRays / 2;
-    gather.bounceRays = job.vertexRays - gather.lightSamples;
-    gather.nearHitRadius = job.nearHitRadius;
-    gather.fitPointsPerFace = job.vertexFit;
-    gather.relativeError = job.vertexPrecision;
-    gather.adaptiveError = job.vertexError;
-    gather.fitRaysPerPoint = job.fitRays;
-    gather.vertexBounceFactor = job.vertexBounceFactor;
-    gather.seed = options.seed;
-    gather.threads = options.threads;
+    const VertexGatherOptions gather = displayGatherOptions(job, options);
     if (job.displayShare > 0) {
       DisplayRefineOptions refine;
       refine.gather = gather;

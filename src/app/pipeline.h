@@ -52,6 +52,12 @@ std::filesystem::path lightmapPngPath(const std::filesystem::path& exrPath);
 /// options with epsilon resolved (the oracle's default when unset).
 SolverOptions checkJob(const RefineJob& job);
 
+/// The display pass's vertex gather for a job (vertex_rays split half shadow, half bounce
+/// rays; the fit, near-hit, precision and stopping-rule settings; seed and threads from the
+/// solver's options). For a default RefineJob and SolverOptions it is VertexGatherOptions{}:
+/// the library's defaults are refine's.
+VertexGatherOptions displayGatherOptions(const RefineJob& job, const SolverOptions& solver);
+
 /// One trial of the face budget's ε search.
 struct FaceBudgetTrialRecord {
   double epsilon = 0;

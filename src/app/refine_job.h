@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/units.h"
+#include "display/vertex_gather.h"
 #include "eval/reference.h"
 #include "scene/lighting.h"
 #include "solver/options.h"
@@ -19,6 +20,10 @@ namespace radmesh::app {
 /// Everything one refine run needs. Paths are as the user gave them. The defaults here are
 /// the defaults of every front end (the settings schema reads them from a RefineJob{}).
 struct RefineJob {
+  /// The library's vertex gather defaults, which are refine's: the display fields below start
+  /// from them.
+  static constexpr VertexGatherOptions kDisplayGather{};
+
   std::string scene;  ///< OBJ path or built-in scene name
   /// Mesh files; the format follows the extension. May be empty when the caller takes the
   /// mesh in memory (RunRequests::keepPolygons), e.g. `render SCENE`.
@@ -75,37 +80,40 @@ struct RefineJob {
   /// displayed radiosity at each vertex (display/vertex_gather.h): half shadow rays towards the
   /// emitters, half bounce rays reading the solved leaves. 0: vertex values are area-weighted
   /// averages of the leaves around them.
-  int vertexRays = 512;
+  ///
+  /// The display pass's defaults are the library's (display/vertex_gather.h), read from
+  /// kDisplayGather; app::displayGatherOptions() turns these fields back into those options.
+  int vertexRays = kDisplayGather.lightSamples + kDisplayGather.bounceRays;
   /// VertexGatherOptions::nearHitRadius of the vertex gather and the display refinement:
   /// bounce rays landing closer than this × √(hit leaf's area) gather again where they land.
   /// 0: off (with the vertex fit, R = 2 lowers the Cornell box's error 7 % and its concave-edge
   /// error 21 %, the cube room's 3.5 %, for 2× the gather's rays; R = 4 brings the blocks'
   /// faces within 1 % in 78 of 80 (face, seed) pairs with the precision pass, against 75 at
   /// R = 2, for 1.35× the rays; README).
-  double nearHitRadius = 4;
+  double nearHitRadius = kDisplayGather.nearHitRadius;
   /// VertexGatherOptions::relativeError: a gathered point (vertex, fit point, display test
   /// point) whose standard error exceeds this × its luminance is gathered again afresh with up
   /// to 16× the rays, the noisiest first, within the rays of the first estimates again (so at
   /// most 2× the gather's rays). 0: off, the default (with 4 fit points per face, 0.05 lowered
   /// the Cornell box's error 8 % for 1.65× the gather's rays; 16 fit points without it do
   /// better for fewer rays; README).
-  double vertexPrecision = 0;
+  double vertexPrecision = kDisplayGather.relativeError;
   /// VertexGatherOptions::adaptiveError: each gathered point's stopping rule (a pilot, then
   /// the rays that bring its standard error to this × its luminance, at most vertexRays;
   /// fit points at 2× it, at most fitRays). 0: every point gets every ray.
-  double vertexError = 0;
+  double vertexError = kDisplayGather.adaptiveError;
   /// Rays per fit point (VertexGatherOptions::fitRaysPerPoint); 0: vertexRays.
-  int fitRays = 0;
+  int fitRays = kDisplayGather.fitRaysPerPoint;
   /// VertexGatherOptions::vertexBounceFactor: the mesh vertices' bounce rays, × vertexRays / 2.
   /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error
   /// at 0.68× the rays of 6312ffd's defaults (docs/performance.md).
-  int vertexBounceFactor = 4;
+  int vertexBounceFactor = kDisplayGather.vertexBounceFactor;
   /// Points per leaf face gathered for the vertex fit (display/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the
   /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0. 16, not 4: the Cornell
   /// box's corrected error −20 % and its blocks' faces within 1 % in every run, for 1.3× the
   /// rays of 4 points with the precision pass (README).
-  int vertexFit = 16;
+  int vertexFit = kDisplayGather.fitPointsPerFace;
   /// Share of the faces that the display refinement adds after the solve
   /// (display/display_refine.h), splitting where the Gouraud surface is furthest from the
   /// gathered radiosity; with maxFaces the solver gets the rest of the budget, without it the

@@ -84,15 +84,15 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
   DisplayRefineStats done;
   std::vector<GatherSample> vertex;
   std::vector<double> error;  // per element; kUnknown until estimated
-  std::size_t gathered = 0;   // vertices [0, gathered) hold their values
+  std::size_t verticesGathered = 0;  // vertices [0, verticesGathered) hold their values
 
   auto gatherNewVertices = [&] {
     const std::size_t count = mesh.surface().n_vertices();
     vertex.resize(count);
-    std::vector<std::uint32_t> fresh(count - gathered);
-    std::iota(fresh.begin(), fresh.end(), static_cast<std::uint32_t>(gathered));
+    std::vector<std::uint32_t> fresh(count - verticesGathered);
+    std::iota(fresh.begin(), fresh.end(), static_cast<std::uint32_t>(verticesGathered));
     gatherVertices(mesh, gather, options.gather, fresh, vertex, done.vertexRays, cancel);
-    gathered = count;
+    verticesGathered = count;
   };
 
   const ElementId firstNew = static_cast<ElementId>(mesh.elementCount());

@@ -8,6 +8,7 @@
 
 #include "core/cancel.h"
 #include "mesh/radiosity_mesh.h"
+#include "solver/options.h"
 #include "display/vertex_gather.h"
 #include "visibility/visibility.h"
 
@@ -21,9 +22,10 @@ struct DisplayRefineOptions {
   /// The point gather used for the vertices and the test points (rays, seed, threads).
   VertexGatherOptions gather;
   /// A leaf is split only when its children are at least this large (world units²) and its
-  /// depth is below maxDepth: the solver's limits.
+  /// depth is below maxDepth: the solver's limits (refine passes its min_area × the scene's
+  /// area and its max_depth).
   double minChildArea = 0;
-  int maxDepth = 24;
+  int maxDepth = SolverOptions{}.maxDepth;
 };
 
 /// Why refineForDisplay() stopped.

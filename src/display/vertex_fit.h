@@ -15,8 +15,10 @@ namespace radmesh {
 
 /// Settings of the vertex fit.
 struct VertexFitOptions {
+  // The defaults are fitOptions(VertexGatherOptions{}): refine's fit (the test
+  // Defaults.TheLibrarysDisplayGatherIsRefines checks it).
   /// Points per leaf face, stratified over its area (jittered √K × √K), where B is gathered.
-  int pointsPerFace = 4;
+  int pointsPerFace = 16;
   /// Rays per point: shadow rays towards the emitters and bounce rays (the point gather's).
   int lightSamples = 256;
   int bounceRays = 256;
@@ -25,13 +27,15 @@ struct VertexFitOptions {
   double adaptiveError = 0;
   /// Near hits of the points read the vertices' gathered values
   /// (PointGather::readNearHitsFromVertices) instead of gathering where they land.
-  bool nearHitsFromVertices = false;
+  bool nearHitsFromVertices = true;
   /// The precision pass over the points (VertexGatherOptions::relativeError and after).
   double relativeError = 0;
   int maxRayFactor = 16;
   double precisionBudget = 1;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
+
+  bool operator==(const VertexFitOptions&) const = default;
 };
 
 /// The fit's settings from a vertex gather's: options.fitPointsPerFace points per face, each

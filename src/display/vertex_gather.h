@@ -20,12 +20,15 @@ namespace radmesh {
 /// (app::RefineJob: 256 + 256 rays, nearHitRadius 4, fitPointsPerFace 16, vertexBounceFactor 4);
 /// the defaults here are cheaper (64 + 64 rays, no near hits, no fit, factor 1) for tests.
 struct VertexGatherOptions {
+  // The defaults are `radmesh refine`'s (app::RefineJob reads them from here, and the test
+  // Defaults.TheLibrarysDisplayGatherIsRefines checks the pipeline passes them on unchanged):
+  // a library caller gets what the tool does.
   /// Shadow rays per vertex towards the emitters (stratified over the emitters' power and
   /// area): the direct light, which makes shadows and the falloff near lights.
-  int lightSamples = 64;
+  int lightSamples = 256;
   /// Cosine-distributed rays per vertex that read the solved leaves they hit: the indirect
   /// light, one bounce from the hierarchical solution.
-  int bounceRays = 64;
+  int bounceRays = 256;
   /// Read a bounce ray's hit as the hit leaf's linear radiosity at the hit point, its slope
   /// limited to its neighbours' range (solver/linear_source.h), rather than the leaf's mean;
   /// false: the mean.
@@ -36,15 +39,18 @@ struct VertexGatherOptions {
   /// beside a concave edge or a contact land on the part of the adjacent leaf nearest it, whose
   /// radiosity neither the leaf's mean nor its limited slope gives (measured on the Cornell box,
   /// seeds 1-4, R = 2, with the vertex fit: concave-edge error −21 %, the blocks' displayed
-  /// faces within 1 % of the reference in 38 of 40 (face, seed) pairs, for 2× the rays; README).
+  /// faces within 1 % of the reference in 38 of 40 (face, seed) pairs, for 2× the rays; R = 4
+  /// brings them within 1 % in 78 of 80 pairs, against 75 at R = 2, for 1.35× the rays).
   /// 0: always read the leaf.
-  double nearHitRadius = 0;
+  double nearHitRadius = 4;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
   /// Gathered points per leaf face for the vertex fit (display/vertex_fit.h): the vertex values
   /// become the least-squares fit of the radiosity gathered over the faces and at the
-  /// vertices. 0: the radiosity at each vertex (the library's default; refine's is 4).
-  int fitPointsPerFace = 0;
+  /// vertices. 0: the radiosity at each vertex. 16, not 4: the Cornell box's corrected error
+  /// −20 % and its blocks' faces within 1 % in every run, for 1.3× the rays of 4 points with
+  /// the precision pass.
+  int fitPointsPerFace = 16;
   /// Rays per fit point (half shadow, half bounce rays; the most, with adaptiveError); 0: the
   /// vertices' lightSamples + bounceRays.
   int fitRaysPerPoint = 0;
@@ -58,7 +64,9 @@ struct VertexGatherOptions {
   /// Mesh vertices (not test or fit points) trace this × bounceRays bounce rays. Why: a
   /// vertex's value is shared by every face around it, is a sample of all of them in the fit,
   /// and is what the fit points' near hits read; its noise costs more than a fit point's.
-  int vertexBounceFactor = 1;
+  /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error at
+  /// 0.68× the rays of 6312ffd's defaults (docs/performance.md).
+  int vertexBounceFactor = 4;
   /// The precision pass (precisionPassFactors) over the vertices, the fit's points and the
   /// display refinement's test points, each set on its own: a point
   /// whose first estimate's standard error exceeds relativeError × its luminance is gathered
@@ -83,6 +91,8 @@ struct VertexGatherOptions {
   double precisionBudget = 1;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
+
+  bool operator==(const VertexGatherOptions&) const = default;
 };
 
 /// A point on an element's boundary moved 1e-3 of the way towards the element's centroid:

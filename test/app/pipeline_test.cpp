@@ -25,6 +25,8 @@
 
 #include "app/pipeline.h"
 #include "app/report.h"
+#include "display/display_refine.h"
+#include "display/vertex_fit.h"
 #include "core/cancel.h"
 #include "core/error.h"
 #include "mesh/simplify.h"
@@ -81,6 +83,38 @@ std::string refusedSetting(const RefineJob& job) {
     return e.key();
   }
   return "";
+}
+
+TEST(Defaults, TheLibrarysDisplayGatherIsRefines) {
+  // One home for the display pass's defaults: a default job's gather is the library's default
+  // gather, field by field (the defaulted operator==), and the fit the library derives from it
+  // is the fit's default; a default changed on one side only fails here.
+  const RefineJob job;
+  EXPECT_EQ(displayGatherOptions(job, job.solver), VertexGatherOptions{});
+  EXPECT_EQ(fitOptions(VertexGatherOptions{}), VertexFitOptions{});
+  EXPECT_EQ(DisplayRefineOptions{}.maxDepth, job.solver.maxDepth);
+  // Each of the job's display settings reaches its field.
+  RefineJob other;
+  other.vertexRays = 101;
+  other.nearHitRadius = 1.5;
+  other.vertexPrecision = 0.02;
+  other.vertexError = 0.03;
+  other.fitRays = 77;
+  other.vertexBounceFactor = 2;
+  other.vertexFit = 9;
+  other.solver.seed = 5;
+  other.solver.threads = 1;
+  const VertexGatherOptions g = displayGatherOptions(other, other.solver);
+  EXPECT_EQ(g.lightSamples, 50);
+  EXPECT_EQ(g.bounceRays, 51);
+  EXPECT_EQ(g.nearHitRadius, 1.5);
+  EXPECT_EQ(g.relativeError, 0.02);
+  EXPECT_EQ(g.adaptiveError, 0.03);
+  EXPECT_EQ(g.fitRaysPerPoint, 77);
+  EXPECT_EQ(g.vertexBounceFactor, 2);
+  EXPECT_EQ(g.fitPointsPerFace, 9);
+  EXPECT_EQ(g.seed, 5u);
+  EXPECT_EQ(g.threads, 1);
 }
 
 TEST(Pipeline, TheReportSerialisesTheTypedResult) {
@@ -251,10 +285,14 @@ TEST(Pipeline, KeepsThePolygonsInMemoryWithoutAnyOutput) {
 }
 
 TEST(Pipeline, SimplifyOnTheCornellBoxKeepsBoundariesAndColoursAndWritesWhatItMeasures) {
-  // The default solver settings at a test-sized ray count (the mesh's shape is the default's).
+  // The default solver settings at a test-sized ray count, and the display refinement on a
+  // cheap gather (the mesh's shape is the default's: T-vertices, display splits; its colours
+  // are noisier, which the simplification's checks below do not depend on). With the default
+  // gather this test took 108 s under the sanitizers.
   RefineJob job;
   job.scene = "cornell-box";
   job.solver.monteCarlo.rays = 20000;
+  pinCheapDisplayPass(job);
   const RefineResult plain = runJob(job, {}, {.keepPolygons = true});
   ASSERT_TRUE(plain.polygons.has_value());
   const ExportMesh triangles = triangulated(*plain.polygons);

@@ -368,8 +368,12 @@ struct SolvedCornell {
 void BM_VertexGatherCornell(benchmark::State& state) {
   const CornellWorkload& w = cornell();
   static const SolvedCornell solved(w);
+  // The plain gather at --vertex-rays 256: no near hits, no fit, no extra vertex bounce rays.
   VertexGatherOptions options;
-  options.lightSamples = options.bounceRays = 128;  // --vertex-rays 256
+  options.lightSamples = options.bounceRays = 128;
+  options.nearHitRadius = 0;
+  options.fitPointsPerFace = 0;
+  options.vertexBounceFactor = 1;
   options.threads = static_cast<int>(state.range(0));
   std::uint64_t rays = 0;
   for (auto _ : state) {
@@ -415,23 +419,20 @@ void displayRefineCornell(benchmark::State& state, VertexGatherOptions gather) {
 }
 
 void BM_DisplayRefineCornell(benchmark::State& state) {
-  VertexGatherOptions gather;
+  VertexGatherOptions gather;  // the plain gather at --vertex-rays 256, as BM_VertexGatherCornell
   gather.lightSamples = gather.bounceRays = 128;
+  gather.nearHitRadius = 0;
+  gather.fitPointsPerFace = 0;
+  gather.vertexBounceFactor = 1;
   displayRefineCornell(state, gather);
 }
 BENCHMARK(BM_DisplayRefineCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// The whole display pass at refine's defaults (app::RefineJob: --vertex-rays 512, near-hit
-// radius 4, --vertex-bounce-factor 4, 16 fit points per face, the fit's near hits read off the
-// vertices): gather rays per second and per stage, against BM_EmbreeRawClosestCornell.
-void BM_DisplayPassDefaultsCornell(benchmark::State& state) {
-  VertexGatherOptions gather;
-  gather.lightSamples = gather.bounceRays = 256;
-  gather.nearHitRadius = 4;
-  gather.vertexBounceFactor = 4;
-  gather.fitPointsPerFace = 16;
-  displayRefineCornell(state, gather);
-}
+// The whole display pass at refine's defaults, which are the library's (VertexGatherOptions{}:
+// --vertex-rays 512, near-hit radius 4, --vertex-bounce-factor 4, 16 fit points per face, the
+// fit's near hits read off the vertices): gather rays per second and per stage, against
+// BM_EmbreeRawClosestCornell.
+void BM_DisplayPassDefaultsCornell(benchmark::State& state) { displayRefineCornell(state, VertexGatherOptions{}); }
 BENCHMARK(BM_DisplayPassDefaultsCornell)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_SolverMemory(benchmark::State& state) {

@@ -9,6 +9,7 @@
 
 #include "eval/error.h"
 #include "scene/obj_reader.h"
+#include "plain_gather.h"
 
 namespace radmesh {
 namespace {
@@ -139,6 +140,7 @@ TEST(VertexFit, ALinearFieldIsKeptExactlyOnFacesWithTVertices) {
   ASSERT_GE(mostCorners, 5u);
   auto field = [](const Vec3& x) { return 1 + 0.3 * x.x() - 0.2 * x.z(); };
   VertexFitOptions options;
+  options.pointsPerFace = 4;  // the fit the test was written for (the default is 16)
   const std::vector<Vec3> points = vertexFitPoints(r.mesh, r.leaves, options);
   std::vector<Rgb> values;
   for (const Vec3& p : points) values.push_back(Rgb::grey(field(p)));
@@ -160,6 +162,7 @@ TEST(VertexFit, TheDisplayedSurfaceKeepsTheSamplesMeanOnFacesWithTVertices) {
   TVertexReceiver r;
   auto field = [](const Vec3& x) { return 0.5 + 0.4 * x.x() * x.x() * x.z(); };
   VertexFitOptions options;
+  options.pointsPerFace = 4;  // the fit the test was written for (the default is 16)
   const std::vector<Vec3> points = vertexFitPoints(r.mesh, r.leaves, options);
   std::vector<Rgb> values;
   for (const Vec3& p : points) values.push_back(Rgb::grey(field(p)));
@@ -212,6 +215,7 @@ TEST(VertexFit, AFaceWithManyTVerticesKeepsAConstantField) {
   for (ElementId e : mesh.leaves())
     if (mesh.patch(e) == 0) leaves.push_back(e);
   VertexFitOptions options;
+  options.pointsPerFace = 4;  // the fit the test was written for (the default is 16)
   const std::vector<Vec3> points = vertexFitPoints(mesh, leaves, options);
   const std::vector<Rgb> values(points.size(), Rgb::grey(0.7));
   std::vector<GatherSample> v(mesh.surface().n_vertices());
@@ -224,6 +228,7 @@ TEST(VertexFit, RefusesMismatchedInputs) {
   SplitReceiver r;
   const std::vector<ElementId> leaves = r.receiverLeaves();
   VertexFitOptions options;
+  options.pointsPerFace = 4;  // the fit the test was written for (the default is 16)
   const std::vector<Vec3> points = vertexFitPoints(r.mesh, leaves, options);
   std::vector<Rgb> values(points.size());
   std::vector<GatherSample> v(r.mesh.surface().n_vertices());
@@ -240,7 +245,7 @@ TEST(VertexFit, SameSeedSameValuesWhateverTheThreads) {
   for (ElementId e = 0; e < mesh.elementCount(); ++e) b[e] = mesh.material(e).emission;
   mesh.storeRadiosity(b);
   const Visibility visibility(scene);
-  VertexGatherOptions one, two;
+  VertexGatherOptions one = test::plainGather(), two = test::plainGather();
   one.fitPointsPerFace = two.fitPointsPerFace = 4;
   one.threads = 1;
   two.threads = 2;

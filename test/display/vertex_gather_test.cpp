@@ -14,6 +14,7 @@
 #include "formfactor/formfactor.h"
 #include "scene/obj_reader.h"
 #include "display/display_refine.h"
+#include "plain_gather.h"
 
 namespace radmesh {
 namespace {
@@ -75,7 +76,7 @@ TEST(VertexGather, DirectLightAtEveryVertexMatchesLambertsFormula) {
   splitTwice(mesh, 0);
   storeEmission(mesh);
   const Visibility visibility(scene);
-  VertexGatherOptions options;
+  VertexGatherOptions options = test::plainGather();
   options.lightSamples = 256;
   options.bounceRays = 16;
   const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, options);
@@ -111,7 +112,7 @@ TEST(VertexGather, ShadowedVertexGetsNoDirectLight) {
   mesh.split(mesh.topElement(0));  // the floor's centre becomes a vertex
   storeEmission(mesh);
   const Visibility visibility(scene);
-  const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, VertexGatherOptions{});
+  const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, test::plainGather());
   bool sawCentre = false;
   for (std::size_t v = 0; v < b.size(); ++v) {
     const Vec3 x = vertexPosition(mesh, v);
@@ -132,7 +133,7 @@ TEST(VertexGather, SameSeedSameValuesWhateverTheThreads) {
   splitTwice(mesh, 0);
   storeEmission(mesh);
   const Visibility visibility(scene);
-  VertexGatherOptions one, two;
+  VertexGatherOptions one = test::plainGather(), two = test::plainGather();
   one.threads = 1;
   two.threads = 2;
   EXPECT_EQ(gatherVertexRadiosity(mesh, visibility, one), gatherVertexRadiosity(mesh, visibility, two));
@@ -149,7 +150,7 @@ TEST(VertexGather, EscapingBounceRaysSeeTheSky) {
   splitTwice(mesh, 0);
   storeEmission(mesh);  // all zero: nothing emits
   const Visibility visibility(scene);
-  VertexGatherOptions options;
+  VertexGatherOptions options = test::plainGather();
   options.lightSamples = 16;
   options.bounceRays = 256;
   const std::vector<Rgb> b = gatherVertexRadiosity(mesh, visibility, options);
@@ -215,7 +216,7 @@ TEST(VertexGather, NearHitsGatherWhereTheyLandNotTheLeafsValue) {
   const double quadrature = std::abs(fine - seenWall(100));
   const double exact = 0.5 * (1 - fFloor + 0.5 * (fFloor - fine));
 
-  VertexGatherOptions options;
+  VertexGatherOptions options = test::plainGather();
   options.lightSamples = 0;
   options.bounceRays = 16384;
   options.nearHitRadius = 2;
@@ -242,6 +243,7 @@ TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
   storeEmission(mesh);
   const Visibility visibility(scene);
   DisplayRefineOptions options;
+  options.gather = test::plainGather();
   options.targetLeaves = 150;
   options.minChildArea = 1e-5;
   DisplayRefineStats stats;
@@ -280,6 +282,7 @@ TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
   storeEmission(mesh);
   const Visibility visibility(scene);
   DisplayRefineOptions options;
+  options.gather = test::plainGather();
   options.targetLeaves = 100;
   DisplayRefineStats stats;
   const std::vector<Rgb> b = refineForDisplay(mesh, visibility, options, &stats);
@@ -300,6 +303,7 @@ TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {
     storeEmission(mesh);
     const Visibility visibility(scene);
     DisplayRefineOptions options;
+    options.gather = test::plainGather();
     options.targetLeaves = 60;
     options.gather.threads = threads;
     std::vector<Rgb> b = refineForDisplay(mesh, visibility, options);
@@ -345,7 +349,7 @@ TEST(VertexGather, NoisyVerticesAreGatheredAgainAfreshWithMoreRays) {
   const Visibility visibility(scene);
   std::vector<Vec3> emitter;
   for (int k = 0; k < 4; ++k) emitter.push_back(scene.corner(scene.patches[1], k));
-  VertexGatherOptions options;
+  VertexGatherOptions options = test::plainGather();
   options.lightSamples = 8;
   options.bounceRays = 0;
   options.relativeError = 0.01;
@@ -396,7 +400,7 @@ std::uint64_t bounceRaysOverTheVertices(const Scene& scene, int bounceRays, int 
   RadiosityMesh mesh(scene);
   storeEmission(mesh);
   const Visibility visibility(scene);
-  VertexGatherOptions options;
+  VertexGatherOptions options = test::plainGather();
   options.lightSamples = 0;
   options.bounceRays = bounceRays;
   options.vertexBounceFactor = bounceFactor;
@@ -476,7 +480,7 @@ TEST(VertexGather, NearHitsReadTheVerticesWhenAsked) {
   for (int k = 0; k < 4; ++k) floorCorners.push_back(scene.corner(scene.patches[floor], k));
   const Vec3 x(0, 0.25, 0.5);
   const double fFloor = pointToPolygonFormFactor(x, Vec3(1, 0, 0), floorCorners);
-  VertexGatherOptions options;
+  VertexGatherOptions options = test::plainGather();
   options.lightSamples = 0;
   options.bounceRays = 16384;
   options.nearHitRadius = 2;

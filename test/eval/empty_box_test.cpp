@@ -25,6 +25,7 @@ struct Case {
   Oracle oracle;
   int samples;
   std::string name;
+  double epsilon = 0;  ///< the oracle's ε; 0: its default (defaultEpsilon)
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
@@ -54,8 +55,8 @@ std::unique_ptr<Reference> EmptyCornellBox::reference_;
 
 TEST_P(EmptyCornellBox, EverySurfaceMatchesTheReference) {
   // Each surface's mean luminance within 1 % of the reference, or 3 standard errors of the
-  // two estimates combined, whichever is larger (the criterion), at the oracle's
-  // default ε. The solver's standard error, per surface S of area A_S:
+  // two estimates combined, whichever is larger (the criterion), at the case's ε
+  // (the oracle's default but for GatherUniform). The solver's standard error, per surface S of area A_S:
   //  - hmc: S receives ≈ (A_S/A)·R of each iteration's R rays (more with the later ones),
   //    so σ/B ≤ 1/sqrt((A_S/A)·R) (as in surface_means_test).
   //  - gather: its noise is the links' form factors, from N stratified samples each. A bound
@@ -72,7 +73,7 @@ TEST_P(EmptyCornellBox, EverySurfaceMatchesTheReference) {
   const Visibility visibility(*scene_);
   SolverOptions o;
   o.oracle = c.oracle;
-  o.epsilon = defaultEpsilon(c.oracle);
+  o.epsilon = c.epsilon > 0 ? c.epsilon : defaultEpsilon(c.oracle);
   o.kernelSamples = c.samples;
   const int seeds = c.solver == Solver::Hmc ? 1 : 3;
   std::map<std::string, std::vector<double>> solved;  // surface → its mean luminance per seed
@@ -111,7 +112,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Solver::Gather, SmoothOracle{}, 4, "GatherSmooth4"},
                       Case{Solver::Gather, SmoothOracle{}, 10, "GatherSmooth10"},
                       Case{Solver::Gather, PowerOracle{}, 10, "GatherPower"},
-                      Case{Solver::Gather, UniformOracle{}, 10, "GatherUniform"}),
+                      // The uniform oracle at 4× its default leaf area (ε = 4e-3: ~500 leaves, not
+                      // ~2000): the gather links every pair of leaves that see each other, so at
+                      // the default it made ~16× the links, took 22 s in Release and 314 s under
+                      // ASan (the sanitizer run's longest test), for the same question — is the
+                      // transport between uniform leaves unbiased — which no leaf size changes.
+                      // The tolerance is the same.
+                      Case{Solver::Gather, UniformOracle{}, 10, "GatherUniform", 4e-3}),
     [](const ::testing::TestParamInfo<Case>& param) { return param.param.name; });
 
 }  // namespace

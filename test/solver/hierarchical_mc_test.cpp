@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
+#include <string>
+#include <variant>
 
 #include "scene/obj_reader.h"
 #include "solved.h"
@@ -94,41 +97,59 @@ TEST(HierarchicalMonteCarlo, PerpendicularSquaresReceiveRhoTimesFormFactor) {
   EXPECT_NEAR(redMean(*s, receiver) / (0.5 * f), 1.0, 5 * sigma);
 }
 
-class SameSeed : public ::testing::TestWithParam<std::string> {};
+/// A built-in scene and an oracle: each pair is a test of its own, so CTest runs them side by side.
+struct SameSeedCase {
+  std::string scene;
+  Oracle oracle;
+  std::string name;
+};
+void PrintTo(const SameSeedCase& c, std::ostream* os) { *os << c.name; }
+
+class SameSeed : public ::testing::TestWithParam<SameSeedCase> {};
 
 TEST_P(SameSeed, SameResultForAnyThreadCount) {
-  for (const Oracle& oracle : {Oracle{MiOracle{}}, Oracle{PowerOracle{}}, Oracle{SmoothOracle{}}}) {
-    SolverOptions o;
-    o.oracle = oracle;
-    o.monteCarlo.rays = 50000;
-    // 64 rays per leaf in the averaged iterations, not 256: the refinement, the parallel
-    // shooting and the averaging all run as at the defaults, on fewer rays (12 solves of the
-    // cube room took 230 s under the sanitizers with 256).
-    o.monteCarlo.raysPerLeaf = 64;
-    o.threads = 1;
-    const auto one = solve(GetParam(), o);
-    o.threads = 2;
-    const auto two = solve(GetParam(), o);
-    o.threads = 7;  // more threads than cores: bounded to the cores, same result
-    const auto seven = solve(GetParam(), o);
-    ASSERT_EQ(one->mesh->elementCount(), two->mesh->elementCount());
-    ASSERT_EQ(one->mesh->elementCount(), seven->mesh->elementCount());
-    for (ElementId e = 0; e < one->mesh->elementCount(); ++e) {
-      ASSERT_EQ(one->solution.radiosity[e], two->solution.radiosity[e]) << "element " << e;
-      ASSERT_EQ(one->solution.radiosity[e], seven->solution.radiosity[e]) << "element " << e;
-    }
-    EXPECT_EQ(one->solution.stats.oracleEvaluations, two->solution.stats.oracleEvaluations);
-    EXPECT_EQ(one->solution.stats.splits, seven->solution.stats.splits);
-    o.seed = 2;
-    const auto other = solve(GetParam(), o);
-    bool differs = other->mesh->elementCount() != one->mesh->elementCount();
-    for (ElementId e = 0; !differs && e < one->mesh->elementCount(); ++e)
-      differs = other->solution.radiosity[e] != one->solution.radiosity[e];
-    EXPECT_TRUE(differs) << "another seed must give other random numbers";
-  }
+  const SameSeedCase& c = GetParam();
+  SolverOptions o;
+  o.oracle = c.oracle;
+  o.monteCarlo.rays = 50000;
+  // 64 rays per leaf in the averaged iterations, not 256: the refinement, the parallel
+  // shooting and the averaging all run as at the defaults, on fewer rays (12 solves of the
+  // cube room took 230 s under the sanitizers with 256).
+  o.monteCarlo.raysPerLeaf = 64;
+  o.threads = 1;
+  const auto one = solve(c.scene, o);
+  o.threads = 2;
+  const auto two = solve(c.scene, o);
+  ASSERT_EQ(one->mesh->elementCount(), two->mesh->elementCount());
+  for (ElementId e = 0; e < one->mesh->elementCount(); ++e)
+    ASSERT_EQ(one->solution.radiosity[e], two->solution.radiosity[e]) << "element " << e;
+  EXPECT_EQ(one->solution.stats.oracleEvaluations, two->solution.stats.oracleEvaluations);
+  EXPECT_EQ(one->solution.stats.splits, two->solution.stats.splits);
+  // More threads than cores (bounded to the cores) and another seed ask nothing of the oracle,
+  // so they run with one oracle per scene, the default.
+  if (!std::holds_alternative<MiOracle>(c.oracle)) return;
+  o.threads = 7;
+  const auto seven = solve(c.scene, o);
+  ASSERT_EQ(one->mesh->elementCount(), seven->mesh->elementCount());
+  for (ElementId e = 0; e < one->mesh->elementCount(); ++e)
+    ASSERT_EQ(one->solution.radiosity[e], seven->solution.radiosity[e]) << "element " << e;
+  EXPECT_EQ(one->solution.stats.splits, seven->solution.stats.splits);
+  o.seed = 2;
+  const auto other = solve(c.scene, o);
+  bool differs = other->mesh->elementCount() != one->mesh->elementCount();
+  for (ElementId e = 0; !differs && e < one->mesh->elementCount(); ++e)
+    differs = other->solution.radiosity[e] != one->solution.radiosity[e];
+  EXPECT_TRUE(differs) << "another seed must give other random numbers";
 }
 
-INSTANTIATE_TEST_SUITE_P(BuiltinScenes, SameSeed, ::testing::Values("cornell_box", "cube_room"));
+INSTANTIATE_TEST_SUITE_P(BuiltinScenes, SameSeed,
+                         ::testing::Values(SameSeedCase{"cornell_box", MiOracle{}, "CornellBoxMi"},
+                                           SameSeedCase{"cornell_box", PowerOracle{}, "CornellBoxPower"},
+                                           SameSeedCase{"cornell_box", SmoothOracle{}, "CornellBoxSmooth"},
+                                           SameSeedCase{"cube_room", MiOracle{}, "CubeRoomMi"},
+                                           SameSeedCase{"cube_room", PowerOracle{}, "CubeRoomPower"},
+                                           SameSeedCase{"cube_room", SmoothOracle{}, "CubeRoomSmooth"}),
+                         [](const ::testing::TestParamInfo<SameSeedCase>& param) { return param.param.name; });
 
 TEST(HierarchicalMonteCarlo, LimitsBoundTheRefinement) {
   SolverOptions o;
@@ -173,7 +194,9 @@ TEST(HierarchicalMonteCarlo, UniformOracleSplitsEveryLitPatchToOneSize) {
   for (ElementId e : s->mesh->leaves()) {
     if (isFloor(s->mesh->patch(e))) continue;
     EXPECT_LE(s->mesh->area(e), target * (1 + 1e-12)) << "leaf " << e;
-    if (s->mesh->depth(e) > 0) EXPECT_GT(s->mesh->area(s->mesh->parent(e)), target) << "leaf " << e;
+    if (s->mesh->depth(e) > 0) {
+      EXPECT_GT(s->mesh->area(s->mesh->parent(e)), target) << "leaf " << e;
+    }
     smallest = std::min(smallest, s->mesh->area(e));
     largest = std::max(largest, s->mesh->area(e));
     ++checked;
