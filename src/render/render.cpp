@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/threads.h"
+#include "render/camera_rays.h"
 #include "surface/polygon_fan.h"
 #include "visibility/visibility.h"
 
@@ -91,13 +92,8 @@ Image render(const RenderMesh& m, const Camera& camera, const RenderOptions& o) 
   const FanScene fan = buildFan(mesh);
   const Visibility visibility(fan.scene);
 
-  const Vec3 forward = camera.direction.normalized();
-  const Vec3 right = forward.cross(camera.up).normalized();
-  const Vec3 up = right.cross(forward);
-  const double tanHalf = std::tan(camera.verticalFovDegrees * std::numbers::pi / 360.0);
-  const double aspect = static_cast<double>(o.width) / o.height;
-  // World size of one pixel per unit of distance along the ray (at the image centre).
-  const double footprintPerDistance = 2.0 * tanHalf / o.height;
+  const PixelRays rays(camera, o.width, o.height);
+  const double footprintPerDistance = rays.footprintPerDistance();
   const int n = o.supersample;
 
   // sRGB-encoded colour in [0,1]³ seen along one ray.
@@ -129,9 +125,7 @@ Image render(const RenderMesh& m, const Camera& camera, const RenderOptions& o) 
         std::array<double, 3> sum{0, 0, 0};
         for (int j = 0; j < n; ++j) {
           for (int i = 0; i < n; ++i) {
-            const double u = (2.0 * (x + (i + 0.5) / n) / o.width - 1.0) * tanHalf * aspect;
-            const double v = (1.0 - 2.0 * (y + (j + 0.5) / n) / o.height) * tanHalf;
-            const std::array<double, 3> colour = shade((forward + u * right + v * up).normalized());
+            const std::array<double, 3> colour = shade(rays.direction(x + (i + 0.5) / n, y + (j + 0.5) / n));
             for (int k = 0; k < 3; ++k) sum[k] += colour[k];
           }
         }

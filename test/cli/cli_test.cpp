@@ -640,6 +640,48 @@ TEST(Refine, CountsAcceptExponentNotation) {
   EXPECT_LE(report.at("counts").at("leaves").get<unsigned long long>(), 150u);
 }
 
+/// A PNG's width and height from its IHDR chunk (bytes 16-23, big-endian), or {0, 0}.
+std::pair<std::uint32_t, std::uint32_t> pngSize(const fs::path& path) {
+  const std::string bytes = readFile(path);
+  if (bytes.size() < 24 || bytes.compare(1, 3, "PNG") != 0) return {0, 0};
+  auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+TEST(Render, ReferenceAddsTheTruthAndTheDifferenceAndPrintsTheMetrics) {
+  Scratch s;
+  // The furnace cube from its inside camera: B = 2 on every wall, mesh and truth alike.
+  const RunResult r = run(s, concat({"render", "furnace-cube", "--reference", "--reference-paths", "16", "--width", "24",
+                                     "--height", "20", "-o", "out/f.png"},
+                                    kFast));
+  ASSERT_EQ(r.exitCode, 0) << describe(r);
+  // --mode both (wireframe, Gouraud) and the two --reference panels: four 24-pixel panels.
+  EXPECT_EQ(pngSize(s.out() / "f.png"), (std::pair<std::uint32_t, std::uint32_t>{4 * 24, 20})) << describe(r);
+  EXPECT_TRUE(contains(r.out, "Gouraud vs the path-traced truth")) << describe(r);
+  EXPECT_TRUE(contains(r.out, "SSIM")) << describe(r);
+  // --mode gouraud: the Gouraud image, the truth and the difference.
+  const RunResult g = run(s, concat({"render", "furnace-cube", "--reference", "--reference-paths", "16", "--width", "24",
+                                     "--height", "20", "--mode", "gouraud", "-o", "out/g.png"},
+                                    kFast));
+  ASSERT_EQ(g.exitCode, 0) << describe(g);
+  EXPECT_EQ(pngSize(s.out() / "g.png"), (std::pair<std::uint32_t, std::uint32_t>{3 * 24, 20})) << describe(g);
+}
+
+TEST(Render, ReferenceOfAPlyNeedsTheSceneAndRefusesBeforeAnyWork) {
+  Scratch s;
+  writeFile(s.in() / "m.ply", "ply\nformat ascii 1.0\nelement vertex 0\nelement face 0\nend_header\n");
+  const RunResult r = run(s, {"render", "in/m.ply", "--reference", "--camera", "0", "0", "5", "0", "0", "-1", "0", "1", "0",
+                              "40", "-o", "out/m.png"});
+  EXPECT_EQ(r.exitCode, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, "--reference path traces the scene itself: for a PLY input give the scene with --scene"))
+      << describe(r);
+  EXPECT_TRUE(entries(s.out()).empty()) << describe(r);
+}
+
 TEST(Refine, QuietPrintsNothing) {
   Scratch s;
   const RunResult r = run(s, concat({"refine", "cornell-box", "-q", "-o", "out/a.ply"}, kFast));

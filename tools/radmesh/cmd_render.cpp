@@ -1,5 +1,6 @@
 // `radmesh render`: a refined mesh (PLY from refine, or a scene refined on the spot) ray cast to PNG.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,11 +15,14 @@
 #include "console.h"
 #include "core/error.h"
 #include "io/ply_reader.h"
+#include "render/image_metrics.h"
 #include "render/png_writer.h"
+#include "render/reference_image.h"
 #include "render/render.h"
 #include "scene/scene_reader.h"
 #include "setting_options.h"
 #include "terminal.h"
+#include "visibility/visibility.h"
 
 namespace radmesh::cli {
 
@@ -35,6 +39,8 @@ struct RenderArguments {
   std::vector<double> camera;  ///< 10 numbers, or empty
   std::string cameraScene;     ///< --scene: take the camera from this scene
   int supersample = 2;
+  bool reference = false;     ///< add the path-traced truth and the difference
+  int referencePaths = 256;   ///< paths per pixel of the truth
   app::RefineJob job;         ///< refine settings for a scene input
   SettingOptions shared;      ///< exposure, tonemap, threads: for either input
   SettingOptions refineOnly;  ///< refine settings: a SCENE input only
@@ -88,8 +94,14 @@ int runRender(RenderArguments& args) {
   args.shared.applyTo(args.job);
   args.refineOnly.applyTo(args.job);
   if (isPly) {
-    for (const auto& flag : args.refineOnly.givenFlags())
-      throw UsageError(flag + " applies to a SCENE input (which is refined first), not to a PLY mesh");
+    for (const auto& flag : args.refineOnly.givenFlags()) {
+      // The light the scene is traced under, for a PLY's truth (--reference --scene).
+      if (args.reference && (flag == "--emission" || flag == "--sky")) continue;
+      throw UsageError(flag + " applies to a SCENE input (which is refined first), not to a PLY mesh" +
+                       (flag == "--emission" || flag == "--sky" ? std::string(" (or to its --reference)") : std::string()));
+    }
+    if (args.reference && args.cameraScene.empty())
+      throw UsageError("--reference path traces the scene itself: for a PLY input give the scene with --scene");
   } else if (!args.cameraScene.empty()) {
     throw UsageError("--scene gives the camera for a PLY input; a SCENE input has its own cameras");
   }
@@ -149,26 +161,64 @@ int runRender(RenderArguments& args) {
   options.height = args.height;
   options.supersample = args.supersample;
   options.threads = args.job.solver.threads;
-  Image image;
-  if (args.mode == "both") {
-    // The paper's figure pair: wireframe over flat colours on the left, Gouraud on the right.
+  // The panels, left to right: the mesh as --mode asks, then with --reference the truth and
+  // the difference.
+  std::vector<Image> panels;
+  Image gouraud;
+  if (args.mode == "both" || args.mode == "wireframe") {
     options.mode = RenderMode::Wireframe;
-    const Image left = render(mesh, camera, options);
+    panels.push_back(render(mesh, camera, options));
+  }
+  if (args.mode == "both" || args.mode == "gouraud" || args.reference) {
     options.mode = RenderMode::Gouraud;
-    const Image right = render(mesh, camera, options);
-    image = Image(2 * args.width, args.height);
-    const std::size_t row = static_cast<std::size_t>(args.width) * 3;
+    gouraud = render(mesh, camera, options);
+    if (args.mode != "wireframe") panels.push_back(gouraud);
+  }
+  if (args.reference) {
+    // The scene as read (not the refined mesh), lit as it was refined, seen through the same
+    // pixels, through the same exposure and tone curve.
+    const fs::path scenePath = app::resolveScene(isPly ? args.cameraScene : args.input);
+    const Scene scene = readScene(scenePath, args.job.lighting);
+    const Visibility visibility(scene);
+    ReferenceImageOptions ro;
+    ro.width = args.width;
+    ro.height = args.height;
+    ro.supersample = args.supersample;
+    ro.pathsPerPixel = args.referencePaths;
+    ro.seed = args.job.solver.seed;
+    ro.threads = args.job.solver.threads;
+    Camera sceneCamera = camera;
+    sceneCamera.position -= scene.origin;  // the camera is in file coordinates, the scene is not
+    if (!args.quiet) {
+      std::printf("path tracing the truth: %dx%d pixels, %d paths each...\n", args.width, args.height, args.referencePaths);
+      std::fflush(stdout);
+    }
+    const ReferenceImage traced = traceReferenceImage(scene, visibility, sceneCamera, ro);
+    const Image truth = toImage(traced, mesh.display);
+    const std::vector<std::array<double, 3>> noise = pixelNoiseLevels(traced, mesh.display);
+    // The difference, 4× |Gouraud − truth| per channel: a 10-level error shows as 40.
+    Image difference(args.width, args.height);
+    for (std::size_t i = 0; i < difference.rgb.size(); ++i)
+      difference.rgb[i] = static_cast<std::uint8_t>(std::min(255, 4 * std::abs(int{gouraud.rgb[i]} - int{truth.rgb[i]})));
+    panels.push_back(truth);
+    panels.push_back(difference);
+    double meanNoise = 0;
+    for (const auto& n : noise) meanNoise += (n[0] + n[1] + n[2]) / 3;
+    meanNoise /= static_cast<double>(std::max<std::size_t>(1, noise.size()));
+    if (!args.quiet)
+      std::printf("Gouraud vs the path-traced truth (8-bit levels): mean |difference| %.2f, RMS without the truth's noise %.2f, "
+                  "SSIM %.4f; the truth's own noise %.2f levels (%d paths/pixel, %.1f s, %llu rays)\n",
+                  meanAbsoluteDifference(gouraud, truth), noiseCorrectedRmsDifference(gouraud, truth, noise), ssim(gouraud, truth),
+                  meanNoise, args.referencePaths, traced.seconds, static_cast<unsigned long long>(traced.rays));
+  }
+  Image image(args.width * static_cast<int>(panels.size()), args.height);
+  const std::size_t row = static_cast<std::size_t>(args.width) * 3;
+  for (std::size_t k = 0; k < panels.size(); ++k)
     for (int y = 0; y < args.height; ++y) {
       const std::size_t at = static_cast<std::size_t>(y) * row;
-      std::copy_n(left.rgb.begin() + static_cast<std::ptrdiff_t>(at), row,
-                  image.rgb.begin() + static_cast<std::ptrdiff_t>(2 * at));
-      std::copy_n(right.rgb.begin() + static_cast<std::ptrdiff_t>(at), row,
-                  image.rgb.begin() + static_cast<std::ptrdiff_t>(2 * at + row));
+      std::copy_n(panels[k].rgb.begin() + static_cast<std::ptrdiff_t>(at), row,
+                  image.rgb.begin() + static_cast<std::ptrdiff_t>(at * panels.size() + k * row));
     }
-  } else {
-    options.mode = args.mode == "wireframe" ? RenderMode::Wireframe : RenderMode::Gouraud;
-    image = render(mesh, camera, options);
-  }
   const fs::path output(args.output);
   if (output.has_parent_path()) fs::create_directories(output.parent_path());
   writePng(output, image);
@@ -208,6 +258,14 @@ CommandRunner addRenderCommand(CLI::App& app) {
   cmd->add_option("--scene", args->cameraScene, "For a PLY input: use this scene's camera (--view picks which)");
   cmd->add_option("--supersample", args->supersample, "n x n rays per pixel (smooth lines)")
       ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  cmd->add_flag("--reference", args->reference,
+                "Also path trace the scene itself from the same camera (the truth; a PLY input needs --scene) and add two\n"
+                "panels: the truth and 4 x |Gouraud - truth|. Prints the Gouraud image's mean absolute difference, its RMS\n"
+                "difference with the truth's own noise removed, and SSIM, all against the truth");
+  cmd->add_option("--reference-paths", args->referencePaths,
+                  "Paths per pixel of the --reference image (its noise falls as 1/sqrt of this; cost grows with it)")
+      ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   // Display settings for either input; refine settings for a SCENE input only, with the same
   // meaning, defaults and checks as `radmesh refine`.
