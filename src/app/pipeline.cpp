@@ -584,9 +584,17 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   if (!job.measureError && job.measureErrorIfCached) present = cachedReferenceIfPresent(scene, job.reference, cache);
   if (job.measureError || present) {
     bool cached = present.has_value();
+    if (!present && !(present = cachedReferenceIfPresent(scene, job.reference, cache))) {
+      // Minutes of work with nothing else on the screen: say what it is before it starts.
+      const std::size_t probes = stratifiedProbes(scene, job.reference.probes, job.reference.minProbesPerPatch, job.reference.seed).size();
+      log("reference: not cached; path tracing " + std::to_string(probes) + " probes x " +
+          std::to_string(resolvedPathsPerProbe(job.reference, probes)) + " paths (once; then cached in " + cache.string() + ")");
+    } else {
+      cached = true;
+    }
     const Reference reference = present ? std::move(*present) : cachedReference(scene, visibility, job.reference, cache, cached);
     log(std::string("reference: ") + (cached ? "cached" : "computed") + ", " + std::to_string(reference.probes.size()) +
-        " probes");
+        " probes x " + std::to_string(resolvedPathsPerProbe(job.reference, reference.probes.size())) + " paths");
     const RegionOptions regionOptions{.seed = job.reference.seed};
     const ProbeRegions regions = classifyProbes(scene, visibility, reference.probes, regionOptions);
     ErrorRecord record;

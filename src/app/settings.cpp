@@ -445,9 +445,10 @@ const Setting kSettings[] = {
     {.key = "reference_paths",
      .flag = "--reference-paths",
      .type = SettingType::Count,
-     .min = 2,
+     .min = 0,
      .max = 1e6,
-     .help = "Reference random walks per probe",
+     .help = "Reference random walks per probe; 0: automatic, 2000 x 65536 paths shared over the probes (512 to 65536 each),\n"
+             "so the Cornell box's reference noise is about 0.003",
      .get = [](const RefineJob& j) { return json(j.reference.pathsPerProbe); },
      .set = [](RefineJob& j, const json& v) { j.reference.pathsPerProbe = v.get<int>(); }},
     {.key = "discretisation_lines",

@@ -201,6 +201,15 @@ Reference computeReference(const Scene& scene, const Visibility& visibility, con
                             stratifiedProbes(scene, options.probes, options.minProbesPerPatch, options.seed), options);
 }
 
+int automaticPathsPerProbe(std::size_t probeCount) {
+  const double share = kReferencePathBudget / static_cast<double>(std::max<std::size_t>(1, probeCount));
+  return static_cast<int>(std::clamp(std::floor(share), 512.0, 65536.0));
+}
+
+int resolvedPathsPerProbe(const ReferenceOptions& options, std::size_t probeCount) {
+  return options.pathsPerProbe > 0 ? options.pathsPerProbe : automaticPathsPerProbe(probeCount);
+}
+
 Reference computeReferenceAt(const Scene& scene, const Visibility& visibility, std::vector<Probe> probes,
                              const ReferenceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -210,6 +219,8 @@ Reference computeReferenceAt(const Scene& scene, const Visibility& visibility, s
   ref.radiosity.resize(n);
   ref.standardError.resize(n);
   std::vector<std::uint64_t> rays(n, 0);
+  const int pathsPerProbe = resolvedPathsPerProbe(options, n);
+  ref.pathsPerProbe = pathsPerProbe;
   const PathTracer tracer(scene, visibility, options);
   tbb::task_arena arena(workerThreads(options.threads));
   arena.execute([&] {
@@ -219,13 +230,13 @@ Reference computeReferenceAt(const Scene& scene, const Visibility& visibility, s
         const Patch& patch = scene.patches[probe.patch];
         const Material& material = scene.materials[patch.material];
         Rgb sum, sumSquares;
-        for (int s = 0; s < options.pathsPerProbe; ++s) {
+        for (int s = 0; s < pathsPerProbe; ++s) {
           RandomStream rng(options.seed, k, static_cast<std::uint64_t>(s));
           const Rgb h = tracer.irradiance(probe.point, patch.normal, rng, rays[k]);
           sum += h;
           sumSquares += h * h;
         }
-        const double paths = options.pathsPerProbe;
+        const double paths = pathsPerProbe;
         const Rgb mean = sum * (1.0 / paths);
         // Standard error of the mean from the sample variance (unbiased, paths − 1).
         const Rgb variance = (sumSquares - mean * mean * paths) * (1.0 / std::max(1.0, paths - 1));

@@ -19,25 +19,41 @@ struct Probe {
   double area = 0;  ///< world units²; the probes of a patch sum to its area
 };
 
-/// Settings of a reference computation. Defaults resolve Cornell-box shadows in seconds.
+/// The paths an automatic reference (pathsPerProbe 0) shares out over its probes: 2000 probes ×
+/// 65536 paths. Why: the reference must be sharper than the errors it judges; at 2000 × 65536
+/// the Cornell box's reference noise is 0.0026, under a third of the default mesh's raw error
+/// (0.009), in about 3 min on 2 cores (docs/performance.md), where 20000 × 512 had 0.03.
+inline constexpr double kReferencePathBudget = 2000.0 * 65536.0;
+
+/// Settings of a reference computation.
 struct ReferenceOptions {
   /// Probes in the whole scene, distributed in proportion to patch area...
-  int probes = 20000;
+  int probes = 2000;
   /// ...but at least this many on every patch (so small patches are resolved too).
   int minProbesPerPatch = 16;
-  /// Random walks per probe; the standard error falls as 1/sqrt(paths).
-  int pathsPerProbe = 512;
+  /// Random walks per probe; the standard error falls as 1/sqrt(paths). 0: automatic
+  /// (automaticPathsPerProbe: the same total paths whatever the probe count, so a scene of many
+  /// patches costs what the Cornell box does and says its larger noise).
+  int pathsPerProbe = 0;
   /// Russian roulette starts after this many bounces (survival = max channel of ρ).
   int rouletteAfter = 3;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores; the result does not depend on it
 };
 
+/// Paths per probe of an automatic reference of probeCount probes: kReferencePathBudget / probes,
+/// within [512, 65536] (512: the old fixed default, below which the noise outgrows any error
+/// worth measuring; 65536: beyond it the probes' own placement, not their noise, limits).
+int automaticPathsPerProbe(std::size_t probeCount);
+/// options.pathsPerProbe, or automaticPathsPerProbe(probeCount) when it is 0.
+int resolvedPathsPerProbe(const ReferenceOptions& options, std::size_t probeCount);
+
 /// The reference: per probe radiosity B (linear) and its standard error (per channel).
 struct Reference {
   std::vector<Probe> probes;
   std::vector<Rgb> radiosity;
   std::vector<Rgb> standardError;
+  int pathsPerProbe = 0;   ///< as traced (resolvedPathsPerProbe)
   std::uint64_t rays = 0;  ///< closest-hit plus shadow rays traced
   double seconds = 0;
 };

@@ -58,7 +58,10 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& o) {
   if (scene.sky.maxComponent() > 0) f.value(scene.sky);
   f.value(o.probes);
   f.value(o.minProbesPerPatch);
-  f.value(o.pathsPerProbe);
+  // The paths as traced: an automatic count (0) is keyed by what it resolves to, so a change
+  // of the budget cannot return a reference traced under the old one.
+  f.value(o.pathsPerProbe > 0 ? o.pathsPerProbe
+                              : automaticPathsPerProbe(stratifiedProbes(scene, o.probes, o.minProbesPerPatch, o.seed).size()));
   f.value(o.rouletteAfter);
   f.value(o.seed);
   return f.h;
@@ -76,6 +79,7 @@ void saveReference(const std::filesystem::path& path, const Reference& r, std::u
   j["key"] = hex(key);
   j["rays"] = r.rays;
   j["seconds"] = r.seconds;
+  j["paths_per_probe"] = r.pathsPerProbe;
   auto& probes = j["probes"] = nlohmann::json::array();
   for (std::size_t k = 0; k < r.probes.size(); ++k) {
     const Probe& p = r.probes[k];
@@ -97,6 +101,7 @@ std::optional<Reference> loadReference(const std::filesystem::path& path, std::u
     Reference r;
     r.rays = j.at("rays").get<std::uint64_t>();
     r.seconds = j.at("seconds").get<double>();
+    r.pathsPerProbe = j.value("paths_per_probe", 0);  // 0: an entry written before it was stored
     for (const auto& p : j.at("probes")) {
       r.probes.push_back({p.at(0).get<std::uint32_t>(), Vec3(p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>()),
                           p.at(4).get<double>()});

@@ -134,6 +134,7 @@ TEST(PrepareScene, TheCornellBlocksSidesAreAsBrightAsThePathTracerSays) {
   // their power into the block, where it is lost: the block sides, lit mostly by the floor and
   // the walls, came out 3-5 % dark. Cut, their total Σ A·B must match the path tracer's.
   ReferenceOptions ro;
+  ro.probes = 20000;  // the test was written for 20000 probes (the default is now 2000)
   ro.pathsPerProbe = 256;
   SolverOptions so;  // the default oracle and ε, as `refine` runs, with 4× its rays:
   so.monteCarlo.rays = 800000;
@@ -161,6 +162,7 @@ TEST(PrepareScene, TheBoxOnTheFloorIsAsBrightAsThePathTracerSays) {
   // The floor of box_on_floor is one quad running under the box. Cut, every box face must
   // match the path tracer within 1 %, or within 3 standard errors of the two estimates.
   ReferenceOptions ro;
+  ro.probes = 20000;  // as above
   ro.pathsPerProbe = 256;
   SolverOptions so;
   so.monteCarlo.rays = 800000;

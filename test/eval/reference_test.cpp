@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "eval/error.h"
+#include "eval/reference_cache.h"
 #include "formfactor/formfactor.h"
 #include "scene/obj_reader.h"
 #include "solver/hierarchical_mc.h"
@@ -93,6 +94,31 @@ TEST(Reference, SameSeedSameResultForAnyThreadCount) {
   const Reference two = computeReference(scene, visibility, o);
   ASSERT_EQ(one.probes.size(), two.probes.size());
   for (std::size_t k = 0; k < one.probes.size(); ++k) EXPECT_EQ(one.radiosity[k], two.radiosity[k]);
+}
+
+TEST(Reference, AutomaticPathsShareOneBudgetOverTheProbesAndAreKeyedAsTraced) {
+  // kReferencePathBudget = 2000 × 65536 paths over the probes, within [512, 65536] each.
+  EXPECT_EQ(automaticPathsPerProbe(2000), 65536);
+  EXPECT_EQ(automaticPathsPerProbe(1), 65536);
+  EXPECT_EQ(automaticPathsPerProbe(4000), 32768);
+  EXPECT_EQ(automaticPathsPerProbe(1000000), 512);
+  EXPECT_EQ(resolvedPathsPerProbe(ReferenceOptions{.pathsPerProbe = 77}, 4000), 77);
+  // An automatic reference is traced with, and keyed by, the count it resolves to: the same
+  // entry as asking for that count, another than any other count.
+  const Scene scene = loadScene("furnace_cube");
+  const Visibility visibility(scene);
+  ReferenceOptions o;
+  o.probes = 40;
+  o.minProbesPerPatch = 4;
+  o.pathsPerProbe = 0;
+  const std::size_t probes = stratifiedProbes(scene, o.probes, o.minProbesPerPatch, o.seed).size();
+  ReferenceOptions resolved = o;
+  resolved.pathsPerProbe = automaticPathsPerProbe(probes);
+  EXPECT_EQ(referenceKey(scene, o), referenceKey(scene, resolved));
+  resolved.pathsPerProbe /= 2;
+  EXPECT_NE(referenceKey(scene, o), referenceKey(scene, resolved));
+  o.pathsPerProbe = 8;  // a quick trace: the count it reports is the one it traced
+  EXPECT_EQ(computeReference(scene, visibility, o).pathsPerProbe, 8);
 }
 
 TEST(MeshError, GouraudReproducesVertexValues) {

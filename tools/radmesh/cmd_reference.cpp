@@ -43,8 +43,9 @@ int runReference(ReferenceArguments& args) {
   const Visibility visibility(scene);
   const std::filesystem::path cache = args.cache.empty() ? defaultCacheDirectory() : std::filesystem::path(args.cache);
   if (!args.quiet)
-    std::fprintf(stderr, "radmesh: reference %s: %d probes (>= %d per patch), %d paths each, seed %llu, cache %s\n",
-                 scenePath.string().c_str(), args.options.probes, args.options.minProbesPerPatch, args.options.pathsPerProbe,
+    std::fprintf(stderr, "radmesh: reference %s: %d probes (>= %d per patch), %s paths each, seed %llu, cache %s\n",
+                 scenePath.string().c_str(), args.options.probes, args.options.minProbesPerPatch,
+                 args.options.pathsPerProbe > 0 ? std::to_string(args.options.pathsPerProbe).c_str() : "automatic",
                  static_cast<unsigned long long>(args.options.seed), cache.string().c_str());
   bool cached = false;
   const Reference ref = cachedReference(scene, visibility, args.options, cache, cached);
@@ -66,8 +67,9 @@ int runReference(ReferenceArguments& args) {
     file.commit();
   }
   if (!args.quiet) {
-    std::printf("%s: reference of %zu probes, %s in %.2f s (%llu rays)\n", scene.name.c_str(), ref.probes.size(),
-                cached ? "from the cache, computed" : "computed", ref.seconds, static_cast<unsigned long long>(ref.rays));
+    std::printf("%s: reference of %zu probes x %d paths, %s in %.2f s (%llu rays)\n", scene.name.c_str(), ref.probes.size(),
+                resolvedPathsPerProbe(args.options, ref.probes.size()), cached ? "from the cache, computed" : "computed",
+                ref.seconds, static_cast<unsigned long long>(ref.rays));
     std::printf("  relative noise (area-weighted standard error / radiosity, luminance): %.4f\n",
                 norm > 0 ? std::sqrt(noise / norm) : 0.0);
     if (!args.output.empty()) std::printf("  wrote %s\n", args.output.c_str());
