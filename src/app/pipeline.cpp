@@ -369,10 +369,11 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   checkCancel();
 
   // With a display share, the solver gets that much less of the face budget and the display
-  // refinement spends the rest where the picture is wrong.
+  // refinement spends the rest where the picture is wrong. Without the vertex gather there is
+  // no display refinement (below), so the solver gets the whole budget.
   RefineJob solverJob = job;
   // (A budget below the patch count stays as given, for solveMesh to refuse.)
-  if (job.maxFaces && job.displayShare > 0 && *job.maxFaces >= scene.patches.size())
+  if (job.maxFaces && job.displayShare > 0 && job.vertexRays > 0 && *job.maxFaces >= scene.patches.size())
     solverJob.maxFaces = std::max<std::size_t>(scene.patches.size(),
                                                static_cast<std::size_t>(std::llround(*job.maxFaces * (1 - job.displayShare))));
   SolvedMesh solved = solveMesh(solverJob, scene, result.scenePath, visibility, options, callbacks);

@@ -496,6 +496,16 @@ TEST(RefineMaxFaces, StaysWithinTheBudgetAndReportsTheTrials) {
     chosenIsATrial = chosenIsATrial || (t["eps"] == budget["eps"] && t["faces"] == budget["solver_faces"]);
   EXPECT_TRUE(chosenIsATrial);
 
+  // Without the vertex gather there is no display refinement, so the solver gets the whole
+  // budget (it wrote about half of it before: 405 faces for --max-faces 816).
+  const RunResult plain = run(s, {"refine", "cornell-box", "--max-faces", "300", "--rays", "20000", "--average", "0",
+                                  "--vertex-rays", "0", "-o", "out/p.ply", "--report", "out/p.json"});
+  ASSERT_EQ(plain.exitCode, 0) << describe(plain);
+  const json plainReport = json::parse(readFile(s.out() / "p.json"));
+  EXPECT_EQ(plainReport.at("face_budget").at("solver_target"), 300);
+  EXPECT_LE(plyFaces(s.out() / "p.ply"), 300);
+  EXPECT_GT(plyFaces(s.out() / "p.ply"), 150) << describe(plain);
+
   const RunResult tooFew = run(s, {"refine", "cornell-box", "--max-faces", "10", "-o", "out/d.ply"});
   EXPECT_EQ(tooFew.exitCode, 1) << describe(tooFew);
   // 33: the patches meshed, after the contact cuts (24 read; see Refine.CornellBoxWrites...).
