@@ -26,14 +26,18 @@ faces() { sed -nE 's/^rendered ([0-9]+) faces.*/\1/p' "$1"; }
 
 echo "| scene | mesh | faces | mean abs diff | RMS diff, truth noise removed | SSIM | truth noise |"
 echo "|---|---|---|---|---|---|---|"
-for scene in cornell-box cube-room; do
-  "$radmesh" render "$scene" --reference --reference-paths "$paths" --width "$size" --height "$size" --mode gouraud \
-    -o "$out/$scene-default.png" >"$out/$scene-default.log" 2>&1
+# The built-ins, then the held-out furnished room (data/scenes/README.md) under a sky.
+for item in "cornell-box" "cube-room" "furnished-room --sky 1,1,1"; do
+  read -r -a words <<<"$item"
+  scene="${words[0]}"
+  flags=("${words[@]:1}")
+  "$radmesh" render "$scene" "${flags[@]}" --reference --reference-paths "$paths" --width "$size" --height "$size" \
+    --mode gouraud -o "$out/$scene-default.png" >"$out/$scene-default.log" 2>&1
   n="$(faces "$out/$scene-default.log")"
-  "$radmesh" render "$scene" --reference --reference-paths "$paths" --width "$size" --height "$size" --mode gouraud \
-    --oracle uniform --max-faces "$n" -o "$out/$scene-uniform.png" >"$out/$scene-uniform.log" 2>&1
+  "$radmesh" render "$scene" "${flags[@]}" --reference --reference-paths "$paths" --width "$size" --height "$size" \
+    --mode gouraud --oracle uniform --max-faces "$n" -o "$out/$scene-uniform.png" >"$out/$scene-uniform.log" 2>&1
   for arm in default uniform; do
     read -r mean rms ssim noise < <(metric "$out/$scene-$arm.log")
-    echo "| $scene | $arm | $(faces "$out/$scene-$arm.log") | $mean | $rms | $ssim | $noise |"
+    echo "| $item | $arm | $(faces "$out/$scene-$arm.log") | $mean | $rms | $ssim | $noise |"
   done
 done

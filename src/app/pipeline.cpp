@@ -451,6 +451,7 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   display.curve = job.tonemap;
   result.exposure = display.exposure;
   result.clippedAreaFraction = clippedAreaFraction(polygons, emitterFlags, display);
+  result.aspect = aspectStats(polygons);
   std::vector<std::uint32_t> faceTriangleStart;
   ExportMesh triangles = triangulated(polygons, job.simplify > 0 ? &faceTriangleStart : nullptr);
   // With simplify, every output and the error measurement get the simplified triangles: what

@@ -24,6 +24,7 @@
 #include "display/display_refine.h"
 #include "display/vertex_gather.h"
 #include "surface/display.h"
+#include "surface/mesh_quality.h"
 #include "surface/export_mesh.h"
 
 namespace radmesh::app {
@@ -176,6 +177,9 @@ struct RefineResult {
   /// Non-emitter area whose 8-bit face colour has a channel at 255 after the tone curve, over
   /// the non-emitter area (surface/display.h clippedAreaFraction).
   double clippedAreaFraction = 0;
+  /// The leaf faces' shapes: how many, and how much of the area, have an aspect ratio above 4
+  /// (surface/mesh_quality.h); elongated faces show as streaks under Gouraud shading.
+  AspectStats aspect;
   UnitsRecord units;
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;

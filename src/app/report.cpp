@@ -179,6 +179,11 @@ json reportJson(const RefineResult& r) {
                   {{"exposure", r.exposure},
                    {"tonemap", std::string(toneCurveName(r.job.tonemap))},
                    {"clipped_area_fraction", r.clippedAreaFraction}}},
+                 {"mesh_quality",
+                  {{"aspect_bound", r.aspect.bound},
+                   {"faces_above_bound", r.aspect.elongatedFaces},
+                   {"face_share_above_bound", r.aspect.faceShare()},
+                   {"area_share_above_bound", r.aspect.areaShare()}}},
                  {"peak_rss_bytes", r.peakResidentBytes},
                  {"outputs", r.job.outputs}};
   if (r.vertexGather) report["vertex_gather"] = {{"rays", r.vertexGather->rays}, {"seconds", r.vertexGather->seconds}};

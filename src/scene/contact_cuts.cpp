@@ -158,6 +158,7 @@ ContactCuts cutAtContacts(Scene& scene) {
   const double diagonal = (hi - lo).norm();
   if (!(diagonal > 0)) return result;
   const double tol = 1e-7 * diagonal;
+  const double gapTol = kClosedGap * diagonal;
 
   std::vector<Edge> edges;
   for (std::uint32_t q = 0; q < scene.patches.size(); ++q) {
@@ -185,7 +186,7 @@ ContactCuts cutAtContacts(Scene& scene) {
       boxHi = boxHi.cwiseMax(scene.corner(patch, k));
     }
     candidates.clear();
-    grid.forCells(boxLo - Vec3::Constant(tol), boxHi + Vec3::Constant(tol), [&](const std::vector<std::uint32_t>& cell) {
+    grid.forCells(boxLo - Vec3::Constant(gapTol), boxHi + Vec3::Constant(gapTol), [&](const std::vector<std::uint32_t>& cell) {
       for (std::uint32_t e : cell) {
         if (stamp[e] == pi) continue;
         stamp[e] = pi;
@@ -200,13 +201,21 @@ ContactCuts cutAtContacts(Scene& scene) {
       if (edge.patch == pi) continue;
       const Vec3& ea = scene.positions[edge.a];
       const Vec3& eb = scene.positions[edge.b];
-      if (std::abs(frame.height(ea)) > tol || std::abs(frame.height(eb)) > tol) continue;
+      const double ha = frame.height(ea), hb = frame.height(eb);
       const Patch& other = scene.patches[edge.patch];
-      // Standing on the lit side: not coplanar, and no corner behind the plane.
-      if (std::abs(other.normal.dot(patch.normal)) > 1 - 1e-9) continue;
-      bool behind = false;
-      for (int k = 0; k < other.cornerCount; ++k) behind = behind || frame.height(scene.corner(other, k)) < -tol;
-      if (behind) continue;
+      if (std::abs(ha) <= tol && std::abs(hb) <= tol) {
+        // Standing on the lit side: not coplanar, and no corner behind the plane.
+        if (std::abs(other.normal.dot(patch.normal)) > 1 - 1e-9) continue;
+        bool behind = false;
+        for (int k = 0; k < other.cornerCount; ++k) behind = behind || frame.height(scene.corner(other, k)) < -tol;
+        if (behind) continue;
+      } else {
+        // A closed gap: a face parallel to this one, facing it from just in front (a bookcase's
+        // back 1 mm from its wall). Its outline, projected, bounds the part of this patch that
+        // only it sees.
+        if (!(other.normal.dot(patch.normal) < -(1 - 1e-9))) continue;
+        if (!(ha > tol && hb > tol && ha <= gapTol && hb <= gapTol)) continue;
+      }
 
       const Vec2 a = frame.at(ea), b = frame.at(eb);
       if ((b - a).norm() <= tol) continue;

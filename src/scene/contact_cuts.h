@@ -28,9 +28,18 @@ struct ContactCuts {
 /// corner. Pieces keep their patch's material, normal and source line; the two sides of a cut
 /// share its new vertices, and a piece's edge may carry a neighbour's cut vertex in its middle
 /// (a T-vertex, as between quadtree leaves; conformed() mends it in the exports).
+/// A patch is cut along the outline of a closed gap too: a face parallel to it, facing it, at most
+/// kClosedGap·D in front of it (a bookcase's back 1 mm from its wall), so the part that sees
+/// only that face is a patch of its own and its near-black radiosity is not averaged with the
+/// lit wall's (issue 24: the back of a bookcase 1 mm from a wall read 0.0064 where the path
+/// tracer reads 4e-5).
 /// Tolerances are fractions of the scene's bounding-box diagonal D: 1e-7·D off the plane and
 /// from a line. Deterministic. Cost: a grid of the edges, then per patch the edges near its box.
 ContactCuts cutAtContacts(Scene& scene);
+
+/// The largest gap, as a fraction of the scene's bounding-box diagonal, that cutAtContacts()
+/// treats as closed (7 mm in a 5 × 4 × 2.6 m room, 1 mm in the Cornell box).
+inline constexpr double kClosedGap = 1e-3;
 
 /// Removes the patches listed in `remove` (ascending, unique, in range) and the positions only
 /// they used, renumbering the rest in order. Cost O(positions + patches).

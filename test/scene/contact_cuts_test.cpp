@@ -79,6 +79,51 @@ TEST(ContactCuts, ABoxOnAFloorCutsTheFloorAlongItsFootprintOnly) {
   EXPECT_EQ(s.patches.size(), patchCount);
 }
 
+TEST(ContactCuts, AFaceJustInFrontOfAWallAndFacingItCutsTheWallAlongItsOutline) {
+  // A 10 × 10 wall (x = 0, facing +x) and, 1 mm in front of it, a 2 × 2 panel facing the wall
+  // (a bookcase's back): the gap is under kClosedGap of the diagonal (1e-4 of 14.2), so the wall
+  // is cut along the panel's outline, projected, and one piece is exactly what the panel covers.
+  Scene s;
+  s.materials = {Material{"wall", Rgb(0.5, 0.5, 0.5), Rgb()}, Material{"back", Rgb(0.5, 0.5, 0.5), Rgb()}};
+  addPatch(s, {{0, 0, 0}, {0, 10, 0}, {0, 10, 10}, {0, 0, 10}}, 0);
+  const double g = 1e-3;
+  addPatch(s, {{g, 4, 4}, {g, 4, 6}, {g, 6, 6}, {g, 6, 4}}, 1);  // facing −x
+  ASSERT_LT(s.patches[1].normal.x(), -0.999);
+  const ContactCuts cuts = cutAtContacts(s);
+  EXPECT_EQ(cuts.cutPatches, 1u);  // the wall; nothing lies in the panel's plane
+  int covered = 0;
+  double area = 0;
+  for (const Patch& p : s.patches) {
+    if (p.material != 0) continue;
+    area += p.area;
+    Vec3 c = Vec3::Zero();
+    for (int k = 0; k < p.cornerCount; ++k) {
+      EXPECT_NEAR(s.corner(p, k).x(), 0.0, 1e-12);  // in the wall's plane, not the panel's
+      c += s.corner(p, k);
+    }
+    c /= p.cornerCount;
+    if (c.y() > 4 && c.y() < 6 && c.z() > 4 && c.z() < 6) {
+      ++covered;
+      EXPECT_NEAR(p.area, 4.0, 1e-9);
+    }
+  }
+  EXPECT_EQ(covered, 1);
+  EXPECT_NEAR(area, 100.0, 1e-9);
+  // A gap ten times kClosedGap (of this scene's diagonal) is open: nothing is cut.
+  Scene open;
+  open.materials = s.materials;
+  addPatch(open, {{0, 0, 0}, {0, 10, 0}, {0, 10, 10}, {0, 0, 10}}, 0);
+  const double wide = 10 * kClosedGap * std::sqrt(0.2 * 0.2 + 100 + 100);
+  addPatch(open, {{wide, 4, 4}, {wide, 4, 6}, {wide, 6, 6}, {wide, 6, 4}}, 1);
+  EXPECT_EQ(cutAtContacts(open).cutPatches, 0u);
+  // Nor does a panel facing away from the wall (its back to it) cut it.
+  Scene away;
+  away.materials = s.materials;
+  addPatch(away, {{0, 0, 0}, {0, 10, 0}, {0, 10, 10}, {0, 0, 10}}, 0);
+  addPatch(away, {{g, 4, 4}, {g, 6, 4}, {g, 6, 6}, {g, 4, 6}}, 1);  // facing +x
+  EXPECT_EQ(cutAtContacts(away).cutPatches, 0u);
+}
+
 TEST(ContactCuts, WallsMeetingAFloorAtItsBoundaryAndCoplanarNeighboursCutNothing) {
   Scene s;
   s.materials = {Material{"m", Rgb(0.5, 0.5, 0.5), Rgb()}};

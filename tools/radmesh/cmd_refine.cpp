@@ -66,6 +66,8 @@ int runRefine(RefineArguments& args) {
                 solve > 0 ? static_cast<double>(s.radiosityRays) / solve * 1e-6 : 0.0, s.bytesPerLeaf);
   std::printf("  display: exposure %.4g, tonemap %s, clipped non-emitter area %.2f %%\n", r.exposure,
               std::string(toneCurveName(r.job.tonemap)).c_str(), 100 * r.clippedAreaFraction);
+  std::printf("  shape: %.1f %% of the area (%.1f %% of the faces) in faces of aspect ratio above %g\n",
+              100 * r.aspect.areaShare(), 100 * r.aspect.faceShare(), r.aspect.bound);
   if (r.faceBudget)
     std::printf("  face budget %zu: %zu faces; the solver's eps %.6g gives %zu of its %zu (%zu trial solves, %.3f s)\n",
                 r.faceBudget->target, r.faceBudget->faces, r.faceBudget->epsilon, r.faceBudget->solverFaces,
