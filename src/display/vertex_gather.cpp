@@ -23,6 +23,10 @@ namespace radmesh {
 
 namespace {
 
+/// A near hit closer than this × √(hit leaf's area) is a closed gap's (PointGather::indirect).
+constexpr double kGapHit = 0.02;
+
+
 constexpr std::uint64_t kNearHitStream = 0x6E656172;  // "near": near-hit gathers' streams, apart from x's own
 
 /// Sum and sum of squares of per-sample luminances, for the variance of their mean.
@@ -222,7 +226,11 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
     Rgb reflected;
     const double near = options_.nearHitRadius;
     const bool nearHit = gatherNearHits && near > 0 && hit.distance * hit.distance < near * near * mesh_.area(leaf);
-    if (nearHit && !nearHitVertices_.empty()) {
+    // A hit far closer than the leaf is wide (a closed gap: a bookcase's back 1 mm from its
+    // wall) lands where the leaf's corners say nothing: they lie on its outline, where the
+    // light comes in. Gather there instead of interpolating them.
+    const bool gapHit = nearHit && hit.distance * hit.distance < kGapHit * kGapHit * mesh_.area(leaf);
+    if (nearHit && !gapHit && !nearHitVertices_.empty()) {
       const Rgb bCorners = interpolatedAtCorners(current, hit.point);
       const Rgb& e = mesh_.material(current).emission;
       reflected = {std::max(0.0, bCorners.r - e.r), std::max(0.0, bCorners.g - e.g), std::max(0.0, bCorners.b - e.b)};
