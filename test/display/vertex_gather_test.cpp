@@ -493,6 +493,15 @@ TEST(VertexGather, NearHitsReadTheVerticesWhenAsked) {
   // Each ray brings a value in [0.3, 1]: standard deviation ≤ 0.35, the mean's 0.35/√N for
   // independent rays (the strata only lower it); 4σ of ρ_w·H.
   EXPECT_NEAR(b.radiosity.r, 0.5 * (1 - fFloor + 0.3 * fFloor), 0.5 * 4 * 0.35 / std::sqrt(16384.0));
+
+  // Closer than 0.02 × √(the floor's area) = 0.02 to the floor, a hit is a closed gap's: it
+  // gathers where it lands (4 shadow + 4 bounce rays, none here but the bounce rays' own, as
+  // nothing emits: the sky is reached through the bounce rays) rather than reading the corners.
+  // At 0.01 above the floor, the rays that go down steeply land within 0.02 of x.
+  std::uint64_t gapRays = 0;
+  gather.radiosityAt(Vec3(0, 0.01, 0.5), wall, 0, 0, gapRays);
+  EXPECT_GT(gapRays, static_cast<std::uint64_t>(options.bounceRays)) << "gap hits gather";
+  EXPECT_LE(gapRays, static_cast<std::uint64_t>(options.bounceRays) * (1 + options.nearHitLightSamples + options.nearHitBounceRays));
 }
 
 }  // namespace
