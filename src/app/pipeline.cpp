@@ -613,7 +613,8 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
     } else {
       record.error = meshError(mesh, polygons, reference, regions);
     }
-    record.reference = {reference.probes.size(), reference.rays, reference.seconds, cached};
+    record.reference = {reference.probes.size(), resolvedPathsPerProbe(job.reference, reference.probes.size()), reference.rays,
+                        reference.seconds, cached};
     record.edgeBand = regions.edgeBand;
     record.emitterSamples = regionOptions.emitterSamples;
     record.surfaces = surfaceMeans(mesh, reference, record.error.gouraudAtProbes);

@@ -110,6 +110,7 @@ struct LightmapRecord {
 /// The reference the error was measured against.
 struct ReferenceRecord {
   std::size_t probes = 0;
+  int pathsPerProbe = 0;  ///< as traced (resolvedPathsPerProbe: an automatic count resolved)
   std::uint64_t rays = 0;
   double seconds = 0;  ///< to compute it (when it was computed, not when it was cached)
   bool cached = false;

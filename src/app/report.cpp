@@ -67,6 +67,7 @@ json errorReport(const ErrorRecord& record) {
               {"reference_noise", e.referenceNoise},
               {"reference",
                {{"probes", record.reference.probes},
+                {"paths_per_probe", record.reference.pathsPerProbe},
                 {"rays", record.reference.rays},
                 {"seconds", record.reference.seconds},
                 {"cached", record.reference.cached}}},

@@ -1286,6 +1286,7 @@ TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
                               reference));
   ASSERT_EQ(r.exitCode, 0) << describe(r);
   nlohmann::json error = readJson(s.out() / "r.json").at("error");
+  EXPECT_EQ(error.at("reference").at("paths_per_probe").get<int>(), 8);  // as asked, and as traced
   std::size_t inRegions = 0;
   for (const char* name : {"penumbra", "concave_edges", "open_lit_floor"}) {
     const auto& region = error.at("regions").at(name);

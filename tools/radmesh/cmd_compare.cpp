@@ -344,8 +344,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   const double referenceLoadSeconds = since(tr);
   if (!args.quiet)
     std::fprintf(stderr, "radmesh: compare %s: reference %zu probes x %d paths %s (%.2f s to compute, %.2f s here)\n",
-                 scenePath.string().c_str(), reference.probes.size(), args.reference.pathsPerProbe,
-                 cached ? "from the cache" : "computed", reference.seconds, referenceLoadSeconds);
+                 scenePath.string().c_str(), reference.probes.size(),
+                 resolvedPathsPerProbe(args.reference, reference.probes.size()), cached ? "from the cache" : "computed", reference.seconds, referenceLoadSeconds);
 
   // Every run: same seeds across oracles and sample counts, so they see the same random numbers.
   std::vector<RunRecord> plan;
@@ -426,7 +426,8 @@ int runCompare(CompareArguments args, const SettingOptions& options) {
   json["settings"] = {{"quick", args.quick},     {"oracles", args.oracles}, {"samples", args.samples},
                       {"budgets", args.budgets}, {"seeds", args.seeds},     {"solvers", args.solvers},
                       {"rays", args.rays},       {"threads", args.threads}, {"tolerance", 0.02}};
-  json["reference"] = {{"probes", reference.probes.size()},   {"paths_per_probe", args.reference.pathsPerProbe},
+  json["reference"] = {{"probes", reference.probes.size()},
+                       {"paths_per_probe", resolvedPathsPerProbe(args.reference, reference.probes.size())},
                        {"seed", args.reference.seed},         {"rays", reference.rays},
                        {"seconds", reference.seconds},        {"cached", cached},
                        {"load_seconds", referenceLoadSeconds}};
