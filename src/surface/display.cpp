@@ -139,14 +139,7 @@ double clippedAreaFraction(const ExportMesh& mesh, std::span<const bool> isEmitt
   double clipped = 0, total = 0;
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
     if (!isEmitter.empty() && isEmitter[f]) continue;
-    // Area of a planar polygon: half the length of the summed cross products of a fan from its
-    // first corner (exact for planar polygons, convex or not, whatever T-vertices they carry).
-    const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
-    const Vec3& origin = mesh.positions[mesh.faceVertices[begin]];
-    Vec3 twiceArea = Vec3::Zero();
-    for (std::uint32_t i = begin + 1; i + 1 < end; ++i)
-      twiceArea += (mesh.positions[mesh.faceVertices[i]] - origin).cross(mesh.positions[mesh.faceVertices[i + 1]] - origin);
-    const double area = 0.5 * twiceArea.norm();
+    const double area = faceArea(mesh, f);
     total += area;
     const auto bytes = display.toSrgb8(mesh.faceRadiosity[f]);
     if (bytes[0] == 255 || bytes[1] == 255 || bytes[2] == 255) clipped += area;

@@ -2,6 +2,7 @@
 // OpenMesh mesh to the file writers (which then need no OpenMesh).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -24,5 +25,16 @@ struct ExportMesh {
 
   std::size_t faceCount() const { return faceStart.size() - 1; }
 };
+
+/// Area of polygon face f: half the length of the summed cross products of a fan from its first
+/// corner (exact for planar polygons, convex or not, whatever T-vertices they carry).
+inline double faceArea(const ExportMesh& mesh, std::size_t f) {
+  const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
+  const Vec3& origin = mesh.positions[mesh.faceVertices[begin]];
+  Vec3 twiceArea = Vec3::Zero();
+  for (std::uint32_t i = begin + 1; i + 1 < end; ++i)
+    twiceArea += (mesh.positions[mesh.faceVertices[i]] - origin).cross(mesh.positions[mesh.faceVertices[i + 1]] - origin);
+  return 0.5 * twiceArea.norm();
+}
 
 }  // namespace radmesh

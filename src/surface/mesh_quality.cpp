@@ -12,12 +12,10 @@ double faceAspectRatio(const ExportMesh& mesh, std::size_t face) {
   const std::uint32_t begin = mesh.faceStart[face], end = mesh.faceStart[face + 1];
   const std::size_t n = end - begin;
   auto at = [&](std::size_t k) -> const Vec3& { return mesh.positions[mesh.faceVertices[begin + k % n]]; };
-  // Area by the vector area (planar faces) and the corners: the vertices where the boundary
-  // turns (a T-vertex lies on the straight side between two corners).
-  Vec3 vectorArea = Vec3::Zero();
-  for (std::size_t k = 1; k + 1 < n; ++k) vectorArea += (at(k) - at(0)).cross(at(k + 1) - at(0));
-  const double area = 0.5 * vectorArea.norm();
+  const double area = faceArea(mesh, face);
   if (!(area > 0)) return std::numeric_limits<double>::infinity();
+  // The corners: the vertices where the boundary turns (a T-vertex lies on the straight side
+  // between two corners).
   std::vector<std::size_t> corners;
   for (std::size_t k = 0; k < n; ++k) {
     const Vec3 in = at(k) - at(k + n - 1), out = at(k + 1) - at(k);
@@ -36,12 +34,7 @@ AspectStats aspectStats(const ExportMesh& mesh, double bound) {
   s.bound = bound;
   s.faces = mesh.faceCount();
   for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
-    const std::uint32_t begin = mesh.faceStart[f], end = mesh.faceStart[f + 1];
-    Vec3 vectorArea = Vec3::Zero();
-    const Vec3& p0 = mesh.positions[mesh.faceVertices[begin]];
-    for (std::uint32_t k = begin + 1; k + 1 < end; ++k)
-      vectorArea += (mesh.positions[mesh.faceVertices[k]] - p0).cross(mesh.positions[mesh.faceVertices[k + 1]] - p0);
-    const double area = 0.5 * vectorArea.norm();
+    const double area = faceArea(mesh, f);
     s.area += area;
     if (faceAspectRatio(mesh, f) > bound) {
       ++s.elongatedFaces;
