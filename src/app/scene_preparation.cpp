@@ -14,7 +14,7 @@ std::string ScenePreparation::summary() const {
   if (cutPatches == 0) return {};
   char text[256];
   std::snprintf(text, sizeof text,
-                "contact cuts: %zu patch%s cut along the surfaces standing on them into %zu pieces; %zu hidden inside "
+                "contact cuts: %zu patch%s cut along the surfaces standing on them (or for their shape) into %zu pieces; %zu hidden inside "
                 "solids removed (area %.4g)",
                 cutPatches, cutPatches == 1 ? "" : "es", pieces, hiddenPieces, hiddenArea);
   return text;

@@ -144,6 +144,161 @@ double polygonArea(const std::vector<Vec3>& positions, const Piece& piece, const
   return 0.5 * n.dot(sum);
 }
 
+/// A contact edge in a patch's plane frame.
+struct Segment2 {
+  Vec2 a, b;
+};
+
+/// A piece whose long side is more than this × its width is split across it: the quadtree
+/// keeps a patch's shape down to its leaves, so an elongated piece means elongated faces
+/// (issue 24: the written area in faces of aspect ratio above 4 at most 2 %).
+constexpr double kMaxPieceAspect = 3;
+
+/// A piece much larger than the contact edges in it is split (away from them) before they cut
+/// it along their full lines, so those lines run across a piece of about this × the longest
+/// edge, not across the room: a table leg's lines cut a patch of a few leg widths, not the floor
+/// into strips.
+constexpr double kContactPieceSize = 3;
+
+/// A piece's extent in the frame of its longest side: that side's direction w, the normal v
+/// to it, and the ranges of the corners along both.
+struct PieceExtent {
+  Vec2 w, v;
+  double w0, w1, v0, v1;
+  double length() const { return w1 - w0; }
+  double width() const { return v1 - v0; }
+};
+
+PieceExtent extentOf(const std::vector<Vec2>& poly) {
+  PieceExtent x;
+  double longest = -1;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 e = poly[(i + 1) % poly.size()] - poly[i];
+    if (e.squaredNorm() > longest) longest = e.squaredNorm(), x.w = e;
+  }
+  x.w.normalize();
+  x.v = Vec2(-x.w.y(), x.w.x());
+  x.w0 = x.v0 = std::numeric_limits<double>::infinity();
+  x.w1 = x.v1 = -x.w0;
+  for (const Vec2& p : poly) {
+    x.w0 = std::min(x.w0, x.w.dot(p));
+    x.w1 = std::max(x.w1, x.w.dot(p));
+    x.v0 = std::min(x.v0, x.v.dot(p));
+    x.v1 = std::max(x.v1, x.v.dot(p));
+  }
+  return x;
+}
+
+/// Where to split a piece across its long side (a line w = t) so that its parts keep away from
+/// the contact edges in it: the middle if no edge comes near it, else the nearest admissible
+/// point beside an edge. An edge of length ℓ keeps cuts off its span along w and ℓ beyond its
+/// ends: the piece its lines cut at last is then about three footprints wide with a footprint's
+/// margin round it (a 3 × 3 grid of squares about a square leg), not a strip. Neither part may
+/// be narrower than W/3. NaN when no place is admissible.
+double freeSplitAt(const PieceExtent& x, std::span<const Segment2> inside) {
+  const double width = x.width();
+  const double lo = x.w0 + width / 3, hi = x.w1 - width / 3;
+  const double middle = 0.5 * (x.w0 + x.w1);
+  auto clearance = [](const Segment2& s) { return (s.b - s.a).norm(); };
+  auto admissible = [&](double t) {
+    if (!(t >= lo && t <= hi)) return false;
+    for (const Segment2& s : inside) {
+      const double a = std::min(x.w.dot(s.a), x.w.dot(s.b)), b = std::max(x.w.dot(s.a), x.w.dot(s.b));
+      const double g = clearance(s);
+      if (t > a - g && t < b + g) return false;
+    }
+    return true;
+  };
+  double best = std::numeric_limits<double>::quiet_NaN();
+  auto consider = [&](double t) {
+    if (admissible(t) && (std::isnan(best) || std::abs(t - middle) < std::abs(best - middle) ||
+                          (std::abs(t - middle) == std::abs(best - middle) && t < best)))
+      best = t;
+  };
+  consider(middle);
+  if (!std::isnan(best)) return best;
+  for (const Segment2& s : inside) {
+    const double a = std::min(x.w.dot(s.a), x.w.dot(s.b)), b = std::max(x.w.dot(s.a), x.w.dot(s.b));
+    const double g = clearance(s);
+    consider(a - g);
+    consider(b + g);
+  }
+  return best;
+}
+
+/// Splits a patch's convex polygon into convex pieces such that no contact edge crosses a
+/// piece's interior, and appends them to `out`. Each contact edge cuts along its full line, but
+/// only within a piece first reduced (by splits across its long side, away from the edges) to
+/// about kContactPieceSize × its longest edge; then every piece longer than kMaxPieceAspect × its
+/// width (and at least `minChopWidth` wide: a 1 mm sliver beside a wall is left whole) is split
+/// across its middle. Deterministic: the order of `segments` and of the splits is fixed.
+void decompose(const Piece& whole, const PlaneFrame& frame, std::span<const Segment2> segments, double tol,
+               double minChopWidth, std::vector<Vec3>& positions, std::vector<Piece>& out) {
+  out.clear();
+  struct Work {
+    Piece piece;
+    bool contactsCut;  // its contact edges already cut: only shape splits are left
+  };
+  std::vector<Work> stack{{whole, segments.empty()}};
+  std::vector<Vec2> poly;
+  std::vector<Segment2> inside;
+  std::vector<Piece> local, next;
+  Piece left, right;
+  auto splitAcross = [&](const Piece& piece, const PieceExtent& x, double t, bool contactsCut) {
+    const Vec2 a = t * x.w + x.v0 * x.v, b = a + x.v;
+    if (!splitPiece(piece, frame, a, b, tol, positions, left, right)) return false;
+    stack.push_back({left, contactsCut});
+    stack.push_back({right, contactsCut});
+    return true;
+  };
+  while (!stack.empty()) {
+    Work work = std::move(stack.back());
+    stack.pop_back();
+    poly.clear();
+    for (std::uint32_t c : work.piece) poly.push_back(frame.at(positions[c]));
+    const PieceExtent x = extentOf(poly);
+    inside.clear();
+    double longestInside = 0;
+    if (!work.contactsCut)
+      for (const Segment2& s : segments) {
+        const double length = lengthInside(poly, s.a, s.b, tol);
+        if (length > tol) {
+          inside.push_back(s);
+          longestInside = std::max(longestInside, length);
+        }
+      }
+    if (inside.empty()) {
+      const bool elongated = x.length() > kMaxPieceAspect * x.width() && x.width() >= minChopWidth;
+      if (!(elongated && splitAcross(work.piece, x, 0.5 * (x.w0 + x.w1), true))) out.push_back(std::move(work.piece));
+      continue;
+    }
+    if (x.length() > kContactPieceSize * longestInside || x.length() > kMaxPieceAspect * x.width()) {
+      const double t = freeSplitAt(x, inside);
+      if (!std::isnan(t) && splitAcross(work.piece, x, t, false)) continue;
+    }
+    // Small enough (or no room to keep away from the edges): each edge splits the parts it crosses
+    // along its full line, within this piece.
+    local.assign(1, std::move(work.piece));
+    for (const Segment2& s : inside) {
+      next.clear();
+      for (const Piece& piece : local) {
+        poly.clear();
+        for (std::uint32_t c : piece) poly.push_back(frame.at(positions[c]));
+        if (lengthInside(poly, s.a, s.b, tol) > tol && splitPiece(piece, frame, s.a, s.b, tol, positions, left, right)) {
+          next.push_back(left);
+          next.push_back(right);
+        } else {
+          next.push_back(piece);
+        }
+      }
+      local.swap(next);
+    }
+    for (Piece& piece : local) stack.push_back({std::move(piece), true});
+  }
+  // The stack's order is depth first from the last split: emit in a fixed, position-independent order.
+  std::reverse(out.begin(), out.end());
+}
+
 }  // namespace
 
 ContactCuts cutAtContacts(Scene& scene) {
@@ -171,9 +326,11 @@ ContactCuts cutAtContacts(Scene& scene) {
   patches.reserve(scene.patches.size());
   std::vector<std::uint32_t> stamp(edges.size(), std::numeric_limits<std::uint32_t>::max());
   std::vector<std::uint32_t> candidates;
-  std::vector<Piece> pieces, next;
-  std::vector<Vec2> poly;
-  Piece left, right;
+  std::vector<Piece> pieces;
+  std::vector<Segment2> segments;
+  // Narrower pieces are not split for their shape: their area is too small to matter (3.4 cm in a
+  // 5 × 4 × 2.6 m room), and a sliver along a wall would become hundreds of pieces.
+  const double minChopWidth = 5e-3 * diagonal;
 
   for (std::uint32_t pi = 0; pi < scene.patches.size(); ++pi) {
     const Patch& patch = scene.patches[pi];
@@ -195,7 +352,7 @@ ContactCuts cutAtContacts(Scene& scene) {
     });
     std::sort(candidates.begin(), candidates.end());  // file order, whatever the grid's
 
-    pieces.assign(1, Piece(patch.corners.begin(), patch.corners.begin() + patch.cornerCount));
+    segments.clear();
     for (std::uint32_t e : candidates) {
       const Edge& edge = edges[e];
       if (edge.patch == pi) continue;
@@ -216,23 +373,18 @@ ContactCuts cutAtContacts(Scene& scene) {
         if (!(other.normal.dot(patch.normal) < -(1 - 1e-9))) continue;
         if (!(ha > tol && hb > tol && ha <= gapTol && hb <= gapTol)) continue;
       }
-
       const Vec2 a = frame.at(ea), b = frame.at(eb);
       if ((b - a).norm() <= tol) continue;
-      next.clear();
-      for (const Piece& piece : pieces) {
-        poly.clear();
-        for (std::uint32_t c : piece) poly.push_back(frame.at(scene.positions[c]));
-        if (lengthInside(poly, a, b, tol) > tol &&
-            splitPiece(piece, frame, a, b, tol, scene.positions, left, right)) {
-          next.push_back(left);
-          next.push_back(right);
-        } else {
-          next.push_back(piece);
-        }
-      }
-      pieces.swap(next);
+      segments.push_back({a, b});
     }
+    // A triangle nothing stands on is left as it is: a tessellated surface's shapes are its
+    // author's, and splitting one would put T-vertices on its neighbours for no contact.
+    if (segments.empty() && patch.cornerCount == 3) {
+      patches.push_back(patch);
+      continue;
+    }
+    decompose(Piece(patch.corners.begin(), patch.corners.begin() + patch.cornerCount), frame, segments, tol,
+              minChopWidth, scene.positions, pieces);
 
     if (pieces.size() == 1) {
       patches.push_back(patch);

@@ -1,4 +1,4 @@
-// Contact cuts: a patch is cut along the edges of the surfaces that stand on it, so no element straddles a contact line.
+// Contact cuts: a patch is cut along the edges of the surfaces that stand on it, so no element straddles a contact line, into well-shaped pieces.
 #pragma once
 
 #include <cstddef>
@@ -23,11 +23,17 @@ struct ContactCuts {
 /// its power into the solid standing on it, where it is lost (issue 10).
 ///
 /// Each contact edge splits the pieces it crosses along its full line, within those pieces
-/// only, so afterwards every contact edge lies on piece boundaries. Pieces are convex; each
-/// becomes a triangle or quad, or (more corners) quads and a triangle fanned from its first
-/// corner. Pieces keep their patch's material, normal and source line; the two sides of a cut
-/// share its new vertices, and a piece's edge may carry a neighbour's cut vertex in its middle
-/// (a T-vertex, as between quadtree leaves; conformed() mends it in the exports).
+/// only, so afterwards every contact edge lies on piece boundaries. But first a piece much larger
+/// than the edges in it (more than 3 × the longest) is split across its long side, away from
+/// them, so that their lines cut a piece of a few footprints round them, not the whole floor
+/// into strips; and every quad or cut piece longer than 3 × its width is split across its middle
+/// (issue 24: a quadtree keeps its patch's shape, so an elongated patch gives elongated faces,
+/// and the Gouraud floor showed streaks along them). A triangle nothing stands on is kept as
+/// it is. Pieces are convex; each becomes a triangle or quad, or (more corners) quads and a
+/// triangle fanned from its first corner. Pieces keep their patch's material, normal and source
+/// line; the two sides of a cut share its new vertices, and a piece's edge may carry a
+/// neighbour's cut vertex in its middle (a T-vertex, as between quadtree leaves; conformed()
+/// mends it in the exports).
 /// A patch is cut along the outline of a closed gap too: a face parallel to it, facing it, at most
 /// kClosedGap·D in front of it (a bookcase's back 1 mm from its wall), so the part that sees
 /// only that face is a patch of its own and its near-black radiosity is not averaged with the

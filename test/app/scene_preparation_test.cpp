@@ -38,10 +38,13 @@ TEST(PrepareScene, RemovesTheFloorUnderTheBoxAndNothingElse) {
   const std::size_t before = s.patches.size();
   const ScenePreparation done = prepareScene(s, true);
   EXPECT_EQ(done.cutPatches, 1u);
-  EXPECT_EQ(done.pieces, 5u);  // the floor around and under the 0.6 × 0.6 footprint
+  // The 2 × 2 floor is longer than kContactPieceSize (3) × the 0.6 × 0.6 footprint's side, so it
+  // is first split once away from the footprint, then the footprint's four lines cut the piece
+  // that holds it into five: six pieces, one of them under the box.
+  EXPECT_EQ(done.pieces, 6u);
   EXPECT_EQ(done.hiddenPieces, 1u);
   EXPECT_NEAR(done.hiddenArea, 0.36, 1e-12);
-  EXPECT_EQ(s.patches.size(), before - 1 + 5 - 1);
+  EXPECT_EQ(s.patches.size(), before - 1 + 6 - 1);
   EXPECT_NEAR(materialArea(s, materialIndex(s, "room")), 4 * 6 - 0.36, 1e-9);  // six 2 × 2 faces
 }
 

@@ -508,8 +508,8 @@ TEST(RefineMaxFaces, StaysWithinTheBudgetAndReportsTheTrials) {
 
   const RunResult tooFew = run(s, {"refine", "cornell-box", "--max-faces", "10", "-o", "out/d.ply"});
   EXPECT_EQ(tooFew.exitCode, 1) << describe(tooFew);
-  // 33: the patches meshed, after the contact cuts (24 read; see Refine.CornellBoxWrites...).
-  EXPECT_TRUE(contains(tooFew.err, "33 patches")) << describe(tooFew);
+  // 39: the patches meshed, after the contact cuts (24 read; see Refine.CornellBoxWrites...).
+  EXPECT_TRUE(contains(tooFew.err, "39 patches")) << describe(tooFew);
   EXPECT_FALSE(fs::exists(s.out() / "d.ply"));
 }
 

@@ -517,9 +517,11 @@ TEST(Refine, CornellBoxWritesConsistentPlyObjAndReport) {
   const auto leaves = report.at("counts").at("leaves").get<std::size_t>();
   EXPECT_EQ(report.at("settings").at("rays").get<unsigned long long>(), 20000u);
   EXPECT_EQ(report.at("counts").at("patches").get<std::size_t>(), 24u);  // data/scenes/cornell_box.obj
-  // The floor is cut along both blocks' footprints into 14 pieces, and the 4 under the blocks
-  // are removed (app/scene_preparation.h): 24 − 1 + 14 − 4.
-  EXPECT_EQ(report.at("counts").at("patches_meshed").get<std::size_t>(), 33u);
+  // The floor is split away from the blocks, then cut along their footprints: 20 pieces, and the
+  // 4 under the blocks are removed (app/scene_preparation.h): 24 − 1 + 20 − 4.
+  EXPECT_EQ(report.at("counts").at("contact_pieces").get<std::size_t>(), 20u);
+  EXPECT_EQ(report.at("counts").at("hidden_pieces_removed").get<std::size_t>(), 4u);
+  EXPECT_EQ(report.at("counts").at("patches_meshed").get<std::size_t>(), 39u);
   EXPECT_GT(leaves, 24u) << "the default oracle should refine the Cornell box";
 
   const Ply ply = parsePly(readFile(s.out() / "a.ply"));

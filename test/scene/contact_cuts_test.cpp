@@ -164,7 +164,9 @@ TEST(ContactCuts, ATriangleFootprintOnATriangleFloorGivesConvexPiecesThatTileIt)
   const double area = s.patches[0].area;
   const ContactCuts cuts = cutAtContacts(s);
   ASSERT_EQ(cuts.cutPatches, 1u);
-  ASSERT_EQ(cuts.pieces.size(), 2u);
+  // At least the two sides of the wall's line (the floor is more than kContactPieceSize × the
+  // 1.56-long edge, so it is first split away from it too).
+  ASSERT_GE(cuts.pieces.size(), 2u);
   double sum = 0;
   for (std::uint32_t p : cuts.pieces) {
     const Patch& piece = s.patches[p];
@@ -178,6 +180,75 @@ TEST(ContactCuts, ATriangleFootprintOnATriangleFloorGivesConvexPiecesThatTileIt)
     }
   }
   EXPECT_NEAR(sum, area, 1e-12 * area);
+  EXPECT_EQ(cutAtContacts(s).cutPatches, 0u);  // the wall's edge lies on piece boundaries
+}
+
+/// Longest side squared over area: the written mesh's aspect ratio (surface/mesh_quality.h),
+/// a triangle counted as the parallelogram it halves.
+double aspectRatio(const Scene& s, const Patch& p) {
+  double longest = 0;
+  for (int k = 0; k < p.cornerCount; ++k)
+    longest = std::max(longest, (s.corner(p, (k + 1) % p.cornerCount) - s.corner(p, k)).squaredNorm());
+  return longest / (p.cornerCount == 3 ? 2 * p.area : p.area);
+}
+
+TEST(ContactCuts, AThinLegCutsAGradedPatchAroundItsFootprintNotStripsAcrossTheFloor) {
+  // A 10 × 10 floor and a 0.1 × 0.1 leg standing on it at x, z in [3, 3.1]. Full-line cuts
+  // would make strips 0.1 wide and up to 10 long (aspect ratio 100) across the floor; the floor
+  // is first split away from the leg down to about kContactPieceSize (3) leg widths, so the
+  // leg's lines cut only that piece.
+  Scene s;
+  s.materials = {Material{"floor", Rgb(0.5, 0.5, 0.5), Rgb()}, Material{"leg", Rgb(0.5, 0.5, 0.5), Rgb()}};
+  addPatch(s, {{0, 0, 0}, {0, 0, 10}, {10, 0, 10}, {10, 0, 0}}, 0);
+  const double a = 3, b = 3.1, h = 1;
+  addPatch(s, {{a, 0, a}, {a, 0, b}, {a, h, b}, {a, h, a}}, 1);  // -x
+  addPatch(s, {{b, 0, a}, {b, h, a}, {b, h, b}, {b, 0, b}}, 1);  // +x
+  addPatch(s, {{a, 0, a}, {a, h, a}, {b, h, a}, {b, 0, a}}, 1);  // -z
+  addPatch(s, {{a, 0, b}, {b, 0, b}, {b, h, b}, {a, h, b}}, 1);  // +z
+  const ContactCuts cuts = cutAtContacts(s);
+  EXPECT_NEAR(floorArea(s), 100.0, 1e-9);
+  int footprints = 0, floorPieces = 0;
+  double elongatedArea = 0;
+  for (const Patch& p : s.patches) {
+    if (p.material != 0) continue;
+    ++floorPieces;
+    Vec3 c = Vec3::Zero();
+    for (int k = 0; k < p.cornerCount; ++k) c += s.corner(p, k);
+    c /= p.cornerCount;
+    if (c.x() > a && c.x() < b && c.z() > a && c.z() < b) {
+      ++footprints;
+      EXPECT_NEAR(p.area, 0.01, 1e-12);
+    }
+    // Every piece at least 0.07 wide (5e-3 of the diagonal, the narrowest split for its shape)
+    // is split until its long side is at most 3 × its width: aspect ratio at most 3 for these
+    // rectangles. None is narrower here: the leg's strips are kept a third of its width apart.
+    EXPECT_LE(aspectRatio(s, p), 3 + 1e-9) << "piece of area " << p.area << " at " << c.transpose();
+    if (aspectRatio(s, p) > 4) elongatedArea += p.area;
+  }
+  EXPECT_EQ(footprints, 1);
+  EXPECT_EQ(elongatedArea, 0.0);
+  // Graded, not a uniform grid: each halving from 10 down to ~0.3 (five levels per axis) leaves
+  // one piece aside, then the leg's four lines cut the last piece into at most 9.
+  EXPECT_LE(floorPieces, 2 * 6 + 9);
+  EXPECT_GE(cuts.pieces.size(), 9u);
+  const std::size_t patchCount = s.patches.size();
+  EXPECT_EQ(cutAtContacts(s).cutPatches, 0u);
+  EXPECT_EQ(s.patches.size(), patchCount);
+}
+
+TEST(ContactCuts, AnElongatedWallIsSplitAcrossItsLengthAndATriangleIsLeftAlone) {
+  // A 12 × 1 wall nothing stands on: split across its long side until each piece is at most 3
+  // long for its width of 1 (12 → 6 → 3: four pieces). A long thin triangle (a tessellated
+  // surface's) keeps its author's shape.
+  Scene s;
+  s.materials = {Material{"m", Rgb(0.5, 0.5, 0.5), Rgb()}};
+  addPatch(s, {{0, 0, 0}, {0, 1, 0}, {12, 1, 0}, {12, 0, 0}}, 0);
+  addPatch(s, {{0, 0, 5}, {12, 0, 5}, {0, 0.5, 5}}, 0);
+  const ContactCuts cuts = cutAtContacts(s);
+  EXPECT_EQ(cuts.cutPatches, 1u);
+  ASSERT_EQ(cuts.pieces.size(), 4u);
+  for (std::uint32_t p : cuts.pieces) EXPECT_NEAR(s.patches[p].area, 3.0, 1e-12);
+  EXPECT_EQ(s.patches.size(), 5u);
 }
 
 TEST(ContactCuts, ManyCornersBecomeQuadsAndATriangle) {
