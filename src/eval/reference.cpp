@@ -163,9 +163,16 @@ class PathTracer {
 
 }  // namespace
 
+int effectiveMinProbesPerPatch(const Scene& scene, int total, int minPerPatch) {
+  const std::size_t patches = std::max<std::size_t>(1, scene.patches.size());
+  const auto share = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(0, total)) / patches, 1 << 20));
+  return std::min(minPerPatch, std::max(4, share));
+}
+
 std::vector<Probe> stratifiedProbes(const Scene& scene, int total, int minPerPatch, std::uint64_t seed) {
   std::vector<Probe> probes;
   const double sceneArea = scene.totalArea();
+  minPerPatch = effectiveMinProbesPerPatch(scene, total, minPerPatch);
   for (std::uint32_t p = 0; p < scene.patches.size(); ++p) {
     const Patch& patch = scene.patches[p];
     const double wanted = std::max<double>(minPerPatch, std::round(total * patch.area / sceneArea));

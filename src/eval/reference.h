@@ -29,7 +29,8 @@ inline constexpr double kReferencePathBudget = 2000.0 * 65536.0;
 struct ReferenceOptions {
   /// Probes in the whole scene, distributed in proportion to patch area...
   int probes = 2000;
-  /// ...but at least this many on every patch (so small patches are resolved too).
+  /// ...but at least this many on every patch (so small patches are resolved too), or
+  /// total / patches where that is fewer (effectiveMinProbesPerPatch).
   int minProbesPerPatch = 16;
   /// Random walks per probe; the standard error falls as 1/sqrt(paths). 0: automatic
   /// (automaticPathsPerProbe: the same total paths whatever the probe count, so a scene of many
@@ -58,9 +59,17 @@ struct Reference {
   double seconds = 0;
 };
 
-/// Stratified probes: patch p gets n_p = max(minPerPatch, round(total · A_p / A)) probes, on a
-/// jittered √n_p × √n_p grid over its parameter domain (quads) or over the triangle's
-/// square-to-triangle map, each standing for the area of its cell. Deterministic in seed.
+/// The per-patch floor stratifiedProbes applies: minPerPatch, but no more than total / patches
+/// (and at least 4), so that a scene of many patches does not spread its reference's paths over
+/// many times `total` probes. Why: the paths are a fixed budget (kReferencePathBudget), so each
+/// probe's noise grows with the probe count; at 16 per patch the cube room's 693 patches took
+/// 11 k probes and a reference noise of 0.0075, over half the default mesh's raw error.
+int effectiveMinProbesPerPatch(const Scene& scene, int total, int minPerPatch);
+
+/// Stratified probes: patch p gets n_p = max(floor, round(total · A_p / A)) probes (floor:
+/// effectiveMinProbesPerPatch), on a jittered √n_p × √n_p grid over its parameter domain (quads)
+/// or over the triangle's square-to-triangle map, each standing for the area of its cell.
+/// Deterministic in seed.
 std::vector<Probe> stratifiedProbes(const Scene& scene, int total, int minPerPatch, std::uint64_t seed);
 
 /// Path-traces B = E + ρ·H at every probe: direct light by next-event estimation towards the

@@ -58,6 +58,10 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& o) {
   if (scene.sky.maxComponent() > 0) f.value(scene.sky);
   f.value(o.probes);
   f.value(o.minProbesPerPatch);
+  // The floor as applied, where it is below the option's (many patches), so such a scene's
+  // reference is not one traced when the option alone set it; other keys stay as they were.
+  if (const int floor = effectiveMinProbesPerPatch(scene, o.probes, o.minProbesPerPatch); floor != o.minProbesPerPatch)
+    f.value(floor);
   // The paths as traced: an automatic count (0) is keyed by what it resolves to, so a change
   // of the budget cannot return a reference traced under the old one.
   f.value(o.pathsPerProbe > 0 ? o.pathsPerProbe

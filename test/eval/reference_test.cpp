@@ -34,6 +34,25 @@ TEST(StratifiedProbes, CoverEveryPatchAndSumToItsArea) {
   }
 }
 
+TEST(StratifiedProbes, ManyPatchesLowerThePerPatchFloorSoTheProbesStayNearTheTotal) {
+  // The Cornell box's 24 patches: 2000 / 24 = 83 a patch is above the floor, which holds.
+  const Scene box = loadScene("cornell_box");
+  EXPECT_EQ(effectiveMinProbesPerPatch(box, 2000, 16), 16);
+  // The same box split into 1000 patches' worth: the floor falls to total / patches (at least 4).
+  Scene many = box;
+  many.patches.resize(700, box.patches[0]);
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 2000, 16), 4);   // 2000 / 700 = 2, raised to 4
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 7000, 16), 10);  // 7000 / 700
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 2000, 1), 1);    // a floor asked below 4 is kept
+  // With the floor at 16 the 700 patches would take at least 700 × 16 = 11200 probes; at 4 the
+  // probes are the area shares (about 2000) plus at most 4 on each smaller patch.
+  const auto probes = stratifiedProbes(many, 2000, 16, 1);
+  EXPECT_LE(probes.size(), 2000u + 700u * 4u + 700u * 2u);  // + rounding up to a square grid each
+  std::vector<int> count(many.patches.size(), 0);
+  for (const Probe& p : probes) ++count[p.patch];
+  for (int c : count) EXPECT_GE(c, 4);
+}
+
 TEST(Reference, FurnaceIsTwoEverywhere) {
   // Closed cube, ρ = 0.5, E = 1 everywhere: B = E/(1−ρ) = 2 at every point. The estimator is
   // unbiased (Russian roulette included), so each probe is within a few standard errors of 2;
