@@ -886,6 +886,12 @@ TEST(Refine, TheCornellBoxInMillimetresIsWrittenInMetresForGltfOnly) {
   EXPECT_EQ(units.at("outputs").at(1).at("scale"), 1.0);
   EXPECT_TRUE(contains(r.out, "wrote out/a.glb (positions in m)")) << describe(r);
   EXPECT_TRUE(contains(r.err, "units: scene in mm (from the scene file)")) << describe(r);
+  // The PLY is in mm, which Blender would read as metres: the run says so, and how to avoid it.
+  EXPECT_TRUE(contains(r.out, "note: positions not in metres")) << describe(r);
+  EXPECT_TRUE(contains(r.out, "--units m writes metres")) << describe(r);
+  const RunResult metres = run(s, concat({"refine", "cornell-box", "-o", "out/n.ply", "--units", "m"}, kFast));
+  ASSERT_EQ(metres.exitCode, 0) << describe(metres);
+  EXPECT_FALSE(contains(metres.out, "not in metres")) << describe(metres);
 
   // --units scene keeps millimetres in the glb too; --units m converts every file.
   ASSERT_EQ(run(s, concat({"refine", "cornell-box", "-q", "-o", "out/b.glb", "--units", "scene"}, kFast)).exitCode, 0);

@@ -121,7 +121,16 @@ int runRefine(RefineArguments& args) {
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
                 r.lightmap->texelSize, r.lightmap->charts, r.lightmap->seconds);
-  for (const auto& out : r.units.outputs) std::printf("  wrote %s (positions in %s)\n", out.file.c_str(), out.unit.c_str());
+  bool notMetres = false;
+  for (const auto& out : r.units.outputs) {
+    std::printf("  wrote %s (positions in %s)\n", out.file.c_str(), out.unit.c_str());
+    notMetres = notMetres || out.unit != "m";
+  }
+  // Blender reads OBJ and PLY positions as metres: the Cornell box's millimetres arrive as a
+  // 556 m box (docs/viewing.md). A glb is always in metres.
+  if (notMetres)
+    std::printf("  note: positions not in metres; Blender and other viewers that read metres show them at the wrong "
+                "scale (--units m writes metres)\n");
   if (r.lightmap) std::printf("  wrote %s\n  wrote %s\n", r.lightmap->file.c_str(), r.lightmap->png.c_str());
   return 0;
 }
