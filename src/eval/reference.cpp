@@ -165,7 +165,9 @@ class PathTracer {
 
 int effectiveMinProbesPerPatch(const Scene& scene, int total, int minPerPatch) {
   const std::size_t patches = std::max<std::size_t>(1, scene.patches.size());
-  const auto share = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(0, total)) / patches, 1 << 20));
+  const std::size_t asked = static_cast<std::size_t>(std::max(0, total));
+  if (patches * static_cast<std::size_t>(std::max(0, minPerPatch)) <= 2 * asked) return minPerPatch;
+  const auto share = static_cast<int>(std::min<std::size_t>(asked / patches, 1 << 20));
   return std::min(minPerPatch, std::max(4, share));
 }
 

@@ -59,8 +59,9 @@ struct Reference {
   double seconds = 0;
 };
 
-/// The per-patch floor stratifiedProbes applies: minPerPatch, but no more than total / patches
-/// (and at least 4), so that a scene of many patches does not spread its reference's paths over
+/// The per-patch floor stratifiedProbes applies: minPerPatch, unless the floor alone would take
+/// more than twice the `total` probes asked; then total / patches (at least 4, at most
+/// minPerPatch), so that a scene of many patches does not spread its reference's paths over
 /// many times `total` probes. Why: the paths are a fixed budget (kReferencePathBudget), so each
 /// probe's noise grows with the probe count; at 16 per patch the cube room's 693 patches took
 /// 11 k probes and a reference noise of 0.0075, over half the default mesh's raw error.

@@ -35,15 +35,19 @@ TEST(StratifiedProbes, CoverEveryPatchAndSumToItsArea) {
 }
 
 TEST(StratifiedProbes, ManyPatchesLowerThePerPatchFloorSoTheProbesStayNearTheTotal) {
-  // The Cornell box's 24 patches: 2000 / 24 = 83 a patch is above the floor, which holds.
+  // The Cornell box's 24 patches: the floor takes 24 × 16 = 384 probes of the 2000, and holds;
+  // so does a floor that takes up to twice the total (24 × 64 = 1536 ≤ 2 × 800).
   const Scene box = loadScene("cornell_box");
   EXPECT_EQ(effectiveMinProbesPerPatch(box, 2000, 16), 16);
-  // The same box split into 1000 patches' worth: the floor falls to total / patches (at least 4).
+  EXPECT_EQ(effectiveMinProbesPerPatch(box, 800, 64), 64);
+  // 700 patches: the floor alone would take 11 200 probes, over twice the total, so it falls to
+  // total / patches (at least 4).
   Scene many = box;
   many.patches.resize(700, box.patches[0]);
-  EXPECT_EQ(effectiveMinProbesPerPatch(many, 2000, 16), 4);   // 2000 / 700 = 2, raised to 4
-  EXPECT_EQ(effectiveMinProbesPerPatch(many, 7000, 16), 10);  // 7000 / 700
-  EXPECT_EQ(effectiveMinProbesPerPatch(many, 2000, 1), 1);    // a floor asked below 4 is kept
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 2000, 16), 4);  // 2000 / 700 = 2, raised to 4
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 5000, 16), 7);  // 5000 / 700
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 6000, 16), 16); // 11 200 <= 2 × 6000: kept
+  EXPECT_EQ(effectiveMinProbesPerPatch(many, 2000, 1), 1);   // a floor asked below 4 is kept
   // With the floor at 16 the 700 patches would take at least 700 × 16 = 11200 probes; at 4 the
   // probes are the area shares (about 2000) plus at most 4 on each smaller patch.
   const auto probes = stratifiedProbes(many, 2000, 16, 1);
