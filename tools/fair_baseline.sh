@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The default refine against the fair baseline of issue 25: the uniform mesh (`--oracle uniform`)
+# with the same gather, fit and display refinement, at the default's faces (`--max-faces N`) and
+# at the default's total rays (`--vertex-rays` scaled until the run's rays match), judged by the
+# probe reference (`--reference`, cached), seeds 1-3, on the built-ins and the held-out room.
+#
+#   tools/fair_baseline.sh [OUT] (default OUT: out/fair_baseline; $RADMESH: another binary;
+#                                 $SEEDS: default "1 2 3"; $CACHE: reference cache folder)
+#
+# Prints a Markdown table: per scene the faces, the raw Gouraud error (relative L2 of luminance)
+# of the default and of uniform at equal faces, their ratio, and both runs' total rays; then
+# uniform at equal rays (its faces, error and rays). The reference's noise is in the scene column.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="${1:-$root/out/fair_baseline}"
+radmesh="${RADMESH:-$root/build/release/tools/radmesh/radmesh}"
+seeds="${SEEDS:-1 2 3}"
+cache="${CACHE:-$out/reference_cache}"
+[[ -x "$radmesh" ]] || { echo "fair_baseline.sh: $radmesh not found; build it first" >&2; exit 2; }
+mkdir -p "$out"
+
+run() {  # run NAME ARGS...: one refine with the reference, its report in OUT/NAME.json
+  local name="$1"
+  shift
+  "$radmesh" refine "$@" --threads 2 --reference --reference-cache "$cache" -q -o "$out/$name.ply" \
+    --report "$out/$name.json" >"$out/$name.log" 2>&1 || { echo "fair_baseline.sh: $name failed; see $out/$name.log" >&2; exit 1; }
+}
+field() { /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+
+echo "| scene (reference noise) | seed | faces | raw Gouraud: default | uniform, equal faces | uniform / default | rays (M): default | uniform | uniform at equal rays: faces | its raw Gouraud | its rays (M) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+for item in "cornell-box" "cube-room" "furnished-room" "furnished-room --sky 1,1,1"; do
+  read -r -a words <<<"$item"
+  tag="${words[0]}${words[1]:+-sky}"
+  for seed in $seeds; do
+    run "$tag-$seed-default" "${words[@]}" --seed "$seed"
+    faces="$(field "$out/$tag-$seed-default.json" "r['counts']['faces_written']")"
+    rays="$(field "$out/$tag-$seed-default.json" "r['cost']['rays']['total']")"
+    run "$tag-$seed-uniform" "${words[@]}" --seed "$seed" --oracle uniform --max-faces "$faces"
+    # Equal rays: the uniform mesh at the default's faces spends more (its face-budget search,
+    # its display refinement); scale every gather point's rays by the ratio, once, and report
+    # what the run then spent (it is not exactly the target: the search's trials vary).
+    urays="$(field "$out/$tag-$seed-uniform.json" "r['cost']['rays']['total']")"
+    vr="$(/usr/bin/python3 -c "print(max(16, round(512 * $rays / $urays)))")"  # 512: the default
+    run "$tag-$seed-uniform-rays" "${words[@]}" --seed "$seed" --oracle uniform --max-faces "$faces" --vertex-rays "$vr"
+    /usr/bin/python3 - "$out/$tag-$seed" "$item" "$seed" <<'PY'
+import json, sys
+base, item, seed = sys.argv[1:]
+d, u, q = (json.load(open(f"{base}-{arm}.json")) for arm in ("default", "uniform", "uniform-rays"))
+err = lambda r: r["error"]["gouraud"]["rel_l2_luminance"]
+mrays = lambda r: r["cost"]["rays"]["total"] / 1e6
+print(f"| {item} ({d['error']['reference_noise']:.4f}) | {seed} | {d['counts']['faces_written']} | {err(d):.4f} | "
+      f"{err(u):.4f} | {err(u) / err(d):.2f} | {mrays(d):.1f} | {mrays(u):.1f} | {q['counts']['faces_written']} | "
+      f"{err(q):.4f} | {mrays(q):.1f} |")
+PY
+  done
+done
