@@ -24,6 +24,7 @@ namespace {
 
 constexpr std::uint64_t kFitStream = 1ull << 60;  // apart from vertices' (v) and test points' (1 << 63)
 
+
 /// A leaf face's polygon (OpenMesh vertex order, T-vertices included: any number of corners)
 /// and its fan centre (area centroid) with the centre value's weight of every corner, as the
 /// display computes them (FanCentreWeights). Reused from face to face, so its storage is kept.
@@ -141,9 +142,9 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
     const ElementId e = leaves[i];
     polygonOf(mesh, e, poly);
     const auto n = static_cast<std::size_t>(poly.n);
-    const double weight = mesh.area(e) / static_cast<double>(count + n);
+    const double pointWeight = mesh.area(e) / static_cast<double>(count + n);
     local.assign(n * n, 0.0);
-    auto addSample = [&](const Rgb& b) {
+    auto addSample = [&](const Rgb& b, double weight) {
       for (std::size_t a = 0; a < n; ++a) {
         if (phi[a] == 0) continue;
         const auto row = static_cast<Index>(poly.vertex[a]);
@@ -155,12 +156,12 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
     };
     for (std::size_t k = 0; k < count; ++k) {
       basisAt(poly, mesh.normal(e), points[i * count + k], phi);
-      addSample(values[i * count + k]);
+      addSample(values[i * count + k], pointWeight);
     }
     for (std::size_t a = 0; a < n; ++a) {  // the corners' own gathered values
       phi.assign(n, 0.0);
       phi[a] = 1;
-      addSample(vertexValues[poly.vertex[a]].radiosity);
+      addSample(vertexValues[poly.vertex[a]].radiosity, kFitCornerWeight * pointWeight);
     }
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t c = 0; c < n; ++c)

@@ -13,6 +13,20 @@
 
 namespace radmesh {
 
+/// The weight of a face's corners' own gathered values in its fit, as a fraction of a fit
+/// point's. They keep the normal equations positive definite (every vertex has a sample with
+/// φ = 1), but a corner's value is the field at one point, and at a concave edge or a closed
+/// gap that point sees what the face's interior does not (the edge of a bookcase's back 1 mm
+/// from a wall sees half the room; its interior sees nothing). At a full fit point's weight the
+/// four corners were a fifth of a quad's quadrature and pulled its surface toward them. Tried on
+/// the built-in scenes (2000 × 65536 reference, seeds 1-3): 1 (before) 0.0078 / 0.0083 / 0.0088
+/// raw Gouraud on the Cornell box and 0.0115 / 0.0117 / 0.0117 on the cube room; 0.05: 0.0078 /
+/// 0.0081 / 0.0088 and 0.0110 / 0.0114 / 0.0113 (0.25 on the Cornell box's seed 1: 0.0076). On
+/// the furnished room 0.05 took the bookcase's back from 0.0033 to 0.0004 (truth 3e-5) and the
+/// raw error from 0.0182 to 0.0141 (0.25: 0.0146); that room informed the choice of 0.05 over
+/// 0.25, so it is no longer held out for this constant (docs/results.md).
+inline constexpr double kFitCornerWeight = 0.05;
+
 /// Settings of the vertex fit.
 struct VertexFitOptions {
   // The defaults are fitOptions(VertexGatherOptions{}): refine's fit (the test
@@ -51,9 +65,11 @@ VertexFitOptions fitOptions(const VertexGatherOptions& options);
 std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options);
 
 /// Replaces `vertexValues` (one per OpenMesh vertex: the radiosity gathered at each vertex) by
-/// the values v minimising Σ_f Σ_{samples s of f} w_f (G_v(x_s) − B_s)², where the samples of
-/// leaf face f are its vertexFitPoints and its corners (their gathered values), each standing
-/// for area_f / (points + corners), and G_v is the face's fan interpolating v, its centre value
+/// the values v minimising Σ_f Σ_{samples s of f} w_s (G_v(x_s) − B_s)², where the samples of
+/// leaf face f are its vertexFitPoints, each of weight w = area_f / (points + corners), and its
+/// corners (their gathered values) at kFitCornerWeight · w (they keep the system positive definite; a
+/// corner's point value at a concave edge or a closed gap is not its face's light), and G_v is
+/// the face's fan interpolating v, its centre value
 /// the display's (FanCentreWeights, without PolygonFan's clamp). That is the
 /// least-squares (L2) projection of the gathered field onto the displayed surfaces, by a
 /// quadrature, and it is what the displayed error measures.

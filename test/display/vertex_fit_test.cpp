@@ -185,8 +185,9 @@ TEST(VertexFit, TheDisplayedSurfaceKeepsTheSamplesMeanOnFacesWithTVertices) {
     }
     for (auto vh : r.mesh.surface().fv_range(r.mesh.face(e))) {
       const auto v = static_cast<std::size_t>(vh.idx());
-      residual += w * (fitted[v].radiosity.r - gathered[v].radiosity.r);
-      total += w * gathered[v].radiosity.r;
+      // The corners' own samples, at their weight in the objective.
+      residual += kFitCornerWeight * w * (fitted[v].radiosity.r - gathered[v].radiosity.r);
+      total += kFitCornerWeight * w * gathered[v].radiosity.r;
     }
   }
   EXPECT_NEAR(residual / total, 0.0, 1e-8);
