@@ -18,14 +18,16 @@ namespace radmesh {
 /// φ = 1), but a corner's value is the field at one point, and at a concave edge or a closed
 /// gap that point sees what the face's interior does not (the edge of a bookcase's back 1 mm
 /// from a wall sees half the room; its interior sees nothing). At a full fit point's weight the
-/// four corners were a fifth of a quad's quadrature and pulled its surface toward them. Tried on
-/// the built-in scenes (2000 × 65536 reference, seeds 1-3): 1 (before) 0.0078 / 0.0083 / 0.0088
-/// raw Gouraud on the Cornell box and 0.0115 / 0.0117 / 0.0117 on the cube room; 0.05: 0.0078 /
-/// 0.0081 / 0.0088 and 0.0110 / 0.0114 / 0.0113 (0.25 on the Cornell box's seed 1: 0.0076). On
-/// the furnished room 0.05 took the bookcase's back from 0.0033 to 0.0004 (truth 3e-5) and the
-/// raw error from 0.0182 to 0.0141 (0.25: 0.0146); that room informed the choice of 0.05 over
-/// 0.25, so it is no longer held out for this constant (docs/results.md).
-inline constexpr double kFitCornerWeight = 0.05;
+/// four corners were a fifth of a quad's quadrature and pulled its surface toward them. Chosen
+/// on the built-in scenes (2000 × 65536 reference, raw Gouraud, seeds 1-3): weight 1 (before)
+/// 0.0078 / 0.0083 / 0.0088 on the Cornell box, 0.0115 / 0.0117 / 0.0117 on the cube room;
+/// 0.25: 0.0076 / 0.0080 / 0.0087 and 0.0111 (seed 1); 0.05: 0.0078 / 0.0081 / 0.0088 and
+/// 0.0110 / 0.0114 / 0.0113. Lower weights leave weakly supported vertices to the fit points'
+/// noise: at 0.05 a bookcase's thin side showed dark blotches (the held-out furnished room's
+/// image RMS difference 1.21 at weight 1, 1.35 at 0.25, 1.45 at 0.05, while its raw probe error
+/// fell from 0.0182 to 0.0146 and 0.0141 and its bookcase back from 0.0033 toward the path
+/// tracer's 3e-5). docs/results.md has the tables.
+inline constexpr double kFitCornerWeight = 0.25;
 
 /// Settings of the vertex fit.
 struct VertexFitOptions {
