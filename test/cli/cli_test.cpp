@@ -1260,12 +1260,12 @@ TEST(Refine, TheDefaultCornellBoxStaysAsAccurateAsItWasMeasured) {
   // A regression bound on the default pipeline's accuracy (issue 25), so that speed work
   // cannot lose accuracy unseen. The default refine of the Cornell box, seeds 1-3, against a
   // 2000-probe x 8192-path reference (noise 0.0074; computed once into the scratch cache, about
-  // 15 s on 2 cores). The bound, from the binary of 8b63579 (well-shaped contact cuts, the
-  // fit's corner weight) over seeds 1-6 with this reference: raw Gouraud errors 0.00997 0.01024
-  // 0.01079 0.01109 0.01095 0.01022, mean 0.01055, sample standard deviation 0.00046, so the
-  // mean of 3 seeds has standard deviation 0.00046/sqrt(3) = 0.00026; the bound is the mean + 3
-  // of those, 0.0113 (a 3-sigma one-sided bound; a change that makes the mesh 10 % worse,
-  // 0.0116, is past it). The same derivation at 921120d gave a mean of 0.01154 and a bound of
+  // 15 s on 2 cores). The bound, from the binary of 491bc8e (well-shaped contact cuts, the
+  // fit's corner weight 0.25) over seeds 1-6 with this reference: raw Gouraud errors 0.00985
+  // 0.01017 0.01068 0.01078 0.01062 0.01009, mean 0.01037, sample standard deviation 0.00038, so
+  // the mean of 3 seeds has standard deviation 0.00038/sqrt(3) = 0.00022; the bound is the mean
+  // + 3 of those, 0.0110 (a 3-sigma one-sided bound; a change that makes the mesh 10 % worse,
+  // 0.0114, is past it). The same derivation at 921120d gave a mean of 0.01154 and a bound of
   // 0.0125; 6312ffd's mean was 0.01176. The run is deterministic, so a pass or a fail repeats
   // for the same code.
   Scratch s;
@@ -1279,7 +1279,7 @@ TEST(Refine, TheDefaultCornellBoxStaysAsAccurateAsItWasMeasured) {
     EXPECT_NEAR(error.at("reference_noise").get<double>(), 0.0074, 0.0005) << "the reference the bound was derived with";
     sum += error.at("gouraud").at("rel_l2_luminance").get<double>();
   }
-  EXPECT_LT(sum / 3, 0.0113) << "the default Cornell box's mean raw Gouraud error over seeds 1-3";
+  EXPECT_LT(sum / 3, 0.0110) << "the default Cornell box's mean raw Gouraud error over seeds 1-3";
 }
 
 TEST(Refine, ReferenceReportsRegionsAndDiscretisationError) {
