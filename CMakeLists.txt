@@ -12,7 +12,6 @@ option(RADMESH_BUILD_BENCHMARKS "Build the Google Benchmark suite under test/ben
 option(RADMESH_BUILD_TOOLS "Build the radmesh command line (tools/)" ON)
 option(RADMESH_BUILD_E2E_TESTS "Build the end-to-end tests (test/cli, test/compare, test/catalogue: the executable on whole scenes; ctest label e2e)" ON)
 option(RADMESH_BUILD_FUZZERS "Build the libFuzzer targets under test/fuzz (needs clang; see the fuzz preset)" OFF)
-set(RADMESH_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for the test executables' own sources (the asan preset: -O0)")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RadmeshDependencies)

@@ -33,12 +33,6 @@ function(radmesh_add_test name)
   target_compile_definitions(test_${name} PRIVATE
     RADMESH_DATA_DIR="${RADMESH_DATA_DIR}" RADMESH_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
   radmesh_set_warnings(test_${name})
-  # The sanitizer preset compiles the tests' own sources at -O0 (RADMESH_TEST_COMPILE_OPTIONS):
-  # the code under test is the libraries', built at the preset's -O1, and the test sources are
-  # most of the build's compile time (gtest's macros, fixtures) while their run time is small.
-  if(RADMESH_TEST_COMPILE_OPTIONS)
-    target_compile_options(test_${name} PRIVATE ${RADMESH_TEST_COMPILE_OPTIONS})
-  endif()
   if(ARG_ONE_PROCESS)
     add_test(NAME ${name} COMMAND test_${name})
     if(ARG_LABELS)

@@ -55,8 +55,7 @@ case "$mode" in
     # plain `cmake --build --preset release && ctest --preset release` runs them in Release too).
     cmake --build --preset release --target e2e_tests radmesh_bench
     ctest --preset release -L e2e -j2
-    # Every unit test (test/<module>) under AddressSanitizer + UndefinedBehaviorSanitizer (the
-    # libraries at -O1, the tests' own sources at -O0: most of the compile time, little of the run;
+    # Every unit test (test/<module>) under AddressSanitizer + UndefinedBehaviorSanitizer (-O1,
     # build/asan): any report aborts the test. The asan preset leaves the e2e tests and the
     # executable out (RADMESH_BUILD_E2E_TESTS, RADMESH_BUILD_TOOLS OFF): at 10-20x the Release
     # time they were most of the sanitizer run; the readers they feed bad input to are fuzzed
