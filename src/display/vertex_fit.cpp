@@ -24,7 +24,6 @@ namespace {
 
 constexpr std::uint64_t kFitStream = 1ull << 60;  // apart from vertices' (v) and test points' (1 << 63)
 
-
 /// A leaf face's polygon (OpenMesh vertex order, T-vertices included: any number of corners)
 /// and its fan centre (area centroid) with the centre value's weight of every corner, as the
 /// display computes them (FanCentreWeights). Reused from face to face, so its storage is kept.

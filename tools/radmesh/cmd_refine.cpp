@@ -127,7 +127,7 @@ int runRefine(RefineArguments& args) {
     notMetres = notMetres || out.unit != "m";
   }
   // Blender reads OBJ and PLY positions as metres: the Cornell box's millimetres arrive as a
-  // 556 m box (docs/viewing.md). A glb is always in metres.
+  // 556 m box (docs/viewing.md). A glb is in metres unless --units scene keeps the scene's unit.
   if (notMetres)
     std::printf("  note: positions not in metres; Blender and other viewers that read metres show them at the wrong "
                 "scale (--units m writes metres)\n");
