@@ -301,6 +301,7 @@ VertexGatherOptions displayGatherOptions(const RefineJob& job, const SolverOptio
   gather.adaptiveError = job.vertexError;
   gather.fitRaysPerPoint = job.fitRays;
   gather.vertexBounceFactor = job.vertexBounceFactor;
+  gather.indirectReuse = job.indirectReuse;
   gather.seed = solver.seed;
   gather.threads = solver.threads;
   return gather;

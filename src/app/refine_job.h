@@ -108,6 +108,9 @@ struct RefineJob {
   /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error
   /// at 0.68× the rays of 6312ffd's defaults (docs/performance.md).
   int vertexBounceFactor = kDisplayGather.vertexBounceFactor;
+  /// VertexGatherOptions::indirectReuse: fit points on faces no wider than this × their
+  /// corners' harmonic hit distance take their indirect light from the corners. 0: off.
+  double indirectReuse = kDisplayGather.indirectReuse;
   /// Points per leaf face gathered for the vertex fit (display/vertex_fit.h): vertex values
   /// that are the least-squares fit of the radiosity gathered over the faces, not the
   /// radiosity at the vertices. 0: the latter. Needs vertexRays > 0. 16, not 4: the Cornell

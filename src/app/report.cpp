@@ -97,7 +97,7 @@ constexpr std::string_view kReportSettings[] = {
     "solver",   "oracle",    "eps",  "samples",     "rays",          "iterations",  "average", "rays_per_leaf",
     "min_area", "max_depth", "seed", "threads",     "triangulate",   "exposure",    "tonemap", "scene_units",
     "units",    "emission",  "sky",  "vertex_rays", "display_share", "contact_cuts", "near_hit_radius", "vertex_fit",
-    "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor"};
+    "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "indirect_reuse"};
 
 }  // namespace
 

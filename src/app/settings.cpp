@@ -251,6 +251,17 @@ const Setting kSettings[] = {
              "vertex shows its value, and the fit's near hits read it",
      .get = [](const RefineJob& j) { return json(j.vertexBounceFactor); },
      .set = [](RefineJob& j, const json& v) { j.vertexBounceFactor = v.get<int>(); }},
+    {.key = "indirect_reuse",
+     .flag = "--indirect-reuse",
+     .type = SettingType::Real,
+     .min = 0,
+     .max = 1,
+     .help = "Irradiance caching for the fit's points: on a face no wider than this x the harmonic mean\n"
+             "distance of its corners' bounce hits (the scale the indirect light changes on), the points\n"
+             "trace half their shadow rays and no bounce rays, and take the indirect light interpolated from\n"
+             "the corners. Faces beside edges and contacts (short distances) gather in full. 0: off",
+     .get = [](const RefineJob& j) { return json(j.indirectReuse); },
+     .set = [](RefineJob& j, const json& v) { j.indirectReuse = v.get<double>(); }},
     {.key = "near_hit_radius",
      .flag = "--near-hit-radius",
      .type = SettingType::Real,
@@ -468,7 +479,7 @@ constexpr std::string_view kManifestKeys[] = {
     "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
     "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
     "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius",
-    "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor"};
+    "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "indirect_reuse"};
 
 bool isColourType(SettingType t) { return t == SettingType::Colour || t == SettingType::NamedColours; }
 

@@ -83,15 +83,17 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
   const PointGather gather(mesh, visibility, options.gather);
   DisplayRefineStats done;
   std::vector<GatherSample> vertex;
+  std::vector<IndirectRecord> records;  // per vertex, for the fit's reuse (gather.indirectReuse > 0)
   std::vector<double> error;  // per element; kUnknown until estimated
   std::size_t verticesGathered = 0;  // vertices [0, verticesGathered) hold their values
 
   auto gatherNewVertices = [&] {
     const std::size_t count = mesh.surface().n_vertices();
     vertex.resize(count);
+    if (options.gather.indirectReuse > 0) records.resize(count);
     std::vector<std::uint32_t> fresh(count - verticesGathered);
     std::iota(fresh.begin(), fresh.end(), static_cast<std::uint32_t>(verticesGathered));
-    gatherVertices(mesh, gather, options.gather, fresh, vertex, done.vertexRays, cancel);
+    gatherVertices(mesh, gather, options.gather, fresh, vertex, done.vertexRays, cancel, records);
     verticesGathered = count;
   };
 
@@ -169,7 +171,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
 
   // The final mesh's vertex values: fitted to the radiosity gathered over its faces.
   if (options.gather.fitPointsPerFace > 0)
-    fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.fitPointRays, cancel);
+    fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.fitPointRays, cancel, records);
   done.rays = done.vertexRays + done.testPointRays + done.fitPointRays;
   std::vector<Rgb> radiosity(vertex.size());
   for (std::size_t v = 0; v < vertex.size(); ++v) radiosity[v] = vertex[v].radiosity;

@@ -94,6 +94,7 @@ VertexFitOptions fitOptions(const VertexGatherOptions& options) {
   fit.bounceRays = perPoint - fit.lightSamples;
   fit.adaptiveError = options.adaptiveError;
   fit.nearHitsFromVertices = options.fitNearHitsFromVertices;
+  fit.indirectReuse = options.indirectReuse;
   fit.relativeError = options.relativeError;
   fit.maxRayFactor = options.maxRayFactor;
   fit.precisionBudget = options.precisionBudget;
@@ -205,7 +206,8 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
 }
 
 void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
-                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel) {
+                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel,
+                             std::span<const IndirectRecord> records) {
   const std::vector<ElementId> leaves = mesh.leaves();
   const std::vector<Vec3> points = vertexFitPoints(mesh, leaves, options);
   const std::size_t count = static_cast<std::size_t>(std::max(0, options.pointsPerFace));
@@ -214,6 +216,8 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
   std::vector<int> factor(points.size(), 1);
   PointGather fitGather = gather;  // its own copy (sharing the solved leaves): its near hits may read the vertices
   if (options.nearHitsFromVertices) fitGather.readNearHitsFromVertices(vertexValues);
+  if (options.indirectReuse > 0 && records.size() == vertexValues.size())
+    fitGather.reuseIndirectFromVertices(records, options.indirectReuse);
   tbb::task_arena arena(workerThreads(options.threads));
   // One pass over the points with factor > 0 (the first with every factor 1).
   auto pass = [&](std::uint64_t streamTag) {
@@ -222,9 +226,9 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
         for (std::size_t k = 0; k < count; ++k) {
           const std::size_t p = i * count + k;
           if (factor[p] > 0)
-            samples[p] = fitGather.adaptiveRadiosityAt(points[p], mesh.patch(leaves[i]), kFitStream | leaves[i],
-                                                    static_cast<std::uint64_t>(k) | streamTag, options.lightSamples * factor[p],
-                                                    options.bounceRays * factor[p], options.adaptiveError, traced[i]);
+            samples[p] = fitGather.radiosityOnLeaf(points[p], leaves[i], kFitStream | leaves[i],
+                                                   static_cast<std::uint64_t>(k) | streamTag, options.lightSamples * factor[p],
+                                                   options.bounceRays * factor[p], options.adaptiveError, traced[i]);
         }
     });
   };

@@ -44,6 +44,9 @@ struct VertexFitOptions {
   /// Near hits of the points read the vertices' gathered values
   /// (PointGather::readNearHitsFromVertices) instead of gathering where they land.
   bool nearHitsFromVertices = true;
+  /// Faces no wider than this × their corners' harmonic hit distance take their points'
+  /// indirect light from the corners' records (VertexGatherOptions::indirectReuse); 0: off.
+  double indirectReuse = 0.25;
   /// The precision pass over the points (VertexGatherOptions::relativeError and after).
   double relativeError = 0;
   int maxRayFactor = 16;
@@ -94,7 +97,11 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
 /// (options.relativeError, precisionPassFactors), then fitVertexValues(). Adds the rays traced
 /// to `rays`; throws Cancelled when `cancel` is set. Deterministic for a seed whatever the
 /// threads. Cost: leaves × pointsPerFace point gathers, (1 + precisionBudget)× at most.
+/// With `records` (the vertices' IndirectRecords, one per OpenMesh vertex) and
+/// options.indirectReuse > 0, the points on faces that qualify trace only their shadow rays
+/// (PointGather::radiosityOnLeaf).
 void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
-                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel = nullptr);
+                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel = nullptr,
+                             std::span<const IndirectRecord> records = {});
 
 }  // namespace radmesh

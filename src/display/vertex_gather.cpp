@@ -80,14 +80,64 @@ GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::u
 }
 
 GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB,
-                                      int lightSamples, int bounceRays, std::uint64_t& rays) const {
+                                      int lightSamples, int bounceRays, std::uint64_t& rays, IndirectRecord* record) const {
   const Scene& scene = mesh_.scene();
   const Patch& p = scene.patches[patch];
   const Material& material = scene.materials[p.material];
   Rgb hDirect, hIndirect;
-  double vDirect = 0, vIndirect = 0;
+  double vDirect = 0, vIndirect = 0, inverseDistanceSum = 0;
   direct(x, p.normal, material.reflectance, lightSamples, streamA, streamB, hDirect, vDirect, rays);
-  indirect(x, p.normal, material.reflectance, bounceRays, streamA, streamB, true, hIndirect, vIndirect, rays);
+  indirect(x, p.normal, material.reflectance, bounceRays, streamA, streamB, true, hIndirect, vIndirect, rays,
+           record ? &inverseDistanceSum : nullptr);
+  if (record) {
+    record->irradiance = hIndirect;
+    record->luminanceVariance = vIndirect;
+    record->harmonicDistance = bounceRays <= 0 ? 0.0
+                               : inverseDistanceSum > 0 ? bounceRays / inverseDistanceSum
+                                                        : std::numeric_limits<double>::infinity();
+  }
+  return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
+}
+
+bool PointGather::reusesIndirectOn(ElementId e) const {
+  if (indirectRecords_.empty() || !(reuseRadius_ > 0)) return false;
+  const int n = mesh_.cornerCount(e);
+  // The face's width: its longest side or diagonal, the farthest any point of it is from a
+  // corner.
+  double width2 = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) width2 = std::max(width2, (mesh_.corner(e, i) - mesh_.corner(e, j)).squaredNorm());
+  const double width = std::sqrt(width2);
+  for (int k = 0; k < n; ++k) {
+    const IndirectRecord& r = indirectRecords_[static_cast<std::size_t>(mesh_.cornerVertex(e, k))];
+    if (!(width <= reuseRadius_ * r.harmonicDistance)) return false;  // also a vertex on several planes (0)
+  }
+  return true;
+}
+
+GatherSample PointGather::radiosityOnLeaf(const Vec3& x, ElementId e, std::uint64_t streamA, std::uint64_t streamB,
+                                          int maxLight, int maxBounce, double adaptiveError, std::uint64_t& rays) const {
+  const std::uint32_t patch = mesh_.patch(e);
+  if (!reusesIndirectOn(e)) return adaptiveRadiosityAt(x, patch, streamA, streamB, maxLight, maxBounce, adaptiveError, rays);
+  const Scene& scene = mesh_.scene();
+  const Patch& p = scene.patches[patch];
+  const Material& material = scene.materials[p.material];
+  Rgb hDirect;
+  double vDirect = 0;
+  // Half the shadow rays: without its bounce rays' noise (87 % of a gathered point's variance,
+  // docs/performance.md) the point stays less noisy than a full gather at half its direct
+  // rays.
+  direct(x, p.normal, material.reflectance, std::max(1, maxLight / 2), streamA, streamB, hDirect, vDirect, rays);
+  // Linear in the corners' irradiance: the indirect light's first-order change across a face
+  // this much smaller than R is kept, its curvature, O((width / R)²), is not.
+  const CornerWeights w = cornerWeightsAt(mesh_, e, x);
+  Rgb hIndirect;
+  double vIndirect = 0;
+  for (int k = 0; k < 3; ++k) {
+    const IndirectRecord& r = indirectRecords_[static_cast<std::size_t>(mesh_.cornerVertex(e, w.corner[k]))];
+    hIndirect += r.irradiance * w.weight[k];
+    vIndirect += r.luminanceVariance * w.weight[k] * w.weight[k];
+  }
   return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
 }
 
@@ -186,7 +236,8 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
 // for the rays that escape; a cosine ray of radiosity B' contributes B' to H (pdf cosθ/π
 // against the kernel cosθ/π).
 void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b,
-                           bool gatherNearHits, Rgb& h, double& variance, std::uint64_t& rays) const {
+                           bool gatherNearHits, Rgb& h, double& variance, std::uint64_t& rays,
+                           double* inverseDistanceSum) const {
   if (count <= 0) return;
   RandomStream rng(options_.seed ^ 0x626F756E6365ull, a, b);
   const int m = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(count))));
@@ -219,6 +270,7 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
       moments.add((reflectance * sky).luminance());
       continue;
     }
+    if (inverseDistanceSum) *inverseDistanceSum += 1 / std::max(hit.distance, std::numeric_limits<double>::min());
     if (!hit.frontFacing) continue;
     const ElementId current = mesh_.leafContaining(mesh_.topElement(hit.patch), hit.point);
     ElementId leaf = current;
@@ -365,15 +417,22 @@ namespace {
 /// B at OpenMesh vertex v: the area-weighted mean over the planes meeting there, each
 /// gathered with `factor` × the options' rays on streams (v, side | streamTag).
 GatherSample gatherVertex(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
-                          std::uint32_t v, int factor, std::uint64_t streamTag, std::uint64_t& rays) {
+                          std::uint32_t v, int factor, std::uint64_t streamTag, std::uint64_t& rays, IndirectRecord* record) {
   std::array<VertexSide, kMaxSides> sides;
   const int count = sidesOf(mesh, mesh.surface().vertex_handle(v), sides);
   Rgb weighted;
   double weight = 0, variance = 0;
+  const int light = options.lightSamples * factor;
+  const int bounce = options.bounceRays * factor * std::max(1, options.vertexBounceFactor);
+  if (record) *record = IndirectRecord{};
   for (int s = 0; s < count; ++s) {
-    const GatherSample b =
-        gather.adaptiveRadiosityAt(sides[s].point, sides[s].patch, v, static_cast<std::uint64_t>(s) | streamTag,
-                                   options.lightSamples * factor, options.bounceRays * factor * std::max(1, options.vertexBounceFactor), options.adaptiveError, rays);
+    const std::uint64_t side = static_cast<std::uint64_t>(s) | streamTag;
+    // A vertex on one plane records its indirect light for reuse (the stopping rule's
+    // estimate does not: its ray count varies); on several planes it has none to give.
+    const GatherSample b = record && count == 1 && !(options.adaptiveError > 0)
+                               ? gather.radiosityAt(sides[s].point, sides[s].patch, v, side, light, bounce, rays, record)
+                               : gather.adaptiveRadiosityAt(sides[s].point, sides[s].patch, v, side, light, bounce,
+                                                            options.adaptiveError, rays);
     weighted += b.radiosity * sides[s].area;
     variance += b.luminanceVariance * sides[s].area * sides[s].area;
     weight += sides[s].area;
@@ -385,7 +444,7 @@ GatherSample gatherVertex(const RadiosityMesh& mesh, const PointGather& gather, 
 
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
-                    const CancelToken* cancel) {
+                    const CancelToken* cancel, std::span<IndirectRecord> records) {
   std::vector<std::uint64_t> traced(vertices.size(), 0);
   std::vector<int> factor(vertices.size(), 1);
   tbb::task_arena arena(workerThreads(options.threads));
@@ -393,7 +452,9 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
   auto pass = [&](std::uint64_t streamTag) {
     parallelBlocks(arena, vertices.size(), 64, cancel, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i != end; ++i)
-        if (factor[i] > 0) out[vertices[i]] = gatherVertex(mesh, gather, options, vertices[i], factor[i], streamTag, traced[i]);
+        if (factor[i] > 0)
+          out[vertices[i]] = gatherVertex(mesh, gather, options, vertices[i], factor[i], streamTag, traced[i],
+                                          records.empty() ? nullptr : &records[vertices[i]]);
     });
   };
   pass(0);
@@ -415,8 +476,10 @@ std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibili
   std::vector<GatherSample> samples(vertexCount);
   std::uint64_t vertexRays = 0, fitPointRays = 0;
   const PointGather gather(mesh, visibility, options);
-  gatherVertices(mesh, gather, options, all, samples, vertexRays, cancel);
-  if (options.fitPointsPerFace > 0) fitVertexValuesByGather(mesh, gather, fitOptions(options), samples, fitPointRays, cancel);
+  std::vector<IndirectRecord> records(options.indirectReuse > 0 ? vertexCount : 0);
+  gatherVertices(mesh, gather, options, all, samples, vertexRays, cancel, records);
+  if (options.fitPointsPerFace > 0)
+    fitVertexValuesByGather(mesh, gather, fitOptions(options), samples, fitPointRays, cancel, records);
   std::vector<Rgb> radiosity(vertexCount);
   for (std::size_t v = 0; v < vertexCount; ++v) radiosity[v] = samples[v].radiosity;
   if (stats) {

@@ -67,6 +67,22 @@ struct VertexGatherOptions {
   /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error at
   /// 0.68× the rays of 6312ffd's defaults (docs/performance.md).
   int vertexBounceFactor = 4;
+  /// Irradiance caching of the indirect light for the fit's points (Ward, Rubinstein & Clear
+  /// 1988): on a leaf face no wider than indirectReuse × R at each of its corners, where R is
+  /// the harmonic mean distance of the corner's bounce hits (Ward's validity radius: the
+  /// indirect light changes on the scale of the surfaces it comes from), a fit point traces
+  /// only half its shadow rays and takes its indirect irradiance interpolated from the
+  /// corners' gathered ones (PointGather::reuseIndirectFromVertices). A corner where planes
+  /// meet (a concave edge) has no such value, so faces beside edges gather in full.
+  /// Why: a tessellated surface (a terrain, a CAD model) has faces far smaller than the
+  /// distance to what lights them indirectly, and 16 fit points × 256 bounce rays on each was
+  /// most of its cost. Measured at 0.25 (binary with the switch, 2 threads, seed 1, against
+  /// the default reference): the scale test's 20 000-triangle terrain 278.8 M rays in 22.1 s
+  /// → 161.8 M in 12.5 s; WusonOBJ under a sky 155.4 M in 16.3 s → 100.7 M in 10.5 s, raw
+  /// Gouraud 0.0230 both; the Cornell box and the cube room −10 % rays, raw Gouraud within
+  /// ±1.4 % in seeds 1-3. At 0.5 the Cornell box's error rose 7 %, at 1 13 %
+  /// (docs/performance.md). 0: every fit point gathers its bounce rays.
+  double indirectReuse = 0.25;
   /// The precision pass (precisionPassFactors) over the vertices, the fit's points and the
   /// display refinement's test points, each set on its own: a point
   /// whose first estimate's standard error exceeds relativeError × its luminance is gathered
@@ -109,6 +125,17 @@ struct GatherSample {
   double luminanceVariance = 0;
 };
 
+/// A mesh vertex's indirect light as its gather measured it, for reuse nearby
+/// (VertexGatherOptions::indirectReuse): the irradiance H_indirect of its bounce rays, the
+/// luminance variance of ρ·H_indirect's estimate, and the harmonic mean distance of its bounce
+/// rays' hits (an escaped ray counts as infinitely far: +inf when all escape). A vertex on
+/// several planes has harmonicDistance 0: nothing to reuse.
+struct IndirectRecord {
+  Rgb irradiance;
+  double luminanceVariance = 0;
+  double harmonicDistance = 0;
+};
+
 /// Where p lies in leaf e's corner fan (0, k, k + 1): its three corners (corner indices,
 /// 0 ≤ corner < cornerCount) and their barycentric weights (≥ 0, summing to 1; the
 /// triangle that holds p best, i.e. with the largest smallest weight, negatives clamped).
@@ -132,7 +159,7 @@ class PointGather {
                            std::uint64_t& rays) const;
   /// The same with `lightSamples` shadow and `bounceRays` bounce rays instead of the options'.
   GatherSample radiosityAt(const Vec3& x, std::uint32_t patch, std::uint64_t streamA, std::uint64_t streamB, int lightSamples,
-                           int bounceRays, std::uint64_t& rays) const;
+                           int bounceRays, std::uint64_t& rays, IndirectRecord* record = nullptr) const;
   /// From now on a near hit on a leaf takes the radiosity interpolated from the gathered
   /// values of that leaf's corners (`vertexValues`, by OpenMesh vertex; held by reference, so
   /// it must outlive the gathers) instead of gathering at the hit point: no rays. Why: the
@@ -141,6 +168,22 @@ class PointGather {
   /// corners say how its radiosity runs towards a contact. Not thread safe: call it before
   /// the gathers.
   void readNearHitsFromVertices(std::span<const GatherSample> vertexValues) { nearHitVertices_ = vertexValues; }
+  /// From now on radiosityOnLeaf() reuses the vertices' indirect light (`records`, by OpenMesh
+  /// vertex; held by reference) on leaves no wider than `radius` × each corner's
+  /// harmonicDistance (VertexGatherOptions::indirectReuse). Not thread safe: call it before
+  /// the gathers.
+  void reuseIndirectFromVertices(std::span<const IndirectRecord> records, double radius) {
+    indirectRecords_ = records;
+    reuseRadius_ = radius;
+  }
+  /// Whether radiosityOnLeaf() reuses the corners' indirect light on leaf e.
+  bool reusesIndirectOn(ElementId e) const;
+  /// B at point x inside leaf e: where reusesIndirectOn(e), the direct light by maxLight / 2
+  /// shadow rays and the indirect irradiance interpolated from e's corners' records (linear
+  /// over its corner fan; the records' variances enter the sample's); else
+  /// adaptiveRadiosityAt(x, patch of e, ...).
+  GatherSample radiosityOnLeaf(const Vec3& x, ElementId e, std::uint64_t streamA, std::uint64_t streamB, int maxLight,
+                               int maxBounce, double adaptiveError, std::uint64_t& rays) const;
 
   /// B at x with the stopping rule (VertexGatherOptions::adaptiveError > 0; else as
   /// radiosityAt with maxLight / maxBounce rays): a pilot of options.pilotRays shadow and
@@ -169,7 +212,7 @@ class PointGather {
   /// H_indirect over `count` cosine rays; gatherNearHits: near hits gather at the hit point
   /// (one level: the gathers there read the leaves).
   void indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance, int count, std::uint64_t a, std::uint64_t b,
-                bool gatherNearHits, Rgb& h, double& variance, std::uint64_t& rays) const;
+                bool gatherNearHits, Rgb& h, double& variance, std::uint64_t& rays, double* inverseDistanceSum = nullptr) const;
 
   const RadiosityMesh& mesh_;
   const Visibility& visibility_;
@@ -186,6 +229,9 @@ class PointGather {
   std::shared_ptr<const SolvedLeaves> solved_;
   /// readNearHitsFromVertices(); empty: near hits gather.
   std::span<const GatherSample> nearHitVertices_;
+  /// reuseIndirectFromVertices(); empty: every point gathers its bounce rays.
+  std::span<const IndirectRecord> indirectRecords_;
+  double reuseRadius_ = 0;
 };
 
 /// Added to a point's second stream id for its estimate in the precision pass (fresh samples).
@@ -227,9 +273,10 @@ struct VertexGatherStats {
 /// OpenMesh vertex; others are left alone), as gatherVertexRadiosity() does for all of them,
 /// in parallel (options.threads), then the precision pass over them (options.relativeError).
 /// Adds the rays traced to `rays`. Throws Cancelled when `cancel` is set.
+/// With `records` (one per OpenMesh vertex, or empty) each listed vertex's IndirectRecord too.
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
-                    const CancelToken* cancel = nullptr);
+                    const CancelToken* cancel = nullptr, std::span<IndirectRecord> records = {});
 
 /// Radiosity at every OpenMesh vertex of `mesh` (indexed by vertex index, linear RGB):
 ///   B(x) = E + ρ·H(x),   H(x) = H_direct(x) + H_indirect(x),

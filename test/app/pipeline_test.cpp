@@ -101,6 +101,7 @@ TEST(Defaults, TheLibrarysDisplayGatherIsRefines) {
   other.vertexError = 0.03;
   other.fitRays = 77;
   other.vertexBounceFactor = 2;
+  other.indirectReuse = 0.4;
   other.vertexFit = 9;
   other.solver.seed = 5;
   other.solver.threads = 1;
@@ -112,6 +113,7 @@ TEST(Defaults, TheLibrarysDisplayGatherIsRefines) {
   EXPECT_EQ(g.adaptiveError, 0.03);
   EXPECT_EQ(g.fitRaysPerPoint, 77);
   EXPECT_EQ(g.vertexBounceFactor, 2);
+  EXPECT_EQ(g.indirectReuse, 0.4);
   EXPECT_EQ(g.fitPointsPerFace, 9);
   EXPECT_EQ(g.seed, 5u);
   EXPECT_EQ(g.threads, 1);

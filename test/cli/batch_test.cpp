@@ -386,13 +386,14 @@ TEST(Batch, PrintConfigListsEveryOptionWithItsSource) {
   // contact cuts (issue 10), rays_per_leaf with the averaged iterations' rays that follow the
   // mesh (issue 9), near_hit_radius with the vertex gather's near-hit gathers, vertex_fit with the vertex fit and
   // vertex_precision with its precision pass (issue 10), vertex_error (the stopping rule),
-  // fit_rays and vertex_bounce_factor with the display pass's ray budget (issue 23).
+  // fit_rays and vertex_bounce_factor with the display pass's ray budget (issue 23), indirect_reuse
+  // with the fit's irradiance caching (issue 23: cost that follows the light).
   const std::vector<std::string> keys = {
       "oracle",   "solver",      "eps",           "samples",  "rays",        "iterations", "average",        "rays_per_leaf",
       "min_area", "max_depth",   "seed",          "threads",  "exposure",    "tonemap",    "triangulate",    "max_faces",
       "emission", "sky",         "sky_rays",      "outputs",  "lightmap",    "texel_size", "lightmap_float", "scene_units",
       "units",    "vertex_rays", "display_share", "simplify", "contact_cuts", "near_hit_radius",
-    "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor"};
+    "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "indirect_reuse"};
   EXPECT_EQ(config.at("settings").size(), keys.size());
   for (const auto& k : keys) {
     ASSERT_TRUE(config["settings"].contains(k)) << k;

@@ -504,5 +504,93 @@ TEST(VertexGather, NearHitsReadTheVerticesWhenAsked) {
   EXPECT_LE(gapRays, static_cast<std::uint64_t>(options.bounceRays) * (1 + options.nearHitLightSamples + options.nearHitBounceRays));
 }
 
+TEST(IndirectReuse, TheRecordsHarmonicDistanceIsTheBounceRaysMeanInverseDistance) {
+  // parallel_squares under a sky, the square above black: at x on the receiver, a cosine ray
+  // hits the square (h = 1 above) at d = h/cosθ or escapes (1/d = 0), so
+  //   E[1/d] = ∫_square (cosθ/π)(cosθ/h) dω = (1/(π h³)) ∫_square cos⁵θ dA,   cosθ = h/|y − x|,
+  // by the midpoint rule (its error bounded by the change from halving the cells), and the
+  // record's harmonicDistance is 1/E[1/d]. Each ray's 1/d lies in [0, 1/h], so its standard
+  // deviation is at most 1/(2h) and the mean's 1/(2h√N) for independent rays (the strata only
+  // lower it): 4σ.
+  const Scene scene = parallelSquaresUnderASky(true);
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  options.lightSamples = 0;
+  options.bounceRays = 16384;
+  const Vec3 x(0.3, 0, 0.6);
+  auto meanInverse = [&](int n) {
+    double sum = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec3 y((i + 0.5) / n, 1, (j + 0.5) / n);
+        const double c = 1 / (y - x).norm();  // cosθ with h = 1
+        sum += std::pow(c, 5);
+      }
+    return sum / (static_cast<double>(n) * n) / std::numbers::pi;
+  };
+  const double fine = meanInverse(400), quadrature = std::abs(fine - meanInverse(200));
+  IndirectRecord record;
+  std::uint64_t rays = 0;
+  PointGather(mesh, visibility, options).radiosityAt(x, 0, 0, 0, 0, options.bounceRays, rays, &record);
+  ASSERT_GT(record.harmonicDistance, 0);
+  EXPECT_NEAR(1 / record.harmonicDistance, fine, 4 * 0.5 / std::sqrt(16384.0) + quadrature);
+  // The record's irradiance is the bounce rays' H: the sky's 1 over the escaped fraction.
+  const std::vector<Vec3> square{Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(0, 1, 1)};
+  const double f = pointToPolygonFormFactor(x, Vec3(0, 1, 0), square);
+  EXPECT_NEAR(record.irradiance.r, 1 - f, 4 * 0.5 / std::sqrt(16384.0));
+
+  // Without the square every ray escapes: infinitely far.
+  const Scene open = parallelSquaresUnderASky(false);
+  RadiosityMesh openMesh(open);
+  storeEmission(openMesh);
+  const Visibility openVisibility(open);
+  PointGather(openMesh, openVisibility, options).radiosityAt(x, 0, 0, 0, 0, 64, rays, &record);
+  EXPECT_TRUE(std::isinf(record.harmonicDistance));
+}
+
+TEST(IndirectReuse, AFaceNarrowerThanItsCornersRadiusTakesTheirIndirectLightAndTracesNoBounceRays) {
+  // perpendicular_squares under a sky, nothing emitting. Every vertex record says H = 0.4 at
+  // harmonic distance 1. A floor leaf of width w (its diagonal) qualifies for radius r when
+  // w ≤ r·1 at each corner: then B = ρ·0.4 exactly at any point of it, with no rays (no
+  // emitter: no shadow rays either); otherwise it is gathered (the bounce rays' count).
+  const Scene scene = perpendicularSquaresUnderASky();
+  RadiosityMesh mesh(scene);
+  splitTwice(mesh, 0);  // the floor in 4 × 4 leaves of side 0.25: diagonal 0.354
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  std::vector<IndirectRecord> records(mesh.surface().n_vertices(), IndirectRecord{Rgb::grey(0.4), 0, 1.0});
+  // A leaf away from the wall, and one with a corner on the wall's edge (x = 0), whose corner
+  // vertex lies on both planes: its record says nothing (harmonic distance 0).
+  ElementId inner = 0, edge = 0;
+  for (ElementId e : mesh.leaves()) {
+    if (mesh.patch(e) != 0) continue;
+    double lowX = 1;
+    for (int k = 0; k < mesh.cornerCount(e); ++k) lowX = std::min(lowX, mesh.corner(e, k).x());
+    if (lowX > 0.4) inner = e;
+    if (lowX < 1e-9) edge = e;
+  }
+  ASSERT_NE(inner, 0u);
+  ASSERT_NE(edge, 0u);
+  for (int k = 0; k < mesh.cornerCount(edge); ++k)
+    if (mesh.corner(edge, k).x() < 1e-9) records[static_cast<std::size_t>(mesh.cornerVertex(edge, k))].harmonicDistance = 0;
+
+  PointGather gather(mesh, visibility, options);
+  gather.reuseIndirectFromVertices(records, 0.5);
+  EXPECT_TRUE(gather.reusesIndirectOn(inner));
+  EXPECT_FALSE(gather.reusesIndirectOn(edge)) << "a corner on two planes has no record";
+  std::uint64_t rays = 0;
+  const GatherSample b = gather.radiosityOnLeaf(mesh.centroid(inner), inner, 0, 0, 64, 64, 0, rays);
+  EXPECT_EQ(rays, 0u);
+  EXPECT_DOUBLE_EQ(b.radiosity.r, 0.5 * 0.4);
+  gather.radiosityOnLeaf(mesh.centroid(edge), edge, 0, 0, 64, 64, 0, rays);
+  EXPECT_EQ(rays, 64u) << "gathered in full: its bounce rays";
+
+  gather.reuseIndirectFromVertices(records, 0.3);  // below the diagonal 0.354
+  EXPECT_FALSE(gather.reusesIndirectOn(inner));
+}
+
 }  // namespace
 }  // namespace radmesh

@@ -165,7 +165,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   args->settings->add(cmd, {"solver",        "oracle",      "eps",           "samples",     "rays",    "iterations", "average",
                             "rays_per_leaf", "min_area",    "max_depth",     "seed",        "threads", "exposure",   "tonemap",
                             "max_faces",     "triangulate", "simplify",      "scene_units", "units",   "emission",   "sky",
-                            "sky_rays",      "vertex_rays", "near_hit_radius", "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "display_share", "contact_cuts"});
+                            "sky_rays",      "vertex_rays", "near_hit_radius", "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "indirect_reuse", "display_share", "contact_cuts"});
   cmd->add_option("--lightmap", args->job.lightmap,
                   "Also bake a lightmap atlas (linear EXR, one chart per patch) and its display PNG beside it (sRGB,\n"
                   "exposure and tone curve baked in); each -o X.obj then writes lightmap UVs (vt) and X.mtl with\n"

@@ -273,7 +273,7 @@ CommandRunner addRenderCommand(CLI::App& app) {
   args->refineOnly.add(
       cmd,
       {"solver", "oracle", "eps", "samples", "rays", "iterations", "average", "rays_per_leaf", "min_area", "max_depth", "seed",
-       "max_faces", "emission", "sky", "sky_rays", "vertex_rays", "near_hit_radius", "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "display_share", "simplify", "contact_cuts"},
+       "max_faces", "emission", "sky", "sky_rays", "vertex_rays", "near_hit_radius", "vertex_fit", "vertex_precision", "vertex_error", "fit_rays", "vertex_bounce_factor", "indirect_reuse", "display_share", "simplify", "contact_cuts"},
       "(SCENE input)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   return [args] { return runRender(*args); };
