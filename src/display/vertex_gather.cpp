@@ -92,6 +92,8 @@ GatherSample PointGather::radiosityAt(const Vec3& x, std::uint32_t patch, std::u
   if (record) {
     record->irradiance = hIndirect;
     record->luminanceVariance = vIndirect;
+    record->normal = p.normal;
+    record->measured = true;
     record->harmonicDistance = bounceRays <= 0 ? 0.0
                                : inverseDistanceSum > 0 ? bounceRays / inverseDistanceSum
                                                         : std::numeric_limits<double>::infinity();
@@ -440,6 +442,83 @@ GatherSample gatherVertex(const RadiosityMesh& mesh, const PointGather& gather, 
   return weight > 0 ? GatherSample{weighted * (1.0 / weight), variance / (weight * weight)} : GatherSample{};
 }
 
+/// A vertex interpolates its neighbours' indirect light only within this share of the faces'
+/// radius (VertexGatherOptions::indirectReuse): its value is shown on every face around it and
+/// read by the fit points' near hits. Measured on the Cornell box (seed 1, the default
+/// reference): at the faces' full radius its raw Gouraud error rose 8 % (0.00755 → 0.00818);
+/// at 0.4, 0.00754 for 1.4 % fewer rays, the scale test's 20 000-triangle terrain 16 % fewer
+/// rays and WusonOBJ under a sky 7 % fewer, at the same raw error (0.0230 → 0.0231).
+constexpr double kVertexReuseShare = 0.4;
+
+/// Which of `vertices` to interpolate (gatherVertices): in order, a vertex beside one gathered
+/// in full before this call (its record measured) or chosen for that earlier in the list is
+/// interpolated, any other is chosen. So no two chosen vertices are neighbours, and every
+/// interpolated one has a measured neighbour (a maximal independent set, greedy by order).
+std::vector<std::uint8_t> verticesToInterpolate(const RadiosityMesh& mesh, std::span<const std::uint32_t> vertices,
+                                                std::span<const IndirectRecord> records) {
+  const SurfaceMesh& surface = mesh.surface();
+  enum : std::uint8_t { kUnlisted, kListed, kChosen };
+  std::vector<std::uint8_t> role(surface.n_vertices(), kUnlisted), interpolate(vertices.size(), 0);
+  for (std::uint32_t v : vertices) role[v] = kListed;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    bool beside = false;
+    for (auto u : surface.vv_range(surface.vertex_handle(vertices[i]))) {
+      const auto k = static_cast<std::size_t>(u.idx());
+      if (role[k] == kChosen || (role[k] == kUnlisted && records[k].measured)) {
+        beside = true;
+        break;
+      }
+    }
+    interpolate[i] = beside;
+    if (!beside) role[vertices[i]] = kChosen;
+  }
+  return interpolate;
+}
+
+/// Vertex v from its measured neighbours' indirect light and its own shadow rays, as
+/// gatherVertices() describes; false (nothing traced, nothing written) where the rule does not
+/// allow it.
+bool interpolateVertex(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
+                       std::uint32_t v, std::span<const IndirectRecord> records, IndirectRecord& record, GatherSample& out,
+                       std::uint64_t& rays) {
+  const SurfaceMesh& surface = mesh.surface();
+  const auto handle = surface.vertex_handle(v);
+  std::array<VertexSide, kMaxSides> sides;
+  if (sidesOf(mesh, handle, sides) != 1) return false;
+  const auto& q = surface.point(handle);
+  const Vec3 position{q[0], q[1], q[2]}, normal = sides[0].normal;
+  Rgb weighted;
+  double weight = 0, weightedVariance = 0, nearest = std::numeric_limits<double>::infinity();
+  int sources = 0;
+  for (auto u : surface.vv_range(handle)) {
+    const IndirectRecord& r = records[static_cast<std::size_t>(u.idx())];
+    if (!r.measured) continue;
+    const double cosine = r.normal.dot(normal);
+    if (!(r.harmonicDistance > 0) || cosine < kSamePlane) return false;  // beside an edge or a fold
+    const auto& p = surface.point(u);
+    const double d = (Vec3(p[0], p[1], p[2]) - position).norm();
+    if (!(d <= kVertexReuseShare * options.indirectReuse * r.harmonicDistance)) return false;  // the light changes nearer
+    const double epsilon = d / r.harmonicDistance + std::sqrt(std::max(0.0, 1 - cosine));
+    const double w = 1 / std::max(epsilon, 1e-12);
+    weighted += r.irradiance * w;
+    weightedVariance += r.luminanceVariance * w * w;
+    weight += w;
+    nearest = std::min(nearest, r.harmonicDistance);
+    ++sources;
+  }
+  if (sources < 2) return false;
+  const Scene& scene = mesh.scene();
+  const Rgb& reflectance = scene.materials[scene.patches[sides[0].patch].material].reflectance;
+  const GatherSample lit = gather.radiosityAt(sides[0].point, sides[0].patch, v, 0, options.lightSamples, 0, rays);
+  record.irradiance = weighted * (1 / weight);
+  record.luminanceVariance = weightedVariance / (weight * weight);
+  record.harmonicDistance = nearest;
+  record.normal = normal;
+  record.measured = false;
+  out = {lit.radiosity + reflectance * record.irradiance, lit.luminanceVariance + record.luminanceVariance};
+  return true;
+}
+
 }  // namespace
 
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
@@ -448,16 +527,39 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
   std::vector<std::uint64_t> traced(vertices.size(), 0);
   std::vector<int> factor(vertices.size(), 1);
   tbb::task_arena arena(workerThreads(options.threads));
-  // One pass over the vertices with factor[i] > 0 (the first with every factor 1).
+  const bool reuse = !records.empty() && options.indirectReuse > 0 && !(options.adaptiveError > 0);
+  const std::vector<std::uint8_t> interpolate =
+      reuse ? verticesToInterpolate(mesh, vertices, records) : std::vector<std::uint8_t>(vertices.size(), 0);
+  // One pass over the vertices with factor[i] > 0 (the first with every factor 1), the ones
+  // to interpolate left for the next.
   auto pass = [&](std::uint64_t streamTag) {
     parallelBlocks(arena, vertices.size(), 64, cancel, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i != end; ++i)
-        if (factor[i] > 0)
+        if (factor[i] > 0 && !(streamTag == 0 && interpolate[i]))
           out[vertices[i]] = gatherVertex(mesh, gather, options, vertices[i], factor[i], streamTag, traced[i],
                                           records.empty() ? nullptr : &records[vertices[i]]);
     });
   };
   pass(0);
+  if (reuse) {
+    // After every full gather, reading only the records those left (the interpolated ones
+    // are written after), so the result does not depend on the threads; then the vertices
+    // the rule refused are gathered in full.
+    std::vector<IndirectRecord> interpolated(vertices.size());
+    std::vector<std::uint8_t> refused(vertices.size(), 0);
+    parallelBlocks(arena, vertices.size(), 64, cancel, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i)
+        if (interpolate[i])
+          refused[i] = !interpolateVertex(mesh, gather, options, vertices[i], records, interpolated[i], out[vertices[i]],
+                                          traced[i]);
+    });
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+      if (interpolate[i] && !refused[i]) records[vertices[i]] = interpolated[i];
+    parallelBlocks(arena, vertices.size(), 64, cancel, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i)
+        if (refused[i]) out[vertices[i]] = gatherVertex(mesh, gather, options, vertices[i], 1, 0, traced[i], &records[vertices[i]]);
+    });
+  }
   if (options.relativeError > 0) {
     std::vector<GatherSample> first(vertices.size());
     for (std::size_t i = 0; i < vertices.size(); ++i) first[i] = out[vertices[i]];

@@ -125,15 +125,18 @@ struct GatherSample {
   double luminanceVariance = 0;
 };
 
-/// A mesh vertex's indirect light as its gather measured it, for reuse nearby
-/// (VertexGatherOptions::indirectReuse): the irradiance H_indirect of its bounce rays, the
-/// luminance variance of ρ·H_indirect's estimate, and the harmonic mean distance of its bounce
-/// rays' hits (an escaped ray counts as infinitely far: +inf when all escape). A vertex on
-/// several planes has harmonicDistance 0: nothing to reuse.
+/// A mesh vertex's indirect light, for reuse nearby (VertexGatherOptions::indirectReuse): the
+/// irradiance H_indirect, the luminance variance of ρ·H_indirect's estimate, and the harmonic
+/// mean distance of its bounce rays' hits (an escaped ray counts as infinitely far: +inf when
+/// all escape); `measured` when its own bounce rays gave them, else they were interpolated
+/// from measured neighbours (gatherVertices). A vertex on several planes has
+/// harmonicDistance 0: nothing to reuse.
 struct IndirectRecord {
   Rgb irradiance;
   double luminanceVariance = 0;
   double harmonicDistance = 0;
+  Vec3 normal = Vec3::Zero();  ///< the vertex's plane
+  bool measured = false;
 };
 
 /// Where p lies in leaf e's corner fan (0, k, k + 1): its three corners (corner indices,
@@ -273,7 +276,14 @@ struct VertexGatherStats {
 /// OpenMesh vertex; others are left alone), as gatherVertexRadiosity() does for all of them,
 /// in parallel (options.threads), then the precision pass over them (options.relativeError).
 /// Adds the rays traced to `rays`. Throws Cancelled when `cancel` is set.
-/// With `records` (one per OpenMesh vertex, or empty) each listed vertex's IndirectRecord too.
+/// With `records` (one per OpenMesh vertex, or empty) each listed vertex's IndirectRecord too,
+/// and with options.indirectReuse > 0 irradiance caching at the vertices themselves: the
+/// listed vertices are taken in order, and one with a neighbour that is (or will be) gathered
+/// in full is interpolated instead where it can be: on one plane, with at least two such
+/// neighbours, every one of them on its plane, on one plane itself and within 0.4 ×
+/// indirectReuse × its harmonic distance. Such a vertex traces its shadow rays only and takes the neighbours'
+/// indirect irradiance weighted by Ward's 1 / ε, ε = distance / R + √(1 − n·n'); the others
+/// are gathered in full. Deterministic: the choice depends on the order and on no ray.
 void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
                     const CancelToken* cancel = nullptr, std::span<IndirectRecord> records = {});

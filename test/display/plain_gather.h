@@ -6,7 +6,7 @@
 namespace radmesh::test {
 
 /// 64 shadow + 64 bounce rays per point, no near hits, no vertex fit, no extra vertex bounce
-/// rays: the gather each display test starts from, setting on top only what it measures. The
+/// rays, no irradiance caching: the gather each display test starts from, setting on top only what it measures. The
 /// library's defaults (refine's: 512 rays, near hits, a 16-point fit) would make the tests
 /// several times slower and mix into each one the parts it does not test.
 inline VertexGatherOptions plainGather() {
@@ -16,6 +16,7 @@ inline VertexGatherOptions plainGather() {
   o.nearHitRadius = 0;
   o.fitPointsPerFace = 0;
   o.vertexBounceFactor = 1;
+  o.indirectReuse = 0;
   return o;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <numeric>
 #include <sstream>
 #include <vector>
 
@@ -560,8 +561,8 @@ TEST(IndirectReuse, AFaceNarrowerThanItsCornersRadiusTakesTheirIndirectLightAndT
   splitTwice(mesh, 0);  // the floor in 4 × 4 leaves of side 0.25: diagonal 0.354
   storeEmission(mesh);
   const Visibility visibility(scene);
-  VertexGatherOptions options = test::plainGather();
-  std::vector<IndirectRecord> records(mesh.surface().n_vertices(), IndirectRecord{Rgb::grey(0.4), 0, 1.0});
+  const VertexGatherOptions options = test::plainGather();
+  std::vector<IndirectRecord> records(mesh.surface().n_vertices(), IndirectRecord{Rgb::grey(0.4), 0, 1.0, Vec3(0, 1, 0), true});
   // A leaf away from the wall, and one with a corner on the wall's edge (x = 0), whose corner
   // vertex lies on both planes: its record says nothing (harmonic distance 0).
   ElementId inner = 0, edge = 0;
@@ -590,6 +591,113 @@ TEST(IndirectReuse, AFaceNarrowerThanItsCornersRadiusTakesTheirIndirectLightAndT
 
   gather.reuseIndirectFromVertices(records, 0.3);  // below the diagonal 0.354
   EXPECT_FALSE(gather.reusesIndirectOn(inner));
+}
+
+TEST(IndirectReuse, VerticesBesideGatheredOnesUnderAnOpenSkyTakeTheirIndirectLight) {
+  // parallel_squares' receiver alone under a sky of B_sky = 1, nothing emitting: every bounce
+  // ray escapes, so every measured record says H = 1 at an infinite harmonic distance, and
+  // every vertex may interpolate. The greedy choice gathers no two neighbours in full, so of
+  // the 5 × 5 vertices (4-connected: quads) at most 13 (a chessboard's share, rounded up)
+  // trace bounce rays, and every vertex shows ρ·1 = 0.5 exactly. (The removed square's four
+  // corners stay in the mesh, on no face: not gathered.)
+  const Scene scene = parallelSquaresUnderASky(false);
+  RadiosityMesh mesh(scene);
+  splitTwice(mesh, 0);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  options.indirectReuse = 0.25;
+  std::vector<std::uint32_t> all;
+  for (auto v : mesh.surface().vertices())
+    if (!mesh.surface().is_isolated(v)) all.push_back(static_cast<std::uint32_t>(v.idx()));
+  ASSERT_EQ(all.size(), 25u);
+  const std::size_t n = mesh.surface().n_vertices();
+  std::vector<GatherSample> values(n);
+  std::vector<IndirectRecord> records(n);
+  std::uint64_t rays = 0;
+  const PointGather gather(mesh, visibility, options);
+  gatherVertices(mesh, gather, options, all, values, rays, nullptr, records);
+  const auto full = static_cast<std::uint64_t>(options.bounceRays);
+  EXPECT_EQ(rays % full, 0u);
+  EXPECT_LE(rays, 13 * full);
+  std::size_t interpolated = 0;
+  for (std::uint32_t v : all) {
+    EXPECT_DOUBLE_EQ(values[v].radiosity.r, 0.5) << "vertex " << v;
+    interpolated += !records[v].measured;
+  }
+  EXPECT_EQ(interpolated, all.size() - rays / full);
+
+  // Off, every vertex gathers.
+  options.indirectReuse = 0;
+  rays = 0;
+  gatherVertices(mesh, PointGather(mesh, visibility, options), options, all, values, rays, nullptr, records);
+  EXPECT_EQ(rays, all.size() * full);
+}
+
+TEST(IndirectReuse, VerticesBesideAnEdgeAreGatheredInFull) {
+  // perpendicular_squares under a sky: a vertex on the floor-wall edge either lies on both
+  // planes (no record to give) or is one square's own (half its bounce rays hit the other
+  // square right beside it, so its harmonic distance is far below the 0.25 spacing), so its
+  // neighbours may not interpolate from it and are gathered in full; a measured record is what
+  // a full gather leaves.
+  const Scene scene = perpendicularSquaresUnderASky();
+  RadiosityMesh mesh(scene);
+  splitTwice(mesh, 0);
+  splitTwice(mesh, 1);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  options.indirectReuse = 0.25;
+  const SurfaceMesh& surface = mesh.surface();
+  const std::size_t n = surface.n_vertices();
+  std::vector<std::uint32_t> all(n);
+  std::iota(all.begin(), all.end(), 0u);
+  std::vector<GatherSample> values(n);
+  std::vector<IndirectRecord> records(n);
+  std::uint64_t rays = 0;
+  gatherVertices(mesh, PointGather(mesh, visibility, options), options, all, values, rays, nullptr, records);
+  std::size_t besideEdge = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    const Vec3 x = vertexPosition(mesh, v);
+    if (x.x() < 1e-9 && x.y() < 1e-9) {
+      EXPECT_LT(records[v].harmonicDistance, 0.01) << "an edge vertex's light changes within its spacing";
+      continue;
+    }
+    bool touchesEdge = false;
+    for (auto u : surface.vv_range(surface.vertex_handle(static_cast<unsigned>(v)))) {
+      const Vec3 y = vertexPosition(mesh, static_cast<std::size_t>(u.idx()));
+      touchesEdge |= y.x() < 1e-9 && y.y() < 1e-9;
+    }
+    if (!touchesEdge) continue;
+    ++besideEdge;
+    EXPECT_TRUE(records[v].measured) << "vertex " << v << " at " << x.transpose();
+  }
+  EXPECT_GE(besideEdge, 8u);  // 4 on each square beside the edge's 5 vertices
+}
+
+TEST(IndirectReuse, SameSeedSameValuesWhateverTheThreads) {
+  // Which vertices interpolate depends on their order only, and they are interpolated after
+  // every full gather: the values do not depend on the threads (the fit included). The
+  // Cornell box in 16 leaves per patch, at radius 1 so that both the vertices and the fit's
+  // faces reuse (fewer rays than without).
+  const Scene scene = loadScene("cornell_box");
+  RadiosityMesh mesh(scene);
+  for (std::uint32_t p = 0; p < scene.patches.size(); ++p) splitTwice(mesh, p);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  options.fitPointsPerFace = 4;
+  VertexGatherStats off, stats;
+  gatherVertexRadiosity(mesh, visibility, options, &off);
+  options.indirectReuse = 1;
+  options.threads = 1;
+  const std::vector<Rgb> one = gatherVertexRadiosity(mesh, visibility, options, &stats);
+  EXPECT_LT(stats.vertexRays, off.vertexRays);
+  EXPECT_LT(stats.fitPointRays, off.fitPointRays);
+  options.threads = 2;
+  const std::vector<Rgb> two = gatherVertexRadiosity(mesh, visibility, options);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t v = 0; v < one.size(); ++v) EXPECT_EQ(one[v], two[v]) << "vertex " << v;
 }
 
 }  // namespace
