@@ -125,6 +125,15 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     std::vector<GatherSample> gathered(first.back());
     std::vector<int> factor(gathered.size(), 1);
     std::vector<std::uint64_t> rays(tested.size(), 0);
+    // On a leaf whose corners' indirect light may be reused within 0.4 × gather.indirectReuse
+    // × their harmonic distance (the vertices' share) the test points take it from them: what
+    // is left to test there is the direct light, where the indirect is as linear as the
+    // display. At the fit's full radius the Cornell box's raw Gouraud rose 5.6 % in seed 3
+    // (0.00863 → 0.00911); at 0.4 of it seeds 1-3 and the cube room's are as without, and
+    // WusonOBJ under a sky stops at 18 015 faces instead of 23 796, raw Gouraud 0.0229
+    // instead of 0.0231, for 88.0 M rays instead of 94.6 M.
+    PointGather testGather = gather;
+    if (options.gather.indirectReuse > 0) testGather.reuseIndirectFromVertices(records, 0.4 * options.gather.indirectReuse);
     auto pass = [&](std::uint64_t streamTag) {
       parallelBlocks(arena, tested.size(), 16, cancel, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i != end; ++i) {
@@ -132,8 +141,8 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
           for (int k = 0; k < points[i].count; ++k) {
             const std::size_t p = first[i] + static_cast<std::size_t>(k);
             if (factor[p] > 0)
-              gathered[p] = gather.adaptiveRadiosityAt(
-                  points[i].point[k], mesh.patch(e), kTestPointStream | e, static_cast<std::uint64_t>(k) | streamTag,
+              gathered[p] = testGather.radiosityOnLeaf(
+                  points[i].point[k], e, kTestPointStream | e, static_cast<std::uint64_t>(k) | streamTag,
                   options.gather.lightSamples * factor[p], options.gather.bounceRays * factor[p],
                   options.gather.adaptiveError, rays[i]);
           }

@@ -54,7 +54,10 @@ struct DisplayRefineStats {
 /// for a quad, the centre): there the Gouraud surface is the mean of the corner values, and
 /// the gathered radiosity says what it should be. The estimate is area × mean over the points
 /// of (Δ luminance)² minus the noise variance of Δ (the gather's sample variances), so pure
-/// noise does not attract splits. The vertices and the test points each get the precision
+/// noise does not attract splits. With gather.indirectReuse > 0 the vertices record their
+/// indirect light (IndirectRecord) and the test points of a leaf whose corners allow it within
+/// 0.4 × that radius take it from them (PointGather::radiosityOnLeaf), as the fit's points do
+/// within the full radius. The vertices and the test points each get the precision
 /// pass (gather.relativeError, precisionPassFactors). Rounds split the largest estimates (at
 /// most a quarter of the leaves per round, so new leaves are judged before the budget is spent
 /// on one place);

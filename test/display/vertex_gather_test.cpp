@@ -700,5 +700,30 @@ TEST(IndirectReuse, SameSeedSameValuesWhateverTheThreads) {
   for (std::size_t v = 0; v < one.size(); ++v) EXPECT_EQ(one[v], two[v]) << "vertex " << v;
 }
 
+TEST(IndirectReuse, TheDisplayRefinementsTestPointsReuseToo) {
+  // The receiver alone under an open sky (every R infinite): with the caching on, a leaf's test
+  // points take the indirect light from its corners, and with nothing emitting they trace no
+  // ray at all; off, each traces its bounce rays. Either way nothing is split (the field is
+  // exact).
+  const Scene scene = parallelSquaresUnderASky(false);
+  for (double reuse : {0.0, 0.25}) {
+    RadiosityMesh mesh(scene);
+    splitTwice(mesh, 0);
+    storeEmission(mesh);
+    const Visibility visibility(scene);
+    DisplayRefineOptions options;
+    options.gather = test::plainGather();
+    options.gather.indirectReuse = reuse;
+    options.targetLeaves = 100;
+    DisplayRefineStats stats;
+    refineForDisplay(mesh, visibility, options, &stats);
+    EXPECT_EQ(stats.splits, 0u);
+    if (reuse > 0)
+      EXPECT_EQ(stats.testPointRays, 0u);
+    else
+      EXPECT_GT(stats.testPointRays, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace radmesh
