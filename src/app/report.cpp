@@ -195,6 +195,10 @@ json reportJson(const RefineResult& r) {
                                 {"vertex_rays", r.displayRefine->vertexRays},
                                 {"test_point_rays", r.displayRefine->testPointRays},
                                 {"fit_point_rays", r.displayRefine->fitPointRays},
+                                {"vertices", r.displayRefine->vertices},
+                                {"vertices_interpolated", r.displayRefine->verticesInterpolated},
+                                {"fit_faces", r.displayRefine->fitFaces},
+                                {"fit_faces_reusing_corners", r.displayRefine->fitFacesReusing},
                                 {"seconds", r.displayRefine->seconds},
                                 {"stop", r.displayRefine->stop == DisplayRefineStop::Budget ? "budget" : "none_measurable"}};
   json outputUnits = json::array();

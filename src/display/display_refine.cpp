@@ -93,7 +93,8 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     if (options.gather.indirectReuse > 0) records.resize(count);
     std::vector<std::uint32_t> fresh(count - verticesGathered);
     std::iota(fresh.begin(), fresh.end(), static_cast<std::uint32_t>(verticesGathered));
-    gatherVertices(mesh, gather, options.gather, fresh, vertex, done.vertexRays, cancel, records);
+    done.verticesInterpolated += gatherVertices(mesh, gather, options.gather, fresh, vertex, done.vertexRays, cancel, records);
+    done.vertices += fresh.size();
     verticesGathered = count;
   };
 
@@ -179,8 +180,10 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
   }
 
   // The final mesh's vertex values: fitted to the radiosity gathered over its faces.
-  if (options.gather.fitPointsPerFace > 0)
-    fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.fitPointRays, cancel, records);
+  if (options.gather.fitPointsPerFace > 0) {
+    done.fitFacesReusing = fitVertexValuesByGather(mesh, gather, fitOptions(options.gather), vertex, done.fitPointRays, cancel, records);
+    done.fitFaces = mesh.leafCount();
+  }
   done.rays = done.vertexRays + done.testPointRays + done.fitPointRays;
   std::vector<Rgb> radiosity(vertex.size());
   for (std::size_t v = 0; v < vertex.size(); ++v) radiosity[v] = vertex[v].radiosity;

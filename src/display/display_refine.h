@@ -43,6 +43,10 @@ struct DisplayRefineStats {
   std::uint64_t vertexRays = 0;     ///< the mesh vertices' gathers (near hits included)
   std::uint64_t testPointRays = 0;  ///< the split tests' points
   std::uint64_t fitPointRays = 0;   ///< the vertex fit's points
+  std::size_t vertices = 0;              ///< mesh vertices gathered
+  std::size_t verticesInterpolated = 0;  ///< of them, interpolated (gatherVertices, irradiance caching)
+  std::size_t fitFaces = 0;              ///< leaves the fit gathered points on
+  std::size_t fitFacesReusing = 0;       ///< of them, leaves whose points took their corners' indirect light
   double seconds = 0;
 };
 

@@ -205,7 +205,7 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
                                                            std::max(0.0, fitted(v, 2))};
 }
 
-void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
+std::size_t fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
                              std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel,
                              std::span<const IndirectRecord> records) {
   const std::vector<ElementId> leaves = mesh.leaves();
@@ -241,6 +241,9 @@ void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gathe
   std::vector<Rgb> values(points.size());
   for (std::size_t p = 0; p < points.size(); ++p) values[p] = samples[p].radiosity;
   fitVertexValues(mesh, leaves, options, points, values, vertexValues);
+  std::size_t reusing = 0;
+  for (ElementId e : leaves) reusing += fitGather.reusesIndirectOn(e);
+  return reusing;
 }
 
 }  // namespace radmesh

@@ -99,8 +99,8 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
 /// threads. Cost: leaves × pointsPerFace point gathers, (1 + precisionBudget)× at most.
 /// With `records` (the vertices' IndirectRecords, one per OpenMesh vertex) and
 /// options.indirectReuse > 0, the points on faces that qualify trace only their shadow rays
-/// (PointGather::radiosityOnLeaf).
-void fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
+/// (PointGather::radiosityOnLeaf). Returns how many leaves did.
+std::size_t fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
                              std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel = nullptr,
                              std::span<const IndirectRecord> records = {});
 

@@ -521,9 +521,10 @@ bool interpolateVertex(const RadiosityMesh& mesh, const PointGather& gather, con
 
 }  // namespace
 
-void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
-                    std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
-                    const CancelToken* cancel, std::span<IndirectRecord> records) {
+std::size_t gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
+                           std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
+                           const CancelToken* cancel, std::span<IndirectRecord> records) {
+  std::size_t interpolatedCount = 0;
   std::vector<std::uint64_t> traced(vertices.size(), 0);
   std::vector<int> factor(vertices.size(), 1);
   tbb::task_arena arena(workerThreads(options.threads));
@@ -554,7 +555,10 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
                                           traced[i]);
     });
     for (std::size_t i = 0; i < vertices.size(); ++i)
-      if (interpolate[i] && !refused[i]) records[vertices[i]] = interpolated[i];
+      if (interpolate[i] && !refused[i]) {
+        records[vertices[i]] = interpolated[i];
+        ++interpolatedCount;
+      }
     parallelBlocks(arena, vertices.size(), 64, cancel, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i != end; ++i)
         if (refused[i]) out[vertices[i]] = gatherVertex(mesh, gather, options, vertices[i], 1, 0, traced[i], &records[vertices[i]]);
@@ -567,6 +571,7 @@ void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const 
     pass(kPrecisionStream);
   }
   rays += std::accumulate(traced.begin(), traced.end(), std::uint64_t{0});
+  return interpolatedCount;
 }
 
 std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibility& visibility,
@@ -579,15 +584,18 @@ std::vector<Rgb> gatherVertexRadiosity(const RadiosityMesh& mesh, const Visibili
   std::uint64_t vertexRays = 0, fitPointRays = 0;
   const PointGather gather(mesh, visibility, options);
   std::vector<IndirectRecord> records(options.indirectReuse > 0 ? vertexCount : 0);
-  gatherVertices(mesh, gather, options, all, samples, vertexRays, cancel, records);
+  const std::size_t interpolated = gatherVertices(mesh, gather, options, all, samples, vertexRays, cancel, records);
+  std::size_t reusing = 0;
   if (options.fitPointsPerFace > 0)
-    fitVertexValuesByGather(mesh, gather, fitOptions(options), samples, fitPointRays, cancel, records);
+    reusing = fitVertexValuesByGather(mesh, gather, fitOptions(options), samples, fitPointRays, cancel, records);
   std::vector<Rgb> radiosity(vertexCount);
   for (std::size_t v = 0; v < vertexCount; ++v) radiosity[v] = samples[v].radiosity;
   if (stats) {
     stats->rays = vertexRays + fitPointRays;
     stats->vertexRays = vertexRays;
     stats->fitPointRays = fitPointRays;
+    stats->verticesInterpolated = interpolated;
+    stats->fitFacesReusing = reusing;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return radiosity;

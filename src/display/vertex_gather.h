@@ -269,6 +269,8 @@ struct VertexGatherStats {
   std::uint64_t rays = 0;          ///< shadow rays + bounce rays: vertexRays + fitPointRays
   std::uint64_t vertexRays = 0;    ///< at the vertices (near hits included)
   std::uint64_t fitPointRays = 0;  ///< at the vertex fit's points
+  std::size_t verticesInterpolated = 0;  ///< vertices that took their neighbours' indirect light
+  std::size_t fitFacesReusing = 0;       ///< leaves whose fit points took their corners' indirect light
   double seconds = 0;
 };
 
@@ -283,8 +285,9 @@ struct VertexGatherStats {
 /// neighbours, every one of them on its plane, on one plane itself and within 0.4 ×
 /// indirectReuse × its harmonic distance. Such a vertex traces its shadow rays only and takes the neighbours'
 /// indirect irradiance weighted by Ward's 1 / ε, ε = distance / R + √(1 − n·n'); the others
-/// are gathered in full. Deterministic: the choice depends on the order and on no ray.
-void gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
+/// are gathered in full. Deterministic: the choice depends on the order and on no ray. Returns
+/// how many of them were interpolated.
+std::size_t gatherVertices(const RadiosityMesh& mesh, const PointGather& gather, const VertexGatherOptions& options,
                     std::span<const std::uint32_t> vertices, std::span<GatherSample> out, std::uint64_t& rays,
                     const CancelToken* cancel = nullptr, std::span<IndirectRecord> records = {});
 

@@ -150,6 +150,14 @@ TEST(Pipeline, TheReportSerialisesTheTypedResult) {
             r.stats.radiosityRays + r.stats.oracleShadowRays + r.displayRefine->rays);
   EXPECT_GE(report["cost"]["seconds"]["total"].get<double>(), r.stats.secondsTotal + r.seconds.display);
   EXPECT_LE(report["cost"]["seconds"]["total"].get<double>(), r.seconds.total);
+  // The irradiance caching's counts: of the vertices gathered and of the faces the fit covered.
+  const auto& d = report["display_refine"];
+  EXPECT_EQ(d["vertices"], r.displayRefine->vertices);
+  EXPECT_EQ(d["vertices_interpolated"], r.displayRefine->verticesInterpolated);
+  EXPECT_EQ(d["fit_faces"], r.facesWritten) << "the fit covers every final leaf, one face each";
+  EXPECT_EQ(d["fit_faces_reusing_corners"], r.displayRefine->fitFacesReusing);
+  EXPECT_LE(r.displayRefine->verticesInterpolated, r.displayRefine->vertices);
+  EXPECT_LE(r.displayRefine->fitFacesReusing, r.displayRefine->fitFaces);
 }
 
 TEST(Pipeline, TheToneCurveReachesTheFilesAndTheClippedAreaTheReport) {

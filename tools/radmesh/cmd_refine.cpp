@@ -25,9 +25,9 @@ struct RefineArguments {
 /// --quality draft: a coarse answer fast. A short solve (20 000 first-iteration rays, 4
 /// iterations, none averaged, 16 rays per leaf) and a 32-ray vertex gather without the fit,
 /// the near hits or the display refinement. Measured on the Cornell box (one thread, whole
-/// process, against the 20 000 × 2048-path reference of ../shared/FACTS.md; docs/performance.md):
-/// raw Gouraud error 0.062 in 64 ms, where the default gets 0.0166 (of which that reference's
-/// noise is 0.0147) and RenderPark's port needs 0.228 s for 0.07.
+/// process, against the 20 000 × 2048-path reference of ../shared/FACTS.md; docs/performance.md,
+/// f8f1759): raw Gouraud error 0.060 in 63 ms, where the default gets 0.0159 (of which that
+/// reference's noise is 0.0147) and RenderPark's port needs 0.228 s for 0.07.
 void applyDraftQuality(app::RefineJob& job) {
   job.solver.monteCarlo.rays = 20000;
   job.solver.monteCarlo.iterations = 4;
@@ -79,6 +79,11 @@ int runRefine(RefineArguments& args) {
                 static_cast<double>(r.displayRefine->vertexRays) * 1e-6,
                 static_cast<double>(r.displayRefine->testPointRays) * 1e-6,
                 static_cast<double>(r.displayRefine->fitPointRays) * 1e-6, r.displayRefine->seconds);
+    if (r.displayRefine->verticesInterpolated > 0 || r.displayRefine->fitFacesReusing > 0)
+      std::printf("    irradiance caching: %zu of %zu vertices and the fit points of %zu of %zu faces took their neighbours'\n"
+                  "    indirect light (--indirect-reuse)\n",
+                  r.displayRefine->verticesInterpolated, r.displayRefine->vertices, r.displayRefine->fitFacesReusing,
+                  r.displayRefine->fitFaces);
     // Say why a face budget was not spent: asked for N faces, the user would otherwise guess.
     if (r.displayRefine->stop == DisplayRefineStop::NoneMeasurable)
       std::printf("    stopped before its budget: no leaf's display error is above the gather's noise%s\n",
@@ -157,7 +162,7 @@ CommandRunner addRefineCommand(CLI::App& app) {
   cmd->add_option("--quality", args->quality,
                   "Preset: default, or draft for a coarse answer fast (--rays 20000 --iterations 4 --average 0\n"
                   "--rays-per-leaf 16 --vertex-rays 32 --vertex-fit 0 --near-hit-radius 0 --display-share 0;\n"
-                  "the Cornell box on one thread in 0.06 s, raw error 0.06 where the default gets 0.017, both\n"
+                  "the Cornell box on one thread in 0.06 s, raw error 0.06 where the default gets 0.016, both\n"
                   "against a 2048-path reference). Options given beside it override its values")
       ->check(CLI::IsMember({"default", "draft"}))
       ->default_str("default");
