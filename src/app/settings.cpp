@@ -256,10 +256,11 @@ const Setting kSettings[] = {
      .type = SettingType::Real,
      .min = 0,
      .max = 1,
-     .help = "Irradiance caching for the fit's points: on a face no wider than this x the harmonic mean\n"
-             "distance of its corners' bounce hits (the scale the indirect light changes on), the points\n"
-             "trace half their shadow rays and no bounce rays, and take the indirect light interpolated from\n"
-             "the corners. Faces beside edges and contacts (short distances) gather in full. 0: off",
+     .help = "Irradiance caching: on a face no wider than this x the harmonic mean distance of its corners'\n"
+             "bounce hits (the scale the indirect light changes on), the fit's points trace half their shadow\n"
+             "rays and no bounce rays, and take the indirect light interpolated from the corners; within 0.4 x\n"
+             "this, so do the display refinement's test points, and a vertex beside two or more fully\n"
+             "gathered ones takes theirs. Faces and vertices beside edges and contacts gather in full. 0: off",
      .get = [](const RefineJob& j) { return json(j.indirectReuse); },
      .set = [](RefineJob& j, const json& v) { j.indirectReuse = v.get<double>(); }},
     {.key = "near_hit_radius",
