@@ -83,7 +83,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
   const PointGather gather(mesh, visibility, options.gather);
   DisplayRefineStats done;
   std::vector<GatherSample> vertex;
-  std::vector<IndirectRecord> records;  // per vertex, for the fit's reuse (gather.indirectReuse > 0)
+  std::vector<IndirectRecord> records;  // per vertex, for the caching (gather.indirectReuse > 0)
   std::vector<double> error;  // per element; kUnknown until estimated
   std::size_t verticesGathered = 0;  // vertices [0, verticesGathered) hold their values
 
@@ -126,15 +126,16 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
     std::vector<GatherSample> gathered(first.back());
     std::vector<int> factor(gathered.size(), 1);
     std::vector<std::uint64_t> rays(tested.size(), 0);
-    // On a leaf whose corners' indirect light may be reused within 0.4 × gather.indirectReuse
-    // × their harmonic distance (the vertices' share) the test points take it from them: what
+    // On a leaf whose corners' indirect light may be reused within kNearbyReuseShare ×
+    // gather.indirectReuse × their harmonic distance the test points take it from them: what
     // is left to test there is the direct light, where the indirect is as linear as the
     // display. At the fit's full radius the Cornell box's raw Gouraud rose 5.6 % in seed 3
     // (0.00863 → 0.00911); at 0.4 of it seeds 1-3 and the cube room's are as without, and
     // WusonOBJ under a sky stops at 18 015 faces instead of 23 796, raw Gouraud 0.0229
     // instead of 0.0231, for 88.0 M rays instead of 94.6 M.
     PointGather testGather = gather;
-    if (options.gather.indirectReuse > 0) testGather.reuseIndirectFromVertices(records, 0.4 * options.gather.indirectReuse);
+    if (options.gather.indirectReuse > 0)
+      testGather.reuseIndirectFromVertices(records, kNearbyReuseShare * options.gather.indirectReuse);
     auto pass = [&](std::uint64_t streamTag) {
       parallelBlocks(arena, tested.size(), 16, cancel, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i != end; ++i) {

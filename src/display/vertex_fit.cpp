@@ -206,8 +206,8 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
 }
 
 std::size_t fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
-                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel,
-                             std::span<const IndirectRecord> records) {
+                                    std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel,
+                                    std::span<const IndirectRecord> records) {
   const std::vector<ElementId> leaves = mesh.leaves();
   const std::vector<Vec3> points = vertexFitPoints(mesh, leaves, options);
   const std::size_t count = static_cast<std::size_t>(std::max(0, options.pointsPerFace));

@@ -98,10 +98,10 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
 /// to `rays`; throws Cancelled when `cancel` is set. Deterministic for a seed whatever the
 /// threads. Cost: leaves × pointsPerFace point gathers, (1 + precisionBudget)× at most.
 /// With `records` (the vertices' IndirectRecords, one per OpenMesh vertex) and
-/// options.indirectReuse > 0, the points on faces that qualify trace only their shadow rays
-/// (PointGather::radiosityOnLeaf). Returns how many leaves did.
+/// options.indirectReuse > 0, the points on faces that qualify trace half their shadow rays and
+/// no bounce rays (PointGather::radiosityOnLeaf). Returns how many leaves did.
 std::size_t fitVertexValuesByGather(const RadiosityMesh& mesh, const PointGather& gather, const VertexFitOptions& options,
-                             std::span<GatherSample> vertexValues, std::uint64_t& rays, const CancelToken* cancel = nullptr,
-                             std::span<const IndirectRecord> records = {});
+                                    std::span<GatherSample> vertexValues, std::uint64_t& rays,
+                                    const CancelToken* cancel = nullptr, std::span<const IndirectRecord> records = {});
 
 }  // namespace radmesh

@@ -442,14 +442,6 @@ GatherSample gatherVertex(const RadiosityMesh& mesh, const PointGather& gather, 
   return weight > 0 ? GatherSample{weighted * (1.0 / weight), variance / (weight * weight)} : GatherSample{};
 }
 
-/// A vertex interpolates its neighbours' indirect light only within this share of the faces'
-/// radius (VertexGatherOptions::indirectReuse): its value is shown on every face around it and
-/// read by the fit points' near hits. Measured on the Cornell box (seed 1, the default
-/// reference): at the faces' full radius its raw Gouraud error rose 8 % (0.00755 → 0.00818);
-/// at 0.4, 0.00754 for 1.4 % fewer rays, the scale test's 20 000-triangle terrain 16 % fewer
-/// rays and WusonOBJ under a sky 7 % fewer, at the same raw error (0.0230 → 0.0231).
-constexpr double kVertexReuseShare = 0.4;
-
 /// Which of `vertices` to interpolate (gatherVertices): in order, a vertex beside one gathered
 /// in full before this call (its record measured) or chosen for that earlier in the list is
 /// interpolated, any other is chosen. So no two chosen vertices are neighbours, and every
@@ -497,7 +489,7 @@ bool interpolateVertex(const RadiosityMesh& mesh, const PointGather& gather, con
     if (!(r.harmonicDistance > 0) || cosine < kSamePlane) return false;  // beside an edge or a fold
     const auto& p = surface.point(u);
     const double d = (Vec3(p[0], p[1], p[2]) - position).norm();
-    if (!(d <= kVertexReuseShare * options.indirectReuse * r.harmonicDistance)) return false;  // the light changes nearer
+    if (!(d <= kNearbyReuseShare * options.indirectReuse * r.harmonicDistance)) return false;  // the light changes nearer
     const double epsilon = d / r.harmonicDistance + std::sqrt(std::max(0.0, 1 - cosine));
     const double w = 1 / std::max(epsilon, 1e-12);
     weighted += r.irradiance * w;

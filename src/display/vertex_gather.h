@@ -125,6 +125,15 @@ struct GatherSample {
   double luminanceVariance = 0;
 };
 
+/// Vertices and the display refinement's test points reuse indirect light only within this
+/// share of the fit's radius (VertexGatherOptions::indirectReuse): a vertex's value is shown on
+/// every face around it and read by the fit points' near hits, and a test point decides a split.
+/// Measured on the Cornell box (the default reference): vertices at the full radius raised the
+/// raw Gouraud error 8 % (seed 1, 0.00755 → 0.00818), test points 5.6 % (seed 3, 0.00863 →
+/// 0.00911); at 0.4 neither moved it (seeds 1-3), for 16 % fewer rays on the scale test's
+/// 20 000-triangle terrain and, with the test points, 7 % fewer on WusonOBJ under a sky.
+inline constexpr double kNearbyReuseShare = 0.4;
+
 /// A mesh vertex's indirect light, for reuse nearby (VertexGatherOptions::indirectReuse): the
 /// irradiance H_indirect, the luminance variance of ρ·H_indirect's estimate, and the harmonic
 /// mean distance of its bounce rays' hits (an escaped ray counts as infinitely far: +inf when
