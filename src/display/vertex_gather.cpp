@@ -121,15 +121,10 @@ GatherSample PointGather::radiosityOnLeaf(const Vec3& x, ElementId e, std::uint6
                                           int maxLight, int maxBounce, double adaptiveError, std::uint64_t& rays) const {
   const std::uint32_t patch = mesh_.patch(e);
   if (!reusesIndirectOn(e)) return adaptiveRadiosityAt(x, patch, streamA, streamB, maxLight, maxBounce, adaptiveError, rays);
-  const Scene& scene = mesh_.scene();
-  const Patch& p = scene.patches[patch];
-  const Material& material = scene.materials[p.material];
-  Rgb hDirect;
-  double vDirect = 0;
-  // Half the shadow rays: without its bounce rays' noise (87 % of a gathered point's variance,
-  // docs/performance.md) the point stays less noisy than a full gather at half its direct
-  // rays.
-  direct(x, p.normal, material.reflectance, std::max(1, maxLight / 2), streamA, streamB, hDirect, vDirect, rays);
+  // E + ρ·H_direct from half the shadow rays and no bounce rays: without its bounce rays'
+  // noise (87 % of a gathered point's variance, docs/performance.md) the point stays less
+  // noisy than a full gather at half its direct rays.
+  const GatherSample lit = radiosityAt(x, patch, streamA, streamB, std::max(1, maxLight / 2), 0, rays);
   // Linear in the corners' irradiance: the indirect light's first-order change across a face
   // this much smaller than R is kept, its curvature, O((width / R)²), is not.
   const CornerWeights w = cornerWeightsAt(mesh_, e, x);
@@ -140,7 +135,7 @@ GatherSample PointGather::radiosityOnLeaf(const Vec3& x, ElementId e, std::uint6
     hIndirect += r.irradiance * w.weight[k];
     vIndirect += r.luminanceVariance * w.weight[k] * w.weight[k];
   }
-  return {material.emission + material.reflectance * (hDirect + hIndirect), vDirect + vIndirect};
+  return {lit.radiosity + mesh_.material(e).reflectance * hIndirect, lit.luminanceVariance + vIndirect};
 }
 
 AdaptiveRays adaptiveRays(double directVariancePerRay, double indirectVariancePerRay, double luminance, double relativeError,

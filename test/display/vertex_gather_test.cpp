@@ -273,15 +273,26 @@ TEST(DisplayRefine, SpendsTheBudgetAtTheShadow) {
   EXPECT_LT(nearArea / nearCount, 0.25 * farArea / farCount);
 }
 
+/// parallel_squares' receiver alone under a sky of B_sky = 1, in 4 × 4 leaves storing 0, with
+/// its visibility: every bounce ray escapes, so every gathered point reads ρ·B_sky = 0.5
+/// exactly. Built in place (the mesh and the visibility refer to the scene).
+struct OpenSkyReceiver {
+  Scene scene = parallelSquaresUnderASky(false);
+  RadiosityMesh mesh{scene};
+  Visibility visibility{scene};
+  OpenSkyReceiver() {
+    splitTwice(mesh, 0);
+    storeEmission(mesh);
+  }
+};
+
 TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
   // parallel_squares' receiver alone under a sky of B_sky = 1: every bounce ray escapes, so the
   // gathered radiosity is ρ·B_sky = 0.5 exactly at every point, with zero variance, and the
   // Gouraud surface is exact. No leaf has an error to split for, whatever the budget.
-  const Scene scene = parallelSquaresUnderASky(false);
-  RadiosityMesh mesh(scene);
-  splitTwice(mesh, 0);
-  storeEmission(mesh);
-  const Visibility visibility(scene);
+  OpenSkyReceiver open;
+  RadiosityMesh& mesh = open.mesh;
+  const Visibility& visibility = open.visibility;
   DisplayRefineOptions options;
   options.gather = test::plainGather();
   options.targetLeaves = 100;
@@ -600,11 +611,9 @@ TEST(IndirectReuse, VerticesBesideGatheredOnesUnderAnOpenSkyTakeTheirIndirectLig
   // the 5 × 5 vertices (4-connected: quads) at most 13 (a chessboard's share, rounded up)
   // trace bounce rays, and every vertex shows ρ·1 = 0.5 exactly. (The removed square's four
   // corners stay in the mesh, on no face: not gathered.)
-  const Scene scene = parallelSquaresUnderASky(false);
-  RadiosityMesh mesh(scene);
-  splitTwice(mesh, 0);
-  storeEmission(mesh);
-  const Visibility visibility(scene);
+  OpenSkyReceiver open;
+  const RadiosityMesh& mesh = open.mesh;
+  const Visibility& visibility = open.visibility;
   VertexGatherOptions options = test::plainGather();
   options.indirectReuse = 0.25;
   std::vector<std::uint32_t> all;
@@ -705,12 +714,10 @@ TEST(IndirectReuse, TheDisplayRefinementsTestPointsReuseToo) {
   // points take the indirect light from its corners, and with nothing emitting they trace no
   // ray at all; off, each traces its bounce rays. Either way nothing is split (the field is
   // exact).
-  const Scene scene = parallelSquaresUnderASky(false);
   for (double reuse : {0.0, 0.25}) {
-    RadiosityMesh mesh(scene);
-    splitTwice(mesh, 0);
-    storeEmission(mesh);
-    const Visibility visibility(scene);
+    OpenSkyReceiver open;
+    RadiosityMesh& mesh = open.mesh;
+    const Visibility& visibility = open.visibility;
     DisplayRefineOptions options;
     options.gather = test::plainGather();
     options.gather.indirectReuse = reuse;
