@@ -86,10 +86,7 @@ struct RefineJob {
   int vertexRays = kDisplayGather.lightSamples + kDisplayGather.bounceRays;
   /// VertexGatherOptions::nearHitRadius of the vertex gather and the display refinement:
   /// bounce rays landing closer than this × √(hit leaf's area) gather again where they land.
-  /// 0: off (with the vertex fit, R = 2 lowers the Cornell box's error 7 % and its concave-edge
-  /// error 21 %, the cube room's 3.5 %, for 2× the gather's rays; R = 4 brings the blocks'
-  /// faces within 1 % in 78 of 80 (face, seed) pairs with the precision pass, against 75 at
-  /// R = 2, for 1.35× the rays; README).
+  /// 0: off (why R = 1: VertexGatherOptions::nearHitRadius).
   double nearHitRadius = kDisplayGather.nearHitRadius;
   /// VertexGatherOptions::relativeError: a gathered point (vertex, fit point, display test
   /// point) whose standard error exceeds this × its luminance is gathered again afresh with up

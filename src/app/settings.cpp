@@ -270,7 +270,7 @@ const Setting kSettings[] = {
      .max = 16,
      .help = "Bounce rays of the vertex gather that land closer than this x sqrt(area of the face hit)\n"
              "gather again where they land (4 shadow + 4 bounce rays) instead of reading that face's solved\n"
-             "value: right next to contacts and concave edges, for 2-3x the gather's rays. 0: off",
+             "value: right next to contacts and concave edges (1.3x the rays of 0 on the Cornell box). 0: off",
      .get = [](const RefineJob& j) { return json(j.nearHitRadius); },
      .set = [](RefineJob& j, const json& v) { j.nearHitRadius = v.get<double>(); }},
     {.key = "vertex_precision",

@@ -1,8 +1,10 @@
-// Sampling helpers shared by the solvers and the reference: orthonormal bases and
-// cosine-distributed directions.
+// Sampling helpers shared by the solvers and the reference: orthonormal bases,
+// cosine-distributed directions and a stratified 2D point set.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "core/vec.h"
@@ -26,6 +28,25 @@ inline Vec3 cosineDirection(const Vec3& n, double u1, double u2) {
   const double phi = 2.0 * std::numbers::pi * u2;
   const double sinTheta = std::sqrt(u1), cosTheta = std::sqrt(1.0 - u1);
   return (t * (sinTheta * std::cos(phi)) + b * (sinTheta * std::sin(phi)) + n * cosTheta).normalized();
+}
+
+/// Point `index` of the first two dimensions of Sobol's sequence (van der Corput's radical
+/// inverse in base 2, and Sobol's second dimension, direction numbers v_1 = 1/2,
+/// v_j = v_{j-1} XOR v_{j-1}/2), each coordinate's 32 bits XORed with its `shift` (a random
+/// digital shift, Kollig & Keller 2002). The two form a (0, 2)-sequence in base 2: any aligned
+/// block of 2^k points, a prefix among them, is a (0, k, 2)-net (one point in each of the 2^k
+/// boxes of area 2^-k of every dyadic shape), and a digital shift keeps it so. Why: a gather
+/// that stops after its first 2^k samples has covered the light as evenly as its full count
+/// would. Coordinates in [0, 1).
+inline std::array<double, 2> sobol2D(std::uint32_t index, std::uint32_t shift1, std::uint32_t shift2) {
+  std::uint32_t first = 0, second = 0, direction = 0x80000000u;
+  for (int bit = 0; index != 0; ++bit, index >>= 1, direction ^= direction >> 1) {
+    if (index & 1u) {
+      first |= 0x80000000u >> bit;
+      second ^= direction;
+    }
+  }
+  return {static_cast<double>(first ^ shift1) * 0x1.0p-32, static_cast<double>(second ^ shift2) * 0x1.0p-32};
 }
 
 }  // namespace radmesh

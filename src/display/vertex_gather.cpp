@@ -55,7 +55,11 @@ PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility
     if (power <= 0) continue;
     emitters_.patch.push_back(p);
     emitters_.cdf.push_back(emitters_.cdf.back() + power);
+    emitters_.corners.push_back(emitters_.cornerPositions.size());
+    for (int c = 0; c < patch.cornerCount; ++c) emitters_.cornerPositions.push_back(scene.positions[patch.corners[c]]);
   }
+  emitters_.corners.push_back(emitters_.cornerPositions.size());
+  emitters_.analytic = emitters_.patch.size() <= kAnalyticEmitters;
   const std::vector<ElementId> leaves = mesh.leaves();
   auto solved = std::make_shared<SolvedLeaves>();
   std::vector<Rgb>& solvedMean = solved->mean;
@@ -183,50 +187,121 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
   if (count <= 0 || emitters_.patch.empty()) return;
   const Scene& scene = mesh_.scene();
   RandomStream rng(options_.seed ^ 0x6C69676874ull, a, b);
-  // Random permutation of the second coordinate's strata (Fisher–Yates).
-  std::array<std::uint16_t, 1024> stratum;
-  const int n2 = std::min(count, static_cast<int>(stratum.size()));
-  std::iota(stratum.begin(), stratum.begin() + n2, std::uint16_t{0});
-  for (int i = n2 - 1; i > 0; --i) std::swap(stratum[i], stratum[static_cast<int>(rng.uniform() * (i + 1))]);
+  // Sample s belongs to replicate s mod r: r independently shifted Sobol nets (randomized
+  // quasi-Monte Carlo, Owen 1997). The nets' error is far below an independent sample's, so the
+  // usual s²/N would overstate it many times over (and the display refinement, which subtracts
+  // it, would not see a penumbra); the spread of the r replicates' estimates measures it.
+  constexpr int kReplicates = 4;
+  const int replicates = std::min(count, kReplicates);
+  std::array<std::uint32_t, kReplicates> shift1{}, shift2{};
+  for (int g = 0; g < replicates; ++g) {
+    shift1[g] = static_cast<std::uint32_t>(rng.nextBits() >> 32);
+    shift2[g] = static_cast<std::uint32_t>(rng.nextBits() >> 32);
+  }
+
+  // The ratio estimator (Heitz, Hill & McGuire 2018): H = H_unoccluded · Σ V·c / Σ c, with
+  // H_unoccluded in closed form (Lambert's point-to-polygon F per emitter) and c the sampled
+  // unoccluded contributions. The sampling only estimates which share of the light is visible,
+  // so a fully lit or fully shadowed point has no noise at all, and in a penumbra the kernel's
+  // own variation (distance, cosines) cancels between numerator and denominator.
+  const bool ratio = emitters_.analytic && options_.ratioEstimator;
+  Rgb unoccluded;
+  if (ratio) {
+    for (std::size_t k = 0; k < emitters_.patch.size(); ++k) {
+      const double f = pointToPolygonFormFactor(x, n, emitters_.polygon(k));
+      if (f > 0) unoccluded += scene.materials[scene.patches[emitters_.patch[k]].material].emission * f;
+    }
+    if (unoccluded.maxComponent() <= 0) return;  // every emitter behind x or below its horizon
+  }
 
   constexpr int kBatch = 16;
+  // After this many shadow rays (8 from each replicate's net) a point whose rays all arrived,
+  // or all were blocked, stops: it is fully lit (H = H_unoccluded exactly) or fully shadowed.
+  // Most of a room is one or the other.
+  constexpr int kPilot = 32;
+  static_assert(kPilot % kBatch == 0);
   std::array<Segment, kBatch> segments;
   std::array<Rgb, kBatch> contribution;
   std::array<std::uint8_t, kBatch> visible;
-  Rgb sum;
-  LuminanceMoments moments;
+  std::array<int, kBatch> replicateOf;
+  Rgb sumVisible, sumAll;
+  // Per replicate: Σ lum(ρ·V·c), Σ lum(ρ·c) and the samples drawn.
+  std::array<double, kReplicates> visiblePart{}, allPart{};
+  std::array<int, kReplicates> drawn{};
+  int traced = 0, arrived = 0;
   const double total = emitters_.cdf.back();
   for (int first = 0; first < count; first += kBatch) {
+    if (ratio && first == kPilot && traced > 0 && (arrived == 0 || arrived == traced)) break;
     int used = 0;
-    for (int s = first; s < std::min(count, first + kBatch); ++s) {
-      const double target = (s + rng.uniform()) / count * total;
+    const int last = std::min(count, first + kBatch);
+    for (int s = first; s < last; ++s) {
+      const int g = s % replicates;
+      ++drawn[g];
+      const auto [v1, v2] = sobol2D(static_cast<std::uint32_t>(s / replicates), shift1[g], shift2[g]);
+      const double target = v1 * total;
       std::size_t k = static_cast<std::size_t>(std::upper_bound(emitters_.cdf.begin() + 1, emitters_.cdf.end(), target) -
                                                emitters_.cdf.begin() - 1);
       k = std::min(k, emitters_.patch.size() - 1);
       const double power = emitters_.cdf[k + 1] - emitters_.cdf[k];
       const double u1 = std::clamp((target - emitters_.cdf[k]) / power, 0.0, 1.0 - 0x1.0p-53);
-      const double u2 = (stratum[s % n2] + rng.uniform()) / n2;
       const std::uint32_t p = emitters_.patch[k];
       const Patch& emitter = scene.patches[p];
-      const Vec3 y = mesh_.samplePoint(mesh_.topElement(p), u1, u2);
-      const double g = pointKernel(x, n, y, emitter.normal);
-      if (!(g > 0)) continue;
+      const Vec3 y = mesh_.samplePoint(mesh_.topElement(p), u1, v2);
+      const double kernel = pointKernel(x, n, y, emitter.normal);
+      if (!(kernel > 0)) continue;
       const double pdfArea = power / total / emitter.area;
       segments[used] = {x, n, y, emitter.normal};
-      contribution[used] = scene.materials[emitter.material].emission * (g / pdfArea);
+      contribution[used] = scene.materials[emitter.material].emission * (kernel / pdfArea);
+      replicateOf[used] = g;
       ++used;
     }
     if (used == 0) continue;
     rays += static_cast<std::uint64_t>(used);
+    traced += used;
     visibility_.visible(std::span(segments.data(), used), std::span(visible.data(), used));
-    for (int i = 0; i < used; ++i)
+    for (int i = 0; i < used; ++i) {
+      const double y = (reflectance * contribution[i]).luminance();
+      sumAll += contribution[i];
+      allPart[replicateOf[i]] += y;
       if (visible[i]) {
-        sum += contribution[i];
-        moments.add((reflectance * contribution[i]).luminance());
+        ++arrived;
+        sumVisible += contribution[i];
+        visiblePart[replicateOf[i]] += y;
       }
+    }
   }
-  h = sum * (1.0 / count);
-  variance = moments.varianceOfMean(count);
+  // The variance of the mean of `replicates` estimates from their spread about `mean`.
+  const auto replicateVariance = [&](auto estimateOf, double mean) {
+    if (replicates < 2) return 0.0;
+    double squares = 0;
+    for (int g = 0; g < replicates; ++g) squares += (estimateOf(g) - mean) * (estimateOf(g) - mean);
+    return squares / (replicates * (replicates - 1.0));
+  };
+  if (!ratio) {
+    h = sumVisible * (1.0 / count);
+    double mean = 0;
+    for (int g = 0; g < replicates; ++g) mean += visiblePart[g];
+    variance = replicateVariance([&](int g) { return visiblePart[g] / drawn[g]; }, mean / count);
+    return;
+  }
+  if (arrived == 0) return;  // fully shadowed
+  if (arrived == traced) {   // fully lit: exact
+    h = unoccluded;
+    return;
+  }
+  const auto share = [](double visibleShare, double all) { return all > 0 ? visibleShare / all : 0.0; };
+  h = {unoccluded.r * share(sumVisible.r, sumAll.r), unoccluded.g * share(sumVisible.g, sumAll.g),
+       unoccluded.b * share(sumVisible.b, sumAll.b)};
+  double visibleSum = 0, allSum = 0;
+  for (int g = 0; g < replicates; ++g) {
+    visibleSum += visiblePart[g];
+    allSum += allPart[g];
+  }
+  // A replicate with no sample above the horizon (allPart 0) counts as the overall share.
+  const double overall = share(visibleSum, allSum);
+  const double lum = (reflectance * unoccluded).luminance();
+  variance = lum * lum *
+             replicateVariance([&](int g) { return allPart[g] > 0 ? visiblePart[g] / allPart[g] : overall; }, overall);
 }
 
 // Reflected radiosity B − E of the leaves hit by stratified cosine rays, and the sky's B_sky

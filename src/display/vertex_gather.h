@@ -17,15 +17,21 @@
 namespace radmesh {
 
 /// Settings of gatherVertexRadiosity() and the display pass. `refine` sets its own
-/// (app::RefineJob: 256 + 256 rays, nearHitRadius 4, fitPointsPerFace 16, vertexBounceFactor 4);
+/// (app::RefineJob: 256 + 256 rays, nearHitRadius 1, fitPointsPerFace 16, vertexBounceFactor 4);
 /// the defaults here are cheaper (64 + 64 rays, no near hits, no fit, factor 1) for tests.
 struct VertexGatherOptions {
   // The defaults are `radmesh refine`'s (app::RefineJob reads them from here, and the test
   // Defaults.TheLibrarysDisplayGatherIsRefines checks the pipeline passes them on unchanged):
   // a library caller gets what the tool does.
-  /// Shadow rays per vertex towards the emitters (stratified over the emitters' power and
-  /// area): the direct light, which makes shadows and the falloff near lights.
+  /// Shadow rays per vertex towards the emitters, at most (a scrambled Sobol net over the
+  /// emitters' power and area): the direct light, which makes shadows and the falloff near
+  /// lights. They estimate only the visible share of the closed-form unoccluded irradiance (the
+  /// ratio estimator, up to PointGather::kAnalyticEmitters emitters), and a point whose first
+  /// 32 all arrive or all are blocked stops there: most of a room is fully lit or fully shadowed.
   int lightSamples = 256;
+  /// The ratio estimator and the 32-ray stop of lightSamples' description; false: the plain
+  /// next-event estimate of every shadow ray (noisy where the light is even, for comparison).
+  bool ratioEstimator = true;
   /// Cosine-distributed rays per vertex that read the solved leaves they hit: the indirect
   /// light, one bounce from the hierarchical solution.
   int bounceRays = 256;
@@ -37,12 +43,15 @@ struct VertexGatherOptions {
   /// radiosity gathered at the hit point (nearHitLightSamples shadow rays, nearHitBounceRays
   /// bounce rays read off the leaves) instead of the leaf's value. Why: the rays from a point
   /// beside a concave edge or a contact land on the part of the adjacent leaf nearest it, whose
-  /// radiosity neither the leaf's mean nor its limited slope gives (measured on the Cornell box,
-  /// seeds 1-4, R = 2, with the vertex fit: concave-edge error −21 %, the blocks' displayed
-  /// faces within 1 % of the reference in 38 of 40 (face, seed) pairs, for 2× the rays; R = 4
-  /// brings them within 1 % in 78 of 80 pairs, against 75 at R = 2, for 1.35× the rays).
+  /// radiosity neither the leaf's mean nor its limited slope gives. R = 1, not the 4 it was:
+  /// with the ratio estimator of the direct light (direct()), whose 4 shadow rays at a near hit
+  /// are exact where the hit point is fully lit, the Cornell box's raw Gouraud error at R = 1 is
+  /// 0.0079 / 0.0081 / 0.0088 (seeds 1-3) against 0.0076 / ... / 0.0088 at R = 4 and 0.0092 /
+  /// ... / 0.0109 at R = 0, the cube room's 0.0110 / 0.0111 / 0.0111 against 0.0109 / ... /
+  /// 0.0109, for 0.61× and 0.66× of R = 4's rays; 14 of the Cornell box's 16 surfaces within 1 %
+  /// of the reference at every seed, against 15 at R = 4.
   /// 0: always read the leaf.
-  double nearHitRadius = 4;
+  double nearHitRadius = 1;
   int nearHitLightSamples = 4;
   int nearHitBounceRays = 4;
   /// Gathered points per leaf face for the vertex fit (display/vertex_fit.h): the vertex values
@@ -211,9 +220,19 @@ class PointGather {
                                    int maxLight, int maxBounce, double adaptiveError, std::uint64_t& rays) const;
 
  private:
+  /// Up to this many emitters the direct light is the ratio estimator over their closed-form
+  /// unoccluded irradiance (one Lambert sum per emitter per point, about a shadow ray's cost
+  /// each); beyond, the plain next-event estimate.
+  static constexpr std::size_t kAnalyticEmitters = 64;
   struct Emitters {
     std::vector<std::uint32_t> patch;
     std::vector<double> cdf{0.0};  ///< cdf[k+1] − cdf[k]: power (max channel of E·A) of emitter k
+    std::vector<Vec3> cornerPositions;  ///< emitter k's polygon: [corners[k], corners[k+1])
+    std::vector<std::size_t> corners;
+    bool analytic = false;  ///< at most kAnalyticEmitters: direct() uses the ratio estimator
+    std::span<const Vec3> polygon(std::size_t k) const {
+      return std::span(cornerPositions).subspan(corners[k], corners[k + 1] - corners[k]);
+    }
   };
   /// B at p on leaf e from its corners' values in nearHitVertices_ (piecewise linear over
   /// the corner fan).

@@ -128,10 +128,101 @@ TEST(VertexGather, ShadowedVertexGetsNoDirectLight) {
   EXPECT_TRUE(sawCentre);
 }
 
+TEST(VertexGather, DirectLightIsExactWhereFullyLitAndStopsAfterItsPilot) {
+  // parallel_squares: every receiver point sees the whole emitter, so every shadow ray arrives
+  // and the ratio estimator returns the closed form ρ·E·F (Lambert) with no noise at all, to
+  // rounding (1e-12 relative), after its 32-ray pilot of the 256 asked for. The plain estimate
+  // of the same 256 rays differs from it by more than rounding.
+  const Scene scene = loadScene("parallel_squares");
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  options.lightSamples = 256;
+  options.bounceRays = 0;
+  VertexGatherOptions plainOptions = options;
+  plainOptions.ratioEstimator = false;
+  const PointGather gather(mesh, visibility, options), plainGather(mesh, visibility, plainOptions);
+  std::vector<Vec3> emitter;
+  for (int k = 0; k < 4; ++k) emitter.push_back(scene.corner(scene.patches[1], k));
+  const double rhoE = 0.5 * scene.materials[scene.patches[1].material].emission.r;
+  int plainOff = 0, points = 0;
+  for (double px : {0.05, 0.3, 0.5, 0.95})
+    for (double pz : {0.05, 0.5, 0.8}) {
+      const Vec3 x(px, 0, pz);
+      const double exact = rhoE * pointToPolygonFormFactor(x, Vec3(0, 1, 0), emitter);
+      std::uint64_t rays = 0, plainRays = 0;
+      const GatherSample sample = gather.radiosityAt(x, 0, 7, static_cast<std::uint64_t>(points), rays);
+      const GatherSample plain = plainGather.radiosityAt(x, 0, 7, static_cast<std::uint64_t>(points), plainRays);
+      ++points;
+      EXPECT_NEAR(sample.radiosity.r, exact, 1e-12 * exact) << "at " << x.transpose();
+      EXPECT_EQ(sample.luminanceVariance, 0) << "at " << x.transpose();
+      EXPECT_EQ(rays, 32u) << "at " << x.transpose();
+      EXPECT_EQ(plainRays, 256u);
+      if (std::abs(plain.radiosity.r - exact) > 1e-9 * exact) ++plainOff;
+    }
+  EXPECT_GT(plainOff, points / 2);
+}
+
+TEST(VertexGather, PenumbraDirectLightMatchesLambertsFormulaOverTheVisiblePart) {
+  // small_occluder at floor points (px, 0, 0.03) in the penumbra. Seen from x = (px, 0, pz)
+  // the occluder's square (half-size 0.1 at y = 0.5) covers, on the emitter's plane y = 2, the
+  // square of half-size 0.4 centred at (−3px, −3pz) (central projection, scale 2 / 0.5 = 4),
+  // so the part of the emitter x sees is the emitter minus the rectangle where the two squares
+  // overlap, and the exact direct light is ρ·E·(F(emitter) − F(overlap)), both by Lambert's
+  // formula. At pz = 0.03 the overlap spans the emitter's z and x ∈ [−0.2, 0.4 − 3px]: the
+  // visible area share is 0.25 / 0.4 / 0.55 / 0.7 at px = 0.10 / 0.12 / 0.14 / 0.16.
+  // Tolerance: 4σ of an estimate of the visible share from 1024 independent samples,
+  // σ ≤ 1.05 · √(V(1 − V) / 1024) ≤ 1.05 · 0.5 / 32 (the kernel varies by under 5 % over the
+  // emitter seen from 2 below), times ρ·E·F(emitter); the nets' error is smaller still. An
+  // estimate that ignored the occluder would be off by (1 − V) ≥ 0.3 of that, far outside.
+  const Scene scene = loadScene("small_occluder");
+  RadiosityMesh mesh(scene);
+  storeEmission(mesh);
+  const Visibility visibility(scene);
+  VertexGatherOptions options = test::plainGather();
+  options.lightSamples = 1024;
+  options.bounceRays = 0;
+  const PointGather gather(mesh, visibility, options);
+  std::uint32_t lightPatch = 0;
+  for (std::uint32_t p = 0; p < scene.patches.size(); ++p)
+    if (scene.materials[scene.patches[p].material].emission.r > 0) lightPatch = p;
+  const Patch& light = scene.patches[lightPatch];
+  std::vector<Vec3> emitter;
+  for (int k = 0; k < light.cornerCount; ++k) emitter.push_back(scene.corner(light, k));
+  ASSERT_EQ(emitter.size(), 4u);
+  const double rhoE = scene.materials[scene.patches[0].material].reflectance.r * scene.materials[light.material].emission.r;
+  const Vec3 up(0, 1, 0);
+  for (double px : {0.10, 0.12, 0.14, 0.16}) {
+    const double pz = 0.03;
+    const Vec3 x(px, 0, pz);
+    // The overlap: each emitter corner clamped into it keeps the emitter's winding.
+    const double xLow = std::max(-0.2, -3 * px - 0.4), xHigh = std::min(0.2, -3 * px + 0.4);
+    const double zLow = std::max(-0.2, -3 * pz - 0.4), zHigh = std::min(0.2, -3 * pz + 0.4);
+    std::vector<Vec3> overlap;
+    for (const Vec3& c : emitter) overlap.emplace_back(std::clamp(c.x(), xLow, xHigh), c.y(), std::clamp(c.z(), zLow, zHigh));
+    const double unoccluded = rhoE * pointToPolygonFormFactor(x, up, emitter);
+    const double exact = unoccluded - rhoE * pointToPolygonFormFactor(x, up, overlap);
+    std::uint64_t rays = 0;
+    const GatherSample sample = gather.radiosityAt(x, 0, 1, 2, rays);
+    EXPECT_NEAR(sample.radiosity.r, exact, 4 * 1.05 * 0.5 / 32 * unoccluded) << "at x = " << px;
+    EXPECT_GT(rays, 32u) << "a penumbra point goes past the pilot, at x = " << px;
+    EXPECT_GT(sample.luminanceVariance, 0) << "in the penumbra the estimate has noise and says so, at x = " << px;
+  }
+}
+
 TEST(VertexGather, SameSeedSameValuesWhateverTheThreads) {
+  // small_occluder's floor split four times (0.125 apart): the vertices at |x|, |z| = 0.125
+  // lie in the occluder's penumbra, where the direct light is an estimate (elsewhere the
+  // ratio estimator makes it exact, the same for every seed).
   const Scene scene = loadScene("small_occluder");
   RadiosityMesh mesh(scene);
   splitTwice(mesh, 0);
+  for (ElementId e : mesh.leaves())
+    if (mesh.patch(e) == 0) {
+      const ElementId first = mesh.split(e);
+      for (int k = 0; k < 4; ++k) mesh.split(first + k);
+    }
   storeEmission(mesh);
   const Visibility visibility(scene);
   VertexGatherOptions one = test::plainGather(), two = test::plainGather();
@@ -364,6 +455,9 @@ TEST(VertexGather, NoisyVerticesAreGatheredAgainAfreshWithMoreRays) {
   VertexGatherOptions options = test::plainGather();
   options.lightSamples = 8;
   options.bounceRays = 0;
+  // The plain next-event estimate: the ratio estimator is exact on this fully lit receiver
+  // (DirectLightIsExactWhereFullyLit), so nothing would be noisy enough to gather again.
+  options.ratioEstimator = false;
   options.relativeError = 0.01;
   options.maxRayFactor = 16;
   options.precisionBudget = 16;
