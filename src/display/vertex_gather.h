@@ -17,7 +17,7 @@
 namespace radmesh {
 
 /// Settings of gatherVertexRadiosity() and the display pass. `refine` sets its own
-/// (app::RefineJob: 256 + 256 rays, nearHitRadius 1, fitPointsPerFace 16, vertexBounceFactor 4);
+/// (app::RefineJob: 256 + 256 rays, nearHitRadius 1, fitPointsPerFace 16, vertexBounceFactor 2);
 /// the defaults here are cheaper (64 + 64 rays, no near hits, no fit, factor 1) for tests.
 struct VertexGatherOptions {
   // The defaults are `radmesh refine`'s (app::RefineJob reads them from here, and the test
@@ -67,15 +67,18 @@ struct VertexGatherOptions {
   /// corners instead of gathering where they land (VertexFitOptions::nearHitsFromVertices).
   /// Why: the fit's points are most of the display pass's points, and near hits were 64 % of
   /// its rays (Cornell box, default refine of 6312ffd); read off the vertices, and with the
-  /// vertices' 4× bounce rays (vertexBounceFactor), the Cornell box's default refine takes
+  /// vertices' then 4× bounce rays (vertexBounceFactor), the Cornell box's default refine took
   /// 0.68× the rays for the same raw Gouraud error (docs/performance.md).
   bool fitNearHitsFromVertices = true;
   /// Mesh vertices (not test or fit points) trace this × bounceRays bounce rays. Why: a
   /// vertex's value is shared by every face around it, is a sample of all of them in the fit,
   /// and is what the fit points' near hits read; its noise costs more than a fit point's.
-  /// 4: with the fit's near hits read off the vertices, the Cornell box's raw Gouraud error at
-  /// 0.68× the rays of 6312ffd's defaults (docs/performance.md).
-  int vertexBounceFactor = 4;
+  /// 2: with the ratio estimator of the direct light and near-hit radius 1, factor 4 gave the
+  /// Cornell box's raw Gouraud 0.0079 / 0.0082 / 0.0089 (seeds 1-3) for 11.3 / 11.7 / 11.2 M
+  /// rays, factor 2 0.0080 / 0.0082 / 0.0089 for 9.9 / 10.1 / 9.6 M, factor 1 0.0088 / 0.0086 /
+  /// 0.0094; the cube room 0.0109 / 0.0110 / 0.0111 (28.2 M rays), 0.0109 / 0.0111 / 0.0112
+  /// (23.7 M), 0.0110 / 0.0112 / 0.0112.
+  int vertexBounceFactor = 2;
   /// Irradiance caching of the indirect light for the fit's points (Ward, Rubinstein & Clear
   /// 1988): on a leaf face no wider than indirectReuse × R at each of its corners, where R is
   /// the harmonic mean distance of the corner's bounce hits (Ward's validity radius: the
