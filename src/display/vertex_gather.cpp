@@ -187,17 +187,19 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
   if (count <= 0 || emitters_.patch.empty()) return;
   const Scene& scene = mesh_.scene();
   RandomStream rng(options_.seed ^ 0x6C69676874ull, a, b);
-  // Sample s belongs to replicate s mod r: r independently shifted Sobol nets (randomized
-  // quasi-Monte Carlo, Owen 1997). The nets' error is far below an independent sample's, so the
-  // usual s²/N would overstate it many times over (and the display refinement, which subtracts
-  // it, would not see a penumbra); the spread of the r replicates' estimates measures it.
-  constexpr int kReplicates = 4;
-  const int replicates = std::min(count, kReplicates);
-  std::array<std::uint32_t, kReplicates> shift1{}, shift2{};
-  for (int g = 0; g < replicates; ++g) {
-    shift1[g] = static_cast<std::uint32_t>(rng.nextBits() >> 32);
-    shift2[g] = static_cast<std::uint32_t>(rng.nextBits() >> 32);
-  }
+  // The samples are the first `count` points of one digitally shifted Sobol (0, 2)-sequence,
+  // so together they are as stratified as `count` points can be (a net, when count is a power
+  // of two), and any prefix is too. Their noise is measured from `blocks` consecutive
+  // blocks of them (each a net of count / blocks points): the spread of the blocks'
+  // estimates. That overstates the whole set's error (the blocks together form a finer net
+  // than independent ones would), but where the light has an edge a net's variance falls as
+  // N^-1.5 (Owen 1997), so by about 4^1.5 / 4 = 2×, where the independent-sample s²/N would
+  // overstate it by √N (16× at 256 rays): so much that the display refinement, which subtracts
+  // the noise, no longer saw a penumbra.
+  constexpr int kBlocks = 4;
+  const int blocks = std::min(count, kBlocks);
+  const auto shift1 = static_cast<std::uint32_t>(rng.nextBits() >> 32);
+  const auto shift2 = static_cast<std::uint32_t>(rng.nextBits() >> 32);
 
   // The ratio estimator (Heitz, Hill & McGuire 2018): H = H_unoccluded · Σ V·c / Σ c, with
   // H_unoccluded in closed form (Lambert's point-to-polygon F per emitter) and c the sampled
@@ -215,7 +217,7 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
   }
 
   constexpr int kBatch = 16;
-  // After this many shadow rays (8 from each replicate's net) a point whose rays all arrived,
+  // After this many shadow rays (a (0, 5, 2)-net over the emitters) a point whose rays all arrived,
   // or all were blocked, stops: it is fully lit (H = H_unoccluded exactly) or fully shadowed.
   // Most of a room is one or the other.
   constexpr int kPilot = 32;
@@ -223,11 +225,11 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
   std::array<Segment, kBatch> segments;
   std::array<Rgb, kBatch> contribution;
   std::array<std::uint8_t, kBatch> visible;
-  std::array<int, kBatch> replicateOf;
+  std::array<int, kBatch> blockOf;
   Rgb sumVisible, sumAll;
-  // Per replicate: Σ lum(ρ·V·c), Σ lum(ρ·c) and the samples drawn.
-  std::array<double, kReplicates> visiblePart{}, allPart{};
-  std::array<int, kReplicates> drawn{};
+  // Per block: Σ lum(ρ·V·c), Σ lum(ρ·c) and the samples drawn.
+  std::array<double, kBlocks> visiblePart{}, allPart{};
+  std::array<int, kBlocks> drawn{};
   int traced = 0, arrived = 0;
   const double total = emitters_.cdf.back();
   for (int first = 0; first < count; first += kBatch) {
@@ -235,9 +237,9 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
     int used = 0;
     const int last = std::min(count, first + kBatch);
     for (int s = first; s < last; ++s) {
-      const int g = s % replicates;
+      const int g = s * blocks / count;
       ++drawn[g];
-      const auto [v1, v2] = sobol2D(static_cast<std::uint32_t>(s / replicates), shift1[g], shift2[g]);
+      const auto [v1, v2] = sobol2D(static_cast<std::uint32_t>(s), shift1, shift2);
       const double target = v1 * total;
       std::size_t k = static_cast<std::size_t>(std::upper_bound(emitters_.cdf.begin() + 1, emitters_.cdf.end(), target) -
                                                emitters_.cdf.begin() - 1);
@@ -252,7 +254,7 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
       const double pdfArea = power / total / emitter.area;
       segments[used] = {x, n, y, emitter.normal};
       contribution[used] = scene.materials[emitter.material].emission * (kernel / pdfArea);
-      replicateOf[used] = g;
+      blockOf[used] = g;
       ++used;
     }
     if (used == 0) continue;
@@ -262,26 +264,26 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
     for (int i = 0; i < used; ++i) {
       const double y = (reflectance * contribution[i]).luminance();
       sumAll += contribution[i];
-      allPart[replicateOf[i]] += y;
+      allPart[blockOf[i]] += y;
       if (visible[i]) {
         ++arrived;
         sumVisible += contribution[i];
-        visiblePart[replicateOf[i]] += y;
+        visiblePart[blockOf[i]] += y;
       }
     }
   }
-  // The variance of the mean of `replicates` estimates from their spread about `mean`.
-  const auto replicateVariance = [&](auto estimateOf, double mean) {
-    if (replicates < 2) return 0.0;
+  // The variance of the mean of `blocks` estimates from their spread about `mean`.
+  const auto blockVariance = [&](auto estimateOf, double mean) {
+    if (blocks < 2) return 0.0;
     double squares = 0;
-    for (int g = 0; g < replicates; ++g) squares += (estimateOf(g) - mean) * (estimateOf(g) - mean);
-    return squares / (replicates * (replicates - 1.0));
+    for (int g = 0; g < blocks; ++g) squares += (estimateOf(g) - mean) * (estimateOf(g) - mean);
+    return squares / (blocks * (blocks - 1.0));
   };
   if (!ratio) {
     h = sumVisible * (1.0 / count);
     double mean = 0;
-    for (int g = 0; g < replicates; ++g) mean += visiblePart[g];
-    variance = replicateVariance([&](int g) { return visiblePart[g] / drawn[g]; }, mean / count);
+    for (int g = 0; g < blocks; ++g) mean += visiblePart[g];
+    variance = blockVariance([&](int g) { return visiblePart[g] / drawn[g]; }, mean / count);
     return;
   }
   if (arrived == 0) return;  // fully shadowed
@@ -293,15 +295,15 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
   h = {unoccluded.r * share(sumVisible.r, sumAll.r), unoccluded.g * share(sumVisible.g, sumAll.g),
        unoccluded.b * share(sumVisible.b, sumAll.b)};
   double visibleSum = 0, allSum = 0;
-  for (int g = 0; g < replicates; ++g) {
+  for (int g = 0; g < blocks; ++g) {
     visibleSum += visiblePart[g];
     allSum += allPart[g];
   }
-  // A replicate with no sample above the horizon (allPart 0) counts as the overall share.
+  // A block with no sample above the horizon (allPart 0) counts as the overall share.
   const double overall = share(visibleSum, allSum);
   const double lum = (reflectance * unoccluded).luminance();
   variance = lum * lum *
-             replicateVariance([&](int g) { return allPart[g] > 0 ? visiblePart[g] / allPart[g] : overall; }, overall);
+             blockVariance([&](int g) { return allPart[g] > 0 ? visiblePart[g] / allPart[g] : overall; }, overall);
 }
 
 // Reflected radiosity B − E of the leaves hit by stratified cosine rays, and the sky's B_sky

@@ -583,6 +583,7 @@ TEST(Refine, QualityDraftSetsItsPresetAndExplicitOptionsOverrideIt) {
   EXPECT_EQ(settings.at("iterations").get<int>(), 4);
   EXPECT_EQ(settings.at("average").get<int>(), 0);
   EXPECT_EQ(settings.at("vertex_fit").get<int>(), 0);
+  EXPECT_EQ(settings.at("vertex_bounce_factor").get<int>(), 4);
   EXPECT_EQ(settings.at("display_share").get<double>(), 0.0);
   // ... but the option given beside it wins.
   EXPECT_EQ(settings.at("vertex_rays").get<int>(), 64);

@@ -442,9 +442,12 @@ TEST(VertexGather, PrecisionPassSpendsItsBudgetOnTheNoisiestFirst) {
 TEST(VertexGather, NoisyVerticesAreGatheredAgainAfreshWithMoreRays) {
   // parallel_squares, direct light only (as in the Lambert test above), 8 shadow rays: the
   // receiver's vertices have a relative error of ~10 % (G varies by a factor ~2 over the
-  // emitter), so asking for 1 % with room for all re-gathers each with 16 × 8 rays, and its
-  // value is the fresh estimate's: within 4σ of Lambert's formula for 128 rays (σ bounded from
-  // G's range, as above). The emitter's vertices (B = E, no noise) are not gathered again.
+  // emitter), so asking for 0.1 % with room for all re-gathers each with 16 × 8 rays (the
+  // most: any point whose estimated error is above 0.4 %, and an estimate from 4 blocks of 2
+  // samples falls that far below a 10 % error with probability ~1e-5; at 1 % one vertex of 25
+  // estimated its noise low enough for 11 × 8), and its value is the fresh estimate's: within
+  // 4σ of Lambert's formula for 128 rays (σ bounded from G's range, as above). The emitter's
+  // vertices (B = E, no noise) are not gathered again.
   const Scene scene = loadScene("parallel_squares");
   RadiosityMesh mesh(scene);
   splitTwice(mesh, 0);
@@ -458,7 +461,7 @@ TEST(VertexGather, NoisyVerticesAreGatheredAgainAfreshWithMoreRays) {
   // The plain next-event estimate: the ratio estimator is exact on this fully lit receiver
   // (DirectLightIsExactWhereFullyLit), so nothing would be noisy enough to gather again.
   options.ratioEstimator = false;
-  options.relativeError = 0.01;
+  options.relativeError = 0.001;
   options.maxRayFactor = 16;
   options.precisionBudget = 16;
   VertexGatherStats stats;

@@ -23,17 +23,20 @@ struct RefineArguments {
 };
 
 /// --quality draft: a coarse answer fast. A short solve (20 000 first-iteration rays, 4
-/// iterations, none averaged, 16 rays per leaf) and a 32-ray vertex gather without the fit,
-/// the near hits or the display refinement. Measured on the Cornell box (one thread, whole
-/// process, against the 20 000 × 2048-path reference of ../shared/FACTS.md; docs/performance.md,
-/// f8f1759): raw Gouraud error 0.060 in 63 ms, where the default gets 0.0159 (of which that
-/// reference's noise is 0.0147) and RenderPark's port needs 0.228 s for 0.07.
+/// iterations, none averaged, 16 rays per leaf) and a 32-ray vertex gather (4 × the bounce
+/// rays at the vertices, which the default gives only 2×: at these counts they are what the
+/// display shows) without the fit, the near hits or the display refinement. Measured on the
+/// Cornell box (one thread, whole process, against the 20 000 × 2048-path reference of
+/// ../shared/FACTS.md; docs/performance.md): raw Gouraud error 0.0585 in 66 ms (0.0622 with
+/// the default's 2×), where the default gets about 0.016 (of which that reference's noise is
+/// 0.0147) and RenderPark's port needs 0.228 s for 0.07.
 void applyDraftQuality(app::RefineJob& job) {
   job.solver.monteCarlo.rays = 20000;
   job.solver.monteCarlo.iterations = 4;
   job.solver.monteCarlo.averagingIterations = 0;
   job.solver.monteCarlo.raysPerLeaf = 16;
   job.vertexRays = 32;
+  job.vertexBounceFactor = 4;
   job.vertexFit = 0;
   job.nearHitRadius = 0;
   job.displayShare = 0;
@@ -161,9 +164,10 @@ CommandRunner addRefineCommand(CLI::App& app) {
   args->job.measureErrorIfCached = true;
   cmd->add_option("--quality", args->quality,
                   "Preset: default, or draft for a coarse answer fast (--rays 20000 --iterations 4 --average 0\n"
-                  "--rays-per-leaf 16 --vertex-rays 32 --vertex-fit 0 --near-hit-radius 0 --display-share 0;\n"
-                  "the Cornell box on one thread in 0.06 s, raw error 0.06 where the default gets 0.016, both\n"
-                  "against a 2048-path reference). Options given beside it override its values")
+                  "--rays-per-leaf 16 --vertex-rays 32 --vertex-bounce-factor 4 --vertex-fit 0 --near-hit-radius 0\n"
+                  "--display-share 0;"
+                  " the Cornell box on one thread in 0.07 s, raw error 0.06 where the default gets 0.016,\n"
+                  "both against a 2048-path reference). Options given beside it override its values")
       ->check(CLI::IsMember({"default", "draft"}))
       ->default_str("default");
   args->settings = std::make_unique<SettingOptions>();
