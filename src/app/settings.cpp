@@ -220,7 +220,9 @@ const Setting kSettings[] = {
      .max = solver_limits::kMaxVertexRays,
      .help = "Rays per gathered point of the display pass (half towards the lights, half one bounce off the\n"
              "solved leaves): mesh vertices (with --vertex-bounce-factor x the bounce rays), display test\n"
-             "points and fit points. 0: no gather, vertices average the leaves around them",
+             "points and fit points. The shadow rays only measure how much of the lights a point sees (their\n"
+             "unoccluded light is exact), so a point whose first 32 all arrive or all are blocked stops there.\n"
+             "0: no gather, vertices average the leaves around them",
      .get = [](const RefineJob& j) { return json(j.vertexRays); },
      .set = [](RefineJob& j, const json& v) { j.vertexRays = v.get<int>(); }},
     {.key = "vertex_error",
