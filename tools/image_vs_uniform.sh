@@ -8,8 +8,9 @@
 #
 # Per scene: the default (`render SCENE --reference`), then the uniform oracle
 # (`--oracle uniform --max-faces N`, N the default's face count; the display refinement takes
-# its share of N as in the default). Prints a Markdown table: faces, the Gouraud image's mean
-# |difference|, its RMS difference without the truth's noise, SSIM, and the truth's noise.
+# its share of N as in the default; rendered at the default's exposure). Prints a Markdown
+# table: faces, the Gouraud image's mean |difference|, its RMS difference without the truth's
+# noise, SSIM, and the truth's noise.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/image_vs_uniform}"
@@ -23,6 +24,7 @@ metric() {  # the numbers of render's metric line: mean, rms, ssim, noise
   sed -nE 's/.*mean \|difference\| ([0-9.]+), RMS without the truth.s noise ([0-9.]+), SSIM ([0-9.]+); the truth.s own noise ([0-9.]+) levels.*/\1 \2 \3 \4/p' "$1"
 }
 faces() { sed -nE 's/^rendered ([0-9]+) faces.*/\1/p' "$1"; }
+exposure() { sed -nE 's/^rendered [0-9]+ faces \([^)]*exposure ([0-9.e+-]+)\).*/\1/p' "$1"; }
 
 echo "| scene | mesh | faces | mean abs diff | RMS diff, truth noise removed | SSIM | truth noise |"
 echo "|---|---|---|---|---|---|---|"
@@ -34,8 +36,11 @@ for item in "cornell-box" "cube-room" "furnished-room --sky 1,1,1"; do
   "$radmesh" render "$scene" "${flags[@]}" --reference --reference-paths "$paths" --width "$size" --height "$size" \
     --mode gouraud -o "$out/$scene-default.png" >"$out/$scene-default.log" 2>&1
   n="$(faces "$out/$scene-default.log")"
+  # The default's exposure for both: the metrics are in 8-bit levels, which each mesh's
+  # automatic exposure would otherwise scale differently.
+  e="$(exposure "$out/$scene-default.log")"
   "$radmesh" render "$scene" "${flags[@]}" --reference --reference-paths "$paths" --width "$size" --height "$size" \
-    --mode gouraud --oracle uniform --max-faces "$n" -o "$out/$scene-uniform.png" >"$out/$scene-uniform.log" 2>&1
+    --mode gouraud --oracle uniform --max-faces "$n" --exposure "$e" -o "$out/$scene-uniform.png" >"$out/$scene-uniform.log" 2>&1
   for arm in default uniform; do
     read -r mean rms ssim noise < <(metric "$out/$scene-$arm.log")
     echo "| $item | $arm | $(faces "$out/$scene-$arm.log") | $mean | $rms | $ssim | $noise |"

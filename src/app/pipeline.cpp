@@ -453,6 +453,18 @@ RefineResult runJob(const RefineJob& job, const JobCallbacks& callbacks, const R
   result.exposure = display.exposure;
   result.clippedAreaFraction = clippedAreaFraction(polygons, emitterFlags, display);
   result.aspect = aspectStats(polygons);
+  {
+    const double minChildArea = options.minArea * scene.totalArea();
+    double floorArea = 0, leafArea = 0;
+    for (ElementId e : mesh.leaves()) {
+      leafArea += mesh.area(e);
+      if (mesh.depth(e) >= options.maxDepth || !mesh.childrenAtLeast(e, minChildArea)) {
+        ++result.leavesAtAreaFloor;
+        floorArea += mesh.area(e);
+      }
+    }
+    result.areaShareAtFloor = leafArea > 0 ? floorArea / leafArea : 0;
+  }
   std::vector<std::uint32_t> faceTriangleStart;
   ExportMesh triangles = triangulated(polygons, job.simplify > 0 ? &faceTriangleStart : nullptr);
   // With simplify, every output and the error measurement get the simplified triangles: what

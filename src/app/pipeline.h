@@ -181,6 +181,11 @@ struct RefineResult {
   /// The leaf faces' shapes: how many, and how much of the area, have an aspect ratio above 4
   /// (surface/mesh_quality.h); elongated faces show as streaks under Gouraud shading.
   AspectStats aspect;
+  /// Leaves that cannot be split again (their children would be below --min-area, or they are
+  /// at --max-depth) and their share of the area: where an oracle refines to the floor, as the
+  /// classic smoothness oracle does along shared edges (DESIGN.md), they pile up.
+  std::size_t leavesAtAreaFloor = 0;
+  double areaShareAtFloor = 0;
   UnitsRecord units;
   long long peakResidentBytes = -1;
   std::optional<FaceBudgetRecord> faceBudget;

@@ -184,7 +184,9 @@ json reportJson(const RefineResult& r) {
                   {{"aspect_bound", r.aspect.bound},
                    {"faces_above_bound", r.aspect.elongatedFaces},
                    {"face_share_above_bound", r.aspect.faceShare()},
-                   {"area_share_above_bound", r.aspect.areaShare()}}},
+                   {"area_share_above_bound", r.aspect.areaShare()},
+                   {"leaves_at_area_floor", r.leavesAtAreaFloor},
+                   {"area_share_at_area_floor", r.areaShareAtFloor}}},
                  {"peak_rss_bytes", r.peakResidentBytes},
                  {"outputs", r.job.outputs}};
   if (r.vertexGather) report["vertex_gather"] = {{"rays", r.vertexGather->rays}, {"seconds", r.vertexGather->seconds}};

@@ -23,11 +23,12 @@ struct VertexGatherOptions {
   // The defaults are `radmesh refine`'s (app::RefineJob reads them from here, and the test
   // Defaults.TheLibrarysDisplayGatherIsRefines checks the pipeline passes them on unchanged):
   // a library caller gets what the tool does.
-  /// Shadow rays per vertex towards the emitters, at most (a scrambled Sobol net over the
-  /// emitters' power and area): the direct light, which makes shadows and the falloff near
-  /// lights. They estimate only the visible share of the closed-form unoccluded irradiance (the
-  /// ratio estimator, up to PointGather::kAnalyticEmitters emitters), and a point whose first
-  /// 32 all arrive or all are blocked stops there: most of a room is fully lit or fully shadowed.
+  /// Shadow rays per vertex towards the emitters, at most (a digitally shifted Sobol sequence
+  /// over the emitters' power and area): the direct light, which makes shadows and the falloff
+  /// near lights. They estimate only the visible share of the closed-form unoccluded
+  /// irradiance (the ratio estimator, up to PointGather::kAnalyticEmitters emitters), and a
+  /// point whose first 32 all arrive or all are blocked stops there: most of a room is fully
+  /// lit or fully shadowed.
   int lightSamples = 256;
   /// The ratio estimator and the 32-ray stop of lightSamples' description; false: the plain
   /// next-event estimate of every shadow ray (noisy where the light is even, for comparison).
@@ -45,11 +46,12 @@ struct VertexGatherOptions {
   /// beside a concave edge or a contact land on the part of the adjacent leaf nearest it, whose
   /// radiosity neither the leaf's mean nor its limited slope gives. R = 1, not the 4 it was:
   /// with the ratio estimator of the direct light (direct()), whose 4 shadow rays at a near hit
-  /// are exact where the hit point is fully lit, the Cornell box's raw Gouraud error at R = 1 is
-  /// 0.0079 / 0.0081 / 0.0088 (seeds 1-3) against 0.0076 / ... / 0.0088 at R = 4 and 0.0092 /
-  /// ... / 0.0109 at R = 0, the cube room's 0.0110 / 0.0111 / 0.0111 against 0.0109 / ... /
-  /// 0.0109, for 0.61× and 0.66× of R = 4's rays; 14 of the Cornell box's 16 surfaces within 1 %
-  /// of the reference at every seed, against 15 at R = 4.
+  /// are exact where the hit point is fully lit, the Cornell box's raw Gouraud error at R = 1
+  /// (28f35c0, vertex bounce factor then 4) is 0.0079 / 0.0081 / 0.0088 (seeds 1-3) against
+  /// 0.0076 / ... / 0.0088 at R = 4 and 0.0092 / ... / 0.0109 at R = 0, the cube room's
+  /// 0.0110 / 0.0111 / 0.0111 against 0.0109 / ... / 0.0109, for 0.61× and 0.66× of R = 4's
+  /// rays; 14 of the Cornell box's 16 surfaces within 1 % of the reference at every seed,
+  /// against 15 at R = 4.
   /// 0: always read the leaf.
   double nearHitRadius = 1;
   int nearHitLightSamples = 4;
@@ -73,11 +75,11 @@ struct VertexGatherOptions {
   /// Mesh vertices (not test or fit points) trace this × bounceRays bounce rays. Why: a
   /// vertex's value is shared by every face around it, is a sample of all of them in the fit,
   /// and is what the fit points' near hits read; its noise costs more than a fit point's.
-  /// 2: with the ratio estimator of the direct light and near-hit radius 1, factor 4 gave the
-  /// Cornell box's raw Gouraud 0.0079 / 0.0082 / 0.0089 (seeds 1-3) for 11.3 / 11.7 / 11.2 M
-  /// rays, factor 2 0.0080 / 0.0082 / 0.0089 for 9.9 / 10.1 / 9.6 M, factor 1 0.0088 / 0.0086 /
-  /// 0.0094; the cube room 0.0109 / 0.0110 / 0.0111 (28.2 M rays), 0.0109 / 0.0111 / 0.0112
-  /// (23.7 M), 0.0110 / 0.0112 / 0.0112.
+  /// 2: with the ratio estimator of the direct light and near-hit radius 1 (28f35c0), factor
+  /// 4 gave the Cornell box's raw Gouraud 0.0079 / 0.0082 / 0.0089 (seeds 1-3) for 11.3 /
+  /// 11.7 / 11.2 M rays, factor 2 0.0080 / 0.0082 / 0.0089 for 9.9 / 10.1 / 9.6 M, factor 1
+  /// 0.0088 / 0.0086 / 0.0094; the cube room 0.0109 / 0.0110 / 0.0111 (28.2 M rays), 0.0109 /
+  /// 0.0111 / 0.0112 (23.7 M), 0.0110 / 0.0112 / 0.0112.
   int vertexBounceFactor = 2;
   /// Irradiance caching of the indirect light for the fit's points (Ward, Rubinstein & Clear
   /// 1988): on a leaf face no wider than indirectReuse × R at each of its corners, where R is

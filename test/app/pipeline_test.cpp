@@ -160,6 +160,36 @@ TEST(Pipeline, TheReportSerialisesTheTypedResult) {
   EXPECT_LE(r.displayRefine->fitFacesReusing, r.displayRefine->fitFaces);
 }
 
+TEST(Pipeline, TheReportCountsTheLeavesAtTheAreaFloor) {
+  // A leaf is at the area floor when its children would fall below --min-area (or it is at
+  // --max-depth): tools/paper_claims.sh reads it as the sign of an oracle refining to the
+  // floor. The furnace cube's six faces are each 1/6 of the scene's area, so with min-area 0.5
+  // none can split and all six are at the floor; with min-area 1e-5 and an ε of 10^6 × the
+  // strongest emitter's power no interaction asks for a split, and none is at the floor.
+  Scratch s;
+  RefineJob job = smallJob();
+  job.vertexRays = 0;
+  job.displayShare = 0;
+  job.outputs = {(s.root / "a.ply").string()};
+  job.report = (s.root / "r.json").string();
+  job.solver.minArea = 0.5;
+  const RefineResult floor = runJob(job, {});
+  EXPECT_EQ(floor.stats.leaves, 6u);
+  EXPECT_EQ(floor.leavesAtAreaFloor, 6u);
+  EXPECT_DOUBLE_EQ(floor.areaShareAtFloor, 1.0);
+  std::ifstream in(job.report);
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["mesh_quality"]["leaves_at_area_floor"], 6u);
+  EXPECT_DOUBLE_EQ(report["mesh_quality"]["area_share_at_area_floor"].get<double>(), 1.0);
+
+  job.solver.minArea = 1e-5;
+  job.epsilon = 1e6;
+  const RefineResult open = runJob(job, {});
+  EXPECT_EQ(open.stats.leaves, 6u);
+  EXPECT_EQ(open.leavesAtAreaFloor, 0u);
+  EXPECT_EQ(open.areaShareAtFloor, 0.0);
+}
+
 TEST(Pipeline, TheToneCurveReachesTheFilesAndTheClippedAreaTheReport) {
   // The closed lit cube: only the ceiling emits, so the automatic exposure maps the 95th
   // percentile of the walls and floor to white. Under clip the brightest faces (at or above that
