@@ -59,7 +59,6 @@ PointGather::PointGather(const RadiosityMesh& mesh, const Visibility& visibility
     for (int c = 0; c < patch.cornerCount; ++c) emitters_.cornerPositions.push_back(scene.positions[patch.corners[c]]);
   }
   emitters_.corners.push_back(emitters_.cornerPositions.size());
-  emitters_.analytic = emitters_.patch.size() <= kAnalyticEmitters;
   const std::vector<ElementId> leaves = mesh.leaves();
   auto solved = std::make_shared<SolvedLeaves>();
   std::vector<Rgb>& solvedMean = solved->mean;
@@ -206,7 +205,7 @@ void PointGather::direct(const Vec3& x, const Vec3& n, const Rgb& reflectance, i
   // unoccluded contributions. The sampling only estimates which share of the light is visible,
   // so a fully lit or fully shadowed point has no noise at all, and in a penumbra the kernel's
   // own variation (distance, cosines) cancels between numerator and denominator.
-  const bool ratio = emitters_.analytic && options_.ratioEstimator;
+  const bool ratio = options_.ratioEstimator && emitters_.patch.size() <= kAnalyticEmitters;
   Rgb unoccluded;
   if (ratio) {
     for (std::size_t k = 0; k < emitters_.patch.size(); ++k) {

@@ -234,7 +234,6 @@ class PointGather {
     std::vector<double> cdf{0.0};  ///< cdf[k+1] − cdf[k]: power (max channel of E·A) of emitter k
     std::vector<Vec3> cornerPositions;  ///< emitter k's polygon: [corners[k], corners[k+1])
     std::vector<std::size_t> corners;
-    bool analytic = false;  ///< at most kAnalyticEmitters: direct() uses the ratio estimator
     std::span<const Vec3> polygon(std::size_t k) const {
       return std::span(cornerPositions).subspan(corners[k], corners[k + 1] - corners[k]);
     }
