@@ -30,6 +30,7 @@ function(radmesh_add_test name)
   cmake_parse_arguments(ARG "ONE_PROCESS" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  target_include_directories(test_${name} PRIVATE "${PROJECT_SOURCE_DIR}/test")  # support/*.h
   target_compile_definitions(test_${name} PRIVATE
     RADMESH_DATA_DIR="${RADMESH_DATA_DIR}" RADMESH_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
   radmesh_set_warnings(test_${name})

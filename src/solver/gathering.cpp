@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/stopwatch.h"
 #include "solver/interaction_sampler.h"
 #include "solver/solver_common.h"
 
@@ -31,7 +32,6 @@ using solver_detail::strongestSource;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// A link waiting for its evaluation.
 struct Candidate {

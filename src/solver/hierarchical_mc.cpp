@@ -14,6 +14,7 @@
 
 #include "core/random.h"
 #include "core/sampling.h"
+#include "core/stopwatch.h"
 #include "solver/decision_table.h"
 #include "solver/interaction_sampler.h"
 #include "solver/linear_source.h"
@@ -32,7 +33,6 @@ using solver_detail::strongestSource;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// One radiosity ray on its way down the two hierarchies.
 struct RayState {

@@ -12,12 +12,13 @@
 #include "mesh/radiosity_mesh.h"
 #include "scene/obj_reader.h"
 #include "solver/hierarchical_mc.h"
+#include "support/test_scenes.h"
 #include "visibility/visibility.h"
 
 namespace radmesh::app {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 std::uint32_t materialIndex(const Scene& s, const std::string& name) {
   for (std::uint32_t m = 0; m < s.materials.size(); ++m)

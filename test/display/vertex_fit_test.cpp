@@ -10,11 +10,12 @@
 #include "eval/error.h"
 #include "scene/obj_reader.h"
 #include "plain_gather.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 /// parallel_squares with its receiver (patch 0, the unit square y = 0) split twice: 16 leaves,
 /// 25 vertices, no T-vertices.

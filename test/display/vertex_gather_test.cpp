@@ -16,11 +16,12 @@
 #include "scene/obj_reader.h"
 #include "display/display_refine.h"
 #include "plain_gather.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 /// Stores each leaf's emission as its radiosity: the solved state of a scene whose only
 /// non-emitters are lit directly and whose emitters are black (every bounce reads B − E = 0).

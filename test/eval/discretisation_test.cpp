@@ -9,11 +9,12 @@
 #include <map>
 
 #include "scene/obj_reader.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 /// Unit geodesic sphere (icosahedron, each triangle split in four `levels` times, vertices
 /// pushed onto the sphere), faces wound so their normals point inwards.

@@ -8,11 +8,12 @@
 #include <string>
 
 #include "scene/obj_reader.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 /// The top element of the patch whose centroid is c (the scenes' patches have distinct centroids).
 ElementId patchAt(const RadiosityMesh& mesh, const Vec3& c) {

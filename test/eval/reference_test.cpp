@@ -10,11 +10,12 @@
 #include "formfactor/formfactor.h"
 #include "scene/obj_reader.h"
 #include "solver/hierarchical_mc.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 TEST(StratifiedProbes, CoverEveryPatchAndSumToItsArea) {
   const Scene scene = loadScene("cornell_box");

@@ -5,11 +5,12 @@
 
 #include "eval/error.h"
 #include "scene/obj_reader.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 constexpr std::uint8_t kPenumbra = 1, kConcave = 2, kLitFloor = 4;
 

@@ -11,11 +11,12 @@
 #include "scene/obj_reader.h"
 #include "eval/error.h"
 #include "solver/hierarchical_mc.h"
+#include "support/test_scenes.h"
 
 namespace radmesh {
 namespace {
 
-Scene loadScene(const std::string& name) { return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj"); }
+using test::loadScene;
 
 TEST(PlanarSurfaces, GroupCoplanarPatchesOfOneMaterial) {
   // Cornell box: floor, ceiling (8 quads around the light), light, back, green, red (two

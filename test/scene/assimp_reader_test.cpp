@@ -66,7 +66,7 @@ std::string gltf(const std::vector<float>& positions, const std::vector<std::uin
          base64(buffer) + "\"}]" + (extra.empty() ? "" : ",\n" + extra) + "}\n";
 }
 
-const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};  // counter-clockwise seen from +z
+const std::vector<float> kTrianglePositions = {0, 0, 0, 1, 0, 0, 0, 1, 0};  // counter-clockwise seen from +z
 const char* kEmissive =
     "\"materials\": [{\"name\": \"lamp\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [0.2, 0.4, 0.6, 1]},"
     " \"emissiveFactor\": [0.5, 0.25, 1]}]";
@@ -103,7 +103,7 @@ bool has(const std::string& text, const std::string& part) { return text.find(pa
 
 TEST_F(AssimpReaderTest, AppliesTheNodeTransformAndReadsColoursAsReflectanceAndEmission) {
   const fs::path p =
-      write("lamp.gltf", gltf(kTriangle, {0, 1, 2}, "\"translation\": [1, 2, 3], \"scale\": [2, 2, 2]", ", \"material\": 0", kEmissive));
+      write("lamp.gltf", gltf(kTrianglePositions, {0, 1, 2}, "\"translation\": [1, 2, 3], \"scale\": [2, 2, 2]", ", \"material\": 0", kEmissive));
   const Scene s = readScene(p);
   ASSERT_EQ(s.patches.size(), 1u);
   const Patch& t = s.patches[0];
@@ -156,7 +156,7 @@ TEST_F(AssimpReaderTest, EmbeddedBaseColorTextureMultipliesTheFactorByItsMean) {
                             "\"}], \"textures\": [{\"source\": 0}],\n"
                             "\"materials\": [{\"name\": \"paint\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [0.8, 0.6, 0.4, 1], "
                             "\"baseColorTexture\": {\"index\": 0}}, \"emissiveFactor\": [1, 1, 1]}]";
-  const Scene s = readScene(write("textured.gltf", gltf(kTriangle, {0, 1, 2}, "", ", \"material\": 0", image)));
+  const Scene s = readScene(write("textured.gltf", gltf(kTrianglePositions, {0, 1, 2}, "", ", \"material\": 0", image)));
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
   // ρ = factor × mean(linear(255), linear(0)) = factor × 0.5; float factors within 1e-7.
@@ -166,7 +166,7 @@ TEST_F(AssimpReaderTest, EmbeddedBaseColorTextureMultipliesTheFactorByItsMean) {
 }
 
 TEST_F(AssimpReaderTest, EmissiveStrengthScalesTheEmissiveFactor) {
-  const fs::path p = write("strong.gltf", gltf(kTriangle, {0, 1, 2}, "", ", \"material\": 0",
+  const fs::path p = write("strong.gltf", gltf(kTrianglePositions, {0, 1, 2}, "", ", \"material\": 0",
                                                "\"extensionsUsed\": [\"KHR_materials_emissive_strength\"],\n"
                                                "\"materials\": [{\"name\": \"lamp\", \"emissiveFactor\": [0.5, 0.25, 1], "
                                                "\"extensions\": {\"KHR_materials_emissive_strength\": {\"emissiveStrength\": 4}}}]"));
@@ -179,7 +179,7 @@ TEST_F(AssimpReaderTest, EmissiveStrengthScalesTheEmissiveFactor) {
 TEST_F(AssimpReaderTest, MirroringTransformKeepsTheNormalOnTheLitSide) {
   // scale x by -1: the corners land at (0,0,0), (-1,0,0), (0,1,0), clockwise seen from +z; the
   // mirrored surface still faces +z, so the reader must reverse the winding.
-  const fs::path p = write("mirror.gltf", gltf(kTriangle, {0, 1, 2}, "\"scale\": [-1, 1, 1]", ", \"material\": 0", kEmissive));
+  const fs::path p = write("mirror.gltf", gltf(kTrianglePositions, {0, 1, 2}, "\"scale\": [-1, 1, 1]", ", \"material\": 0", kEmissive));
   const Scene s = readScene(p);
   ASSERT_EQ(s.patches.size(), 1u);
   EXPECT_EQ(s.patches[0].normal, Vec3(0, 0, 1));
@@ -203,14 +203,14 @@ TEST_F(AssimpReaderTest, SharesVerticesWithinAFlatSurfaceButNotAcrossACrease) {
 TEST_F(AssimpReaderTest, NoMaterialGetsTheDefaultAndWhiteIsClamped) {
   SceneLighting sky;
   sky.sky = Rgb::grey(1);
-  const Scene none = readScene(write("plain.gltf", gltf(kTriangle, {0, 1, 2}, "")), sky);
+  const Scene none = readScene(write("plain.gltf", gltf(kTrianglePositions, {0, 1, 2}, "")), sky);
   ASSERT_EQ(none.materials.size(), 1u);
   EXPECT_EQ(none.materials[0].name, "radmesh-default");
   EXPECT_EQ(none.materials[0].reflectance, Rgb::grey(0.5));
   ASSERT_EQ(none.warnings.size(), 1u);
   EXPECT_TRUE(has(none.warnings[0], "1 mesh(es) have no material")) << none.warnings[0];
 
-  const Scene white = readScene(write("white.gltf", gltf(kTriangle, {0, 1, 2}, "", ", \"material\": 0",
+  const Scene white = readScene(write("white.gltf", gltf(kTrianglePositions, {0, 1, 2}, "", ", \"material\": 0",
                                                          "\"materials\": [{\"pbrMetallicRoughness\": {\"baseColorFactor\": [1, 1, 1, 1]}}]")),
                                 sky);
   ASSERT_EQ(white.materials.size(), 1u);
@@ -221,7 +221,7 @@ TEST_F(AssimpReaderTest, NoMaterialGetsTheDefaultAndWhiteIsClamped) {
 }
 
 TEST_F(AssimpReaderTest, EmissionAndSkyOptionsApplyToItsMaterials) {
-  const fs::path p = write("dark.gltf", gltf(kTriangle, {0, 1, 2}, "", ", \"material\": 0",
+  const fs::path p = write("dark.gltf", gltf(kTrianglePositions, {0, 1, 2}, "", ", \"material\": 0",
                                              "\"materials\": [{\"name\": \"panel\", \"pbrMetallicRoughness\": {\"baseColorFactor\": [0.5, 0.5, 0.5, 1]}}]"));
   const std::string unlit = errorOf(p);
   EXPECT_TRUE(has(unlit, "scene has no emitter")) << unlit;
@@ -238,7 +238,7 @@ TEST_F(AssimpReaderTest, EmissionAndSkyOptionsApplyToItsMaterials) {
 
 TEST_F(AssimpReaderTest, CameraFollowsItsNode) {
   const std::string camera = "{\"camera\": 0, \"translation\": [0, 0, 5]}";
-  const fs::path p = write("cam.gltf", gltf(kTriangle, {0, 1, 2}, "", ", \"material\": 0",
+  const fs::path p = write("cam.gltf", gltf(kTrianglePositions, {0, 1, 2}, "", ", \"material\": 0",
                                             std::string(kEmissive) + ",\n\"cameras\": [{\"type\": \"perspective\", \"perspective\": "
                                                                      "{\"yfov\": 0.6, \"aspectRatio\": 1.5, \"znear\": 0.1}}]",
                                             camera));
@@ -255,7 +255,7 @@ TEST_F(AssimpReaderTest, RefusesBrokenFilesNamingThem) {
   const float inf = std::numeric_limits<float>::infinity();
   const std::string infinite = errorOf(write("inf.gltf", gltf({0, 0, 0, inf, 0, 0, 0, 1, 0}, {0, 1, 2}, "", ", \"material\": 0", kEmissive)));
   EXPECT_TRUE(has(infinite, "non-finite coordinate")) << infinite;
-  const std::string range = errorOf(write("range.gltf", gltf(kTriangle, {0, 1, 7}, "", ", \"material\": 0", kEmissive)));
+  const std::string range = errorOf(write("range.gltf", gltf(kTrianglePositions, {0, 1, 7}, "", ", \"material\": 0", kEmissive)));
   EXPECT_TRUE(has(range, "range.gltf: ")) << range;
   const std::string bad = errorOf(write("bad.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"scene\": \"zero\"}"));
   EXPECT_TRUE(has(bad, "cannot read it as glTF 2.0")) << bad;

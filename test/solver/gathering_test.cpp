@@ -19,7 +19,7 @@ namespace {
 using test::loadScene;
 using test::Solved;
 
-std::unique_ptr<Solved> solve(const std::string& name, const SolverOptions& options) {
+std::unique_ptr<Solved> solveByGathering(const std::string& name, const SolverOptions& options) {
   return test::solve(name, test::Solver::Gather, options);
 }
 
@@ -63,7 +63,7 @@ TEST(Gathering, FurnaceIsTwoWithinTheFormFactorError) {
   o.epsilon = 1e-4;
   o.maxDepth = 4;
   o.kernelSamples = 16;
-  const auto s = solve("furnace_cube", o);
+  const auto s = solveByGathering("furnace_cube", o);
   EXPECT_GT(s->mesh->leafCount(), 6u);
   const LinkSums sums = linkSums(*s);
   double sMin = 1e9, sMax = 0, bMin = 1e9, bMax = 0, sumAB = 0;
@@ -110,7 +110,7 @@ TEST(Gathering, ParallelSquaresReceiveRhoTimesFormFactor) {
   o.oracle = MiOracle{};
   o.maxDepth = 0;
   o.kernelSamples = 256;
-  const auto s = solve("parallel_squares", o);
+  const auto s = solveByGathering("parallel_squares", o);
   ASSERT_EQ(s->mesh->leafCount(), 2u);
   const double n = o.kernelSamples;
   const double range = 1.0 / std::numbers::pi - 1.0 / (9.0 * std::numbers::pi);
@@ -134,7 +134,7 @@ TEST(Gathering, ClosedCubeEnergyBalance) {
   o.oracle = MiOracle{};
   o.epsilon = 1e-4;
   o.kernelSamples = 16;
-  const auto s = solve("closed_cube_lit", o);
+  const auto s = solveByGathering("closed_cube_lit", o);
   const LinkSums sums = linkSums(*s);
   double total = 0, weighted = 0, bMax = 0;
   for (ElementId e : s->mesh->leaves()) {
@@ -157,9 +157,9 @@ TEST(Gathering, SameResultForAnyThreadCount) {
   o.epsilon = 1e-4;
   o.maxDepth = 6;
   o.threads = 1;
-  const auto one = solve("cornell_box", o);
+  const auto one = solveByGathering("cornell_box", o);
   o.threads = 2;
-  const auto two = solve("cornell_box", o);
+  const auto two = solveByGathering("cornell_box", o);
   ASSERT_GT(one->mesh->leafCount(), one->mesh->patchCount());
   ASSERT_EQ(one->mesh->elementCount(), two->mesh->elementCount());
   ASSERT_EQ(one->links.size(), two->links.size());
@@ -185,7 +185,7 @@ TEST(Gathering, RefinementRespectsMinAreaAndMaxDepth) {
   o.kernelSamples = 8;
   o.maxDepth = 3;
   o.minArea = 1e-3;
-  const auto s = solve("cornell_box", o);
+  const auto s = solveByGathering("cornell_box", o);
   const RadiosityMesh& mesh = *s->mesh;
   const double minArea = o.minArea * s->scene.totalArea();
   int deepest = 0;
@@ -215,7 +215,7 @@ TEST(Gathering, RefinementRespectsMinAreaAndMaxDepth) {
   EXPECT_EQ(st.radiosityRays, 0u);
 
   o.maxDepth = 0;  // no refinement at all
-  const auto flat = solve("cornell_box", o);
+  const auto flat = solveByGathering("cornell_box", o);
   EXPECT_EQ(flat->mesh->leafCount(), flat->mesh->patchCount());
   EXPECT_EQ(flat->solution.stats.splits, 0u);
 }
@@ -228,7 +228,7 @@ TEST(Gathering, RefinesTowardTheEdgesOfTheLitCube) {
   o.oracle = MiOracle{};
   o.epsilon = 1e-5;
   o.kernelSamples = 10;
-  const auto s = solve("closed_cube_lit", o);
+  const auto s = solveByGathering("closed_cube_lit", o);
   double edgeDepth = 0, innerDepth = 0;
   int edgeCount = 0, innerCount = 0;
   for (ElementId e : s->mesh->leaves()) {
@@ -251,7 +251,7 @@ TEST(Gathering, PowerOracleSamplesOnlyTheLinksItKeeps) {
   o.oracle = PowerOracle{};
   o.epsilon = 5e-4;
   o.maxDepth = 5;
-  const auto s = solve("cornell_box", o);
+  const auto s = solveByGathering("cornell_box", o);
   const SolverStats& st = s->solution.stats;
   EXPECT_GT(st.splits, 0u);
   const auto n = static_cast<std::uint64_t>(o.kernelSamples);

@@ -25,8 +25,7 @@ std::unique_ptr<Solved> solve(const std::string& name, const SolverOptions& opti
   return test::solve(name, Solver::Hmc, options);
 }
 
-/// Area-weighted mean radiosity (red channel) over the leaves of one input patch.
-double redMean(const Solved& s, std::uint32_t patch) { return test::patchMean(s, patch).r; }
+using test::redMean;
 
 TEST(HierarchicalMonteCarlo, FurnaceGivesEOverOneMinusRhoOnEveryPatch) {
   // Closed unit cube, ρ = 0.5, E = 1 on every face: B = E/(1−ρ) = 2 everywhere.

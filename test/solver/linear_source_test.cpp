@@ -18,10 +18,10 @@
 namespace radmesh {
 namespace {
 
-const char* const kMtl = "newmtl grey\nKd 0.5 0.5 0.5\nnewmtl red\nKd 0.6 0.1 0.1\n";
+const char* const kGreyRedMtl = "newmtl grey\nKd 0.5 0.5 0.5\nnewmtl red\nKd 0.6 0.1 0.1\n";
 // The floor y = 0, facing up, 1 x 1 (vertices 1-4).
-const char* const kFloor = "usemtl grey\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nf 1 2 3 4\n";
-// After kFloor: a wall x = 0 facing +x on the floor's edge x = 0 (a crease), and a second floor
+const char* const kGreyFloor = "usemtl grey\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nf 1 2 3 4\n";
+// After kGreyFloor: a wall x = 0 facing +x on the floor's edge x = 0 (a crease), and a second floor
 // square x in [1, 2] on its edge x = 1, of material `second` (both share the floor's vertices).
 std::string wallAndSecondFloor(const std::string& second) {
   return "v 0 1 0\nv 0 1 1\nv 2 0 1\nv 2 0 0\nusemtl grey\nf 1 5 6 2\nusemtl " + second + "\nf 4 3 7 8\n";
@@ -37,7 +37,7 @@ Scene scene(const std::string& faces) {
   lighting.sky = Rgb::grey(1);
   return parseObj(
       in, "linear.obj",
-      [](const std::string&) -> std::unique_ptr<std::istream> { return std::make_unique<std::istringstream>(kMtl); }, lighting);
+      [](const std::string&) -> std::unique_ptr<std::istream> { return std::make_unique<std::istringstream>(kGreyRedMtl); }, lighting);
 }
 
 /// Splits every leaf of patch p `levels` times: 4^levels leaves.
@@ -66,7 +66,7 @@ TEST(LinearSource, RecoversALinearField) {
   // exact samples of a plane is that plane, at the square's edges too (one-sided neighbours),
   // and no corner is negative, so nothing scales it down. Only rounding (of the float
   // centroids, ~1e-7) separates the result from the field's gradient.
-  const Scene s = scene(kFloor);
+  const Scene s = scene(kGreyFloor);
   RadiosityMesh mesh(s);
   splitUniformly(mesh, 0, 3);
   const std::vector<ElementId> leaves = mesh.leaves();
@@ -112,7 +112,7 @@ TEST(LinearSource, StaysNonNegativeAtAShadowEdge) {
   // steep enough to make their dark corners negative, which the scaling must prevent (a
   // negative B would shoot negative power). Far from the step (all neighbours equal) the
   // leaves stay flat.
-  const Scene s = scene(kFloor);
+  const Scene s = scene(kGreyFloor);
   RadiosityMesh mesh(s);
   splitUniformly(mesh, 0, 3);
   const std::vector<ElementId> leaves = mesh.leaves();
@@ -138,7 +138,7 @@ TEST(LinearSource, WithinNeighboursMakesNoNewExtremum) {
   // reads) no corner leaves [0.1, 1] and the two columns beside the edge, each the extreme of
   // its neighbours, stay flat, while the crossed columns keep a slope. With NonNegative (the
   // sources) those two columns do slope, which is the difference the limit makes.
-  const Scene s = scene(kFloor);
+  const Scene s = scene(kGreyFloor);
   RadiosityMesh mesh(s);
   splitUniformly(mesh, 0, 3);
   const std::vector<ElementId> leaves = mesh.leaves();
@@ -177,7 +177,7 @@ TEST(LinearSource, ACreaseOrAMaterialBoundaryIsNotASlope) {
   // the three patches are connected (they share vertices) and the first run's zeros are the
   // filter's doing.
   for (const std::string second : {"red", "grey"}) {
-    const Scene s = scene(kFloor + wallAndSecondFloor(second));
+    const Scene s = scene(kGreyFloor + wallAndSecondFloor(second));
     RadiosityMesh mesh(s);
     ASSERT_EQ(mesh.patchCount(), 3u);
     for (std::uint32_t p = 0; p < 3; ++p) splitUniformly(mesh, p, 2);

@@ -9,6 +9,7 @@
 
 #include "mesh/radiosity_mesh.h"
 #include "scene/obj_reader.h"
+#include "support/test_scenes.h"
 #include "solver/gathering.h"
 #include "solver/hierarchical_mc.h"
 #include "visibility/visibility.h"
@@ -16,11 +17,6 @@
 namespace radmesh::test {
 
 enum class Solver { Hmc, Gather };
-
-/// A built-in test scene, data/scenes/NAME.obj.
-inline Scene loadScene(const std::string& name) {
-  return readObj(std::string(RADMESH_DATA_DIR) + "/scenes/" + name + ".obj");
-}
 
 /// A scene, its refined mesh and the solution; links only for the gathering solver.
 struct Solved {
@@ -57,5 +53,8 @@ inline Rgb patchMean(const Solved& s, std::uint32_t patch) {
     }
   return sum * (1.0 / area);
 }
+
+/// Its red channel.
+inline double redMean(const Solved& s, std::uint32_t patch) { return patchMean(s, patch).r; }
 
 }  // namespace radmesh::test

@@ -22,8 +22,7 @@ using test::Solved;
 using test::Solver;
 using test::solve;
 
-/// Area-weighted mean radiosity (red channel) over the leaves of one input patch.
-double redMean(const Solved& s, std::uint32_t patch) { return test::patchMean(s, patch).r; }
+using test::redMean;
 
 /// Every element split to depth 2 (16 leaves per patch): the uniform oracle with a tiny ε, the
 /// depth limit stopping it. Links and Monte Carlo rays then run between refined elements.

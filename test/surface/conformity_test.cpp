@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "support/export_mesh_builder.h"
 #include "surface/conformity.h"
 #include "surface/polygon_fan.h"
 #include "surface/triangulate.h"
@@ -22,11 +23,7 @@ std::uint32_t addVertex(ExportMesh& mesh, const Vec3& p, const Rgb& radiosity) {
   return static_cast<std::uint32_t>(mesh.positions.size() - 1);
 }
 
-void addFace(ExportMesh& mesh, const std::vector<std::uint32_t>& corners, const Rgb& radiosity) {
-  mesh.faceVertices.insert(mesh.faceVertices.end(), corners.begin(), corners.end());
-  mesh.faceStart.push_back(static_cast<std::uint32_t>(mesh.faceVertices.size()));
-  mesh.faceRadiosity.push_back(radiosity);
-}
+using test::addFace;
 
 std::vector<std::uint32_t> faceOf(const ExportMesh& mesh, std::size_t f) {
   return {mesh.faceVertices.begin() + mesh.faceStart[f], mesh.faceVertices.begin() + mesh.faceStart[f + 1]};

@@ -1,5 +1,6 @@
 // Tests of PolygonFan: the area-centroid centre, and interpolation that reproduces the vertex
 // values, is linear along edges and stays a convex blend just outside the face.
+#include "support/export_mesh_builder.h"
 #include "surface/polygon_fan.h"
 
 #include <gtest/gtest.h>
@@ -15,11 +16,7 @@ namespace {
 
 const Vec3 kUp(0, 0, 1);
 
-void addFace(ExportMesh& mesh, const std::vector<std::uint32_t>& corners, const Rgb& radiosity) {
-  mesh.faceVertices.insert(mesh.faceVertices.end(), corners.begin(), corners.end());
-  mesh.faceStart.push_back(static_cast<std::uint32_t>(mesh.faceVertices.size()));
-  mesh.faceRadiosity.push_back(radiosity);
-}
+using test::addFace;
 
 // A quad with no symmetry, (0,0) (4,0) (3,2) (0,3), with a T-vertex at (2,0) on its bottom
 // side. Shoelace: area 17/2, centroid (83/51, 61/51); the vertex mean (9/5, 1) is elsewhere.

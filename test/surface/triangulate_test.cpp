@@ -9,16 +9,13 @@
 #include <tuple>
 #include <vector>
 
+#include "support/export_mesh_builder.h"
 #include "surface/triangulate.h"
 
 namespace radmesh {
 namespace {
 
-void addFace(ExportMesh& mesh, const std::vector<std::uint32_t>& corners, const Rgb& radiosity) {
-  mesh.faceVertices.insert(mesh.faceVertices.end(), corners.begin(), corners.end());
-  mesh.faceStart.push_back(static_cast<std::uint32_t>(mesh.faceVertices.size()));
-  mesh.faceRadiosity.push_back(radiosity);
-}
+using test::addFace;
 
 double triangleArea(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
 // Signed area seen from +z (positive = counter-clockwise).
