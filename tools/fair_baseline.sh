@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The default refine against the fair baseline of issue 25: the uniform mesh (`--oracle uniform`)
 # with the same gather, fit and display refinement, at the default's faces (`--max-faces N`) and
-# at the default's total rays (`--vertex-rays` scaled until the run's rays match), judged by the
+# at the default's total rays (`--vertex-rays` scaled until the run's rays are within 5 %), judged by the
 # probe reference (`--reference`, cached), seeds 1-3, on the built-ins and the held-out room.
 #
 #   tools/fair_baseline.sh [OUT] (default OUT: out/fair_baseline; $RADMESH: another binary;
@@ -38,11 +38,18 @@ for item in "cornell-box" "cube-room" "furnished-room" "furnished-room --sky 1,1
     rays="$(field "$out/$tag-$seed-default.json" "r['cost']['rays']['total']")"
     run "$tag-$seed-uniform" "${words[@]}" --seed "$seed" --oracle uniform --max-faces "$faces"
     # Equal rays: the uniform mesh at the default's faces spends more (its face-budget search,
-    # its display refinement); scale every gather point's rays by the ratio, once, and report
-    # what the run then spent (it is not exactly the target: the search's trials vary).
+    # its display refinement). Scale every gather point's rays (--vertex-rays) by the ratio of
+    # the rays wanted to the rays spent, and again from the run that gives, until the run is
+    # within 5 % of the default's total (at most 4 runs; the search's trial solves do not scale,
+    # so the first step alone stopped 1.1-1.4x above it). The table shows what the last run spent.
     urays="$(field "$out/$tag-$seed-uniform.json" "r['cost']['rays']['total']")"
-    vr="$(/usr/bin/python3 -c "print(max(16, round(512 * $rays / $urays)))")"  # 512: the default
-    run "$tag-$seed-uniform-rays" "${words[@]}" --seed "$seed" --oracle uniform --max-faces "$faces" --vertex-rays "$vr"
+    vr=512  # the default
+    for _ in 1 2 3 4; do
+      vr="$(/usr/bin/python3 -c "print(max(16, round($vr * $rays / $urays)))")"
+      run "$tag-$seed-uniform-rays" "${words[@]}" --seed "$seed" --oracle uniform --max-faces "$faces" --vertex-rays "$vr"
+      urays="$(field "$out/$tag-$seed-uniform-rays.json" "r['cost']['rays']['total']")"
+      /usr/bin/python3 -c "import sys; sys.exit(0 if abs($urays / $rays - 1) <= 0.05 else 1)" && break
+    done
     /usr/bin/python3 - "$out/$tag-$seed" "$item" "$seed" <<'PY'
 import json, sys
 base, item, seed = sys.argv[1:]
