@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -94,6 +95,34 @@ TEST(Failures, QuickRunWritesEveryRowAndMeshes) {
   EXPECT_EQ(sharedEdgeRuns["mi"], 4);
   EXPECT_EQ(sharedEdgeRuns["smooth"], 4);
   EXPECT_EQ(sharedEdgeRuns["power"], 2);
+
+  // The oracle's own mesh: a run's mesh is the one `refine` writes with the solver placing every
+  // face (--display-share 0, no vertex gather) at the same settings, byte for byte (the same
+  // seed gives the same output). With the display pass on, the display refinement would have
+  // added its own splits (at its default share, half the faces) and gathered vertex colours.
+  std::string failuresMesh;
+  {
+    std::ifstream csvAgain(dir / "failures.csv");
+    std::getline(csvAgain, line);
+    while (std::getline(csvAgain, line)) {
+      const auto f = splitCsv(line);
+      if (f[column["scene"]] == "small_occluder" && f[column["oracle"]] == "mi" && f[column["samples"]] == "10" &&
+          f[column["seed"]] == "1")
+        failuresMesh = f[column["mesh"]];
+    }
+  }
+  ASSERT_FALSE(failuresMesh.empty());
+  const fs::path oracleOnly = dir / "oracle_only.ply";
+  const std::string refine = std::string("'") + RADMESH_EXE + "' refine small_occluder --oracle mi --samples 10 --rays 20000 " +
+                             "--seed 1 --display-share 0 --vertex-rays 0 -q -o '" + oracleOnly.string() + "'";
+  ASSERT_EQ(std::system(refine.c_str()), 0) << refine;
+  auto bytes = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string expected = bytes(oracleOnly);
+  ASSERT_FALSE(expected.empty());
+  EXPECT_TRUE(bytes(dir / failuresMesh) == expected) << failuresMesh << " differs from " << refine;
   fs::remove_all(dir);
   fs::remove(stdoutPath);
 }

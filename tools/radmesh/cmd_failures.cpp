@@ -127,6 +127,11 @@ int runFailures(const FailuresArguments& a) {
         job.solver.seed = static_cast<std::uint64_t>(seed);
         job.solver.threads = a.threads;
         job.maxFaces = a.maxFaces;
+        // The oracle's own mesh: every leaf placed by the solver's oracle, none by the display
+        // refinement (by default it makes about half the faces, and these measures judge the
+        // oracle), and no vertex gather (the measures read the hierarchy, not the displayed light).
+        job.displayShare = 0;
+        job.vertexRays = 0;
         if (setting.samples) job.solver.kernelSamples = setting.samples;
         Run run{s.scene, setting.oracle, samples, static_cast<std::uint64_t>(seed), {}, 0, {}, job.outputs.front(), 0};
         app::JobCallbacks callbacks;
@@ -197,6 +202,7 @@ CommandRunner addFailuresCommand(CLI::App& app) {
       "Where methods fail: every oracle (mi and smooth with 4 and 10 kernel samples, power) x seed on\n"
       "the scenes shared_edge, small_occluder, smooth_floor and symmetric_room, each with the oracle's\n"
       "default eps (or --max-faces); says per run whether the scene's failure shows (docs/results.md, \"Where methods fail\").\n"
+      "Judges the oracle's own mesh: the solver places every face (no display refinement, no vertex gather).\n"
       "Writes DIR/failures.csv and DIR/meshes/*.ply; prints a Markdown table of yes/no counts.");
   cmd->add_option("-o,--output", args->outputDir, "Output directory")->capture_default_str();
   args->outputDir = "failures";
