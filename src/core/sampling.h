@@ -30,6 +30,22 @@ inline Vec3 cosineDirection(const Vec3& n, double u1, double u2) {
   return (t * (sinTheta * std::cos(phi)) + b * (sinTheta * std::sin(phi)) + n * cosTheta).normalized();
 }
 
+/// cosineDirection() around one normal for many directions: the tangent frame is built once
+/// (a gather's bounce rays all leave one point), and the direction needs no normalisation, as
+/// the frame is orthonormal to rounding.
+struct CosineFrame {
+  Vec3 t, b, n;
+  explicit CosineFrame(const Vec3& normal) : n(normal) { basisAround(normal, t, b); }
+  Vec3 direction(double u1, double u2) const {
+    // The azimuth's sine and cosine in single precision: a direction off by ~1e-7 rad moves a
+    // hit 1 µm at 10 m, and the float functions cost half as much (they were 6 % of a gather).
+    const float phi = static_cast<float>(2.0 * std::numbers::pi * u2);
+    const double sinTheta = std::sqrt(u1), cosTheta = std::sqrt(1.0 - u1);
+    return t * (sinTheta * static_cast<double>(std::cos(phi))) + b * (sinTheta * static_cast<double>(std::sin(phi))) +
+           n * cosTheta;
+  }
+};
+
 /// Point `index` of the first two dimensions of Sobol's sequence (van der Corput's radical
 /// inverse in base 2, and Sobol's second dimension, direction numbers v_1 = 1/2,
 /// v_j = v_{j-1} XOR v_{j-1}/2), each coordinate's 32 bits XORed with its `shift` (a random

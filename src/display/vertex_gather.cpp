@@ -320,6 +320,7 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
   constexpr int kBatch = 16;  // one Embree packet
   std::array<SurfaceRay, kBatch> batch;
   std::array<SurfaceHit, kBatch> hits;
+  const CosineFrame frame(n);
   for (int s = 0; s < count; ++s) {
     if (s % kBatch == 0) {
       // The next batch's directions, drawn in sample order, traced as one packet.
@@ -331,7 +332,7 @@ void PointGather::indirect(const Vec3& x, const Vec3& n, const Rgb& reflectance,
           u1 = ((s + k) / m + u1) / m;
           u2 = ((s + k) % m + u2) / m;
         }
-        batch[k] = {x, n, cosineDirection(n, u1, u2)};
+        batch[k] = {x, n, frame.direction(u1, u2)};
       }
       visibility_.closestHits(std::span(batch.data(), used), std::span(hits.data(), used));
     }
