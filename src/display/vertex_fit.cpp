@@ -134,8 +134,9 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
                                 std::to_string(mesh.surface().n_vertices()) + " vertices");
   using Index = Eigen::Index;
   const auto vertexCount = static_cast<Index>(vertexValues.size());
-  std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<Eigen::Triplet<double>> triplets;  // the fit points' Σ w φφᵀ
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(vertexCount, 3);
+  std::vector<double> cornerWeight(vertexValues.size(), 0.0);  // Σ over a vertex's faces of its corner sample's weight
   FacePolygon poly;
   std::vector<double> phi, local;  // local: the face's n×n block of Σ w φφᵀ
   for (std::size_t i = 0; i < leaves.size(); ++i) {
@@ -144,62 +145,82 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
     const auto n = static_cast<std::size_t>(poly.n);
     const double pointWeight = mesh.area(e) / static_cast<double>(count + n);
     local.assign(n * n, 0.0);
-    auto addSample = [&](const Rgb& b, double weight) {
-      for (std::size_t a = 0; a < n; ++a) {
-        if (phi[a] == 0) continue;
-        const auto row = static_cast<Index>(poly.vertex[a]);
-        rhs(row, 0) += weight * phi[a] * b.r;
-        rhs(row, 1) += weight * phi[a] * b.g;
-        rhs(row, 2) += weight * phi[a] * b.b;
-        for (std::size_t c = 0; c < n; ++c) local[a * n + c] += weight * phi[a] * phi[c];
-      }
-    };
     for (std::size_t k = 0; k < count; ++k) {
       basisAt(poly, mesh.normal(e), points[i * count + k], phi);
-      addSample(values[i * count + k], pointWeight);
+      const Rgb& b = values[i * count + k];
+      for (std::size_t j = 0; j < n; ++j) {
+        if (phi[j] == 0) continue;
+        const auto row = static_cast<Index>(poly.vertex[j]);
+        rhs(row, 0) += pointWeight * phi[j] * b.r;
+        rhs(row, 1) += pointWeight * phi[j] * b.g;
+        rhs(row, 2) += pointWeight * phi[j] * b.b;
+        for (std::size_t c = 0; c < n; ++c) local[j * n + c] += pointWeight * phi[j] * phi[c];
+      }
     }
-    for (std::size_t a = 0; a < n; ++a) {  // the corners' own gathered values
-      phi.assign(n, 0.0);
-      phi[a] = 1;
-      addSample(vertexValues[poly.vertex[a]].radiosity, kFitCornerWeight * pointWeight);
-    }
-    for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t j = 0; j < n; ++j) cornerWeight[poly.vertex[j]] += kFitCornerWeight * pointWeight;
+    for (std::size_t j = 0; j < n; ++j)
       for (std::size_t c = 0; c < n; ++c)
-        if (local[a * n + c] != 0)
-          triplets.emplace_back(static_cast<Index>(poly.vertex[a]), static_cast<Index>(poly.vertex[c]), local[a * n + c]);
+        if (local[j * n + c] != 0)
+          triplets.emplace_back(static_cast<Index>(poly.vertex[j]), static_cast<Index>(poly.vertex[c]), local[j * n + c]);
   }
   // A vertex on no leaf face: a unit row that keeps its value.
   std::vector<bool> covered(vertexValues.size(), false);
   for (const auto& t : triplets) covered[static_cast<std::size_t>(t.row())] = true;
   for (std::size_t v = 0; v < vertexValues.size(); ++v)
-    if (!covered[v]) {
-      const auto row = static_cast<Index>(v);
-      triplets.emplace_back(row, row, 1.0);
-      rhs(row, 0) = vertexValues[v].radiosity.r;
-      rhs(row, 1) = vertexValues[v].radiosity.g;
-      rhs(row, 2) = vertexValues[v].radiosity.b;
-    }
-  Eigen::SparseMatrix<double> normal(vertexCount, vertexCount);
-  normal.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
+    if (cornerWeight[v] > 0) covered[v] = true;
+
   // Symmetric positive definite, and well conditioned once its diagonal is scaled out: every
   // vertex has its own sample (φ = 1 there) with weight > 0, and a row's off-diagonal entries
   // come from the few faces around it. So conjugate gradients with the diagonal as
   // preconditioner converge in a few dozen iterations at any mesh size, in O(nonzeros) memory
   // (a factorisation's fill-in grows faster). Started from the point values; serial, so the
-  // result does not depend on the threads.
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver;
-  solver.setTolerance(1e-10);
-  solver.setMaxIterations(1000);
-  solver.compute(normal);
-  Eigen::MatrixXd start(vertexCount, 3);
-  for (Index v = 0; v < vertexCount; ++v) {
-    const Rgb& b = vertexValues[static_cast<std::size_t>(v)].radiosity;
-    start(v, 0) = b.r, start(v, 1) = b.g, start(v, 2) = b.b;
-  }
-  const Eigen::MatrixXd fitted = solver.solveWithGuess(rhs, start);
+  // result does not depend on the threads. `trust` scales each vertex's own sample.
+  auto solve = [&](std::span<const double> trust, Eigen::MatrixXd& fitted) {
+    std::vector<Eigen::Triplet<double>> all = triplets;
+    Eigen::MatrixXd b = rhs;
+    for (std::size_t v = 0; v < vertexValues.size(); ++v) {
+      const auto row = static_cast<Index>(v);
+      const Rgb& own = vertexValues[v].radiosity;
+      const double w = covered[v] ? cornerWeight[v] * trust[v] : 1.0;
+      all.emplace_back(row, row, w);
+      b(row, 0) += w * own.r;
+      b(row, 1) += w * own.g;
+      b(row, 2) += w * own.b;
+    }
+    Eigen::SparseMatrix<double> normal(vertexCount, vertexCount);
+    normal.setFromTriplets(all.begin(), all.end());  // sums duplicates
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver;
+    solver.setTolerance(1e-10);
+    solver.setMaxIterations(1000);
+    solver.compute(normal);
+    Eigen::MatrixXd start(vertexCount, 3);
+    for (Index v = 0; v < vertexCount; ++v) {
+      const Rgb& own = vertexValues[static_cast<std::size_t>(v)].radiosity;
+      start(v, 0) = own.r, start(v, 1) = own.g, start(v, 2) = own.b;
+    }
+    fitted = solver.solveWithGuess(b, start);
+    return solver.info() == Eigen::Success;
+  };
+  std::vector<double> trust(vertexValues.size(), 1.0);
+  Eigen::MatrixXd fitted;
   // Not expected for such a matrix; if it happens, the vertices keep their own values rather
   // than a refine losing its work.
-  if (solver.info() != Eigen::Success) return;
+  if (!solve(trust, fitted)) return;
+  // One reweighting (Huber's M-estimator by iteratively reweighted least squares): a vertex
+  // whose own sample disagrees with the surface its faces' points fit by more than its noise
+  // allows (3σ) plus a tenth of that surface's value is an outlier, such as the corner of a
+  // closed gap's face, which sees half the room while the face sees nothing; its sample's
+  // weight falls as 1/|residual| beyond that.
+  bool reweighted = false;
+  for (std::size_t v = 0; v < vertexValues.size(); ++v) {
+    if (!covered[v]) continue;
+    const auto row = static_cast<Index>(v);
+    const double fit = Rgb{fitted(row, 0), fitted(row, 1), fitted(row, 2)}.luminance();
+    const double residual = std::abs(vertexValues[v].radiosity.luminance() - fit);
+    const double allowed = 3 * std::sqrt(std::max(0.0, vertexValues[v].luminanceVariance)) + 0.1 * std::abs(fit);
+    if (residual > allowed && residual > 0) trust[v] = allowed / residual, reweighted = true;
+  }
+  if (reweighted && !solve(trust, fitted)) return;
   for (Index v = 0; v < vertexCount; ++v)
     vertexValues[static_cast<std::size_t>(v)].radiosity = {std::max(0.0, fitted(v, 0)), std::max(0.0, fitted(v, 1)),
                                                            std::max(0.0, fitted(v, 2))};

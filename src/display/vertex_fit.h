@@ -26,7 +26,9 @@ namespace radmesh {
 /// noise: at 0.05 a bookcase's thin side showed dark blotches (the held-out furnished room's
 /// image RMS difference 1.21 at weight 1, 1.35 at 0.25, 1.45 at 0.05, while its raw probe error
 /// fell from 0.0182 to 0.0146 and 0.0141 and its bookcase back from 0.0033 toward the path
-/// tracer's 3e-5). docs/results.md has the tables.
+/// tracer's 3e-5). docs/results.md has the tables. A vertex whose value is an outlier against
+/// its faces' fit is weighted less still (fitVertexValues' reweighting), which is what a closed
+/// gap's corner needs without a lower weight everywhere.
 inline constexpr double kFitCornerWeight = 0.25;
 
 /// Settings of the vertex fit.
@@ -88,7 +90,12 @@ std::vector<Vec3> vertexFitPoints(const RadiosityMesh& mesh, std::span<const Ele
 /// `values` holds B at `points` (same order, from vertexFitPoints with the same leaves and
 /// options). The normal equations are solved by Eigen's conjugate gradients with a diagonal
 /// preconditioner (should they not converge in 1000 iterations, every vertex keeps its value);
-/// a vertex on no leaf face keeps its value. Cost O(samples × corners² + iterations × nonzeros).
+/// a vertex on no leaf face keeps its value. Then one reweighting (Huber's M-estimator by
+/// iteratively reweighted least squares): a vertex whose own value lies further from the fit
+/// than 3 × its noise (√luminanceVariance) plus 0.1 × the fitted luminance has its sample's
+/// weight scaled by that allowance over its residual, and the system is solved again (the
+/// corner of a closed gap's face sees half the room while the face sees nothing). Cost
+/// O(samples × corners² + 2 × iterations × nonzeros).
 void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leaves, const VertexFitOptions& options,
                      std::span<const Vec3> points, std::span<const Rgb> values, std::span<GatherSample> vertexValues);
 

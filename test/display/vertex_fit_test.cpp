@@ -226,6 +226,55 @@ TEST(VertexFit, AFaceWithManyTVerticesKeepsAConstantField) {
   for (const GatherSample& g : v) EXPECT_NEAR(g.radiosity.r, 0.7, 1e-9);
 }
 
+TEST(VertexFit, AVertexSampleFarFromItsFacesFitWeighsLessThanItsNoiseWouldAllow) {
+  // A closed gap's face: its interior reads 0 (every fit point), the vertices on its mouth, the
+  // edge x = 0, read 1 (they see half the room). With a vertex noise of σ = 1 that sample is
+  // within 3σ of any fit, so the fit is plain least squares (run A). Noise-free (run B) it is an
+  // outlier: its weight is scaled by trust = (0.1 · fit) / |1 − fit|, fit being A's value there
+  // (the first solve is A's), and B minimises Q(v) = Σ_points w G_v(x)² + Σ_corner uses c·trust
+  // (v − b)² with c = kFitCornerWeight · w. So Q(v_B) ≤ Q(0) = Σ_uses c·trust: the displayed
+  // surface's mean square over the N points is at most kFitCornerWeight · Σ_uses trust / N.
+  // A must exceed that bound (it does, 9×), or the test could not tell the two apart.
+  SplitReceiver r;
+  const std::vector<ElementId> leaves = r.receiverLeaves();
+  VertexFitOptions options;  // 16 points per face, the default
+  const std::vector<Vec3> points = vertexFitPoints(r.mesh, leaves, options);
+  const std::vector<Rgb> values(points.size(), Rgb::grey(0));
+  const std::vector<GatherSample> gathered = r.atVertices([](const Vec3& x) { return x.x() < 1e-9 ? 1.0 : 0.0; });
+  auto fitted = [&](double variance) {
+    std::vector<GatherSample> v = gathered;
+    for (GatherSample& g : v) g.luminanceVariance = variance;
+    fitVertexValues(r.mesh, leaves, options, points, values, v);
+    return v;
+  };
+  auto meanSquare = [&](const std::vector<GatherSample>& v) {
+    std::vector<Rgb> b;
+    for (const GatherSample& g : v) b.push_back(g.radiosity);
+    r.mesh.storeRadiosity(std::vector<Rgb>(r.mesh.elementCount(), Rgb::grey(0)));
+    const ExportMesh exported = r.mesh.toExportMesh(b);
+    double sum = 0;
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+      for (std::size_t k = 0; k < static_cast<std::size_t>(options.pointsPerFace); ++k) {
+        const double g = gouraudRadiosity(r.mesh, exported, leaves[i], points[i * options.pointsPerFace + k]).r;
+        sum += g * g;
+      }
+    return sum / static_cast<double>(points.size());
+  };
+  const std::vector<GatherSample> plain = fitted(1.0), robust = fitted(0.0);
+  double bound = 0;  // kFitCornerWeight · Σ_uses trust / N
+  for (ElementId e : leaves)
+    for (auto vh : r.mesh.surface().fv_range(r.mesh.face(e))) {
+      const auto v = static_cast<std::size_t>(vh.idx());
+      if (!(gathered[v].radiosity.r > 0)) continue;
+      const double fit = plain[v].radiosity.r;
+      ASSERT_GT(1 - fit, 0.1 * fit);  // an outlier in run B
+      bound += kFitCornerWeight * (0.1 * fit) / (1 - fit);
+    }
+  bound /= static_cast<double>(points.size());
+  EXPECT_LE(meanSquare(robust), bound * (1 + 1e-6));  // 1e-6: the conjugate gradients' residual
+  EXPECT_GT(meanSquare(plain), bound);
+}
+
 TEST(VertexFit, RefusesMismatchedInputs) {
   SplitReceiver r;
   const std::vector<ElementId> leaves = r.receiverLeaves();
