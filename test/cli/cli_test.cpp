@@ -1267,8 +1267,11 @@ TEST(Refine, TheDefaultCornellBoxStaysAsAccurateAsItWasMeasured) {
   // the mean of 3 seeds has standard deviation 0.00038/sqrt(3) = 0.00022; the bound is the mean
   // + 3 of those, 0.0110 (a 3-sigma one-sided bound; a change that makes the mesh 10 % worse,
   // 0.0114, is past it). The same derivation at 921120d gave a mean of 0.01154 and a bound of
-  // 0.0125; 6312ffd's mean was 0.01176. The run is deterministic, so a pass or a fail repeats
-  // for the same code.
+  // 0.0125; 6312ffd's mean was 0.01176. Re-derived at 206179e (the robust fit): 0.01032 0.01036
+  // 0.01112 0.01058 0.01023 0.01044, mean 0.01051, standard deviation 0.00032, bound 0.01107, so
+  // 0.0110 stands (this reference's noise, 0.0074, is most of each error: the true errors are
+  // about 0.0075, and a 10 % worse mesh adds about 0.0005 to the raw mean). The run is
+  // deterministic, so a pass or a fail repeats for the same code.
   Scratch s;
   double sum = 0;
   for (const char* seed : {"1", "2", "3"}) {
