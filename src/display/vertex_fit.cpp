@@ -23,6 +23,7 @@ namespace radmesh {
 namespace {
 
 constexpr std::uint64_t kFitStream = 1ull << 60;  // apart from vertices' (v) and test points' (1 << 63)
+constexpr double kLeastTrust = 1e-6;              // the reweighting's floor (fitVertexValues)
 
 /// A leaf face's polygon (OpenMesh vertex order, T-vertices included: any number of corners)
 /// and its fan centre (area centroid) with the centre value's weight of every corner, as the
@@ -218,7 +219,9 @@ void fitVertexValues(const RadiosityMesh& mesh, std::span<const ElementId> leave
     const double fit = Rgb{fitted(row, 0), fitted(row, 1), fitted(row, 2)}.luminance();
     const double residual = std::abs(vertexValues[v].radiosity.luminance() - fit);
     const double allowed = 3 * std::sqrt(std::max(0.0, vertexValues[v].luminanceVariance)) + 0.1 * std::abs(fit);
-    if (residual > allowed && residual > 0) trust[v] = allowed / residual, reweighted = true;
+    // Floored, so that a vertex whose fit and noise are both 0 keeps a (tiny) weight and the
+    // system stays positive definite even where no fit point reaches the vertex.
+    if (residual > allowed && residual > 0) trust[v] = std::max(kLeastTrust, allowed / residual), reweighted = true;
   }
   if (reweighted && !solve(trust, fitted)) return;
   for (Index v = 0; v < vertexCount; ++v)
