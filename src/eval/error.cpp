@@ -94,6 +94,63 @@ Vec3 patchCentroid(const Scene& scene, const Patch& q) {
   return c / q.cornerCount;
 }
 
+/// Axis-aligned boxes binned into a uniform grid of cubic cells (sorted (cell, item) pairs),
+/// so that the items whose box may hold a point are one cell's, not all of them. Why: the crease
+/// search and the edge bands compared every patch edge with every patch and every probe with
+/// every crease, O(E·P): 0.7 s of a 2 s refine of a 4 326-patch model, hours at 100 000.
+class BoxGrid {
+ public:
+  /// Cells of side `cell` from `origin` (every box added must lie above it); at most 2^20
+  /// cells along an axis.
+  BoxGrid(const Vec3& origin, double cell) : origin_(origin), cell_(cell) {}
+  void add(std::uint32_t item, const Vec3& lo, const Vec3& hi) {
+    const std::array<std::uint64_t, 3> a = index(lo), b = index(hi);
+    for (std::uint64_t x = a[0]; x <= b[0]; ++x)
+      for (std::uint64_t y = a[1]; y <= b[1]; ++y)
+        for (std::uint64_t z = a[2]; z <= b[2]; ++z) entries_.emplace_back(key({x, y, z}), item);
+  }
+  /// Call once after the last add().
+  void finish() { std::sort(entries_.begin(), entries_.end()); }
+  /// The items whose box overlaps p's cell, in increasing order (each once).
+  template <class Visit>
+  void forEachAt(const Vec3& p, Visit&& visit) const {
+    const std::uint64_t k = key(index(p));
+    auto it = std::lower_bound(entries_.begin(), entries_.end(), std::pair<std::uint64_t, std::uint32_t>(k, 0));
+    for (; it != entries_.end() && it->first == k; ++it)
+      if (visit(it->second)) return;
+  }
+
+ private:
+  static constexpr std::uint64_t kMaxIndex = (1u << 20) - 1;
+  std::array<std::uint64_t, 3> index(const Vec3& p) const {
+    std::array<std::uint64_t, 3> out{};
+    for (int c = 0; c < 3; ++c) {
+      const double i = std::floor((p[c] - origin_[c]) / cell_);
+      out[c] = static_cast<std::uint64_t>(std::clamp(i, 0.0, static_cast<double>(kMaxIndex)));
+    }
+    return out;
+  }
+  static std::uint64_t key(const std::array<std::uint64_t, 3>& i) { return (i[0] << 42) | (i[1] << 21) | i[2]; }
+  Vec3 origin_;
+  double cell_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> entries_;
+};
+
+/// The scene's bounding box.
+std::pair<Vec3, Vec3> sceneBounds(const Scene& scene) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : scene.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return {lo, hi};
+}
+
+/// A grid for boxes grown by `reach` in the scene: cells no smaller than reach nor than 1/64
+/// of the scene's diagonal, so a box covers at most about 66 cells along an axis.
+BoxGrid sceneGrid(const Scene& scene, double reach) {
+  const auto [lo, hi] = sceneBounds(scene);
+  const double cell = std::max({reach, (hi - lo).norm() / 64, 1e-300});
+  return BoxGrid(lo - Vec3::Constant(reach + cell), cell);
+}
+
 /// Patch edges along which another, non-coplanar patch meets this one concavely: the edge
 /// lies (within d) on the other patch, this patch rises into the other's lit side and the
 /// other reaches into this one's lit side.
@@ -102,6 +159,16 @@ std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
   // by 3 mm, written as two triangles), not a crease.
   const double coplanarCosine = std::cos(10.0 * 3.14159265358979323846 / 180.0);
   std::vector<std::pair<Vec3, Vec3>> out;
+  if (scene.patches.empty()) return out;
+  // A patch within d of an edge's midpoint has its box, grown by d, around that midpoint.
+  BoxGrid near = sceneGrid(scene, d);
+  for (std::size_t ib = 0; ib < scene.patches.size(); ++ib) {
+    const Patch& b = scene.patches[ib];
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (int j = 0; j < b.cornerCount; ++j) lo = lo.cwiseMin(scene.corner(b, j)), hi = hi.cwiseMax(scene.corner(b, j));
+    near.add(static_cast<std::uint32_t>(ib), lo - Vec3::Constant(d), hi + Vec3::Constant(d));
+  }
+  near.finish();
   for (std::size_t ia = 0; ia < scene.patches.size(); ++ia) {
     const Patch& a = scene.patches[ia];
     const Vec3 ca = patchCentroid(scene, a);
@@ -114,19 +181,19 @@ std::vector<std::pair<Vec3, Vec3>> creaseEdges(const Scene& scene, double d) {
       inward -= inward.dot(along) * along;
       if (!(inward.norm() > 0)) continue;
       inward.normalize();
-      for (std::size_t ib = 0; ib < scene.patches.size(); ++ib) {
-        if (ib == ia) continue;
+      near.forEachAt(mid, [&](std::uint32_t ib) {
+        if (ib == ia) return false;
         const Patch& b = scene.patches[ib];
-        if (std::abs(a.normal.dot(b.normal)) > coplanarCosine) continue;
-        if (b.normal.dot(inward) <= 0.1) continue;  // a does not rise into b's lit side
+        if (std::abs(a.normal.dot(b.normal)) > coplanarCosine) return false;
+        if (b.normal.dot(inward) <= 0.1) return false;  // a does not rise into b's lit side
         double reach = -1e300;
         for (int j = 0; j < b.cornerCount; ++j) reach = std::max(reach, a.normal.dot(scene.corner(b, j) - mid));
-        if (reach <= 1e-3 * d) continue;  // b is not on a's lit side
+        if (reach <= 1e-3 * d) return false;  // b is not on a's lit side
         if (pointPatchDistance(scene, b, e0) > d || pointPatchDistance(scene, b, e1) > d || pointPatchDistance(scene, b, mid) > d)
-          continue;
+          return false;
         out.emplace_back(e0, e1);
-        break;
-      }
+        return true;
+      });
     }
   }
   return out;
@@ -266,20 +333,26 @@ ProbeRegions classifyProbes(const Scene& scene, const Visibility& visibility, st
   out.names = {"penumbra", "concave_edges", "open_lit_floor"};
   out.visibleFraction = emitterVisibleFraction(scene, visibility, probes, options.emitterSamples, options.seed);
   out.mask.assign(probes.size(), 0);
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (const Vec3& p : scene.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const auto [lo, hi] = sceneBounds(scene);
   out.edgeBand = scene.positions.empty() ? 0 : options.edgeBandFraction * (hi - lo).norm();
   const auto creases = creaseEdges(scene, out.edgeBand);
+  // A probe within the band of a crease lies in the crease's box grown by the band.
+  BoxGrid bands = sceneGrid(scene, out.edgeBand);
+  for (std::size_t c = 0; c < creases.size(); ++c) {
+    const auto& [a, b] = creases[c];
+    bands.add(static_cast<std::uint32_t>(c), a.cwiseMin(b) - Vec3::Constant(out.edgeBand),
+              a.cwiseMax(b) + Vec3::Constant(out.edgeBand));
+  }
+  bands.finish();
   const Vec3 up = scene.cameras.empty() ? Vec3(Vec3::UnitY()) : Vec3(scene.cameras.front().up.normalized());
   for (std::size_t k = 0; k < probes.size(); ++k) {
     const double f = out.visibleFraction[k];
     if (f > options.penumbraLow && f < options.penumbraHigh) out.mask[k] |= 1u;
-    for (const auto& [a, b] : creases) {
-      if (pointSegmentDistance(probes[k].point, a, b) <= out.edgeBand) {
-        out.mask[k] |= 2u;
-        break;
-      }
-    }
+    bands.forEachAt(probes[k].point, [&](std::uint32_t c) {
+      if (pointSegmentDistance(probes[k].point, creases[c].first, creases[c].second) > out.edgeBand) return false;
+      out.mask[k] |= 2u;
+      return true;
+    });
     if (scene.patches[probes[k].patch].normal.dot(up) > options.floorCosine && f >= options.penumbraHigh) out.mask[k] |= 4u;
   }
   return out;

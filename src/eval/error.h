@@ -83,8 +83,10 @@ std::vector<double> emitterVisibleFraction(const Scene& scene, const Visibility&
 /// Classifies probes: "penumbra" (partial direct visibility), "concave_edges" (within the band
 /// of an edge where a patch meets another non-coplanar patch on its front side, the two
 /// facing each other), "open_lit_floor" (patch normal · up > floorCosine, up = the first
-/// camera's up or +y, and fully lit). Cost: the shadow rays above plus O(E·P) for the crease
-/// edges (E patch edges, P patches) and O(probes × crease edges) for the bands.
+/// camera's up or +y, and fully lit). Cost: the shadow rays above; the crease edges and the
+/// bands are found through a grid of cells no smaller than the band (or 1/64 of the scene's
+/// diagonal), so each patch edge meets only the patches near it and each probe only the
+/// creases near it: O(E·k) for E patch edges and k patches per cell.
 ProbeRegions classifyProbes(const Scene& scene, const Visibility& visibility, std::span<const Probe> probes,
                             const RegionOptions& options = {});
 

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <sstream>
 
 #include "eval/error.h"
 #include "scene/obj_reader.h"
@@ -43,6 +45,57 @@ TEST(ProbeRegions, CornellPointsLandInTheRightRegions) {
   // so it is "open lit floor" too (the rule is about orientation and light, not height).
   EXPECT_EQ(r.visibleFraction[4], 1.0);
   EXPECT_EQ(r.mask[4], kLitFloor);
+}
+
+TEST(ProbeRegions, TheConcaveBandFollowsATessellatedCreaseAlongItsWholeLength) {
+  // A 4 × 4 m floor (y = 0) of 40 × 40 quads meeting a 4 × 2 m wall (z = 4, facing −z) of
+  // 40 × 20 quads. Band d = 2 % of the diagonal √(4² + 2² + 4²) = 6: 0.12 m, more than a
+  // quad's 0.1 m, so the crease search's and the band's grids (cells ≥ d) hold each patch and
+  // segment in several cells. A crease edge is an edge within d of a non-coplanar patch it
+  // faces: the floor's edges at z = 4 and z = 3.9 (0.1 m from the wall) and the wall's at
+  // y = 0 and y = 0.1. So a floor point δ from the wall is in the band exactly when
+  // δ ≤ 0.1 + 0.12 = 0.22 (its distance to the z = 3.9 line, δ − 0.1, at most d; the wall's
+  // edges add nothing nearer), wherever along the crease it lies.
+  std::ostringstream obj;
+  constexpr int kSteps = 40;
+  constexpr double kStep = 0.1;
+  int vertices = 0;
+  auto quad = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    for (const Vec3& p : {a, b, c, d}) obj << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    obj << "f " << vertices + 1 << ' ' << vertices + 2 << ' ' << vertices + 3 << ' ' << vertices + 4 << '\n';
+    vertices += 4;
+  };
+  for (int i = 0; i < kSteps; ++i)
+    for (int j = 0; j < kSteps; ++j) {  // floor, counter-clockwise seen from +y
+      const double x = i * kStep, z = j * kStep;
+      quad({x, 0, z}, {x, 0, z + kStep}, {x + kStep, 0, z + kStep}, {x + kStep, 0, z});
+    }
+  for (int i = 0; i < kSteps; ++i)
+    for (int j = 0; j < kSteps / 2; ++j) {  // wall, counter-clockwise seen from −z
+      const double x = i * kStep, y = j * kStep;
+      quad({x, y, 4}, {x, y + kStep, 4}, {x + kStep, y + kStep, 4}, {x + kStep, y, 4});
+    }
+  std::istringstream in(obj.str());
+  SceneLighting sky;  // no emitter: lit by a sky (the classification needs no light here)
+  sky.sky = Rgb{1, 1, 1};
+  const Scene scene =
+      parseObj(in, "crease.obj", [](const std::string&) { return std::unique_ptr<std::istream>(); }, sky);
+  ASSERT_EQ(scene.patches.size(), static_cast<std::size_t>(kSteps * kSteps + kSteps * kSteps / 2));
+  ASSERT_GT(scene.patches[0].normal.y(), 0.99);
+  ASSERT_LT(scene.patches.back().normal.z(), -0.99);
+  const Visibility visibility(scene);
+  std::vector<Probe> probes;
+  std::vector<bool> inBand;
+  for (double x : {0.05, 1.37, 2.91, 3.95})
+    for (double delta : {0.01, 0.06, 0.11, 0.13, 0.21, 0.23, 0.5, 2.0}) {
+      probes.push_back({0, Vec3(x, 0, 4 - delta), 1});
+      inBand.push_back(delta <= 0.22);
+    }
+  const ProbeRegions r = classifyProbes(scene, visibility, probes);
+  EXPECT_NEAR(r.edgeBand, 0.12, 1e-12);
+  for (std::size_t k = 0; k < probes.size(); ++k)
+    EXPECT_EQ(static_cast<bool>(r.mask[k] & kConcave), inBand[k])
+        << "probe at x " << probes[k].point.x() << ", " << 4 - probes[k].point.z() << " m from the wall";
 }
 
 TEST(ProbeRegions, PenumbraProbesArePartialWithFinerSamplingToo) {
