@@ -2,10 +2,12 @@
 #include "eval/surface_means.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace radmesh {
 namespace {
@@ -33,16 +35,47 @@ std::vector<PlanarSurface> planarSurfaces(const Scene& scene) {
   }
   const double offsetTolerance = 1e-3 * (scene.positions.empty() ? 1.0 : (hi - lo).norm());
   const double cosTolerance = std::cos(M_PI / 180);
+  // Normals within 1° differ by at most 2 sin(0.5°) in every component, offsets by at most
+  // offsetTolerance: a patch's matching surfaces lie in its (normal, offset) cell or the 80
+  // around it. Each surface is filed under its first patch's cell, and a patch takes the
+  // first-made of the matching ones, as a scan over all surfaces in order would: O(patches),
+  // where that scan was O(patches × surfaces), hours for a tessellated model.
+  const double normalCell = 2 * std::sin(0.5 * M_PI / 180) * (1 + 1e-9);
+  using Cell = std::array<std::int64_t, 5>;
+  struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+      std::uint64_t h = 1469598103934665603ull;
+      for (std::int64_t x : c) h = (h ^ static_cast<std::uint64_t>(x)) * 1099511628211ull;
+      return static_cast<std::size_t>(h);
+    }
+  };
+  const auto cellOf = [&](std::uint32_t material, const Vec3& n, double offset) {
+    return Cell{static_cast<std::int64_t>(material), static_cast<std::int64_t>(std::floor(n.x() / normalCell)),
+                static_cast<std::int64_t>(std::floor(n.y() / normalCell)),
+                static_cast<std::int64_t>(std::floor(n.z() / normalCell)),
+                static_cast<std::int64_t>(std::floor(offset / std::max(offsetTolerance, 1e-300)))};
+  };
+  std::unordered_map<Cell, std::vector<std::size_t>, CellHash> byCell;
   std::vector<PlanarSurface> surfaces;
   std::vector<double> offsets;
   for (std::uint32_t p = 0; p < scene.patches.size(); ++p) {
     const Patch& patch = scene.patches[p];
     const double offset = patch.normal.dot(scene.corner(patch, 0));
-    std::size_t s = 0;
-    for (; s < surfaces.size(); ++s)
-      if (surfaces[s].material == patch.material && surfaces[s].normal.dot(patch.normal) >= cosTolerance &&
-          std::abs(offsets[s] - offset) <= offsetTolerance)
-        break;
+    const Cell home = cellOf(patch.material, patch.normal, offset);
+    std::size_t s = surfaces.size();
+    Cell c = home;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dw = -1; dw <= 1; ++dw) {
+            c[1] = home[1] + dx, c[2] = home[2] + dy, c[3] = home[3] + dz, c[4] = home[4] + dw;
+            const auto it = byCell.find(c);
+            if (it == byCell.end()) continue;
+            for (std::size_t t : it->second)
+              if (t < s && surfaces[t].normal.dot(patch.normal) >= cosTolerance &&
+                  std::abs(offsets[t] - offset) <= offsetTolerance)
+                s = t;
+          }
     if (s == surfaces.size()) {
       PlanarSurface surface;
       surface.material = patch.material;
@@ -52,15 +85,16 @@ std::vector<PlanarSurface> planarSurfaces(const Scene& scene) {
       surface.name = scene.materials[patch.material].name + " " + axisName(patch.normal) + " " + plane;
       surfaces.push_back(std::move(surface));
       offsets.push_back(offset);
+      byCell[home].push_back(s);
     }
     surfaces[s].patches.push_back(p);
     surfaces[s].area += patch.area;
   }
   // Two different planes can print alike (same material, axis and rounded offset): number them.
-  for (std::size_t s = 0; s < surfaces.size(); ++s) {
-    int seen = 0;
-    for (std::size_t t = 0; t < s; ++t) seen += surfaces[t].name == surfaces[s].name;
-    if (seen > 0) surfaces[s].name += " #" + std::to_string(seen + 1);
+  std::unordered_map<std::string, int> seen;
+  for (PlanarSurface& surface : surfaces) {
+    const int before = seen[surface.name]++;
+    if (before > 0) surface.name += " #" + std::to_string(before + 1);
   }
   return surfaces;
 }

@@ -29,7 +29,7 @@ struct PlanarSurface {
 /// Groups the patches into planar surfaces: same material, normals within 1° (a wall that
 /// is non-planar by 3 mm over 0.5 m, like the Cornell box's red wall written as two triangles 0.7° apart, stays one surface) and
 /// plane offsets within 1e-3 of the bounding-box diagonal. Surfaces come in order of their
-/// first patch. Cost O(patches × surfaces).
+/// first patch. Cost O(patches) (a hash of normal and offset cells).
 std::vector<PlanarSurface> planarSurfaces(const Scene& scene);
 
 /// One surface's mean radiosity in the solution and in the reference.
@@ -62,7 +62,7 @@ struct SurfaceMean {
 /// the reference (whose probes must belong to mesh.scene()); with `displayedAtProbes` (one per
 /// reference probe, e.g. MeshError::gouraudAtProbes) also of the displayed radiosity
 /// (std::invalid_argument on a size mismatch). Surfaces without probes are left out.
-/// Cost O(elements + probes + patches × surfaces).
+/// Cost O(elements + probes + patches).
 std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference& reference,
                                       std::span<const Rgb> displayedAtProbes = {});
 

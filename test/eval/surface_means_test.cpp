@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <sstream>
 
 #include "formfactor/formfactor.h"
 #include "scene/obj_reader.h"
@@ -32,6 +34,40 @@ TEST(PlanarSurfaces, GroupCoplanarPatchesOfOneMaterial) {
   EXPECT_EQ(planarSurfaces(loadScene("cornell_empty")).size(), 6u);
   // The two lamp quads are coplanar and one material but face opposite ways: two surfaces.
   EXPECT_EQ(planarSurfaces(loadScene("two_sided_lamp")).size(), 8u);
+}
+
+TEST(PlanarSurfaces, ATurningFanOfTrianglesJoinsTheFirstSurfaceWithin1Degree) {
+  // 40 triangles through the origin, triangle k's normal turned 0.3° × k about one axis from a
+  // normal along no axis (so the normals cross the lookup's cells irregularly). A patch joins
+  // the first-made surface whose first patch's normal is within 1°: 0°, 0.3°, 0.6°, 0.9° form
+  // one, 1.2° starts the next (1.2° from 0°), and so on: 10 surfaces of 4 in order. All lie in
+  // planes through the origin with one material, so they print alike and must be numbered
+  // apart.
+  const Vec3 base = Vec3(0.3, 0.8, 0.52).normalized();
+  const Vec3 axis = base.cross(Vec3::UnitX()).normalized();
+  std::ostringstream obj;
+  constexpr int kTriangles = 40;
+  for (int k = 0; k < kTriangles; ++k) {
+    const double angle = 0.3 * k * M_PI / 180;
+    const Vec3 n = base * std::cos(angle) + axis.cross(base) * std::sin(angle);  // base ⟂ axis
+    const Vec3 t1 = axis, t2 = n.cross(t1);  // t1 × t2 = n
+    for (const Vec3& p : {Vec3(Vec3::Zero()), t1, t2}) obj << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    obj << "f " << 3 * k + 1 << ' ' << 3 * k + 2 << ' ' << 3 * k + 3 << '\n';
+  }
+  std::istringstream in(obj.str());
+  SceneLighting sky;
+  sky.sky = Rgb{1, 1, 1};
+  const Scene scene =
+      parseObj(in, "fan.obj", [](const std::string&) { return std::unique_ptr<std::istream>(); }, sky);
+  ASSERT_EQ(scene.patches.size(), static_cast<std::size_t>(kTriangles));
+  const auto surfaces = planarSurfaces(scene);
+  ASSERT_EQ(surfaces.size(), static_cast<std::size_t>(kTriangles / 4));
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    EXPECT_EQ(surfaces[s].patches, (std::vector<std::uint32_t>{static_cast<std::uint32_t>(4 * s), static_cast<std::uint32_t>(4 * s + 1),
+                                                              static_cast<std::uint32_t>(4 * s + 2),
+                                                              static_cast<std::uint32_t>(4 * s + 3)}));
+    for (std::size_t t = 0; t < s; ++t) EXPECT_NE(surfaces[s].name, surfaces[t].name);
+  }
 }
 
 TEST(SurfaceMeans, DisplayedMeanIsTheProbesWeightedMeanOfWhatIsShown) {
