@@ -49,7 +49,8 @@ json surfacesReport(const std::vector<SurfaceMean>& surfaces) {
                     {"reference_luminance", m.reference.luminance()},
                     {"reference_luminance_standard_error", m.referenceLuminanceStandardError},
                     {"relative_difference", m.relativeDifference},
-                   {"standard_errors", m.standardErrors}};
+                    {"standard_errors", m.standardErrors},
+                    {"emitter", m.emitter}};
     if (m.displayed) {
       surface["displayed"] = rgb(*m.displayed);
       surface["displayed_luminance"] = m.displayed->luminance();

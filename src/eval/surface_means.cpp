@@ -135,6 +135,7 @@ std::vector<SurfaceMean> surfaceMeans(const RadiosityMesh& mesh, const Reference
     SurfaceMean m;
     m.name = surfaces[s].name;
     m.area = surfaces[s].area;
+    m.emitter = scene.materials[surfaces[s].material].isEmitter();
     m.probes = probes[s];
     m.solution = solution[s] * (1.0 / solutionArea[s]);
     m.reference = referenceSum[s] * (1.0 / probeArea[s]);

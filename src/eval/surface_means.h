@@ -56,6 +56,7 @@ struct SurfaceMean {
   /// the displayed values. What a viewer sees, beside `solution`, the solver's own values.
   std::optional<Rgb> displayed;
   double displayedRelativeDifference = 0;
+  bool emitter = false;  ///< the surface's material emits (its radiosity is mostly its own E)
 };
 
 /// Mean radiosity per planar surface of the mesh's stored face radiosity (storeRadiosity) and of

@@ -113,18 +113,41 @@ int runRefine(RefineArguments& args) {
   if (r.error && !r.error->surfaces.empty()) {
     // The surface furthest off, displayed and as the flat faces store it (the solver's values,
     // or with the vertex gather the displayed means): a surface uniformly too dark is a
-    // transport error the L2 figure above mixes with everything else.
+    // transport error the L2 figure above mixes with everything else. Relative differences
+    // rank only surfaces whose reference is above 1 % of the scene's mean: below, the
+    // reference is nearly 0 (a face in a closed gap) and any light on it reads as +100 000 %;
+    // the largest gap in units of the mean says what those hold. Emitters are left out (their
+    // own E, known exactly, is most of what they show).
+    double area = 0, weighted = 0;
+    for (const SurfaceMean& m : r.error->surfaces) {
+      if (m.emitter) continue;
+      area += m.area;
+      weighted += m.area * m.reference.luminance();
+    }
+    const double mean = area > 0 ? weighted / area : 0;
     const SurfaceMean* displayed = nullptr;
     const SurfaceMean* solved = nullptr;
+    const SurfaceMean* gap = nullptr;
+    auto gapOf = [](const SurfaceMean& m) {
+      return (m.displayed ? m.displayed->luminance() : m.solution.luminance()) - m.reference.luminance();
+    };
     for (const SurfaceMean& m : r.error->surfaces) {
+      if (m.emitter) continue;
+      if (!gap || std::abs(gapOf(m)) > std::abs(gapOf(*gap))) gap = &m;
+      if (!(m.reference.luminance() > 0.01 * mean)) continue;
       if (m.displayed && (!displayed || std::abs(m.displayedRelativeDifference) > std::abs(displayed->displayedRelativeDifference)))
         displayed = &m;
       if (!solved || std::abs(m.relativeDifference) > std::abs(solved->relativeDifference)) solved = &m;
     }
     if (displayed)
-      std::printf("    per surface, furthest from the reference: displayed %+.1f %% (%s), flat faces %+.1f %% (%s)\n",
+      std::printf("    per surface (of those above 1 %% of the mean), furthest from the reference: displayed %+.1f %% (%s),"
+                  " flat faces %+.1f %% (%s)\n",
                   100 * displayed->displayedRelativeDifference, displayed->name.c_str(), 100 * solved->relativeDifference,
                   solved->name.c_str());
+    if (gap && mean > 0)
+      std::printf("    largest gap: %s %+.3f of the mean radiosity (%s: %.4g against the reference's %.4g)\n",
+                  gap->displayed ? "displayed" : "flat faces", gapOf(*gap) / mean, gap->name.c_str(),
+                  gap->displayed ? gap->displayed->luminance() : gap->solution.luminance(), gap->reference.luminance());
   }
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
