@@ -198,6 +198,8 @@ json reportJson(const RefineResult& r) {
                                 {"vertex_rays", r.displayRefine->vertexRays},
                                 {"test_point_rays", r.displayRefine->testPointRays},
                                 {"fit_point_rays", r.displayRefine->fitPointRays},
+                                {"test_points", r.displayRefine->testPoints},
+                                {"test_points_at_vertices", r.displayRefine->testPointsAtVertices},
                                 {"vertices", r.displayRefine->vertices},
                                 {"vertices_interpolated", r.displayRefine->verticesInterpolated},
                                 {"fit_faces", r.displayRefine->fitFaces},

@@ -25,15 +25,56 @@ constexpr int kMaxTestPoints = 5;  // a quad's four edge midpoints and its centr
 
 /// The points a leaf's split would add (edge midpoints, a quad's centre), nudged inside, with
 /// the Gouraud surface's luminance there (the mean of the corners it blends) and that value's
-/// noise variance (from the corners' gathered variances).
+/// noise variance (from the corners' gathered variances). A midpoint a finer neighbour has
+/// already made (a T-vertex of the leaf) has been gathered: `existing` names that vertex, and
+/// its value is the point's, with no rays; -1 elsewhere.
 struct TestPoints {
   int count = 0;
   std::array<Vec3, kMaxTestPoints> point;
   std::array<double, kMaxTestPoints> interpolated, interpolationVariance;
+  std::array<int, kMaxTestPoints> existing{};
 };
+
+/// Normals this close are one plane (as the vertex gather's sides: vertex_gather.cpp).
+const double kSamePlaneCosine = std::cos(5.0 * 3.14159265358979323846 / 180.0);
+
+/// The OpenMesh vertex on leaf e's boundary between corners k and k + 1 at exactly their
+/// midpoint (a finer neighbour's split made it; OpenMesh's double points make midpoints from
+/// either side bit-identical), when every face around it lies in e's plane with e's material,
+/// so its gathered value is the value of e's surface there; else -1.
+int existingMidpoint(const RadiosityMesh& mesh, ElementId e, int k) {
+  const SurfaceMesh& surface = mesh.surface();
+  const int n = mesh.cornerCount(e);
+  const auto from = surface.vertex_handle(static_cast<unsigned>(mesh.cornerVertex(e, k)));
+  const auto to = surface.vertex_handle(static_cast<unsigned>(mesh.cornerVertex(e, (k + 1) % n)));
+  const auto a = surface.point(from), b = surface.point(to);
+  const SurfaceMesh::Point mid = (a + b) * 0.5;
+  const auto face = mesh.face(e);
+  // Find the half-edge out of corner k, then walk to corner k + 1.
+  SurfaceMesh::HalfedgeHandle h;
+  for (auto he : surface.fh_range(face))
+    if (surface.from_vertex_handle(he) == from) {
+      h = he;
+      break;
+    }
+  if (!h.is_valid()) return -1;
+  for (auto v = surface.to_vertex_handle(h); v != to; h = surface.next_halfedge_handle(h), v = surface.to_vertex_handle(h)) {
+    if (surface.point(v) != mid) continue;
+    const std::uint32_t material = mesh.scene().patches[mesh.patch(e)].material;
+    for (auto f : surface.vf_range(v)) {
+      const ElementId other = mesh.elementOfFace(f);
+      if (mesh.normal(other).dot(mesh.normal(e)) < kSamePlaneCosine ||
+          mesh.scene().patches[mesh.patch(other)].material != material)
+        return -1;
+    }
+    return v.idx();
+  }
+  return -1;
+}
 
 TestPoints testPointsOf(const RadiosityMesh& mesh, std::span<const GatherSample> vertex, ElementId e) {
   TestPoints t;
+  t.existing.fill(-1);
   const int n = mesh.cornerCount(e);
   std::array<Vec3, 4> corner;
   std::array<const GatherSample*, 4> value;
@@ -47,9 +88,12 @@ TestPoints testPointsOf(const RadiosityMesh& mesh, std::span<const GatherSample>
     t.interpolated[t.count] = interpolated;
     t.interpolationVariance[t.count++] = variance;
   };
+  // More than n corners on the face: it has T-vertices.
+  const bool hasTVertices = mesh.surface().valence(mesh.face(e)) > static_cast<unsigned>(n);
   for (int k = 0; k < n; ++k) {
     const GatherSample& a = *value[k];
     const GatherSample& b = *value[(k + 1) % n];
+    if (hasTVertices) t.existing[t.count] = existingMidpoint(mesh, e, k);
     add((corner[k] + corner[(k + 1) % n]) * 0.5, 0.5 * (a.radiosity.luminance() + b.radiosity.luminance()),
         0.25 * (a.luminanceVariance + b.luminanceVariance));
   }
@@ -123,6 +167,10 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
       points[i] = testPointsOf(mesh, vertex, tested[i]);
       first[i + 1] = first[i] + static_cast<std::size_t>(points[i].count);
     }
+    for (const TestPoints& t : points) {
+      done.testPoints += static_cast<std::size_t>(t.count);
+      for (int k = 0; k < t.count; ++k) done.testPointsAtVertices += t.existing[k] >= 0;
+    }
     std::vector<GatherSample> gathered(first.back());
     std::vector<int> factor(gathered.size(), 1);
     std::vector<std::uint64_t> rays(tested.size(), 0);
@@ -142,6 +190,11 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
           const ElementId e = tested[i];
           for (int k = 0; k < points[i].count; ++k) {
             const std::size_t p = first[i] + static_cast<std::size_t>(k);
+            if (points[i].existing[k] >= 0) {
+              // A T-vertex gathered with more rays than a test point gets: read it.
+              gathered[p] = vertex[static_cast<std::size_t>(points[i].existing[k])];
+              continue;
+            }
             if (factor[p] > 0)
               gathered[p] = testGather.radiosityOnLeaf(
                   points[i].point[k], e, kTestPointStream | e, static_cast<std::uint64_t>(k) | streamTag,

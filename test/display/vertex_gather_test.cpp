@@ -400,6 +400,34 @@ TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
   }
 }
 
+TEST(DisplayRefine, AMidpointThatIsAlreadyAVertexIsReadNotGathered) {
+  // The open-sky receiver's 4 × 4 leaves with one inner leaf split once more: each of its 4
+  // edge neighbours then has a T-vertex at the midpoint of the edge they share, gathered with
+  // the mesh's vertices. Every other test point (the 12 other leaves' 4 midpoints and centre,
+  // the 4 new leaves' too, the 4 neighbours' other 4) is gathered: under the sky a test point's
+  // cost is exactly its bounce rays (no emitter, no near hits). Nothing is measurable, so there
+  // is one round.
+  OpenSkyReceiver open;
+  RadiosityMesh& mesh = open.mesh;
+  ElementId inner = kNoElement;
+  for (ElementId e : mesh.leaves()) {
+    const Vec3 c = mesh.centroid(e);
+    if (c.x() > 0.25 && c.x() < 0.5 && c.z() > 0.25 && c.z() < 0.5) inner = e;
+  }
+  ASSERT_NE(inner, kNoElement);
+  mesh.split(inner);
+  ASSERT_EQ(mesh.leafCount(), 19u);
+  DisplayRefineOptions options;
+  options.gather = test::plainGather();
+  options.targetLeaves = 100;
+  DisplayRefineStats stats;
+  refineForDisplay(mesh, open.visibility, options, &stats);
+  EXPECT_EQ(stats.rounds, 0);
+  EXPECT_EQ(stats.testPoints, 19u * 5);
+  EXPECT_EQ(stats.testPointsAtVertices, 4u);
+  EXPECT_EQ(stats.testPointRays, (19u * 5 - 4) * static_cast<std::uint64_t>(options.gather.bounceRays));
+}
+
 TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {
   const Scene scene = loadScene("small_occluder");
   auto run = [&](int threads) {
