@@ -200,6 +200,7 @@ json reportJson(const RefineResult& r) {
                                 {"fit_point_rays", r.displayRefine->fitPointRays},
                                 {"test_points", r.displayRefine->testPoints},
                                 {"test_points_at_vertices", r.displayRefine->testPointsAtVertices},
+                                {"test_points_shared", r.displayRefine->testPointsShared},
                                 {"vertices", r.displayRefine->vertices},
                                 {"vertices_interpolated", r.displayRefine->verticesInterpolated},
                                 {"fit_faces", r.displayRefine->fitFaces},

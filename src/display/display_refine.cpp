@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <numeric>
 
 #include <tbb/task_arena.h>
@@ -70,6 +71,30 @@ int existingMidpoint(const RadiosityMesh& mesh, ElementId e, int k) {
     return v.idx();
   }
   return -1;
+}
+
+/// The leaf across leaf e's edge k (corners k → k + 1) when that edge is a whole edge of it too
+/// (no T-vertex on either side), in e's plane and material, with the index of that edge among
+/// its own corners: the two leaves' test points there are one point. {kNoElement, -1} else.
+std::pair<ElementId, int> twinEdge(const RadiosityMesh& mesh, ElementId e, int k) {
+  const SurfaceMesh& surface = mesh.surface();
+  const int n = mesh.cornerCount(e);
+  const int a = mesh.cornerVertex(e, k), b = mesh.cornerVertex(e, (k + 1) % n);
+  for (auto he : surface.fh_range(mesh.face(e))) {
+    if (surface.from_vertex_handle(he).idx() != a) continue;
+    if (surface.to_vertex_handle(he).idx() != b) break;  // a T-vertex between: not a whole edge
+    const auto opposite = surface.opposite_halfedge_handle(he);
+    if (surface.is_boundary(opposite)) break;
+    const ElementId other = mesh.elementOfFace(surface.face_handle(opposite));
+    if (mesh.normal(other).dot(mesh.normal(e)) < kSamePlaneCosine ||
+        mesh.scene().patches[mesh.patch(other)].material != mesh.scene().patches[mesh.patch(e)].material)
+      break;
+    const int m = mesh.cornerCount(other);
+    for (int j = 0; j < m; ++j)
+      if (mesh.cornerVertex(other, j) == b && mesh.cornerVertex(other, (j + 1) % m) == a) return {other, j};
+    break;
+  }
+  return {kNoElement, -1};
 }
 
 TestPoints testPointsOf(const RadiosityMesh& mesh, std::span<const GatherSample> vertex, ElementId e) {
@@ -171,6 +196,26 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
       done.testPoints += static_cast<std::size_t>(t.count);
       for (int k = 0; k < t.count; ++k) done.testPointsAtVertices += t.existing[k] >= 0;
     }
+    // A midpoint two tested leaves share (a whole edge of both, one plane and material) is
+    // gathered once, by the leaf of the smaller id, and read by the other: in a conforming
+    // region every inner edge's midpoint was gathered twice, a few thousandths of the leaf
+    // apart.
+    constexpr std::size_t kOwn = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> copyFrom(first.back(), kOwn);
+    {
+      std::vector<std::size_t> indexOf(mesh.elementCount(), kOwn);
+      for (std::size_t i = 0; i < tested.size(); ++i) indexOf[tested[i]] = i;
+      for (std::size_t i = 0; i < tested.size(); ++i) {
+        const int n = mesh.cornerCount(tested[i]);
+        for (int k = 0; k < n; ++k) {
+          if (points[i].existing[k] >= 0) continue;
+          const auto [other, j] = twinEdge(mesh, tested[i], k);
+          if (other == kNoElement || other > tested[i] || indexOf[other] == kOwn) continue;
+          copyFrom[first[i] + static_cast<std::size_t>(k)] = first[indexOf[other]] + static_cast<std::size_t>(j);
+          ++done.testPointsShared;
+        }
+      }
+    }
     std::vector<GatherSample> gathered(first.back());
     std::vector<int> factor(gathered.size(), 1);
     std::vector<std::uint64_t> rays(tested.size(), 0);
@@ -195,7 +240,7 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
               gathered[p] = vertex[static_cast<std::size_t>(points[i].existing[k])];
               continue;
             }
-            if (factor[p] > 0)
+            if (factor[p] > 0 && copyFrom[p] == kOwn)
               gathered[p] = testGather.radiosityOnLeaf(
                   points[i].point[k], e, kTestPointStream | e, static_cast<std::uint64_t>(k) | streamTag,
                   options.gather.lightSamples * factor[p], options.gather.bounceRays * factor[p],
@@ -204,11 +249,17 @@ std::vector<Rgb> refineForDisplay(RadiosityMesh& mesh, const Visibility& visibil
         }
       });
     };
+    auto copyShared = [&] {
+      for (std::size_t p = 0; p < gathered.size(); ++p)
+        if (copyFrom[p] != kOwn) gathered[p] = gathered[copyFrom[p]];
+    };
     pass(0);
+    copyShared();
     if (options.gather.relativeError > 0) {
       factor = precisionPassFactors(gathered, options.gather.relativeError, options.gather.maxRayFactor,
                                     options.gather.precisionBudget);
       pass(kPrecisionStream);
+      copyShared();
     }
     for (std::size_t i = 0; i < tested.size(); ++i)
       error[tested[i]] = displayError(mesh.area(tested[i]), points[i],

@@ -45,6 +45,7 @@ struct DisplayRefineStats {
   std::uint64_t fitPointRays = 0;   ///< the vertex fit's points
   std::size_t testPoints = 0;            ///< the split tests' points
   std::size_t testPointsAtVertices = 0;  ///< of them, T-vertices already gathered (read, no rays)
+  std::size_t testPointsShared = 0;      ///< of them, midpoints another tested leaf gathered (read)
   std::size_t vertices = 0;              ///< mesh vertices gathered
   std::size_t verticesInterpolated = 0;  ///< of them, interpolated (gatherVertices, irradiance caching)
   std::size_t fitFaces = 0;              ///< leaves the fit gathered points on
@@ -59,7 +60,8 @@ struct DisplayRefineStats {
 /// A leaf's display error is estimated at the points its split would add (edge midpoints and,
 /// for a quad, the centre): there the Gouraud surface is the mean of the corner values, and
 /// the gathered radiosity says what it should be (a midpoint that is already a vertex, a
-/// T-vertex a finer neighbour made, reads that vertex's gathered value). The estimate is area × mean over the points
+/// T-vertex a finer neighbour made, reads that vertex's gathered value, and the midpoint of an
+/// edge two tested leaves share is gathered once for both). The estimate is area × mean over the points
 /// of (Δ luminance)² minus the noise variance of Δ (the gather's sample variances), so pure
 /// noise does not attract splits. With gather.indirectReuse > 0 the vertices record their
 /// indirect light (IndirectRecord) and the test points of a leaf whose corners allow it within

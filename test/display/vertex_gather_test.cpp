@@ -403,10 +403,11 @@ TEST(DisplayRefine, StopsAndSaysSoWhereNothingIsMeasurable) {
 TEST(DisplayRefine, AMidpointThatIsAlreadyAVertexIsReadNotGathered) {
   // The open-sky receiver's 4 × 4 leaves with one inner leaf split once more: each of its 4
   // edge neighbours then has a T-vertex at the midpoint of the edge they share, gathered with
-  // the mesh's vertices. Every other test point (the 12 other leaves' 4 midpoints and centre,
-  // the 4 new leaves' too, the 4 neighbours' other 4) is gathered: under the sky a test point's
-  // cost is exactly its bounce rays (no emitter, no near hits). Nothing is measurable, so there
-  // is one round.
+  // the mesh's vertices. The midpoint of an edge two tested leaves share whole is gathered once:
+  // the 4 × 4 grid's 24 inner edges less the split leaf's 4 (now T-junctions), and the 4 inner
+  // edges of its children: 24. Every other test point of the 19 leaves' 5 is gathered, and
+  // under the sky a test point's cost is exactly its bounce rays (no emitter, no near hits).
+  // Nothing is measurable, so there is one round.
   OpenSkyReceiver open;
   RadiosityMesh& mesh = open.mesh;
   ElementId inner = kNoElement;
@@ -425,7 +426,26 @@ TEST(DisplayRefine, AMidpointThatIsAlreadyAVertexIsReadNotGathered) {
   EXPECT_EQ(stats.rounds, 0);
   EXPECT_EQ(stats.testPoints, 19u * 5);
   EXPECT_EQ(stats.testPointsAtVertices, 4u);
-  EXPECT_EQ(stats.testPointRays, (19u * 5 - 4) * static_cast<std::uint64_t>(options.gather.bounceRays));
+  EXPECT_EQ(stats.testPointsShared, 24u);
+  EXPECT_EQ(stats.testPointRays, (19u * 5 - 4 - 24) * static_cast<std::uint64_t>(options.gather.bounceRays));
+}
+
+TEST(DisplayRefine, TwoLeavesShareTheirCommonMidpointAndReadTheSameValue) {
+  // The open-sky receiver's 4 × 4 leaves: 24 inner edges, each a whole edge of the two leaves
+  // beside it, so 24 of the 80 test points read their twin's; the rest cost their bounce rays.
+  // Every point reads 0.5 exactly (StopsAndSaysSoWhereNothingIsMeasurable), so the one round
+  // splits nothing.
+  OpenSkyReceiver open;
+  DisplayRefineOptions options;
+  options.gather = test::plainGather();
+  options.targetLeaves = 100;
+  DisplayRefineStats stats;
+  refineForDisplay(open.mesh, open.visibility, options, &stats);
+  EXPECT_EQ(stats.testPoints, 80u);
+  EXPECT_EQ(stats.testPointsAtVertices, 0u);
+  EXPECT_EQ(stats.splits, 0u);
+  EXPECT_EQ(stats.testPointsShared, 24u);
+  EXPECT_EQ(stats.testPointRays, (80u - 24) * static_cast<std::uint64_t>(options.gather.bounceRays));
 }
 
 TEST(DisplayRefine, SameSeedSameMeshWhateverTheThreads) {

@@ -82,9 +82,10 @@ int runRefine(RefineArguments& args) {
                 static_cast<double>(r.displayRefine->vertexRays) * 1e-6,
                 static_cast<double>(r.displayRefine->testPointRays) * 1e-6,
                 static_cast<double>(r.displayRefine->fitPointRays) * 1e-6, r.displayRefine->seconds);
-    if (r.displayRefine->testPointsAtVertices > 0)
-      std::printf("    %zu of its %zu test points were T-vertices already gathered (read, no rays)\n",
-                  r.displayRefine->testPointsAtVertices, r.displayRefine->testPoints);
+    if (r.displayRefine->testPointsAtVertices > 0 || r.displayRefine->testPointsShared > 0)
+      std::printf("    of its %zu test points, %zu were T-vertices already gathered and %zu midpoints another leaf"
+                  " gathered (read, no rays)\n",
+                  r.displayRefine->testPoints, r.displayRefine->testPointsAtVertices, r.displayRefine->testPointsShared);
     if (r.displayRefine->verticesInterpolated > 0 || r.displayRefine->fitFacesReusing > 0)
       std::printf("    irradiance caching: %zu of %zu vertices and the fit points of %zu of %zu faces took their neighbours'\n"
                   "    indirect light (--indirect-reuse)\n",
