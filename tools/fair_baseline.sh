@@ -2,10 +2,14 @@
 # The default refine against the fair baseline of issue 25: the uniform mesh (`--oracle uniform`)
 # with the same gather, fit and display refinement, at the default's faces (`--max-faces N`) and
 # at the default's total rays (`--vertex-rays` scaled until the run's rays are within 5 %), judged by the
-# probe reference (`--reference`, cached), seeds 1-3, on the built-ins and the held-out room.
+# probe reference (`--reference`, cached), seeds 1-3, on the built-ins and the held-out scenes
+# (data/scenes/README.md: the furnished room under its lamp and under a sky, the courtyard under
+# a sky, the sculpture room judged against a 65536-path reference, its default one being as
+# noisy as the errors).
 #
 #   tools/fair_baseline.sh [OUT] (default OUT: out/fair_baseline; $RADMESH: another binary;
-#                                 $SEEDS: default "1 2 3"; $CACHE: reference cache folder)
+#                                 $SEEDS: default "1 2 3"; $CACHE: reference cache folder;
+#                                 $SCENES: the rows, one per line, default all of them)
 #
 # Prints a Markdown table: per scene the faces, the raw Gouraud error (relative L2 of luminance)
 # of the default and of uniform at equal faces, their ratio, and both runs' total rays; then
@@ -29,9 +33,16 @@ field() { /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); 
 
 echo "| scene (reference noise) | seed | faces | raw Gouraud: default | uniform, equal faces | uniform / default | rays (M): default | uniform | uniform at equal rays: faces | its raw Gouraud | its rays (M) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
-for item in "cornell-box" "cube-room" "furnished-room" "furnished-room --sky 1,1,1"; do
+scenes="${SCENES:-cornell-box
+cube-room
+furnished-room
+furnished-room --sky 1,1,1
+courtyard --sky 1,1,1
+sculpture-room --reference-paths 65536}"
+while IFS= read -r item; do
+  [[ -n "$item" ]] || continue
   read -r -a words <<<"$item"
-  tag="${words[0]}${words[1]:+-sky}"
+  tag="$(echo "$item" | tr -c 'A-Za-z0-9\n-' '-' | tr -s '-')"
   for seed in $seeds; do
     run "$tag-$seed-default" "${words[@]}" --seed "$seed"
     faces="$(field "$out/$tag-$seed-default.json" "r['counts']['faces_written']")"
@@ -61,4 +72,4 @@ print(f"| {item} ({d['error']['reference_noise']:.4f}) | {seed} | {d['counts']['
       f"{err(q):.4f} | {mrays(q):.1f} |")
 PY
   done
-done
+done <<<"$scenes"
