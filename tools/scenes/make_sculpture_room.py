@@ -81,15 +81,7 @@ def torus(b, centre, ring, tube, segments, sides):
 def room(b):
     b.group("floor", "floor")
     b.face([(0, 0, 0), (0, 0, D), (W, 0, D), (W, 0, 0)], (0, 1, 0), "floor")
-    b.group("ceiling", "ceiling")
-    lx0, lx1, lz0, lz1 = LAMP
-    for pts in ([(0, H, 0), (W, H, 0), (W, H, lz0), (0, H, lz0)],
-                [(0, H, lz1), (W, H, lz1), (W, H, D), (0, H, D)],
-                [(0, H, lz0), (lx0, H, lz0), (lx0, H, lz1), (0, H, lz1)],
-                [(lx1, H, lz0), (W, H, lz0), (W, H, lz1), (lx1, H, lz1)]):
-        b.face(pts, (0, -1, 0), "ceiling", flip_ok=True)
-    b.group("lamp", "lamp")
-    b.face([(lx0, H, lz0), (lx1, H, lz0), (lx1, H, lz1), (lx0, H, lz1)], (0, -1, 0), "lamp", flip_ok=True)
+    objkit.ceiling_with_panel(b, W, H, D, LAMP)
     b.group("walls", "wall")
     b.face([(0, 0, 0), (W, 0, 0), (W, H, 0), (0, H, 0)], (0, 0, 1), "wall z=0", flip_ok=True)
     b.face([(0, 0, D), (0, H, D), (W, H, D), (W, 0, D)], (0, 0, -1), "wall z=D", flip_ok=True)

@@ -120,6 +120,22 @@ def box_faces(builder, lo, hi, surface, skip=()):
             builder.face(pts, n, surface=(surface, key))
 
 
+def ceiling_with_panel(builder, width, height, depth, panel):
+    """Adds a ceiling y = height over [0, width] x [0, depth] as four quads around a ceiling
+    panel (x0, x1, z0, z1) and the panel itself, in groups "ceiling" and "lamp" of the
+    materials so named: no T-junction inside a patch."""
+    lx0, lx1, lz0, lz1 = panel
+    W, H, D = width, height, depth
+    builder.group("ceiling", "ceiling")
+    for pts in ([(0, H, 0), (W, H, 0), (W, H, lz0), (0, H, lz0)],
+                [(0, H, lz1), (W, H, lz1), (W, H, D), (0, H, D)],
+                [(0, H, lz0), (lx0, H, lz0), (lx0, H, lz1), (0, H, lz1)],
+                [(lx1, H, lz0), (W, H, lz0), (W, H, lz1), (lx1, H, lz1)]):
+        builder.face(pts, (0, -1, 0), "ceiling", flip_ok=True)
+    builder.group("lamp", "lamp")
+    builder.face([(lx0, H, lz0), (lx1, H, lz0), (lx1, H, lz1), (lx0, H, lz1)], (0, -1, 0), "lamp", flip_ok=True)
+
+
 def camera_line(position, target, up, vfov):
     d = sub(target, position)
     length = math.sqrt(dot(d, d))
