@@ -6,8 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <utility>
 #include <numeric>
+#include <utility>
 
 #include <tbb/task_arena.h>
 

@@ -105,23 +105,33 @@ class BoxGrid {
   BoxGrid(const Vec3& origin, double cell) : origin_(origin), cell_(cell) {}
   void add(std::uint32_t item, const Vec3& lo, const Vec3& hi) {
     const std::array<std::uint64_t, 3> a = index(lo), b = index(hi);
+    if ((b[0] - a[0] + 1) * (b[1] - a[1] + 1) * (b[2] - a[2] + 1) > kMostCellsPerItem) {
+      everywhere_.push_back(item);  // a large tilted patch: every query looks at it
+      return;
+    }
     for (std::uint64_t x = a[0]; x <= b[0]; ++x)
       for (std::uint64_t y = a[1]; y <= b[1]; ++y)
         for (std::uint64_t z = a[2]; z <= b[2]; ++z) entries_.emplace_back(key({x, y, z}), item);
   }
   /// Call once after the last add().
   void finish() { std::sort(entries_.begin(), entries_.end()); }
-  /// The items whose box overlaps p's cell, in increasing order (each once).
+  /// Calls visit(item) for the items whose box overlaps p's cell (each once, in no particular
+  /// order) until it returns true.
   template <class Visit>
   void forEachAt(const Vec3& p, Visit&& visit) const {
     const std::uint64_t k = key(index(p));
     auto it = std::lower_bound(entries_.begin(), entries_.end(), std::pair<std::uint64_t, std::uint32_t>(k, 0));
     for (; it != entries_.end() && it->first == k; ++it)
       if (visit(it->second)) return;
+    for (std::uint32_t item : everywhere_)
+      if (visit(item)) return;
   }
 
  private:
   static constexpr std::uint64_t kMaxIndex = (1u << 20) - 1;
+  /// A box over more cells than this is kept apart (a patch tilted across the whole scene would
+  /// fill up to 66³ cells), so the grid's memory stays O(items × this).
+  static constexpr std::uint64_t kMostCellsPerItem = 4096;
   std::array<std::uint64_t, 3> index(const Vec3& p) const {
     std::array<std::uint64_t, 3> out{};
     for (int c = 0; c < 3; ++c) {
@@ -134,6 +144,7 @@ class BoxGrid {
   Vec3 origin_;
   double cell_;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> entries_;
+  std::vector<std::uint32_t> everywhere_;
 };
 
 /// The scene's bounding box.

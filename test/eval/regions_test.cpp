@@ -98,6 +98,37 @@ TEST(ProbeRegions, TheConcaveBandFollowsATessellatedCreaseAlongItsWholeLength) {
         << "probe at x " << probes[k].point.x() << ", " << 4 - probes[k].point.z() << " m from the wall";
 }
 
+TEST(ProbeRegions, TheConcaveBandFindsACreaseBetweenPatchesTiltedAcrossTheScene) {
+  // A valley of two 4 m wide slopes meeting along x = 4, y = 0 (normals (±1, 1, 0)/√2, facing
+  // each other): each slope's box spans all three axes, over more cells than the crease grid
+  // files a box under, so only its list of large boxes finds them. Band d = 2 % of the
+  // diagonal √(8² + 4² + 4²): 0.196. A probe on a slope δ from the valley line is in the band
+  // exactly when δ ≤ d.
+  std::istringstream in(
+      "v 0 4 0\nv 4 0 0\nv 4 0 4\nv 0 4 4\n"  // left slope, normal (1, 1, 0)/√2
+      "v 4 0 0\nv 8 4 0\nv 8 4 4\nv 4 0 4\n"  // right slope, normal (−1, 1, 0)/√2
+      "f 1 4 3 2\nf 5 8 7 6\n");
+  SceneLighting sky;
+  sky.sky = Rgb{1, 1, 1};
+  const Scene scene =
+      parseObj(in, "valley.obj", [](const std::string&) { return std::unique_ptr<std::istream>(); }, sky);
+  ASSERT_EQ(scene.patches.size(), 2u);
+  ASSERT_GT(scene.patches[0].normal.x(), 0.7);
+  ASSERT_LT(scene.patches[1].normal.x(), -0.7);
+  const Visibility visibility(scene);
+  const Vec3 up = Vec3(-1, 1, 0).normalized();  // up the left slope, away from the valley
+  std::vector<Probe> probes;
+  std::vector<bool> inBand;
+  for (double delta : {0.05, 0.15, 0.19, 0.21, 0.5, 2.0}) {
+    probes.push_back({0, Vec3(4, 0, 1.3) + delta * up, 1});
+    inBand.push_back(delta <= 0.196);
+  }
+  const ProbeRegions r = classifyProbes(scene, visibility, probes);
+  EXPECT_NEAR(r.edgeBand, 0.02 * std::sqrt(96.0), 1e-12);
+  for (std::size_t k = 0; k < probes.size(); ++k)
+    EXPECT_EQ(static_cast<bool>(r.mask[k] & kConcave), inBand[k]) << "probe " << k;
+}
+
 TEST(ProbeRegions, PenumbraProbesArePartialWithFinerSamplingToo) {
   // Every probe the 48-sample rule calls penumbra sees some but not all of the light with an
   // independent 512-sample set too (a hard 0 or 1 there would mean the rule flags noise).
