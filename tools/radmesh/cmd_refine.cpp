@@ -120,7 +120,7 @@ int runRefine(RefineArguments& args) {
     // transport error the L2 figure above mixes with everything else. Relative differences
     // rank only surfaces whose reference is above 1 % of the scene's mean: below, the
     // reference is nearly 0 (a face in a closed gap) and any light on it reads as +100 000 %;
-    // the largest gap in units of the mean says what those hold. Emitters are left out (their
+    // the largest difference in units of the mean says what those hold. Emitters are left out (their
     // own E, known exactly, is most of what they show).
     double area = 0, weighted = 0;
     for (const SurfaceMean& m : r.error->surfaces) {
@@ -131,13 +131,13 @@ int runRefine(RefineArguments& args) {
     const double mean = area > 0 ? weighted / area : 0;
     const SurfaceMean* displayed = nullptr;
     const SurfaceMean* solved = nullptr;
-    const SurfaceMean* gap = nullptr;
-    auto gapOf = [](const SurfaceMean& m) {
+    const SurfaceMean* widest = nullptr;
+    auto differenceOf = [](const SurfaceMean& m) {
       return (m.displayed ? m.displayed->luminance() : m.solution.luminance()) - m.reference.luminance();
     };
     for (const SurfaceMean& m : r.error->surfaces) {
       if (m.emitter) continue;
-      if (!gap || std::abs(gapOf(m)) > std::abs(gapOf(*gap))) gap = &m;
+      if (!widest || std::abs(differenceOf(m)) > std::abs(differenceOf(*widest))) widest = &m;
       if (!(m.reference.luminance() > 0.01 * mean)) continue;
       if (m.displayed && (!displayed || std::abs(m.displayedRelativeDifference) > std::abs(displayed->displayedRelativeDifference)))
         displayed = &m;
@@ -148,10 +148,11 @@ int runRefine(RefineArguments& args) {
                   " flat faces %+.1f %% (%s)\n",
                   100 * displayed->displayedRelativeDifference, displayed->name.c_str(), 100 * solved->relativeDifference,
                   solved->name.c_str());
-    if (gap && mean > 0)
-      std::printf("    largest gap: %s %+.3f of the mean radiosity (%s: %.4g against the reference's %.4g)\n",
-                  gap->displayed ? "displayed" : "flat faces", gapOf(*gap) / mean, gap->name.c_str(),
-                  gap->displayed ? gap->displayed->luminance() : gap->solution.luminance(), gap->reference.luminance());
+    if (widest && mean > 0)
+      std::printf("    largest difference: %s %+.3f of the mean radiosity (%s: %.4g against the reference's %.4g)\n",
+                  widest->displayed ? "displayed" : "flat faces", differenceOf(*widest) / mean, widest->name.c_str(),
+                  widest->displayed ? widest->displayed->luminance() : widest->solution.luminance(),
+                  widest->reference.luminance());
   }
   if (r.lightmap)
     std::printf("  lightmap %dx%d, texel size %g, %zu charts: %.3f s\n", r.lightmap->width, r.lightmap->height,
