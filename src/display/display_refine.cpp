@@ -36,64 +36,58 @@ struct TestPoints {
   std::array<int, kMaxTestPoints> existing{};
 };
 
-/// Normals this close are one plane (as the vertex gather's sides: vertex_gather.cpp).
-const double kSamePlaneCosine = std::cos(5.0 * 3.14159265358979323846 / 180.0);
+/// Whether leaf b's value can stand for leaf a's: one plane (kSamePlaneCosine), one material.
+bool sameSurface(const RadiosityMesh& mesh, ElementId a, ElementId b) {
+  const Scene& scene = mesh.scene();
+  return mesh.normal(a).dot(mesh.normal(b)) >= kSamePlaneCosine &&
+         scene.patches[mesh.patch(a)].material == scene.patches[mesh.patch(b)].material;
+}
+
+/// The half-edge of leaf e's face leaving its corner k (invalid if none: never, for a leaf).
+SurfaceMesh::HalfedgeHandle outOfCorner(const RadiosityMesh& mesh, ElementId e, int k) {
+  const SurfaceMesh& surface = mesh.surface();
+  const int from = mesh.cornerVertex(e, k);
+  for (auto he : surface.fh_range(mesh.face(e)))
+    if (surface.from_vertex_handle(he).idx() == from) return he;
+  return SurfaceMesh::HalfedgeHandle();
+}
 
 /// The OpenMesh vertex on leaf e's boundary between corners k and k + 1 at exactly their
 /// midpoint (a finer neighbour's split made it; OpenMesh's double points make midpoints from
-/// either side bit-identical), when every face around it lies in e's plane with e's material,
-/// so its gathered value is the value of e's surface there; else -1.
+/// either side bit-identical), when every face around it is e's surface (sameSurface), so
+/// its gathered value is the value of e's surface there; else -1.
 int existingMidpoint(const RadiosityMesh& mesh, ElementId e, int k) {
   const SurfaceMesh& surface = mesh.surface();
-  const int n = mesh.cornerCount(e);
-  const auto from = surface.vertex_handle(static_cast<unsigned>(mesh.cornerVertex(e, k)));
-  const auto to = surface.vertex_handle(static_cast<unsigned>(mesh.cornerVertex(e, (k + 1) % n)));
-  const auto a = surface.point(from), b = surface.point(to);
-  const SurfaceMesh::Point mid = (a + b) * 0.5;
-  const auto face = mesh.face(e);
-  // Find the half-edge out of corner k, then walk to corner k + 1.
-  SurfaceMesh::HalfedgeHandle h;
-  for (auto he : surface.fh_range(face))
-    if (surface.from_vertex_handle(he) == from) {
-      h = he;
-      break;
-    }
+  const auto to = surface.vertex_handle(static_cast<unsigned>(mesh.cornerVertex(e, (k + 1) % mesh.cornerCount(e))));
+  const SurfaceMesh::Point mid =
+      (surface.point(surface.vertex_handle(static_cast<unsigned>(mesh.cornerVertex(e, k)))) + surface.point(to)) * 0.5;
+  auto h = outOfCorner(mesh, e, k);
   if (!h.is_valid()) return -1;
   for (auto v = surface.to_vertex_handle(h); v != to; h = surface.next_halfedge_handle(h), v = surface.to_vertex_handle(h)) {
     if (surface.point(v) != mid) continue;
-    const std::uint32_t material = mesh.scene().patches[mesh.patch(e)].material;
-    for (auto f : surface.vf_range(v)) {
-      const ElementId other = mesh.elementOfFace(f);
-      if (mesh.normal(other).dot(mesh.normal(e)) < kSamePlaneCosine ||
-          mesh.scene().patches[mesh.patch(other)].material != material)
-        return -1;
-    }
+    for (auto f : surface.vf_range(v))
+      if (!sameSurface(mesh, e, mesh.elementOfFace(f))) return -1;
     return v.idx();
   }
   return -1;
 }
 
 /// The leaf across leaf e's edge k (corners k → k + 1) when that edge is a whole edge of it too
-/// (no T-vertex on either side), in e's plane and material, with the index of that edge among
-/// its own corners: the two leaves' test points there are one point. {kNoElement, -1} else.
+/// (no T-vertex on either side) and it is e's surface (sameSurface), with the index of that
+/// edge among its own corners: the two leaves' test points there are one point.
+/// {kNoElement, -1} else.
 std::pair<ElementId, int> twinEdge(const RadiosityMesh& mesh, ElementId e, int k) {
   const SurfaceMesh& surface = mesh.surface();
-  const int n = mesh.cornerCount(e);
-  const int a = mesh.cornerVertex(e, k), b = mesh.cornerVertex(e, (k + 1) % n);
-  for (auto he : surface.fh_range(mesh.face(e))) {
-    if (surface.from_vertex_handle(he).idx() != a) continue;
-    if (surface.to_vertex_handle(he).idx() != b) break;  // a T-vertex between: not a whole edge
-    const auto opposite = surface.opposite_halfedge_handle(he);
-    if (surface.is_boundary(opposite)) break;
-    const ElementId other = mesh.elementOfFace(surface.face_handle(opposite));
-    if (mesh.normal(other).dot(mesh.normal(e)) < kSamePlaneCosine ||
-        mesh.scene().patches[mesh.patch(other)].material != mesh.scene().patches[mesh.patch(e)].material)
-      break;
-    const int m = mesh.cornerCount(other);
-    for (int j = 0; j < m; ++j)
-      if (mesh.cornerVertex(other, j) == b && mesh.cornerVertex(other, (j + 1) % m) == a) return {other, j};
-    break;
-  }
+  const int a = mesh.cornerVertex(e, k), b = mesh.cornerVertex(e, (k + 1) % mesh.cornerCount(e));
+  const auto he = outOfCorner(mesh, e, k);
+  if (!he.is_valid() || surface.to_vertex_handle(he).idx() != b) return {kNoElement, -1};  // a T-vertex between
+  const auto opposite = surface.opposite_halfedge_handle(he);
+  if (surface.is_boundary(opposite)) return {kNoElement, -1};
+  const ElementId other = mesh.elementOfFace(surface.face_handle(opposite));
+  if (!sameSurface(mesh, e, other)) return {kNoElement, -1};
+  const int m = mesh.cornerCount(other);
+  for (int j = 0; j < m; ++j)
+    if (mesh.cornerVertex(other, j) == b && mesh.cornerVertex(other, (j + 1) % m) == a) return {other, j};
   return {kNoElement, -1};
 }
 

@@ -425,11 +425,6 @@ struct VertexSide {
   double area;
 };
 
-// Normals within 5° of each other are one plane: a tessellated curved surface (a terrain, a
-// CAD model's fillet) is gathered once per vertex, not once per facet, for an error of at
-// most 1 − cos 5° = 0.4 % in the cosine; the built-in scenes' planes meet at 90° or more.
-// Measured: docs/performance.md (tools/scale_test.sh, WusonOBJ).
-const double kSamePlane = std::cos(5.0 * std::numbers::pi / 180.0);
 constexpr int kMaxSides = 8;             // more planes at one vertex than this share the last one
 
 /// The planes that meet at vertex v, with their evaluation points (at most kMaxSides).
@@ -443,7 +438,7 @@ int sidesOf(const RadiosityMesh& mesh, SurfaceMesh::VertexHandle v, std::array<V
     const ElementId e = mesh.elementOfFace(f);
     const Vec3& normal = mesh.normal(e);
     int s = 0;
-    while (s < count && sides[s].normal.dot(normal) < kSamePlane) ++s;
+    while (s < count && sides[s].normal.dot(normal) < kSamePlaneCosine) ++s;
     if (s == count) {
       if (count == kMaxSides)
         s = count - 1;
@@ -558,7 +553,7 @@ bool interpolateVertex(const RadiosityMesh& mesh, const PointGather& gather, con
     const IndirectRecord& r = records[static_cast<std::size_t>(u.idx())];
     if (!r.measured) continue;
     const double cosine = r.normal.dot(normal);
-    if (!(r.harmonicDistance > 0) || cosine < kSamePlane) return false;  // beside an edge or a fold
+    if (!(r.harmonicDistance > 0) || cosine < kSamePlaneCosine) return false;  // beside an edge or a fold
     const auto& p = surface.point(u);
     const double d = (Vec3(p[0], p[1], p[2]) - position).norm();
     if (!(d <= kNearbyReuseShare * options.indirectReuse * r.harmonicDistance)) return false;  // the light changes nearer

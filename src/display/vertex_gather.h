@@ -3,8 +3,10 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -124,6 +126,13 @@ struct VertexGatherOptions {
 
   bool operator==(const VertexGatherOptions&) const = default;
 };
+
+/// Normals within 5° of each other are one plane: a tessellated curved surface (a terrain, a
+/// CAD model's fillet) is gathered once per vertex, not once per facet, for an error of at
+/// most 1 − cos 5° = 0.4 % in the cosine; the built-in scenes' planes meet at 90° or more.
+/// Measured: docs/performance.md (tools/scale_test.sh, WusonOBJ). The display refinement's
+/// test points use the same tolerance for a neighbour's value to stand for theirs.
+inline const double kSamePlaneCosine = std::cos(5.0 * std::numbers::pi / 180.0);
 
 /// A point on an element's boundary moved 1e-3 of the way towards the element's centroid:
 /// inside the element (convex), so rays towards a surface meeting at that boundary hit it
