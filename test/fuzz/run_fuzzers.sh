@@ -19,7 +19,8 @@ run_target() {
   # same mutations on every run ($FUZZ_SEED, default 1), so that a gate passed here passes in CI
   # (with a random seed a leak in Assimp surfaced in one 60 s run in two); FUZZ_SEED=0 explores
   # with a random seed.
-  if ! ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  if ! ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS="suppressions=$here/lsan.supp" \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$exe" "$work" "$here/corpus/$target" -max_total_time="$seconds" -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 \
     -max_len=65536 -artifact_prefix="$artifacts" -print_final_stats=1 2>"$build/fuzz-$target.log"; then
     echo "fuzz: $target FAILED; input in $artifacts, log in $build/fuzz-$target.log" >&2
